@@ -1,0 +1,217 @@
+"""Compiled kernels of the reduced robot model (the one implementation of its physics).
+
+The controllers evaluate the model every control period and the plants several times per period,
+so the per-leg loops are compiled with Numba (``cache=True``: compiled once per machine). The
+:class:`~antibacklash.robot.Robot` methods are thin wrappers around these functions; the mixed
+(dependent-coordinate) form in :mod:`antibacklash.robot` is written independently in NumPy and
+serves as the cross-check.
+
+Leg parameters are packed in one array ``legs`` (n, NCOL) with the columns below; platform and
+gravity in ``plat = [m, m, I, g_x, g_y]``.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+# Column layout of the packed leg array.
+BX, BY, AX, AY, L1, L2, ELBOW, J1, J2, H, G1, G2 = range(12)
+NCOL = 12
+
+
+@njit(cache=True)
+def leg_kinematics(pose, legs):
+    """Closed-form inverse kinematics of all legs.
+
+    Returns (bad_leg, phi, theta, e1, e2, rp, sin_t); ``bad_leg`` is -1 when every leg reaches its
+    anchor, else the first leg that does not. With d = E + R(psi) p_i - A_i and D = |d|:
+    phi = atan2(d) + elbow * acos((l1^2 + D^2 - l2^2) / (2 l1 D)), theta = atan2(d - l1 e(phi)).
+    """
+    n = legs.shape[0]
+    phi = np.empty(n)
+    theta = np.empty(n)
+    e1 = np.empty((n, 2))
+    e2 = np.empty((n, 2))
+    rp = np.empty((n, 2))
+    sin_t = np.empty(n)
+    c = math.cos(pose[2])
+    s = math.sin(pose[2])
+    bad = -1
+    for i in range(n):
+        l1 = legs[i, L1]
+        l2 = legs[i, L2]
+        rpx = c * legs[i, AX] - s * legs[i, AY]
+        rpy = s * legs[i, AX] + c * legs[i, AY]
+        rp[i, 0] = rpx
+        rp[i, 1] = rpy
+        dx = pose[0] + rpx - legs[i, BX]
+        dy = pose[1] + rpy - legs[i, BY]
+        dist = math.hypot(dx, dy)
+        if dist <= 0.0:
+            cos_a = 2.0
+        else:
+            cos_a = (l1 * l1 + dist * dist - l2 * l2) / (2.0 * l1 * dist)
+        if not (abs(cos_a) <= 1.0):
+            if bad < 0:
+                bad = i
+            cos_a = 1.0
+        p = math.atan2(dy, dx) + legs[i, ELBOW] * math.acos(cos_a)
+        phi[i] = p
+        e1[i, 0] = math.cos(p)
+        e1[i, 1] = math.sin(p)
+        t = math.atan2(dy - l1 * e1[i, 1], dx - l1 * e1[i, 0])
+        theta[i] = t
+        e2[i, 0] = math.cos(t)
+        e2[i, 1] = math.sin(t)
+        sin_t[i] = e1[i, 0] * e2[i, 1] - e1[i, 1] * e2[i, 0]
+    return bad, phi, theta, e1, e2, rp, sin_t
+
+
+@njit(cache=True)
+def jacobians(legs, e1, e2, rp, sin_t):
+    """Rows of J_a = d(phi)/dy and J_theta = d(theta)/dy, each (n, 3).
+
+    phi' = e2 . v_P / (l1 sin(theta - phi)), theta' = -e1 . v_P / (l2 sin(theta - phi)),
+    v_P = [x' - psi' (Rp)_y, y' + psi' (Rp)_x].
+    """
+    n = legs.shape[0]
+    ja = np.empty((n, 3))
+    jt = np.empty((n, 3))
+    for i in range(n):
+        d1 = legs[i, L1] * sin_t[i]
+        d2 = -legs[i, L2] * sin_t[i]
+        ja[i, 0] = e2[i, 0] / d1
+        ja[i, 1] = e2[i, 1] / d1
+        ja[i, 2] = (e2[i, 1] * rp[i, 0] - e2[i, 0] * rp[i, 1]) / d1
+        jt[i, 0] = e1[i, 0] / d2
+        jt[i, 1] = e1[i, 1] / d2
+        jt[i, 2] = (e1[i, 1] * rp[i, 0] - e1[i, 0] * rp[i, 1]) / d2
+    return ja, jt
+
+
+@njit(cache=True)
+def reduced_terms(pose, vel, legs, plat):
+    """M_r (3, 3), h (3,), J_a (n, 3) and bad_leg at a state: M_r y'' + h = J_a^T u.
+
+    M_r = R^T M R summed over the leg blocks [[J1, c], [c, J2]] (c = h cos(theta - phi)) plus the
+    platform diag(m, m, I); h = R^T (M s''_0 - g) with s''_0 the dependent accelerations for
+    y'' = 0: l1 perp(e1) phi''_0 + l2 perp(e2) theta''_0 = l1 e1 phi'^2 + l2 e2 theta'^2 - Rp psi'^2.
+    """
+    n = legs.shape[0]
+    bad, phi, theta, e1, e2, rp, sin_t = leg_kinematics(pose, legs)
+    ja, jt = jacobians(legs, e1, e2, rp, sin_t)
+    m_r = np.zeros((3, 3))
+    h = np.zeros(3)
+    gx = plat[3]
+    gy = plat[4]
+    for k in range(3):
+        m_r[k, k] = plat[k]
+    h[0] = -plat[0] * gx
+    h[1] = -plat[1] * gy
+    for i in range(n):
+        l1 = legs[i, L1]
+        l2 = legs[i, L2]
+        pd = ja[i, 0] * vel[0] + ja[i, 1] * vel[1] + ja[i, 2] * vel[2]
+        td = jt[i, 0] * vel[0] + jt[i, 1] * vel[1] + jt[i, 2] * vel[2]
+        wx = l1 * e1[i, 0] * pd * pd + l2 * e2[i, 0] * td * td - rp[i, 0] * vel[2] * vel[2]
+        wy = l1 * e1[i, 1] * pd * pd + l2 * e2[i, 1] * td * td - rp[i, 1] * vel[2] * vel[2]
+        pdd0 = (e2[i, 0] * wx + e2[i, 1] * wy) / (l1 * sin_t[i])
+        tdd0 = -(e1[i, 0] * wx + e1[i, 1] * wy) / (l2 * sin_t[i])
+        c = legs[i, H] * (e1[i, 0] * e2[i, 0] + e1[i, 1] * e2[i, 1])
+        hs = legs[i, H] * sin_t[i]
+        j1 = legs[i, J1]
+        j2 = legs[i, J2]
+        q1 = j1 * pdd0 + c * tdd0 - hs * td * td
+        q2 = c * pdd0 + j2 * tdd0 + hs * pd * pd
+        if gx != 0.0 or gy != 0.0:
+            q1 -= legs[i, G1] * (-e1[i, 1] * gx + e1[i, 0] * gy)
+            q2 -= legs[i, G2] * (-e2[i, 1] * gx + e2[i, 0] * gy)
+        for a in range(3):
+            h[a] += ja[i, a] * q1 + jt[i, a] * q2
+            for b in range(3):
+                m_r[a, b] += (ja[i, a] * (j1 * ja[i, b] + c * jt[i, b])
+                              + jt[i, a] * (c * ja[i, b] + j2 * jt[i, b]))
+    return m_r, h, ja, bad
+
+
+@njit(cache=True)
+def solve3(m, rhs):
+    """Solve M X = rhs for a symmetric positive definite 3 x 3 M (Cholesky), rhs (3, k)."""
+    l00 = math.sqrt(m[0, 0])
+    l10 = m[1, 0] / l00
+    l20 = m[2, 0] / l00
+    l11 = math.sqrt(m[1, 1] - l10 * l10)
+    l21 = (m[2, 1] - l20 * l10) / l11
+    l22 = math.sqrt(m[2, 2] - l20 * l20 - l21 * l21)
+    k = rhs.shape[1]
+    out = np.empty((3, k))
+    for j in range(k):
+        z0 = rhs[0, j] / l00
+        z1 = (rhs[1, j] - l10 * z0) / l11
+        z2 = (rhs[2, j] - l20 * z0 - l21 * z1) / l22
+        x2 = z2 / l22
+        x1 = (z1 - l21 * x2) / l11
+        x0 = (z0 - l10 * x1 - l20 * x2) / l00
+        out[0, j] = x0
+        out[1, j] = x1
+        out[2, j] = x2
+    return out
+
+
+@njit(cache=True)
+def dynamics(pose, vel, legs, plat):
+    """(f, B, bad_leg) of y'' = -f + B u: f = M_r^-1 h, B = M_r^-1 J_a^T."""
+    m_r, h, ja, bad = reduced_terms(pose, vel, legs, plat)
+    n = legs.shape[0]
+    rhs = np.empty((3, n + 1))
+    for a in range(3):
+        rhs[a, 0] = h[a]
+        for i in range(n):
+            rhs[a, i + 1] = ja[i, a]
+    sol = solve3(m_r, rhs)
+    return sol[:, 0].copy(), sol[:, 1:].copy(), bad
+
+
+@njit(cache=True)
+def acceleration(pose, vel, u, legs, plat):
+    """(y'', bad_leg) with y'' = M_r^-1 (J_a^T u - h)."""
+    m_r, h, ja, bad = reduced_terms(pose, vel, legs, plat)
+    rhs = np.empty((3, 1))
+    for a in range(3):
+        acc = -h[a]
+        for i in range(legs.shape[0]):
+            acc += ja[i, a] * u[i]
+        rhs[a, 0] = acc
+    return solve3(m_r, rhs)[:, 0].copy(), bad
+
+
+@njit(cache=True)
+def rk4_reduced(pose, vel, u, dt, substeps, legs, plat):
+    """Integrate y'' = M_r^-1 (J_a^T u - h) over ``substeps`` classical RK4 steps of ``dt``.
+
+    u is held constant (zero-order hold). Returns (pose, vel, bad_leg); bad_leg >= 0 if any stage
+    left the workspace.
+    """
+    y = pose.copy()
+    v = vel.copy()
+    worst = -1
+    for _ in range(substeps):
+        a1, b1 = acceleration(y, v, u, legs, plat)
+        y2 = y + 0.5 * dt * v
+        v2 = v + 0.5 * dt * a1
+        a2, b2 = acceleration(y2, v2, u, legs, plat)
+        y3 = y + 0.5 * dt * v2
+        v3 = v + 0.5 * dt * a2
+        a3, b3 = acceleration(y3, v3, u, legs, plat)
+        y4 = y + dt * v3
+        v4 = v + dt * a3
+        a4, b4 = acceleration(y4, v4, u, legs, plat)
+        y = y + dt / 6.0 * (v + 2.0 * v2 + 2.0 * v3 + v4)
+        v = v + dt / 6.0 * (a1 + 2.0 * a2 + 2.0 * a3 + a4)
+        for b in (b1, b2, b3, b4):
+            if b >= 0 and worst < 0:
+                worst = b
+    return y, v, worst

@@ -1,0 +1,1 @@
+"""Analysis: metrics, figures and reports built on results of the other modules."""

@@ -1,0 +1,96 @@
+"""The package's exception types.
+
+Every error a user can cause by bad input subclasses :class:`ValueError` (as python-control does),
+so ``except ValueError`` still works; the command line turns them into one-line messages.
+"""
+
+from __future__ import annotations
+
+
+class AntibacklashError(Exception):
+    """Base class of all errors raised by antibacklash."""
+
+
+class ConfigError(AntibacklashError, ValueError):
+    """A parameter set (robot, path, scenario) is malformed.
+
+    Parameters
+    ----------
+    key : str
+        Dotted key path of the offending entry, e.g. ``"legs[2].l1"``.
+    expected : str
+        What was expected there.
+    got : object
+        What was found (``repr`` is shown).
+    source : str, optional
+        File the parameters came from.
+    """
+
+    def __init__(self, key: str, expected: str, got: object = None, source: str | None = None,
+                 *, message: str | None = None):
+        self.key = key
+        self.expected = expected
+        self.got = got
+        self.source = source
+        self._message = message
+        super().__init__(str(self))
+
+    def with_source(self, source: str) -> "ConfigError":
+        """A copy of this error that names the file it came from."""
+        return type(self)(self.key, self.expected, self.got, source, message=self._message)
+
+    def __str__(self) -> str:
+        where = f"{self.source}: " if self.source else ""
+        if self._message is not None:
+            return f"{where}{self.key}: {self._message}"
+        got = "" if self.got is None else f", got {self.got!r}"
+        return f"{where}{self.key}: expected {self.expected}{got}"
+
+
+class RobotConfigError(ConfigError):
+    """A robot parameter set is malformed (schema of DESIGN.md section 3)."""
+
+
+class PathConfigError(ConfigError):
+    """A path or time law is malformed (discontinuous, corner without stop, bad segment key)."""
+
+
+class ScenarioError(ConfigError):
+    """A scenario or sweep file is malformed."""
+
+
+class UnreachablePoseError(AntibacklashError, ValueError):
+    """A platform pose cannot be reached by some leg (or only with too little transmission).
+
+    Attributes ``pose`` (x, y, psi), ``leg`` (0-based index, or None) and ``time`` (s, or None).
+    """
+
+    def __init__(self, pose, leg: int | None = None, reason: str = "out of reach",
+                 time: float | None = None):
+        self.pose = tuple(float(v) for v in pose)
+        self.leg = leg
+        self.reason = reason
+        self.time = time
+        super().__init__(str(self))
+
+    def __str__(self) -> str:
+        x, y, psi = self.pose
+        at = f"t = {self.time:.4f} s: " if self.time is not None else ""
+        leg = f"leg {self.leg}" if self.leg is not None else "the robot"
+        return (f"{at}pose (x={x:.6g} m, y={y:.6g} m, psi={psi:.6g} rad) is unreachable for "
+                f"{leg}: {self.reason}")
+
+
+class InfeasibleAllocationError(AntibacklashError, ValueError):
+    """No torque vector satisfies ``B u = b`` together with every sign/margin and limit."""
+
+
+class SimulationDivergedError(AntibacklashError, RuntimeError):
+    """A closed-loop run left the workspace or produced non-finite numbers.
+
+    ``partial`` holds the result computed up to the failing step.
+    """
+
+    def __init__(self, message: str, partial=None):
+        self.partial = partial
+        super().__init__(message)

@@ -1,0 +1,516 @@
+"""The n-RRR planar parallel robot: parameters, kinematics and dynamics (DESIGN.md section 3).
+
+Leg i joins the base point ``A_i`` to the platform anchor ``p_i`` (platform frame) by a driven
+revolute joint (angle ``phi_i``, absolute), link 1 (``l1``), a passive elbow, link 2 (``l2``,
+absolute angle ``theta_i``) and a passive joint at the platform. The loop closure of leg i is
+
+    Phi_i(s) = A_i + l1 e(phi_i) + l2 e(theta_i) - E - R(psi) p_i = 0,    e(a) = [cos a, sin a].
+
+Two forms of the dynamics are provided and cross-checked by the tests:
+
+* mixed (Lagrange equations of mixed type) in ``s = [phi_1..n, theta_1..n, x, y, psi]``:
+  ``M(s) s'' = g(s, s') + Phi_s(s)^T lambda + T u`` with ``T = [I_n; 0]``;
+* reduced to the platform pose ``y = [x, y, psi]`` (paper eq. (1)):
+  ``y'' = -f(y, y') + B(y) u``, ``B = M_r^-1 J_a^T``, ``M_r = R^T M R``, ``R = ds/dy``.
+
+All computations are vectorised over the legs (NumPy); SI units (m, rad, kg, kg m^2, N m).
+"""
+
+from __future__ import annotations
+
+import copy
+import math
+import tomllib
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from . import _kernels as kn
+from . import _schema as sch
+from .errors import ConfigError, RobotConfigError, UnreachablePoseError
+
+HOME = np.zeros(3)
+
+_LEG_KEYS = ("base", "anchor", "l1", "l2", "m1", "m2", "c1", "c2", "i1", "i2", "rotor_inertia",
+             "elbow")
+_POSITIVE = ("l1", "l2", "m1", "m2", "i1", "i2", "rotor_inertia")
+
+
+def _perp(v: np.ndarray) -> np.ndarray:
+    """Rotate 2-vectors (last axis) by +90 degrees: perp([a, b]) = [-b, a]."""
+    return np.stack((-v[..., 1], v[..., 0]), axis=-1)
+
+
+@dataclass(frozen=True)
+class LegState:
+    """Kinematic quantities of all legs at one pose (arrays over legs).
+
+    ``phi``, ``theta`` (n,) joint angles; ``e1``, ``e2`` (n, 2) unit vectors of link 1 and 2;
+    ``rp`` (n, 2) anchor vectors R(psi) p_i in the base frame; ``sin_t`` (n,) = sin(theta - phi).
+    """
+
+    phi: np.ndarray
+    theta: np.ndarray
+    e1: np.ndarray
+    e2: np.ndarray
+    rp: np.ndarray
+    sin_t: np.ndarray
+
+
+class Robot:
+    """An n-RRR planar parallel robot (n >= 3 legs, redundancy r = n - 3).
+
+    Build one with :meth:`default`, :meth:`from_dict` or :meth:`from_toml`; the parameter schema is
+    DESIGN.md section 3 and :meth:`to_dict` returns exactly its keys.
+
+    Attributes (arrays over the legs): ``base`` (n, 2), ``anchor`` (n, 2), ``l1``, ``l2``, ``m1``,
+    ``m2``, ``c1``, ``c2``, ``i1``, ``i2``, ``rotor_inertia``, ``elbow``; ``platform_mass``,
+    ``platform_inertia``, ``gravity`` (2,), ``name``.
+    """
+
+    def __init__(self, params: dict, *, source: str | None = None):
+        try:
+            p = _validate(params)
+        except ConfigError as exc:
+            raise (exc.with_source(source) if source else exc) from None
+        self.name: str = p["name"]
+        self.gravity = np.array(p["gravity"], dtype=float)
+        self.platform_mass = float(p["platform"]["mass"])
+        self.platform_inertia = float(p["platform"]["inertia"])
+        legs = p["legs"]
+        self.n = len(legs)
+        for key in _LEG_KEYS:
+            setattr(self, key, np.array([leg[key] for leg in legs], dtype=float))
+        # Inertia of link 1 (+ rotor) about the drive axis, link 2 about its own centre of mass,
+        # coupling coefficient h = m2 l1 c2 of the leg's kinetic energy (see mass_matrix).
+        self._j1 = self.i1 + self.m1 * self.c1**2 + self.rotor_inertia + self.m2 * self.l1**2
+        self._j2 = self.i2 + self.m2 * self.c2**2
+        self._h = self.m2 * self.l1 * self.c2
+        self._mp = np.array([self.platform_mass, self.platform_mass, self.platform_inertia])
+        # Packed parameters of the compiled kernels (column layout in _kernels).
+        packed = np.empty((self.n, kn.NCOL))
+        packed[:, [kn.BX, kn.BY]] = self.base
+        packed[:, [kn.AX, kn.AY]] = self.anchor
+        packed[:, kn.L1], packed[:, kn.L2], packed[:, kn.ELBOW] = self.l1, self.l2, self.elbow
+        packed[:, kn.J1], packed[:, kn.J2], packed[:, kn.H] = self._j1, self._j2, self._h
+        packed[:, kn.G1] = self.m1 * self.c1 + self.m2 * self.l1
+        packed[:, kn.G2] = self.m2 * self.c2
+        self._legs = packed
+        self._plat = np.concatenate((self._mp, self.gravity))
+        try:
+            self.inverse_kinematics(HOME)
+        except UnreachablePoseError as exc:
+            err = RobotConfigError(f"legs[{exc.leg}]", "a robot that reaches the home pose (0, 0, 0)",
+                                   message=f"home pose (0, 0, 0) is unreachable for leg {exc.leg}")
+            raise (err.with_source(source) if source else err) from None
+
+    # ------------------------------------------------------------------ construction and files
+    @classmethod
+    def default(cls) -> "Robot":
+        """The 4-RRR robot of DESIGN.md section 3 (the paper's once-redundant example)."""
+        return cls(default_parameters())
+
+    @classmethod
+    def from_dict(cls, d: dict, *, source: str | None = None) -> "Robot":
+        """Build a robot from a parameter dictionary (schema of DESIGN.md section 3)."""
+        return cls(d, source=source)
+
+    @classmethod
+    def from_toml(cls, path) -> "Robot":
+        """Read a robot TOML file; errors name the file and the key."""
+        path = Path(path)
+        try:
+            with path.open("rb") as fh:
+                d = tomllib.load(fh)
+        except tomllib.TOMLDecodeError as exc:
+            raise RobotConfigError("<file>", "valid TOML", source=str(path),
+                                   message=f"not valid TOML ({exc})") from None
+        return cls(d, source=str(path))
+
+    def to_dict(self) -> dict:
+        """The parameters as plain floats/lists, exactly the keys of the schema."""
+        legs = []
+        for i in range(self.n):
+            leg = {}
+            for key in _LEG_KEYS:
+                v = getattr(self, key)[i]
+                leg[key] = [float(x) for x in v] if np.ndim(v) else float(v)
+            leg["elbow"] = int(leg["elbow"])
+            legs.append(leg)
+        return {
+            "name": self.name,
+            "gravity": [float(g) for g in self.gravity],
+            "platform": {"mass": self.platform_mass, "inertia": self.platform_inertia},
+            "legs": legs,
+        }
+
+    def to_toml(self, path=None) -> str:
+        """The parameters as TOML text; also written to ``path`` when given."""
+        import tomli_w
+
+        text = tomli_w.dumps(self.to_dict())
+        if path is not None:
+            Path(path).write_text(text)
+        return text
+
+    def replace(self, **scale) -> "Robot":
+        """A copy with parameters scaled, e.g. ``replace(platform_mass=1.2, m2=0.9)``.
+
+        Keys: ``platform_mass``, ``platform_inertia`` and any per-leg mass/inertia/length key; the
+        value multiplies that parameter (for every leg). Used to build mismatched controller models.
+        """
+        d = copy.deepcopy(self.to_dict())
+        for key, factor in scale.items():
+            if key == "platform_mass":
+                d["platform"]["mass"] *= factor
+            elif key == "platform_inertia":
+                d["platform"]["inertia"] *= factor
+            elif key in _POSITIVE or key in ("c1", "c2"):
+                for leg in d["legs"]:
+                    leg[key] *= factor
+            else:
+                raise TypeError(f"replace() got an unexpected parameter {key!r}")
+        return Robot(d)
+
+    def __repr__(self) -> str:
+        return f"Robot(name={self.name!r}, legs={self.n}, redundancy={self.redundancy})"
+
+    @property
+    def redundancy(self) -> int:
+        """Degree of redundancy r = n - 3."""
+        return self.n - 3
+
+    # ------------------------------------------------------------------------------ kinematics
+    def anchors(self, pose) -> np.ndarray:
+        """Anchor vectors R(psi) p_i in the base frame, (n, 2)."""
+        c, s = math.cos(pose[2]), math.sin(pose[2])
+        a = self.anchor
+        return np.stack((c * a[:, 0] - s * a[:, 1], s * a[:, 0] + c * a[:, 1]), axis=-1)
+
+    def leg_state(self, pose) -> LegState:
+        """Closed-form inverse kinematics of every leg at ``pose`` (all quantities over legs).
+
+        With d = E + R(psi) p_i - A_i, |d| = D, the angle between link 1 and d is
+        alpha = acos((l1^2 + D^2 - l2^2) / (2 l1 D)) and phi = atan2(d) + elbow * alpha.
+        """
+        pose = _pose(pose)
+        bad, phi, theta, e1, e2, rp, sin_t = kn.leg_kinematics(pose, self._legs)
+        if bad >= 0:
+            self._unreachable(pose, bad)
+        return LegState(phi, theta, e1, e2, rp, sin_t)
+
+    def _unreachable(self, pose, leg: int):
+        d = np.asarray(pose[:2]) + self.anchors(pose)[leg] - self.base[leg]
+        raise UnreachablePoseError(pose, leg, f"the leg cannot span the distance "
+                                   f"{np.hypot(*d):.4g} m (l1 = {self.l1[leg]:.4g} m, "
+                                   f"l2 = {self.l2[leg]:.4g} m)")
+
+    def inverse_kinematics(self, pose) -> tuple[np.ndarray, np.ndarray]:
+        """Drive angles ``phi`` and absolute distal-link angles ``theta`` (rad) at ``pose``.
+
+        Raises :class:`UnreachablePoseError` naming the leg when a leg cannot reach its anchor.
+        """
+        st = self.leg_state(pose)
+        return st.phi, st.theta
+
+    def joint_positions(self, pose) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Base joints A, elbows C and platform anchors P in the base frame, each (n, 2), m."""
+        st = self.leg_state(pose)
+        elbow = self.base + self.l1[:, None] * st.e1
+        return self.base.copy(), elbow, np.asarray(pose[:2], dtype=float) + st.rp
+
+    def transmission(self, pose) -> np.ndarray:
+        """Per-leg transmission measure |sin(theta_i - phi_i)| (0 at a leg singularity)."""
+        return np.abs(self.leg_state(pose).sin_t)
+
+    def _jacobians(self, st: LegState) -> tuple[np.ndarray, np.ndarray]:
+        """Rows of d(phi)/dy and d(theta)/dy, each (n, 3).
+
+        Velocity closure: l1 perp(e1) phi' + l2 perp(e2) theta' = v_P = J_P y',
+        J_P = [[1, 0, -(Rp)_y], [0, 1, (Rp)_x]]; dotting with e2 and e1 gives
+        phi' = e2 . v_P / (l1 sin(theta - phi)),  theta' = -e1 . v_P / (l2 sin(theta - phi)).
+        """
+        return kn.jacobians(self._legs, st.e1, st.e2, st.rp, st.sin_t)
+
+    def actuator_jacobian(self, pose) -> np.ndarray:
+        """J_a = d(phi)/d(y), (n, 3): phi' = J_a y'."""
+        return self._jacobians(self.leg_state(pose))[0]
+
+    def velocity_map(self, pose) -> np.ndarray:
+        """R = ds/dy, (2n + 3, 3): s' = R y' with s = [phi, theta, x, y, psi]."""
+        ja, jt = self._jacobians(self.leg_state(pose))
+        return np.vstack((ja, jt, np.eye(3)))
+
+    def null_space(self, pose) -> np.ndarray:
+        """Orthonormal basis of the null space of J_a^T (equivalently of B), (n, r).
+
+        For r = 1 the vector is the generalised cross product of the three columns of J_a
+        (cofactors, n_j = (-1)^j det(J_a^T without column j)), normalised: a smooth function of
+        the pose, so its sign pattern is meaningful across the workspace. For r > 1 an SVD basis.
+        """
+        ja = self.actuator_jacobian(pose)
+        if self.n == 4:
+            cof = np.array([(-1) ** j * np.linalg.det(np.delete(ja, j, axis=0)) for j in range(4)])
+            return (cof / np.linalg.norm(cof))[:, None]
+        _, _, vt = np.linalg.svd(ja.T)
+        return vt[3:].T.copy()
+
+    def null_sign_pattern(self, pose, tol: float = 1e-9) -> np.ndarray | None:
+        """Signs (+1/-1/0) of the null-space vector for r = 1 (None otherwise)."""
+        if self.redundancy != 1:
+            return None
+        v = self.null_space(pose)[:, 0]
+        return np.where(np.abs(v) > tol, np.sign(v), 0.0)
+
+    def forward_kinematics(self, phi, guess=None, *, tol: float = 1e-12, max_iter: int = 50):
+        """Platform pose from the drive angles (Gauss-Newton on all n drives).
+
+        Iterates y <- y + lstsq(J_a(y), wrap(phi - phi(y))) from ``guess`` (default the home
+        pose). Raises :class:`UnreachablePoseError` if it does not converge.
+        """
+        phi = np.asarray(phi, dtype=float)
+        if phi.shape != (self.n,):
+            raise ValueError(f"phi: expected {self.n} drive angles, got shape {phi.shape}")
+        y = np.array(HOME if guess is None else guess, dtype=float)
+        for _ in range(max_iter):
+            st = self.leg_state(y)
+            res = np.angle(np.exp(1j * (phi - st.phi)))
+            ja, _ = self._jacobians(st)
+            dy = np.linalg.lstsq(ja, res, rcond=None)[0]
+            y = y + dy
+            if np.linalg.norm(dy) < tol:
+                return y
+        raise UnreachablePoseError(y, None, "forward kinematics did not converge")
+
+    # ------------------------------------------------------------------------- mixed dynamics
+    def coordinates(self, pose) -> np.ndarray:
+        """Dependent coordinates s = [phi, theta, x, y, psi] at ``pose``, (2n + 3,)."""
+        phi, theta = self.inverse_kinematics(pose)
+        return np.concatenate((phi, theta, np.asarray(pose, dtype=float)))
+
+    def split(self, s):
+        """(phi, theta, pose) views of a dependent-coordinate vector s."""
+        n = self.n
+        return s[:n], s[n:2 * n], s[2 * n:]
+
+    def mass_matrix_mixed(self, s) -> np.ndarray:
+        """M(s), (2n + 3) square, of the Lagrange equations of mixed type.
+
+        Leg kinetic energy: 1/2 J1 phi'^2 + 1/2 J2 theta'^2 + h cos(theta - phi) phi' theta' with
+        J1 = i1 + m1 c1^2 + rotor_inertia + m2 l1^2, J2 = i2 + m2 c2^2, h = m2 l1 c2; platform
+        1/2 m (x'^2 + y'^2) + 1/2 I psi'^2.
+        """
+        n = self.n
+        phi, theta, _ = self.split(np.asarray(s, dtype=float))
+        m = np.zeros((2 * n + 3, 2 * n + 3))
+        idx = np.arange(n)
+        m[idx, idx] = self._j1
+        m[n + idx, n + idx] = self._j2
+        c = self._h * np.cos(theta - phi)
+        m[idx, n + idx] = c
+        m[n + idx, idx] = c
+        m[2 * n:, 2 * n:] = np.diag(self._mp)
+        return m
+
+    def forces_mixed(self, s, sd) -> np.ndarray:
+        """g(s, s'): centrifugal/Coriolis and gravity generalised forces, (2n + 3,).
+
+        g_phi = h sin(theta - phi) theta'^2 + (m1 c1 + m2 l1) perp(e1) . g,
+        g_theta = -h sin(theta - phi) phi'^2 + m2 c2 perp(e2) . g,  g_platform = [m g, 0].
+        """
+        n = self.n
+        phi, theta, _ = self.split(np.asarray(s, dtype=float))
+        phid, thetad, _ = self.split(np.asarray(sd, dtype=float))
+        hs = self._h * np.sin(theta - phi)
+        out = np.empty(2 * n + 3)
+        out[:n] = hs * thetad**2
+        out[n:2 * n] = -hs * phid**2
+        gx, gy = self.gravity
+        out[2 * n:] = (self.platform_mass * gx, self.platform_mass * gy, 0.0)
+        if gx or gy:
+            out[:n] += (self.m1 * self.c1 + self.m2 * self.l1) * (-np.sin(phi) * gx + np.cos(phi) * gy)
+            out[n:2 * n] += self.m2 * self.c2 * (-np.sin(theta) * gx + np.cos(theta) * gy)
+        return out
+
+    def constraints(self, s) -> np.ndarray:
+        """Phi(s), (2n,): leg i gives A_i + l1 e(phi_i) + l2 e(theta_i) - E - R(psi) p_i."""
+        phi, theta, pose = self.split(np.asarray(s, dtype=float))
+        e1 = np.stack((np.cos(phi), np.sin(phi)), axis=-1)
+        e2 = np.stack((np.cos(theta), np.sin(theta)), axis=-1)
+        r = self.base + self.l1[:, None] * e1 + self.l2[:, None] * e2 - pose[:2] - self.anchors(pose)
+        return r.reshape(-1)
+
+    def constraint_jacobian(self, s) -> np.ndarray:
+        """Phi_s(s) = dPhi/ds, (2n, 2n + 3)."""
+        n = self.n
+        phi, theta, pose = self.split(np.asarray(s, dtype=float))
+        jac = np.zeros((2 * n, 2 * n + 3))
+        rows = 2 * np.arange(n)
+        jac[rows, np.arange(n)] = -self.l1 * np.sin(phi)
+        jac[rows + 1, np.arange(n)] = self.l1 * np.cos(phi)
+        jac[rows, n + np.arange(n)] = -self.l2 * np.sin(theta)
+        jac[rows + 1, n + np.arange(n)] = self.l2 * np.cos(theta)
+        jac[rows, 2 * n] = -1.0
+        jac[rows + 1, 2 * n + 1] = -1.0
+        rp = self.anchors(pose)
+        jac[rows, 2 * n + 2] = rp[:, 1]
+        jac[rows + 1, 2 * n + 2] = -rp[:, 0]
+        return jac
+
+    def constraint_bias(self, s, sd) -> np.ndarray:
+        """(d/dt Phi_s) s', (2n,): the velocity-product terms of the constraint acceleration.
+
+        Leg i: -l1 e(phi) phi'^2 - l2 e(theta) theta'^2 + R(psi) p_i psi'^2.
+        """
+        phi, theta, pose = self.split(np.asarray(s, dtype=float))
+        phid, thetad, posed = self.split(np.asarray(sd, dtype=float))
+        e1 = np.stack((np.cos(phi), np.sin(phi)), axis=-1)
+        e2 = np.stack((np.cos(theta), np.sin(theta)), axis=-1)
+        r = (-self.l1[:, None] * e1 * (phid**2)[:, None] - self.l2[:, None] * e2 * (thetad**2)[:, None]
+             + self.anchors(pose) * posed[2] ** 2)
+        return r.reshape(-1)
+
+    @property
+    def input_matrix(self) -> np.ndarray:
+        """T = [I_n; 0], (2n + 3, n): the drive torques act on the phi coordinates."""
+        return np.vstack((np.eye(self.n), np.zeros((self.n + 3, self.n))))
+
+    def mixed_acceleration(self, s, sd, u, *, baumgarte: tuple[float, float] = (0.0, 0.0)):
+        """Solve the index-1 form of the mixed equations for (s'', lambda).
+
+            [M      Phi_s^T] [ s''   ]   [ g + T u                                   ]
+            [Phi_s  0      ] [-lambda] = [ -(Phi_s)' s' - 2 a Phi_s s' - b^2 Phi     ]
+
+        with Baumgarte parameters ``(a, b)`` (1/s) stabilising the constraint drift.
+        """
+        n = self.n
+        s = np.asarray(s, dtype=float)
+        sd = np.asarray(sd, dtype=float)
+        m = self.mass_matrix_mixed(s)
+        phi_s = self.constraint_jacobian(s)
+        rhs_q = self.forces_mixed(s, sd)
+        rhs_q[:n] += u
+        a, b = baumgarte
+        rhs_c = -self.constraint_bias(s, sd) - 2 * a * (phi_s @ sd) - b * b * self.constraints(s)
+        k = np.block([[m, phi_s.T], [phi_s, np.zeros((2 * n, 2 * n))]])
+        sol = np.linalg.solve(k, np.concatenate((rhs_q, rhs_c)))
+        return sol[:2 * n + 3], -sol[2 * n + 3:]
+
+    # ----------------------------------------------------------------------- reduced dynamics
+    def _reduced(self, pose, velocity):
+        """M_r, h and J_a at a state, with M_r y'' + h = J_a^T u.
+
+        M_r = R^T M R (block-wise over legs) and h = R^T (M s''_0 - g), where s''_0 = R' y' is the
+        dependent acceleration for y'' = 0 (differentiated velocity closure):
+        l1 perp(e1) phi''_0 + l2 perp(e2) theta''_0 = l1 e1 phi'^2 + l2 e2 theta'^2 - Rp psi'^2.
+        """
+        pose = _pose(pose)
+        m_r, h, ja, bad = kn.reduced_terms(pose, _vec3(velocity, "velocity"), self._legs, self._plat)
+        if bad >= 0:
+            self._unreachable(pose, bad)
+        return m_r, h, ja
+
+    def mass_matrix(self, pose) -> np.ndarray:
+        """Reduced mass matrix M_r = R^T M R (3 x 3, symmetric positive definite), kg / kg m^2."""
+        return self._reduced(pose, np.zeros(3))[0]
+
+    def dynamics(self, pose, velocity) -> tuple[np.ndarray, np.ndarray]:
+        """(f, B) of the reduced model y'' = -f(y, y') + B(y) u (paper eq. (1)).
+
+        f = M_r^-1 h (3,), B = M_r^-1 J_a^T (3, n).
+        """
+        pose = _pose(pose)
+        f, b, bad = kn.dynamics(pose, _vec3(velocity, "velocity"), self._legs, self._plat)
+        if bad >= 0:
+            self._unreachable(pose, bad)
+        return f, b
+
+    def acceleration(self, pose, velocity, u) -> np.ndarray:
+        """Platform acceleration y'' = M_r^-1 (J_a^T u - h) for drive torques u (N m)."""
+        pose = _pose(pose)
+        acc, bad = kn.acceleration(pose, _vec3(velocity, "velocity"), self._torques(u), self._legs,
+                                   self._plat)
+        if bad >= 0:
+            self._unreachable(pose, bad)
+        return acc
+
+    def _torques(self, u) -> np.ndarray:
+        u = np.asarray(u, dtype=float)
+        if u.shape != (self.n,):
+            raise ValueError(f"u: expected {self.n} drive torques, got shape {u.shape}")
+        return u
+
+    def kinetic_energy(self, pose, velocity) -> float:
+        """T = 1/2 y'^T M_r y' (J)."""
+        v = np.asarray(velocity, dtype=float)
+        return 0.5 * float(v @ self.mass_matrix(pose) @ v)
+
+    def drive_velocity(self, pose, velocity) -> np.ndarray:
+        """phi' = J_a y' (rad/s)."""
+        return self.actuator_jacobian(pose) @ np.asarray(velocity, dtype=float)
+
+
+def _vec3(v, name: str) -> np.ndarray:
+    a = np.asarray(v, dtype=np.float64)
+    if a.shape != (3,):
+        raise ValueError(f"{name}: expected [x, y, psi] (3 values), got shape {a.shape}")
+    return a
+
+
+def _pose(pose) -> np.ndarray:
+    return _vec3(pose, "pose")
+
+
+# -------------------------------------------------------------------------- parameters / schema
+def default_parameters() -> dict:
+    """The parameter dictionary of :meth:`Robot.default` (DESIGN.md section 3)."""
+    corners = [(-0.5, -0.5), (0.5, -0.5), (0.5, 0.5), (-0.5, 0.5)]
+    legs = []
+    for bx, by in corners:
+        r = 0.1 / math.sqrt(2.0)
+        legs.append({
+            "base": [bx, by],
+            "anchor": [math.copysign(r, bx), math.copysign(r, by)],
+            "l1": 0.45, "l2": 0.45,
+            "m1": 2.0, "m2": 1.5,
+            "c1": 0.225, "c2": 0.225,
+            "i1": 2.0 * 0.45**2 / 12.0, "i2": 1.5 * 0.45**2 / 12.0,
+            "rotor_inertia": 0.01,
+            "elbow": 1,
+        })
+    return {"name": "4-RRR", "gravity": [0.0, 0.0],
+            "platform": {"mass": 5.0, "inertia": 0.05}, "legs": legs}
+
+
+def _validate(d) -> dict:
+    """Check a robot parameter dictionary; returns a normalised copy."""
+    err = RobotConfigError
+    sch.check_keys(d, ("legs", "platform"), ("name", "gravity"), error=err)
+    out = {"name": d.get("name", "robot")}
+    if not isinstance(out["name"], str):
+        raise err("name", "a string", out["name"])
+    out["gravity"] = sch.vector(d.get("gravity", [0.0, 0.0]), "gravity", 2, error=err)
+    sch.check_keys(d["platform"], ("mass", "inertia"), path="platform", error=err)
+    out["platform"] = {k: sch.number(d["platform"][k], f"platform.{k}", positive=True, error=err)
+                       for k in ("mass", "inertia")}
+    legs = d["legs"]
+    if isinstance(legs, (str, bytes, dict)) or not hasattr(legs, "__len__"):
+        raise err("legs", "a list of leg tables", legs)
+    if len(legs) < 3:
+        raise err("legs", "at least 3 legs (3 degrees of freedom)", f"{len(legs)} legs")
+    out["legs"] = []
+    for i, leg in enumerate(legs):
+        path = f"legs[{i}]"
+        sch.check_keys(leg, _LEG_KEYS, path=path, error=err)
+        v = {k: sch.vector(leg[k], f"{path}.{k}", 2, error=err) for k in ("base", "anchor")}
+        for k in _POSITIVE:
+            v[k] = sch.number(leg[k], f"{path}.{k}", positive=True, error=err)
+        for k, length in (("c1", "l1"), ("c2", "l2")):
+            v[k] = sch.number(leg[k], f"{path}.{k}", nonnegative=True, error=err)
+            if v[k] > v[length]:
+                raise err(f"{path}.{k}", f"a centre of mass on the link (0 <= {k} <= {length})",
+                          leg[k])
+        v["elbow"] = sch.choice(leg["elbow"], f"{path}.elbow", (1, -1), error=err)
+        out["legs"].append(v)
+    return out

@@ -1,0 +1,44 @@
+import numpy as np
+import pytest
+
+from antibacklash.errors import UnreachablePoseError
+from antibacklash.robot import Robot, default_parameters
+
+
+@pytest.fixture(scope="session")
+def robot():
+    return Robot.default()
+
+
+def five_leg_parameters() -> dict:
+    """A 5-RRR robot: the default legs plus one at (0, -0.6) (r = 2)."""
+    d = default_parameters()
+    extra = dict(d["legs"][0])
+    extra.update(base=[0.0, -0.6], anchor=[0.0, -0.08], elbow=-1)
+    d["legs"].append(extra)
+    d["name"] = "5-RRR"
+    return d
+
+
+@pytest.fixture(scope="session")
+def robot5():
+    return Robot.from_dict(five_leg_parameters())
+
+
+def random_states(robot, count, rng, *, box=(0.15, 0.1, 0.3), speed=(0.5, 0.5, 2.0), min_trans=0.2):
+    """Random reachable states (pose, velocity) with every leg's transmission >= min_trans."""
+    out = []
+    while len(out) < count:
+        pose = rng.uniform(-1, 1, 3) * box
+        try:
+            if robot.transmission(pose).min() < min_trans:
+                continue
+        except UnreachablePoseError:
+            continue
+        out.append((pose, rng.uniform(-1, 1, 3) * speed))
+    return out
+
+
+@pytest.fixture
+def rng():
+    return np.random.default_rng(20261213)
