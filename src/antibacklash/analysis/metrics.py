@@ -1,0 +1,75 @@
+"""Figures of merit of a closed-loop run (the fields of the experiment's summary.json).
+
+Tracking error in mm and mrad; energies as integrals over the run (rectangle rule at the control
+period, torques being held constant over each period):
+
+* ``energy_u2`` = integral of u . u dt (N^2 m^2 s), the paper's "drive energy" measure;
+* ``energy_mech`` = integral of |u . phi'| dt (J), the mechanical work through the drives.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+
+def sign_changes(u: np.ndarray) -> list[int]:
+    """Per drive, how often the torque changes sign (exact zeros are skipped)."""
+    counts = []
+    for col in np.asarray(u).T:
+        s = np.sign(col)
+        s = s[s != 0]
+        counts.append(int(np.count_nonzero(s[1:] != s[:-1])))
+    return counts
+
+
+def min_margin(u: np.ndarray, rl: np.ndarray) -> float | None:
+    """min over samples and drives with a requirement of s_i u_i - r_i (N m); None if none.
+
+    Rounded to 1e-9 N m: a torque placed exactly on its bound reads 0, not -1e-16.
+    """
+    rl = np.asarray(rl, dtype=float)
+    req = rl != 0
+    if not req.any() or len(u) == 0:
+        return None
+    s = np.sign(rl[req])
+    return round(float(np.min(s * u[:, req] - np.abs(rl[req]))), 9) + 0.0
+
+
+def run_metrics(result) -> dict:
+    """All metrics of a :class:`~antibacklash.simulation.Result` as plain Python types."""
+    e = result.error
+    dt = result.period
+    exy = np.hypot(e[:, 0], e[:, 1]) if len(e) else np.zeros(1)
+    u = result.u
+    return {
+        "controller": result.info.get("controller"),
+        "antibacklash": result.info.get("antibacklash"),
+        "plant": result.info.get("plant"),
+        "partial": bool(result.partial),
+        "duration_s": float(len(result.t) * dt),
+        "max_error_xy_mm": float(exy.max() * 1e3),
+        "rms_error_xy_mm": float(np.sqrt(np.mean(exy**2)) * 1e3),
+        "max_error_psi_mrad": float(np.abs(e[:, 2]).max() * 1e3) if len(e) else 0.0,
+        "energy_u2": float(np.sum(u * u) * dt),
+        "energy_mech": float(np.sum(np.abs(np.einsum("ij,ij->i", u, result.drive_velocity))) * dt),
+        "sign_changes": sign_changes(u),
+        "min_margin_nm": min_margin(u, result.rl),
+        "infeasible_steps": int(np.count_nonzero(~result.feasible)),
+        "peak_torque_nm": [float(v) for v in np.abs(u).max(axis=0)] if len(u) else [],
+        "step_time_us_median": float(np.median(result.step_time) * 1e6) if len(u) else 0.0,
+    }
+
+
+def jsonable(obj):
+    """Convert NumPy scalars/arrays inside nested dicts/lists into plain Python types."""
+    if isinstance(obj, dict):
+        return {str(k): jsonable(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [jsonable(v) for v in obj]
+    if isinstance(obj, np.ndarray):
+        return jsonable(obj.tolist())
+    if isinstance(obj, np.generic):
+        return obj.item()
+    if isinstance(obj, float) and not np.isfinite(obj):
+        return None
+    return obj

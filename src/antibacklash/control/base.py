@@ -1,0 +1,101 @@
+"""What every path controller shares: the model, the antibacklash settings, the reference.
+
+A controller is built once, :meth:`Controller.reset` binds it to a reference, and
+:meth:`Controller.step` maps the measured state at sample k to the drive torques, returned as an
+:class:`~antibacklash.allocation.Allocation` (``u``, the unconstrained torque ``u1`` the same step
+would have had, ``y2``, ``feasible``, ``violation``).
+"""
+
+from __future__ import annotations
+
+from abc import ABC, abstractmethod
+
+import numpy as np
+
+from ..allocation import Allocation
+from ..robot import HOME, Robot
+
+
+def default_rl(robot: Robot, margin: float = 1.0) -> np.ndarray:
+    """The requirement rl = margin * (sign pattern of the home null-space vector), N m.
+
+    For a once-redundant robot an internal torque along the null-space vector n can push every
+    drive to the side of zero given by the signs of n, so that is the natural requirement; the
+    overall sign is chosen so that the last drive is positive. For the default robot this is the
+    paper's rl = [-1, 1, -1, 1]. Other redundancies need an explicit ``rl``.
+    """
+    pattern = robot.null_sign_pattern(HOME)
+    if pattern is None or not np.all(pattern):
+        raise ValueError("rl: no default for this robot (needs redundancy 1 and a null-space vector "
+                         "without zero entries at home); give rl explicitly")
+    return margin * pattern * np.sign(pattern[-1])
+
+
+def check_rl(rl, n: int) -> np.ndarray:
+    """rl as a float array of n finite entries."""
+    a = np.asarray(rl, dtype=float)
+    if a.shape != (n,) or not np.isfinite(a).all():
+        raise ValueError(f"rl: expected {n} finite values (rl_i = s_i r_i, N m), got {rl!r}")
+    return a
+
+
+def limits(value, n: int, name: str, default: float) -> np.ndarray:
+    """A torque limit (scalar or n values) as an array of n entries, N m."""
+    if value is None:
+        return np.full(n, default)
+    a = np.broadcast_to(np.asarray(value, dtype=float), (n,)).copy()
+    if np.isnan(a).any():
+        raise ValueError(f"{name}: expected a number or {n} numbers, got {value!r}")
+    return a
+
+
+class Controller(ABC):
+    """Base of IDC, SMC and GPC.
+
+    Parameters
+    ----------
+    model : Robot
+        The controller's own model (may differ from the plant's robot: model mismatch).
+    antibacklash : str
+        Antibacklash method; the allowed names depend on the controller (``METHODS``).
+    rl : array_like, optional
+        Requirement per drive, rl_i = s_i r_i (N m). Default :func:`default_rl` (1 N m margin with
+        the home null-space sign pattern). Used to measure feasibility even with ``"none"``.
+    lb, ub : float or array_like, optional
+        Hard torque limits (N m).
+    """
+
+    name = "controller"
+    METHODS: tuple[str, ...] = ()
+
+    def __init__(self, model: Robot, *, antibacklash: str = "none", rl=None, lb=None, ub=None):
+        if antibacklash not in self.METHODS:
+            raise ValueError(f"antibacklash: {self.name.upper()} takes one of "
+                             f"{', '.join(map(repr, self.METHODS))}, got {antibacklash!r}")
+        self.model = model
+        self.antibacklash = antibacklash
+        self.rl = default_rl(model) if rl is None else check_rl(rl, model.n)
+        self.lb = None if lb is None else limits(lb, model.n, "lb", -np.inf)
+        self.ub = None if ub is None else limits(ub, model.n, "ub", np.inf)
+        self.reference = None
+        self.period = None
+
+    def reset(self, reference) -> None:
+        """Bind to a reference (arrays ``pose``, ``velocity``, ``acceleration``, ``period``)."""
+        self.reference = reference
+        self.period = float(reference.period)
+
+    def desired(self, k: int):
+        """(y_d, y_d', y_d'') at sample k, held at the last sample beyond the end."""
+        ref = self.reference
+        k = min(k, len(ref.t) - 1)
+        return ref.pose[k], ref.velocity[k], ref.acceleration[k]
+
+    @abstractmethod
+    def step(self, k: int, pose, velocity) -> Allocation:
+        """Drive torques for sample k from the measured pose and velocity."""
+
+    def describe(self) -> dict:
+        """Parameters for reports (plain types)."""
+        return {"controller": self.name, "antibacklash": self.antibacklash,
+                "rl": [float(v) for v in self.rl]}

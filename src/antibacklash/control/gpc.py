@@ -1,0 +1,157 @@
+"""Generalized predictive control (paper eq. (21)-(30), DESIGN.md section 6)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..allocation import FEASIBILITY_RTOL, Allocation, distribute, violation
+from ..errors import InfeasibleAllocationError
+from .base import Controller
+
+
+_BIG = 1e30
+
+
+def horizon_matrix(horizon: int) -> np.ndarray:
+    """T (N x N): T[i, j] = i - j + 1/2 for i >= j, else 0.
+
+    With the model frozen over the horizon, the torque u(k+j) moves the pose at k+i+1 by
+    delta^2 T[i, j] B u(k+j): half a step of constant acceleration, then i - j steps of the velocity
+    it left. Hence G = delta^2 (T kron B) in eq. (22)-(23).
+    """
+    i, j = np.indices((horizon, horizon))
+    return np.where(i >= j, i - j + 0.5, 0.0)
+
+
+class GPC(Controller):
+    r"""Generalized predictive control on the model linearised at the current state.
+
+    Over the horizon the model is frozen at the measured state: X(k+1) = A X(k) + B_d u(k) + d
+    with A = [[I, delta I], [0, I]], B_d = [delta^2/2 B; delta B], d = [-delta^2/2 f; -delta f]
+    (eq. (21) plus its affine term), y = C X = pose. The N-step prediction (eq. (22)-(23)) is
+
+        y_hat = G U + F,   G = delta^2 (T kron B),
+        F_i = y + (i+1) delta y' - (i+1)^2 delta^2 / 2 f,   i = 0..N-1,
+
+    the criterion (eq. (24)) J = sum_i (y_hat_i - w_i)^T Q (y_hat_i - w_i) + lam U^T U with w the
+    reference poses of the next N samples, and (divided by delta^4, which changes no minimiser)
+
+        H = (T^T T) kron (B^T Q B) + lam / delta^4 I,   g = G^T Q (F - w) / delta^4.
+
+    ``antibacklash``:
+
+    * ``"none"``: U = -H^-1 g (eq. (25)); the first torque is applied (receding horizon).
+    * ``"qp"``: the paper's box-constrained QP (eq. (26)-(30)): every u(k+i) of the horizon within
+      r_i <= u_i <= ub for s_i = +1 and lb <= u_i <= -r_i for s_i = -1, solved by DAQP with the
+      previous active set, shifted by one step, as warm start.
+    * ``"preload"`` (beyond the paper): the unconstrained torque plus the null-space term of the
+      ``"optimal"`` distribution rule; since B N = 0 the predicted motion is unchanged.
+
+    Parameters
+    ----------
+    model : Robot
+    horizon : int
+        Prediction horizon N (steps, default 10).
+    q : float or (3,) array
+        Output weights Q = diag(q) for (x, y, psi), 1/m^2 and 1/rad^2 relative (default
+        [1, 1, 0.01]: 1 mrad weighs like 0.1 mm).
+    lam : float
+        Torque penalty lambda, m^2 / (N m)^2. The default 3e-12 makes the unconstrained GPC track
+        the default path about as closely as the default IDC (bandwidth of the same order); much
+        smaller values give a dead-beat-like law whose torques chatter.
+    """
+
+    name = "gpc"
+    METHODS = ("none", "qp", "preload")
+
+    def __init__(self, model, horizon: int = 10, q=(1.0, 1.0, 0.01), lam: float = 3e-12, *,
+                 antibacklash="none", rl=None, lb=None, ub=None):
+        super().__init__(model, antibacklash=antibacklash, rl=rl, lb=lb, ub=ub)
+        if isinstance(horizon, bool) or not isinstance(horizon, (int, np.integer)) or horizon < 1:
+            raise ValueError(f"horizon: expected an integer >= 1, got {horizon!r}")
+        q = np.broadcast_to(np.asarray(q, dtype=float), (3,)).copy()
+        if not (np.isfinite(q).all() and (q >= 0).all() and q.any()):
+            raise ValueError(f"q: expected three weights >= 0, not all zero, got {q!r}")
+        if not (np.isfinite(lam) and lam > 0):
+            raise ValueError(f"lam: expected a penalty > 0 (it makes G^T G + lam regular), got {lam!r}")
+        self.horizon = int(horizon)
+        self.q = q
+        self.lam = float(lam)
+        self._t = horizon_matrix(self.horizon)
+        self._ttt = self._t.T @ self._t
+        self._d, self._v = np.linalg.eigh(self._ttt)
+        self._steps = np.arange(1, self.horizon + 1, dtype=float)[:, None]
+        n = model.n
+        lo = np.full(n, -np.inf) if self.lb is None else self.lb.copy()
+        hi = np.full(n, np.inf) if self.ub is None else self.ub.copy()
+        lo = np.where(self.rl > 0, np.maximum(lo, self.rl), lo)
+        hi = np.where(self.rl < 0, np.minimum(hi, self.rl), hi)
+        # DAQP takes large finite numbers for absent bounds.
+        self._box = (np.tile(np.maximum(lo, -_BIG), self.horizon),
+                     np.tile(np.minimum(hi, _BIG), self.horizon))
+        self._sense = None
+
+    def reset(self, reference) -> None:
+        super().reset(reference)
+        self._sense = None
+        idx = np.arange(self.horizon)
+        self._future = lambda k: reference.pose[np.minimum(k + 1 + idx, len(reference.t) - 1)]
+
+    def _problem(self, k, pose, velocity):
+        """B, S = B^T Q B (n x n) and the gradient g = G^T Q (F - w) / delta^4 as an n x N matrix
+        (column j: block j), with which H = (T^T T) kron S + lam / delta^4 I."""
+        d = self.period
+        f, b = self.model.dynamics(pose, velocity)
+        free = pose + self._steps * d * velocity - 0.5 * (self._steps * d) ** 2 * f  # F, (N, 3)
+        r = (free - self._future(k)) / (d * d)                                    # (F - w) / delta^2
+        bq = b.T * self.q                                                         # B^T Q, (n, 3)
+        return b, bq @ b, bq @ r.T @ self._t
+
+    def _unconstrained_first(self, s, gm) -> np.ndarray:
+        """First torque of U = -H^-1 g (eq. (25)) through the Kronecker eigen-structure of H.
+
+        With T^T T = V D V^T (fixed) and S = W Sigma W^T: H^-1 = (V kron W) (D kron Sigma +
+        lam/delta^4)^-1 (V kron W)^T, i.e. U = -W [(W^T g V) / (sigma_a d_b + rho)] V^T.
+        """
+        sigma, w = np.linalg.eigh(s)
+        rho = self.lam / self.period**4
+        core = (w.T @ gm @ self._v) / (np.outer(sigma, self._d) + rho)
+        return -(w @ (core @ self._v[0]))
+
+    def step(self, k, pose, velocity) -> Allocation:
+        b, s, gm = self._problem(k, pose, velocity)
+        n = self.model.n
+        u_free = self._unconstrained_first(s, gm)
+        if self.antibacklash == "preload":
+            return distribute(b, b @ u_free, self.rl, "optimal", self.lb, self.ub)
+        base = distribute(b, b @ u_free, self.rl, "min-norm", self.lb, self.ub)
+        if self.antibacklash == "none":
+            return base
+        m = n * self.horizon
+        h = (self._ttt[:, None, :, None] * s[None, :, None, :]).reshape(m, m)
+        h.flat[:: m + 1] += self.lam / self.period**4
+        u = self._solve_qp(h, gm.T.reshape(-1))[:n]
+        viol = violation(u, self.rl, self.lb, self.ub)
+        feasible = viol <= FEASIBILITY_RTOL * max(1.0, float(np.abs(u).max()))
+        return Allocation(u=u, u1=base.u1, N=base.N, y2=base.N.T @ (u - base.u1),
+                          feasible=bool(feasible), violation=0.0 if feasible else viol,
+                          method="qp", rank=base.rank, residual=float(np.linalg.norm(b @ (u - u_free))))
+
+    def _solve_qp(self, h, g):
+        import daqp
+
+        lo, hi = self._box
+        m = lo.size
+        sense = np.zeros(m, dtype=np.int32) if self._sense is None else self._sense
+        x, _, exitflag, info = daqp.solve(h, g, np.zeros((0, m)), hi, lo, sense)
+        if exitflag < 1:
+            raise InfeasibleAllocationError(f"GPC qp: DAQP found no solution (exit flag {exitflag})")
+        x = np.asarray(x)
+        # Warm start of the next step: the active bounds, shifted by one horizon step.
+        n = self.model.n
+        active = ((np.abs(x - lo) < 1e-9) | (np.abs(x - hi) < 1e-9)).astype(np.int32)
+        self._sense = np.concatenate((active[n:], active[-n:]))
+        return x
+
+    def describe(self) -> dict:
+        return {**super().describe(), "horizon": self.horizon, "q": self.q.tolist(), "lam": self.lam}

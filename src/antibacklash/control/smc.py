@@ -1,0 +1,85 @@
+"""Discrete sliding mode control (paper eq. (4)-(8), DESIGN.md section 6)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..allocation import Allocation, distribute
+from .base import Controller
+from .idc import DISTRIBUTION, _gain
+
+
+class SMC(Controller):
+    r"""Discrete sliding mode control with perturbation estimate and torque distribution.
+
+    Taylor discretisation of eq. (1) with state X = [y; y'] and period delta (eq. (4)):
+
+        X(k+1) = A(X(k)) + B_X(X(k)) u(k),
+        A(X) = [y + delta y' - delta^2/2 f;  y' - delta f],   B_X = [delta^2/2 B;  delta B].
+
+    Sliding variable s(k) = C (X(k) - X_d(k)) with C = [Lambda I] (eq. (7)), reaching law
+    (eq. (6)) s(k+1) = exp(-P delta) s(k) - K sat(s(k) / phi) (sat = sign when ``phi`` is 0),
+    perturbation estimate (eq. (8)) Psi(k-1) = X(k) - A(k-1) - B_X(k-1) u(k-1), taken as Psi(k).
+    The torque solves (eq. (5), (9))
+
+        C B_X u = s(k+1) - C [A(k) + Psi(k) - X_d(k+1)]
+
+    through :func:`~antibacklash.allocation.distribute` (C B_X is 3 x n and has the null space of
+    B, so the antibacklash term moves nothing).
+
+    Parameters
+    ----------
+    lam : float or (3,) array
+        Lambda of the sliding surface, 1/s (default 100).
+    p : float or (3,) array
+        Reaching rate P, 1/s (default 200).
+    k : float or (3,) array
+        Switching gain K, m/s (rad/s for psi) per step (default 1e-6).
+    phi : float
+        Boundary-layer width, m/s (default 1e-5); 0 gives the pure sign of eq. (6).
+    """
+
+    name = "smc"
+    METHODS = tuple(DISTRIBUTION)
+
+    def __init__(self, model, lam=100.0, p=200.0, k=1e-6, phi=1e-5, *, antibacklash="none",
+                 rl=None, lb=None, ub=None):
+        super().__init__(model, antibacklash=antibacklash, rl=rl, lb=lb, ub=ub)
+        self.lam = _gain(lam, "lam")
+        self.p = _gain(p, "p")
+        self.k = _gain(k, "k")
+        if not (np.isfinite(phi) and phi >= 0):
+            raise ValueError(f"phi: expected a boundary layer >= 0, got {phi!r}")
+        self.phi = float(phi)
+        self._method = DISTRIBUTION[antibacklash]
+
+    def reset(self, reference) -> None:
+        super().reset(reference)
+        self._prev = None  # (A(k-1), B_X(k-1) u(k-1)) for the perturbation estimate
+
+    def _switch(self, s):
+        if self.phi > 0:
+            return np.clip(s / self.phi, -1.0, 1.0)
+        return np.sign(s)
+
+    def step(self, k, pose, velocity) -> Allocation:
+        d = self.period
+        f, b = self.model.dynamics(pose, velocity)
+        x = np.concatenate((pose, velocity))
+        a_x = np.concatenate((pose + d * velocity - 0.5 * d * d * f, velocity - d * f))
+        psi = np.zeros(6) if self._prev is None else x - self._prev[0] - self._prev[1]
+        y_d, v_d, _ = self.desired(k)
+        y_d1, v_d1, _ = self.desired(k + 1)
+        s = self.lam * (pose - y_d) + (velocity - v_d)
+        s_next = np.exp(-self.p * d) * s - self.k * self._switch(s)
+        target = a_x + psi - np.concatenate((y_d1, v_d1))
+        c_target = self.lam * target[:3] + target[3:]
+        c_bx = (0.5 * d * d * self.lam + d)[:, None] * b
+        alloc = distribute(c_bx, s_next - c_target, self.rl, self._method, self.lb, self.ub)
+        bu = b @ alloc.u
+        self._prev = (a_x, np.concatenate((0.5 * d * d * bu, d * bu)))
+        return alloc
+
+    def describe(self) -> dict:
+        return {**super().describe(), "lam": self.lam.tolist(), "p": self.p.tolist(),
+                "k": self.k.tolist(), "phi": self.phi}
