@@ -49,6 +49,23 @@ def _cmd_path(args) -> int:  # filled by the trajectory module's command
     return run_path_command(args)
 
 
+# ----------------------------------------------------------------------------------------- run
+def _cmd_run(args) -> int:
+    from .experiment import run_experiment
+    from .scenario import load_scenario
+
+    scenario = load_scenario(args.scenario, robot_file=args.robot)
+    scenario.reference.check_reachable(scenario.robot)
+    what = "the paper's experiment" if args.scenario is None else args.scenario
+    print(f"running {what}: {len(scenario.runs)} runs, {len(scenario.reference.t)} samples each",
+          file=sys.stderr)
+    doc = run_experiment(scenario, args.out)
+    out = Path(args.out)
+    print((out / "summary.md").read_text())
+    print(f"wrote {out}/summary.json, summary.md and figures")
+    return 1 if any(m["partial"] for m in doc["runs"]) else 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="antibacklash",
@@ -68,6 +85,12 @@ def build_parser() -> argparse.ArgumentParser:
     path.add_argument("--robot", help="robot TOML file (default: the scenario's, or the built-in)")
     path.add_argument("--out", default="out/path", help="output folder (default: %(default)s)")
     path.set_defaults(handler=_cmd_path)
+
+    run = sub.add_parser("run", help="run a scenario (default: the paper's experiment)")
+    run.add_argument("scenario", nargs="?", help="scenario TOML file (default: the paper's experiment)")
+    run.add_argument("--robot", help="robot TOML file (overrides the scenario's robot)")
+    run.add_argument("--out", default="out/run", help="output folder (default: %(default)s)")
+    run.set_defaults(handler=_cmd_run)
     return parser
 
 

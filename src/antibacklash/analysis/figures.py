@@ -1,0 +1,97 @@
+"""Figures of the experiment: torques (paper Fig. 5), tracking errors (Fig. 6-8), energy.
+
+Every function takes results of :func:`antibacklash.simulation.simulate`, writes one PNG and
+returns its path. Matplotlib's Agg backend: no screen needed.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+
+def _plt():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+def run_label(result) -> str:
+    """'IDC, optimal' from a result's description."""
+    return f"{result.info.get('controller', '?').upper()}, {result.info.get('antibacklash', '?')}"
+
+
+def torques_figure(unconstrained, constrained, path) -> Path:
+    """The drive torques without and with antibacklash, the +-rl band shaded (paper Fig. 5)."""
+    plt = _plt()
+    n = unconstrained.u.shape[1]
+    fig, axes = plt.subplots(n, 1, figsize=(10, 2.1 * n + 0.8), sharex=True, constrained_layout=True)
+    rl = constrained.rl
+    for i, ax in enumerate(np.atleast_1d(axes)):
+        ax.axhspan(-abs(rl[i]), abs(rl[i]), color="0.85", label="|u| < |rl_i| (band)")
+        ax.axhline(0.0, color="0.4", lw=0.6)
+        ax.plot(unconstrained.t, unconstrained.u[:, i], color="tab:blue", lw=1.2,
+                label=f"unconstrained ({run_label(unconstrained)})")
+        ax.plot(constrained.t, constrained.u[:, i], color="tab:red", lw=1.2,
+                label=f"antibacklash ({run_label(constrained)})")
+        if rl[i]:
+            ax.axhline(rl[i], color="tab:red", lw=0.8, ls="--", label=f"rl_{i} = {rl[i]:+g} N m")
+        ax.set_ylabel(f"u{i + 1} [N m]")
+        ax.legend(loc="upper right", fontsize=7, ncol=4)
+        ax.grid(alpha=0.3)
+    np.atleast_1d(axes)[-1].set_xlabel("t [s]")
+    fig.suptitle("Drive torques along the path: unconstrained and with the antibacklash condition")
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return Path(path)
+
+
+def tracking_figure(results, path, title: str) -> Path:
+    """Tracking errors |e_xy| (mm) and e_psi (mrad) against time for several runs (Fig. 6-8)."""
+    plt = _plt()
+    fig, (ax1, ax2) = plt.subplots(2, 1, figsize=(10, 6), sharex=True, constrained_layout=True)
+    styles = ["-", "--", ":", "-."]
+    for j, res in enumerate(results):
+        e = res.error
+        ls = styles[j % len(styles)]
+        ax1.plot(res.t, np.hypot(e[:, 0], e[:, 1]) * 1e3, ls, lw=1.2, label=run_label(res))
+        ax2.plot(res.t, e[:, 2] * 1e3, ls, lw=1.2, label=run_label(res))
+    ax1.set_ylabel("position error |e_xy| [mm]")
+    ax2.set_ylabel("orientation error e_psi [mrad]")
+    ax2.set_xlabel("t [s]")
+    for ax in (ax1, ax2):
+        ax.grid(alpha=0.3)
+        ax.legend(loc="upper right", fontsize=8)
+    fig.suptitle(title)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return Path(path)
+
+
+def energy_figure(results, path) -> Path:
+    """Bars of the drive-energy measures per run: integral of u.u dt and of |u . phi'| dt."""
+    plt = _plt()
+    labels = [run_label(r).replace(", ", "\n") for r in results]
+    metrics = [r.metrics() for r in results]
+    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(12, 4.5), constrained_layout=True)
+    x = np.arange(len(results))
+    colors = ["tab:blue" if m["antibacklash"] == "none" else "tab:red" for m in metrics]
+    ax1.bar(x, [m["energy_u2"] for m in metrics], color=colors)
+    ax1.set_ylabel("integral of u . u dt [N^2 m^2 s]")
+    ax2.bar(x, [m["energy_mech"] for m in metrics], color=colors)
+    ax2.set_ylabel("integral of |u . phi'| dt [J]")
+    for ax in (ax1, ax2):
+        ax.set_xticks(x, labels, fontsize=8)
+        ax.grid(axis="y", alpha=0.3)
+    from matplotlib.patches import Patch
+
+    ax1.legend(handles=[Patch(color="tab:blue", label="without antibacklash"),
+                        Patch(color="tab:red", label="with antibacklash")], fontsize=8)
+    fig.suptitle("Drive energy per run")
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return Path(path)

@@ -1,0 +1,294 @@
+"""Scenario files: robot + path + controllers + plant + options in one validated TOML document.
+
+Schema (every table optional; the defaults are the paper's experiment)::
+
+    robot = "robot.toml"            # a robot file (relative to the scenario), or an inline
+                                    # [robot] table with the robot schema; default Robot.default()
+    period = 0.001                  # s
+    rl = [-1.0, 1.0, -1.0, 1.0]     # N m, rl_i = s_i r_i; or
+    rl_margin = 1.0                 # N m times the home null-space sign pattern (default 1)
+    lb = -50.0                      # optional hard torque limits, N m (number or list)
+    ub = 50.0
+    duration = 0.5                  # s, optional: run only the first part of the path
+
+    [path] ... [law] ...            # antibacklash.trajectory.config (default: the stadium)
+
+    [controller]                    # one run ...
+    type = "idc"                    # "idc" | "smc" | "gpc"
+    antibacklash = "optimal"        # idc/smc: none|paper|optimal; gpc: none|qp|preload
+    kp = 1.0e4                      # any parameter of that controller's constructor
+
+    [[runs]]                        # ... or several (same keys as [controller]); with neither,
+    type = "gpc"                    # the paper's eight runs
+    antibacklash = "qp"
+
+    [plant]
+    type = "rigid"                  # "rigid" | "mixed" | "backlash"
+    max_step = 5e-4                 # s, integration sub-step
+    [plant.mismatch]                # the plant differs from the controller's model:
+    mass_scale = 1.1                # every mass and inertia of the plant multiplied
+    [plant.backlash]                # parameters of the backlash plant (type = "backlash")
+
+    [noise]
+    pose = 1e-6                     # sensor noise std, m / rad (number or 3 values)
+    velocity = 1e-4                 # m/s, rad/s
+    seed = 0
+
+Every error is a :class:`~antibacklash.errors.ScenarioError` naming the file and the key path.
+"""
+
+from __future__ import annotations
+
+import inspect
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from . import _schema as sch
+from .control import CONTROLLERS, default_rl
+from .errors import ConfigError, ScenarioError
+from .robot import Robot
+
+_E = ScenarioError
+TOP_KEYS = ("robot", "period", "rl", "rl_margin", "lb", "ub", "duration", "path", "law",
+            "controller", "runs", "plant", "noise", "output")
+PLANT_TYPES = ("rigid", "mixed", "backlash")
+
+#: The paper's experiment: IDC/SMC/GPC without and with antibacklash, plus IDC "paper" and
+#: GPC "preload" (beyond the paper).
+PAPER_RUNS = (
+    {"type": "idc", "antibacklash": "none"},
+    {"type": "idc", "antibacklash": "optimal"},
+    {"type": "idc", "antibacklash": "paper"},
+    {"type": "smc", "antibacklash": "none"},
+    {"type": "smc", "antibacklash": "optimal"},
+    {"type": "gpc", "antibacklash": "none"},
+    {"type": "gpc", "antibacklash": "qp"},
+    {"type": "gpc", "antibacklash": "preload"},
+)
+
+
+@dataclass
+class Scenario:
+    """A validated scenario: what to simulate and how.
+
+    ``robot`` is the controller's model (and the plant's, unless ``mismatch`` scales the plant),
+    ``reference`` the sampled path, ``runs`` the controller specifications
+    (``{"type", "antibacklash", **parameters}``), ``rl``/``lb``/``ub`` the torque requirement and
+    limits, ``plant`` the plant specification, ``noise`` and ``seed`` the sensor noise.
+    """
+
+    robot: Robot
+    reference: object
+    runs: list[dict]
+    rl: np.ndarray
+    lb: object = None
+    ub: object = None
+    plant: dict = field(default_factory=lambda: {"type": "rigid"})
+    noise: dict = field(default_factory=dict)
+    seed: int = 0
+    source: str | None = None
+    raw: dict = field(default_factory=dict)
+
+    def controller(self, spec: dict):
+        """Build the controller of one run specification."""
+        params = {k: v for k, v in spec.items() if k != "type"}
+        return CONTROLLERS[spec["type"]](self.robot, rl=self.rl, lb=self.lb, ub=self.ub, **params)
+
+    def plant_robot(self) -> Robot:
+        """The plant's robot: the model, scaled by ``plant.mismatch`` if given."""
+        mismatch = self.plant.get("mismatch") or {}
+        if not mismatch:
+            return self.robot
+        scale = mismatch.get("mass_scale", 1.0)
+        keys = ("platform_mass", "platform_inertia", "m1", "m2", "i1", "i2", "rotor_inertia")
+        return self.robot.replace(**{k: scale for k in keys})
+
+    def make_plant(self):
+        """A fresh plant of the scenario's type for one run."""
+        from .plant import MixedPlant, RigidPlant
+
+        robot = self.plant_robot()
+        kind = self.plant["type"]
+        kw = {"max_step": self.plant["max_step"]} if "max_step" in self.plant else {}
+        if kind == "rigid":
+            return RigidPlant(robot, **kw)
+        if kind == "mixed":
+            return MixedPlant(robot, **kw)
+        from .backlash import backlash_plant_from_dict
+
+        return backlash_plant_from_dict(robot, {**self.plant.get("backlash", {}), **kw})
+
+    def describe(self) -> dict:
+        """The scenario as plain data for summaries."""
+        return {"source": self.source, "period": float(self.reference.period),
+                "duration_s": float(self.reference.t[-1] - self.reference.t[0]),
+                "samples": len(self.reference.t), "rl": self.rl.tolist(),
+                "lb": _plain(self.lb), "ub": _plain(self.ub), "plant": self.plant,
+                "noise": self.noise, "seed": self.seed,
+                "path": getattr(self.reference, "path", None).__repr__(),
+                "law": getattr(self.reference, "law", None).__repr__()}
+
+
+def _plain(v):
+    if v is None:
+        return None
+    return np.asarray(v, dtype=float).tolist()
+
+
+def load_scenario(path=None, *, robot_file=None) -> Scenario:
+    """Read and validate a scenario file (None: the paper's experiment).
+
+    ``robot_file`` overrides the scenario's robot. Errors name the file and the key.
+    """
+    from .trajectory.config import read_toml
+
+    if path is None:
+        d, source, base = {}, None, Path.cwd()
+    else:
+        d, source, base = read_toml(path), str(path), Path(path).parent
+    return scenario_from_dict(d, source=source, base_dir=base, robot_file=robot_file)
+
+
+def scenario_from_dict(d: Mapping, *, source: str | None = None, base_dir=None,
+                       robot_file=None) -> Scenario:
+    """Validate a scenario dictionary (the TOML document)."""
+    try:
+        return _build(d, source, Path(base_dir or Path.cwd()), robot_file)
+    except ConfigError as exc:
+        raise (exc.with_source(source) if source and exc.source is None else exc) from None
+
+
+def _build(d, source, base_dir: Path, robot_file) -> Scenario:
+    from .trajectory.config import reference_from_scenario
+
+    sch.check_keys(d, (), TOP_KEYS, error=_E)
+    robot = _robot(d, base_dir, robot_file)
+    reference = reference_from_scenario(d)
+    if "duration" in d:
+        reference = reference.head(sch.number(d["duration"], "duration", positive=True, error=_E))
+    if "rl" in d and "rl_margin" in d:
+        raise _E("rl_margin", "either rl or rl_margin", message="give either rl or rl_margin, not both")
+    if "rl" in d:
+        rl = np.array(sch.vector(d["rl"], "rl", robot.n, error=_E))
+    else:
+        margin = sch.number(d.get("rl_margin", 1.0), "rl_margin", nonnegative=True, error=_E)
+        try:
+            rl = default_rl(robot, margin)
+        except ValueError as exc:
+            raise _E("rl", "explicit values", message=str(exc)) from None
+    lb = _limit(d, "lb", robot.n)
+    ub = _limit(d, "ub", robot.n)
+    if "controller" in d and "runs" in d:
+        raise _E("runs", "either [controller] or [[runs]]",
+                 message="give either a [controller] table or [[runs]], not both")
+    if "controller" in d:
+        runs = [_run(d["controller"], "controller")]
+    elif "runs" in d:
+        if not isinstance(d["runs"], list) or not d["runs"]:
+            raise _E("runs", "a non-empty list of run tables", d["runs"])
+        runs = [_run(r, f"runs[{i}]") for i, r in enumerate(d["runs"])]
+    else:
+        runs = [dict(r) for r in PAPER_RUNS]
+    plant = _plant(d.get("plant", {}))
+    noise, seed = _noise(d.get("noise", {}))
+    if "output" in d:
+        sch.check_keys(d["output"], (), ("figures", "save_runs"), path="output", error=_E)
+    scen = Scenario(robot=robot, reference=reference, runs=runs, rl=rl, lb=lb, ub=ub, plant=plant,
+                    noise=noise, seed=seed, source=source, raw=dict(d))
+    for i, spec in enumerate(runs):  # build each controller once: bad parameters fail here
+        key = "controller" if "controller" in d else f"runs[{i}]"
+        try:
+            scen.controller(spec)
+        except (TypeError, ValueError) as exc:
+            raise _E(key, "valid controller parameters", message=str(exc)) from None
+    if plant["type"] == "backlash":
+        try:
+            scen.make_plant()
+        except ConfigError:
+            raise
+        except (TypeError, ValueError) as exc:
+            raise _E("plant.backlash", "valid parameters", message=str(exc)) from None
+    return scen
+
+
+def _robot(d, base_dir: Path, robot_file) -> Robot:
+    if robot_file is not None:
+        return Robot.from_toml(robot_file)
+    value = d.get("robot")
+    if value is None:
+        return Robot.default()
+    if isinstance(value, str):
+        file = Path(value)
+        if not file.is_absolute():
+            file = base_dir / file
+        if not file.exists():
+            raise _E("robot", "an existing robot file", value, message=f"no such robot file {value!r}")
+        return Robot.from_toml(file)
+    if isinstance(value, Mapping):
+        try:
+            return Robot.from_dict(dict(value))
+        except ConfigError as exc:
+            raise _E(f"robot.{exc.key}", exc.expected, exc.got, message=exc._message) from None
+    raise _E("robot", "a robot file name or a [robot] table", value)
+
+
+def _limit(d, key: str, n: int):
+    if key not in d:
+        return None
+    v = d[key]
+    if isinstance(v, list):
+        return np.array(sch.vector(v, key, n, error=_E))
+    return sch.number(v, key, error=_E)
+
+
+def _run(spec, path: str) -> dict:
+    if not isinstance(spec, Mapping):
+        raise _E(path, "a table", spec)
+    if "type" not in spec:
+        raise _E(f"{path}.type", "a controller type", message="missing key (idc, smc or gpc)")
+    kind = sch.choice(spec["type"], f"{path}.type", tuple(CONTROLLERS), error=_E)
+    cls = CONTROLLERS[kind]
+    params = set(inspect.signature(cls.__init__).parameters) - {"self", "model", "rl", "lb", "ub"}
+    sch.check_keys(spec, ("type",), params, path=path, error=_E)
+    if "antibacklash" in spec:
+        sch.choice(spec["antibacklash"], f"{path}.antibacklash", cls.METHODS, error=_E)
+    return dict(spec)
+
+
+def _plant(p) -> dict:
+    sch.check_keys(p, (), ("type", "max_step", "mismatch", "backlash"), path="plant", error=_E)
+    out = {"type": sch.choice(p.get("type", "rigid"), "plant.type", PLANT_TYPES, error=_E)}
+    if "max_step" in p:
+        out["max_step"] = sch.number(p["max_step"], "plant.max_step", positive=True, error=_E)
+    if "mismatch" in p:
+        sch.check_keys(p["mismatch"], (), ("mass_scale",), path="plant.mismatch", error=_E)
+        out["mismatch"] = {k: sch.number(v, f"plant.mismatch.{k}", positive=True, error=_E)
+                           for k, v in p["mismatch"].items()}
+    if "backlash" in p:
+        if out["type"] != "backlash":
+            raise _E("plant.backlash", 'plant.type = "backlash"',
+                     message='backlash parameters need plant.type = "backlash"')
+        if not isinstance(p["backlash"], Mapping):
+            raise _E("plant.backlash", "a table", p["backlash"])
+        out["backlash"] = dict(p["backlash"])
+    return out
+
+
+def _noise(nz):
+    sch.check_keys(nz, (), ("pose", "velocity", "seed"), path="noise", error=_E)
+    out = {}
+    for key in ("pose", "velocity"):
+        if key in nz:
+            v = nz[key]
+            vals = sch.vector(v, f"noise.{key}", 3, error=_E) if isinstance(v, list) else \
+                sch.number(v, f"noise.{key}", nonnegative=True, error=_E)
+            if np.any(np.asarray(vals) < 0):
+                raise _E(f"noise.{key}", "standard deviations >= 0", v)
+            out[key] = vals
+    seed = nz.get("seed", 0)
+    if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
+        raise _E("noise.seed", "an integer >= 0", seed)
+    return out, seed
