@@ -1,0 +1,206 @@
+"""Paths and time laws from scenario dictionaries (the ``[path]``, ``[law]`` tables and ``period``).
+
+Scenario form (TOML)::
+
+    period = 0.001                      # s, default 0.001
+
+    [path]                              # default: the stadium of DESIGN.md section 5
+    psi = 0.0                           # rad: a number, a list (one value per segment end,
+                                        # linear), or {type = "smooth", values = [...]}
+    stops = [2]                         # rest between segments[1] and segments[2]
+    [[path.segments]]
+    type = "line"
+    start = [-0.1, -0.08]               # m
+    end = [0.1, -0.08]
+    [[path.segments]]
+    type = "arc"
+    center = [0.1, 0.0]                 # m
+    radius = 0.08                       # m, > 0
+    start_angle = -1.5707963267948966   # rad (or start_angle_deg = -90)
+    sweep = 3.141592653589793           # rad, signed, CCW > 0 (or sweep_deg = 180)
+
+    # or:  [path]  type = "stadium", half_length = 0.1, radius = 0.08, center = [0, 0], psi = 0
+
+    [law]                               # default: trapezoidal, v_max = 0.5, a_max = 5
+    type = "smooth"                     # "trapezoidal" (v_max, a_max) or "smooth" (+ j_max)
+    v_max = 0.5                         # m/s
+    a_max = 5.0                         # m/s^2
+    j_max = 100.0                       # m/s^3
+
+Every error is a :class:`~antibacklash.errors.PathConfigError` naming the key path, e.g.
+``path.segments[2].radius: expected a number > 0, got -1``. Unknown keys are rejected; other
+top-level keys of a scenario (robot, controller, ...) are left to their own readers.
+"""
+
+from __future__ import annotations
+
+import math
+import tomllib
+from collections.abc import Mapping
+from pathlib import Path as FilePath
+
+from .. import _schema as sch
+from ..errors import ConfigError, PathConfigError, ScenarioError
+from .laws import TimeLaw, smooth, trapezoidal
+from .orientation import KINDS, Orientation
+from .path import DEFAULT_A_MAX, DEFAULT_PERIOD, DEFAULT_V_MAX, Path
+from .reference import Reference
+from .segments import Arc, Line, Segment
+
+__all__ = ["path_from_dict", "segment_from_dict", "law_from_dict", "period_from_dict",
+           "reference_from_scenario", "read_toml", "SEGMENT_TYPES", "LAW_TYPES"]
+
+SEGMENT_TYPES = ("line", "arc")
+LAW_TYPES = ("trapezoidal", "smooth")
+_E = PathConfigError
+
+
+def _prefixed(exc: ConfigError, prefix: str) -> PathConfigError:
+    """The same error with its key path under ``prefix``."""
+    key = exc.key
+    key = prefix + key if key.startswith("[") else sch.join(prefix, key)
+    return _E(key, exc.expected, exc.got, exc.source, message=exc._message)
+
+
+def _angle(d: Mapping, name: str, path: str) -> float:
+    """``name`` (rad) or ``name_deg`` (degrees), exactly one of them."""
+    deg = f"{name}_deg"
+    if (name in d) == (deg in d):
+        raise _E(sch.join(path, name), f"exactly one of {name} (rad) and {deg} (degrees)",
+                 message=f"give exactly one of {name} (rad) and {deg} (degrees)")
+    if name in d:
+        return sch.number(d[name], sch.join(path, name), error=_E)
+    return math.radians(sch.number(d[deg], sch.join(path, deg), error=_E))
+
+
+def segment_from_dict(d, path: str = "segment") -> Segment:
+    """A :class:`~.segments.Line` or :class:`~.segments.Arc` from its table (``type`` first)."""
+    if not isinstance(d, Mapping):
+        raise _E(path, "a segment table", d)
+    if "type" not in d:
+        raise _E(sch.join(path, "type"), "a value", message="missing key (\"line\" or \"arc\")")
+    kind = sch.choice(d["type"], sch.join(path, "type"), SEGMENT_TYPES, error=_E)
+    try:
+        if kind == "line":
+            sch.check_keys(d, ("type", "start", "end"), path=path, error=_E)
+            return Line(sch.vector(d["start"], sch.join(path, "start"), 2, error=_E),
+                        sch.vector(d["end"], sch.join(path, "end"), 2, error=_E))
+        angles = ("start_angle", "start_angle_deg", "sweep", "sweep_deg")
+        sch.check_keys(d, ("type", "center", "radius"), angles, path=path, error=_E)
+        center = sch.vector(d["center"], sch.join(path, "center"), 2, error=_E)
+        radius = sch.number(d["radius"], sch.join(path, "radius"), positive=True, error=_E)
+        return Arc(center, radius, _angle(d, "start_angle", path), _angle(d, "sweep", path))
+    except PathConfigError as exc:
+        if exc.key.startswith(path):
+            raise
+        raise _prefixed(exc, path) from None
+
+
+def _psi_from(value, path: str):
+    """psi: a number (constant), a list (linear) or a table ``{type, value | values}``."""
+    if isinstance(value, Mapping):
+        kind = sch.choice(value.get("type"), sch.join(path, "type"), KINDS, error=_E)
+        if kind == "constant":
+            sch.check_keys(value, ("type", "value"), path=path, error=_E)
+            return Orientation.constant(sch.number(value["value"], sch.join(path, "value"),
+                                                   error=_E))
+        sch.check_keys(value, ("type", "values"), path=path, error=_E)
+        vals = sch.vector(value["values"], sch.join(path, "values"), error=_E)
+        return Orientation(kind, vals)
+    if isinstance(value, (list, tuple)):
+        return Orientation.linear(sch.vector(value, path, error=_E))
+    return Orientation.constant(sch.number(value, path, error=_E))
+
+
+def path_from_dict(d, *, key: str = "path") -> Path:
+    """Build a :class:`~.path.Path` from a ``[path]`` table.
+
+    ``type = "segments"`` (the default when ``segments`` is given): keys ``segments`` (list of
+    segment tables), optional ``psi``, ``stops``. ``type = "stadium"`` (the default otherwise):
+    optional ``half_length``, ``radius``, ``center``, ``psi`` (defaults of :meth:`Path.stadium`).
+    ``key`` is the dotted key path of the table, used in error messages.
+    """
+    if not isinstance(d, Mapping):
+        raise _E(key, "a table", d)
+    kind = d.get("type", "stadium" if "segments" not in d else "segments")
+    kind = sch.choice(kind, sch.join(key, "type"), ("segments", "stadium"), error=_E)
+    psi_key = sch.join(key, "psi")
+    try:
+        if kind == "stadium":
+            sch.check_keys(d, (), ("type", "half_length", "radius", "center", "psi"), path=key,
+                           error=_E)
+            kwargs = {}
+            for name in ("half_length", "radius"):
+                if name in d:
+                    kwargs[name] = sch.number(d[name], sch.join(key, name), positive=True,
+                                              error=_E)
+            if "center" in d:
+                kwargs["center"] = sch.vector(d["center"], sch.join(key, "center"), 2, error=_E)
+            psi = _psi_from(d.get("psi", 0.0), psi_key)
+            return Path.stadium(**kwargs, psi=psi)
+        sch.check_keys(d, ("segments",), ("type", "psi", "stops"), path=key, error=_E)
+        segs_key = sch.join(key, "segments")
+        raw = d["segments"]
+        if not isinstance(raw, (list, tuple)) or not raw:
+            raise _E(segs_key, "a non-empty list of segment tables", raw)
+        segments = [segment_from_dict(s, sch.join(segs_key, i)) for i, s in enumerate(raw)]
+        psi = _psi_from(d.get("psi", 0.0), psi_key)
+        stops = d.get("stops", [])
+        if not isinstance(stops, (list, tuple)):
+            raise _E(sch.join(key, "stops"), "a list of junction indices", stops)
+        return Path(segments, psi=psi, stops=list(stops))
+    except PathConfigError as exc:
+        if exc.key == key or exc.key.startswith(key + ".") or exc.key.startswith(key + "["):
+            raise
+        raise _prefixed(exc, key) from None
+
+
+def law_from_dict(d, *, key: str = "law") -> TimeLaw:
+    """Build a time law from a ``[law]`` table: ``type`` and its limits.
+
+    ``trapezoidal``: ``v_max`` (m/s), ``a_max`` (m/s^2); ``smooth``: also ``j_max`` (m/s^3).
+    """
+    if not isinstance(d, Mapping):
+        raise _E(key, "a table", d)
+    if "type" not in d:
+        raise _E(sch.join(key, "type"), "a value",
+                 message="missing key (\"trapezoidal\" or \"smooth\")")
+    kind = sch.choice(d["type"], sch.join(key, "type"), LAW_TYPES, error=_E)
+    names = ("v_max", "a_max") if kind == "trapezoidal" else ("v_max", "a_max", "j_max")
+    sch.check_keys(d, ("type", *names), path=key, error=_E)
+    vals = [sch.number(d[n], sch.join(key, n), positive=True, error=_E) for n in names]
+    return trapezoidal(*vals) if kind == "trapezoidal" else smooth(*vals)
+
+
+def period_from_dict(d, *, key: str = "period") -> float:
+    """The sampling period (s), ``d[key]`` or :data:`~.path.DEFAULT_PERIOD`."""
+    return sch.number(d.get(key, DEFAULT_PERIOD), key, positive=True, error=_E)
+
+
+def reference_from_scenario(d, *, source: str | None = None) -> Reference:
+    """The sampled reference of a scenario dictionary.
+
+    Reads only ``path`` (default ``Path.stadium()``), ``law`` (default
+    ``trapezoidal(0.5, 5.0)``) and ``period`` (default 0.001 s); other keys are ignored.
+    Errors name ``source`` (the file) when given.
+    """
+    try:
+        if not isinstance(d, Mapping):
+            raise _E("<root>", "a table", d)
+        path = path_from_dict(d["path"]) if "path" in d else Path.stadium()
+        law = (law_from_dict(d["law"]) if "law" in d
+               else trapezoidal(DEFAULT_V_MAX, DEFAULT_A_MAX))
+        return path.sample(law, period_from_dict(d))
+    except ConfigError as exc:
+        raise (exc.with_source(source) if source else exc) from None
+
+
+def read_toml(file) -> dict:
+    """Read a TOML file; a syntax error becomes a one-line :class:`ScenarioError`."""
+    file = FilePath(file)
+    with file.open("rb") as fh:
+        try:
+            return tomllib.load(fh)
+        except tomllib.TOMLDecodeError as exc:
+            raise ScenarioError("<file>", "valid TOML", source=str(file),
+                                message=f"not valid TOML ({exc})") from None

@@ -1,0 +1,160 @@
+"""The desired trajectory with its kinematic characteristics (the analogue of the paper's Fig. 3).
+
+Left: the path in the plane with the robot drawn at the start pose (driven base joints, link 1,
+link 2, elbows, the platform polygon and the point E). Right, versus time: position, velocity and
+acceleration of x and y, of psi, and along the path (s, path speed s', tangential acceleration s'').
+
+Figures are :class:`matplotlib.figure.Figure` objects rendered by the Agg canvas; pyplot's global
+state and backend are not touched.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path as FilePath
+
+import numpy as np
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.figure import Figure
+
+__all__ = ["plot_reference", "draw_robot", "save_fig3", "FIG3_NAME"]
+
+FIG3_NAME = "fig3_trajectory.png"
+"""File name the command line gives the figure."""
+
+_LINK1 = "#1f4e79"
+_LINK2 = "#5b9bd5"
+_PATH = "#d62728"
+
+
+def draw_robot(ax, robot, pose, *, label: bool = True) -> None:
+    """Draw the robot at ``pose`` into ``ax``: bases, links, elbows, platform, E (base frame, m)."""
+    base, elbow, anchor = robot.joint_positions(np.asarray(pose, dtype=float))
+    for i in range(robot.n):
+        ax.plot(*np.stack((base[i], elbow[i])).T, color=_LINK1, lw=3.0, solid_capstyle="round",
+                label="link 1 (driven)" if label and i == 0 else None, zorder=3)
+        ax.plot(*np.stack((elbow[i], anchor[i])).T, color=_LINK2, lw=2.0,
+                solid_capstyle="round", label="link 2" if label and i == 0 else None, zorder=3)
+        out = base[i] - np.mean(base, axis=0)
+        out = out / (np.hypot(*out) or 1.0)
+        ax.annotate(f"$A_{i + 1}$", base[i], textcoords="offset points", xytext=14 * out,
+                    ha="center", va="center", fontsize=9, color="0.25")
+    ax.plot(base[:, 0], base[:, 1], "s", color="k", ms=8,
+            label="driven joint $A_i$" if label else None, zorder=4)
+    ax.plot(elbow[:, 0], elbow[:, 1], "o", color="w", mec=_LINK1, ms=6, mew=1.5,
+            label="elbow (passive)" if label else None, zorder=4)
+    centre = np.asarray(pose[:2], dtype=float)
+    order = np.argsort(np.arctan2(anchor[:, 1] - centre[1], anchor[:, 0] - centre[0]))
+    poly = anchor[order]
+    ax.fill(poly[:, 0], poly[:, 1], color="0.75", alpha=0.6, ec="0.3", lw=1.0,
+            label="platform" if label else None, zorder=2)
+    ax.plot(*centre, "+", color="k", ms=10, mew=1.5, zorder=9,
+            label="E at start" if label else None)
+
+
+def _plane(ax, reference, robot, path) -> None:
+    pose = reference.pose
+    draw_robot(ax, robot, pose[0])
+    if path is not None:
+        s = np.linspace(0.0, path.length, 1200)
+        pts = path.pose(s)
+        ax.plot(pts[:, 0], pts[:, 1], color=_PATH, lw=2.0, label="path of E", zorder=6)
+        for stop in path.stops:
+            p = path.pose(path.boundaries[stop])
+            ax.plot(p[0], p[1], "X", color="k", ms=7, zorder=7,
+                    label="stop" if stop == path.stops[0] else None)
+    else:
+        ax.plot(pose[:, 0], pose[:, 1], color=_PATH, lw=2.0, label="path of E", zorder=6)
+    # direction arrows at a few places along the motion
+    n = len(pose)
+    for k in np.linspace(0, n - 1, 7)[1:-1].astype(int):
+        v = reference.velocity[k, :2]
+        if np.hypot(*v) > 0:
+            d = 0.03 * v / np.hypot(*v)
+            ax.annotate("", pose[k, :2] + d, pose[k, :2],
+                        arrowprops=dict(arrowstyle="-|>", color=_PATH, lw=1.5), zorder=7)
+    ax.plot(*pose[0, :2], "o", color=_PATH, ms=6, zorder=8, label="start / end")
+    ax.margins(0.08)
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
+    ax.grid(True, alpha=0.3)
+    ax.set_title("desired path and robot at the start pose")
+    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.09), ncol=3, fontsize=8, frameon=False)
+
+
+def plot_reference(reference, robot, path=None) -> Figure:
+    """The Fig. 3 analogue: path with the robot, and the kinematic characteristics versus time.
+
+    Parameters
+    ----------
+    reference : Reference
+    robot : Robot
+        Drawn at the first sample's pose (``robot.joint_positions``).
+    path : Path, optional
+        Drawn as a smooth curve with its stops; default ``reference.path`` (else the samples).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    path = path if path is not None else reference.path
+    fig = Figure(figsize=(17.0, 9.0), layout="constrained")
+    FigureCanvasAgg(fig)  # render with Agg, independent of the pyplot backend
+    gs = fig.add_gridspec(3, 4, width_ratios=(1.45, 1.0, 1.0, 1.0))
+    _plane(fig.add_subplot(gs[:, 0]), reference, robot, path)
+
+    t = reference.t
+    p, v, a = reference.pose, reference.velocity, reference.acceleration
+    cols = [
+        ("platform point E", [
+            ("position [m]", [(p[:, 0], "x"), (p[:, 1], "y")]),
+            ("velocity [m/s]", [(v[:, 0], "$\\dot x$"), (v[:, 1], "$\\dot y$")]),
+            ("acceleration [m/s$^2$]", [(a[:, 0], "$\\ddot x$"), (a[:, 1], "$\\ddot y$")]),
+        ]),
+        ("orientation $\\psi$", [
+            ("angle [rad]", [(p[:, 2], "$\\psi$")]),
+            ("angular velocity [rad/s]", [(v[:, 2], "$\\dot\\psi$")]),
+            ("angular acceleration [rad/s$^2$]", [(a[:, 2], "$\\ddot\\psi$")]),
+        ]),
+        ("along the path", [
+            ("path length [m]", [(reference.s, "s")]),
+            ("path speed [m/s]", [(reference.s_dot, "$\\dot s$")]),
+            ("tangential acceleration [m/s$^2$]", [(reference.s_ddot, "$\\ddot s$")]),
+        ]),
+    ]
+    colors = ("tab:blue", "tab:orange")
+    for c, (title, rows) in enumerate(cols, start=1):
+        first = None
+        for r, (ylabel, curves) in enumerate(rows):
+            ax = fig.add_subplot(gs[r, c], sharex=first)
+            first = first or ax
+            for (y, name), color in zip(curves, colors):
+                ax.plot(t, y, color=color if len(curves) > 1 else "tab:green", lw=1.4,
+                        label=name)
+            ax.set_ylabel(ylabel)
+            ax.grid(True, alpha=0.3)
+            ax.legend(loc="best", fontsize=8)
+            ax.ticklabel_format(axis="y", style="sci", scilimits=(-3, 4), useOffset=False)
+            if r == 0:
+                ax.set_title(title)
+            if r == len(rows) - 1:
+                ax.set_xlabel("time t [s]")
+            else:
+                ax.tick_params(labelbottom=False)
+    law = reference.law
+    info = (f"{len(reference)} samples, period {reference.period * 1e3:g} ms, "
+            f"duration {reference.duration:.4g} s")
+    if path is not None:
+        info = f"path length {path.length:.4g} m, " + info
+    if law is not None:
+        info += f", law: {law!r}"
+    fig.suptitle("Desired trajectory with the kinematic characteristics\n" + info, fontsize=11)
+    return fig
+
+
+def save_fig3(reference, robot, file, path=None, *, dpi: int = 120) -> FilePath:
+    """Draw :func:`plot_reference` and write it to ``file`` (PNG); returns the file path."""
+    file = FilePath(file)
+    fig = plot_reference(reference, robot, path)
+    fig.savefig(file, dpi=dpi)
+    return file

@@ -1,0 +1,212 @@
+"""Time laws ``s(t)`` along the path length: rest-to-rest motions over a distance ``D`` (m).
+
+Both laws are piecewise polynomial in time. A :class:`Profile` stores phases ``k`` with duration
+``T_k``, acceleration ``a_k`` at the phase start and constant jerk ``j_k``; inside phase ``k``
+(``tau = t - t_k``, ``s_k``, ``v_k`` the state at the phase start, integrated exactly):
+
+    s = s_k + v_k tau + a_k tau^2 / 2 + j_k tau^3 / 6,
+    s' = v_k + a_k tau + j_k tau^2 / 2,    s'' = a_k + j_k tau,    s''' = j_k.
+
+:func:`trapezoidal` (``v_max``, ``a_max``): accelerate at ``a_max``, cruise at ``v_max``, brake at
+``a_max``. With ``D >= v_max^2 / a_max`` its duration is ``D / v_max + v_max / a_max``; for shorter
+distances the cruise vanishes and the peak speed is ``sqrt(a_max D)`` (triangular profile).
+The acceleration jumps at the phase switches.
+
+:func:`smooth` (``v_max``, ``a_max``, ``j_max``): the jerk-limited 7-phase ("S-curve") law, jerk
+``+j, 0, -j, 0, -j, 0, +j``; acceleration is continuous and ``|s'''| <= j_max``. Accelerating from
+rest to a speed ``v`` with peak acceleration ``a_p = min(a_max, sqrt(v j_max))`` takes
+``T_a = v / a_p + a_p / j_max`` and covers ``v T_a / 2``. If ``2 d_a(v_max) > D`` the peak speed
+``v_p < v_max`` solves ``2 d_a(v_p) = D``:
+
+    v_p = (-a^2/j + sqrt(a^4/j^2 + 4 a D)) / 2     if then v_p >= a^2 / j   (a_max reached),
+    v_p = (D sqrt(j) / 2)^(2/3)                     otherwise              (a triangle).
+
+Every profile starts and ends at rest; before ``t = 0`` and after its duration it holds
+(``s = 0`` resp. ``s = D``, ``s' = s'' = 0``). Evaluation is right-continuous at phase switches.
+"""
+
+from __future__ import annotations
+
+import math
+from abc import ABC, abstractmethod
+
+import numpy as np
+
+from .. import _schema as sch
+from ..errors import PathConfigError
+
+__all__ = ["TimeLaw", "Trapezoidal", "Smooth", "Profile", "trapezoidal", "smooth"]
+
+
+class Profile:
+    """A rest-to-rest motion over ``distance`` made of constant-jerk phases.
+
+    Parameters
+    ----------
+    durations, accelerations, jerks : sequence of float
+        Per phase: duration (s), acceleration at its start (m/s^2) and constant jerk (m/s^3).
+        Zero-length phases are dropped.
+    distance : float
+        Total distance (m); the final state is exactly ``(distance, 0, 0)``.
+    """
+
+    def __init__(self, durations, accelerations, jerks, distance: float):
+        keep = [k for k, d in enumerate(durations) if d > 0.0]
+        self.durations = np.array([durations[k] for k in keep], dtype=float)
+        self.accelerations = np.array([accelerations[k] for k in keep], dtype=float)
+        self.jerks = np.array([jerks[k] for k in keep], dtype=float)
+        self.distance = float(distance)
+        self.knots = np.concatenate(([0.0], np.cumsum(self.durations)))
+        m = len(self.durations)
+        self._s0 = np.zeros(m)
+        self._v0 = np.zeros(m)
+        s = v = 0.0
+        for k in range(m):
+            self._s0[k], self._v0[k] = s, v
+            tau, a, j = self.durations[k], self.accelerations[k], self.jerks[k]
+            s += v * tau + a * tau**2 / 2.0 + j * tau**3 / 6.0
+            v += a * tau + j * tau**2 / 2.0
+
+    @property
+    def duration(self) -> float:
+        """Motion time (s)."""
+        return float(self.knots[-1])
+
+    @property
+    def peak_velocity(self) -> float:
+        """Largest ``s'`` (m/s); ``s''`` keeps its sign inside a phase, so it lies at a switch."""
+        return float(np.max(self._v0, initial=0.0))
+
+    def evaluate(self, t):
+        """``s``, ``s'``, ``s''``, ``s'''`` at times ``t`` (s), each shaped like ``t``."""
+        t = np.asarray(t, dtype=float)
+        m = len(self.durations)
+        if m == 0:
+            z = np.zeros(t.shape)
+            return z + self.distance, z.copy(), z.copy(), z.copy()
+        k = np.clip(np.searchsorted(self.knots, t, side="right") - 1, 0, m - 1)
+        tau = t - self.knots[k]
+        a0, j = self.accelerations[k], self.jerks[k]
+        v0, s0 = self._v0[k], self._s0[k]
+        s = s0 + v0 * tau + a0 * tau**2 / 2.0 + j * tau**3 / 6.0
+        v = v0 + a0 * tau + j * tau**2 / 2.0
+        a = a0 + j * tau
+        jerk = np.array(j, dtype=float)
+        before = t < 0.0
+        after = t >= self.duration
+        rest = before | after
+        s = np.where(before, 0.0, np.where(after, self.distance, np.clip(s, 0.0, self.distance)))
+        v = np.where(rest, 0.0, v)
+        a = np.where(rest, 0.0, a)
+        jerk = np.where(rest, 0.0, jerk)
+        return s, v, a, jerk
+
+    def __repr__(self) -> str:
+        return (f"Profile(distance={self.distance:.6g} m, duration={self.duration:.6g} s, "
+                f"phases={len(self.durations)})")
+
+
+class TimeLaw(ABC):
+    """A rule that turns a distance ``D`` (m) into a rest-to-rest :class:`Profile`."""
+
+    @abstractmethod
+    def profile(self, distance: float) -> Profile:
+        """The motion over ``distance`` (m, >= 0), starting and ending at rest."""
+
+    def duration(self, distance: float) -> float:
+        """Motion time over ``distance`` (s)."""
+        return self.profile(distance).duration
+
+    @abstractmethod
+    def to_dict(self) -> dict:
+        """The scenario-file form (``[law]`` table)."""
+
+    @staticmethod
+    def _distance(distance) -> float:
+        return sch.number(distance, "distance", nonnegative=True, error=PathConfigError)
+
+
+class Trapezoidal(TimeLaw):
+    """Trapezoidal speed: ``|s'| <= v_max``, ``|s''| <= a_max`` (acceleration jumps).
+
+    Phases (``t_a = v_p / a_max``, ``v_p = min(v_max, sqrt(a_max D))``,
+    ``t_c = (D - v_p^2 / a_max) / v_p``): ``s'' = +a_max`` for ``t_a``, ``0`` for ``t_c``,
+    ``-a_max`` for ``t_a``. Duration ``2 t_a + t_c``.
+    """
+
+    def __init__(self, v_max: float, a_max: float):
+        self.v_max = sch.number(v_max, "v_max", positive=True, error=PathConfigError)
+        self.a_max = sch.number(a_max, "a_max", positive=True, error=PathConfigError)
+
+    def profile(self, distance: float) -> Profile:
+        d = self._distance(distance)
+        v, a = self.v_max, self.a_max
+        vp = min(v, math.sqrt(a * d))
+        if vp == 0.0:
+            return Profile([], [], [], 0.0)
+        ta = vp / a
+        tc = max(d - vp * vp / a, 0.0) / vp
+        return Profile([ta, tc, ta], [a, 0.0, -a], [0.0, 0.0, 0.0], d)
+
+    def to_dict(self) -> dict:
+        return {"type": "trapezoidal", "v_max": self.v_max, "a_max": self.a_max}
+
+    def __repr__(self) -> str:
+        return f"trapezoidal(v_max={self.v_max!r}, a_max={self.a_max!r})"
+
+
+class Smooth(TimeLaw):
+    """Jerk-limited 7-phase law: ``|s'| <= v_max``, ``|s''| <= a_max``, ``|s'''| <= j_max``.
+
+    Phases (``t_j = a_p / j_max``, ``t_ca = v_p / a_p - t_j``, cruise ``t_c``): jerk
+    ``+j`` (``t_j``), ``0`` (``t_ca``), ``-j`` (``t_j``), ``0`` (``t_c``), ``-j`` (``t_j``),
+    ``0`` (``t_ca``), ``+j`` (``t_j``). See the module notes for ``v_p`` and ``a_p``.
+    """
+
+    def __init__(self, v_max: float, a_max: float, j_max: float):
+        self.v_max = sch.number(v_max, "v_max", positive=True, error=PathConfigError)
+        self.a_max = sch.number(a_max, "a_max", positive=True, error=PathConfigError)
+        self.j_max = sch.number(j_max, "j_max", positive=True, error=PathConfigError)
+
+    def _accel_distance(self, v: float) -> float:
+        """Distance to accelerate from rest to speed ``v`` (m)."""
+        ap = min(self.a_max, math.sqrt(v * self.j_max))
+        return 0.5 * v * (v / ap + ap / self.j_max) if v > 0 else 0.0
+
+    def profile(self, distance: float) -> Profile:
+        d = self._distance(distance)
+        a, j = self.a_max, self.j_max
+        if d == 0.0:
+            return Profile([], [], [], 0.0)
+        vp = self.v_max
+        if 2.0 * self._accel_distance(vp) > d:
+            b = a * a / j
+            vp = 0.5 * (-b + math.sqrt(b * b + 4.0 * a * d))
+            if vp < b:
+                vp = (0.5 * d * math.sqrt(j)) ** (2.0 / 3.0)
+        ap = min(a, math.sqrt(vp * j))
+        tj = ap / j
+        tca = max(vp / ap - tj, 0.0)
+        tc = max(d - 2.0 * self._accel_distance(vp), 0.0) / vp
+        return Profile(
+            [tj, tca, tj, tc, tj, tca, tj],
+            [0.0, ap, ap, 0.0, 0.0, -ap, -ap],
+            [j, 0.0, -j, 0.0, -j, 0.0, j],
+            d,
+        )
+
+    def to_dict(self) -> dict:
+        return {"type": "smooth", "v_max": self.v_max, "a_max": self.a_max, "j_max": self.j_max}
+
+    def __repr__(self) -> str:
+        return f"smooth(v_max={self.v_max!r}, a_max={self.a_max!r}, j_max={self.j_max!r})"
+
+
+def trapezoidal(v_max: float, a_max: float) -> Trapezoidal:
+    """Trapezoidal-speed law: speed limit ``v_max`` (m/s), acceleration limit ``a_max`` (m/s^2)."""
+    return Trapezoidal(v_max, a_max)
+
+
+def smooth(v_max: float, a_max: float, j_max: float) -> Smooth:
+    """Jerk-limited S-curve law: ``v_max`` (m/s), ``a_max`` (m/s^2), ``j_max`` (m/s^3)."""
+    return Smooth(v_max, a_max, j_max)

@@ -1,0 +1,360 @@
+"""A path: segments joined end to end, an orientation law and optional stops (DESIGN.md section 5).
+
+The path length ``s`` runs from 0 to ``L = sum L_k``; segment ``k`` covers ``[s_k, s_{k+1}]``. The
+platform pose along the path is ``y(s) = [p(s), psi(s)]`` with the derivatives in ``s``
+
+    y_s  = [t(s), psi_s(s)],           y_ss = [kappa(s) n(s), psi_ss(s)],
+
+and with a time law ``s(t)`` (chain rule, exact)
+
+    y'(t) = y_s s',                     y''(t) = y_s s'' + y_ss s'^2.
+
+Continuity rules, checked when the path is built:
+
+* position: each segment starts where the previous one ends, within :data:`POSITION_TOLERANCE`;
+* tangent: the unit tangents meet within :data:`TANGENT_TOLERANCE` (rad), or the junction is a
+  *stop*, where the time law comes to rest (``s' = 0``), so the velocity stays continuous;
+* orientation: with the ``linear`` psi law, ``psi_s`` must agree on both sides of a junction within
+  :data:`PSI_SLOPE_TOLERANCE`, or the junction is a stop (the ``smooth`` law never needs one).
+
+Stops split the path into sections; the time law runs rest to rest over each section in turn.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+
+import numpy as np
+
+from .. import _schema as sch
+from ..errors import PathConfigError
+from .laws import Profile, TimeLaw, trapezoidal
+from .orientation import Orientation
+from .reference import Reference
+from .segments import Arc, Line, Segment
+
+__all__ = ["Path", "Schedule", "default_reference", "POSITION_TOLERANCE", "TANGENT_TOLERANCE",
+           "PSI_SLOPE_TOLERANCE", "DEFAULT_V_MAX", "DEFAULT_A_MAX", "DEFAULT_PERIOD"]
+
+POSITION_TOLERANCE = 1e-9
+"""Largest gap between the end of a segment and the start of the next (m)."""
+
+TANGENT_TOLERANCE = 1e-6
+"""Largest angle between the tangents at a junction without a stop (rad)."""
+
+PSI_SLOPE_TOLERANCE = 1e-9
+"""Largest jump of dpsi/ds at a junction without a stop, ``linear`` psi law (rad/m)."""
+
+DEFAULT_V_MAX = 0.5
+"""Speed limit of the default reference (m/s)."""
+
+DEFAULT_A_MAX = 5.0
+"""Acceleration limit of the default reference (m/s^2)."""
+
+DEFAULT_PERIOD = 1e-3
+"""Sampling period of the default reference (s)."""
+
+
+def _fmt(p) -> str:
+    return "(" + ", ".join(f"{v:.9g}" for v in p) + ")"
+
+
+class Schedule:
+    """The time law applied to a path section by section: ``s(t)`` over the whole path.
+
+    Attributes
+    ----------
+    profiles : list of Profile
+        One rest-to-rest profile per section (sections are separated by stops).
+    offsets : ndarray
+        Path length at the start of each section (m).
+    start_times : ndarray
+        Time at the start of each section (s).
+    duration : float
+        Total motion time (s).
+    knots : ndarray
+        Every time at which the law switches phase (jerk or acceleration changes), section
+        boundaries included (s).
+    """
+
+    def __init__(self, profiles: Sequence[Profile], offsets):
+        self.profiles = list(profiles)
+        self.offsets = np.asarray(offsets, dtype=float)
+        durations = np.array([p.duration for p in self.profiles])
+        self.start_times = np.concatenate(([0.0], np.cumsum(durations)[:-1]))
+        self.duration = float(np.sum(durations))
+        self.knots = np.unique(np.concatenate(
+            [t0 + p.knots for t0, p in zip(self.start_times, self.profiles)]))
+
+    def section(self, t):
+        """Index of the section active at time ``t`` (right-continuous at the stops)."""
+        t = np.asarray(t, dtype=float)
+        k = np.searchsorted(self.start_times, t, side="right") - 1
+        return np.clip(k, 0, len(self.profiles) - 1)
+
+    def evaluate(self, t):
+        """``s``, ``s'``, ``s''``, ``s'''`` (m, m/s, m/s^2, m/s^3) at times ``t`` (s)."""
+        t = np.asarray(t, dtype=float)
+        k = self.section(t)
+        out = [np.zeros(t.shape) for _ in range(4)]
+        for i, prof in enumerate(self.profiles):
+            mask = k == i
+            if not np.any(mask):
+                continue
+            vals = prof.evaluate(t[mask] - self.start_times[i])
+            out[0][mask] = self.offsets[i] + vals[0]
+            for o, v in zip(out[1:], vals[1:]):
+                o[mask] = v
+        return tuple(out)
+
+
+class Path:
+    """Segments joined end to end with an orientation law psi(s) and optional stops.
+
+    Parameters
+    ----------
+    segments : sequence of Segment
+        :class:`~.segments.Line` and :class:`~.segments.Arc` objects, in travel order.
+    psi : float, sequence of float or Orientation, default 0.0
+        Orientation of the platform (rad): a number (constant), ``len(segments) + 1`` values at
+        the segment ends (linear in the path length inside each segment), or an
+        :class:`~.orientation.Orientation` (e.g. ``Orientation.smooth(values)``).
+    stops : sequence of int, default ()
+        Junctions where the motion comes to rest: stop ``k`` (``1 <= k < len(segments)``) lies
+        between ``segments[k - 1]`` and ``segments[k]``. A corner (tangent discontinuity) is
+        allowed only at a stop.
+
+    Raises
+    ------
+    PathConfigError
+        Empty path, a gap between segments (> :data:`POSITION_TOLERANCE` m), a corner without a
+        stop (> :data:`TANGENT_TOLERANCE` rad), a psi slope jump without a stop (``linear`` law),
+        a bad stop index or a wrong number of psi values. The message names the segments.
+    """
+
+    def __init__(self, segments: Sequence[Segment], psi=0.0, stops: Sequence[int] = ()):
+        if isinstance(segments, Segment):
+            segments = [segments]
+        segments = list(segments)
+        if not segments:
+            raise PathConfigError("segments", "at least one segment", message="a path needs at "
+                                  "least one segment")
+        for i, seg in enumerate(segments):
+            if not isinstance(seg, Segment):
+                raise PathConfigError(f"segments[{i}]", "a Line or an Arc", type(seg).__name__)
+        self.segments: tuple[Segment, ...] = tuple(segments)
+        m = len(segments)
+        self.lengths = np.array([seg.length for seg in segments])
+        self.boundaries = np.concatenate(([0.0], np.cumsum(self.lengths)))
+        self.length = float(self.boundaries[-1])
+
+        if isinstance(psi, Orientation):
+            self.orientation = psi
+        elif isinstance(psi, (int, float, np.integer, np.floating)) and not isinstance(psi, bool):
+            self.orientation = Orientation.constant(psi)
+        else:
+            self.orientation = Orientation.linear(psi)
+        self.psi_knots = self.orientation.knots(m)
+
+        self.stops = self._check_stops(stops, m)
+        self._check_continuity()
+        # Sections between stops: (first segment, last segment) and their path-length range.
+        bounds = [0, *self.stops, m]
+        self._sections = [(bounds[i], bounds[i + 1] - 1) for i in range(len(bounds) - 1)]
+
+    # ------------------------------------------------------------------------------ checks
+    @staticmethod
+    def _check_stops(stops, m) -> tuple[int, ...]:
+        if isinstance(stops, (str, bytes)) or not isinstance(stops, Sequence):
+            raise PathConfigError("stops", "a list of junction indices", stops)
+        out = []
+        for j, k in enumerate(stops):
+            if isinstance(k, bool) or not isinstance(k, (int, np.integer)):
+                raise PathConfigError(f"stops[{j}]", "an integer junction index", k)
+            if not 1 <= k <= m - 1:
+                raise PathConfigError(f"stops[{j}]", f"a junction index 1 <= k <= {m - 1} (stop k "
+                                      "lies between segments[k-1] and segments[k])", k)
+            out.append(int(k))
+        return tuple(sorted(set(out)))
+
+    def _check_continuity(self) -> None:
+        for k in range(1, len(self.segments)):
+            prev, seg = self.segments[k - 1], self.segments[k]
+            gap = float(np.hypot(*(seg.start - prev.end)))
+            if gap > POSITION_TOLERANCE:
+                raise PathConfigError(
+                    f"segments[{k}]", "", message=(
+                        f"starts at {_fmt(seg.start)} m but segments[{k - 1}] ends at "
+                        f"{_fmt(prev.end)} m (gap {gap:.3g} m > {POSITION_TOLERANCE:g} m): the "
+                        "path must be continuous"))
+            if k in self.stops:
+                continue
+            t0, t1 = prev.end_tangent, seg.start_tangent
+            angle = math.atan2(t0[0] * t1[1] - t0[1] * t1[0], float(t0 @ t1))
+            if abs(angle) > TANGENT_TOLERANCE:
+                raise PathConfigError(
+                    f"segments[{k}]", "", message=(
+                        f"corner of {math.degrees(angle):.4g} deg between segments[{k - 1}] and "
+                        f"segments[{k}] at {_fmt(seg.start)} m: make the tangents meet or put a "
+                        f"stop there (stops = [{k}])"))
+            if self.orientation.kind == "linear":
+                v = self.psi_knots
+                left = (v[k] - v[k - 1]) / self.lengths[k - 1]
+                right = (v[k + 1] - v[k]) / self.lengths[k]
+                if abs(left - right) > PSI_SLOPE_TOLERANCE:
+                    raise PathConfigError(
+                        f"segments[{k}]", "", message=(
+                            f"dpsi/ds jumps from {left:.4g} to {right:.4g} rad/m between "
+                            f"segments[{k - 1}] and segments[{k}] (linear psi law): put a stop "
+                            f"there (stops = [{k}]) or use psi type \"smooth\""))
+
+    # ---------------------------------------------------------------------------- geometry
+    @property
+    def closed(self) -> bool:
+        """True when the path ends where it starts (within :data:`POSITION_TOLERANCE`)."""
+        return bool(np.hypot(*(self.end - self.start)) <= POSITION_TOLERANCE)
+
+    @property
+    def start(self) -> np.ndarray:
+        """First point (m)."""
+        return self.segments[0].start
+
+    @property
+    def end(self) -> np.ndarray:
+        """Last point (m)."""
+        return self.segments[-1].end
+
+    @property
+    def start_pose(self) -> np.ndarray:
+        """Pose ``[x, y, psi]`` at ``s = 0``."""
+        return self.pose(0.0)
+
+    def locate(self, s, lo=None, hi=None):
+        """Segment index and local arc length of path lengths ``s``.
+
+        A point on a junction belongs to the following segment (except ``s = L``). ``lo``/``hi``
+        restrict the index (used inside a section, so that round-off cannot cross a stop).
+        """
+        s = np.clip(np.asarray(s, dtype=float), 0.0, self.length)
+        idx = np.searchsorted(self.boundaries, s, side="right") - 1
+        idx = np.clip(idx, 0 if lo is None else lo, len(self.segments) - 1 if hi is None else hi)
+        local = np.clip(s - self.boundaries[idx], 0.0, self.lengths[idx])
+        return idx, local
+
+    def geometry(self, s, lo=None, hi=None):
+        """Pose ``y(s)`` and its path derivatives ``y_s``, ``y_ss`` at path lengths ``s``.
+
+        Returns three arrays of shape ``s.shape + (3,)``: ``[x, y, psi]`` (m, rad),
+        ``[t_x, t_y, psi_s]`` (1, rad/m) and ``[kappa n_x, kappa n_y, psi_ss]`` (1/m, rad/m^2).
+        """
+        s = np.asarray(s, dtype=float)
+        shape = s.shape
+        idx, local = self.locate(s.ravel(), lo if lo is None else np.ravel(lo),
+                                 hi if hi is None else np.ravel(hi))
+        n = idx.size
+        pos, tan, curv = np.zeros((n, 2)), np.zeros((n, 2)), np.zeros((n, 2))
+        for k, seg in enumerate(self.segments):
+            mask = idx == k
+            if not np.any(mask):
+                continue
+            sl = local[mask]
+            pos[mask] = seg.position(sl)
+            tan[mask] = seg.tangent(sl)
+            curv[mask] = seg.curvature(sl)[:, None] * seg.normal(sl)
+        psi, psi_s, psi_ss = self.orientation.evaluate(idx, local / self.lengths[idx],
+                                                       self.lengths[idx])
+        pose = np.column_stack((pos, psi)).reshape(shape + (3,))
+        d1 = np.column_stack((tan, psi_s)).reshape(shape + (3,))
+        d2 = np.column_stack((curv, psi_ss)).reshape(shape + (3,))
+        return pose, d1, d2
+
+    def pose(self, s):
+        """Pose ``[x, y, psi]`` at path lengths ``s`` (m, rad)."""
+        return self.geometry(s)[0]
+
+    # --------------------------------------------------------------------------- timing
+    def schedule(self, law: TimeLaw) -> Schedule:
+        """The law run rest to rest over each section between stops."""
+        if not isinstance(law, TimeLaw):
+            raise TypeError(f"law: expected a TimeLaw (trapezoidal(...), smooth(...)), got "
+                            f"{type(law).__name__}")
+        offsets = [self.boundaries[lo] for lo, _ in self._sections]
+        profiles = [law.profile(self.boundaries[hi + 1] - self.boundaries[lo])
+                    for lo, hi in self._sections]
+        return Schedule(profiles, offsets)
+
+    def duration(self, law: TimeLaw) -> float:
+        """Motion time along the whole path with ``law`` (s)."""
+        return self.schedule(law).duration
+
+    def sample(self, law: TimeLaw, period: float = DEFAULT_PERIOD) -> Reference:
+        """The reference ``y_d(t)``, ``y_d'(t)``, ``y_d''(t)`` at ``t_k = k * period``.
+
+        Samples ``k = 0 .. K`` with ``K = ceil(T / period)``, ``T`` the motion time, so the last
+        sample is at rest at the end of the path. Derivatives are exact (module notes).
+        """
+        period = sch.number(period, "period", positive=True, error=PathConfigError)
+        sched = self.schedule(law)
+        count = max(int(math.ceil(sched.duration / period - 1e-9)), 1)
+        t = np.arange(count + 1) * period
+        s, sd, sdd, _ = sched.evaluate(t)
+        s[-1], sd[-1], sdd[-1] = self.length, 0.0, 0.0
+        sec = sched.section(t)
+        sec[-1] = len(self._sections) - 1
+        lo = np.array([a for a, _ in self._sections])[sec]
+        hi = np.array([b for _, b in self._sections])[sec]
+        pose, d1, d2 = self.geometry(s, lo, hi)
+        velocity = d1 * sd[:, None]
+        acceleration = d1 * sdd[:, None] + d2 * (sd**2)[:, None]
+        return Reference(t=t, pose=pose, velocity=velocity, acceleration=acceleration, s=s,
+                         s_dot=sd, s_ddot=sdd, period=period, path=self, law=law)
+
+    # ------------------------------------------------------------------------ construction
+    @classmethod
+    def stadium(cls, half_length: float = 0.1, radius: float = 0.08, center=(0.0, 0.0),
+                psi=0.0) -> "Path":
+        """The closed "stadium" path of DESIGN.md section 5, travelled counter-clockwise.
+
+        Two straight sides of length ``2 half_length`` at ``y = c_y -+ radius`` joined by half
+        circles of ``radius`` about ``c -+ [half_length, 0]``. It starts (and ends) in the middle of
+        the bottom side, ``c + [0, -radius]``, heading in +x. Length ``4 h + 2 pi r``.
+        Five segments: half of the bottom side, right half circle, top side, left half circle,
+        other half of the bottom side.
+        """
+        h = sch.number(half_length, "half_length", positive=True, error=PathConfigError)
+        r = sch.number(radius, "radius", positive=True, error=PathConfigError)
+        cx, cy = sch.vector(center, "center", 2, error=PathConfigError)
+        half = math.pi
+        segments = [
+            Line((cx, cy - r), (cx + h, cy - r)),
+            Arc((cx + h, cy), r, -0.5 * half, half),
+            Line((cx + h, cy + r), (cx - h, cy + r)),
+            Arc((cx - h, cy), r, 0.5 * half, half),
+            Line((cx - h, cy - r), (cx, cy - r)),
+        ]
+        return cls(segments, psi=psi)
+
+    def to_dict(self) -> dict:
+        """The scenario-file form of the ``[path]`` table."""
+        d = {"segments": [seg.to_dict() for seg in self.segments],
+             "psi": self.orientation.to_dict()}
+        if self.stops:
+            d["stops"] = list(self.stops)
+        return d
+
+    def __len__(self) -> int:
+        return len(self.segments)
+
+    def __repr__(self) -> str:
+        return (f"Path({len(self.segments)} segments, length={self.length:.6g} m, "
+                f"stops={list(self.stops)}, psi={self.orientation!r})")
+
+
+def default_reference(period: float = DEFAULT_PERIOD) -> Reference:
+    """The default reference of DESIGN.md section 5.
+
+    ``Path.stadium()`` (centred on the home pose, psi = 0) with ``trapezoidal(0.5 m/s, 5 m/s^2)``
+    sampled every ``period`` (default 1 ms).
+    """
+    return Path.stadium().sample(trapezoidal(DEFAULT_V_MAX, DEFAULT_A_MAX), period)

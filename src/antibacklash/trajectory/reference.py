@@ -1,0 +1,233 @@
+"""The sampled reference trajectory ``y_d(t)``, ``y_d'(t)``, ``y_d''(t)`` the controllers track.
+
+Time is the first axis of every array; ``pose = [x, y, psi]`` (m, m, rad), ``velocity`` (m/s,
+rad/s), ``acceleration`` (m/s^2, rad/s^2), the path length ``s`` (m) and its derivatives. Samples
+are at a constant ``period`` (s).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field, replace
+from pathlib import Path as FilePath
+
+import numpy as np
+
+from .. import _schema as sch
+from ..errors import PathConfigError, UnreachablePoseError
+
+__all__ = ["Reference", "CSV_COLUMNS", "transmission_table"]
+
+CSV_COLUMNS = (
+    ("t", "s"), ("s", "m"), ("s_dot", "m/s"), ("s_ddot", "m/s^2"),
+    ("x", "m"), ("y", "m"), ("psi", "rad"),
+    ("x_dot", "m/s"), ("y_dot", "m/s"), ("psi_dot", "rad/s"),
+    ("x_ddot", "m/s^2"), ("y_ddot", "m/s^2"), ("psi_ddot", "rad/s^2"),
+)
+"""Columns of :meth:`Reference.to_csv`: (name, unit); the header reads ``name [unit]``."""
+
+_ARRAYS = ("t", "pose", "velocity", "acceleration", "s", "s_dot", "s_ddot")
+
+
+def transmission_table(robot, pose):
+    """Reach and transmission of every leg at many poses, without a Python loop over poses.
+
+    For leg ``i`` with ``d = E + R(psi) p_i - A_i`` and ``D = |d|`` the elbow angle ``gamma``
+    satisfies ``cos gamma = (l1^2 + l2^2 - D^2) / (2 l1 l2)``; the leg reaches its anchor iff
+    ``|cos gamma| <= 1`` and its transmission is ``|sin(theta - phi)| = sin gamma``.
+
+    Parameters
+    ----------
+    robot : Robot
+        Needs the arrays ``base`` (n, 2), ``anchor`` (n, 2), ``l1``, ``l2`` (n,).
+    pose : (N, 3) array_like
+
+    Returns
+    -------
+    reachable : (N, n) bool
+    transmission : (N, n) float, 0 where a leg does not reach.
+    """
+    pose = np.atleast_2d(np.asarray(pose, dtype=float))
+    c, s = np.cos(pose[:, 2])[:, None], np.sin(pose[:, 2])[:, None]
+    ax, ay = robot.anchor[:, 0][None], robot.anchor[:, 1][None]
+    dx = pose[:, :1] + c * ax - s * ay - robot.base[:, 0][None]
+    dy = pose[:, 1:2] + s * ax + c * ay - robot.base[:, 1][None]
+    l1, l2 = robot.l1[None], robot.l2[None]
+    cos_g = (l1**2 + l2**2 - (dx**2 + dy**2)) / (2.0 * l1 * l2)
+    reachable = np.abs(cos_g) <= 1.0
+    trans = np.sqrt(np.clip(1.0 - cos_g**2, 0.0, None))
+    return reachable, np.where(reachable, trans, 0.0)
+
+
+@dataclass(frozen=True, eq=False)
+class Reference:
+    """A sampled reference: ``N`` samples at a constant period.
+
+    Attributes
+    ----------
+    t : (N,) ndarray
+        Sample times ``t_k = t_0 + k * period`` (s).
+    pose : (N, 3) ndarray
+        ``y_d = [x, y, psi]`` (m, m, rad).
+    velocity : (N, 3) ndarray
+        ``y_d' = y_s s'`` (m/s, m/s, rad/s).
+    acceleration : (N, 3) ndarray
+        ``y_d'' = y_s s'' + y_ss s'^2`` (m/s^2, m/s^2, rad/s^2).
+    s, s_dot, s_ddot : (N,) ndarray
+        Path length (m), path speed (m/s), tangential acceleration (m/s^2).
+    period : float
+        Sampling period (s).
+    path : Path or None
+        The path sampled (None for a reference read from a file).
+    law : TimeLaw or None
+        The time law used.
+
+    Slicing (``ref[:n]``, ``ref[a:b]``) returns a Reference of those samples; :meth:`head` keeps
+    the first seconds.
+    """
+
+    t: np.ndarray
+    pose: np.ndarray
+    velocity: np.ndarray
+    acceleration: np.ndarray
+    s: np.ndarray
+    s_dot: np.ndarray
+    s_ddot: np.ndarray
+    period: float
+    path: object = field(default=None, repr=False)
+    law: object = field(default=None, repr=False)
+
+    def __post_init__(self):
+        n = len(self.t)
+        for name in _ARRAYS:
+            a = np.asarray(getattr(self, name), dtype=float)
+            want = (n, 3) if name in ("pose", "velocity", "acceleration") else (n,)
+            if a.shape != want:
+                raise ValueError(f"Reference.{name}: expected shape {want}, got {a.shape}")
+            object.__setattr__(self, name, a)
+        object.__setattr__(self, "period", float(self.period))
+
+    # --------------------------------------------------------------------------- access
+    def __len__(self) -> int:
+        return len(self.t)
+
+    def __getitem__(self, index) -> "Reference":
+        if not isinstance(index, slice):
+            raise TypeError("a Reference is sliced with ref[a:b] (use ref.pose[k] etc. for one "
+                            "sample)")
+        step = 1 if index.step is None else index.step
+        if step <= 0:
+            raise ValueError("Reference slices need a positive step")
+        arrays = {name: getattr(self, name)[index] for name in _ARRAYS}
+        return replace(self, **arrays, period=self.period * step)
+
+    def head(self, duration: float) -> "Reference":
+        """The samples with ``t - t_0 <= duration`` (s)."""
+        duration = sch.number(duration, "duration", nonnegative=True, error=PathConfigError)
+        if len(self) == 0:
+            return self
+        count = int(math.floor(duration / self.period + 1e-9)) + 1
+        return self[:count]
+
+    @property
+    def duration(self) -> float:
+        """Time spanned by the samples, ``t[-1] - t[0]`` (s)."""
+        return float(self.t[-1] - self.t[0]) if len(self) else 0.0
+
+    @property
+    def speed(self) -> np.ndarray:
+        """Speed of the point E, ``|[x', y']|`` (m/s); equals ``|s'|``."""
+        return np.hypot(self.velocity[:, 0], self.velocity[:, 1])
+
+    def __repr__(self) -> str:
+        return (f"Reference({len(self)} samples, period={self.period:g} s, "
+                f"duration={self.duration:.6g} s)")
+
+    # ------------------------------------------------------------------------ workspace
+    def check_reachable(self, robot, margin: float = 0.05) -> np.ndarray:
+        """Check that the robot reaches every sample with transmission >= ``margin``.
+
+        The transmission of leg ``i`` is ``|sin(theta_i - phi_i)|`` (0 at a leg singularity,
+        where links 1 and 2 are aligned); see :func:`transmission_table`. All samples are checked
+        at once.
+
+        Parameters
+        ----------
+        robot : Robot
+        margin : float, default 0.05
+            Smallest admissible transmission, ``0 <= margin < 1``.
+
+        Returns
+        -------
+        (N, n) ndarray
+            Transmission of every leg at every sample.
+
+        Raises
+        ------
+        UnreachablePoseError
+            At the first failing sample, naming its time, pose and leg.
+        """
+        margin = sch.number(margin, "margin", nonnegative=True, error=PathConfigError)
+        if margin >= 1.0:
+            raise PathConfigError("margin", "a transmission margin 0 <= margin < 1", margin)
+        if all(hasattr(robot, a) for a in ("base", "anchor", "l1", "l2")):
+            reachable, trans = transmission_table(robot, self.pose)
+        else:  # any object with the per-pose Robot interface
+            reachable, trans = self._transmission_loop(robot)
+        bad = ~reachable | (trans < margin)
+        rows = np.flatnonzero(bad.any(axis=1))
+        if rows.size == 0:
+            return trans
+        k = int(rows[0])
+        pose, time = self.pose[k], float(self.t[k])
+        if not reachable[k].all():
+            try:
+                robot.inverse_kinematics(pose)
+            except UnreachablePoseError as exc:
+                raise UnreachablePoseError(pose, exc.leg, exc.reason, time=time) from None
+            leg = int(np.flatnonzero(~reachable[k])[0])
+            raise UnreachablePoseError(pose, leg, "the leg cannot span the distance to its anchor",
+                                       time=time)
+        leg = int(np.argmin(trans[k]))
+        raise UnreachablePoseError(
+            pose, leg, f"transmission |sin(theta - phi)| = {trans[k, leg]:.3g} is below the margin "
+            f"{margin:g} (close to a leg singularity)", time=time)
+
+    def _transmission_loop(self, robot):
+        n = robot.n
+        reachable = np.ones((len(self), n), dtype=bool)
+        trans = np.zeros((len(self), n))
+        for k, pose in enumerate(self.pose):
+            try:
+                trans[k] = robot.transmission(pose)
+            except UnreachablePoseError as exc:
+                reachable[k, exc.leg if exc.leg is not None else 0] = False
+        return reachable, trans
+
+    # ----------------------------------------------------------------------------- files
+    def table(self) -> np.ndarray:
+        """The samples as an ``(N, 13)`` array in the order of :data:`CSV_COLUMNS`."""
+        return np.column_stack((self.t, self.s, self.s_dot, self.s_ddot, self.pose,
+                                self.velocity, self.acceleration))
+
+    def to_csv(self, file) -> FilePath:
+        """Write the samples as CSV with a header row ``name [unit]`` (:data:`CSV_COLUMNS`)."""
+        file = FilePath(file)
+        header = ",".join(f"{name} [{unit}]" for name, unit in CSV_COLUMNS)
+        np.savetxt(file, self.table(), delimiter=",", header=header, comments="", fmt="%.12g")
+        return file
+
+    @classmethod
+    def from_csv(cls, file) -> "Reference":
+        """Read a file written by :meth:`to_csv` (``path`` and ``law`` are None)."""
+        file = FilePath(file)
+        with file.open() as fh:
+            header = fh.readline().strip()
+        want = ",".join(f"{name} [{unit}]" for name, unit in CSV_COLUMNS)
+        if header != want:
+            raise PathConfigError("<header>", want, header, source=str(file))
+        data = np.loadtxt(file, delimiter=",", skiprows=1, ndmin=2)
+        t = data[:, 0]
+        period = float(np.median(np.diff(t))) if len(t) > 1 else 0.0
+        return cls(t=t, s=data[:, 1], s_dot=data[:, 2], s_ddot=data[:, 3], pose=data[:, 4:7],
+                   velocity=data[:, 7:10], acceleration=data[:, 10:13], period=period)

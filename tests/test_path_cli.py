@@ -1,0 +1,113 @@
+"""``antibacklash path``: the Fig. 3 figure and the CSV, and one-line errors with exit code 2."""
+
+import subprocess
+import sys
+from pathlib import Path as FilePath
+
+import numpy as np
+import pytest
+
+from antibacklash.cli import main
+from antibacklash.robot import Robot
+from antibacklash.trajectory import Reference, default_reference, plot_reference
+
+EXAMPLE = FilePath(__file__).resolve().parents[1] / "examples" / "path.toml"
+PNG = b"\x89PNG\r\n\x1a\n"
+
+SEGMENTS = """
+[[path.segments]]
+type = "line"
+start = [-0.1, -0.08]
+end = [0.1, -0.08]
+[[path.segments]]
+type = "arc"
+center = [0.1, 0.0]
+radius = {radius}
+start_angle_deg = -90
+sweep_deg = 180
+"""
+
+
+def one_line_error(capsys):
+    err = capsys.readouterr().err
+    lines = err.strip().splitlines()
+    assert len(lines) == 1, err
+    assert "Traceback" not in err
+    return lines[0]
+
+
+def test_default_path_writes_figure_and_csv(tmp_path, capsys):
+    out = tmp_path / "out"
+    assert main(["path", "--out", str(out)]) == 0
+    assert "wrote" in capsys.readouterr().out
+    assert (out / "fig3_trajectory.png").read_bytes()[:8] == PNG
+    csv = out / "reference.csv"
+    header = csv.read_text().splitlines()[0].split(",")
+    assert header[:4] == ["t [s]", "s [m]", "s_dot [m/s]", "s_ddot [m/s^2]"]
+    assert all("[" in h and h.endswith("]") for h in header)
+    ref = Reference.from_csv(csv)
+    expect = default_reference()
+    assert len(ref) == len(expect)
+    np.testing.assert_allclose(ref.pose, expect.pose, atol=1e-12)
+
+
+def test_example_scenario_and_robot_file(tmp_path, capsys):
+    robot = tmp_path / "robot.toml"
+    Robot.default().to_toml(robot)
+    assert main(["path", str(EXAMPLE), "--robot", str(robot), "--out", str(tmp_path)]) == 0
+    assert "stops [3, 4]" in capsys.readouterr().out
+    assert (tmp_path / "fig3_trajectory.png").read_bytes()[:8] == PNG
+
+
+def test_bad_scenario_is_one_line_exit_2(tmp_path, capsys):
+    scn = tmp_path / "scn.toml"
+    scn.write_text(SEGMENTS.format(radius=-1))
+    assert main(["path", str(scn), "--out", str(tmp_path / "o")]) == 2
+    line = one_line_error(capsys)
+    assert "scn.toml" in line and "path.segments[1].radius: expected a number > 0, got -1" in line
+    assert not (tmp_path / "o").exists()
+
+
+def test_unreachable_path_is_one_line_exit_2(tmp_path, capsys):
+    scn = tmp_path / "far.toml"
+    scn.write_text('[path]\ntype = "stadium"\ncenter = [0.45, 0.0]\n')
+    assert main(["path", str(scn), "--out", str(tmp_path / "o")]) == 2
+    line = one_line_error(capsys)
+    assert "unreachable" in line and "leg" in line and "t = " in line
+    assert not (tmp_path / "o").exists()
+
+
+@pytest.mark.parametrize("text, needle", [
+    ("[path\n", "not valid TOML"),
+    ('[law]\ntype = "smooth"\nv_max = 0.5\na_max = 5.0\n', "law.j_max: missing key"),
+    ("period = 0\n", "period: expected a number > 0"),
+])
+def test_other_bad_scenarios(tmp_path, capsys, text, needle):
+    scn = tmp_path / "s.toml"
+    scn.write_text(text)
+    assert main(["path", str(scn), "--out", str(tmp_path)]) == 2
+    assert needle in one_line_error(capsys)
+
+
+def test_missing_scenario_file(tmp_path, capsys):
+    assert main(["path", str(tmp_path / "nope.toml")]) == 2
+    assert "nope.toml: no such file" in one_line_error(capsys)
+
+
+def test_unreachable_path_from_a_subprocess_has_no_traceback(tmp_path):
+    scn = tmp_path / "far.toml"
+    scn.write_text('[path]\ntype = "stadium"\ncenter = [0.45, 0.0]\n')
+    proc = subprocess.run([sys.executable, "-m", "antibacklash.cli", "path", str(scn), "--out",
+                           str(tmp_path / "o")], capture_output=True, text=True)
+    assert proc.returncode == 2
+    assert len(proc.stderr.strip().splitlines()) == 1 and "Traceback" not in proc.stderr
+
+
+def test_figure_is_labelled(robot):
+    fig = plot_reference(default_reference(), robot)
+    axes = fig.get_axes()
+    assert len(axes) == 10  # the plane and 3 x 3 time plots
+    for ax in axes:
+        assert "[" in ax.get_ylabel() and ax.get_legend() is not None
+    assert axes[0].get_xlabel() == "x [m]"
+    assert sum("time t [s]" == ax.get_xlabel() for ax in axes) == 3
