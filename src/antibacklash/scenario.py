@@ -165,7 +165,7 @@ def _build(d, source, base_dir: Path, robot_file) -> Scenario:
     from .trajectory.config import reference_from_scenario
 
     sch.check_keys(d, (), TOP_KEYS, error=_E)
-    robot = _robot(d, base_dir, robot_file)
+    robot = robot_from_scenario(d, base_dir, robot_file)
     reference = reference_from_scenario(d)
     if "duration" in d:
         reference = reference.head(sch.number(d["duration"], "duration", positive=True, error=_E))
@@ -214,7 +214,8 @@ def _build(d, source, base_dir: Path, robot_file) -> Scenario:
     return scen
 
 
-def _robot(d, base_dir: Path, robot_file) -> Robot:
+def robot_from_scenario(d, base_dir: Path, robot_file=None) -> Robot:
+    """The scenario's robot: ``robot_file`` if given, else its ``robot`` key, else the default."""
     if robot_file is not None:
         return Robot.from_toml(robot_file)
     value = d.get("robot")

@@ -84,12 +84,14 @@ class Controller(ABC):
         """Bind to a reference (arrays ``pose``, ``velocity``, ``acceleration``, ``period``)."""
         self.reference = reference
         self.period = float(reference.period)
+        self._ref = (reference.pose, reference.velocity, reference.acceleration, len(reference.t) - 1)
 
     def desired(self, k: int):
         """(y_d, y_d', y_d'') at sample k, held at the last sample beyond the end."""
-        ref = self.reference
-        k = min(k, len(ref.t) - 1)
-        return ref.pose[k], ref.velocity[k], ref.acceleration[k]
+        pose, vel, acc, last = self._ref
+        if k > last:
+            k = last
+        return pose[k], vel[k], acc[k]
 
     @abstractmethod
     def step(self, k: int, pose, velocity) -> Allocation:

@@ -55,29 +55,37 @@ class SMC(Controller):
 
     def reset(self, reference) -> None:
         super().reset(reference)
-        self._prev = None  # (A(k-1), B_X(k-1) u(k-1)) for the perturbation estimate
+        d = self.period
+        self._decay = np.exp(-self.p * d)                  # exp(-P delta)
+        self._cbx = 0.5 * d * d * self.lam + d               # C B_X = diag(cbx) B
+        self._prev = None  # (A(k-1), B_X(k-1) u(k-1)) as (pose part, velocity part) pairs
 
     def _switch(self, s):
         if self.phi > 0:
-            return np.clip(s / self.phi, -1.0, 1.0)
+            return np.maximum(-1.0, np.minimum(1.0, s / self.phi))  # sat(s / phi)
         return np.sign(s)
 
     def step(self, k, pose, velocity) -> Allocation:
         d = self.period
         f, b = self.model.dynamics(pose, velocity)
-        x = np.concatenate((pose, velocity))
-        a_x = np.concatenate((pose + d * velocity - 0.5 * d * d * f, velocity - d * f))
-        psi = np.zeros(6) if self._prev is None else x - self._prev[0] - self._prev[1]
+        # A(X(k)) in its pose and velocity halves
+        a_y = pose + d * velocity - 0.5 * d * d * f
+        a_v = velocity - d * f
         y_d, v_d, _ = self.desired(k)
         y_d1, v_d1, _ = self.desired(k + 1)
         s = self.lam * (pose - y_d) + (velocity - v_d)
-        s_next = np.exp(-self.p * d) * s - self.k * self._switch(s)
-        target = a_x + psi - np.concatenate((y_d1, v_d1))
-        c_target = self.lam * target[:3] + target[3:]
-        c_bx = (0.5 * d * d * self.lam + d)[:, None] * b
-        alloc = distribute(c_bx, s_next - c_target, self.rl, self._method, self.lb, self.ub)
+        s_next = self._decay * s - self.k * self._switch(s)
+        # C [A(k) + Psi(k) - X_d(k+1)], Psi(k) = Psi(k-1) = X(k) - A(k-1) - B_X(k-1) u(k-1)
+        t_y = a_y - y_d1
+        t_v = a_v - v_d1
+        if self._prev is not None:
+            p_ay, p_av, p_by, p_bv = self._prev
+            t_y = t_y + (pose - p_ay - p_by)
+            t_v = t_v + (velocity - p_av - p_bv)
+        alloc = distribute(self._cbx[:, None] * b, s_next - (self.lam * t_y + t_v), self.rl,
+                           self._method, self.lb, self.ub)
         bu = b @ alloc.u
-        self._prev = (a_x, np.concatenate((0.5 * d * d * bu, d * bu)))
+        self._prev = (a_y, a_v, 0.5 * d * d * bu, d * bu)
         return alloc
 
     def describe(self) -> dict:

@@ -40,15 +40,18 @@ def run_path_command(args) -> int:
         subclasses (bad file: ``PathConfigError``/``ScenarioError``; unreachable sample:
         ``UnreachablePoseError``), which the command line prints as one line (exit code 2).
     """
-    from ..robot import Robot
+    from ..errors import ConfigError
+    from ..scenario import robot_from_scenario
 
     scenario = getattr(args, "scenario", None)
     robot_file = getattr(args, "robot", None)
-    if scenario is None:
-        reference = reference_from_scenario({})
-    else:
-        reference = reference_from_scenario(read_toml(scenario), source=str(scenario))
-    robot = Robot.default() if robot_file is None else Robot.from_toml(robot_file)
+    d = {} if scenario is None else read_toml(scenario)
+    reference = reference_from_scenario(d, source=None if scenario is None else str(scenario))
+    base = FilePath.cwd() if scenario is None else FilePath(scenario).parent
+    try:
+        robot = robot_from_scenario(d, base, robot_file)
+    except ConfigError as exc:
+        raise (exc.with_source(str(scenario)) if scenario and exc.source is None else exc) from None
     trans = reference.check_reachable(robot, margin=TRANSMISSION_MARGIN)
 
     out = FilePath(getattr(args, "out", None) or "out/path")
