@@ -149,8 +149,9 @@ class GPC(Controller):
         x = np.asarray(x)
         # Warm start of the next step: the active bounds, shifted by one horizon step.
         n = self.model.n
-        active = ((np.abs(x - lo) < 1e-9) | (np.abs(x - hi) < 1e-9)).astype(np.int32)
-        self._sense = np.concatenate((active[n:], active[-n:]))
+        # DAQP's sense flags: 1 = active, + 2 = at the lower bound.
+        active = np.where(np.abs(x - lo) < 1e-9, 3, np.where(np.abs(x - hi) < 1e-9, 1, 0))
+        self._sense = np.concatenate((active[n:], active[-n:])).astype(np.int32)
         return x
 
     def describe(self) -> dict:
