@@ -1,0 +1,140 @@
+"""Per-call cost of the torque distribution, against general QP solvers on the same problems.
+
+The problems are the feed-forward distributions of the default robot along the default path:
+``B u = b`` with ``(f, B) = robot.dynamics(pose, velocity)``, ``b = acceleration + f`` and the
+paper's ``rl = [-1, 1, -1, 1]`` N m (3 x 4, one redundant drive). Without the robot or the
+trajectory module, well-conditioned random 3 x 4 problems are used instead (a note says so).
+
+For each problem the cost of one call is the best of a few repeats of a short loop (robust to a
+busy machine); the table shows the median over the problems, in microseconds, and its ratio to
+``distribute(method="optimal")``. The solvers through qpsolvers get the same quadratic program:
+``min ||u||^2`` s.t. ``B u = b`` and ``s_i u_i >= r_i``.
+
+Run: ``python benchmarks/bench_allocation.py [--samples 200] [--number 20] [--repeat 5]``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import platform
+import statistics
+import sys
+import timeit
+
+import numpy as np
+
+from antibacklash.allocation import distribute
+
+RL = np.array([-1.0, 1.0, -1.0, 1.0])
+
+
+def default_problems(samples: int):
+    """``(B, b)`` pairs along the default path, evenly spaced; and a description."""
+    try:
+        from antibacklash.robot import Robot
+        try:
+            from antibacklash.trajectory import default_reference
+        except ImportError:
+            from antibacklash.trajectory.path import default_reference
+    except ImportError as exc:
+        return None, f"robot/trajectory not importable ({exc})"
+    robot = Robot.default()
+    ref = default_reference()
+    idx = np.unique(np.linspace(0, len(ref.pose) - 1, min(samples, len(ref.pose))).astype(int))
+    problems = []
+    for k in idx:
+        f, B = robot.dynamics(ref.pose[k], ref.velocity[k])
+        problems.append((np.asarray(B, dtype=float), np.asarray(ref.acceleration[k] + f, float)))
+    return problems, f"default robot along the default path, {len(problems)} of {len(ref.pose)} samples"
+
+
+def random_problems(samples: int, seed: int = 0):
+    """Well-conditioned random 3 x 4 problems (a stand-in for the robot's)."""
+    rng = np.random.default_rng(seed)
+    problems = []
+    while len(problems) < samples:
+        B = rng.normal(size=(3, 4))
+        if np.linalg.cond(B) < 10.0:
+            problems.append((B, rng.normal(scale=5.0, size=3)))
+    return problems
+
+
+def qp_data(B, b, rl=RL):
+    """The quadratic program of ``"optimal"`` over u, in qpsolvers' form."""
+    n = B.shape[1]
+    s = np.sign(rl)
+    rows = np.flatnonzero(s)
+    G = -np.diag(s)[rows]
+    h = -np.abs(rl)[rows]
+    return np.eye(n), np.zeros(n), G, h, B, b
+
+
+def per_call_us(fn, number: int, repeat: int) -> float:
+    return min(timeit.repeat(fn, number=number, repeat=repeat)) / number * 1e6
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--samples", type=int, default=200, help="problems along the path")
+    ap.add_argument("--number", type=int, default=20, help="calls per timed loop")
+    ap.add_argument("--repeat", type=int, default=5, help="timed loops per problem (best kept)")
+    args = ap.parse_args(argv)
+
+    problems, what = default_problems(args.samples)
+    if problems is None:
+        print(f"note: {what}; using random well-conditioned 3 x 4 problems instead")
+        problems = random_problems(args.samples)
+        what = f"{len(problems)} random well-conditioned 3 x 4 problems"
+
+    import qpsolvers
+
+    cases = {}
+    for method in ("min-norm", "paper", "optimal", "qp"):
+        cases[f"distribute {method}"] = (
+            lambda B, b, method=method: (lambda: distribute(B, b, RL, method=method)))
+    solver_kw = {"daqp": {}, "quadprog": {}, "osqp": {"eps_abs": 1e-9, "eps_rel": 1e-9,
+                                                        "polishing": True}}
+    for solver in ("daqp", "quadprog", "osqp"):
+        if solver not in qpsolvers.available_solvers:
+            print(f"note: qpsolvers back end {solver!r} not installed, skipped")
+            continue
+        kw = solver_kw[solver]
+        cases[f"qpsolvers {solver}"] = (
+            lambda B, b, solver=solver, kw=kw: (
+                lambda P=qp_data(B, b): qpsolvers.solve_qp(*P, solver=solver, **kw)))
+
+    # Agreement with "optimal" (max |u - u_optimal| over the problems, N m).
+    reference = [distribute(B, b, RL).u for B, b in problems]
+    feasible = {m: sum(distribute(B, b, RL, method=m).feasible for B, b in problems)
+                for m in ("min-norm", "paper", "optimal", "qp")}
+    deviation = {}
+    for name, make in cases.items():
+        worst = 0.0
+        for (B, b), u_ref in zip(problems, reference):
+            out = make(B, b)()
+            u = out.u if hasattr(out, "u") else out
+            worst = max(worst, float(np.max(np.abs(u - u_ref))) if u is not None else np.inf)
+        deviation[name] = worst
+
+    medians = {}
+    for name, make in cases.items():
+        times = [per_call_us(make(B, b), args.number, args.repeat) for B, b in problems]
+        medians[name] = statistics.median(times)
+
+    base = medians["distribute optimal"]
+    print(f"torque distribution, {what}; rl = {RL.tolist()} N m")
+    print(f"python {platform.python_version()}, numpy {np.__version__}, "
+          f"{platform.machine()} {platform.processor() or ''}".rstrip())
+    print(f"{'case':<22} {'median us':>10} {'x optimal':>10} {'max|du| N m':>12}")
+    for name in cases:
+        print(f"{name:<22} {medians[name]:>10.2f} {medians[name] / base:>10.2f} "
+              f"{deviation[name]:>12.2e}")
+    print("feasible (rl met) samples: "
+          + ", ".join(f"{m} {k}/{len(problems)}" for m, k in feasible.items()))
+    if "qpsolvers daqp" in medians:
+        print(f"optimal is {medians['qpsolvers daqp'] / base:.1f}x faster than qpsolvers+daqp")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
