@@ -1,0 +1,128 @@
+"""Speed of the gear-backlash plant: cost of one 1 ms control period and the closed-loop real-time
+factor with IDC on the default path (DESIGN.md section 7, issue 6).
+
+Prints, for the default BacklashPlant (3 arcmin, 2e4 N m/rad, automatic step):
+
+* the median cost of one period with the gears preloaded (no contact changes);
+* in closed loop with IDC (``antibacklash="none"`` and ``"optimal"``): the median and mean cost of
+  the plant's period (contact changes included), the RK4 steps and contact changes per period,
+  and the real-time factor of the whole loop (simulated time / wall time, best of 3);
+* the same loop on the rigid plant, measured in the same run, as the baseline.
+
+Target: the backlash plant's period well under 200 us (aim < 100 us), loop >= 5x real time.
+Without ``antibacklash.control`` an inline PD + feed-forward controller stands in for IDC.
+"""
+
+from __future__ import annotations
+
+import statistics
+import time
+
+import numpy as np
+
+from antibacklash.backlash import BacklashPlant
+from antibacklash.plant import RigidPlant
+from antibacklash.robot import HOME, Robot
+from antibacklash.trajectory import default_reference
+
+PERIOD = 1e-3
+
+
+class TimedPlant:
+    """Wraps a plant and records the wall time of every step()."""
+
+    def __init__(self, plant):
+        self.plant = plant
+        self.times: list[float] = []
+
+    def __getattr__(self, name):
+        return getattr(self.plant, name)
+
+    def reset(self, *args, **kw):
+        self.plant.reset(*args, **kw)
+
+    def step(self, u, period):
+        t0 = time.perf_counter()
+        out = self.plant.step(u, period)
+        self.times.append(time.perf_counter() - t0)
+        return out
+
+
+def closed_loop(robot, ref, plant, antibacklash: str):
+    """One run of the default path; returns the wall time (s)."""
+    try:
+        from antibacklash.control import IDC
+        from antibacklash.simulation import simulate
+    except ImportError:  # before the controllers exist: PD + feed-forward, minimum norm
+        return _inline_loop(robot, ref, plant)
+    controller = IDC(robot, antibacklash=antibacklash)
+    t0 = time.perf_counter()
+    simulate(robot, ref, controller, plant=plant)
+    return time.perf_counter() - t0
+
+
+def _inline_loop(robot, ref, plant, kp=1.0e4, kd=200.0):
+    from antibacklash.allocation import distribute
+
+    t0 = time.perf_counter()
+    plant.reset(ref.pose[0], ref.velocity[0])
+    pose, vel = plant.pose.copy(), plant.velocity.copy()
+    for k in range(len(ref.t)):
+        f, b = robot.dynamics(pose, vel)
+        q = ref.acceleration[k] + kd * (ref.velocity[k] - vel) + kp * (ref.pose[k] - pose)
+        u = distribute(b, q + f, method="min-norm").u
+        pose, vel = plant.step(u, PERIOD)
+        plant.record()
+    return time.perf_counter() - t0
+
+
+def preloaded_period_us(robot, repeat: int = 20, number: int = 200) -> float:
+    plant = BacklashPlant(robot)
+    plant.reset(HOME)
+    u = 2.0 * robot.null_space(HOME)[:, 0]
+    for _ in range(300):  # take up the play, let the impacts die out
+        plant.step(u, PERIOD)
+    samples = []
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        for _ in range(number):
+            plant.step(u, PERIOD)
+        samples.append((time.perf_counter() - t0) / number * 1e6)
+    return statistics.median(samples)
+
+
+def main() -> None:
+    robot = Robot.default()
+    ref = default_reference(PERIOD)
+    sim_time = len(ref.t) * PERIOD
+    probe = BacklashPlant(robot)
+    print(f"{probe!r}")
+    print(f"contact rate Omega = {probe.contact_rate_home:.4g} rad/s, "
+          f"{probe.substeps(PERIOD)} RK4 sub-steps per {PERIOD * 1e3:g} ms period")
+    closed_loop(robot, ref, BacklashPlant(robot), "none")  # compile / warm up
+    t_pre = preloaded_period_us(robot)
+    print(f"backlash plant, one period, gears preloaded       median {t_pre:7.1f} us   "
+          f"(target well under 200 us, aim < 100 us)")
+    for ab in ("none", "optimal"):
+        for kind in ("rigid", "backlash"):
+            walls, costs, plant = [], [], None
+            for _ in range(3):
+                inner = RigidPlant(robot) if kind == "rigid" else BacklashPlant(robot)
+                plant = TimedPlant(inner)
+                walls.append(closed_loop(robot, ref, plant, ab))
+                costs.extend(plant.times)
+            cost = np.array(costs) * 1e6
+            rtf = sim_time / min(walls)
+            line = (f"IDC antibacklash={ab:8s} {kind:8s} plant period median "
+                    f"{np.median(cost):7.1f} us  mean {cost.mean():7.1f} us   "
+                    f"loop {rtf:5.1f}x real time")
+            if kind == "backlash":
+                periods = len(ref.t)
+                line += (f"   ({plant.plant.rk4_steps / periods:.1f} RK4 steps, "
+                         f"{plant.plant.events / periods:.2f} contact changes per period)")
+            print(line)
+    print("target: backlash plant loop >= 5x real time (the rigid loop is the same run's baseline)")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,593 @@
+r"""A plant with gear backlash in every drive (DESIGN.md section 7, issue 6).
+
+The paper removes backlash but never simulates it; this plant does. Each drive i is a motor inertia
+``J_m`` (reflected to the gear output) driven by the torque ``u_i``, coupled to link 1 of leg i
+through a gear with total play ``2 alpha`` (at the output), torsional contact stiffness ``k`` and
+damping ``c``; the motor may have viscous friction ``f_m``. With the motor angle ``theta_m``
+(reflected to the output) and the link angle ``phi`` the gear's total deflection is
+
+.. math:: \delta = \theta_m - \varphi ,
+
+and the transmitted torque ``tau`` acts on the motor as ``-tau`` and on link 1 as ``+tau``::
+
+    J_m theta_m'' = u - tau - f_m theta_m'
+    M_r(y) y''    = J_a(y)^T tau - h(y, y')        (link-side inertia only)
+
+The robot's ``rotor_inertia`` (the reflected motor inertia of the rigid model) moves to the motor
+side: the link side is the robot with ``J1 - rotor_inertia``, and ``J_m`` defaults to
+``rotor_inertia``, so for ``alpha -> 0`` and ``k -> infinity`` this plant tends to
+:class:`~antibacklash.plant.RigidPlant` of the same robot.
+
+Backlash laws (``model``)
+-------------------------
+``"physical"`` (default): the model of Nordin, Galic & Gutman, "New models for backlash and gear
+play", Int. J. Adaptive Control and Signal Processing 11 (1997) 49-63. A backlash state
+``b in [-alpha, alpha]`` (the position inside the play) splits the deflection into play and
+elastic twist, ``delta = b + (delta - b)``, and
+
+.. math::
+
+    \tau = k (\delta - b) + c (\delta' - b'),\qquad
+    b' = \begin{cases}
+        \max(0, w) & b = -\alpha \\ w & |b| < \alpha \\ \min(0, w) & b = \alpha
+    \end{cases},\qquad w = \delta' + \tfrac{k}{c}(\delta - b).
+
+While the teeth are apart ``tau = 0`` exactly (the twist relaxes, ``k s + c s' = 0`` with
+``s = delta - b``); on a flank ``tau = c w`` has the flank's sign, and the gear leaves the flank
+when the torque would change sign instead of pulling. For ``c -> 0`` it becomes the dead-zone
+model (and for ``c = 0`` or ``alpha = 0`` the plant uses the dead-zone law, which then coincides).
+
+``"deadzone"``: the classical dead-zone spring-damper,
+``tau = k dz(delta) + c delta'`` for ``|delta| > alpha``, else 0, with
+``dz(delta) = delta - alpha sign(delta)``. Its damping term gives a *wrong-signed* (pulling)
+torque while the gear separates (``delta' `` opposite to the flank): the flaw Nordin et al.
+point out; kept as an option for comparison.
+
+Contact state (``contact``, per drive): ``+1`` on the positive flank (``b = alpha``, or
+``delta > alpha`` for the dead zone), ``-1`` on the negative flank, ``0`` teeth apart. A *gap
+crossing* is a move from one flank to the other (``+1 -> -1`` or ``-1 -> +1``, through any time
+apart); touching and leaving the same flank is not a crossing.
+
+Integration and the step rule
+-----------------------------
+Classical RK4 over the state ``[y, y', theta_m, theta_m']`` with the contact modes held during a
+step; every change of contact inside a step is located (interpolated switching function refined by
+regula falsi) and the step split there, so impacts and separations are resolved far below the step
+size and crossings that begin and end inside one control period are counted. The free relaxation
+of the twist ``s`` is integrated exactly (``s(t) = s_0 exp(-k t / c)``), so the stiff rate ``k/c``
+of the physical law puts no limit on the step. The step is limited by the contact modes: with the
+inverse inertia matrix seen by the gears, ``W = diag(1 / J_m) + J_a M_r^{-1} J_a^T`` (link-side
+``M_r``), the fastest contact eigenvalue is bounded by
+
+.. math:: \Omega = \tfrac{\gamma}{2} + \sqrt{\gamma^2 / 4 + \omega^2},\qquad
+    \omega^2 = \lambda_{max}(K^{1/2} W K^{1/2}),\quad \gamma = \lambda_{max}(C^{1/2} W C^{1/2})
+
+(``K``, ``C`` the diagonal stiffness and damping; ``Omega = omega`` without damping), evaluated at
+the home pose and at each reset pose (motor friction adds ``f_m / J_m`` to ``gamma``).
+The rule: ``max_step <= 2 pi / (N Omega)``. Automatic (``max_step=None``):
+``N = STEPS_PER_CONTACT_PERIOD = 20`` (``Omega dt = 0.31``: RK4 loses about 1.3e-5 of an undamped
+contact oscillation's energy per step, 3e-4 per oscillation, against 0.7 per oscillation of
+physical damping at 0.1 of critical), and never above the rigid plant's 0.5 ms. A given
+``max_step`` must satisfy ``N >= MIN_STEPS_PER_CONTACT_PERIOD = 10`` (``Omega dt <= 0.63``; RK4
+is stable to 2.8 but loses about 1 % of the oscillation's energy per period there), else
+:class:`~antibacklash.errors.ConfigError` (a ``ValueError``). The control period is unchanged:
+:meth:`BacklashPlant.step` sub-steps inside it.
+
+Default parameters (a precision planetary gear)
+-----------------------------------------------
+The defaults describe the class of single-stage precision (servo) planetary gearboxes with a
+frame of about 70-90 mm and a rated output torque of about 40-80 N m (the default path needs up
+to about 14 N m per drive without and 30 N m with antibacklash preload). Catalogues of this class
+list a torsional backlash of at most 3 arcmin for the standard grade (1 arcmin for reduced
+backlash) and a torsional rigidity of roughly 5-10 N m/arcmin. Order-of-magnitude class values,
+not a specific product:
+
+* ``play = 3`` arcmin total (``2 alpha``; ``alpha = 4.36e-4`` rad), the standard grade;
+* ``stiffness = 2.0e4`` N m/rad (5.8 N m/arcmin), the lower half of the class (a softer gear
+  makes the play's effect more visible, not less);
+* ``damping``: 0.1 of critical for the motor oscillating against a locked link,
+  ``c = 2 * 0.1 * sqrt(k J_m) = 2.83`` N m s/rad (gear-mesh damping ratios of a few percent up to
+  about 0.2 are the usual modelling range);
+* ``motor_inertia = rotor_inertia`` of the robot (0.01 kg m^2 at the output for the default
+  robot: the rigid model's reflected motor + gear inertia);
+* ``motor_friction = 0``.
+
+With these values (default robot) ``Omega = 1.57e3`` rad/s (250 Hz) at the home pose and the
+automatic step is 0.2 ms (6 sub-steps per 1 ms control period).
+
+Start state (:meth:`BacklashPlant.reset`): motors at the link angles and velocities, every gear
+centred in its play (``delta = b = 0``, teeth apart, no flank touched yet); the first contact is
+therefore not a crossing. The controller's first torques take up the play within a few
+milliseconds, one reason :func:`backlash_metrics` skips the first 50 ms.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+
+import numpy as np
+
+from . import _kernels as kn
+from . import _schema as sch
+from .errors import ConfigError, ScenarioError, UnreachablePoseError
+from .plant import Plant
+from .robot import HOME, Robot
+
+__all__ = [
+    "ARCMIN",
+    "BacklashPlant",
+    "DEFAULT_DAMPING_RATIO",
+    "DEFAULT_PLAY_ARCMIN",
+    "DEFAULT_STIFFNESS",
+    "METRICS_SKIP",
+    "MIN_STEPS_PER_CONTACT_PERIOD",
+    "MODELS",
+    "PLANT_PARAMETERS",
+    "STEPS_PER_CONTACT_PERIOD",
+    "backlash_metrics",
+    "backlash_plant_from_dict",
+    "contact_rate",
+]
+
+#: One arc minute in rad.
+ARCMIN = math.pi / (180.0 * 60.0)
+#: Default total play 2 alpha, arcmin (standard-grade precision planetary gear).
+DEFAULT_PLAY_ARCMIN = 3.0
+#: Default torsional contact stiffness at the gear output, N m/rad (5.8 N m/arcmin).
+DEFAULT_STIFFNESS = 2.0e4
+#: Default damping as a fraction of critical for the motor against a locked link.
+DEFAULT_DAMPING_RATIO = 0.1
+#: Backlash laws accepted by ``model``.
+MODELS = ("physical", "deadzone")
+#: Automatic step: this many RK4 steps per period of the fastest contact mode.
+STEPS_PER_CONTACT_PERIOD = 20
+#: A given max_step must leave at least this many steps per period of the fastest contact mode.
+MIN_STEPS_PER_CONTACT_PERIOD = 10
+#: The automatic step never exceeds the rigid plant's default step, s.
+RIGID_MAX_STEP = 5e-4
+#: Start-up time excluded from the backlash metrics, s.
+METRICS_SKIP = 0.05
+#: Located contact changes per control period before switching at step ends only.
+MAX_EVENTS_PER_PERIOD = 64
+
+#: Keys of the ``[plant.backlash]`` table: key -> (meaning, default). Per-drive keys take a
+#: number (every drive) or a list of n numbers.
+PLANT_PARAMETERS = {
+    "play_arcmin": ("total play 2 alpha at the gear output, arcmin (>= 0; per drive)",
+                    DEFAULT_PLAY_ARCMIN),
+    "stiffness": ("torsional contact stiffness, N m/rad (> 0; per drive)", DEFAULT_STIFFNESS),
+    "damping": ("contact damping, N m s/rad (>= 0; per drive); excludes damping_ratio", None),
+    "damping_ratio": ("contact damping as a fraction of critical, c = 2 zeta sqrt(k J_m) "
+                      "(>= 0; per drive); excludes damping", DEFAULT_DAMPING_RATIO),
+    "motor_inertia": ("motor inertia reflected to the output, kg m^2 (> 0; per drive); default "
+                      "the robot's rotor_inertia", None),
+    "motor_friction": ("motor viscous friction, N m s/rad (>= 0; per drive)", 0.0),
+    "model": ("backlash law: 'physical' (Nordin et al. 1997) or 'deadzone'", "physical"),
+    "max_step": ("integration step, s (> 0); default from the step rule", None),
+}
+
+
+# ------------------------------------------------------------------------------- parameters
+def _per_drive(value, n: int, key: str, error, *, positive=False, nonnegative=False) -> np.ndarray:
+    """A number or a list of n numbers as an (n,) array, checked."""
+    if isinstance(value, np.ndarray):
+        value = value.tolist()
+    if isinstance(value, (list, tuple)):
+        vals = sch.vector(value, key, n, error=error)
+        for i, v in enumerate(vals):
+            sch.number(v, sch.join(key, i), positive=positive, nonnegative=nonnegative,
+                       error=error)
+        return np.array(vals, dtype=float)
+    v = sch.number(value, key, positive=positive, nonnegative=nonnegative, error=error)
+    return np.full(n, v)
+
+
+def _link_legs(robot: Robot) -> np.ndarray:
+    """The robot's packed leg parameters with the rotor inertia removed from J1 (link only)."""
+    legs = robot._legs.copy()
+    legs[:, kn.J1] -= robot.rotor_inertia
+    return legs
+
+
+def contact_rate(robot: Robot, stiffness, damping, motor_inertia, pose=HOME,
+                 motor_friction=0.0) -> float:
+    r"""Bound ``Omega`` (rad/s) on the eigenvalues of the gears' contact modes at ``pose``.
+
+    ``W = diag(1 / J_m) + J_a M_r^{-1} J_a^T`` (link-side ``M_r``), ``omega^2 = lambda_max(K^1/2 W
+    K^1/2)``, ``gamma = lambda_max(C^1/2 W C^1/2) + max(f_m / J_m)``, ``Omega = gamma / 2 +
+    sqrt(gamma^2 / 4 + omega^2)``: the largest ``|lambda|`` of ``lambda^2 + gamma lambda +
+    omega^2 = 0``, which bounds every eigenvalue of the robot linearised at ``pose`` with all
+    gears in contact (for an eigenvector x with x^T M x = 1, lambda^2 + c lambda + k = 0 with
+    c <= gamma, k <= omega^2).
+    """
+    n = robot.n
+    k = np.broadcast_to(np.asarray(stiffness, float), (n,))
+    c = np.broadcast_to(np.asarray(damping, float), (n,))
+    jm = np.broadcast_to(np.asarray(motor_inertia, float), (n,))
+    fm = np.broadcast_to(np.asarray(motor_friction, float), (n,))
+    pose = np.asarray(pose, dtype=float)
+    m_r, _, ja, bad = kn.reduced_terms(pose, np.zeros(3), _link_legs(robot), robot._plat)
+    if bad >= 0:
+        robot._unreachable(pose, bad)
+    w = np.diag(1.0 / jm) + ja @ np.linalg.solve(m_r, ja.T)
+    sk, sc = np.sqrt(k), np.sqrt(c)
+    omega2 = float(np.linalg.eigvalsh(sk[:, None] * w * sk[None, :]).max())
+    gamma = float(np.linalg.eigvalsh(sc[:, None] * w * sc[None, :]).max() + np.max(fm / jm))
+    return 0.5 * gamma + math.sqrt(0.25 * gamma * gamma + omega2)
+
+
+# ------------------------------------------------------------------------------------ plant
+class BacklashPlant(Plant):
+    """Motor inertia + gear with backlash per drive, link side rigid (see the module docstring).
+
+    Parameters
+    ----------
+    robot : Robot
+        The physical robot; its ``rotor_inertia`` is moved to the motor side.
+    play : float or sequence of n floats
+        Total play ``2 alpha`` at the gear output, arcmin (>= 0). Stored as ``alpha`` (rad, half
+        play) and ``play`` (arcmin).
+    stiffness : float or sequence
+        Torsional contact stiffness ``k``, N m/rad (> 0).
+    damping : float or sequence, optional
+        Contact damping ``c``, N m s/rad (>= 0). Default: ``damping_ratio`` of critical.
+    motor_inertia : float or sequence, optional
+        Motor inertia ``J_m`` reflected to the output, kg m^2 (> 0); default the robot's
+        ``rotor_inertia``.
+    motor_friction : float or sequence
+        Motor viscous friction ``f_m``, N m s/rad (>= 0).
+    model : {"physical", "deadzone"}
+        Backlash law.
+    max_step : float, optional
+        Integration step, s. Default from the step rule (``STEPS_PER_CONTACT_PERIOD`` steps per
+        contact period); a given value must leave at least ``MIN_STEPS_PER_CONTACT_PERIOD``.
+    damping_ratio : float or sequence, optional
+        Damping as a fraction of critical, ``c = 2 zeta sqrt(k J_m)`` (default
+        ``DEFAULT_DAMPING_RATIO`` when ``damping`` is not given; not both).
+
+    Raises
+    ------
+    ConfigError
+        A bad parameter (``ValueError`` subclass), naming it; also a ``max_step`` too large for
+        the contact stiffness.
+    """
+
+    name = "backlash"
+
+    def __init__(self, robot: Robot, play=DEFAULT_PLAY_ARCMIN, stiffness=DEFAULT_STIFFNESS,
+                 damping=None, motor_inertia=None, motor_friction=0.0, model: str = "physical",
+                 max_step: float | None = None, *, damping_ratio=None,
+                 _error=ConfigError, _path: str = ""):
+        err = _error
+        n = robot.n
+
+        def key(name):
+            return sch.join(_path, name) if _path else name
+
+        play_arcmin = _per_drive(play, n, key("play_arcmin" if _path else "play"), err,
+                                 nonnegative=True)
+        k = _per_drive(stiffness, n, key("stiffness"), err, positive=True)
+        jm = (robot.rotor_inertia.copy() if motor_inertia is None else
+              _per_drive(motor_inertia, n, key("motor_inertia"), err, positive=True))
+        fm = _per_drive(motor_friction, n, key("motor_friction"), err, nonnegative=True)
+        if damping is not None and damping_ratio is not None:
+            raise err(key("damping_ratio"), "either damping or damping_ratio",
+                      message="give either damping or damping_ratio, not both")
+        if damping is None:
+            zeta = _per_drive(DEFAULT_DAMPING_RATIO if damping_ratio is None else damping_ratio,
+                              n, key("damping_ratio"), err, nonnegative=True)
+            c = 2.0 * zeta * np.sqrt(k * jm)
+        else:
+            c = _per_drive(damping, n, key("damping"), err, nonnegative=True)
+        sch.choice(model, key("model"), MODELS, error=err)
+
+        self.play = play_arcmin
+        self.alpha = 0.5 * play_arcmin * ARCMIN
+        self.stiffness = k
+        self.damping = c
+        self.motor_inertia = jm
+        self.motor_friction = fm
+        self.model = model
+        self._legs = _link_legs(robot)
+        gear = np.empty((n, kn.NGCOL))
+        gear[:, kn.GA], gear[:, kn.GK], gear[:, kn.GC] = self.alpha, k, c
+        gear[:, kn.GJM], gear[:, kn.GFM] = jm, fm
+        dz = (model == "deadzone") | (c == 0.0) | (self.alpha == 0.0)
+        gear[:, kn.GDZ] = dz.astype(float)
+        self._gear = gear
+        self._dz = dz
+
+        self.contact_rate_home = contact_rate(robot, k, c, jm, HOME, fm)
+        self._auto = max_step is None
+        rule = self.step_rule(self.contact_rate_home)
+        if self._auto:
+            step = rule
+        else:
+            step = sch.number(max_step, key("max_step"), positive=True, error=err)
+            limit = 2.0 * math.pi / (MIN_STEPS_PER_CONTACT_PERIOD * self.contact_rate_home)
+            if step > limit:
+                raise err(key("max_step"), f"a step <= {limit:.4g} s", max_step,
+                          message=(f"{step:.4g} s is too large for the gear contact stiffness: "
+                                   f"the fastest contact mode ({self.contact_rate_home:.4g} rad/s, "
+                                   f"period {2 * math.pi / self.contact_rate_home:.4g} s) needs "
+                                   f"max_step <= 2 pi / ({MIN_STEPS_PER_CONTACT_PERIOD} Omega) = "
+                                   f"{limit:.4g} s (automatic: {rule:.4g} s)"))
+        super().__init__(robot, step)
+        self._x = np.zeros(6 + 3 * n)  # pose, velocity, motor angles/velocities, link angles
+        self._s = np.zeros(n)
+        self._mode = np.zeros(n, dtype=np.int64)
+        self._last = np.zeros(n, dtype=np.int64)
+        self._crossings = np.zeros(n, dtype=np.int64)
+        self._apart = np.zeros(n)
+        self._period = 0.0
+        self._delta = np.zeros(n)
+        self._ddelta = np.zeros(n)
+        self._b = np.zeros(n)
+        self._tau = np.zeros(n)
+        self.events = 0
+        self.rk4_steps = 0
+        self.reset(HOME)
+
+    # ------------------------------------------------------------------------------ settings
+    @staticmethod
+    def step_rule(rate: float) -> float:
+        """Automatic step for a contact rate Omega: min(2 pi / (20 Omega), 0.5 ms)."""
+        return min(2.0 * math.pi / (STEPS_PER_CONTACT_PERIOD * rate), RIGID_MAX_STEP)
+
+    def parameters(self) -> dict:
+        """The plant's parameters (plain types; per-drive lists), for summaries."""
+        return {"type": self.name, "model": self.model,
+                "play_arcmin": self.play.tolist(), "stiffness": self.stiffness.tolist(),
+                "damping": self.damping.tolist(), "motor_inertia": self.motor_inertia.tolist(),
+                "motor_friction": self.motor_friction.tolist(), "max_step": self.max_step}
+
+    def __repr__(self) -> str:
+        return (f"BacklashPlant(model={self.model!r}, play={_short(self.play)} arcmin, "
+                f"stiffness={_short(self.stiffness)} N m/rad, damping={_short(self.damping)} "
+                f"N m s/rad, max_step={self.max_step:.3g} s)")
+
+    # ---------------------------------------------------------------------------------- state
+    def reset(self, pose, velocity=(0.0, 0.0, 0.0)) -> None:
+        """Robot at ``pose``/``velocity``; motors at the link angles/velocities; gears centred.
+
+        Every gear starts in the middle of its play (``delta = b = 0``, teeth apart, no flank
+        touched), except gears without play, which are springs and start on the +1 flank label.
+        With the automatic step, the step rule is re-evaluated at ``pose`` (the smaller applies).
+        """
+        super().reset(pose, velocity)
+        n = self.robot.n
+        if self._auto:
+            rate = max(self.contact_rate_home,
+                       contact_rate(self.robot, self.stiffness, self.damping, self.motor_inertia,
+                                    self.pose, self.motor_friction))
+            self.max_step = self.step_rule(rate)
+        phi, _ = self.robot.inverse_kinematics(self.pose)
+        phid = self.robot.actuator_jacobian(self.pose) @ self.velocity
+        self._x[0:3], self._x[3:6] = self.pose, self.velocity
+        self._x[6:6 + n], self._x[6 + n:6 + 2 * n], self._x[6 + 2 * n:] = phi, phid, phi
+        self._s[:] = 0.0
+        self._mode[:] = np.where(self._dz & (self.alpha == 0.0), 1, 0)
+        self._last[:] = 0
+        self._crossings[:] = 0
+        self._apart[:] = 0.0
+        self._period = 0.0
+        self._delta[:] = 0.0
+        self._ddelta[:] = 0.0
+        self._outputs()
+        self.events = 0
+        self.rk4_steps = 0
+
+    def _outputs(self) -> None:
+        kn.bl_outputs(self._mode, self._s, self._delta, self._ddelta, self._gear, self._b,
+                      self._tau)
+
+    @property
+    def motor_angle(self) -> np.ndarray:
+        """Motor angles reflected to the output, rad (n,)."""
+        n = self.robot.n
+        return self._x[6:6 + n].copy()
+
+    @property
+    def motor_velocity(self) -> np.ndarray:
+        """Motor velocities reflected to the output, rad/s (n,)."""
+        n = self.robot.n
+        return self._x[6 + n:6 + 2 * n].copy()
+
+    def set_motor_state(self, angle=None, velocity=None) -> None:
+        """Overwrite motor angles and/or velocities (rad, rad/s; for tests and studies).
+
+        The gear modes are re-derived from the new deflection on the next step (a gear pressed
+        past its flank enters contact at once).
+        """
+        n = self.robot.n
+        if angle is not None:
+            self._x[6:6 + n] = np.broadcast_to(np.asarray(angle, float), (n,))
+        if velocity is not None:
+            self._x[6 + n:6 + 2 * n] = np.broadcast_to(np.asarray(velocity, float), (n,))
+        self._update_relative()
+        # physical law, teeth apart: keep the backlash position b inside the play, twist = rest
+        b = np.clip(self._delta, -self.alpha, self.alpha)
+        free = (self._mode == 0) & ~self._dz
+        self._s[free] = (self._delta - b)[free]
+        self._outputs()
+
+    def _update_relative(self) -> None:
+        bad = kn.bl_relative(self._x, self._legs, self._delta, self._ddelta)
+        if bad >= 0:
+            self.robot._unreachable(self._x[0:3], bad)
+
+    @property
+    def contact(self) -> np.ndarray:
+        """Contact per drive: +1 positive flank, -1 negative flank, 0 teeth apart (n,)."""
+        return self._mode.copy()
+
+    @property
+    def deflection(self) -> np.ndarray:
+        """Total gear deflection delta = theta_m - phi (play + twist), rad (n,)."""
+        return self._delta.copy()
+
+    @property
+    def backlash(self) -> np.ndarray:
+        """Position in the play b in [-alpha, alpha], rad (n,).
+
+        Physical law: the backlash state (``delta - s`` apart, ``+-alpha`` on a flank);
+        dead-zone law: ``clip(delta, -alpha, alpha)``.
+        """
+        return self._b.copy()
+
+    @property
+    def torque(self) -> np.ndarray:
+        """Transmitted torque tau per drive at the current state, N m (n,)."""
+        return self._tau.copy()
+
+    def drive_velocity(self) -> np.ndarray:
+        """Motor velocities (the drives' rotor side), rad/s: the motors' power is u . this."""
+        return self.motor_velocity
+
+    def energy(self) -> float:
+        """Mechanical energy, J: link-side and motor kinetic energy + elastic twist energy.
+
+        ``1/2 y'^T M_r y' + sum 1/2 J_m theta_m'^2 + sum 1/2 k (delta - b)^2`` (link-only
+        ``M_r``). Conserved for ``u = 0`` without damping and friction.
+        """
+        m_r, _, _, bad = kn.reduced_terms(self.pose, np.zeros(3), self._legs, self.robot._plat)
+        v = self.velocity
+        twist = self._delta - self._b
+        return float(0.5 * v @ m_r @ v + 0.5 * np.sum(self.motor_inertia * self.motor_velocity**2)
+                     + 0.5 * np.sum(self.stiffness * twist**2))
+
+    # ----------------------------------------------------------------------------- stepping
+    def step(self, u, period: float):
+        """Advance one control period with ``u`` held (sub-steps of at most ``max_step``)."""
+        u = np.asarray(u, dtype=float)
+        if u.shape != (self.robot.n,):
+            raise ValueError(f"u: expected {self.robot.n} drive torques, got shape {u.shape}")
+        if not np.isfinite(u).all():
+            raise ValueError(f"u: expected finite drive torques, got {u}")
+        k = self.substeps(period)
+        x_before = self._x.copy()
+        status, events, steps = kn.bl_period(
+            self._x, self._s, self._mode, self._last, u, float(period), k, self._gear, self._legs,
+            self.robot._plat, MAX_EVENTS_PER_PERIOD, self._crossings, self._apart, self._delta,
+            self._ddelta, self._b, self._tau)
+        self.events += events
+        self.rk4_steps += steps
+        if status == -2:
+            self._x[:] = x_before
+            raise RuntimeError("backlash plant: the contact logic made no progress in this "
+                               "period (a gear chattering without end); reduce max_step")
+        if status >= 0 or not np.isfinite(self._x).all():
+            raise UnreachablePoseError(self._x[0:3], status if status >= 0 else None,
+                                       "the plant left the workspace")
+        self._period = float(period)
+        self.pose, self.velocity = self._x[0:3].copy(), self._x[3:6].copy()
+        return self.pose.copy(), self.velocity.copy()
+
+    # ------------------------------------------------------------------------------ logging
+    def record(self) -> dict[str, np.ndarray]:
+        """What the simulator stores per control step (state at the end of the last step).
+
+        ``deflection`` delta = theta_m - phi (rad), ``backlash`` b (rad, position in the play),
+        ``torque`` tau (N m), ``contact`` (+1 / -1 flank, 0 apart), ``crossings`` (moves from
+        one flank to the other during the last period, counted inside the period), ``apart``
+        (fraction of the last period with the teeth apart); each (n,).
+        """
+        apart = self._apart / self._period if self._period > 0 else (self._mode == 0) * 1.0
+        return {"deflection": self._delta.copy(), "backlash": self._b.copy(),
+                "torque": self._tau.copy(), "contact": self._mode.copy(),
+                "crossings": self._crossings.copy(), "apart": apart}
+
+    def metrics(self, log: Mapping, t) -> dict:
+        """:func:`backlash_metrics` of a run's ``plant_log`` (rows of :meth:`record`)."""
+        return backlash_metrics(t, log["contact"], crossings=log.get("crossings"),
+                                apart=log.get("apart"))
+
+
+def _short(a: np.ndarray) -> str:
+    return f"{a[0]:.4g}" if np.all(a == a[0]) else "[" + ", ".join(f"{v:.4g}" for v in a) + "]"
+
+
+# ---------------------------------------------------------------------------------- metrics
+def backlash_metrics(t, contact, skip: float = METRICS_SKIP, *, crossings=None, apart=None) -> dict:
+    """Per-drive loss of contact and gap crossings after the first ``skip`` seconds.
+
+    Parameters
+    ----------
+    t : array_like, shape (N,)
+        Sample times, s (row k of the log describes the period starting at ``t[k]``).
+    contact : array_like, shape (N, n)
+        Contact per sample: +1 / -1 flank, 0 teeth apart.
+    skip : float
+        Start-up time left out, s (samples with ``t < skip``).
+    crossings : array_like, shape (N, n), optional
+        Flank-to-flank moves counted inside each period (sub-step accurate); without it they
+        are counted from the sampled ``contact`` (a move that starts and ends within one
+        period is then missed).
+    apart : array_like, shape (N, n), optional
+        Fraction of each period with the teeth apart; without it, the share of samples with
+        ``contact == 0``.
+
+    Returns
+    -------
+    dict
+        ``contact_loss_fraction``: list of n floats, the share of time without contact after
+        ``skip``; ``gap_crossings``: list of n ints, the moves from one flank to the other after
+        ``skip``. Plain types (JSON-ready); zeros when no sample lies after ``skip``.
+    """
+    t = np.asarray(t, dtype=float).reshape(-1)
+    c = np.asarray(contact)
+    if c.ndim != 2:
+        raise ValueError(f"contact: expected an (N, n) array, got shape {c.shape}")
+    rows = min(len(t), len(c))
+    t, c = t[:rows], c[:rows]
+    keep = t >= skip - 1e-9 * max(1.0, abs(skip))
+    n = c.shape[1]
+    if apart is not None:
+        a = np.asarray(apart, dtype=float)[:rows]
+        loss = a[keep].mean(axis=0) if keep.any() else np.zeros(n)
+    else:
+        loss = (c[keep] == 0).mean(axis=0) if keep.any() else np.zeros(n)
+    if crossings is not None:
+        x = np.asarray(crossings)[:rows]
+        count = x[keep].sum(axis=0)
+    else:
+        count = np.zeros(n, dtype=int)
+        for i in range(n):
+            flank = 0
+            for k in range(rows):
+                ck = int(np.sign(c[k, i]))
+                if ck != 0:
+                    if flank != 0 and ck != flank and keep[k]:
+                        count[i] += 1
+                    flank = ck
+    return {"contact_loss_fraction": [float(v) for v in loss],
+            "gap_crossings": [int(v) for v in count]}
+
+
+# ------------------------------------------------------------------------ scenario tables
+def backlash_plant_from_dict(robot: Robot, d: Mapping | None, *, path: str = "plant.backlash",
+                             error=ScenarioError) -> BacklashPlant:
+    """Build a :class:`BacklashPlant` from a ``[plant.backlash]`` table (keys of PLANT_PARAMETERS).
+
+    Unknown keys, bad values and a ``max_step`` too large for the stiffness raise ``error``
+    (default :class:`~antibacklash.errors.ScenarioError`) naming ``plant.backlash.<key>``.
+    A missing or empty table gives the defaults.
+    """
+    d = {} if d is None else d
+    sch.check_keys(d, (), tuple(PLANT_PARAMETERS), path=path, error=error)
+    kw = {}
+    for name, arg in (("stiffness", "stiffness"), ("damping", "damping"),
+                      ("damping_ratio", "damping_ratio"), ("motor_inertia", "motor_inertia"),
+                      ("motor_friction", "motor_friction"), ("model", "model"),
+                      ("max_step", "max_step"), ("play_arcmin", "play")):
+        if name in d:
+            kw[arg] = d[name]
+    for name in ("stiffness", "damping", "damping_ratio", "motor_inertia", "motor_friction",
+                 "play_arcmin"):
+        if name in d and isinstance(d[name], (str, bytes, bool, Mapping)):
+            raise error(sch.join(path, name), "a number or a list of numbers", d[name])
+    if "model" in d and not isinstance(d["model"], str):
+        raise error(sch.join(path, "model"), "one of " + ", ".join(map(repr, MODELS)), d["model"])
+    return BacklashPlant(robot, **kw, _error=error, _path=path)
+
