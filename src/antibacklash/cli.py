@@ -66,6 +66,58 @@ def _cmd_run(args) -> int:
     return 1 if any(m["partial"] for m in doc["runs"]) else 0
 
 
+# --------------------------------------------------------------------------------------- sweep
+def _cmd_sweep(args) -> int:
+    from .sweep import load_sweep, run_sweep
+
+    sweep = load_sweep(args.sweep)
+    note = f", {sweep.duplicates} duplicate samples dropped" if sweep.duplicates else ""
+    print(f"sweep {args.sweep}: {len(sweep)} runs over {', '.join(sweep.keys)}{note}",
+          file=sys.stderr)
+    outcome = run_sweep(sweep, args.out, scheduler=args.scheduler, workers=args.workers,
+                        resume=args.resume)
+    print(outcome.summary_line())
+    figure = f", {outcome.figure.name}" if outcome.figure else ""
+    print(f"wrote {outcome.out}/results.csv, sweep.json{figure}")
+    return 0 if outcome.complete else 1
+
+
+# -------------------------------------------------------------------------------------- report
+def _cmd_report(args) -> int:
+    from .report import write_report
+
+    path = write_report(args.folder, args.out)
+    print(f"wrote {path}")
+    return 0
+
+
+# ------------------------------------------------------------------------------------- animate
+def _cmd_animate(args) -> int:
+    from .animation import animate
+    from .scenario import load_scenario
+
+    scenario = load_scenario(args.scenario, robot_file=args.robot)
+
+    def log(text):
+        print(text, file=sys.stderr, flush=True)
+    path, result, k = animate(scenario, args.out, run=args.run, fps=args.fps,
+                              zero_band=args.zero_band, log=log)
+    print(f"wrote {path} (run {k}, t = {result.t[0]:.3f} .. {result.t[-1]:.3f} s)")
+    return 1 if result.partial else 0
+
+
+# ------------------------------------------------------------------------------------ backlash
+def _cmd_backlash(args) -> int:
+    from .backlash_study import run_backlash_command
+
+    try:
+        return run_backlash_command(args)
+    except ValueError as exc:
+        if isinstance(exc, AntibacklashError) or not str(exc).startswith("--play"):
+            raise
+        return _fail(str(exc))
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="antibacklash",
@@ -91,6 +143,45 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--robot", help="robot TOML file (overrides the scenario's robot)")
     run.add_argument("--out", default="out/run", help="output folder (default: %(default)s)")
     run.set_defaults(handler=_cmd_run)
+
+    bl = sub.add_parser("backlash", help="the backlash study: controllers on the gear-backlash plant")
+    bl.add_argument("scenario", nargs="?", help="scenario TOML file (default: the paper's path)")
+    bl.add_argument("--robot", help="robot TOML file (overrides the scenario's robot)")
+    bl.add_argument("--out", default="out/backlash", help="output folder (default: %(default)s)")
+    bl.add_argument("--play", nargs="?", const="1,5,10,20", metavar="ARCMIN,...",
+                    help="total gear plays to study, arcmin (alone: 1,5,10,20; default: the "
+                         "plant's play only)")
+    bl.set_defaults(handler=_cmd_backlash)
+
+    sweep = sub.add_parser("sweep", help="run a parameter sweep on Dask (results.csv, figure)")
+    sweep.add_argument("sweep", help="sweep TOML file (base scenario + [grid] / [random])")
+    sweep.add_argument("--out", default="out/sweep", help="output folder (default: %(default)s)")
+    sweep.add_argument("--scheduler", metavar="ADDRESS",
+                       help="address of a running Dask scheduler (default: a local cluster)")
+    sweep.add_argument("--workers", type=int, metavar="N",
+                       help="worker processes of the local cluster (default: one per CPU core)")
+    sweep.add_argument("--resume", action="store_true",
+                       help="continue the sweep in --out, skipping the runs already recorded")
+    sweep.set_defaults(handler=_cmd_sweep)
+
+    report = sub.add_parser("report", help="write a self-contained HTML report of an output folder")
+    report.add_argument("folder", help="output folder of run, backlash or sweep")
+    report.add_argument("--out", help="HTML file (default: FOLDER/report.html)")
+    report.set_defaults(handler=_cmd_report)
+
+    anim = sub.add_parser("animate", help="animate the robot along the path (GIF or MP4)")
+    anim.add_argument("scenario", nargs="?", help="scenario TOML file (default: the paper's experiment)")
+    anim.add_argument("--robot", help="robot TOML file (overrides the scenario's robot)")
+    anim.add_argument("--out", default="out/animation.gif",
+                      help="animation file, .gif or .mp4 (default: %(default)s)")
+    anim.add_argument("--run", type=int, metavar="K",
+                      help="index of the scenario's run to animate (default: the first with "
+                           "antibacklash)")
+    anim.add_argument("--fps", type=float, default=25.0,
+                      help="frames per second of real time (default: %(default)s)")
+    anim.add_argument("--zero-band", type=float, default=0.1, metavar="NM",
+                      help="torques within +-NM N m are drawn grey (default: %(default)s)")
+    anim.set_defaults(handler=_cmd_animate)
     return parser
 
 

@@ -109,9 +109,28 @@ def _noise_scale(noise, key) -> np.ndarray:
     return a
 
 
+def _with_rest(reference, m: int):
+    """The reference preceded by m samples of rest at its first pose (it must start at rest)."""
+    from dataclasses import replace
+
+    if np.abs(reference.velocity[0]).max() > 1e-12:
+        raise ValueError("settle: the reference must start at rest to be preceded by a rest")
+
+    def hold(a, value):
+        return np.concatenate((np.repeat(np.asarray(value, dtype=float)[None], m, axis=0), a))
+
+    p = reference.period
+    return replace(reference, t=np.concatenate((reference.t[0] - p * np.arange(m, 0, -1), reference.t)),
+                   pose=hold(reference.pose, reference.pose[0]),
+                   velocity=hold(reference.velocity, np.zeros(3)),
+                   acceleration=hold(reference.acceleration, np.zeros(3)),
+                   s=hold(reference.s, reference.s[0]), s_dot=hold(reference.s_dot, 0.0),
+                   s_ddot=hold(reference.s_ddot, 0.0))
+
+
 def simulate(robot, reference, controller, plant: Plant | None = None, *, noise: dict | None = None,
              seed: int = 0, initial_velocity=None, progress=None,
-             divergence_limit: float = DIVERGENCE_LIMIT) -> Result:
+             divergence_limit: float = DIVERGENCE_LIMIT, settle: float = 0.0) -> Result:
     """Run the closed loop over the whole reference.
 
     Parameters
@@ -135,6 +154,11 @@ def simulate(robot, reference, controller, plant: Plant | None = None, *, noise:
         Called as ``progress(k, total)`` every 100 samples.
     divergence_limit : float
         A tracking error beyond this (m or rad) stops the run; the result is then ``partial``.
+    settle : float
+        Seconds of closed-loop rest at the start pose before the reference starts (default 0),
+        as a real machine holds its pose before it moves: a compliant plant takes up its gear
+        play under the controller's (pre)load. The settling samples are simulated but not part
+        of the result.
 
     Returns
     -------
@@ -143,6 +167,11 @@ def simulate(robot, reference, controller, plant: Plant | None = None, *, noise:
         :class:`RuntimeWarning` says so too.
     """
     plant = RigidPlant(robot) if plant is None else plant
+    if not (np.isfinite(settle) and settle >= 0):
+        raise ValueError(f"settle: expected a time >= 0 s, got {settle!r}")
+    m = int(round(settle / reference.period))
+    if m:
+        reference = _with_rest(reference, m)
     sigma_p, sigma_v = _noise_scale(noise, "pose"), _noise_scale(noise, "velocity")
     unknown = set(noise or {}) - {"pose", "velocity"}
     if unknown:
@@ -204,11 +233,11 @@ def simulate(robot, reference, controller, plant: Plant | None = None, *, noise:
     if partial:
         warnings.warn(f"simulation stopped early: {message}; the result is partial",
                       RuntimeWarning, stacklevel=2)
-    sl = slice(0, done)
-    logs = {k: np.asarray(v[:done]) for k, v in plant_log.items()}
+    sl = slice(min(m, done), done)
+    logs = {k: np.asarray(v[sl]) for k, v in plant_log.items()}
     info = controller.describe()
     info["plant"] = getattr(plant, "name", type(plant).__name__)
-    return Result(t=reference.t[sl].copy(), pose=out["pose"][sl], velocity=out["velocity"][sl],
+    return Result(t=reference.t[sl] - reference.t[m] if m else reference.t[sl].copy(), pose=out["pose"][sl], velocity=out["velocity"][sl],
                   reference=reference.pose[sl].copy(), u=u_log[sl], u_min_norm=u1_log[sl],
                   y2=y2_log[sl], feasible=feasible[sl], violation=viol[sl], drive_velocity=dvel[sl],
                   step_time=step_time[sl], rl=controller.rl.copy(), period=float(reference.period),

@@ -21,8 +21,9 @@ def _plt():
 
 
 def run_label(result) -> str:
-    """'IDC, optimal' from a result's description."""
-    return f"{result.info.get('controller', '?').upper()}, {result.info.get('antibacklash', '?')}"
+    """'IDC, optimal' from a result's description ('+ unload rate' when that option is on)."""
+    extra = " + unload rate" if result.info.get("unload_rate") else ""
+    return f"{result.info.get('controller', '?').upper()}, {result.info.get('antibacklash', '?')}{extra}"
 
 
 def torques_figure(unconstrained, constrained, path) -> Path:

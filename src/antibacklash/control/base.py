@@ -63,12 +63,20 @@ class Controller(ABC):
         the home null-space sign pattern). Used to measure feasibility even with ``"none"``.
     lb, ub : float or array_like, optional
         Hard torque limits (N m).
+    unload_rate : float, optional
+        Beyond the paper: the fastest rate (N m/s) at which a drive with a requirement may move
+        its torque toward its bound. Each step then requires s_i u_i >= max(r_i,
+        s_i u_i(k-1) - unload_rate * delta), still one interval per drive for y2. A commanded
+        torque that drops by a step toward zero makes a compliant gear overshoot onto the other
+        flank; limiting the drop (and raising the other drives through the null space instead)
+        keeps the transmitted torque on its side. Default None: the paper's static requirement.
     """
 
     name = "controller"
     METHODS: tuple[str, ...] = ()
 
-    def __init__(self, model: Robot, *, antibacklash: str = "none", rl=None, lb=None, ub=None):
+    def __init__(self, model: Robot, *, antibacklash: str = "none", rl=None, lb=None, ub=None,
+                 unload_rate: float | None = None):
         if antibacklash not in self.METHODS:
             raise ValueError(f"antibacklash: {self.name.upper()} takes one of "
                              f"{', '.join(map(repr, self.METHODS))}, got {antibacklash!r}")
@@ -77,14 +85,32 @@ class Controller(ABC):
         self.rl = default_rl(model) if rl is None else check_rl(rl, model.n)
         self.lb = None if lb is None else limits(lb, model.n, "lb", -np.inf)
         self.ub = None if ub is None else limits(ub, model.n, "ub", np.inf)
+        if unload_rate is not None and not (np.isfinite(unload_rate) and unload_rate > 0):
+            raise ValueError(f"unload_rate: expected a rate > 0 N m/s (or None), got {unload_rate!r}")
+        self.unload_rate = None if unload_rate is None else float(unload_rate)
         self.reference = None
         self.period = None
+        self._last_u = None
+
+    def requirement(self) -> np.ndarray:
+        """The requirement of this step: ``rl``, tightened by ``unload_rate`` when set."""
+        if self.unload_rate is None or self._last_u is None or self.antibacklash == "none":
+            return self.rl
+        s = np.sign(self.rl)
+        floor = np.maximum(np.abs(self.rl), s * self._last_u - self.unload_rate * self.period)
+        return s * floor
+
+    def applied(self, alloc: Allocation) -> Allocation:
+        """Remember the torque of this step (for ``unload_rate``) and pass the allocation on."""
+        self._last_u = alloc.u
+        return alloc
 
     def reset(self, reference) -> None:
         """Bind to a reference (arrays ``pose``, ``velocity``, ``acceleration``, ``period``)."""
         self.reference = reference
         self.period = float(reference.period)
         self._ref = (reference.pose, reference.velocity, reference.acceleration, len(reference.t) - 1)
+        self._last_u = None
 
     def desired(self, k: int):
         """(y_d, y_d', y_d'') at sample k, held at the last sample beyond the end."""
@@ -99,5 +125,8 @@ class Controller(ABC):
 
     def describe(self) -> dict:
         """Parameters for reports (plain types)."""
-        return {"controller": self.name, "antibacklash": self.antibacklash,
-                "rl": [float(v) for v in self.rl]}
+        out = {"controller": self.name, "antibacklash": self.antibacklash,
+               "rl": [float(v) for v in self.rl]}
+        if self.unload_rate is not None:
+            out["unload_rate"] = self.unload_rate
+        return out

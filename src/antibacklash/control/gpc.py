@@ -65,8 +65,9 @@ class GPC(Controller):
     METHODS = ("none", "qp", "preload")
 
     def __init__(self, model, horizon: int = 10, q=(1.0, 1.0, 0.01), lam: float = 3e-12, *,
-                 antibacklash="none", rl=None, lb=None, ub=None):
-        super().__init__(model, antibacklash=antibacklash, rl=rl, lb=lb, ub=ub)
+                 antibacklash="none", rl=None, lb=None, ub=None, unload_rate=None):
+        super().__init__(model, antibacklash=antibacklash, rl=rl, lb=lb, ub=ub,
+                         unload_rate=unload_rate)
         if isinstance(horizon, bool) or not isinstance(horizon, (int, np.integer)) or horizon < 1:
             raise ValueError(f"horizon: expected an integer >= 1, got {horizon!r}")
         q = np.broadcast_to(np.asarray(q, dtype=float), (3,)).copy()
@@ -123,7 +124,8 @@ class GPC(Controller):
         n = self.model.n
         u_free = self._unconstrained_first(s, gm)
         if self.antibacklash == "preload":
-            return distribute(b, b @ u_free, self.rl, "optimal", self.lb, self.ub)
+            return self.applied(distribute(b, b @ u_free, self.requirement(), "optimal", self.lb,
+                                           self.ub))
         base = distribute(b, b @ u_free, self.rl, "min-norm", self.lb, self.ub)
         if self.antibacklash == "none":
             return base

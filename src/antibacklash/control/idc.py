@@ -37,15 +37,17 @@ class IDC(Controller):
         Position gains K_P, 1/s^2 (default 1e4: 100 rad/s natural frequency).
     kd : float or (3,) array
         Velocity gains K_D, 1/s (default 200: critical damping with the default K_P).
-    antibacklash, rl, lb, ub
+    antibacklash, rl, lb, ub, unload_rate
         See :class:`~antibacklash.control.base.Controller`.
     """
 
     name = "idc"
     METHODS = tuple(DISTRIBUTION)
 
-    def __init__(self, model, kp=1.0e4, kd=200.0, *, antibacklash="none", rl=None, lb=None, ub=None):
-        super().__init__(model, antibacklash=antibacklash, rl=rl, lb=lb, ub=ub)
+    def __init__(self, model, kp=1.0e4, kd=200.0, *, antibacklash="none", rl=None, lb=None, ub=None,
+                 unload_rate=None):
+        super().__init__(model, antibacklash=antibacklash, rl=rl, lb=lb, ub=ub,
+                         unload_rate=unload_rate)
         self.kp = _gain(kp, "kp")
         self.kd = _gain(kd, "kd")
         self._method = DISTRIBUTION[antibacklash]
@@ -54,7 +56,7 @@ class IDC(Controller):
         y_d, v_d, a_d = self.desired(k)
         f, b = self.model.dynamics(pose, velocity)
         q = a_d + self.kd * (v_d - velocity) + self.kp * (y_d - pose)
-        return distribute(b, q + f, self.rl, self._method, self.lb, self.ub)
+        return self.applied(distribute(b, q + f, self.requirement(), self._method, self.lb, self.ub))
 
     def describe(self) -> dict:
         return {**super().describe(), "kp": self.kp.tolist(), "kd": self.kd.tolist()}
