@@ -154,3 +154,16 @@ def test_bad_parameters_have_clear_messages(robot):
         GPC(robot, horizon=0)
     with pytest.raises(ValueError, match="rl: expected 4 finite values"):
         SMC(robot, rl=[1, 2])
+
+
+def test_unload_rate_limits_how_fast_a_drive_approaches_its_bound(robot):
+    ref = default_reference().head(0.5)
+    rate = 1000.0
+    res = simulate(robot, ref, IDC(robot, antibacklash="optimal", rl=RL, unload_rate=rate))
+    s = np.sign(RL)
+    held = s * res.u                                   # >= r_i on every drive
+    floor = np.maximum(np.abs(RL), held[:-1] - rate * ref.period)
+    assert np.all(held[1:] >= floor - 1e-9 * np.abs(res.u).max())
+    assert res.metrics()["min_margin_nm"] >= 0
+    with pytest.raises(ValueError, match="unload_rate"):
+        IDC(robot, unload_rate=-1.0)

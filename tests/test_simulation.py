@@ -81,3 +81,12 @@ def test_unknown_noise_key(robot, ref):
     with pytest.raises(TypeError, match="noise"):
         with warnings.catch_warnings():
             simulate(robot, ref, IDC(robot), noise={"angle": 1.0})
+
+
+def test_settle_runs_at_rest_first_and_returns_the_reference_span(robot):
+    ref = default_reference().head(0.1)
+    res = simulate(robot, ref, IDC(robot), settle=0.05)
+    assert len(res) == len(ref.t) and res.t[0] == pytest.approx(ref.t[0])
+    assert np.allclose(res.reference, ref.pose)
+    with pytest.raises(ValueError, match="settle"):
+        simulate(robot, default_reference()[500:600], IDC(robot), settle=0.01)
