@@ -45,7 +45,8 @@ def default_problems(samples: int):
     for k in idx:
         f, B = robot.dynamics(ref.pose[k], ref.velocity[k])
         problems.append((np.asarray(B, dtype=float), np.asarray(ref.acceleration[k] + f, float)))
-    return problems, f"default robot along the default path, {len(problems)} of {len(ref.pose)} samples"
+    what = f"default robot along the default path, {len(problems)} of {len(ref.pose)} samples"
+    return problems, what
 
 
 def random_problems(samples: int, seed: int = 0):
@@ -59,17 +60,22 @@ def random_problems(samples: int, seed: int = 0):
     return problems
 
 
-def qp_data(B, b, rl=RL):
-    """The quadratic program of ``"optimal"`` over u, in qpsolvers' form."""
+def qp_data(B, b, rl=RL, sparse=False):
+    """The quadratic program of ``"optimal"`` over u, in qpsolvers' form (P, q, G, h, A, b)."""
     n = B.shape[1]
     s = np.sign(rl)
     rows = np.flatnonzero(s)
-    G = -np.diag(s)[rows]
-    h = -np.abs(rl)[rows]
-    return np.eye(n), np.zeros(n), G, h, B, b
+    P, G, A = np.eye(n), -np.diag(s)[rows], B
+    if sparse:  # OSQP takes CSC matrices (qpsolvers would convert them on every call)
+        from scipy.sparse import csc_matrix
+        P, G, A = csc_matrix(P), csc_matrix(G), csc_matrix(A)
+    return P, np.zeros(n), G, -np.abs(rl)[rows], A, b
 
 
 def per_call_us(fn, number: int, repeat: int) -> float:
+    """Best of ``repeat`` loops of ``number`` calls (fewer calls for slow cases), in us."""
+    t0 = timeit.timeit(fn, number=1)
+    number = max(1, min(number, int(2e-3 / max(t0, 1e-9))))
     return min(timeit.repeat(fn, number=number, repeat=repeat)) / number * 1e6
 
 
@@ -101,7 +107,8 @@ def main(argv=None) -> int:
         kw = solver_kw[solver]
         cases[f"qpsolvers {solver}"] = (
             lambda B, b, solver=solver, kw=kw: (
-                lambda P=qp_data(B, b): qpsolvers.solve_qp(*P, solver=solver, **kw)))
+                lambda P=qp_data(B, b, sparse=solver == "osqp"): qpsolvers.solve_qp(
+                    *P, solver=solver, **kw)))
 
     # Agreement with "optimal" (max |u - u_optimal| over the problems, N m).
     reference = [distribute(B, b, RL).u for B, b in problems]

@@ -297,7 +297,6 @@ def test_every_method_solves_the_equation_and_reports_honestly(p):
             assert a.violation > 0.0
             if not clipped:
                 assert a.violation == pytest.approx(violation(a.u, p.rl, p.lb, p.ub), rel=1e-12)
-        with_raise = None
         try:
             with_raise = call(p, method, on_infeasible="raise")
         except InfeasibleAllocationError:
@@ -385,7 +384,6 @@ def test_paper_puts_one_violating_drive_exactly_on_its_bound(p):
         return
     if y != 0.0:
         # Step 2: y2 = (rl(i) - u1(i)) / u2(i) for a drive i flagged in Step 1.
-        lo1, hi1 = boxes(dataclasses.replace(p, lb=None, ub=None))
         flagged = ((p.rl > 0) & (a.u1 < p.rl)) | ((p.rl < 0) & (a.u1 > p.rl))
         if p.ub is not None:
             flagged |= (p.rl > 0) & (a.u1 > np.broadcast_to(p.ub, p.n))
@@ -555,6 +553,8 @@ B34 = np.array([[1.0, 0.0, 0.0, 1.0], [0.0, 1.0, 0.0, 1.0], [0.0, 0.0, 1.0, 1.0]
     (dict(B=B34, b=np.ones(3), lb=2.0, ub=1.0), "lb.*exceeds"),
     (dict(B=B34, b=np.ones(3), method="fastest"), "^method:"),
     (dict(B=B34, b=np.ones(3), on_infeasible="ignore"), "^on_infeasible:"),
+    (dict(B=B34, b=np.ones(3), rl=PAPER_RL, on_infeasible="ignore"), "^on_infeasible:"),
+    (dict(B=B34, b=np.ones(3), rl=PAPER_RL, method="Optimal"), "^method:"),
     (dict(B=np.hstack([B34, B34[:, :1]]), b=np.ones(3), rl=np.ones(5), method="paper"),
      "method 'paper'.*n - rank = 2"),
 ])

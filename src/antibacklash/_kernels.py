@@ -462,6 +462,26 @@ def bl_dense_root(h, x0, f0, x1, f1, i, q, mode_i, gear, s0_i, g_start, g_end, c
 
 
 @njit(cache=True)
+def bl_trial(x, mode, u, h, gear, legs, plat, x1, f0, k2, k3, k4, tmp, d1, dd1, s, s1):
+    """One trial RK4 step of length h from x into x1 with the contact modes held.
+
+    Also evaluates the gear deflections d1, dd1 at x1 and relaxes the elastic twist s1 of gears
+    that are apart (exact exponential decay with rate k / c). Returns bad_leg (-1: in reach).
+    """
+    b = bl_rk4(x, mode, u, h, gear, legs, plat, x1, f0, k2, k3, k4, tmp)
+    if b < 0:
+        b = bl_relative(x1, legs, d1, dd1)
+    if b >= 0:
+        return b
+    for i in range(mode.shape[0]):
+        if mode[i] == 0 and gear[i, GDZ] == 0.0:
+            s1[i] = s[i] * math.exp(-gear[i, GK] / gear[i, GC] * h)
+        else:
+            s1[i] = s[i]
+    return -1
+
+
+@njit(cache=True)
 def bl_period(x, s, mode, last, u, period, substeps, gear, legs, plat, max_events,
               crossings, apart, delta, ddelta, backlash, torque):
     """Advance the backlash plant over one control period (all sub-steps), in place.
@@ -531,17 +551,10 @@ def bl_period(x, s, mode, last, u, period, substeps, gear, legs, plat, max_event
                 events += 1
                 continue
             h = remaining
-            b = bl_rk4(x, mode, u, h, gear, legs, plat, x1, f0, k2, k3, k4, tmp)
+            b = bl_trial(x, mode, u, h, gear, legs, plat, x1, f0, k2, k3, k4, tmp, d1, dd1, s, s1)
             steps += 1
-            if b < 0:
-                b = bl_relative(x1, legs, d1, dd1)
             if b >= 0:
                 return b, events, steps
-            for i in range(n):
-                if mode[i] == 0 and gear[i, GDZ] == 0.0:
-                    s1[i] = s[i] * math.exp(-gear[i, GK] / gear[i, GC] * h)
-                else:
-                    s1[i] = s[i]
             jbest = -1
             kbest = -1
             if events < max_events:
@@ -574,17 +587,11 @@ def bl_period(x, s, mode, last, u, period, substeps, gear, legs, plat, max_event
                         continue
                     if tbest < 1.0:
                         h = tbest * h
-                        b = bl_rk4(x, mode, u, h, gear, legs, plat, x1, f0, k2, k3, k4, tmp)
+                        b = bl_trial(x, mode, u, h, gear, legs, plat, x1, f0, k2, k3, k4, tmp,
+                                     d1, dd1, s, s1)
                         steps += 1
-                        if b < 0:
-                            b = bl_relative(x1, legs, d1, dd1)
                         if b >= 0:
                             return b, events, steps
-                        for i in range(n):
-                            if mode[i] == 0 and gear[i, GDZ] == 0.0:
-                                s1[i] = s[i] * math.exp(-gear[i, GK] / gear[i, GC] * h)
-                            else:
-                                s1[i] = s[i]
             # accept the step of length h
             for j in range(m):
                 x[j] = x1[j]

@@ -122,7 +122,8 @@ class CompleteOrthogonalDecomposition:
         return u1, residual
 
 
-def complete_orthogonal_decomposition(A, tol: float | None = None) -> CompleteOrthogonalDecomposition:
+def complete_orthogonal_decomposition(A, tol: float | None = None
+                                      ) -> CompleteOrthogonalDecomposition:
     r"""Complete orthogonal decomposition of ``A`` (paper eq. (11)-(16)).
 
     Steps, for an ``m x n`` matrix ``A``:

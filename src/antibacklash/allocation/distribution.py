@@ -54,8 +54,18 @@ _ZERO_N = 64.0 * _EPS
 #: The closed-form ``3 x 4`` path is used when ``||c|| > _FAST_MIN_VOLUME ||B||_F^3`` for the
 #: cofactor vector ``c``; this bounds ``cond_2(B)`` by ``1 / _FAST_MIN_VOLUME``.
 _FAST_MIN_VOLUME = 1e-6
+_FAST_MIN_VOLUME2 = _FAST_MIN_VOLUME**2
+_sqrt = math.sqrt
 _DAQP_BIG = 1e30
+#: A paper candidate ``y2(i)`` passes Step 5 within ``_Y_RTOL (1 + |y2(i)|)`` of the feasible
+#: interval (rounding of the interval's ends; far below FEASIBILITY_RTOL in torque).
+_Y_RTOL = 1e-12
 _FLOAT = np.dtype(float)
+_NDARRAY = np.ndarray
+_SHAPE_3X4 = (3, 4)
+_SHAPE_3 = (3,)
+_SHAPE_4 = (4,)
+_FAST_METHODS = ("optimal", "paper", "min-norm")
 _FIELDS = ("u", "u1", "N", "y2", "feasible", "violation", "method", "rank", "residual")
 
 
@@ -99,19 +109,21 @@ class Allocation:
     residual: float
 
     def __getattr__(self, name):
-        # Called only for attributes not in the instance dict: the closed-form 3 x 4 path stores
-        # u1, N and y2 as floats and makes them arrays on first access (saves microseconds on
-        # every control step that reads only u).
-        lazy = self.__dict__.get("_lazy")
-        if lazy is None or name not in ("u1", "N", "y2"):
-            raise AttributeError(f"{type(self).__name__!r} object has no attribute {name!r}")
-        u1, nv, y = lazy
+        # Called only for attributes missing from the instance dict: the closed-form 3 x 4 path
+        # stores u1, N and y2 as floats and makes them arrays on first access (this saves
+        # microseconds on every control step that reads only u).
         d = self.__dict__
-        d["u1"] = np.array(u1)
-        d["N"] = np.array(nv).reshape(len(nv), 1)
-        d["y2"] = np.array([y])
-        del d["_lazy"]
-        return d[name]
+        if name in ("u1", "N", "y2"):
+            lazy = d.get("_lazy")
+            if lazy is not None:
+                u1, nv, y = lazy
+                d.setdefault("u1", np.array(u1))
+                d.setdefault("N", np.array(nv).reshape(len(nv), 1))
+                d.setdefault("y2", np.array([y]))
+                d.pop("_lazy", None)
+            if name in d:
+                return d[name]
+        raise AttributeError(f"{type(self).__name__!r} object has no attribute {name!r}")
 
     def __getstate__(self):
         return {name: getattr(self, name) for name in _FIELDS}
@@ -274,6 +286,19 @@ def _worst(u: list, lo: list, hi: list) -> tuple[float, int]:
     return worst, at
 
 
+def _worst_signs(u: list, rls: list) -> tuple[float, int]:
+    """:func:`_worst` for sign requirements alone."""
+    worst = 0.0
+    at = -1
+    for i in range(len(u)):
+        r = rls[i]
+        d = (r - u[i]) if r > 0.0 else ((u[i] - r) if r < 0.0 else 0.0)
+        if d > worst:
+            worst = d
+            at = i
+    return worst, at
+
+
 def _tol(u) -> float:
     big = 1.0
     for x in u:
@@ -302,8 +327,8 @@ def _basis_3x4(Bl: list, bl: list):
     ``u1 = z - N (N^T z)``, the part orthogonal to the null space. As ``|N_j*| >= 1/2``,
     ``|N^T z| <= 2 ||u1||``: no cancellation.
 
-    Returns ``None`` (use the decomposition) unless ``||c|| > _FAST_MIN_VOLUME ||B||_F^3``,
-    which also rejects non-finite entries.
+    Returns ``(u1_0, .., u1_3, N_0, .., N_3)``, or ``None`` (use the decomposition) unless
+    ``||c|| > _FAST_MIN_VOLUME ||B||_F^3``, which also rejects non-finite entries.
     """
     (a0, a1, a2, a3), (b0, b1, b2, b3), (c0, c1, c2, c3) = Bl
     m01 = b0 * c1 - b1 * c0
@@ -316,96 +341,63 @@ def _basis_3x4(Bl: list, bl: list):
     d1 = a0 * m23 - a2 * m03 + a3 * m02   # columns 0, 2, 3
     d2 = a0 * m13 - a1 * m03 + a3 * m01   # columns 0, 1, 3
     d3 = a0 * m12 - a1 * m02 + a2 * m01   # columns 0, 1, 2
-    vol = math.sqrt(d0 * d0 + d1 * d1 + d2 * d2 + d3 * d3)
+    e0 = d0 * d0
+    e1 = d1 * d1
+    e2 = d2 * d2
+    e3 = d3 * d3
+    vol2 = e0 + e1 + e2 + e3
     fro2 = (a0 * a0 + a1 * a1 + a2 * a2 + a3 * a3 + b0 * b0 + b1 * b1 + b2 * b2 + b3 * b3
             + c0 * c0 + c1 * c1 + c2 * c2 + c3 * c3)
-    if not vol > _FAST_MIN_VOLUME * fro2 * math.sqrt(fro2):
+    if not vol2 > _FAST_MIN_VOLUME2 * fro2 * fro2 * fro2:
         return None
-    s = 1.0 / vol
+    s = 1.0 / _sqrt(vol2)
     n0 = -d0 * s
     n1 = d1 * s
     n2 = -d2 * s
     n3 = d3 * s
     g0, g1, g2 = bl
-    e0, e1, e2, e3 = abs(d0), abs(d1), abs(d2), abs(d3)
-    # z = B_-j*^-1 b placed in the kept columns p < q < r (row k of the inverse is a cross
-    # product of the other two kept columns over det B_-j*).
-    if e0 >= e1 and e0 >= e2 and e0 >= e3:
+    # z = B_-j*^-1 b in the kept columns p < q < r: row k of the inverse is the cross product
+    # of the other two kept columns (in cyclic order) over D = det B_-j*.
+    if e0 >= e1 and e0 >= e2 and e0 >= e3:      # keep columns 1, 2, 3
+        D = 1.0 / d0
         z0 = 0.0
-        z1, z2, z3 = _cramer(a1, a2, a3, b1, b2, b3, c1, c2, c3, g0, g1, g2, d0)
-    elif e1 >= e2 and e1 >= e3:
+        z1 = (g0 * (b2 * c3 - c2 * b3) + g1 * (c2 * a3 - a2 * c3) + g2 * (a2 * b3 - b2 * a3)) * D
+        z2 = (g0 * (b3 * c1 - c3 * b1) + g1 * (c3 * a1 - a3 * c1) + g2 * (a3 * b1 - b3 * a1)) * D
+        z3 = (g0 * m12 + g1 * (c1 * a2 - a1 * c2) + g2 * (a1 * b2 - b1 * a2)) * D
+    elif e1 >= e2 and e1 >= e3:                 # keep columns 0, 2, 3
+        D = 1.0 / d1
         z1 = 0.0
-        z0, z2, z3 = _cramer(a0, a2, a3, b0, b2, b3, c0, c2, c3, g0, g1, g2, d1)
-    elif e2 >= e3:
+        z0 = (g0 * m23 + g1 * (c2 * a3 - a2 * c3) + g2 * (a2 * b3 - b2 * a3)) * D
+        z2 = (g0 * (b3 * c0 - c3 * b0) + g1 * (c3 * a0 - a3 * c0) + g2 * (a3 * b0 - b3 * a0)) * D
+        z3 = (g0 * m02 + g1 * (c0 * a2 - a0 * c2) + g2 * (a0 * b2 - b0 * a2)) * D
+    elif e2 >= e3:                              # keep columns 0, 1, 3
+        D = 1.0 / d2
         z2 = 0.0
-        z0, z1, z3 = _cramer(a0, a1, a3, b0, b1, b3, c0, c1, c3, g0, g1, g2, d2)
-    else:
+        z0 = (g0 * m13 + g1 * (c1 * a3 - a1 * c3) + g2 * (a1 * b3 - b1 * a3)) * D
+        z1 = (g0 * (b3 * c0 - c3 * b0) + g1 * (c3 * a0 - a3 * c0) + g2 * (a3 * b0 - b3 * a0)) * D
+        z3 = (g0 * m01 + g1 * (c0 * a1 - a0 * c1) + g2 * (a0 * b1 - b0 * a1)) * D
+    else:                                       # keep columns 0, 1, 2
+        D = 1.0 / d3
         z3 = 0.0
-        z0, z1, z2 = _cramer(a0, a1, a2, b0, b1, b2, c0, c1, c2, g0, g1, g2, d3)
+        z0 = (g0 * m12 + g1 * (c1 * a2 - a1 * c2) + g2 * (a1 * b2 - b1 * a2)) * D
+        z1 = (g0 * (b2 * c0 - c2 * b0) + g1 * (c2 * a0 - a2 * c0) + g2 * (a2 * b0 - b2 * a0)) * D
+        z2 = (g0 * m01 + g1 * (c0 * a1 - a0 * c1) + g2 * (a0 * b1 - b0 * a1)) * D
     t = n0 * z0 + n1 * z1 + n2 * z2 + n3 * z3
-    return [z0 - n0 * t, z1 - n1 * t, z2 - n2 * t, z3 - n3 * t], [n0, n1, n2, n3]
-
-
-def _cramer(ap, aq, ar, bp, bq, br, cp, cq, cr, g0, g1, g2, D):
-    """Solution of ``[C_p C_q C_r] x = g`` by Cramer's rule, ``D = det[C_p C_q C_r]``."""
-    inv = 1.0 / D
-    return ((g0 * (bq * cr - cq * br) + g1 * (cq * ar - aq * cr) + g2 * (aq * br - bq * ar)) * inv,
-            (g0 * (br * cp - cr * bp) + g1 * (cr * ap - ar * cp) + g2 * (ar * bp - br * ap)) * inv,
-            (g0 * (bp * cq - cp * bq) + g1 * (cp * aq - ap * cq) + g2 * (ap * bq - bp * aq)) * inv)
+    return z0 - n0 * t, z1 - n1 * t, z2 - n2 * t, z3 - n3 * t, n0, n1, n2, n3
 
 
 # --------------------------------------------------------------------------------------------
 # y2 for one redundant drive (closed form)
 # --------------------------------------------------------------------------------------------
 
-def _y2_signs(u1: list, nv: list, rls: list):
-    """Feasible ``y2`` nearest 0 for sign/margin requirements alone, or None if there is none.
-
-    Drive ``i`` with ``rl_i > 0`` needs ``u1_i + N_i y2 >= rl_i``, with ``rl_i < 0``
-    ``u1_i + N_i y2 <= rl_i``: a half-line ``y2 >= t_i`` or ``y2 <= t_i`` with
-    ``t_i = (rl_i - u1_i) / N_i``, a lower end exactly when ``rl_i N_i > 0``. (The same as
-    :func:`_y2_scalar` without limits, written for speed.)
-    """
+def _interval(u1: list, nv: list, lo: list, hi: list) -> tuple[float, float, bool]:
+    """``(a, b, fixed_ok)``: the ``y2`` with ``lo <= u1 + N y2 <= hi`` form ``[a, b]`` (empty
+    when ``a > b``) for the drives that ``y2`` moves; ``fixed_ok`` tells whether the drives with
+    ``N_i = 0`` meet their bounds."""
     a = -_INF
     b = _INF
-    for i in range(len(rls)):
-        r = rls[i]
-        if r:
-            ni = nv[i]
-            if ni > _ZERO_N or ni < -_ZERO_N:
-                t = (r - u1[i]) / ni
-                if r * ni > 0.0:
-                    if t > a:
-                        a = t
-                elif t < b:
-                    b = t
-            elif (u1[i] < r) if r > 0.0 else (u1[i] > r):
-                return None
-    if a > b:
-        return None
-    return 0.0 if a <= 0.0 <= b else (a if a > 0.0 else b)
-
-
-def _y2_scalar(u1: list, nv: list, lo: list, hi: list) -> float:
-    r"""The ``y2`` of least violation, and of minimum ``|y2|`` among those (one redundant drive).
-
-    Each bounded drive gives affine violations of the scalar ``y2`` (``u_i = u1_i + N_i y2``):
-    ``lo_i - u_i = alpha + beta y2`` and ``u_i - hi_i``. For a level ``V`` every line
-    ``alpha + beta y2 <= V`` is a half-line for ``y2``; their intersection is an interval
-    ``[a, b]``. Drives with ``N_i = 0`` are left out: no ``y2`` changes their torque.
-
-    * Feasible (``V = 0`` gives a non-empty interval): ``y2 = clip(0, a, b)``, the point of the
-      interval nearest 0. Because ``u1 ⟂ N``, ``||u||^2 = ||u1||^2 + y2^2``: the minimum-norm
-      feasible ``u``.
-    * Otherwise (least violation): the smallest level ``V* = min_y2 max_j (alpha_j + beta_j y2)``,
-      a 1-D minimax in closed form: ``V*`` is the largest value at a crossing of an increasing
-      and a decreasing line, and the minimiser is that crossing (unique: at level ``V*`` the
-      increasing line bounds ``y2`` from above and the decreasing one from below).
-    """
-    a = -_INF
-    b = _INF
-    n = len(u1)
-    for i in range(n):
+    fixed_ok = True
+    for i in range(len(u1)):
         ni = nv[i]
         ui = u1[i]
         l = lo[i]
@@ -428,8 +420,31 @@ def _y2_scalar(u1: list, nv: list, lo: list, hi: list) -> float:
                 t = (h - ui) / ni
                 if t > a:
                     a = t
+        elif ui < l or ui > h:
+            fixed_ok = False
+    return a, b, fixed_ok
+
+
+def _y2_scalar(u1: list, nv: list, lo: list, hi: list) -> float:
+    r"""The ``y2`` of least violation, and of minimum ``|y2|`` among those (one redundant drive).
+
+    Each bounded drive gives affine violations of the scalar ``y2`` (``u_i = u1_i + N_i y2``):
+    ``lo_i - u_i = alpha + beta y2`` and ``u_i - hi_i``. For a level ``V`` every line
+    ``alpha + beta y2 <= V`` is a half-line for ``y2``; their intersection is an interval
+    ``[a, b]``. Drives with ``N_i = 0`` are left out: no ``y2`` changes their torque.
+
+    * Feasible (``V = 0`` gives a non-empty interval): ``y2 = clip(0, a, b)``, the point of the
+      interval nearest 0. Because ``u1 ⟂ N``, ``||u||^2 = ||u1||^2 + y2^2``: the minimum-norm
+      feasible ``u``.
+    * Otherwise (least violation): the smallest level ``V* = min_y2 max_j (alpha_j + beta_j y2)``,
+      a 1-D minimax in closed form: ``V*`` is the largest value at a crossing of an increasing
+      and a decreasing line, and the minimiser is that crossing (unique: at level ``V*`` the
+      increasing line bounds ``y2`` from above and the decreasing one from below).
+    """
+    a, b, _fixed_ok = _interval(u1, nv, lo, hi)
     if a <= b:
         return 0.0 if a <= 0.0 <= b else (a if a > 0.0 else b)
+    n = len(u1)
 
     # Least violation: the lines alpha + beta y2 (violation of one bound as a function of y2).
     inc = []
@@ -555,15 +570,19 @@ def _paper(u1: list, nv: list, rls: list | None, lo: list, hi: list, lbs, ubs):
     """The paper's Steps 1-5 for one redundant drive: ``(y2, u, clipped, (violation, drive))``.
 
     Step 4's distance is evaluated as ``||rl - U(i)||^2 = ||e||^2 - 2 y2(i) q + y2(i)^2`` with
-    ``e = rl - u1`` and ``q = u2^T e`` (``||u2|| = 1``), i.e. candidates are ordered by
-    ``|y2(i) - q|``; ties keep the lower drive index.
+    ``e = rl - u1`` and ``q = u2^T e`` (``||u2|| = 1``): the candidates are taken in the order
+    of ``|y2(i) - q|``, ties to the lower drive index. Step 5's check of ``U(i)`` against every
+    bound is ``y2(i)`` in the interval of :func:`_interval` (to a relative ``_Y_RTOL``).
     """
     n = len(u1)
-    cands = []
+    y = None
     if rls is not None:
+        a, b, fixed_ok = _interval(u1, nv, lo, hi)
         q = 0.0
         for j in range(n):
             q += nv[j] * (rls[j] - u1[j])
+        first = None
+        best = _INF
         for i in range(n):
             r = rls[i]
             ui = u1[i]
@@ -579,27 +598,30 @@ def _paper(u1: list, nv: list, rls: list | None, lo: list, hi: list, lbs, ubs):
             ni = nv[i]
             if -_ZERO_N <= ni <= _ZERO_N:
                 continue  # u2(i) = 0: the drive cannot be moved, no candidate
-            y = (r - ui) / ni                              # Step 2
-            cands.append((abs(y - q), i, y))               # Step 4's order
-        if len(cands) > 1:
-            cands.sort()
-    # Step 3 for each candidate in Step 4's order, Step 5's check against every bound.
-    for _d, _i, y in cands:
-        U = [0.0] * n
-        for j in range(n):
-            U[j] = u1[j] + nv[j] * y
-        w = _worst(U, lo, hi)
-        if w[0] <= _tol(U):
-            return y, U, False, w
-    if cands:
-        y = cands[0][2]
-        U = [0.0] * n
-        for j in range(n):
-            U[j] = u1[j] + nv[j] * y
+            t = (r - ui) / ni                               # Step 2
+            d = abs(t - q)                                  # Step 4 (order)
+            if first is None or d < first[0]:
+                first = (d, t)
+            tol = _Y_RTOL * (1.0 + abs(t))
+            if fixed_ok and a - tol <= t <= b + tol and d < best:   # Step 5 (check)
+                best = d
+                y = t
+        if y is None and first is not None:
+            y = first[1]
+            clip = True
+        else:
+            clip = y is None
     else:
-        y, U = 0.0, u1
+        clip = True
+    if y is None:
+        y = 0.0
+        U = list(u1)
+    else:
+        U = [0.0] * n                                       # Step 3
+        for j in range(n):
+            U[j] = u1[j] + nv[j] * y
     w = _worst(U, lo, hi)
-    if w[0] <= _tol(U):
+    if not clip or w[0] <= _tol(U):
         return y, U, False, w
     # Step 5's hard restrictions: U* clipped into the torque limits.
     u = list(U)
@@ -675,9 +697,11 @@ def distribute(B, b, rl=None, method: str = "optimal", lb=None, ub=None,
         (``n - rank = 1``): closed form, each bounded drive gives a half-line (or interval) for
         the scalar ``y2``; intersect them and take the point nearest 0. More redundant drives:
         ``min ||y2||^2`` s.t. ``lo - u1 <= N y2 <= hi - u1`` with DAQP. No redundancy: ``u1``.
-        When no ``y2`` meets everything: least violation, the ``y2`` minimising the worst
-        violation (a closed-form 1-D minimax, or a HiGHS linear program for ``n - rank > 1``),
-        of minimum norm among those.
+        When no ``y2`` meets everything: least violation. Drives that ``N`` cannot move
+        (``N_i = 0``) keep ``u1_i`` whatever ``y2``; over the others ``y2`` minimises the worst
+        violation (one redundant drive: a closed-form 1-D minimax with a unique minimiser; more:
+        HiGHS linear programs, lexicographically, the worst violation first, then the worst of
+        the bounds not forced to that level, and so on), with minimum norm among those.
 
         ``"paper"``: the five steps of the paper's section 2.3, taken literally for one redundant
         drive, with ``u2 = N[:, 0]``:
@@ -719,7 +743,8 @@ def distribute(B, b, rl=None, method: str = "optimal", lb=None, ub=None,
         Hard torque limits ``lb_i <= u_i <= ub_i`` (N m); infinite entries mean no limit.
     on_infeasible : {"least-violation", "raise"}
         What to do when the result misses a requirement or limit: return it with
-        ``feasible=False`` (default) or raise :class:`~antibacklash.errors.InfeasibleAllocationError`.
+        ``feasible=False`` (default) or raise
+        :class:`~antibacklash.errors.InfeasibleAllocationError`.
 
     Returns
     -------
@@ -739,12 +764,118 @@ def distribute(B, b, rl=None, method: str = "optimal", lb=None, ub=None,
     -----
     An inconsistent ``b`` (rank-deficient ``B`` and ``b`` outside its range) is distributed over
     the least-squares solutions ``u1 + N y2``; their common residual ``||c2||`` is reported.
+
+    Cost per call: the controllers' case (``B``, ``b``, ``rl`` float arrays of shapes
+    ``(3, 4)``, ``(3,)``, ``(4,)``, no ``lb``/``ub``, ``B`` not close to rank deficiency, the
+    requirement feasible) takes a closed-form path of plain float arithmetic for ``"optimal"``,
+    ``"paper"`` and ``"min-norm"``, about ten microseconds (``benchmarks/bench_allocation.py``);
+    ``u1``, ``N`` and ``y2`` of its result become arrays when first read. Everything else goes
+    through the general path (tens of microseconds; DAQP or HiGHS where ``n - rank > 1``).
     """
+    if (lb is None and ub is None and type(B) is _NDARRAY and type(b) is _NDARRAY
+            and type(rl) is _NDARRAY and B.shape == _SHAPE_3X4 and b.shape == _SHAPE_3
+            and rl.shape == _SHAPE_4 and B.dtype == _FLOAT and b.dtype == _FLOAT
+            and (rl.dtype == _FLOAT or rl.dtype.kind == "i") and method in _FAST_METHODS
+            and (on_infeasible == "least-violation" or on_infeasible == "raise")):
+        # The controllers' case, in a few microseconds: 3 x 4 float arrays, sign requirements
+        # only, a feasible interval for y2. Everything else continues below.
+        bl = b.tolist()
+        rls = rl.tolist()
+        if math.isfinite(bl[0] + bl[1] + bl[2] + rls[0] + rls[1] + rls[2] + rls[3]):
+            fast = _basis_3x4(B.tolist(), bl)
+            if fast is not None:
+                p0, p1, p2, p3, n0, n1, n2, n3 = fast
+                r0, r1, r2, r3 = rls
+                zn = _ZERO_N
+                # The half-lines t_i of _interval for sign requirements alone, written out.
+                ya = -_INF
+                yb = _INF
+                if r0:
+                    if n0 > zn or n0 < -zn:
+                        t0 = (r0 - p0) / n0
+                        if r0 * n0 > 0.0:
+                            if t0 > ya:
+                                ya = t0
+                        elif t0 < yb:
+                            yb = t0
+                    else:
+                        ya = _INF  # N_i = 0: left to the general path
+                else:
+                    t0 = None
+                if r1:
+                    if n1 > zn or n1 < -zn:
+                        t1 = (r1 - p1) / n1
+                        if r1 * n1 > 0.0:
+                            if t1 > ya:
+                                ya = t1
+                        elif t1 < yb:
+                            yb = t1
+                    else:
+                        ya = _INF  # N_i = 0: left to the general path
+                else:
+                    t1 = None
+                if r2:
+                    if n2 > zn or n2 < -zn:
+                        t2 = (r2 - p2) / n2
+                        if r2 * n2 > 0.0:
+                            if t2 > ya:
+                                ya = t2
+                        elif t2 < yb:
+                            yb = t2
+                    else:
+                        ya = _INF  # N_i = 0: left to the general path
+                else:
+                    t2 = None
+                if r3:
+                    if n3 > zn or n3 < -zn:
+                        t3 = (r3 - p3) / n3
+                        if r3 * n3 > 0.0:
+                            if t3 > ya:
+                                ya = t3
+                        elif t3 < yb:
+                            yb = t3
+                    else:
+                        ya = _INF  # N_i = 0: left to the general path
+                else:
+                    t3 = None
+                y = None
+                if ya <= yb:
+                    if ya <= 0.0 <= yb:
+                        y = 0.0  # u1 meets every requirement (paper: Step 1 finds no drive)
+                    elif method == "optimal":
+                        y = ya if ya > 0.0 else yb
+                    elif method == "paper":
+                        # Steps 1-5 (see _paper): drives violated by u1 are those whose
+                        # half-line excludes 0; the first in Step 4's order inside [ya, yb].
+                        q = n0 * (r0 - p0) + n1 * (r1 - p1) + n2 * (r2 - p2) + n3 * (r3 - p3)
+                        best = _INF
+                        for t, r, ni in ((t0, r0, n0), (t1, r1, n1), (t2, r2, n2), (t3, r3, n3)):
+                            if t is not None and ((t > 0.0) if r * ni > 0.0 else (t < 0.0)):
+                                d = abs(t - q)
+                                tol = _Y_RTOL * (1.0 + abs(t))
+                                if d < best and ya - tol <= t <= yb + tol:
+                                    best = d
+                                    y = t
+                if y is not None:
+                    # Feasible by construction: u_i is on the right side of every bound up to
+                    # the rounding of u1_i + N_i y2, far below FEASIBILITY_RTOL * max|u_i|.
+                    u = np.array([p0 + n0 * y, p1 + n1 * y, p2 + n2 * y, p3 + n3 * y])
+                    return _allocation_lazy(u, [p0, p1, p2, p3], [n0, n1, n2, n3], y, True,
+                                            0.0, method, 0.0)
+                if method == "min-norm":
+                    u1l = [p0, p1, p2, p3]
+                    viol, at = _worst_signs(u1l, rls)
+                    feasible = viol <= _tol(u1l)
+                    if feasible:
+                        viol = 0.0
+                    elif on_infeasible == "raise":
+                        raise _infeasible(method, viol, at)
+                    return _allocation_lazy(np.array(u1l), u1l, [n0, n1, n2, n3], 0.0, feasible,
+                                            viol, method, 0.0)
     if method not in METHODS:
         raise ValueError(f"method: expected one of {', '.join(map(repr, METHODS))}, got {method!r}")
     if on_infeasible not in _ON_INFEASIBLE:
-        raise ValueError(f"on_infeasible: expected one of {', '.join(map(repr, _ON_INFEASIBLE))}, "
-                         f"got {on_infeasible!r}")
+        raise _bad_on_infeasible(on_infeasible)
     Ba = B if (type(B) is np.ndarray and B.dtype == _FLOAT) else _as_array(B, "B")
     if Ba.ndim != 2 or Ba.shape[0] < 1 or Ba.shape[1] < 1:
         raise ValueError(f"B: expected a non-empty 2-D array (m x n), got shape {Ba.shape}")
@@ -768,16 +899,8 @@ def distribute(B, b, rl=None, method: str = "optimal", lb=None, ub=None,
 
     fast = _basis_3x4(Ba.tolist(), bl) if (m == 3 and n == 4) else None
     if fast is not None:
-        u1l, nv = fast
-        if rls is not None and lbs is None and ubs is None and method == "optimal":
-            y = _y2_signs(u1l, nv, rls)
-            if y is not None:
-                # The common case. Feasible by construction: u_i is on the right side of every
-                # bound up to the rounding of u1_i + N_i y2, far below FEASIBILITY_RTOL max|u_i|.
-                p0, p1, p2, p3 = u1l
-                n0, n1, n2, n3 = nv
-                u = np.array([p0 + n0 * y, p1 + n1 * y, p2 + n2 * y, p3 + n3 * y])
-                return _allocation_lazy(u, u1l, nv, y, True, 0.0, method, 0.0)
+        u1l = list(fast[:4])
+        nv = list(fast[4:])
         rank = 3
         r = 1
         residual = 0.0
@@ -849,6 +972,11 @@ def distribute(B, b, rl=None, method: str = "optimal", lb=None, ub=None,
     if y2 is None:
         y2 = np.array([y])
     return _allocation(u, u1, N, y2, feasible, float(viol), method, rank, float(residual))
+
+
+def _bad_on_infeasible(on_infeasible) -> ValueError:
+    return ValueError(f"on_infeasible: expected one of {', '.join(map(repr, _ON_INFEASIBLE))}, "
+                      f"got {on_infeasible!r}")
 
 
 def _infeasible(method: str, viol: float, at: int) -> InfeasibleAllocationError:
