@@ -1,0 +1,251 @@
+"""An animation of the robot following its path, each drive coloured by the sign of its torque.
+
+:func:`animate` simulates one run of a scenario and writes the animation; :func:`animate_result`
+draws any :class:`~antibacklash.simulation.Result`. Left: the robot (link 1 and the driven joint
+of each leg red while its torque is positive, blue while negative, grey within ``zero_band`` of
+zero; link 2 and the platform neutral), the reference path of E (dashed) and the path travelled so
+far, the time. Right: the drive torques against time with a cursor at the current time.
+
+Frames are taken every ``1 / (fps * period)`` samples, so the animation plays in real time at
+about ``fps`` frames per second (25 by default) and stays small. ``.gif`` files are written with
+Matplotlib's Pillow writer; ``.mp4`` files with FFmpeg from the optional ``imageio-ffmpeg``
+package (``pip install 'antibacklash[video]'``).
+"""
+
+from __future__ import annotations
+
+import warnings
+from pathlib import Path
+
+import numpy as np
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.figure import Figure
+from matplotlib.lines import Line2D
+from matplotlib.patches import Polygon
+
+from .errors import AntibacklashError
+
+#: Torque sign colours: positive, negative, within the zero band.
+POSITIVE, NEGATIVE, NEAR_ZERO = "#d62728", "#1f77b4", "#9a9a9a"
+#: Default half-width of the "near zero" band, N m.
+ZERO_BAND = 0.1
+SUFFIXES = (".gif", ".mp4")
+
+
+class AnimationError(AntibacklashError, ValueError):
+    """The animation cannot be written as asked (file type, missing writer, run index)."""
+
+
+def choose_run(scenario, run: int | None = None) -> int:
+    """The index of the run to animate: ``run``, else the first run with antibacklash, else 0."""
+    n = len(scenario.runs)
+    if run is not None:
+        if isinstance(run, bool) or not isinstance(run, int) or not 0 <= run < n:
+            raise AnimationError(f"--run: expected a run index 0..{n - 1} of the scenario, "
+                                 f"got {run!r}")
+        return run
+    for i, spec in enumerate(scenario.runs):
+        if spec.get("antibacklash", "none") != "none":
+            return i
+    return 0
+
+
+def _writer(out: Path, fps: float):
+    import matplotlib.animation as manim
+
+    suffix = out.suffix.lower()
+    if suffix == ".gif":
+        return manim.PillowWriter(fps=fps), {}
+    if suffix == ".mp4":
+        try:
+            import imageio_ffmpeg
+        except ImportError:
+            raise AnimationError("MP4 output needs imageio-ffmpeg (pip install "
+                                 "'antibacklash[video]'); write a .gif instead") from None
+        exe = imageio_ffmpeg.get_ffmpeg_exe()
+        writer = manim.FFMpegWriter(fps=fps, codec="libx264",
+                                    extra_args=["-pix_fmt", "yuv420p", "-vf",
+                                                "pad=ceil(iw/2)*2:ceil(ih/2)*2"])
+        return writer, {"animation.ffmpeg_path": exe}
+    raise AnimationError(f"{out}: unsupported animation file type {out.suffix or '(none)'!r} "
+                         f"(use {' or '.join(SUFFIXES)})")
+
+
+def frame_indices(count: int, period: float, fps: float) -> tuple[np.ndarray, float]:
+    """Sample indices of the frames and the frame rate that plays them in real time."""
+    step = max(1, int(round(1.0 / (fps * period))))
+    idx = np.arange(0, count, step)
+    if count and idx[-1] != count - 1:
+        idx = np.append(idx, count - 1)
+    return idx, 1.0 / (step * period)
+
+
+def sign_colors(u, zero_band: float = ZERO_BAND) -> list[str]:
+    """The colour of each drive for torques ``u`` (N m)."""
+    return [POSITIVE if v > zero_band else NEGATIVE if v < -zero_band else NEAR_ZERO for v in u]
+
+
+def animate_result(robot, result, out, *, reference=None, fps: float = 25.0, dpi: int = 80,
+                   zero_band: float = ZERO_BAND, title: str | None = None) -> Path:
+    """Write the animation of a simulated run.
+
+    Parameters
+    ----------
+    robot : Robot
+        Drawn at the run's poses (``robot.joint_positions``).
+    result : Result
+        The run (:func:`antibacklash.simulation.simulate`).
+    out : path-like
+        ``.gif`` or ``.mp4``.
+    reference : Reference, optional
+        Whose path is drawn (default: the desired poses stored in ``result``).
+    fps : float
+        Frames per second of real time (> 0).
+    dpi : int
+        Resolution of the frames (the figure is 9 x 4.8 inches).
+    zero_band : float
+        Torques within +-zero_band (N m) are drawn grey.
+    title : str, optional
+        Default: controller and antibacklash method of the run.
+
+    Returns
+    -------
+    Path
+    """
+    out = Path(out)
+    if not fps > 0:
+        raise AnimationError(f"--fps: expected a frame rate > 0, got {fps!r}")
+    if not zero_band >= 0:
+        raise AnimationError(f"--zero-band: expected a torque >= 0 N m, got {zero_band!r}")
+    count = len(result.t)
+    if count == 0:
+        raise AnimationError("the run has no samples to animate")
+    idx, rate = frame_indices(count, result.period, fps)
+    writer, rc = _writer(out, rate)
+    n = robot.n
+    ref_pose = reference.pose if reference is not None else result.reference
+    u = result.u
+
+    fig = Figure(figsize=(9.0, 4.8), dpi=dpi)
+    FigureCanvasAgg(fig)
+    grid = fig.add_gridspec(n, 2, width_ratios=(1.2, 1.0), left=0.08, right=0.98, top=0.93,
+                            bottom=0.17, wspace=0.22, hspace=0.12)
+    ax = fig.add_subplot(grid[:, 0])
+    frames = [robot.joint_positions(result.pose[k]) for k in idx]
+    base = frames[0][0]
+    everything = np.vstack([base, ref_pose[:, :2], *(f[1] for f in frames)])
+    lo, hi = everything.min(axis=0), everything.max(axis=0)
+    pad = 0.1 * max(hi - lo) + 0.1
+    ax.set_xlim(lo[0] - pad, hi[0] + pad)
+    ax.set_ylim(lo[1] - pad, hi[1] + pad)
+    ax.set_aspect("equal", adjustable="box")
+    ax.grid(alpha=0.3)
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
+    ax.plot(ref_pose[:, 0], ref_pose[:, 1], "--", color="#e377c2", lw=1.2, zorder=1)
+    travelled, = ax.plot([], [], color="k", lw=1.0, zorder=5)
+    link1 = [ax.plot([], [], lw=4.0, solid_capstyle="round", zorder=3)[0] for _ in range(n)]
+    link2 = [ax.plot([], [], lw=2.0, color="#5b9bd5", solid_capstyle="round", zorder=3)[0]
+             for _ in range(n)]
+    joints = ax.scatter(base[:, 0], base[:, 1], marker="s", s=70, zorder=4, edgecolors="k")
+    elbows, = ax.plot([], [], "o", color="w", mec="#1f4e79", ms=5, mew=1.2, zorder=4)
+    platform = Polygon(np.zeros((n, 2)), closed=True, fc="0.75", ec="0.3", alpha=0.7, zorder=2)
+    ax.add_patch(platform)
+    point_e, = ax.plot([], [], "+", color="k", ms=9, mew=1.5, zorder=6)
+    clock = ax.text(0.02, 0.97, "", transform=ax.transAxes, va="top", fontsize=10,
+                    family="monospace")
+    centre = base.mean(axis=0)
+    labels = []
+    for i in range(n):
+        d = base[i] - centre
+        d = d / (np.hypot(*d) or 1.0)
+        labels.append(ax.annotate("", base[i], textcoords="offset points", xytext=22 * d,
+                                  ha="center", va="center", fontsize=7, family="monospace"))
+    ax.legend(handles=[Line2D([], [], color=POSITIVE, lw=4, label="u > 0"),
+                       Line2D([], [], color=NEGATIVE, lw=4, label="u < 0"),
+                       Line2D([], [], color=NEAR_ZERO, lw=4, label=f"|u| <= {zero_band:g} N m"),
+                       Line2D([], [], color="#e377c2", ls="--", label="reference path")],
+              loc="upper center", bbox_to_anchor=(0.5, -0.11), fontsize=7, ncol=4,
+              frameon=False)
+    if title is None:
+        info = result.info
+        title = f"{str(info.get('controller', '?')).upper()}, antibacklash: " \
+                f"{info.get('antibacklash', '?')}"
+        if result.partial:
+            title += " (partial run)"
+    ax.set_title(title, fontsize=10)
+
+    cursors, dots = [], []
+    first = None
+    for i in range(n):
+        tax = fig.add_subplot(grid[i, 1], sharex=first)
+        first = first or tax
+        tax.axhspan(-zero_band, zero_band, color="0.9")
+        tax.axhline(0.0, color="0.5", lw=0.6)
+        tax.plot(result.t, u[:, i], color="0.25", lw=0.9)
+        if result.rl[i]:
+            tax.axhline(result.rl[i], color="0.4", lw=0.7, ls=":")
+        cursors.append(tax.axvline(result.t[0], color="k", lw=0.8))
+        dots.append(tax.plot([], [], "o", ms=5, zorder=5)[0])
+        tax.set_ylabel(f"u{i + 1} [N m]", fontsize=8)
+        tax.tick_params(labelsize=7)
+        if i < n - 1:
+            tax.tick_params(labelbottom=False)
+    first.set_xlim(result.t[0], result.t[-1])
+    fig.axes[-1].set_xlabel("t [s]", fontsize=8)
+
+    out.parent.mkdir(parents=True, exist_ok=True)
+    import matplotlib
+
+    with matplotlib.rc_context(rc), warnings.catch_warnings():
+        warnings.simplefilter("ignore", UserWarning)
+        with writer.saving(fig, str(out), dpi):
+            for k, (b, e, a) in zip(idx, frames):
+                colors = sign_colors(u[k], zero_band)
+                for i in range(n):
+                    link1[i].set_data([b[i, 0], e[i, 0]], [b[i, 1], e[i, 1]])
+                    link1[i].set_color(colors[i])
+                    link2[i].set_data([e[i, 0], a[i, 0]], [e[i, 1], a[i, 1]])
+                    labels[i].set_text(f"u{i + 1} {u[k, i]:+6.2f}")
+                    labels[i].set_color(colors[i])
+                    cursors[i].set_xdata([result.t[k], result.t[k]])
+                    dots[i].set_data([result.t[k]], [u[k, i]])
+                    dots[i].set_color(colors[i])
+                joints.set_facecolors(colors)
+                elbows.set_data(e[:, 0], e[:, 1])
+                order = np.argsort(np.arctan2(a[:, 1] - result.pose[k, 1],
+                                              a[:, 0] - result.pose[k, 0]))
+                platform.set_xy(a[order])
+                point_e.set_data([result.pose[k, 0]], [result.pose[k, 1]])
+                travelled.set_data(result.pose[: k + 1, 0], result.pose[: k + 1, 1])
+                clock.set_text(f"t = {result.t[k]:6.3f} s")
+                writer.grab_frame()
+    return out
+
+
+def animate(scenario, out, *, run: int | None = None, fps: float = 25.0, dpi: int = 80,
+            zero_band: float = ZERO_BAND, log=None):
+    """Simulate run ``run`` of a scenario (default :func:`choose_run`) and write its animation.
+
+    The path is checked for reachability first (an unreachable path raises
+    :class:`~antibacklash.errors.UnreachablePoseError`). Returns ``(path, result, index)``.
+    """
+    from .simulation import simulate
+
+    out = Path(out)
+    _writer(out, fps)  # fail on the file type before simulating
+    k = choose_run(scenario, run)
+    spec = scenario.runs[k]
+    scenario.reference.check_reachable(scenario.robot)
+    if log is not None:
+        log(f"simulating run {k} ({spec['type'].upper()}, antibacklash "
+            f"{spec.get('antibacklash', 'none')}): {len(scenario.reference.t)} samples")
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)
+        res = simulate(scenario.plant_robot(), scenario.reference, scenario.controller(spec),
+                       plant=scenario.make_plant(), noise=scenario.noise, seed=scenario.seed)
+    if res.partial and log is not None:
+        log(f"note: the run stopped early ({res.message}); animating what was simulated")
+    path = animate_result(scenario.plant_robot(), res, out, reference=scenario.reference,
+                          fps=fps, dpi=dpi, zero_band=zero_band)
+    return path, res, k

@@ -1,0 +1,374 @@
+"""A self-contained HTML report of an output folder (``run``, ``backlash`` or ``sweep``).
+
+:func:`write_report` reads what the folder holds and writes one ``report.html`` that needs
+nothing else: figures (every ``*.png`` and ``*.gif`` of the folder) embedded as base64 data URIs,
+the run table of ``summary.json`` with the paper's claims checked, the sweep's overview, failed
+runs and result table from ``sweep.json`` and ``results.csv``, the robot (parameters and a
+drawing at the home pose) and the scenario used. Plain standard-library HTML (every text
+escaped with :func:`html.escape`); no scripts, no external resources.
+"""
+
+from __future__ import annotations
+
+import base64
+import html
+import io
+import json
+import math
+from pathlib import Path
+
+from .errors import AntibacklashError
+
+REPORT_NAME = "report.html"
+#: Rows of results.csv shown in the report (all rows stay in the CSV).
+MAX_TABLE_ROWS = 2000
+#: Image files larger than this are linked, not embedded (bytes).
+MAX_EMBED_BYTES = 25 * 2**20
+
+#: Figure order and captions of the known output files.
+CAPTIONS = {
+    "sweep.png": "Sweep: metrics over the swept parameters",
+    "fig3_trajectory.png": "Fig. 3: the desired trajectory and its kinematic characteristics",
+    "fig5_torques.png": "Fig. 5: drive torques without and with the antibacklash condition",
+    "fig6_idc.png": "Fig. 6: tracking errors, IDC",
+    "fig7_smc.png": "Fig. 7: tracking errors, SMC",
+    "fig8_gpc.png": "Fig. 8: tracking errors, GPC",
+    "energy.png": "Drive energy per run",
+    "error_vs_play.png": "Backlash study: maximum tracking error against the gear play",
+    "deflection.png": "Backlash study: gear deflection against time, with the play band",
+    "tracking_idc.png": "Backlash study: tracking errors, IDC",
+    "tracking_smc.png": "Backlash study: tracking errors, SMC",
+    "tracking_gpc.png": "Backlash study: tracking errors, GPC",
+    "workspace.png": "Workspace of the robot",
+}
+
+#: Preferred column order of the run table (other metrics follow).
+RUN_COLUMNS = ("controller", "antibacklash", "plant", "partial", "play_arcmin",
+               "max_error_xy_mm", "rms_error_xy_mm", "max_error_psi_mrad", "energy_u2",
+               "energy_mech", "sign_changes", "min_margin_nm", "infeasible_steps",
+               "contact_loss_fraction", "gap_crossings", "peak_torque_nm", "duration_s",
+               "step_time_us_median")
+
+_CSS = """
+body{font-family:system-ui,-apple-system,Segoe UI,Helvetica,Arial,sans-serif;margin:2em auto;
+max-width:1400px;padding:0 1.5em;color:#222;line-height:1.4}
+h1{font-size:1.6em;margin-bottom:.2em}h2{border-bottom:1px solid #ccc;padding-bottom:.2em;
+margin-top:2em}.meta{color:#666}nav a{margin-right:1em}
+table{border-collapse:collapse;margin:.6em 0;font-size:.85em}
+th,td{border:1px solid #ccc;padding:.25em .5em;text-align:right;vertical-align:top}
+th{background:#f0f0f0;position:sticky;top:0}td.t,th.t{text-align:left}
+tr.error td{background:#fde8e8}tr.partial td{background:#fff5dc}
+.scroll{max-height:40em;overflow:auto;border:1px solid #ddd;display:inline-block;max-width:100%}
+figure{margin:1.2em 0}figure img{max-width:100%;border:1px solid #ddd}
+figcaption{color:#444;font-size:.9em}pre{background:#f7f7f7;padding:.8em;overflow:auto;
+font-size:.85em}.ok{color:#17762c}.bad{color:#b00020;font-weight:bold}
+"""
+
+
+class ReportError(AntibacklashError, ValueError):
+    """The folder holds nothing a report can be made of."""
+
+
+def _e(text) -> str:
+    return html.escape(str(text), quote=True)
+
+
+def _fmt(v) -> str:
+    if v is None:
+        return "-"
+    if isinstance(v, bool):
+        return "yes" if v else "no"
+    if isinstance(v, float):
+        if not math.isfinite(v):
+            return str(v)
+        return f"{v:.4g}"
+    if isinstance(v, (list, tuple)):
+        return "[" + ", ".join(_fmt(x) for x in v) + "]"
+    if isinstance(v, dict):
+        return json.dumps(v)
+    return str(v)
+
+
+def _is_text(v) -> bool:
+    return isinstance(v, str) or isinstance(v, (list, dict))
+
+
+def _cls(text: bool) -> str:
+    return " class='t'" if text else ""
+
+
+def _table(columns, rows, *, row_class=None) -> str:
+    out = ["<div class='scroll'><table><thead><tr>"]
+    texty = {c: any(_is_text(r.get(c)) for r in rows) for c in columns}
+    out += [f"<th{_cls(texty[c])}>{_e(c)}</th>" for c in columns]
+    out.append("</tr></thead><tbody>")
+    for r in rows:
+        cls = row_class(r) if row_class else ""
+        out.append(f"<tr class='{_e(cls)}'>" if cls else "<tr>")
+        out += [f"<td{_cls(texty[c])}>{_e(_fmt(r.get(c)))}</td>" for c in columns]
+        out.append("</tr>")
+    out.append("</tbody></table></div>")
+    return "".join(out)
+
+
+def _kv_table(d: dict) -> str:
+    rows = "".join(f"<tr><th class='t'>{_e(k)}</th><td class='t'>{_e(_fmt(v))}</td></tr>"
+                   for k, v in d.items())
+    return f"<table><tbody>{rows}</tbody></table>"
+
+
+def _data_uri(data: bytes, mime: str) -> str:
+    return f"data:{mime};base64,{base64.b64encode(data).decode('ascii')}"
+
+
+def _figure(uri: str, caption: str, alt: str) -> str:
+    return (f"<figure><img src=\"{_e(uri)}\" alt=\"{_e(alt)}\">"
+            f"<figcaption>{_e(caption)}</figcaption></figure>")
+
+
+def _images(folder: Path) -> list[Path]:
+    files = [p for p in folder.iterdir() if p.suffix.lower() in (".png", ".gif") and p.is_file()]
+    known = list(CAPTIONS)
+    return sorted(files, key=lambda p: (known.index(p.name) if p.name in known else len(known),
+                                        p.name))
+
+
+def _figures_section(folder: Path) -> str:
+    parts = []
+    for p in _images(folder):
+        caption = CAPTIONS.get(p.name, p.name)
+        size = p.stat().st_size
+        if size > MAX_EMBED_BYTES:
+            parts.append(f"<p>{_e(p.name)}: {size / 2**20:.1f} MiB, too large to embed "
+                         f"(see the file next to this report).</p>")
+            continue
+        mime = "image/gif" if p.suffix.lower() == ".gif" else "image/png"
+        parts.append(_figure(_data_uri(p.read_bytes(), mime), f"{caption} ({p.name})", p.name))
+    return "".join(parts) or "<p>No figures in this folder.</p>"
+
+
+def _robot_section(robot_dict) -> str:
+    if not robot_dict:
+        return "<p>No robot description recorded.</p>"
+    parts = []
+    try:
+        parts.append(_figure(_robot_png(robot_dict), "The robot at the home pose (E at the origin,"
+                             " psi = 0)", "robot"))
+    except Exception as exc:  # an unusual robot that cannot be drawn at home: the table remains
+        parts.append(f"<p>(no drawing: {_e(exc)})</p>")
+    top = {k: v for k, v in robot_dict.items() if k not in ("legs", "platform")}
+    for k, v in (robot_dict.get("platform") or {}).items():
+        top[f"platform.{k}"] = v
+    parts.append(_kv_table(top))
+    legs = robot_dict.get("legs") or []
+    if legs:
+        cols = ["leg"] + list(dict.fromkeys(k for leg in legs for k in leg))
+        parts.append(_table(cols, [{"leg": i + 1, **leg} for i, leg in enumerate(legs)]))
+    return "".join(parts)
+
+
+def _robot_png(robot_dict) -> str:
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+
+    from .robot import HOME, Robot
+    from .trajectory.figures import draw_robot
+
+    robot = Robot.from_dict(dict(robot_dict))
+    fig = Figure(figsize=(5.0, 5.0), layout="constrained")
+    FigureCanvasAgg(fig)
+    ax = fig.add_subplot()
+    draw_robot(ax, robot, HOME)
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.margins(0.1)
+    ax.grid(alpha=0.3)
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
+    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.12), ncol=3, fontsize=7, frameon=False)
+    ax.set_title(robot_dict.get("name", "robot"))
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=90)
+    return _data_uri(buf.getvalue(), "image/png")
+
+
+def _toml_text(d) -> str:
+    try:
+        import tomli_w
+
+        return tomli_w.dumps(d)
+    except Exception:
+        return json.dumps(d, indent=2)
+
+
+# ------------------------------------------------------------------------- summary.json
+def _runs_section(doc: dict) -> str:
+    runs = doc.get("runs") or []
+    if not runs:
+        return "<p>No runs recorded.</p>"
+    keys = list(dict.fromkeys(k for m in runs for k in m))
+    cols = [c for c in RUN_COLUMNS if c in keys] + [c for c in keys if c not in RUN_COLUMNS]
+    parts = [_table(cols, runs, row_class=lambda m: "partial" if m.get("partial") else "")]
+    try:
+        from .experiment import claims
+
+        checks = claims(runs)
+    except Exception:
+        checks = []
+    if checks:
+        parts.append("<h3>The paper's claims, measured</h3><ul>")
+        parts += [f"<li><span class='{'ok' if ok else 'bad'}'>"
+                  f"{'holds' if ok else 'DOES NOT HOLD'}</span>: {_e(text)}</li>"
+                  for ok, text in checks]
+        parts.append("</ul>")
+    return "".join(parts)
+
+
+def _scenario_section(sc: dict, folder: Path) -> str:
+    parts = [_kv_table(sc)]
+    src = sc.get("source")
+    if src:
+        for cand in (Path(src), folder / src):
+            try:
+                if cand.is_file() and cand.stat().st_size < 2**20:
+                    parts.append(f"<p>Scenario file <code>{_e(src)}</code>:</p>"
+                                 f"<pre>{_e(cand.read_text(errors='replace'))}</pre>")
+                    break
+            except OSError:
+                continue
+    return "".join(parts)
+
+
+# ---------------------------------------------------------------------------------- sweep
+def _sweep_sections(folder: Path, sweep_doc, results) -> list[tuple[str, str, str]]:
+    sections = []
+    sw = (sweep_doc or {}).get("sweep", {})
+    columns, rows = results if results else ([], [])
+    if sweep_doc or rows:
+        over = {"sweep file": sw.get("source"), "base scenario": sw.get("scenario_source"),
+                "runs in the sweep": sw.get("points"), "rows in results.csv": len(rows),
+                "state": (sweep_doc or {}).get("state")}
+        for s in ("ok", "partial", "error"):
+            over[f"status {s}"] = sum(1 for r in rows if r.get("status") == s)
+        if sw.get("duplicates_dropped"):
+            over["duplicate samples dropped"] = sw["duplicates_dropped"]
+        over["noise seed"] = "derived per run" if sw.get("per_run_seed") else "the scenario's"
+        body = [_kv_table(over)]
+        params = {}
+        for k, v in (sw.get("grid") or {}).items():
+            params[f"grid: {k}"] = v
+        rnd = sw.get("random") or {}
+        for k, v in rnd.items():
+            if k not in ("count", "seed"):
+                params[f"random: {k}"] = v
+        if rnd:
+            params["random: count, seed"] = [rnd.get("count"), rnd.get("seed")]
+        for k, v in (sw.get("set") or {}).items():
+            params[f"set: {k}"] = v
+        if params:
+            body.append("<h3>Parameters</h3>" + _kv_table(params))
+        sections.append(("sweep", "Sweep", "".join(body)))
+    if rows:
+        bad = [r for r in rows if r.get("status") != "ok"]
+        keys = sw.get("keys") or []
+        if bad:
+            cols = ["run_id", "index", "scenario_run", *keys, "status", "error"]
+            sections.append(("failed", f"Failed or partial runs ({len(bad)})",
+                             _table(cols, bad, row_class=lambda r: r.get("status", ""))))
+        shown = rows[:MAX_TABLE_ROWS]
+        note = (f"<p>First {MAX_TABLE_ROWS} of {len(rows)} rows; all rows are in "
+                f"<code>results.csv</code>.</p>" if len(rows) > MAX_TABLE_ROWS else "")
+        sections.append(("results", "Results (results.csv)", note + _table(
+            columns, shown, row_class=lambda r: r.get("status", "") if r.get("status") != "ok"
+            else "")))
+    if sw.get("base") is not None:
+        sections.append(("scenario", "Base scenario",
+                         f"<pre>{_e(_toml_text(sw['base']))}</pre>"))
+    return sections
+
+
+# --------------------------------------------------------------------------------- report
+def folder_kind(folder) -> str:
+    """``"sweep"``, ``"backlash"`` or ``"run"``: what kind of output folder ``folder`` is.
+
+    Raises
+    ------
+    ReportError
+        When it holds neither ``summary.json`` nor ``results.csv``/``sweep.json``.
+    """
+    folder = Path(folder)
+    if not folder.is_dir():
+        raise ReportError(f"{folder}: no such folder")
+    if (folder / "results.csv").exists() or (folder / "sweep.json").exists():
+        return "sweep"
+    summary = folder / "summary.json"
+    if summary.exists():
+        doc = _load_json(summary)
+        runs = doc.get("runs") or []
+        if ("play_arcmin" in doc or any("gap_crossings" in m or "contact_loss_fraction" in m
+                                        for m in runs if isinstance(m, dict))):
+            return "backlash"
+        return "run"
+    raise ReportError(f"{folder}: not an output folder of run, backlash or sweep (no "
+                      "summary.json, results.csv or sweep.json)")
+
+
+def _load_json(path: Path) -> dict:
+    try:
+        doc = json.loads(path.read_text())
+    except (OSError, ValueError) as exc:
+        raise ReportError(f"{path}: not a readable JSON file ({exc})") from None
+    if not isinstance(doc, dict):
+        raise ReportError(f"{path}: expected a JSON object")
+    return doc
+
+
+def build_report(folder) -> str:
+    """The report of an output folder as one HTML document (a string)."""
+    from . import __version__
+
+    folder = Path(folder)
+    kind = folder_kind(folder)
+    sections: list[tuple[str, str, str]] = []
+    robot = None
+    summary = folder / "summary.json"
+    if summary.exists():
+        doc = _load_json(summary)
+        robot = doc.get("robot")
+        sections.append(("runs", "Runs (summary.json)", _runs_section(doc)))
+        extra = {k: v for k, v in doc.items() if k not in ("robot", "scenario", "runs")}
+        if extra:
+            sections.append(("fields", "Other fields", _kv_table(extra)))
+        if isinstance(doc.get("scenario"), dict):
+            sections.append(("scenario", "Scenario", _scenario_section(doc["scenario"], folder)))
+    if kind == "sweep":
+        from .sweep.results import read_results
+
+        sweep_doc = _load_json(folder / "sweep.json") if (folder / "sweep.json").exists() else None
+        results = read_results(folder) if (folder / "results.csv").exists() else None
+        sections = _sweep_sections(folder, sweep_doc, results) + sections
+        robot = robot or (sweep_doc or {}).get("robot")
+    sections.insert(1 if sections else 0, ("figures", "Figures", _figures_section(folder)))
+    sections.append(("robot", "Robot", _robot_section(robot)))
+
+    title = {"run": "experiment", "backlash": "backlash study", "sweep": "parameter sweep"}[kind]
+    head = (f"<!DOCTYPE html>\n<html lang='en'><head><meta charset='utf-8'>"
+            f"<meta name='viewport' content='width=device-width, initial-scale=1'>"
+            f"<title>antibacklash {_e(title)}: {_e(folder.name)}</title>"
+            f"<style>{_CSS}</style></head><body>")
+    nav = "".join(f"<a href='#{_e(i)}'>{_e(t)}</a>" for i, t, _ in sections)
+    body = [f"<h1>antibacklash {_e(title)}: {_e(folder.name)}</h1>",
+            f"<p class='meta'>Output folder <code>{_e(folder)}</code>, report of antibacklash "
+            f"{_e(__version__)}. SI units; errors in mm and mrad, torques in N m.</p>",
+            f"<nav>{nav}</nav>"]
+    body += [f"<section id='{_e(i)}'><h2>{_e(t)}</h2>{content}</section>"
+             for i, t, content in sections]
+    return head + "".join(body) + "</body></html>\n"
+
+
+def write_report(folder, out=None) -> Path:
+    """Write the report of ``folder`` to ``out`` (default ``folder/report.html``); returns it."""
+    text = build_report(folder)
+    out = Path(out) if out is not None else Path(folder) / REPORT_NAME
+    out.parent.mkdir(parents=True, exist_ok=True)
+    out.write_text(text, encoding="utf-8")
+    return out
