@@ -462,7 +462,6 @@ def test_closed_form_3x4_path_agrees_with_the_decomposition(p):
 @given(problems(), st.sampled_from(["box", "sign"]))
 def test_infeasible_requirements_are_flagged_never_nan(p, how):
     n = p.n
-    rank = np.linalg.matrix_rank(p.B)
     assume(np.linalg.norm(p.b) > 1e-6 * (1.0 + np.linalg.norm(p.B)))
     if how == "box":
         # u = 0 is the only torque allowed, and it is not a least-squares solution.

@@ -230,7 +230,6 @@ def animate(scenario, out, *, run: int | None = None, fps: float = 25.0, dpi: in
     The path is checked for reachability first (an unreachable path raises
     :class:`~antibacklash.errors.UnreachablePoseError`). Returns ``(path, result, index)``.
     """
-    from .simulation import simulate
 
     out = Path(out)
     _writer(out, fps)  # fail on the file type before simulating
@@ -242,8 +241,7 @@ def animate(scenario, out, *, run: int | None = None, fps: float = 25.0, dpi: in
             f"{spec.get('antibacklash', 'none')}): {len(scenario.reference.t)} samples")
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", RuntimeWarning)
-        res = simulate(scenario.plant_robot(), scenario.reference, scenario.controller(spec),
-                       plant=scenario.make_plant(), noise=scenario.noise, seed=scenario.seed)
+        res = scenario.simulate(spec)
     if res.partial and log is not None:
         log(f"note: the run stopped early ({res.message}); animating what was simulated")
     path = animate_result(scenario.plant_robot(), res, out, reference=scenario.reference,

@@ -15,7 +15,8 @@ critical damping):
   a drive may unload toward its bound (``unload_rate`` = margin per control period,
   1000 N m/s for 1 N m at 1 ms), raising the other drives through the null space instead; the
   static requirement of the paper is run as well (``unload_rate`` absent) for comparison.
-* Each run starts with 0.1 s of closed-loop rest at the start pose (``settle``): the gears start
+* Each run starts with 0.1 s of closed-loop rest at the start pose (``settle``, unless the
+  scenario sets it): the gears start
   centred in their play and take it up under the controllers' load before the motion, as on a
   real machine; otherwise the first milliseconds, where every gear crosses half its play, would
   dominate the maximum tracking error.
@@ -37,7 +38,6 @@ import numpy as np
 from .analysis import figures
 from .analysis.metrics import jsonable
 from .backlash import ARCMIN, DEFAULT_PLAY_ARCMIN
-from .simulation import simulate
 
 DEFAULT_PLAYS = (1.0, 5.0, 10.0, 20.0)
 SETTLE = 0.1  # s of closed-loop rest before the path starts: the gears take up their play
@@ -92,13 +92,10 @@ def run_study(scenario, plays, *, log=None) -> list[tuple[float, object]]:
             done += 1
             scenario.plant = {**scenario.plant, "type": "backlash",
                               "backlash": {**base, "play_arcmin": play}}
-            controller = scenario.controller(spec)
             t0 = time.perf_counter()
             with warnings.catch_warnings():
                 warnings.simplefilter("ignore", RuntimeWarning)
-                res = simulate(scenario.plant_robot(), scenario.reference, controller,
-                               plant=scenario.make_plant(), noise=scenario.noise, seed=scenario.seed,
-                               settle=SETTLE)
+                res = scenario.simulate(spec)
             out.append((play, res))
             if log is not None:
                 m = res.metrics()
@@ -243,6 +240,8 @@ def run_backlash_command(args) -> int:
     scenario = load_scenario(args.scenario, robot_file=getattr(args, "robot", None))
     if not (args.scenario and scenario.raw.get("controller") or scenario.raw.get("runs")):
         scenario.runs = [dict(r) for r in STUDY_RUNS]
+    if "settle" not in scenario.raw:
+        scenario.settle = SETTLE
     if args.play is None:
         plays = [float(scenario.plant.get("backlash", {}).get("play_arcmin", DEFAULT_PLAY_ARCMIN))]
     else:

@@ -16,7 +16,6 @@ from pathlib import Path
 
 from .analysis import figures
 from .analysis.metrics import jsonable
-from .simulation import simulate
 
 FIGURE_OF = {"idc": ("fig6_idc.png", "Fig. 6: antibacklash condition within IDC"),
              "smc": ("fig7_smc.png", "Fig. 7: antibacklash condition within SMC"),
@@ -28,17 +27,15 @@ def run_all(scenario, *, log=None) -> list:
     results = []
     total = len(scenario.runs)
     for i, spec in enumerate(scenario.runs, 1):
-        controller = scenario.controller(spec)
         t0 = time.perf_counter()
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", RuntimeWarning)
-            res = simulate(scenario.plant_robot(), scenario.reference, controller,
-                           plant=scenario.make_plant(), noise=scenario.noise, seed=scenario.seed)
+            res = scenario.simulate(spec)
         results.append(res)
         if log is not None:
             m = res.metrics()
             state = f"PARTIAL: {res.message}" if res.partial else "ok"
-            log(f"[{i}/{total}] {spec['type'].upper():3s} {controller.antibacklash:8s} "
+            log(f"[{i}/{total}] {spec['type'].upper():3s} {res.info['antibacklash']:8s} "
                 f"{time.perf_counter() - t0:5.1f} s  max |e_xy| {m['max_error_xy_mm']:.4f} mm  "
                 f"min margin {_fmt(m['min_margin_nm'])} N m  {state}")
     return results

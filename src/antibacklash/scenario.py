@@ -10,6 +10,7 @@ Schema (every table optional; the defaults are the paper's experiment)::
     lb = -50.0                      # optional hard torque limits, N m (number or list)
     ub = 50.0
     duration = 0.5                  # s, optional: run only the first part of the path
+    settle = 0.1                    # s of closed-loop rest before the path starts (default 0)
 
     [path] ... [law] ...            # antibacklash.trajectory.config (default: the stadium)
 
@@ -52,7 +53,7 @@ from .errors import ConfigError, ScenarioError
 from .robot import Robot
 
 _E = ScenarioError
-TOP_KEYS = ("robot", "period", "rl", "rl_margin", "lb", "ub", "duration", "path", "law",
+TOP_KEYS = ("robot", "period", "rl", "rl_margin", "lb", "ub", "duration", "settle", "path", "law",
             "controller", "runs", "plant", "noise", "output")
 PLANT_TYPES = ("rigid", "mixed", "backlash")
 
@@ -89,6 +90,7 @@ class Scenario:
     plant: dict = field(default_factory=lambda: {"type": "rigid"})
     noise: dict = field(default_factory=dict)
     seed: int = 0
+    settle: float = 0.0
     source: str | None = None
     raw: dict = field(default_factory=dict)
 
@@ -96,6 +98,15 @@ class Scenario:
         """Build the controller of one run specification."""
         params = {k: v for k, v in spec.items() if k != "type"}
         return CONTROLLERS[spec["type"]](self.robot, rl=self.rl, lb=self.lb, ub=self.ub, **params)
+
+    def simulate(self, spec: dict, **options):
+        """Simulate one run specification on a fresh plant (RuntimeWarnings of partial runs are
+        left to the caller; the result says ``partial``)."""
+        from .simulation import simulate
+
+        return simulate(self.plant_robot(), self.reference, self.controller(spec),
+                        plant=self.make_plant(), noise=self.noise, seed=self.seed,
+                        settle=self.settle, **options)
 
     def plant_robot(self) -> Robot:
         """The plant's robot: the model, scaled by ``plant.mismatch`` if given."""
@@ -127,7 +138,7 @@ class Scenario:
                 "duration_s": float(self.reference.t[-1] - self.reference.t[0]),
                 "samples": len(self.reference.t), "rl": self.rl.tolist(),
                 "lb": _plain(self.lb), "ub": _plain(self.ub), "plant": self.plant,
-                "noise": self.noise, "seed": self.seed,
+                "noise": self.noise, "seed": self.seed, "settle": self.settle,
                 "path": getattr(self.reference, "path", None).__repr__(),
                 "law": getattr(self.reference, "law", None).__repr__()}
 
@@ -196,8 +207,12 @@ def _build(d, source, base_dir: Path, robot_file) -> Scenario:
     noise, seed = _noise(d.get("noise", {}))
     if "output" in d:
         sch.check_keys(d["output"], (), ("figures", "save_runs"), path="output", error=_E)
+    settle = sch.number(d.get("settle", 0.0), "settle", nonnegative=True, error=_E)
+    if settle and np.abs(reference.velocity[0]).max() > 1e-12:
+        raise _E("settle", "a path that starts at rest",
+                 message="a settling rest needs a path that starts at rest")
     scen = Scenario(robot=robot, reference=reference, runs=runs, rl=rl, lb=lb, ub=ub, plant=plant,
-                    noise=noise, seed=seed, source=source, raw=dict(d))
+                    noise=noise, seed=seed, settle=settle, source=source, raw=dict(d))
     for i, spec in enumerate(runs):  # build each controller once: bad parameters fail here
         key = "controller" if "controller" in d else f"runs[{i}]"
         try:

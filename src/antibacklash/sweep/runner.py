@@ -99,7 +99,6 @@ def run_point(task: Task) -> list[dict]:
     """
     from ..analysis.metrics import jsonable
     from ..scenario import scenario_from_dict
-    from ..simulation import simulate
 
     point = task.point
     t0 = time.perf_counter()
@@ -113,11 +112,9 @@ def run_point(task: Task) -> list[dict]:
     for k, spec in enumerate(scen.runs):
         t1, c1 = time.perf_counter(), time.thread_time()
         try:
-            controller = scen.controller(spec)
             with warnings.catch_warnings():
                 warnings.simplefilter("ignore", RuntimeWarning)
-                res = simulate(scen.plant_robot(), scen.reference, controller,
-                               plant=scen.make_plant(), noise=scen.noise, seed=scen.seed)
+                res = scen.simulate(spec)
             metrics = jsonable(res.metrics())
         except Exception as exc:
             rows.append(_row(point, k, "error", _one_line(exc), time.perf_counter() - t1))
@@ -130,7 +127,6 @@ def run_point(task: Task) -> list[dict]:
 
 def _warm(scenario: dict, base_dir: str) -> float:
     from ..scenario import scenario_from_dict
-    from ..simulation import simulate
 
     t0 = time.perf_counter()
     d = dict(scenario)
@@ -140,8 +136,7 @@ def _warm(scenario: dict, base_dir: str) -> float:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
             for spec in scen.runs:
-                simulate(scen.plant_robot(), scen.reference, scen.controller(spec),
-                         plant=scen.make_plant(), noise=scen.noise, seed=scen.seed)
+                scen.simulate(spec)
     except Exception:  # warming is best effort: the real run reports the error
         pass
     return time.perf_counter() - t0
