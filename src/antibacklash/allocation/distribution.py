@@ -18,8 +18,9 @@ Methods (:func:`distribute`): ``"min-norm"`` (``u1``), ``"paper"`` (the paper's 
 a DAQP quadratic program in ``y2`` otherwise) and ``"qp"`` (the quadratic program over ``u`` with
 the equality ``B u = b``, through qpsolvers and DAQP).
 
-For the common ``3 x 4`` full-row-rank case ``u1`` and ``N`` are computed in closed form with
-plain floats (cofactor vector and Cramer's rule), so that a call costs microseconds; every other
+For the common ``3 x 4`` full-row-rank case ``u1`` and ``N`` are computed in closed form
+(cofactor vector and Cramer's rule, compiled in :mod:`._fast`), so that a call costs a few
+microseconds; every other
 case (and a ``3 x 4`` matrix close to rank deficiency) goes through
 :func:`~antibacklash.allocation.complete_orthogonal_decomposition`. Both give the same ``u1`` and
 ``N`` (the sign of ``N`` included) up to rounding.
@@ -34,6 +35,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import InfeasibleAllocationError
+from ._fast import Y_RTOL, ZERO_N, basis_3x4, sign_keeping_3x4
 from .decomposition import complete_orthogonal_decomposition
 
 __all__ = ["Allocation", "METHODS", "FEASIBILITY_RTOL", "distribute", "violation"]
@@ -47,19 +49,13 @@ _ON_INFEASIBLE = ("least-violation", "raise")
 FEASIBILITY_RTOL = 1e-9
 
 _INF = math.inf
-_EPS = float(np.finfo(float).eps)
 #: Null-space components at most this large (``N`` has unit columns) count as zero: that drive
-#: cannot be moved by ``y2`` (loss of antibacklash ability).
-_ZERO_N = 64.0 * _EPS
-#: The closed-form ``3 x 4`` path is used when ``||c|| > _FAST_MIN_VOLUME ||B||_F^3`` for the
-#: cofactor vector ``c``; this bounds ``cond_2(B)`` by ``1 / _FAST_MIN_VOLUME``.
-_FAST_MIN_VOLUME = 1e-6
-_FAST_MIN_VOLUME2 = _FAST_MIN_VOLUME**2
-_sqrt = math.sqrt
+#: cannot be moved by ``y2`` (loss of antibacklash ability). Shared with the compiled path.
+_ZERO_N = ZERO_N
 _DAQP_BIG = 1e30
 #: A paper candidate ``y2(i)`` passes Step 5 within ``_Y_RTOL (1 + |y2(i)|)`` of the feasible
 #: interval (rounding of the interval's ends; far below FEASIBILITY_RTOL in torque).
-_Y_RTOL = 1e-12
+_Y_RTOL = Y_RTOL
 _FLOAT = np.dtype(float)
 _NDARRAY = np.ndarray
 _SHAPE_3X4 = (3, 4)
@@ -312,79 +308,6 @@ def _tol(u) -> float:
 # --------------------------------------------------------------------------------------------
 # u1 and N in closed form (3 x 4, full row rank)
 # --------------------------------------------------------------------------------------------
-
-def _basis_3x4(Bl: list, bl: list):
-    r"""Closed-form ``u1`` and unit null vector of a well-conditioned ``3 x 4`` matrix.
-
-    Null vector: the cofactor (generalised cross product) vector ``c_j = (-1)^j det(B_-j)``
-    (``j = 1..4``, ``B_-j`` = ``B`` without column ``j``). ``B c = 0`` (Laplace expansion of a
-    matrix with a repeated row), ``||c||^2 = det(B B^T)`` (Cauchy-Binet) and
-    ``det([B; c^T]) = ||c||^2 > 0``; ``N = c / ||c||``.
-
-    Minimum-norm solution: the particular solution ``z`` with ``z_j* = 0`` for the column ``j*``
-    of the largest ``|det(B_-j)|`` (Cramer's rule on ``B_-j*``, whose inverse has the rows
-    ``(C_q x C_r, C_r x C_p, C_p x C_q) / det(B_-j*)`` for its columns ``C_p, C_q, C_r``), then
-    ``u1 = z - N (N^T z)``, the part orthogonal to the null space. As ``|N_j*| >= 1/2``,
-    ``|N^T z| <= 2 ||u1||``: no cancellation.
-
-    Returns ``(u1_0, .., u1_3, N_0, .., N_3)``, or ``None`` (use the decomposition) unless
-    ``||c|| > _FAST_MIN_VOLUME ||B||_F^3``, which also rejects non-finite entries.
-    """
-    (a0, a1, a2, a3), (b0, b1, b2, b3), (c0, c1, c2, c3) = Bl
-    m01 = b0 * c1 - b1 * c0
-    m02 = b0 * c2 - b2 * c0
-    m03 = b0 * c3 - b3 * c0
-    m12 = b1 * c2 - b2 * c1
-    m13 = b1 * c3 - b3 * c1
-    m23 = b2 * c3 - b3 * c2
-    d0 = a1 * m23 - a2 * m13 + a3 * m12   # det of columns 1, 2, 3
-    d1 = a0 * m23 - a2 * m03 + a3 * m02   # columns 0, 2, 3
-    d2 = a0 * m13 - a1 * m03 + a3 * m01   # columns 0, 1, 3
-    d3 = a0 * m12 - a1 * m02 + a2 * m01   # columns 0, 1, 2
-    e0 = d0 * d0
-    e1 = d1 * d1
-    e2 = d2 * d2
-    e3 = d3 * d3
-    vol2 = e0 + e1 + e2 + e3
-    fro2 = (a0 * a0 + a1 * a1 + a2 * a2 + a3 * a3 + b0 * b0 + b1 * b1 + b2 * b2 + b3 * b3
-            + c0 * c0 + c1 * c1 + c2 * c2 + c3 * c3)
-    if not vol2 > _FAST_MIN_VOLUME2 * fro2 * fro2 * fro2:
-        return None
-    s = 1.0 / _sqrt(vol2)
-    n0 = -d0 * s
-    n1 = d1 * s
-    n2 = -d2 * s
-    n3 = d3 * s
-    g0, g1, g2 = bl
-    # z = B_-j*^-1 b in the kept columns p < q < r: row k of the inverse is the cross product
-    # of the other two kept columns (in cyclic order) over D = det B_-j*.
-    if e0 >= e1 and e0 >= e2 and e0 >= e3:      # keep columns 1, 2, 3
-        D = 1.0 / d0
-        z0 = 0.0
-        z1 = (g0 * (b2 * c3 - c2 * b3) + g1 * (c2 * a3 - a2 * c3) + g2 * (a2 * b3 - b2 * a3)) * D
-        z2 = (g0 * (b3 * c1 - c3 * b1) + g1 * (c3 * a1 - a3 * c1) + g2 * (a3 * b1 - b3 * a1)) * D
-        z3 = (g0 * m12 + g1 * (c1 * a2 - a1 * c2) + g2 * (a1 * b2 - b1 * a2)) * D
-    elif e1 >= e2 and e1 >= e3:                 # keep columns 0, 2, 3
-        D = 1.0 / d1
-        z1 = 0.0
-        z0 = (g0 * m23 + g1 * (c2 * a3 - a2 * c3) + g2 * (a2 * b3 - b2 * a3)) * D
-        z2 = (g0 * (b3 * c0 - c3 * b0) + g1 * (c3 * a0 - a3 * c0) + g2 * (a3 * b0 - b3 * a0)) * D
-        z3 = (g0 * m02 + g1 * (c0 * a2 - a0 * c2) + g2 * (a0 * b2 - b0 * a2)) * D
-    elif e2 >= e3:                              # keep columns 0, 1, 3
-        D = 1.0 / d2
-        z2 = 0.0
-        z0 = (g0 * m13 + g1 * (c1 * a3 - a1 * c3) + g2 * (a1 * b3 - b1 * a3)) * D
-        z1 = (g0 * (b3 * c0 - c3 * b0) + g1 * (c3 * a0 - a3 * c0) + g2 * (a3 * b0 - b3 * a0)) * D
-        z3 = (g0 * m01 + g1 * (c0 * a1 - a0 * c1) + g2 * (a0 * b1 - b0 * a1)) * D
-    else:                                       # keep columns 0, 1, 2
-        D = 1.0 / d3
-        z3 = 0.0
-        z0 = (g0 * m12 + g1 * (c1 * a2 - a1 * c2) + g2 * (a1 * b2 - b1 * a2)) * D
-        z1 = (g0 * (b2 * c0 - c2 * b0) + g1 * (c2 * a0 - a2 * c0) + g2 * (a2 * b0 - b2 * a0)) * D
-        z2 = (g0 * m01 + g1 * (c0 * a1 - a0 * c1) + g2 * (a0 * b1 - b0 * a1)) * D
-    t = n0 * z0 + n1 * z1 + n2 * z2 + n3 * z3
-    return z0 - n0 * t, z1 - n1 * t, z2 - n2 * t, z3 - n3 * t, n0, n1, n2, n3
-
 
 # --------------------------------------------------------------------------------------------
 # y2 for one redundant drive (closed form)
@@ -767,8 +690,8 @@ def distribute(B, b, rl=None, method: str = "optimal", lb=None, ub=None,
 
     Cost per call: the controllers' case (``B``, ``b``, ``rl`` float arrays of shapes
     ``(3, 4)``, ``(3,)``, ``(4,)``, no ``lb``/``ub``, ``B`` not close to rank deficiency, the
-    requirement feasible) takes a closed-form path of plain float arithmetic for ``"optimal"``,
-    ``"paper"`` and ``"min-norm"``, about ten microseconds (``benchmarks/bench_allocation.py``);
+    requirement feasible) takes the compiled closed form of :mod:`._fast` for ``"optimal"``,
+    ``"paper"`` and ``"min-norm"``, about six microseconds (``benchmarks/bench_allocation.py``);
     ``u1``, ``N`` and ``y2`` of its result become arrays when first read. Everything else goes
     through the general path (tens of microseconds; DAQP or HiGHS where ``n - rank > 1``).
     """
@@ -779,99 +702,22 @@ def distribute(B, b, rl=None, method: str = "optimal", lb=None, ub=None,
             and (on_infeasible == "least-violation" or on_infeasible == "raise")):
         # The controllers' case, in a few microseconds: 3 x 4 float arrays, sign requirements
         # only, a feasible interval for y2. Everything else continues below.
-        bl = b.tolist()
-        rls = rl.tolist()
-        if math.isfinite(bl[0] + bl[1] + bl[2] + rls[0] + rls[1] + rls[2] + rls[3]):
-            fast = _basis_3x4(B.tolist(), bl)
-            if fast is not None:
-                p0, p1, p2, p3, n0, n1, n2, n3 = fast
-                r0, r1, r2, r3 = rls
-                zn = _ZERO_N
-                # The half-lines t_i of _interval for sign requirements alone, written out.
-                ya = -_INF
-                yb = _INF
-                if r0:
-                    if n0 > zn or n0 < -zn:
-                        t0 = (r0 - p0) / n0
-                        if r0 * n0 > 0.0:
-                            if t0 > ya:
-                                ya = t0
-                        elif t0 < yb:
-                            yb = t0
-                    else:
-                        ya = _INF  # N_i = 0: left to the general path
-                else:
-                    t0 = None
-                if r1:
-                    if n1 > zn or n1 < -zn:
-                        t1 = (r1 - p1) / n1
-                        if r1 * n1 > 0.0:
-                            if t1 > ya:
-                                ya = t1
-                        elif t1 < yb:
-                            yb = t1
-                    else:
-                        ya = _INF  # N_i = 0: left to the general path
-                else:
-                    t1 = None
-                if r2:
-                    if n2 > zn or n2 < -zn:
-                        t2 = (r2 - p2) / n2
-                        if r2 * n2 > 0.0:
-                            if t2 > ya:
-                                ya = t2
-                        elif t2 < yb:
-                            yb = t2
-                    else:
-                        ya = _INF  # N_i = 0: left to the general path
-                else:
-                    t2 = None
-                if r3:
-                    if n3 > zn or n3 < -zn:
-                        t3 = (r3 - p3) / n3
-                        if r3 * n3 > 0.0:
-                            if t3 > ya:
-                                ya = t3
-                        elif t3 < yb:
-                            yb = t3
-                    else:
-                        ya = _INF  # N_i = 0: left to the general path
-                else:
-                    t3 = None
-                y = None
-                if ya <= yb:
-                    if ya <= 0.0 <= yb:
-                        y = 0.0  # u1 meets every requirement (paper: Step 1 finds no drive)
-                    elif method == "optimal":
-                        y = ya if ya > 0.0 else yb
-                    elif method == "paper":
-                        # Steps 1-5 (see _paper): drives violated by u1 are those whose
-                        # half-line excludes 0; the first in Step 4's order inside [ya, yb].
-                        q = n0 * (r0 - p0) + n1 * (r1 - p1) + n2 * (r2 - p2) + n3 * (r3 - p3)
-                        best = _INF
-                        for t, r, ni in ((t0, r0, n0), (t1, r1, n1), (t2, r2, n2), (t3, r3, n3)):
-                            if t is not None and ((t > 0.0) if r * ni > 0.0 else (t < 0.0)):
-                                d = abs(t - q)
-                                tol = _Y_RTOL * (1.0 + abs(t))
-                                if d < best and ya - tol <= t <= yb + tol:
-                                    best = d
-                                    y = t
-                if y is not None:
-                    # Feasible by construction: u_i is on the right side of every bound up to
-                    # the rounding of u1_i + N_i y2, far below FEASIBILITY_RTOL * max|u_i|.
-                    u = np.array([p0 + n0 * y, p1 + n1 * y, p2 + n2 * y, p3 + n3 * y])
-                    return _allocation_lazy(u, [p0, p1, p2, p3], [n0, n1, n2, n3], y, True,
-                                            0.0, method, 0.0)
-                if method == "min-norm":
-                    u1l = [p0, p1, p2, p3]
-                    viol, at = _worst_signs(u1l, rls)
-                    feasible = viol <= _tol(u1l)
-                    if feasible:
-                        viol = 0.0
-                    elif on_infeasible == "raise":
-                        raise _infeasible(method, viol, at)
-                    return _allocation_lazy(np.array(u1l), u1l, [n0, n1, n2, n3], 0.0, feasible,
-                                            viol, method, 0.0)
+        rlf = rl if rl.dtype == _FLOAT else rl.astype(float)
+        out = sign_keeping_3x4(B, b, rlf, _FAST_METHODS.index(method))
+        if out[0]:
+            u = out[2:6]
+            if method != "min-norm":
+                # Feasible by construction: u_i is on the right side of every bound up to the
+                # rounding of u1_i + N_i y2, far below FEASIBILITY_RTOL * max|u_i|.
+                return _allocation_lazy(u, out[6:10], out[10:14], out[1], True, 0.0, method, 0.0)
+            u1l = u.tolist()
+            viol, at = _worst_signs(u1l, rlf.tolist())
+            feasible = viol <= _tol(u1l)
+            if feasible:
+                viol = 0.0
+            elif on_infeasible == "raise":
+                raise _infeasible(method, viol, at)
+            return _allocation_lazy(u, out[6:10], out[10:14], 0.0, feasible, viol, method, 0.0)
     if method not in METHODS:
         raise ValueError(f"method: expected one of {', '.join(map(repr, METHODS))}, got {method!r}")
     if on_infeasible not in _ON_INFEASIBLE:
@@ -897,10 +743,10 @@ def distribute(B, b, rl=None, method: str = "optimal", lb=None, ub=None,
     else:
         lbs, ubs = _limits(lb, ub, n)
 
-    fast = _basis_3x4(Ba.tolist(), bl) if (m == 3 and n == 4) else None
-    if fast is not None:
-        u1l = list(fast[:4])
-        nv = list(fast[4:])
+    ok, u1a, nva = basis_3x4(Ba, ba) if (m == 3 and n == 4) else (False, None, None)
+    if ok:
+        u1l = u1a.tolist()
+        nv = nva.tolist()
         rank = 3
         r = 1
         residual = 0.0
