@@ -22,13 +22,54 @@ BX, BY, AX, AY, L1, L2, ELBOW, J1, J2, H, G1, G2 = range(12)
 NCOL = 12
 
 
+@njit(cache=True, inline="always")
+def leg_pose(px, py, c, s, legs, i):
+    """Closed-form inverse kinematics of leg i at E = (px, py), R(psi) = [[c, -s], [s, c]].
+
+    With d = E + R(psi) p_i - A_i and D = |d|:
+    phi = atan2(d) + elbow * acos((l1^2 + D^2 - l2^2) / (2 l1 D)), theta = atan2(d - l1 e(phi)).
+    Returns (reachable, phi, theta, e1x, e1y, e2x, e2y, rpx, rpy, sin(theta - phi)); an
+    unreachable leg is evaluated at its stretched limit.
+    """
+    l1 = legs[i, L1]
+    l2 = legs[i, L2]
+    rpx = c * legs[i, AX] - s * legs[i, AY]
+    rpy = s * legs[i, AX] + c * legs[i, AY]
+    dx = px + rpx - legs[i, BX]
+    dy = py + rpy - legs[i, BY]
+    dist = math.hypot(dx, dy)
+    cos_a = (l1 * l1 + dist * dist - l2 * l2) / (2.0 * l1 * dist) if dist > 0.0 else 2.0
+    ok = abs(cos_a) <= 1.0
+    if not ok:
+        cos_a = 1.0
+    p = math.atan2(dy, dx) + legs[i, ELBOW] * math.acos(cos_a)
+    e1x = math.cos(p)
+    e1y = math.sin(p)
+    t = math.atan2(dy - l1 * e1y, dx - l1 * e1x)
+    e2x = math.cos(t)
+    e2y = math.sin(t)
+    return ok, p, t, e1x, e1y, e2x, e2y, rpx, rpy, e1x * e2y - e1y * e2x
+
+
+@njit(cache=True, inline="always")
+def leg_rows(legs, i, e1x, e1y, e2x, e2y, rpx, rpy, sin_t):
+    """Row i of J_a = d(phi)/dy and of J_theta = d(theta)/dy (6 scalars).
+
+    phi' = e2 . v_P / (l1 sin(theta - phi)), theta' = -e1 . v_P / (l2 sin(theta - phi)),
+    v_P = [x' - psi' (Rp)_y, y' + psi' (Rp)_x].
+    """
+    d1 = legs[i, L1] * sin_t
+    d2 = -legs[i, L2] * sin_t
+    return (e2x / d1, e2y / d1, (e2y * rpx - e2x * rpy) / d1,
+            e1x / d2, e1y / d2, (e1y * rpx - e1x * rpy) / d2)
+
+
 @njit(cache=True)
 def leg_kinematics(pose, legs):
-    """Closed-form inverse kinematics of all legs.
+    """Inverse kinematics of all legs (arrays over legs), see :func:`leg_pose`.
 
     Returns (bad_leg, phi, theta, e1, e2, rp, sin_t); ``bad_leg`` is -1 when every leg reaches its
-    anchor, else the first leg that does not. With d = E + R(psi) p_i - A_i and D = |d|:
-    phi = atan2(d) + elbow * acos((l1^2 + D^2 - l2^2) / (2 l1 D)), theta = atan2(d - l1 e(phi)).
+    anchor, else the first leg that does not.
     """
     n = legs.shape[0]
     phi = np.empty(n)
@@ -41,54 +82,22 @@ def leg_kinematics(pose, legs):
     s = math.sin(pose[2])
     bad = -1
     for i in range(n):
-        l1 = legs[i, L1]
-        l2 = legs[i, L2]
-        rpx = c * legs[i, AX] - s * legs[i, AY]
-        rpy = s * legs[i, AX] + c * legs[i, AY]
-        rp[i, 0] = rpx
-        rp[i, 1] = rpy
-        dx = pose[0] + rpx - legs[i, BX]
-        dy = pose[1] + rpy - legs[i, BY]
-        dist = math.hypot(dx, dy)
-        if dist <= 0.0:
-            cos_a = 2.0
-        else:
-            cos_a = (l1 * l1 + dist * dist - l2 * l2) / (2.0 * l1 * dist)
-        if not (abs(cos_a) <= 1.0):
-            if bad < 0:
-                bad = i
-            cos_a = 1.0
-        p = math.atan2(dy, dx) + legs[i, ELBOW] * math.acos(cos_a)
-        phi[i] = p
-        e1[i, 0] = math.cos(p)
-        e1[i, 1] = math.sin(p)
-        t = math.atan2(dy - l1 * e1[i, 1], dx - l1 * e1[i, 0])
-        theta[i] = t
-        e2[i, 0] = math.cos(t)
-        e2[i, 1] = math.sin(t)
-        sin_t[i] = e1[i, 0] * e2[i, 1] - e1[i, 1] * e2[i, 0]
+        ok, phi[i], theta[i], e1[i, 0], e1[i, 1], e2[i, 0], e2[i, 1], rp[i, 0], rp[i, 1], \
+            sin_t[i] = leg_pose(pose[0], pose[1], c, s, legs, i)
+        if not ok and bad < 0:
+            bad = i
     return bad, phi, theta, e1, e2, rp, sin_t
 
 
 @njit(cache=True)
 def jacobians(legs, e1, e2, rp, sin_t):
-    """Rows of J_a = d(phi)/dy and J_theta = d(theta)/dy, each (n, 3).
-
-    phi' = e2 . v_P / (l1 sin(theta - phi)), theta' = -e1 . v_P / (l2 sin(theta - phi)),
-    v_P = [x' - psi' (Rp)_y, y' + psi' (Rp)_x].
-    """
+    """Rows of J_a = d(phi)/dy and J_theta = d(theta)/dy, each (n, 3), see :func:`leg_rows`."""
     n = legs.shape[0]
     ja = np.empty((n, 3))
     jt = np.empty((n, 3))
     for i in range(n):
-        d1 = legs[i, L1] * sin_t[i]
-        d2 = -legs[i, L2] * sin_t[i]
-        ja[i, 0] = e2[i, 0] / d1
-        ja[i, 1] = e2[i, 1] / d1
-        ja[i, 2] = (e2[i, 1] * rp[i, 0] - e2[i, 0] * rp[i, 1]) / d1
-        jt[i, 0] = e1[i, 0] / d2
-        jt[i, 1] = e1[i, 1] / d2
-        jt[i, 2] = (e1[i, 1] * rp[i, 0] - e1[i, 0] * rp[i, 1]) / d2
+        ja[i, 0], ja[i, 1], ja[i, 2], jt[i, 0], jt[i, 1], jt[i, 2] = leg_rows(
+            legs, i, e1[i, 0], e1[i, 1], e2[i, 0], e2[i, 1], rp[i, 0], rp[i, 1], sin_t[i])
     return ja, jt
 
 
@@ -99,10 +108,10 @@ def reduced_terms(pose, vel, legs, plat):
     M_r = R^T M R summed over the leg blocks [[J1, c], [c, J2]] (c = h cos(theta - phi)) plus the
     platform diag(m, m, I); h = R^T (M s''_0 - g) with s''_0 the dependent accelerations for
     y'' = 0: l1 perp(e1) phi''_0 + l2 perp(e2) theta''_0 = l1 e1 phi'^2 + l2 e2 theta'^2 - Rp psi'^2.
+    One pass over the legs with scalars (no per-leg arrays): this runs several times per period.
     """
     n = legs.shape[0]
-    bad, phi, theta, e1, e2, rp, sin_t = leg_kinematics(pose, legs)
-    ja, jt = jacobians(legs, e1, e2, rp, sin_t)
+    ja = np.empty((n, 3))
     m_r = np.zeros((3, 3))
     h = np.zeros(3)
     gx = plat[3]
@@ -111,29 +120,39 @@ def reduced_terms(pose, vel, legs, plat):
         m_r[k, k] = plat[k]
     h[0] = -plat[0] * gx
     h[1] = -plat[1] * gy
+    c_psi = math.cos(pose[2])
+    s_psi = math.sin(pose[2])
+    bad = -1
+    jt = np.empty(3)
     for i in range(n):
+        ok, _, _, e1x, e1y, e2x, e2y, rpx, rpy, sin_t = leg_pose(pose[0], pose[1], c_psi, s_psi,
+                                                                 legs, i)
+        if not ok and bad < 0:
+            bad = i
+        ja[i, 0], ja[i, 1], ja[i, 2], jt[0], jt[1], jt[2] = leg_rows(legs, i, e1x, e1y, e2x, e2y,
+                                                                     rpx, rpy, sin_t)
         l1 = legs[i, L1]
         l2 = legs[i, L2]
         pd = ja[i, 0] * vel[0] + ja[i, 1] * vel[1] + ja[i, 2] * vel[2]
-        td = jt[i, 0] * vel[0] + jt[i, 1] * vel[1] + jt[i, 2] * vel[2]
-        wx = l1 * e1[i, 0] * pd * pd + l2 * e2[i, 0] * td * td - rp[i, 0] * vel[2] * vel[2]
-        wy = l1 * e1[i, 1] * pd * pd + l2 * e2[i, 1] * td * td - rp[i, 1] * vel[2] * vel[2]
-        pdd0 = (e2[i, 0] * wx + e2[i, 1] * wy) / (l1 * sin_t[i])
-        tdd0 = -(e1[i, 0] * wx + e1[i, 1] * wy) / (l2 * sin_t[i])
-        c = legs[i, H] * (e1[i, 0] * e2[i, 0] + e1[i, 1] * e2[i, 1])
-        hs = legs[i, H] * sin_t[i]
+        td = jt[0] * vel[0] + jt[1] * vel[1] + jt[2] * vel[2]
+        wx = l1 * e1x * pd * pd + l2 * e2x * td * td - rpx * vel[2] * vel[2]
+        wy = l1 * e1y * pd * pd + l2 * e2y * td * td - rpy * vel[2] * vel[2]
+        pdd0 = (e2x * wx + e2y * wy) / (l1 * sin_t)
+        tdd0 = -(e1x * wx + e1y * wy) / (l2 * sin_t)
+        c = legs[i, H] * (e1x * e2x + e1y * e2y)
+        hs = legs[i, H] * sin_t
         j1 = legs[i, J1]
         j2 = legs[i, J2]
         q1 = j1 * pdd0 + c * tdd0 - hs * td * td
         q2 = c * pdd0 + j2 * tdd0 + hs * pd * pd
         if gx != 0.0 or gy != 0.0:
-            q1 -= legs[i, G1] * (-e1[i, 1] * gx + e1[i, 0] * gy)
-            q2 -= legs[i, G2] * (-e2[i, 1] * gx + e2[i, 0] * gy)
+            q1 -= legs[i, G1] * (-e1y * gx + e1x * gy)
+            q2 -= legs[i, G2] * (-e2y * gx + e2x * gy)
         for a in range(3):
-            h[a] += ja[i, a] * q1 + jt[i, a] * q2
+            h[a] += ja[i, a] * q1 + jt[a] * q2
             for b in range(3):
-                m_r[a, b] += (ja[i, a] * (j1 * ja[i, b] + c * jt[i, b])
-                              + jt[i, a] * (c * ja[i, b] + j2 * jt[i, b]))
+                m_r[a, b] += (ja[i, a] * (j1 * ja[i, b] + c * jt[b])
+                              + jt[a] * (c * ja[i, b] + j2 * jt[b]))
     return m_r, h, ja, bad
 
 
