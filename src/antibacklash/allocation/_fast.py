@@ -22,6 +22,26 @@ ZERO_N = 64.0 * float(np.finfo(float).eps)
 Y_RTOL = 1e-12
 
 
+@njit(cache=True, inline="always")
+def det3(m):
+    """Determinant of a 3 x 3 matrix (expansion along the first row)."""
+    return (m[0, 0] * (m[1, 1] * m[2, 2] - m[1, 2] * m[2, 1])
+            - m[0, 1] * (m[1, 0] * m[2, 2] - m[1, 2] * m[2, 0])
+            + m[0, 2] * (m[1, 0] * m[2, 1] - m[1, 1] * m[2, 0]))
+
+
+@njit(cache=True, inline="always")
+def drop_column(B, j, out):
+    """The 3 x 3 matrix of B (3 x 4) without column j, written into out."""
+    k = 0
+    for col in range(4):
+        if col != j:
+            for r in range(3):
+                out[r, k] = B[r, col]
+            k += 1
+    return out
+
+
 @njit(cache=True)
 def basis_3x4(B, b):
     r"""(ok, u1 (4,), N (4,)): minimum-norm solution of ``B u = b`` and unit null vector.
@@ -41,15 +61,7 @@ def basis_3x4(B, b):
     d = np.empty(4)
     sub = np.empty((3, 3))
     for j in range(4):
-        k = 0
-        for col in range(4):
-            if col != j:
-                for r in range(3):
-                    sub[r, k] = B[r, col]
-                k += 1
-        d[j] = (sub[0, 0] * (sub[1, 1] * sub[2, 2] - sub[1, 2] * sub[2, 1])
-                - sub[0, 1] * (sub[1, 0] * sub[2, 2] - sub[1, 2] * sub[2, 0])
-                + sub[0, 2] * (sub[1, 0] * sub[2, 1] - sub[1, 1] * sub[2, 0]))
+        d[j] = det3(drop_column(B, j, sub))
     vol2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2] + d[3] * d[3]
     fro2 = 0.0
     for r in range(3):
@@ -68,25 +80,17 @@ def basis_3x4(B, b):
             jstar = j
     # z on the kept columns by Cramer's rule: replace each kept column by b in turn.
     z = np.zeros(4)
-    k = 0
-    for col in range(4):
-        if col != jstar:
-            for r in range(3):
-                sub[r, k] = B[r, col]
-            k += 1
-    det = (sub[0, 0] * (sub[1, 1] * sub[2, 2] - sub[1, 2] * sub[2, 1])
-           - sub[0, 1] * (sub[1, 0] * sub[2, 2] - sub[1, 2] * sub[2, 0])
-           + sub[0, 2] * (sub[1, 0] * sub[2, 1] - sub[1, 1] * sub[2, 0]))
+    drop_column(B, jstar, sub)
+    det = d[jstar]
+    m = np.empty((3, 3))
     k = 0
     for col in range(4):
         if col == jstar:
             continue
-        m = sub.copy()
+        m[:, :] = sub
         for r in range(3):
             m[r, k] = b[r]
-        z[col] = (m[0, 0] * (m[1, 1] * m[2, 2] - m[1, 2] * m[2, 1])
-                  - m[0, 1] * (m[1, 0] * m[2, 2] - m[1, 2] * m[2, 0])
-                  + m[0, 2] * (m[1, 0] * m[2, 1] - m[1, 1] * m[2, 0])) / det
+        z[col] = det3(m) / det
         k += 1
     t = nv[0] * z[0] + nv[1] * z[1] + nv[2] * z[2] + nv[3] * z[3]
     for j in range(4):
