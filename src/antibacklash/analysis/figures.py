@@ -40,7 +40,7 @@ def torques_figure(unconstrained, constrained, path) -> Path:
         ax.plot(constrained.t, constrained.u[:, i], color="tab:red", lw=1.2,
                 label=f"antibacklash ({run_label(constrained)})")
         if rl[i]:
-            ax.axhline(rl[i], color="tab:red", lw=0.8, ls="--", label=f"rl_{i} = {rl[i]:+g} N m")
+            ax.axhline(rl[i], color="tab:red", lw=0.8, ls="--", label=f"rl_{i + 1} = {rl[i]:+g} N m")
         ax.set_ylabel(f"u{i + 1} [N m]")
         ax.legend(loc="upper right", fontsize=7, ncol=4)
         ax.grid(alpha=0.3)

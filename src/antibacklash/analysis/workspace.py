@@ -140,7 +140,7 @@ def workspace_figure(robot: Robot, path, psi: float = 0.0, resolution: int = 161
         for i in range(robot.n):
             ax.plot([base[i, 0], elbow[i, 0], anchor[i, 0]], [base[i, 1], elbow[i, 1], anchor[i, 1]],
                     "-o", color="k", lw=1.5, ms=3)
-            ax.annotate(f"A{i}", base[i], textcoords="offset points", xytext=(4, 4), fontsize=8)
+            ax.annotate(f"A{i + 1}", base[i], textcoords="offset points", xytext=(4, 4), fontsize=8)
         ax.fill(*np.vstack((anchor, anchor[:1])).T, color="0.6", alpha=0.6, ec="k")
         ax.set_xlabel("x [m]")
         ax.set_ylabel("y [m]")
