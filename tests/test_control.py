@@ -167,3 +167,8 @@ def test_unload_rate_limits_how_fast_a_drive_approaches_its_bound(robot):
     assert res.metrics()["min_margin_nm"] >= 0
     with pytest.raises(ValueError, match="unload_rate"):
         IDC(robot, unload_rate=-1.0)
+
+
+def test_gpc_qp_rejects_an_empty_box(robot):
+    with pytest.raises(ValueError, match="drive 1 must lie in \\[1, 0.5\\] N m"):
+        GPC(robot, antibacklash="qp", rl=RL, ub=0.5)

@@ -95,3 +95,26 @@ def test_unreachable_scenario_path_is_one_line(tmp_path, capsys):
     assert main(["run", str(scen), "--out", str(tmp_path)]) == 2
     err = capsys.readouterr().err
     assert "unreachable" in err and "leg" in err
+
+
+def test_interrupted_run_keeps_the_finished_runs(tmp_path):
+    import signal
+    import time
+
+    scen = tmp_path / "long.toml"
+    scen.write_text("".join(f'[[runs]]\ntype = "gpc"\nantibacklash = "{ab}"\n'
+                            for ab in ["none", "qp"] * 6))
+    out = tmp_path / "out"
+    proc = subprocess.Popen([sys.executable, "-m", "antibacklash.cli", "run", str(scen), "--out",
+                             str(out)], stderr=subprocess.PIPE, stdout=subprocess.PIPE, text=True)
+    for line in proc.stderr:  # wait for the second finished run, then press Ctrl-C
+        if line.startswith("[2/12]"):
+            break
+    time.sleep(0.1)
+    proc.send_signal(signal.SIGINT)
+    _, err = proc.communicate(timeout=60)
+    assert proc.returncode == 130, err
+    assert "Traceback" not in err
+    doc = json.loads((out / "summary.json").read_text())
+    assert doc["interrupted"] is True and 2 <= len(doc["runs"]) < 12
+    assert (out / "summary.md").read_text().startswith("**PARTIAL: interrupted")

@@ -195,7 +195,8 @@ def main(argv: list[str] | None = None) -> int:
     except FileNotFoundError as exc:
         return _fail(f"{exc.filename}: no such file")
     except KeyboardInterrupt:
-        return _fail("interrupted")
+        print("antibacklash: interrupted (finished runs were written)", file=sys.stderr)
+        return 130
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -26,6 +26,24 @@ def run_all(scenario, *, log=None) -> list:
     """Simulate every run of the scenario; ``log(text)`` reports progress (one line per run)."""
     results = []
     total = len(scenario.runs)
+    try:
+        _run_each(scenario, results, total, log)
+    except KeyboardInterrupt:
+        if log is not None:
+            log(f"interrupted: keeping the {len(results)} finished runs of {total}")
+        raise RunsInterrupted(results) from None
+    return results
+
+
+class RunsInterrupted(KeyboardInterrupt):
+    """Ctrl-C during :func:`run_all`; ``results`` holds the runs that finished."""
+
+    def __init__(self, results):
+        super().__init__()
+        self.results = results
+
+
+def _run_each(scenario, results, total, log) -> None:
     for i, spec in enumerate(scenario.runs, 1):
         t0 = time.perf_counter()
         with warnings.catch_warnings():
@@ -38,7 +56,6 @@ def run_all(scenario, *, log=None) -> list:
             log(f"[{i}/{total}] {spec['type'].upper():3s} {res.info['antibacklash']:8s} "
                 f"{time.perf_counter() - t0:5.1f} s  max |e_xy| {m['max_error_xy_mm']:.4f} mm  "
                 f"min margin {_fmt(m['min_margin_nm'])} N m  {state}")
-    return results
 
 
 def _fmt(v, spec=".3g"):
@@ -138,8 +155,11 @@ def pick(results, controller: str | None = None, constrained: bool | None = None
     return None
 
 
-def write_outputs(scenario, results, out) -> dict:
-    """Write figures, summary.json and summary.md; returns the summary document."""
+def write_outputs(scenario, results, out, *, interrupted: bool = False) -> dict:
+    """Write figures, summary.json and summary.md; returns the summary document.
+
+    ``interrupted`` marks summaries of a run that was stopped before every run finished.
+    """
     from .trajectory.figures import save_fig3
 
     out = Path(out)
@@ -156,8 +176,13 @@ def write_outputs(scenario, results, out) -> dict:
             figures.tracking_figure(runs, out / name, title)
     figures.energy_figure(results, out / "energy.png")
     doc = summary(scenario, results)
+    text = summary_markdown(doc)
+    if interrupted:
+        doc["interrupted"] = True
+        text = (f"**PARTIAL: interrupted after {len(results)} of {len(scenario.runs)} runs.**\n\n"
+                + text)
     (out / "summary.json").write_text(json.dumps(doc, indent=2))
-    (out / "summary.md").write_text(summary_markdown(doc))
+    (out / "summary.md").write_text(text)
     return doc
 
 
@@ -166,5 +191,10 @@ def run_experiment(scenario, out, *, log=None) -> dict:
     if log is None:
         def log(text):
             print(text, file=sys.stderr, flush=True)
-    results = run_all(scenario, log=log)
+    try:
+        results = run_all(scenario, log=log)
+    except RunsInterrupted as stop:
+        if stop.results:
+            write_outputs(scenario, stop.results, out, interrupted=True)
+        raise
     return write_outputs(scenario, results, out)

@@ -15,7 +15,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .errors import UnreachablePoseError
+from .errors import AntibacklashError, UnreachablePoseError
 from .plant import Plant, RigidPlant
 
 #: A run whose tracking error exceeds this (m, or rad for psi) is stopped as diverged.
@@ -209,7 +209,7 @@ def simulate(robot, reference, controller, plant: Plant | None = None, *, noise:
         t0 = time.perf_counter()
         try:
             alloc = controller.step(k, meas_p, meas_v)
-        except UnreachablePoseError as exc:
+        except AntibacklashError as exc:  # e.g. unreachable model pose, an infeasible QP
             done, message = k, f"controller failed at step {k} (t = {reference.t[k]:.4f} s): {exc}"
             break
         step_time[k] = time.perf_counter() - t0

@@ -87,6 +87,11 @@ class GPC(Controller):
         hi = np.full(n, np.inf) if self.ub is None else self.ub.copy()
         lo = np.where(self.rl > 0, np.maximum(lo, self.rl), lo)
         hi = np.where(self.rl < 0, np.minimum(hi, self.rl), hi)
+        empty = np.flatnonzero(lo > hi)
+        if antibacklash == "qp" and empty.size:
+            i = int(empty[0])
+            raise ValueError(f"rl, lb, ub: drive {i} must lie in [{lo[i]:g}, {hi[i]:g}] N m, an empty "
+                             "box for the qp method")
         # DAQP takes large finite numbers for absent bounds.
         self._box = (np.tile(np.maximum(lo, -_BIG), self.horizon),
                      np.tile(np.minimum(hi, _BIG), self.horizon))
