@@ -172,3 +172,9 @@ def test_unload_rate_limits_how_fast_a_drive_approaches_its_bound(robot):
 def test_gpc_qp_rejects_an_empty_box(robot):
     with pytest.raises(ValueError, match="drive 1 must lie in \\[1, 0.5\\] N m"):
         GPC(robot, antibacklash="qp", rl=RL, ub=0.5)
+
+
+def test_paper_method_needs_one_redundant_drive(robot5):
+    with pytest.raises(ValueError, match="'paper' .* needs one redundant drive, this robot has 2"):
+        IDC(robot5, antibacklash="paper", rl=[-1, 1, -1, 1, 0])
+    IDC(robot5, antibacklash="optimal", rl=[-1, 1, -1, 1, 0])  # the general rule works for r = 2

@@ -189,7 +189,7 @@ def _build(d, source, base_dir: Path, robot_file) -> Scenario:
         try:
             rl = default_rl(robot, margin)
         except ValueError as exc:
-            raise _E("rl", "explicit values", message=str(exc)) from None
+            raise _E("rl", "explicit values", message=str(exc).removeprefix("rl: ")) from None
     lb = _limit(d, "lb", robot.n)
     ub = _limit(d, "ub", robot.n)
     if "controller" in d and "runs" in d:

@@ -80,6 +80,9 @@ class Controller(ABC):
         if antibacklash not in self.METHODS:
             raise ValueError(f"antibacklash: {self.name.upper()} takes one of "
                              f"{', '.join(map(repr, self.METHODS))}, got {antibacklash!r}")
+        if antibacklash == "paper" and model.redundancy != 1:
+            raise ValueError(f"antibacklash: 'paper' (the paper's five steps) needs one redundant "
+                             f"drive, this robot has {model.redundancy}; use 'optimal'")
         self.model = model
         self.antibacklash = antibacklash
         self.rl = default_rl(model) if rl is None else check_rl(rl, model.n)
