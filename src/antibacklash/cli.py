@@ -195,7 +195,7 @@ def main(argv: list[str] | None = None) -> int:
     except FileNotFoundError as exc:
         return _fail(f"{exc.filename}: no such file")
     except KeyboardInterrupt:
-        print("antibacklash: interrupted (finished runs were written)", file=sys.stderr)
+        print("antibacklash: interrupted", file=sys.stderr)
         return 130
 
 

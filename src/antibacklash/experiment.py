@@ -9,7 +9,9 @@ kept, marked ``partial`` in both summaries.
 from __future__ import annotations
 
 import json
+import signal
 import sys
+import threading
 import time
 import warnings
 from pathlib import Path
@@ -23,39 +25,47 @@ FIGURE_OF = {"idc": ("fig6_idc.png", "Fig. 6: antibacklash condition within IDC"
 
 
 def run_all(scenario, *, log=None) -> list:
-    """Simulate every run of the scenario; ``log(text)`` reports progress (one line per run)."""
+    """Simulate every run of the scenario; ``log(text)`` reports progress (one line per run).
+
+    A Ctrl-C (SIGINT, when called from the main thread) stops the current run at its next check
+    (kept, marked partial) and raises :class:`RunsInterrupted` holding every result so far.
+    """
     results = []
     total = len(scenario.runs)
+    stop = []
+    previous = None
+    if threading.current_thread() is threading.main_thread():
+        previous = signal.signal(signal.SIGINT, lambda signum, frame: stop.append(signum))
     try:
-        _run_each(scenario, results, total, log)
-    except KeyboardInterrupt:
-        if log is not None:
-            log(f"interrupted: keeping the {len(results)} finished runs of {total}")
-        raise RunsInterrupted(results) from None
+        for i, spec in enumerate(scenario.runs, 1):
+            t0 = time.perf_counter()
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore", RuntimeWarning)
+                res = scenario.simulate(spec, should_stop=lambda: bool(stop))
+            results.append(res)
+            if log is not None:
+                m = res.metrics()
+                state = f"PARTIAL: {res.message}" if res.partial else "ok"
+                log(f"[{i}/{total}] {spec['type'].upper():3s} {res.info['antibacklash']:8s} "
+                    f"{time.perf_counter() - t0:5.1f} s  max |e_xy| {m['max_error_xy_mm']:.4f} mm  "
+                    f"min margin {_fmt(m['min_margin_nm'])} N m  {state}")
+            if stop:
+                if log is not None:
+                    log(f"interrupted: keeping the {len(results)} runs of {total} done so far")
+                raise RunsInterrupted(results)
+    finally:
+        if previous is not None:
+            signal.signal(signal.SIGINT, previous)
     return results
 
 
 class RunsInterrupted(KeyboardInterrupt):
-    """Ctrl-C during :func:`run_all`; ``results`` holds the runs that finished."""
+    """Ctrl-C during :func:`run_all`; ``results`` holds the runs done so far (the last one
+    possibly partial)."""
 
     def __init__(self, results):
         super().__init__()
         self.results = results
-
-
-def _run_each(scenario, results, total, log) -> None:
-    for i, spec in enumerate(scenario.runs, 1):
-        t0 = time.perf_counter()
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore", RuntimeWarning)
-            res = scenario.simulate(spec)
-        results.append(res)
-        if log is not None:
-            m = res.metrics()
-            state = f"PARTIAL: {res.message}" if res.partial else "ok"
-            log(f"[{i}/{total}] {spec['type'].upper():3s} {res.info['antibacklash']:8s} "
-                f"{time.perf_counter() - t0:5.1f} s  max |e_xy| {m['max_error_xy_mm']:.4f} mm  "
-                f"min margin {_fmt(m['min_margin_nm'])} N m  {state}")
 
 
 def _fmt(v, spec=".3g"):

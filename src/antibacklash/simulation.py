@@ -130,7 +130,8 @@ def _with_rest(reference, m: int):
 
 def simulate(robot, reference, controller, plant: Plant | None = None, *, noise: dict | None = None,
              seed: int = 0, initial_velocity=None, progress=None,
-             divergence_limit: float = DIVERGENCE_LIMIT, settle: float = 0.0) -> Result:
+             divergence_limit: float = DIVERGENCE_LIMIT, settle: float = 0.0,
+             should_stop=None) -> Result:
     """Run the closed loop over the whole reference.
 
     Parameters
@@ -154,6 +155,9 @@ def simulate(robot, reference, controller, plant: Plant | None = None, *, noise:
         Called as ``progress(k, total)`` every 100 samples.
     divergence_limit : float
         A tracking error beyond this (m or rad) stops the run; the result is then ``partial``.
+    should_stop : callable, optional
+        Asked every 100 samples; when it returns True the run stops there as ``partial`` (how a
+        Ctrl-C ends a run without losing it).
     settle : float
         Seconds of closed-loop rest at the start pose before the reference starts (default 0),
         as a real machine holds its pose before it moves: a compliant plant takes up its gear
@@ -225,8 +229,12 @@ def simulate(robot, reference, controller, plant: Plant | None = None, *, noise:
         if recorder is not None:
             for key, value in recorder().items():
                 plant_log.setdefault(key, []).append(value)
-        if progress is not None and k % 100 == 0:
-            progress(k, total)
+        if k % 100 == 0:
+            if progress is not None:
+                progress(k, total)
+            if should_stop is not None and should_stop():
+                done, message = k + 1, f"interrupted at step {k} (t = {reference.t[k]:.4f} s)"
+                break
     if progress is not None:
         progress(done, total)
     partial = done < total
@@ -237,7 +245,8 @@ def simulate(robot, reference, controller, plant: Plant | None = None, *, noise:
     logs = {k: np.asarray(v[sl]) for k, v in plant_log.items()}
     info = controller.describe()
     info["plant"] = getattr(plant, "name", type(plant).__name__)
-    return Result(t=reference.t[sl] - reference.t[m] if m else reference.t[sl].copy(), pose=out["pose"][sl], velocity=out["velocity"][sl],
+    t = reference.t[sl] - reference.t[m] if m else reference.t[sl].copy()
+    return Result(t=t, pose=out["pose"][sl], velocity=out["velocity"][sl],
                   reference=reference.pose[sl].copy(), u=u_log[sl], u_min_norm=u1_log[sl],
                   y2=y2_log[sl], feasible=feasible[sl], violation=viol[sl], drive_velocity=dvel[sl],
                   step_time=step_time[sl], rl=controller.rl.copy(), period=float(reference.period),
