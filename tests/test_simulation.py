@@ -90,3 +90,15 @@ def test_settle_runs_at_rest_first_and_returns_the_reference_span(robot):
     assert np.allclose(res.reference, ref.pose)
     with pytest.raises(ValueError, match="settle"):
         simulate(robot, default_reference()[500:600], IDC(robot), settle=0.01)
+
+
+def test_should_stop_ends_the_run_as_partial(robot, ref):
+    calls = []
+
+    def stop():
+        calls.append(1)
+        return len(calls) >= 2  # asked at samples 0 and 100: stop at 100
+
+    with pytest.warns(RuntimeWarning, match="interrupted at step 100"):
+        res = simulate(robot, ref, IDC(robot), should_stop=stop)
+    assert res.partial and len(res) == 101 and np.isfinite(res.u).all()
