@@ -31,6 +31,7 @@ import json
 import sys
 import time
 import warnings
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -88,21 +89,20 @@ def run_study(scenario, plays, *, log=None) -> list[tuple[float, object]]:
     done = 0
     base = dict(scenario.plant.get("backlash", {}))
     for play in plays:
+        at_play = replace(scenario, plant={**scenario.plant, "type": "backlash",
+                                           "backlash": {**base, "play_arcmin": play}})
         for spec in scenario.runs:
             done += 1
-            scenario.plant = {**scenario.plant, "type": "backlash",
-                              "backlash": {**base, "play_arcmin": play}}
             t0 = time.perf_counter()
             with warnings.catch_warnings():
                 warnings.simplefilter("ignore", RuntimeWarning)
-                res = scenario.simulate(spec)
+                res = at_play.simulate(spec)
             out.append((play, res))
             if log is not None:
                 m = res.metrics()
                 state = f"PARTIAL: {res.message}" if res.partial else "ok"
                 log(f"[{done}/{total}] play {play:g}' {_label(m):28s} {time.perf_counter() - t0:5.1f} s"
                     f"  max |e_xy| {m['max_error_xy_mm']:.4f} mm  crossings {m['gap_crossings']}  {state}")
-    scenario.plant = {**scenario.plant, "backlash": base}
     return out
 
 
