@@ -244,6 +244,8 @@ def run_backlash_command(args) -> int:
         scenario.settle = SETTLE
     if args.play is None:
         plays = [float(scenario.plant.get("backlash", {}).get("play_arcmin", DEFAULT_PLAY_ARCMIN))]
+    elif args.play == "default":  # --play without a list
+        plays = list(DEFAULT_PLAYS)
     else:
         plays = parse_plays(args.play)
     scenario.reference.check_reachable(scenario.robot)

@@ -148,7 +148,7 @@ def build_parser() -> argparse.ArgumentParser:
     bl.add_argument("scenario", nargs="?", help="scenario TOML file (default: the paper's path)")
     bl.add_argument("--robot", help="robot TOML file (overrides the scenario's robot)")
     bl.add_argument("--out", default="out/backlash", help="output folder (default: %(default)s)")
-    bl.add_argument("--play", nargs="?", const="1,5,10,20", metavar="ARCMIN,...",
+    bl.add_argument("--play", nargs="?", const="default", metavar="ARCMIN,...",
                     help="total gear plays to study, arcmin (alone: 1,5,10,20; default: the "
                          "plant's play only)")
     bl.set_defaults(handler=_cmd_backlash)

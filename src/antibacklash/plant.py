@@ -154,4 +154,5 @@ class MixedPlant(Plant):
         return self.sd[: self.robot.n].copy()
 
 
+#: The rigid-body plants by their scenario name (``[plant] type``).
 PLANTS = {"rigid": RigidPlant, "mixed": MixedPlant}

@@ -119,15 +119,13 @@ class Scenario:
 
     def make_plant(self):
         """A fresh plant of the scenario's type for one run."""
-        from .plant import MixedPlant, RigidPlant
+        from .plant import PLANTS
 
         robot = self.plant_robot()
         kind = self.plant["type"]
         kw = {"max_step": self.plant["max_step"]} if "max_step" in self.plant else {}
-        if kind == "rigid":
-            return RigidPlant(robot, **kw)
-        if kind == "mixed":
-            return MixedPlant(robot, **kw)
+        if kind in PLANTS:
+            return PLANTS[kind](robot, **kw)
         from .backlash import backlash_plant_from_dict
 
         return backlash_plant_from_dict(robot, {**self.plant.get("backlash", {}), **kw})
