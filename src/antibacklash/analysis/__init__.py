@@ -1,1 +1,0 @@
-"""Analysis: metrics, figures and reports built on results of the other modules."""
