@@ -20,8 +20,8 @@ import time
 
 import numpy as np
 
-from antibacklash.backlash import BacklashPlant
-from antibacklash.plant import RigidPlant
+from antibacklash.plants.backlash import BacklashPlant
+from antibacklash.plants import RigidPlant
 from antibacklash.robot import HOME, Robot
 from antibacklash.trajectory import default_reference
 

@@ -15,7 +15,7 @@ import numpy as np
 
 from antibacklash import Robot
 from antibacklash.control import GPC, IDC, SMC
-from antibacklash.experiment import run_experiment
+from antibacklash.reporting import run_experiment
 from antibacklash.scenario import scenario_from_dict
 from antibacklash.simulation import simulate
 from antibacklash.trajectory import default_reference

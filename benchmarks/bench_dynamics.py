@@ -12,7 +12,7 @@ import time
 
 import numpy as np
 
-from antibacklash.plant import RigidPlant
+from antibacklash.plants import RigidPlant
 from antibacklash.robot import Robot
 
 

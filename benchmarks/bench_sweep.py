@@ -4,7 +4,7 @@ Each run is IDC on the default stadium path with a slow trapezoidal law (v_max 0
 9000-18000 samples, about 1-2 s), so that the cluster's per-task overhead is small against the
 work. The workers are warmed up first (package import and Numba kernels, once per process), the
 cluster start is not timed, and the sweep figure is left out; the time is that of
-:func:`antibacklash.sweep.run_sweep` from submission to the sorted results.csv.
+:func:`antibacklash.studies.sweep.run_sweep` from submission to the sorted results.csv.
 
 Target (2-core machine): speed-up >= 1.6 with 2 workers. Both sweeps must give identical metrics.
 
@@ -18,8 +18,8 @@ import logging
 import tempfile
 import time
 
-from antibacklash.sweep import read_results, run_sweep, sweep_from_dict, warm_up
-from antibacklash.sweep.results import TIMING_COLUMNS
+from antibacklash.studies.sweep import read_results, run_sweep, sweep_from_dict, warm_up
+from antibacklash.studies.sweep.results import TIMING_COLUMNS
 
 SWEEP = {
     "scenario": {"controller": {"type": "idc", "antibacklash": "optimal"},

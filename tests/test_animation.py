@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 from PIL import Image
 
-from antibacklash.animation import (NEGATIVE, POSITIVE, AnimationError, animate, choose_run,
+from antibacklash.reporting.animation import (NEGATIVE, POSITIVE, AnimationError, animate, choose_run,
                                     frame_indices, sign_colors)
 from antibacklash.cli import main
 from antibacklash.scenario import scenario_from_dict

@@ -5,8 +5,8 @@ import math
 import numpy as np
 import pytest
 
-from antibacklash import _kernels as kn
-from antibacklash.backlash import (
+from antibacklash.robot import _kernels as kn
+from antibacklash.plants.backlash import (
     ARCMIN,
     DEFAULT_DAMPING_RATIO,
     DEFAULT_PLAY_ARCMIN,
@@ -18,7 +18,7 @@ from antibacklash.backlash import (
     contact_rate,
 )
 from antibacklash.errors import ConfigError, ScenarioError
-from antibacklash.plant import RigidPlant
+from antibacklash.plants import RigidPlant
 from antibacklash.robot import HOME, Robot, default_parameters
 
 PERIOD = 1e-3
@@ -55,7 +55,8 @@ def test_defaults_are_the_documented_gear(robot):
     zeta = DEFAULT_DAMPING_RATIO
     assert p.damping == pytest.approx(2 * zeta * np.sqrt(DEFAULT_STIFFNESS * robot.rotor_inertia))
     # the link side carries link inertia only: J1 - rotor_inertia
-    assert p._legs[:, kn.J1] == pytest.approx(robot._legs[:, kn.J1] - robot.rotor_inertia)
+    legs, _ = robot.packed()
+    assert p._legs[:, kn.J1] == pytest.approx(legs[:, kn.J1] - robot.rotor_inertia)
     # automatic step: 20 steps per contact period, 6 sub-steps per 1 ms here
     rate = contact_rate(robot, p.stiffness, p.damping, p.motor_inertia)
     assert p.max_step == pytest.approx(2 * math.pi / (20 * rate))
@@ -82,7 +83,7 @@ def test_max_step_too_large_is_refused(robot):
 
 @pytest.mark.parametrize("kwargs, key", [
     ({"stiffness": -1.0}, "stiffness"),
-    ({"play": [1.0, 2.0]}, "play"),
+    ({"play_arcmin": [1.0, 2.0]}, "play_arcmin"),
     ({"model": "spring"}, "model"),
     ({"damping": 1.0, "damping_ratio": 0.1}, "damping_ratio"),
     ({"motor_inertia": 0.0}, "motor_inertia"),
@@ -166,7 +167,7 @@ def test_physical_law_never_pulls_the_dead_zone_does(robot):
 
 # ------------------------------------------------------------------------------------ energy
 def rattling(robot, **kw):
-    p = BacklashPlant(robot, play=5.0, damping=0.0, **kw)
+    p = BacklashPlant(robot, play_arcmin=5.0, damping=0.0, **kw)
     p.reset([0.02, 0.01, 0.0], [0.05, -0.03, 0.2])
     p.set_motor_state(velocity=p.motor_velocity + np.array([0.3, -0.4, 0.5, -0.2]))
     return p
@@ -204,7 +205,7 @@ def test_work_of_the_motors_is_the_energy_gained(robot):
 
 
 def test_damping_and_friction_only_dissipate(robot):
-    p = BacklashPlant(robot, play=5.0, motor_friction=0.01)
+    p = BacklashPlant(robot, play_arcmin=5.0, motor_friction=0.01)
     p.reset([0.02, 0.01, 0.0], [0.05, -0.03, 0.2])
     p.set_motor_state(velocity=p.motor_velocity + np.array([0.3, -0.4, 0.5, -0.2]))
     energy = [p.energy()]
@@ -224,7 +225,7 @@ def test_rigid_limit_open_loop(robot):
     y_rigid = np.array([rigid.step(u, PERIOD)[0] for u in torques])
     errors = []
     for play, k in ((1.0, 1e5), (0.1, 1e6), (0.01, 1e7)):
-        p = BacklashPlant(robot, play=play, stiffness=k, damping_ratio=0.3)
+        p = BacklashPlant(robot, play_arcmin=play, stiffness=k, damping_ratio=0.3)
         p.reset([0.01, 0.0, 0.0])
         _, y = run(p, torques)
         errors.append(np.abs(y - y_rigid).max())
@@ -245,7 +246,7 @@ def test_rigid_limit_closed_loop(robot):
     gaps = []
     for play, k in ((0.5, 2e5), (0.05, 2e6)):
         res = simulate(robot, ref, IDC(robot),
-                       plant=BacklashPlant(robot, play=play, stiffness=k, damping_ratio=0.3))
+                       plant=BacklashPlant(robot, play_arcmin=play, stiffness=k, damping_ratio=0.3))
         gaps.append(np.abs(res.error - base.error).max())
     assert gaps[1] < gaps[0] / 5
     assert gaps[1] < 0.05 * np.abs(base.error).max() + 1e-7
@@ -285,7 +286,7 @@ def test_torque_reversals_are_counted_as_crossings(robot):
 
 def test_crossings_inside_one_period_are_counted(robot):
     """An undamped gear rattling across its play many times within one long period."""
-    p = BacklashPlant(robot, play=5.0, damping=0.0)
+    p = BacklashPlant(robot, play_arcmin=5.0, damping=0.0)
     p.reset(HOME)
     p.set_motor_state(velocity=[2.0, 0.0, 0.0, 0.0])
     p.step(np.zeros(4), 0.02)
@@ -318,7 +319,7 @@ def test_simulator_records_the_plant_log(robot):
     from antibacklash.trajectory import Path, trapezoidal
 
     ref = Path.stadium(half_length=0.02, radius=0.02).sample(trapezoidal(0.3, 3.0), PERIOD)
-    plant = BacklashPlant(robot, play=5.0)
+    plant = BacklashPlant(robot, play_arcmin=5.0)
     res = simulate(robot, ref, IDC(robot), plant=plant)
     n = len(res.t)
     for key in ("deflection", "backlash", "torque", "contact", "crossings", "apart"):

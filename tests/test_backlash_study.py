@@ -1,10 +1,12 @@
 """The backlash study on a short path: what antibacklash does to a plant with gear play."""
 
+import argparse
 import json
 
 import pytest
 
-from antibacklash.backlash_study import STUDY_RUNS, parse_plays, run_study
+from antibacklash.cli.main import plays as parse_plays
+from antibacklash.studies.backlash import STUDY_RUNS, run_study
 from antibacklash.cli import main
 from antibacklash.scenario import scenario_from_dict
 
@@ -66,9 +68,9 @@ def test_static_requirement_alone_does_not_stop_the_crossings(study):
 
 def test_parse_plays():
     assert parse_plays("1, 5,10") == [1.0, 5.0, 10.0]
-    with pytest.raises(ValueError, match="--play"):
+    with pytest.raises(argparse.ArgumentTypeError, match="arcmin"):
         parse_plays("1,x")
-    with pytest.raises(ValueError, match="--play"):
+    with pytest.raises(argparse.ArgumentTypeError, match=">= 0 arcmin"):
         parse_plays("-1")
 
 

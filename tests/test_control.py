@@ -170,7 +170,7 @@ def test_unload_rate_limits_how_fast_a_drive_approaches_its_bound(robot):
 
 
 def test_gpc_qp_rejects_an_empty_box(robot):
-    with pytest.raises(ValueError, match="drive 1 must lie in \\[1, 0.5\\] N m"):
+    with pytest.raises(ValueError, match="drive 2 must lie in \\[1, 0.5\\] N m"):
         GPC(robot, antibacklash="qp", rl=RL, ub=0.5)
 
 

@@ -9,7 +9,8 @@ import pytest
 
 from antibacklash.cli import main
 from antibacklash.robot import Robot
-from antibacklash.trajectory import Reference, default_reference, plot_reference
+from antibacklash.reporting import plot_reference
+from antibacklash.trajectory import Reference, default_reference
 
 EXAMPLE = FilePath(__file__).resolve().parents[1] / "examples" / "path.toml"
 PNG = b"\x89PNG\r\n\x1a\n"

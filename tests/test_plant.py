@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from antibacklash import UnreachablePoseError
-from antibacklash.plant import MixedPlant, RigidPlant
+from antibacklash.plants import MixedPlant, RigidPlant
 from antibacklash.robot import Robot
 
 from conftest import five_leg_parameters

@@ -9,8 +9,8 @@ from html.parser import HTMLParser
 import pytest
 
 from antibacklash.cli import main
-from antibacklash.experiment import run_experiment
-from antibacklash.report import ReportError, build_report, folder_kind, write_report
+from antibacklash.reporting import run_experiment
+from antibacklash.reporting.report import ReportError, build_report, folder_kind, write_report
 from antibacklash.scenario import scenario_from_dict
 
 SCENARIO = {"duration": 0.05, "runs": [{"type": "idc", "antibacklash": "none"},
@@ -89,14 +89,15 @@ def test_report_of_a_backlash_folder(run_folder, tmp_path):
 
 def test_report_of_a_sweep_folder(tmp_path):
     distributed = pytest.importorskip("distributed")
-    from antibacklash.sweep import run_sweep, sweep_from_dict
+    from antibacklash.reporting import write_sweep_figure
+    from antibacklash.studies.sweep import run_sweep, sweep_from_dict
 
     sweep = sweep_from_dict({"scenario": {"duration": 0.05, "controller": {"type": "idc"}},
                              "grid": {"rl_margin": [0.5, 1.0], "path.radius": [0.08, 0.6]}})
     with distributed.LocalCluster(n_workers=1, threads_per_worker=1, processes=False,
                                   dashboard_address=":0", silence_logs=logging.ERROR) as cluster, \
             distributed.Client(cluster) as client:
-        run_sweep(sweep, tmp_path, client=client, progress=False)
+        write_sweep_figure(run_sweep(sweep, tmp_path, client=client, progress=False), sweep)
     assert folder_kind(tmp_path) == "sweep"
     assert main(["report", str(tmp_path), "--out", str(tmp_path / "r.html")]) == 0
     page = _parse((tmp_path / "r.html").read_text())

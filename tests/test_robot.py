@@ -105,7 +105,7 @@ def test_unreachable_pose_names_the_leg(robot):
     with pytest.raises(UnreachablePoseError) as info:
         robot.inverse_kinematics([0.6, 0.0, 0.0])
     assert info.value.leg in (0, 3)  # the legs on the far side cannot stretch so far
-    assert f"leg {info.value.leg}" in str(info.value) and "x=0.6" in str(info.value)
+    assert f"leg {info.value.leg + 1}" in str(info.value) and "x=0.6" in str(info.value)
 
 
 def test_actuator_jacobian_matches_finite_differences(robot, robot5, rng):

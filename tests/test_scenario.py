@@ -35,7 +35,7 @@ def test_example_scenario_loads():
     ({"controller": {"type": "pid"}}, "controller.type", "one of 'idc', 'smc', 'gpc'"),
     ({"controller": {"type": "idc", "antibacklash": "qp"}}, "controller.antibacklash", "one of"),
     ({"controller": {"type": "idc", "gain": 2}}, "controller.gain", "unknown key"),
-    ({"controller": {"type": "idc", "kp": -1}}, "controller", "kp: expected a gain >= 0"),
+    ({"controller": {"type": "idc", "kp": -1}}, "controller.kp", "expected a gain >= 0"),
     ({"runs": [{"type": "smc"}, {"antibacklash": "none"}]}, "runs[1].type", "missing key"),
     ({"rl": [1, 2, 3]}, "rl", "a list of 4 numbers"),
     ({"rl": [1, 1, 1, 1], "rl_margin": 2}, "rl_margin", "not both"),

@@ -7,7 +7,8 @@ import numpy as np
 import pytest
 
 from antibacklash.control import IDC, SMC
-from antibacklash.plant import MixedPlant
+from antibacklash.errors import ArgumentError
+from antibacklash.plants import MixedPlant
 from antibacklash.simulation import simulate
 from antibacklash.trajectory import default_reference
 
@@ -78,7 +79,7 @@ def test_save_writes_csv_npz_json(robot, ref, tmp_path):
 
 
 def test_unknown_noise_key(robot, ref):
-    with pytest.raises(TypeError, match="noise"):
+    with pytest.raises(ArgumentError, match="noise"):
         with warnings.catch_warnings():
             simulate(robot, ref, IDC(robot), noise={"angle": 1.0})
 

@@ -11,9 +11,10 @@ import pytest
 
 from antibacklash.cli import main
 from antibacklash.errors import ScenarioError
-from antibacklash.sweep import (ResultsFile, SweepError, load_sweep, parse_key, read_results,
-                                run_sweep, set_key, sweep_figure, sweep_from_dict)
-from antibacklash.sweep.results import TIMING_COLUMNS, format_value, parse_value
+from antibacklash.reporting import sweep_figure, write_sweep_figure
+from antibacklash.studies.sweep import (ResultsFile, SweepError, load_sweep, parse_key,
+                                        read_results, run_sweep, set_key, sweep_from_dict)
+from antibacklash.studies.sweep.results import TIMING_COLUMNS, format_value, parse_value
 
 distributed = pytest.importorskip("distributed")
 
@@ -167,7 +168,9 @@ def test_results_file_appends_whole_rows_and_repairs(tmp_path):
 @pytest.fixture(scope="module")
 def four(client2, tmp_path_factory):
     out = tmp_path_factory.mktemp("four")
-    outcome = run_sweep(sweep_from_dict(FOUR), out, client=client2, progress=False)
+    sweep = sweep_from_dict(FOUR)
+    outcome = run_sweep(sweep, out, client=client2, progress=False)
+    write_sweep_figure(outcome, sweep)
     return out, outcome
 
 
@@ -205,8 +208,9 @@ def test_failing_run_is_recorded(client2, tmp_path):
     assert rows[(0.08, 0.5)]["status"] == "ok" and rows[(0.08, 0.5)]["max_error_xy_mm"] > 0
     assert "unreachable" in rows[(0.6, 0.5)]["error"]
     assert rows[(0.08, -1.0)]["error"].startswith("law.v_max: expected a number > 0")
-    with pytest.raises(SweepError, match="--resume"):
+    with pytest.raises(SweepError, match="resume that sweep") as info:
         run_sweep(sweep_from_dict(doc), tmp_path, client=client2, progress=False)
+    assert info.value.resumable and "--" not in str(info.value)  # the library names no CLI flag
     again = run_sweep(sweep_from_dict(doc), tmp_path, client=client2, progress=False,
                       resume=True)
     assert again.ran == 0 and again.skipped == 4 and len(_rows(tmp_path)) == 4

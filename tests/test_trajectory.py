@@ -326,7 +326,7 @@ def test_unreachable_path_names_time_pose_and_leg(robot):
     assert err.time is not None and err.leg is not None and 0 <= err.leg < robot.n
     k = int(round(err.time / ref.period))
     np.testing.assert_allclose(err.pose, ref.pose[k])
-    assert "t = " in str(err) and f"leg {err.leg}" in str(err)
+    assert "t = " in str(err) and f"leg {err.leg + 1}" in str(err)
     # it is the first failing sample: everything before is fine with the margin
     ref[:k].check_reachable(robot)
     bad = False

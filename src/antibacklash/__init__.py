@@ -1,19 +1,28 @@
 """antibacklash: redundantly actuated planar parallel robots and the antibacklash task.
 
-The data flow follows the modules: :mod:`robot` (parameters, kinematics, dynamics) ->
-:mod:`trajectory` (paths, time laws, references) -> :mod:`control` (IDC, SMC, GPC) using
-:mod:`allocation` (decomposition and antibacklash) -> :mod:`plant` -> :mod:`simulation` ->
-:mod:`analysis`. SI units throughout.
+The packages follow the data (docs/design.md, section 1): :mod:`.robot` (parameters,
+kinematics, dynamics) -> :mod:`.trajectory` (paths, time laws, references) -> :mod:`.allocation`
+(decomposition, the antibacklash rule) -> :mod:`.control` (IDC, SMC, GPC) and :mod:`.plants`
+(rigid, mixed, backlash) -> :mod:`.simulation` (the closed loop, Result, metrics) ->
+:mod:`.scenario` (files -> objects) -> :mod:`.studies` (the paper's experiment, the backlash
+study, sweeps) -> :mod:`.reporting` (figures, summaries, HTML report, animation) -> :mod:`.cli`.
+A package never imports one to its right. SI units throughout.
 """
 
 from .errors import (
+    AnimationError,
     AntibacklashError,
+    ArgumentError,
     ConfigError,
     InfeasibleAllocationError,
     PathConfigError,
+    PlantError,
+    ReportError,
     RobotConfigError,
+    RunsInterrupted,
     ScenarioError,
     SimulationDivergedError,
+    SweepError,
     UnreachablePoseError,
 )
 from .robot import Robot
@@ -21,13 +30,19 @@ from .robot import Robot
 __version__ = "0.1.0"
 
 __all__ = [
+    "AnimationError",
     "AntibacklashError",
+    "ArgumentError",
     "ConfigError",
     "InfeasibleAllocationError",
     "PathConfigError",
+    "PlantError",
+    "ReportError",
     "Robot",
     "RobotConfigError",
+    "RunsInterrupted",
     "ScenarioError",
     "SimulationDivergedError",
+    "SweepError",
     "UnreachablePoseError",
 ]

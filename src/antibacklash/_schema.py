@@ -1,15 +1,24 @@
-"""Small helpers to check nested parameter dictionaries with precise messages.
+"""Parameter files and settings: reading, checking, and settings dataclasses validated once.
 
 Every check names the dotted key path (``legs[2].l1``), what was expected and what was found, and
-raises the :class:`~antibacklash.errors.ConfigError` subclass it is given.
+raises the :class:`~antibacklash.errors.ConfigError` subclass it is given. :class:`Settings` is
+the base of the controllers' and plants' settings dataclasses: each field is declared once with
+:func:`setting` (default, check, meaning), checked when the dataclass is made, and read from a
+scenario table by :meth:`Settings.from_dict` with the table's key path in every message.
 """
 
 from __future__ import annotations
 
+import dataclasses
 import math
-from collections.abc import Mapping, Sequence
+import tomllib
+from collections.abc import Callable, Mapping, Sequence
+from pathlib import Path
+from typing import Any, ClassVar, TypeVar
 
-from .errors import ConfigError
+from .errors import ConfigError, ScenarioError
+
+S = TypeVar("S", bound="Settings")
 
 
 def check_keys(d, required, optional=(), *, path: str = "", error=ConfigError) -> None:
@@ -63,3 +72,120 @@ def choice(value, path: str, options, *, error=ConfigError):
     if not any(value == o and is_bool == isinstance(o, bool) for o in options):
         raise error(path, "one of " + ", ".join(repr(o) for o in options), value)
     return value
+
+
+def read_toml(file, error: type[ConfigError] = ScenarioError) -> dict:
+    """Read a TOML file; a syntax error becomes a one-line ``error`` naming the file."""
+    file = Path(file)
+    with file.open("rb") as fh:
+        try:
+            return tomllib.load(fh)
+        except tomllib.TOMLDecodeError as exc:
+            raise error("<file>", "valid TOML", source=str(file),
+                        message=f"not valid TOML ({exc})") from None
+
+
+# ---------------------------------------------------------------------------------- settings
+#: A field check: ``check(value, key)`` returns the normalised value or raises ConfigError.
+Check = Callable[[Any, str], Any]
+
+
+def setting(default: Any, check: Check | None = None, doc: str = "") -> Any:
+    """A settings field: its default, its check and its meaning (with units), declared once."""
+    return dataclasses.field(default=default, metadata={"check": check, "doc": doc})
+
+
+@dataclasses.dataclass(frozen=True, eq=False)
+class Settings:
+    """Base of the settings dataclasses: every field checked once, at construction.
+
+    ``Settings.from_dict(table, path=..., error=...)`` reads a scenario table (unknown keys are
+    errors) and reports a bad value under the table's key path, e.g. ``runs[1].kp: expected a
+    gain >= 0 ...``; direct construction reports the bare field name.
+    """
+
+    #: What the settings are of, for messages ("IDC", "backlash plant").
+    of: ClassVar[str] = "settings"
+
+    def __post_init__(self) -> None:
+        for f in dataclasses.fields(self):
+            check = f.metadata.get("check")
+            if check is not None:
+                object.__setattr__(self, f.name, check(getattr(self, f.name), f.name))
+        self.check()
+
+    def check(self) -> None:
+        """Checks that involve several fields (none by default); raise ConfigError."""
+
+    @classmethod
+    def keys(cls) -> tuple[str, ...]:
+        """The field names: the keys a scenario table may hold."""
+        return tuple(f.name for f in dataclasses.fields(cls))
+
+    @classmethod
+    def describe_keys(cls) -> dict[str, tuple[str, Any]]:
+        """key -> (meaning, default) of every field, for documentation and messages."""
+        return {f.name: (f.metadata.get("doc", ""), f.default) for f in dataclasses.fields(cls)}
+
+    @classmethod
+    def from_dict(cls: type[S], table: Mapping | None, *, path: str = "",
+                  error: type[ConfigError] = ConfigError, ignore: Sequence[str] = ()) -> S:
+        """Settings from a table; unknown keys and bad values raise ``error`` under ``path``."""
+        table = {} if table is None else table
+        check_keys(table, (), cls.keys() + tuple(ignore), path=path, error=error)
+        try:
+            return cls(**{k: v for k, v in table.items() if k not in ignore})
+        except ConfigError as exc:
+            raise exc.within(path, error) from None
+
+    def replace(self: S, **changes) -> S:
+        """A copy with some fields changed (checked again)."""
+        return dataclasses.replace(self, **changes)
+
+    def to_dict(self) -> dict[str, Any]:
+        """The fields as plain Python values (lists for arrays)."""
+        out = {}
+        for f in dataclasses.fields(self):
+            v = getattr(self, f.name)
+            out[f.name] = v.tolist() if hasattr(v, "tolist") else v
+        return out
+
+
+# ------------------------------------------------------------------------- field checks
+def positive(value, key: str) -> float:
+    """A finite number > 0."""
+    return number(value, key, positive=True)
+
+
+def nonnegative(value, key: str) -> float:
+    """A finite number >= 0."""
+    return number(value, key, nonnegative=True)
+
+
+def optional(check: Check) -> Check:
+    """``check``, or None allowed."""
+    def opt(value, key):
+        return None if value is None else check(value, key)
+    return opt
+
+
+def one_of(*options) -> Check:
+    """One of a fixed set of values."""
+    def pick(value, key):
+        return choice(value, key, options)
+    return pick
+
+
+def per_drive(*, positive: bool = False, nonnegative: bool = False) -> Check:
+    """A number (every drive) or a list of numbers (one per drive; the length is checked where
+    the robot is known), each optionally > 0 or >= 0. Returns a float or a tuple of floats."""
+    def check(value, key):
+        if hasattr(value, "tolist"):
+            value = value.tolist()
+        if isinstance(value, (list, tuple)):
+            return tuple(number(v, join(key, i), positive=positive, nonnegative=nonnegative)
+                         for i, v in enumerate(value))
+        if isinstance(value, (str, bytes, Mapping)):
+            raise ConfigError(key, "a number or a list of numbers", value)
+        return number(value, key, positive=positive, nonnegative=nonnegative)
+    return check

@@ -1,7 +1,9 @@
-"""The package's exception types.
+"""Every exception type of the package.
 
 Every error a user can cause by bad input subclasses :class:`ValueError` (as python-control does),
-so ``except ValueError`` still works; the command line turns them into one-line messages.
+so ``except ValueError`` still works; failures of a computation subclass :class:`RuntimeError`.
+The command line maps each type to an exit code (``antibacklash.cli.EXIT_CODES``) and prints its
+message as one line.
 """
 
 from __future__ import annotations
@@ -39,6 +41,17 @@ class ConfigError(AntibacklashError, ValueError):
         """A copy of this error that names the file it came from."""
         return type(self)(self.key, self.expected, self.got, source, message=self._message)
 
+    def within(self, path: str, error: type["ConfigError"] | None = None) -> "ConfigError":
+        """This error with its key placed under ``path`` (``kp`` -> ``runs[1].kp``), as ``error``.
+
+        How a table's own checks (settings dataclasses, robot files) report the key path of the
+        document that holds the table.
+        """
+        key = self.key if not path else (f"{path}{self.key}" if self.key.startswith("[")
+                                         else f"{path}.{self.key}")
+        return (error or type(self))(key, self.expected, self.got, self.source,
+                                     message=self._message)
+
     def __str__(self) -> str:
         where = f"{self.source}: " if self.source else ""
         if self._message is not None:
@@ -48,7 +61,7 @@ class ConfigError(AntibacklashError, ValueError):
 
 
 class RobotConfigError(ConfigError):
-    """A robot parameter set is malformed (schema of DESIGN.md section 3)."""
+    """A robot parameter set is malformed (robot file schema, docs/design.md section 3)."""
 
 
 class PathConfigError(ConfigError):
@@ -62,7 +75,8 @@ class ScenarioError(ConfigError):
 class UnreachablePoseError(AntibacklashError, ValueError):
     """A platform pose cannot be reached by some leg (or only with too little transmission).
 
-    Attributes ``pose`` (x, y, psi), ``leg`` (0-based index, or None) and ``time`` (s, or None).
+    Attributes ``pose`` (x, y, psi), ``leg`` (0-based index, or None) and ``time`` (s, or None);
+    the message numbers legs from 1, as every output the user reads does.
     """
 
     def __init__(self, pose, leg: int | None = None, reason: str = "out of reach",
@@ -76,9 +90,13 @@ class UnreachablePoseError(AntibacklashError, ValueError):
     def __str__(self) -> str:
         x, y, psi = self.pose
         at = f"t = {self.time:.4f} s: " if self.time is not None else ""
-        leg = f"leg {self.leg}" if self.leg is not None else "the robot"
+        leg = f"leg {self.leg + 1}" if self.leg is not None else "the robot"
         return (f"{at}pose (x={x:.6g} m, y={y:.6g} m, psi={psi:.6g} rad) is unreachable for "
                 f"{leg}: {self.reason}")
+
+
+class ArgumentError(AntibacklashError, ValueError):
+    """A library function got an argument of the wrong shape or value (the message names it)."""
 
 
 class InfeasibleAllocationError(AntibacklashError, ValueError):
@@ -86,11 +104,48 @@ class InfeasibleAllocationError(AntibacklashError, ValueError):
 
 
 class SimulationDivergedError(AntibacklashError, RuntimeError):
-    """A closed-loop run left the workspace or produced non-finite numbers.
+    """A closed-loop run diverged, left the workspace or its controller failed.
 
-    ``partial`` holds the result computed up to the failing step.
+    Raised by ``simulate(..., on_failure="raise")``; ``partial`` holds the result computed up to
+    the failing step (by default ``simulate`` returns that result marked ``partial`` instead).
     """
 
     def __init__(self, message: str, partial=None):
         self.partial = partial
         super().__init__(message)
+
+
+class PlantError(AntibacklashError, RuntimeError):
+    """A plant's integrator could not advance (e.g. a gear's contact logic made no progress)."""
+
+
+class SweepError(AntibacklashError, RuntimeError):
+    """A sweep cannot start or continue (its output folder, its cluster, an interruption).
+
+    ``resumable`` is True when the recorded runs are kept and the sweep can be continued by
+    running it again with ``resume=True``.
+    """
+
+    def __init__(self, message: str, *, resumable: bool = False):
+        self.resumable = resumable
+        super().__init__(message)
+
+
+class ReportError(AntibacklashError, ValueError):
+    """A folder holds nothing a report can be made of."""
+
+
+class AnimationError(AntibacklashError, ValueError):
+    """An animation cannot be made (no such run, an unsupported file type)."""
+
+
+class RunsInterrupted(KeyboardInterrupt):
+    """Ctrl-C (or SIGTERM) during a study; ``results`` holds the runs done so far.
+
+    A :class:`KeyboardInterrupt`, so that code which does not expect it still stops; the last
+    result may be partial (stopped at a safe point).
+    """
+
+    def __init__(self, results):
+        super().__init__()
+        self.results = results

@@ -1,9 +1,11 @@
-"""The controllers' case of :func:`~antibacklash.allocation.distribute`, compiled.
+"""The controllers' case of :func:`~antibacklash.allocation.distribute`, in one compiled call.
 
-A ``3 x 4`` full-row-rank ``B`` with sign requirements only is what IDC, SMC and GPC ask for every
-control period. :func:`basis_3x4` gives its minimum-norm solution and unit null vector in closed
-form; :func:`sign_keeping_3x4` adds the scalar ``y2`` of the ``"optimal"`` and ``"paper"`` rules.
-Numba (``cache=True``) removes the interpreter's cost from these ~150 floating-point operations.
+A ``3 x 4`` full-row-rank ``B`` is what IDC, SMC and GPC ask for every control period (the
+default robot). :func:`basis_3x4` gives its minimum-norm solution and unit null vector in closed
+form (instead of the complete orthogonal decomposition), and :func:`solve_3x4` applies the
+antibacklash rule of :mod:`.rule` to them, the same compiled functions the general path calls,
+so that one call from Python does the whole distribution (a few microseconds). The conformance
+test requires the same results from this path and from the general one.
 """
 
 from __future__ import annotations
@@ -13,13 +15,16 @@ import math
 import numpy as np
 from numba import njit
 
+from .rule import boxes_of, optimal_y2, paper_steps, tolerance, worst
+
 #: ``B`` counts as well conditioned for the closed form when ``||c|| > FAST_MIN_VOLUME ||B||_F^3``
 #: for its cofactor vector ``c`` (this bounds ``cond_2(B)`` by about ``1 / FAST_MIN_VOLUME``).
 FAST_MIN_VOLUME = 1e-6
-#: Null-space components at most this large count as zero (the drive cannot be moved by y2).
-ZERO_N = 64.0 * float(np.finfo(float).eps)
-#: Relative tolerance of the paper's candidates against the feasible interval.
-Y_RTOL = 1e-12
+#: Method codes of :func:`solve_3x4`.
+MIN_NORM, PAPER, OPTIMAL = 0, 1, 2
+#: Layout of the array :func:`solve_3x4` returns.
+OK, Y2, U, U1, NV, VIOLATION, AT, CLIPPED, RESIDUAL, FEASIBLE = 0, 1, 2, 6, 10, 14, 15, 16, 17, 18
+SIZE = 19
 
 
 @njit(cache=True, inline="always")
@@ -99,75 +104,52 @@ def basis_3x4(B, b):
 
 
 @njit(cache=True)
-def sign_keeping_3x4(B, b, rl, mode):
-    r"""One array ``[code, y2, u (4), u1 (4), N (4)]`` for sign requirements ``rl`` on a 3 x 4 system.
+def solve_3x4(B, b, rl, lb, ub, method):
+    """One distribution of a 3 x 4 system: ``[ok, y2, u (4), u1 (4), N (4), violation, drive,
+    clipped, residual, feasible]`` (indices :data:`OK` ... :data:`FEASIBLE`).
 
-    ``mode``: 0 ``"optimal"``, 1 ``"paper"``, 2 ``"min-norm"`` (``u = u1``). Each drive with
-    ``rl_i != 0`` gives a half-line for ``y2`` (``s_i (u1_i + N_i y2) >= r_i``); their
-    intersection is ``[ya, yb]``. ``code`` 0: not handled here (ill-conditioned ``B``, a drive the
-    null space cannot move, or an empty interval: the general path decides); 1: done.
-    ``"optimal"``: the point of ``[ya, yb]`` nearest 0, the minimum-norm ``u`` since ``u1 ⟂ N``.
-    ``"paper"``: Steps 1-5 of the paper's section 2.3: the candidate ``y2(i) = (rl_i - u1_i) / N_i``
-    of a violated drive nearest to ``N^T (rl - u1)`` (the minimiser of ``||rl - U(i)||``, Step 4)
-    that meets every requirement (Step 5); 0 when ``u1`` meets them all (Step 1 finds no drive).
-    One output array keeps the call cheap (a single array crosses into Python).
+    ``ok`` is 0 when ``B`` is too close to rank deficiency for the closed form (or holds
+    non-finite entries): the general path decides then. ``method``: :data:`MIN_NORM`,
+    :data:`PAPER` or :data:`OPTIMAL`; the boxes are :func:`~.rule.boxes_of` of ``rl``, ``lb``,
+    ``ub``. ``residual`` is ``||b - B u||``, nonzero only where the paper's Step 5 clipped.
     """
-    out = np.zeros(14)
+    out = np.zeros(SIZE)
     if not math.isfinite(b[0] + b[1] + b[2] + rl[0] + rl[1] + rl[2] + rl[3]):
         return out            # the general path names the bad entry
     ok, u1, nv = basis_3x4(B, b)
     if not ok:
         return out
-    for i in range(4):
-        out[6 + i] = u1[i]
-        out[10 + i] = nv[i]
-        out[2 + i] = u1[i]
-    if mode == 2:
-        out[0] = 1.0
-        return out
-    ya = -np.inf
-    yb = np.inf
-    tcand = np.empty(4)
-    violated = np.zeros(4, dtype=np.bool_)
-    for i in range(4):
-        r = rl[i]
-        if r == 0.0:
-            continue
-        ni = nv[i]
-        if -ZERO_N <= ni <= ZERO_N:
-            return out
-        t = (r - u1[i]) / ni
-        tcand[i] = t
-        if r * ni > 0.0:      # s_i N_i > 0: y2 >= t
-            ya = max(ya, t)
-            violated[i] = t > 0.0
-        else:                 # y2 <= t
-            yb = min(yb, t)
-            violated[i] = t < 0.0
-    if not ya <= yb:
-        return out
+    out[OK] = 1.0
+    lo, hi = boxes_of(rl, lb, ub)
+    u = out[U:U + 4]
     y = 0.0
-    if not ya <= 0.0 <= yb:
-        if mode == 0:
-            y = ya if ya > 0.0 else yb
-        else:
-            q = 0.0
-            for i in range(4):
-                q += nv[i] * (rl[i] - u1[i])
-            best = np.inf
-            y = np.nan
-            for i in range(4):
-                if violated[i]:
-                    t = tcand[i]
-                    tol = Y_RTOL * (1.0 + abs(t))
-                    dist = abs(t - q)
-                    if dist < best and ya - tol <= t <= yb + tol:
-                        best = dist
-                        y = t
-            if math.isnan(y):
-                return out
-    out[0] = 1.0
-    out[1] = y
-    for i in range(4):
-        out[2 + i] = u1[i] + nv[i] * y
+    v = 0.0
+    at = -1
+    clipped = False
+    if method == PAPER:
+        y, v, at, clipped = paper_steps(u1, nv, rl, lo, hi, lb, ub, u)
+    else:
+        if method == OPTIMAL:
+            y = optimal_y2(u1, nv, lo, hi)
+        for j in range(4):
+            u[j] = u1[j] + nv[j] * y
+    if clipped:
+        res = 0.0
+        for r in range(3):
+            d = b[r]
+            for j in range(4):
+                d -= B[r, j] * u[j]
+            res += d * d
+        out[RESIDUAL] = math.sqrt(res)
+    else:
+        v, at = worst(u, lo, hi)
+        if v <= tolerance(u):
+            v = 0.0
+            out[FEASIBLE] = 1.0
+    out[Y2] = y
+    out[U1:U1 + 4] = u1
+    out[NV:NV + 4] = nv
+    out[VIOLATION] = v
+    out[AT] = at
+    out[CLIPPED] = 1.0 if clipped else 0.0
     return out

@@ -1,8 +1,8 @@
 """The ``antibacklash`` command line.
 
 Each subcommand is a thin layer over the library: parse arguments, call the library, print a short
-report. User mistakes (bad files, unreachable paths, ...) end with a one-line message on stderr and
-exit code 2, never a traceback.
+report. Library errors end with a one-line message on stderr and the exit code of their type
+(:data:`EXIT_CODES`), never a traceback.
 """
 
 from __future__ import annotations
@@ -11,18 +11,41 @@ import argparse
 import sys
 from pathlib import Path
 
-from .errors import AntibacklashError
+from ..errors import (AntibacklashError, ConfigError, PlantError, SimulationDivergedError,
+                      SweepError, UnreachablePoseError)
 
+EXIT_OK = 0
+#: A run finished partial, a sweep has failed runs, or a computation failed.
+EXIT_PARTIAL = 1
+#: Bad input: a file, a key, an argument, a path out of reach.
 EXIT_USAGE = 2
+EXIT_INTERRUPTED = 130
 
+#: Exit code by error type (the first matching entry; every other library error is bad input).
+EXIT_CODES: tuple[tuple[type[BaseException], int], ...] = (
+    (ConfigError, EXIT_USAGE),
+    (UnreachablePoseError, EXIT_USAGE),
+    (SimulationDivergedError, EXIT_PARTIAL),
+    (PlantError, EXIT_PARTIAL),
+    (SweepError, EXIT_USAGE),
+    (AntibacklashError, EXIT_USAGE),
+)
 
-def _fail(message: str) -> int:
-    print(f"antibacklash: error: {message}", file=sys.stderr)
+def exit_code(exc: BaseException) -> int:
+    """The exit code of a library error (:data:`EXIT_CODES`)."""
+    for cls, code in EXIT_CODES:
+        if isinstance(exc, cls):
+            return code
     return EXIT_USAGE
 
 
+def _fail(message: str, code: int = EXIT_USAGE) -> int:
+    print(f"antibacklash: error: {message}", file=sys.stderr)
+    return code
+
+
 def _load_robot(path: str | None):
-    from .robot import Robot
+    from ..robot import Robot
 
     if path is None:
         return Robot.default()
@@ -31,7 +54,7 @@ def _load_robot(path: str | None):
 
 # --------------------------------------------------------------------------------------- robot
 def _cmd_robot_show(args) -> int:
-    from .analysis.workspace import describe_robot, workspace_figure
+    from ..reporting.workspace import describe_robot, workspace_figure
 
     robot = _load_robot(args.robot)
     print(describe_robot(robot))
@@ -43,16 +66,16 @@ def _cmd_robot_show(args) -> int:
 
 
 # ---------------------------------------------------------------------------------------- path
-def _cmd_path(args) -> int:  # filled by the trajectory module's command
-    from .trajectory.command import run_path_command
+def _cmd_path(args) -> int:
+    from .path import run_path_command
 
     return run_path_command(args)
 
 
 # ----------------------------------------------------------------------------------------- run
 def _cmd_run(args) -> int:
-    from .experiment import run_experiment
-    from .scenario import load_scenario
+    from ..reporting import run_experiment
+    from ..scenario import load_scenario
 
     scenario = load_scenario(args.scenario, robot_file=args.robot)
     scenario.reference.check_reachable(scenario.robot)
@@ -68,14 +91,19 @@ def _cmd_run(args) -> int:
 
 # --------------------------------------------------------------------------------------- sweep
 def _cmd_sweep(args) -> int:
-    from .sweep import load_sweep, run_sweep
+    from ..reporting import write_sweep_figure
+    from ..studies.sweep import load_sweep, run_sweep
 
     sweep = load_sweep(args.sweep)
     note = f", {sweep.duplicates} duplicate samples dropped" if sweep.duplicates else ""
     print(f"sweep {args.sweep}: {len(sweep)} runs over {', '.join(sweep.keys)}{note}",
           file=sys.stderr)
+    if args.workers is not None and args.scheduler:
+        return _fail("--workers sizes the local cluster; with --scheduler the workers of that "
+                     "cluster run the sweep")
     outcome = run_sweep(sweep, args.out, scheduler=args.scheduler, workers=args.workers,
                         resume=args.resume)
+    write_sweep_figure(outcome, sweep, log=lambda text: print(text, file=sys.stderr))
     print(outcome.summary_line())
     figure = f", {outcome.figure.name}" if outcome.figure else ""
     print(f"wrote {outcome.out}/results.csv, sweep.json{figure}")
@@ -84,7 +112,7 @@ def _cmd_sweep(args) -> int:
 
 # -------------------------------------------------------------------------------------- report
 def _cmd_report(args) -> int:
-    from .report import write_report
+    from ..reporting.report import write_report
 
     path = write_report(args.folder, args.out)
     print(f"wrote {path}")
@@ -93,8 +121,8 @@ def _cmd_report(args) -> int:
 
 # ------------------------------------------------------------------------------------- animate
 def _cmd_animate(args) -> int:
-    from .animation import animate
-    from .scenario import load_scenario
+    from ..reporting.animation import animate
+    from ..scenario import load_scenario
 
     scenario = load_scenario(args.scenario, robot_file=args.robot)
 
@@ -107,15 +135,29 @@ def _cmd_animate(args) -> int:
 
 
 # ------------------------------------------------------------------------------------ backlash
-def _cmd_backlash(args) -> int:
-    from .backlash_study import run_backlash_command
-
+def plays(text: str) -> list[float]:
+    """``--play 1,5,10``: total gear plays, arcmin (argparse type; a bad list is a usage error)."""
     try:
-        return run_backlash_command(args)
-    except ValueError as exc:
-        if isinstance(exc, AntibacklashError) or not str(exc).startswith("--play"):
-            raise
-        return _fail(str(exc))
+        values = [float(v) for v in text.split(",") if v.strip()]
+    except ValueError:
+        raise argparse.ArgumentTypeError(
+            f"expected a comma-separated list of arcmin values, got {text!r}") from None
+    if not values or any(not (v == v and v >= 0 and v != float("inf")) for v in values):
+        raise argparse.ArgumentTypeError(f"expected values >= 0 arcmin, got {text!r}")
+    return values
+
+
+def _cmd_backlash(args) -> int:
+    from ..reporting import run_backlash_study
+    from ..scenario import load_scenario
+    from ..studies.backlash import DEFAULT_PLAYS
+
+    scenario = load_scenario(args.scenario, robot_file=args.robot)
+    chosen = list(DEFAULT_PLAYS) if args.play == "default" else args.play
+    doc = run_backlash_study(scenario, args.out, chosen)
+    print((Path(args.out) / "summary.md").read_text())
+    print(f"wrote {args.out}/summary.json, summary.md and figures")
+    return EXIT_PARTIAL if any(m["partial"] for m in doc["runs"]) else EXIT_OK
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -148,7 +190,8 @@ def build_parser() -> argparse.ArgumentParser:
     bl.add_argument("scenario", nargs="?", help="scenario TOML file (default: the paper's path)")
     bl.add_argument("--robot", help="robot TOML file (overrides the scenario's robot)")
     bl.add_argument("--out", default="out/backlash", help="output folder (default: %(default)s)")
-    bl.add_argument("--play", nargs="?", const="default", metavar="ARCMIN,...",
+    bl.add_argument("--play", nargs="?", const="default", type=_play_or_default,
+                    metavar="ARCMIN,...",
                     help="total gear plays to study, arcmin (alone: 1,5,10,20; default: the "
                          "plant's play only)")
     bl.set_defaults(handler=_cmd_backlash)
@@ -185,18 +228,29 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def _play_or_default(text: str):
+    return text if text == "default" else plays(text)
+
+
 def main(argv: list[str] | None = None) -> int:
+    """Run the command line; returns the exit code (:data:`EXIT_CODES`)."""
     parser = build_parser()
-    args = parser.parse_args(argv)
+    try:
+        args = parser.parse_args(argv)
+    except SystemExit as exc:  # argparse has printed the usage error (or --help)
+        return exc.code if isinstance(exc.code, int) else EXIT_USAGE
     try:
         return int(args.handler(args) or 0)
+    except SweepError as exc:  # the library says "resume"; the command line's flag is --resume
+        hint = "; continue with --resume" if exc.resumable else ""
+        return _fail(f"{exc}{hint}", exit_code(exc))
     except AntibacklashError as exc:
-        return _fail(str(exc))
+        return _fail(str(exc), exit_code(exc))
     except FileNotFoundError as exc:
         return _fail(f"{exc.filename}: no such file")
     except KeyboardInterrupt:
         print("antibacklash: interrupted", file=sys.stderr)
-        return 130
+        return EXIT_INTERRUPTED
 
 
 if __name__ == "__main__":  # pragma: no cover

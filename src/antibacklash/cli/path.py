@@ -12,8 +12,11 @@ from pathlib import Path as FilePath
 
 import numpy as np
 
-from .config import read_toml, reference_from_scenario
-from .figures import FIG3_NAME, save_fig3
+from .._schema import read_toml
+from ..errors import ConfigError
+from ..reporting.trajectory import FIG3_NAME, save_fig3
+from ..scenario import robot_from_scenario
+from ..trajectory.config import reference_from_scenario
 
 __all__ = ["run_path_command", "CSV_NAME", "TRANSMISSION_MARGIN"]
 
@@ -40,9 +43,6 @@ def run_path_command(args) -> int:
         subclasses (bad file: ``PathConfigError``/``ScenarioError``; unreachable sample:
         ``UnreachablePoseError``), which the command line prints as one line (exit code 2).
     """
-    from ..errors import ConfigError
-    from ..scenario import robot_from_scenario
-
     scenario = getattr(args, "scenario", None)
     robot_file = getattr(args, "robot", None)
     d = {} if scenario is None else read_toml(scenario)

@@ -1,4 +1,4 @@
-"""Path controllers (DESIGN.md section 6): IDC, SMC and GPC, each with an antibacklash method.
+"""Path controllers (docs/design.md, section 6): IDC, SMC and GPC, each with an antibacklash method.
 
 >>> from antibacklash import Robot
 >>> from antibacklash.control import IDC

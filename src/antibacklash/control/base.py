@@ -8,11 +8,15 @@ would have had, ``y2``, ``feasible``, ``violation``).
 
 from __future__ import annotations
 
+import dataclasses
 from abc import ABC, abstractmethod
+from typing import ClassVar
 
 import numpy as np
 
-from ..allocation import Allocation
+from .. import _schema as sch
+from ..allocation import Allocation, boxes
+from ..errors import ArgumentError, ConfigError
 from ..robot import HOME, Robot
 
 
@@ -26,16 +30,20 @@ def default_rl(robot: Robot, margin: float = 1.0) -> np.ndarray:
     """
     pattern = robot.null_sign_pattern(HOME)
     if pattern is None or not np.all(pattern):
-        raise ValueError("rl: no default for this robot (needs redundancy 1 and a null-space vector "
-                         "without zero entries at home); give rl explicitly")
+        raise ConfigError("rl", "explicit values",
+                          message="no default for this robot (needs redundancy 1 and a null-space "
+                                  "vector without zero entries at home); give rl explicitly")
     return margin * pattern * np.sign(pattern[-1])
 
 
 def check_rl(rl, n: int) -> np.ndarray:
     """rl as a float array of n finite entries."""
-    a = np.asarray(rl, dtype=float)
+    try:
+        a = np.asarray(rl, dtype=float)
+    except (TypeError, ValueError):
+        a = np.full(0, np.nan)
     if a.shape != (n,) or not np.isfinite(a).all():
-        raise ValueError(f"rl: expected {n} finite values (rl_i = s_i r_i, N m), got {rl!r}")
+        raise ConfigError("rl", f"{n} finite values (rl_i = s_i r_i, N m)", rl)
     return a
 
 
@@ -43,10 +51,58 @@ def limits(value, n: int, name: str, default: float) -> np.ndarray:
     """A torque limit (scalar or n values) as an array of n entries, N m."""
     if value is None:
         return np.full(n, default)
-    a = np.broadcast_to(np.asarray(value, dtype=float), (n,)).copy()
+    try:
+        a = np.broadcast_to(np.asarray(value, dtype=float), (n,)).copy()
+    except (TypeError, ValueError):
+        a = np.full(n, np.nan)
     if np.isnan(a).any():
-        raise ValueError(f"{name}: expected a number or {n} numbers, got {value!r}")
+        raise ConfigError(name, f"a number or {n} numbers", value)
     return a
+
+
+def gains(value, key: str) -> np.ndarray:
+    """A gain >= 0 for every axis, or three of them (x, y, psi), as a (3,) array."""
+    try:
+        a = np.broadcast_to(np.asarray(value, dtype=float), (3,)).copy()
+    except (TypeError, ValueError):
+        a = np.full(3, np.nan)
+    if not (np.isfinite(a).all() and (a >= 0).all()):
+        raise ConfigError(key, "a gain >= 0 or three of them (x, y, psi)", value)
+    return a
+
+
+def _rate(value, key: str) -> float | None:
+    if value is None:
+        return None
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not (
+            np.isfinite(value) and value > 0):
+        raise ConfigError(key, "a rate > 0 N m/s (or None)", value)
+    return float(value)
+
+
+@dataclasses.dataclass(frozen=True, eq=False)
+class ControllerSettings(sch.Settings):
+    """Settings every controller has; each controller's subclass adds its own fields.
+
+    ``antibacklash``: the method (one of the controller's ``METHODS``, see docs/design.md,
+    section 6 for the table of names and what each maps to in ``distribute``).
+    ``unload_rate``: beyond the paper, the fastest rate (N m/s) at which a drive with a
+    requirement may move its torque toward its bound (None: the paper's static requirement).
+    """
+
+    #: The antibacklash method names this controller accepts.
+    METHODS: ClassVar[tuple[str, ...]] = ()
+    of = "controller"
+
+    antibacklash: str = sch.setting("none", None, "antibacklash method")
+    unload_rate: float | None = sch.setting(None, _rate, "fastest unloading toward a bound, N m/s")
+
+    def check(self) -> None:
+        if self.antibacklash not in self.METHODS:
+            raise ConfigError("antibacklash", "one of " + ", ".join(map(repr, self.METHODS)),
+                              self.antibacklash,
+                              message=f"{self.of} takes one of {', '.join(map(repr, self.METHODS))}"
+                                      f", got {self.antibacklash!r}")
 
 
 class Controller(ABC):
@@ -56,15 +112,19 @@ class Controller(ABC):
     ----------
     model : Robot
         The controller's own model (may differ from the plant's robot: model mismatch).
+    settings : Controller.Settings, optional
+        The controller's settings; or give them as keyword arguments (``**params``: the fields
+        of ``Settings``, e.g. ``antibacklash="optimal"``, ``kp=1e4``), not both.
     antibacklash : str
-        Antibacklash method; the allowed names depend on the controller (``METHODS``).
+        Antibacklash method (a settings field); the allowed names depend on the controller
+        (``METHODS``).
     rl : array_like, optional
         Requirement per drive, rl_i = s_i r_i (N m). Default :func:`default_rl` (1 N m margin with
         the home null-space sign pattern). Used to measure feasibility even with ``"none"``.
     lb, ub : float or array_like, optional
         Hard torque limits (N m).
     unload_rate : float, optional
-        Beyond the paper: the fastest rate (N m/s) at which a drive with a requirement may move
+        A settings field. Beyond the paper: the fastest rate (N m/s) at which a drive with a requirement may move
         its torque toward its bound. Each step then requires s_i u_i >= max(r_i,
         s_i u_i(k-1) - unload_rate * delta), still one interval per drive for y2. A commanded
         torque that drops by a step toward zero makes a compliant gear overshoot onto the other
@@ -72,25 +132,36 @@ class Controller(ABC):
         keeps the transmitted torque on its side. Default None: the paper's static requirement.
     """
 
-    name = "controller"
-    METHODS: tuple[str, ...] = ()
+    #: The controller's name in scenario files (``type``) and summaries.
+    name: ClassVar[str] = "controller"
+    #: The settings dataclass of this controller.
+    Settings: ClassVar[type[ControllerSettings]] = ControllerSettings
+    #: The antibacklash method names this controller accepts (``Settings.METHODS``).
+    METHODS: ClassVar[tuple[str, ...]] = ()
 
-    def __init__(self, model: Robot, *, antibacklash: str = "none", rl=None, lb=None, ub=None,
-                 unload_rate: float | None = None):
-        if antibacklash not in self.METHODS:
-            raise ValueError(f"antibacklash: {self.name.upper()} takes one of "
-                             f"{', '.join(map(repr, self.METHODS))}, got {antibacklash!r}")
-        if antibacklash == "paper" and model.redundancy != 1:
-            raise ValueError(f"antibacklash: 'paper' (the paper's five steps) needs one redundant "
-                             f"drive, this robot has {model.redundancy}; use 'optimal'")
+    def __init__(self, model: Robot, settings: ControllerSettings | None = None, /, *, rl=None,
+                 lb=None, ub=None, **params):
+        if settings is None:
+            settings = self.Settings(**params)
+        elif params:
+            raise ArgumentError(f"{type(self).__name__}: give settings or keyword parameters, "
+                                f"not both (got {sorted(params)})")
+        elif not isinstance(settings, self.Settings):
+            raise ArgumentError(f"settings: expected {self.Settings.__name__}, got "
+                                f"{type(settings).__name__}")
+        if settings.antibacklash == "paper" and model.redundancy != 1:
+            raise ConfigError("antibacklash", "a method for this robot",
+                              message=f"'paper' (the paper's five steps) needs one redundant "
+                                      f"drive, this robot has {model.redundancy}; use 'optimal'")
+        self.settings = settings
         self.model = model
-        self.antibacklash = antibacklash
+        self.antibacklash = settings.antibacklash
+        self.unload_rate = settings.unload_rate
         self.rl = default_rl(model) if rl is None else check_rl(rl, model.n)
         self.lb = None if lb is None else limits(lb, model.n, "lb", -np.inf)
         self.ub = None if ub is None else limits(ub, model.n, "ub", np.inf)
-        if unload_rate is not None and not (np.isfinite(unload_rate) and unload_rate > 0):
-            raise ValueError(f"unload_rate: expected a rate > 0 N m/s (or None), got {unload_rate!r}")
-        self.unload_rate = None if unload_rate is None else float(unload_rate)
+        #: The torque box of each drive: requirement and limits together (N m).
+        self.lo, self.hi = boxes(self.rl, self.lb, self.ub, model.n)
         self.reference = None
         self.period = None
         self._last_u = None
@@ -132,4 +203,7 @@ class Controller(ABC):
                "rl": [float(v) for v in self.rl]}
         if self.unload_rate is not None:
             out["unload_rate"] = self.unload_rate
+        for key, value in self.settings.to_dict().items():
+            if key not in ("antibacklash", "unload_rate"):
+                out[key] = value
         return out

@@ -1,12 +1,50 @@
-"""Generalized predictive control (paper eq. (21)-(30), DESIGN.md section 6)."""
+"""Generalized predictive control (paper eq. (21)-(30), docs/design.md section 6)."""
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 
+from .. import _schema as sch
 from ..allocation import FEASIBILITY_RTOL, Allocation, distribute, violation
-from ..errors import InfeasibleAllocationError
-from .base import Controller
+from ..errors import ConfigError, InfeasibleAllocationError
+from .base import Controller, ControllerSettings
+
+
+def _horizon(value, key: str) -> int:
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < 1:
+        raise ConfigError(key, "an integer >= 1", value)
+    return int(value)
+
+
+def _weights(value, key: str) -> np.ndarray:
+    try:
+        q = np.broadcast_to(np.asarray(value, dtype=float), (3,)).copy()
+    except (TypeError, ValueError):
+        q = np.full(3, np.nan)
+    if not (np.isfinite(q).all() and (q >= 0).all() and q.any()):
+        raise ConfigError(key, "three weights >= 0, not all zero", value)
+    return q
+
+
+def _penalty(value, key: str) -> float:
+    v = sch.number(value, key)
+    if not v > 0:
+        raise ConfigError(key, "a penalty > 0 (it makes G^T G + lam regular)", value)
+    return v
+
+
+@dataclasses.dataclass(frozen=True, eq=False)
+class GPCSettings(ControllerSettings):
+    """Settings of :class:`GPC`."""
+
+    METHODS = ("none", "qp", "preload")
+    of = "GPC"
+    horizon: int = sch.setting(10, _horizon, "prediction horizon N, steps")
+    q: np.ndarray = sch.setting((1.0, 1.0, 0.01), _weights,
+                                "output weights Q = diag(q) for (x, y, psi), relative")
+    lam: float = sch.setting(3e-12, _penalty, "torque penalty lambda, m^2 / (N m)^2")
 
 
 _BIG = 1e30
@@ -50,6 +88,8 @@ class GPC(Controller):
     Parameters
     ----------
     model : Robot
+    settings : GPCSettings, optional
+        Or its fields as keyword arguments:
     horizon : int
         Prediction horizon N (steps, default 10).
     q : float or (3,) array
@@ -62,36 +102,26 @@ class GPC(Controller):
     """
 
     name = "gpc"
-    METHODS = ("none", "qp", "preload")
+    Settings = GPCSettings
+    METHODS = GPCSettings.METHODS
 
-    def __init__(self, model, horizon: int = 10, q=(1.0, 1.0, 0.01), lam: float = 3e-12, *,
-                 antibacklash="none", rl=None, lb=None, ub=None, unload_rate=None):
-        super().__init__(model, antibacklash=antibacklash, rl=rl, lb=lb, ub=ub,
-                         unload_rate=unload_rate)
-        if isinstance(horizon, bool) or not isinstance(horizon, (int, np.integer)) or horizon < 1:
-            raise ValueError(f"horizon: expected an integer >= 1, got {horizon!r}")
-        q = np.broadcast_to(np.asarray(q, dtype=float), (3,)).copy()
-        if not (np.isfinite(q).all() and (q >= 0).all() and q.any()):
-            raise ValueError(f"q: expected three weights >= 0, not all zero, got {q!r}")
-        if not (np.isfinite(lam) and lam > 0):
-            raise ValueError(f"lam: expected a penalty > 0 (it makes G^T G + lam regular), got {lam!r}")
-        self.horizon = int(horizon)
-        self.q = q
-        self.lam = float(lam)
+    def __init__(self, model, settings: GPCSettings | None = None, /, *, rl=None, lb=None,
+                 ub=None, **params):
+        super().__init__(model, settings, rl=rl, lb=lb, ub=ub, **params)
+        self.horizon = self.settings.horizon
+        self.q = self.settings.q
+        self.lam = self.settings.lam
         self._t = horizon_matrix(self.horizon)
         self._ttt = self._t.T @ self._t
         self._d, self._v = np.linalg.eigh(self._ttt)
         self._steps = np.arange(1, self.horizon + 1, dtype=float)[:, None]
-        n = model.n
-        lo = np.full(n, -np.inf) if self.lb is None else self.lb.copy()
-        hi = np.full(n, np.inf) if self.ub is None else self.ub.copy()
-        lo = np.where(self.rl > 0, np.maximum(lo, self.rl), lo)
-        hi = np.where(self.rl < 0, np.minimum(hi, self.rl), hi)
+        lo, hi = self.lo, self.hi
         empty = np.flatnonzero(lo > hi)
-        if antibacklash == "qp" and empty.size:
+        if self.antibacklash == "qp" and empty.size:
             i = int(empty[0])
-            raise ValueError(f"rl, lb, ub: drive {i} must lie in [{lo[i]:g}, {hi[i]:g}] N m, an empty "
-                             "box for the qp method")
+            raise ConfigError("rl, lb, ub", "a non-empty torque box per drive",
+                              message=f"drive {i + 1} must lie in [{lo[i]:g}, {hi[i]:g}] N m, "
+                                      "an empty box for the qp method")
         # DAQP takes large finite numbers for absent bounds.
         self._box = (np.tile(np.maximum(lo, -_BIG), self.horizon),
                      np.tile(np.minimum(hi, _BIG), self.horizon))
@@ -160,6 +190,3 @@ class GPC(Controller):
         active = np.where(np.abs(x - lo) < 1e-9, 3, np.where(np.abs(x - hi) < 1e-9, 1, 0))
         self._sense = np.concatenate((active[n:], active[-n:])).astype(np.int32)
         return x
-
-    def describe(self) -> dict:
-        return {**super().describe(), "horizon": self.horizon, "q": self.q.tolist(), "lam": self.lam}

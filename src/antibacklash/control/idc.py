@@ -1,21 +1,27 @@
-"""Inverse dynamics control (paper eq. (1)-(3), DESIGN.md section 6)."""
+"""Inverse dynamics control (paper eq. (1)-(3), docs/design.md section 6)."""
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 
+from .. import _schema as sch
 from ..allocation import Allocation, distribute
-from .base import Controller
+from .base import Controller, ControllerSettings, gains
 
 #: Antibacklash names of IDC/SMC and the distribution method behind each.
 DISTRIBUTION = {"none": "min-norm", "paper": "paper", "optimal": "optimal"}
 
 
-def _gain(value, name: str) -> np.ndarray:
-    a = np.broadcast_to(np.asarray(value, dtype=float), (3,)).copy()
-    if not (np.isfinite(a).all() and (a >= 0).all()):
-        raise ValueError(f"{name}: expected a gain >= 0 or three of them (x, y, psi), got {value!r}")
-    return a
+@dataclasses.dataclass(frozen=True, eq=False)
+class IDCSettings(ControllerSettings):
+    """Settings of :class:`IDC`."""
+
+    METHODS = tuple(DISTRIBUTION)
+    of = "IDC"
+    kp: np.ndarray = sch.setting(1.0e4, gains, "position gains K_P (x, y, psi), 1/s^2")
+    kd: np.ndarray = sch.setting(200.0, gains, "velocity gains K_D (x, y, psi), 1/s")
 
 
 class IDC(Controller):
@@ -33,6 +39,8 @@ class IDC(Controller):
     ----------
     model : Robot
         The controller's model.
+    settings : IDCSettings, optional
+        Or its fields as keyword arguments:
     kp : float or (3,) array
         Position gains K_P, 1/s^2 (default 1e4: 100 rad/s natural frequency).
     kd : float or (3,) array
@@ -42,21 +50,18 @@ class IDC(Controller):
     """
 
     name = "idc"
-    METHODS = tuple(DISTRIBUTION)
+    Settings = IDCSettings
+    METHODS = IDCSettings.METHODS
 
-    def __init__(self, model, kp=1.0e4, kd=200.0, *, antibacklash="none", rl=None, lb=None, ub=None,
-                 unload_rate=None):
-        super().__init__(model, antibacklash=antibacklash, rl=rl, lb=lb, ub=ub,
-                         unload_rate=unload_rate)
-        self.kp = _gain(kp, "kp")
-        self.kd = _gain(kd, "kd")
-        self._method = DISTRIBUTION[antibacklash]
+    def __init__(self, model, settings: IDCSettings | None = None, /, *, rl=None, lb=None,
+                 ub=None, **params):
+        super().__init__(model, settings, rl=rl, lb=lb, ub=ub, **params)
+        self.kp = self.settings.kp
+        self.kd = self.settings.kd
+        self._method = DISTRIBUTION[self.antibacklash]
 
     def step(self, k, pose, velocity) -> Allocation:
         y_d, v_d, a_d = self.desired(k)
         f, b = self.model.dynamics(pose, velocity)
         q = a_d + self.kd * (v_d - velocity) + self.kp * (y_d - pose)
         return self.applied(distribute(b, q + f, self.requirement(), self._method, self.lb, self.ub))
-
-    def describe(self) -> dict:
-        return {**super().describe(), "kp": self.kp.tolist(), "kd": self.kd.tolist()}

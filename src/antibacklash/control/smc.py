@@ -1,12 +1,29 @@
-"""Discrete sliding mode control (paper eq. (4)-(8), DESIGN.md section 6)."""
+"""Discrete sliding mode control (paper eq. (4)-(8), docs/design.md section 6)."""
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 
+from .. import _schema as sch
 from ..allocation import Allocation, distribute
-from .base import Controller
-from .idc import DISTRIBUTION, _gain
+from .base import Controller, ControllerSettings, gains
+from .idc import DISTRIBUTION
+
+
+@dataclasses.dataclass(frozen=True, eq=False)
+class SMCSettings(ControllerSettings):
+    """Settings of :class:`SMC`."""
+
+    METHODS = tuple(DISTRIBUTION)
+    of = "SMC"
+    lam: np.ndarray = sch.setting(100.0, gains, "Lambda of the sliding surface (x, y, psi), 1/s")
+    p: np.ndarray = sch.setting(200.0, gains, "reaching rate P (x, y, psi), 1/s")
+    k: np.ndarray = sch.setting(1e-6, gains, "switching gain K per step (x, y, psi), m/s, rad/s")
+    phi: float = sch.setting(1e-5, sch.nonnegative, "boundary-layer width, m/s; 0: the sign of eq. (6)")
+    psi_filter: float = sch.setting(0.0, sch.nonnegative,
+                                    "time constant of the perturbation-estimate filter, s")
 
 
 class SMC(Controller):
@@ -29,6 +46,8 @@ class SMC(Controller):
 
     Parameters
     ----------
+    settings : SMCSettings, optional
+        Or its fields as keyword arguments:
     lam : float or (3,) array
         Lambda of the sliding surface, 1/s (default 100).
     p : float or (3,) array
@@ -45,22 +64,16 @@ class SMC(Controller):
     """
 
     name = "smc"
-    METHODS = tuple(DISTRIBUTION)
+    Settings = SMCSettings
+    METHODS = SMCSettings.METHODS
 
-    def __init__(self, model, lam=100.0, p=200.0, k=1e-6, phi=1e-5, psi_filter=0.0, *,
-                 antibacklash="none", rl=None, lb=None, ub=None, unload_rate=None):
-        super().__init__(model, antibacklash=antibacklash, rl=rl, lb=lb, ub=ub,
-                         unload_rate=unload_rate)
-        self.lam = _gain(lam, "lam")
-        self.p = _gain(p, "p")
-        self.k = _gain(k, "k")
-        if not (np.isfinite(phi) and phi >= 0):
-            raise ValueError(f"phi: expected a boundary layer >= 0, got {phi!r}")
-        self.phi = float(phi)
-        if not (np.isfinite(psi_filter) and psi_filter >= 0):
-            raise ValueError(f"psi_filter: expected a time constant >= 0 s, got {psi_filter!r}")
-        self.psi_filter = float(psi_filter)
-        self._method = DISTRIBUTION[antibacklash]
+    def __init__(self, model, settings: SMCSettings | None = None, /, *, rl=None, lb=None,
+                 ub=None, **params):
+        super().__init__(model, settings, rl=rl, lb=lb, ub=ub, **params)
+        st = self.settings
+        self.lam, self.p, self.k, self.phi, self.psi_filter = (st.lam, st.p, st.k, st.phi,
+                                                               st.psi_filter)
+        self._method = DISTRIBUTION[self.antibacklash]
 
     def reset(self, reference) -> None:
         super().reset(reference)
@@ -104,7 +117,3 @@ class SMC(Controller):
         bu = b @ alloc.u
         self._prev = (a_y, a_v, 0.5 * d * d * bu, d * bu)
         return alloc
-
-    def describe(self) -> dict:
-        return {**super().describe(), "lam": self.lam.tolist(), "p": self.p.tolist(),
-                "k": self.k.tolist(), "phi": self.phi, "psi_filter": self.psi_filter}

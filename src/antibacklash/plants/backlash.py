@@ -1,4 +1,4 @@
-r"""A plant with gear backlash in every drive (DESIGN.md section 7, issue 6).
+r"""A plant with gear backlash in every drive (docs/design.md, section 7).
 
 The paper removes backlash but never simulates it; this plant does. Each drive i is a motor inertia
 ``J_m`` (reflected to the gear output) driven by the torque ``u_i``, coupled to link 1 of leg i
@@ -103,20 +103,23 @@ milliseconds, one reason :func:`backlash_metrics` skips the first 50 ms.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections.abc import Mapping
 
 import numpy as np
 
+from .. import _schema as sch
+from ..errors import ConfigError, PlantError, ScenarioError, UnreachablePoseError
+from ..robot import HOME, Robot
+from ..robot import _kernels as rk
 from . import _kernels as kn
-from . import _schema as sch
-from .errors import ConfigError, ScenarioError, UnreachablePoseError
-from .plant import Plant
-from .robot import HOME, Robot
+from .base import Plant, PlantSettings
 
 __all__ = [
     "ARCMIN",
     "BacklashPlant",
+    "BacklashSettings",
     "DEFAULT_DAMPING_RATIO",
     "DEFAULT_PLAY_ARCMIN",
     "DEFAULT_STIFFNESS",
@@ -151,43 +154,55 @@ METRICS_SKIP = 0.05
 #: Located contact changes per control period before switching at step ends only.
 MAX_EVENTS_PER_PERIOD = 64
 
-#: Keys of the ``[plant.backlash]`` table: key -> (meaning, default). Per-drive keys take a
-#: number (every drive) or a list of n numbers.
-PLANT_PARAMETERS = {
-    "play_arcmin": ("total play 2 alpha at the gear output, arcmin (>= 0; per drive)",
-                    DEFAULT_PLAY_ARCMIN),
-    "stiffness": ("torsional contact stiffness, N m/rad (> 0; per drive)", DEFAULT_STIFFNESS),
-    "damping": ("contact damping, N m s/rad (>= 0; per drive); excludes damping_ratio", None),
-    "damping_ratio": ("contact damping as a fraction of critical, c = 2 zeta sqrt(k J_m) "
-                      "(>= 0; per drive); excludes damping", DEFAULT_DAMPING_RATIO),
-    "motor_inertia": ("motor inertia reflected to the output, kg m^2 (> 0; per drive); default "
-                      "the robot's rotor_inertia", None),
-    "motor_friction": ("motor viscous friction, N m s/rad (>= 0; per drive)", 0.0),
-    "model": ("backlash law: 'physical' (Nordin et al. 1997) or 'deadzone'", "physical"),
-    "max_step": ("integration step, s (> 0); default from the step rule", None),
-}
-
-
 # ------------------------------------------------------------------------------- parameters
-def _per_drive(value, n: int, key: str, error, *, positive=False, nonnegative=False) -> np.ndarray:
-    """A number or a list of n numbers as an (n,) array, checked."""
-    if isinstance(value, np.ndarray):
-        value = value.tolist()
-    if isinstance(value, (list, tuple)):
-        vals = sch.vector(value, key, n, error=error)
-        for i, v in enumerate(vals):
-            sch.number(v, sch.join(key, i), positive=positive, nonnegative=nonnegative,
-                       error=error)
-        return np.array(vals, dtype=float)
-    v = sch.number(value, key, positive=positive, nonnegative=nonnegative, error=error)
-    return np.full(n, v)
+@dataclasses.dataclass(frozen=True, eq=False)
+class BacklashSettings(PlantSettings):
+    """Settings of :class:`BacklashPlant`; per-drive fields take a number (every drive) or a list
+    of n numbers (one per drive)."""
+
+    of = "backlash plant"
+    play_arcmin: float | tuple = sch.setting(
+        DEFAULT_PLAY_ARCMIN, sch.per_drive(nonnegative=True),
+        "total play 2 alpha at the gear output, arcmin (>= 0; per drive)")
+    stiffness: float | tuple = sch.setting(
+        DEFAULT_STIFFNESS, sch.per_drive(positive=True),
+        "torsional contact stiffness, N m/rad (> 0; per drive)")
+    damping: float | tuple | None = sch.setting(
+        None, sch.optional(sch.per_drive(nonnegative=True)),
+        "contact damping, N m s/rad (>= 0; per drive); excludes damping_ratio")
+    damping_ratio: float | tuple | None = sch.setting(
+        None, sch.optional(sch.per_drive(nonnegative=True)),
+        f"contact damping as a fraction of critical, c = 2 zeta sqrt(k J_m) (>= 0; per drive; "
+        f"default {DEFAULT_DAMPING_RATIO}); excludes damping")
+    motor_inertia: float | tuple | None = sch.setting(
+        None, sch.optional(sch.per_drive(positive=True)),
+        "motor inertia reflected to the output, kg m^2 (> 0; per drive); default the robot's "
+        "rotor_inertia")
+    motor_friction: float | tuple = sch.setting(
+        0.0, sch.per_drive(nonnegative=True), "motor viscous friction, N m s/rad (>= 0; per drive)")
+    model: str = sch.setting("physical", sch.one_of(*MODELS),
+                             "backlash law: 'physical' (Nordin et al. 1997) or 'deadzone'")
+    max_step: float | None = sch.setting(None, sch.optional(sch.positive),
+                                         "integration step, s (> 0); default from the step rule")
+
+    def check(self) -> None:
+        if self.damping is not None and self.damping_ratio is not None:
+            raise ConfigError("damping_ratio", "either damping or damping_ratio",
+                              message="give either damping or damping_ratio, not both")
 
 
-def _link_legs(robot: Robot) -> np.ndarray:
-    """The robot's packed leg parameters with the rotor inertia removed from J1 (link only)."""
-    legs = robot._legs.copy()
-    legs[:, kn.J1] -= robot.rotor_inertia
-    return legs
+#: Keys of the ``[plant]`` table of a backlash plant: key -> (meaning, default).
+PLANT_PARAMETERS = BacklashSettings.describe_keys()
+
+
+def _per_drive(value, n: int, key: str) -> np.ndarray:
+    """A checked per-drive setting (a number or n numbers) as an (n,) array."""
+    if isinstance(value, tuple):
+        if len(value) != n:
+            raise ConfigError(key, f"a number or a list of {n} numbers (one per drive)",
+                              list(value))
+        return np.array(value, dtype=float)
+    return np.full(n, float(value))
 
 
 def contact_rate(robot: Robot, stiffness, damping, motor_inertia, pose=HOME,
@@ -207,9 +222,10 @@ def contact_rate(robot: Robot, stiffness, damping, motor_inertia, pose=HOME,
     jm = np.broadcast_to(np.asarray(motor_inertia, float), (n,))
     fm = np.broadcast_to(np.asarray(motor_friction, float), (n,))
     pose = np.asarray(pose, dtype=float)
-    m_r, _, ja, bad = kn.reduced_terms(pose, np.zeros(3), _link_legs(robot), robot._plat)
+    legs, plat = robot.packed(rotor_inertia=False)
+    m_r, _, ja, bad = rk.reduced_terms(pose, np.zeros(3), legs, plat)
     if bad >= 0:
-        robot._unreachable(pose, bad)
+        raise robot.unreachable_error(pose, bad)
     w = np.diag(1.0 / jm) + ja @ np.linalg.solve(m_r, ja.T)
     sk, sc = np.sqrt(k), np.sqrt(c)
     omega2 = float(np.linalg.eigvalsh(sk[:, None] * w * sk[None, :]).max())
@@ -225,26 +241,19 @@ class BacklashPlant(Plant):
     ----------
     robot : Robot
         The physical robot; its ``rotor_inertia`` is moved to the motor side.
-    play : float or sequence of n floats
-        Total play ``2 alpha`` at the gear output, arcmin (>= 0). Stored as ``alpha`` (rad, half
-        play) and ``play`` (arcmin).
-    stiffness : float or sequence
-        Torsional contact stiffness ``k``, N m/rad (> 0).
-    damping : float or sequence, optional
-        Contact damping ``c``, N m s/rad (>= 0). Default: ``damping_ratio`` of critical.
-    motor_inertia : float or sequence, optional
-        Motor inertia ``J_m`` reflected to the output, kg m^2 (> 0); default the robot's
-        ``rotor_inertia``.
-    motor_friction : float or sequence
-        Motor viscous friction ``f_m``, N m s/rad (>= 0).
-    model : {"physical", "deadzone"}
-        Backlash law.
-    max_step : float, optional
-        Integration step, s. Default from the step rule (``STEPS_PER_CONTACT_PERIOD`` steps per
-        contact period); a given value must leave at least ``MIN_STEPS_PER_CONTACT_PERIOD``.
-    damping_ratio : float or sequence, optional
-        Damping as a fraction of critical, ``c = 2 zeta sqrt(k J_m)`` (default
-        ``DEFAULT_DAMPING_RATIO`` when ``damping`` is not given; not both).
+    settings : BacklashSettings, optional
+        Or its fields as keyword arguments:
+
+        ``play_arcmin`` (total play ``2 alpha`` at the gear output, arcmin, >= 0; stored as
+        ``alpha``, rad, half play, and ``play``, arcmin), ``stiffness`` (``k``, N m/rad, > 0),
+        ``damping`` (``c``, N m s/rad, >= 0; default ``damping_ratio`` of critical),
+        ``damping_ratio`` (``c = 2 zeta sqrt(k J_m)``, default ``DEFAULT_DAMPING_RATIO``; not
+        with ``damping``), ``motor_inertia`` (``J_m`` reflected to the output, kg m^2, > 0;
+        default the robot's ``rotor_inertia``), ``motor_friction`` (``f_m``, N m s/rad, >= 0),
+        ``model`` (``"physical"`` or ``"deadzone"``), ``max_step`` (integration step, s;
+        default from the step rule, ``STEPS_PER_CONTACT_PERIOD`` steps per contact period; a
+        given value must leave at least ``MIN_STEPS_PER_CONTACT_PERIOD``). Per-drive values
+        take a number or a list of n numbers.
 
     Raises
     ------
@@ -254,33 +263,24 @@ class BacklashPlant(Plant):
     """
 
     name = "backlash"
+    Settings = BacklashSettings
 
-    def __init__(self, robot: Robot, play=DEFAULT_PLAY_ARCMIN, stiffness=DEFAULT_STIFFNESS,
-                 damping=None, motor_inertia=None, motor_friction=0.0, model: str = "physical",
-                 max_step: float | None = None, *, damping_ratio=None,
-                 _error=ConfigError, _path: str = ""):
-        err = _error
+    def __init__(self, robot: Robot, settings: BacklashSettings | None = None, /, **params):
+        super().__init__(robot, settings, **params)
+        st = self.settings
         n = robot.n
-
-        def key(name):
-            return sch.join(_path, name) if _path else name
-
-        play_arcmin = _per_drive(play, n, key("play_arcmin" if _path else "play"), err,
-                                 nonnegative=True)
-        k = _per_drive(stiffness, n, key("stiffness"), err, positive=True)
-        jm = (robot.rotor_inertia.copy() if motor_inertia is None else
-              _per_drive(motor_inertia, n, key("motor_inertia"), err, positive=True))
-        fm = _per_drive(motor_friction, n, key("motor_friction"), err, nonnegative=True)
-        if damping is not None and damping_ratio is not None:
-            raise err(key("damping_ratio"), "either damping or damping_ratio",
-                      message="give either damping or damping_ratio, not both")
-        if damping is None:
-            zeta = _per_drive(DEFAULT_DAMPING_RATIO if damping_ratio is None else damping_ratio,
-                              n, key("damping_ratio"), err, nonnegative=True)
-            c = 2.0 * zeta * np.sqrt(k * jm)
+        play_arcmin = _per_drive(st.play_arcmin, n, "play_arcmin")
+        k = _per_drive(st.stiffness, n, "stiffness")
+        jm = (robot.rotor_inertia.copy() if st.motor_inertia is None else
+              _per_drive(st.motor_inertia, n, "motor_inertia"))
+        fm = _per_drive(st.motor_friction, n, "motor_friction")
+        if st.damping is None:
+            ratio = DEFAULT_DAMPING_RATIO if st.damping_ratio is None else st.damping_ratio
+            c = 2.0 * _per_drive(ratio, n, "damping_ratio") * np.sqrt(k * jm)
         else:
-            c = _per_drive(damping, n, key("damping"), err, nonnegative=True)
-        sch.choice(model, key("model"), MODELS, error=err)
+            c = _per_drive(st.damping, n, "damping")
+        model = st.model
+        max_step = st.max_step
 
         self.play = play_arcmin
         self.alpha = 0.5 * play_arcmin * ARCMIN
@@ -289,7 +289,7 @@ class BacklashPlant(Plant):
         self.motor_inertia = jm
         self.motor_friction = fm
         self.model = model
-        self._legs = _link_legs(robot)
+        self._legs, self._plat = robot.packed(rotor_inertia=False)
         gear = np.empty((n, kn.NGCOL))
         gear[:, kn.GA], gear[:, kn.GK], gear[:, kn.GC] = self.alpha, k, c
         gear[:, kn.GJM], gear[:, kn.GFM] = jm, fm
@@ -301,19 +301,19 @@ class BacklashPlant(Plant):
         self.contact_rate_home = contact_rate(robot, k, c, jm, HOME, fm)
         self._auto = max_step is None
         rule = self.step_rule(self.contact_rate_home)
-        if self._auto:
+        if max_step is None:
             step = rule
         else:
-            step = sch.number(max_step, key("max_step"), positive=True, error=err)
+            step = max_step
             limit = 2.0 * math.pi / (MIN_STEPS_PER_CONTACT_PERIOD * self.contact_rate_home)
             if step > limit:
-                raise err(key("max_step"), f"a step <= {limit:.4g} s", max_step,
+                raise ConfigError("max_step", f"a step <= {limit:.4g} s", max_step,
                           message=(f"{step:.4g} s is too large for the gear contact stiffness: "
                                    f"the fastest contact mode ({self.contact_rate_home:.4g} rad/s, "
                                    f"period {2 * math.pi / self.contact_rate_home:.4g} s) needs "
                                    f"max_step <= 2 pi / ({MIN_STEPS_PER_CONTACT_PERIOD} Omega) = "
                                    f"{limit:.4g} s (automatic: {rule:.4g} s)"))
-        super().__init__(robot, step)
+        self.max_step = step
         self._x = np.zeros(6 + 3 * n)  # pose, velocity, motor angles/velocities, link angles
         self._s = np.zeros(n)
         self._mode = np.zeros(n, dtype=np.int64)
@@ -336,7 +336,7 @@ class BacklashPlant(Plant):
         return min(2.0 * math.pi / (STEPS_PER_CONTACT_PERIOD * rate), RIGID_MAX_STEP)
 
     def parameters(self) -> dict:
-        """The plant's parameters (plain types; per-drive lists), for summaries."""
+        """The plant's parameters as used (plain types; per-drive lists), for summaries."""
         return {"type": self.name, "model": self.model,
                 "play_arcmin": self.play.tolist(), "stiffness": self.stiffness.tolist(),
                 "damping": self.damping.tolist(), "motor_inertia": self.motor_inertia.tolist(),
@@ -415,7 +415,7 @@ class BacklashPlant(Plant):
     def _update_relative(self) -> None:
         bad = kn.bl_relative(self._x, self._legs, self._delta, self._ddelta)
         if bad >= 0:
-            self.robot._unreachable(self._x[0:3], bad)
+            raise self.robot.unreachable_error(self._x[0:3], bad)
 
     @property
     def contact(self) -> np.ndarray:
@@ -451,7 +451,7 @@ class BacklashPlant(Plant):
         ``1/2 y'^T M_r y' + sum 1/2 J_m theta_m'^2 + sum 1/2 k (delta - b)^2`` (link-only
         ``M_r``). Conserved for ``u = 0`` without damping and friction.
         """
-        m_r, _, _, bad = kn.reduced_terms(self.pose, np.zeros(3), self._legs, self.robot._plat)
+        m_r, _, _, bad = rk.reduced_terms(self.pose, np.zeros(3), self._legs, self._plat)
         v = self.velocity
         twist = self._delta - self._b
         return float(0.5 * v @ m_r @ v + 0.5 * np.sum(self.motor_inertia * self.motor_velocity**2)
@@ -460,23 +460,19 @@ class BacklashPlant(Plant):
     # ----------------------------------------------------------------------------- stepping
     def step(self, u, period: float):
         """Advance one control period with ``u`` held (sub-steps of at most ``max_step``)."""
-        u = np.asarray(u, dtype=float)
-        if u.shape != (self.robot.n,):
-            raise ValueError(f"u: expected {self.robot.n} drive torques, got shape {u.shape}")
-        if not np.isfinite(u).all():
-            raise ValueError(f"u: expected finite drive torques, got {u}")
+        u = self.torques(u)
         k = self.substeps(period)
         x_before = self._x.copy()
         status, events, steps = kn.bl_period(
             self._x, self._s, self._mode, self._last, u, float(period), k, self._gear, self._legs,
-            self.robot._plat, MAX_EVENTS_PER_PERIOD, self._crossings, self._apart, self._delta,
+            self._plat, MAX_EVENTS_PER_PERIOD, self._crossings, self._apart, self._delta,
             self._ddelta, self._b, self._tau)
         self.events += events
         self.rk4_steps += steps
         if status == -2:
             self._x[:] = x_before
-            raise RuntimeError("backlash plant: the contact logic made no progress in this "
-                               "period (a gear chattering without end); reduce max_step")
+            raise PlantError("backlash plant: the contact logic made no progress in this "
+                             "period (a gear chattering without end); reduce max_step")
         if status >= 0 or not np.isfinite(self._x).all():
             raise UnreachablePoseError(self._x[0:3], status if status >= 0 else None,
                                        "the plant left the workspace")
@@ -500,6 +496,8 @@ class BacklashPlant(Plant):
 
     def metrics(self, log: Mapping, t) -> dict:
         """:func:`backlash_metrics` of a run's ``plant_log`` (rows of :meth:`record`)."""
+        if "contact" not in log:  # a run that stopped before its first period
+            return backlash_metrics(t, np.zeros((0, self.robot.n)))
         return backlash_metrics(t, log["contact"], crossings=log.get("crossings"),
                                 apart=log.get("apart"))
 
@@ -565,29 +563,10 @@ def backlash_metrics(t, contact, skip: float = METRICS_SKIP, *, crossings=None, 
             "gap_crossings": [int(v) for v in count]}
 
 
-# ------------------------------------------------------------------------ scenario tables
 def backlash_plant_from_dict(robot: Robot, d: Mapping | None, *, path: str = "plant.backlash",
                              error=ScenarioError) -> BacklashPlant:
-    """Build a :class:`BacklashPlant` from a ``[plant.backlash]`` table (keys of PLANT_PARAMETERS).
-
-    Unknown keys, bad values and a ``max_step`` too large for the stiffness raise ``error``
-    (default :class:`~antibacklash.errors.ScenarioError`) naming ``plant.backlash.<key>``.
-    A missing or empty table gives the defaults.
-    """
-    d = {} if d is None else d
-    sch.check_keys(d, (), tuple(PLANT_PARAMETERS), path=path, error=error)
-    kw = {}
-    for name, arg in (("stiffness", "stiffness"), ("damping", "damping"),
-                      ("damping_ratio", "damping_ratio"), ("motor_inertia", "motor_inertia"),
-                      ("motor_friction", "motor_friction"), ("model", "model"),
-                      ("max_step", "max_step"), ("play_arcmin", "play")):
-        if name in d:
-            kw[arg] = d[name]
-    for name in ("stiffness", "damping", "damping_ratio", "motor_inertia", "motor_friction",
-                 "play_arcmin"):
-        if name in d and isinstance(d[name], (str, bytes, bool, Mapping)):
-            raise error(sch.join(path, name), "a number or a list of numbers", d[name])
-    if "model" in d and not isinstance(d["model"], str):
-        raise error(sch.join(path, "model"), "one of " + ", ".join(map(repr, MODELS)), d["model"])
-    return BacklashPlant(robot, **kw, _error=error, _path=path)
-
+    """A :class:`BacklashPlant` from a table of :class:`BacklashSettings` keys (errors name
+    ``path.<key>``); the same as ``BacklashPlant.from_dict(robot, d, path=path, error=error)``."""
+    plant = BacklashPlant.from_dict(robot, d, path=path, error=error, ignore=())
+    assert isinstance(plant, BacklashPlant)
+    return plant

@@ -23,7 +23,7 @@ from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 from matplotlib.patches import Polygon
 
-from .errors import AntibacklashError
+from ..errors import AnimationError
 
 #: Torque sign colours: positive, negative, within the zero band.
 POSITIVE, NEGATIVE, NEAR_ZERO = "#d62728", "#1f77b4", "#9a9a9a"
@@ -32,16 +32,12 @@ ZERO_BAND = 0.1
 SUFFIXES = (".gif", ".mp4")
 
 
-class AnimationError(AntibacklashError, ValueError):
-    """The animation cannot be written as asked (file type, missing writer, run index)."""
-
-
 def choose_run(scenario, run: int | None = None) -> int:
     """The index of the run to animate: ``run``, else the first run with antibacklash, else 0."""
     n = len(scenario.runs)
     if run is not None:
         if isinstance(run, bool) or not isinstance(run, int) or not 0 <= run < n:
-            raise AnimationError(f"--run: expected a run index 0..{n - 1} of the scenario, "
+            raise AnimationError(f"run: expected a run index 0..{n - 1} of the scenario, "
                                  f"got {run!r}")
         return run
     for i, spec in enumerate(scenario.runs):
@@ -114,9 +110,9 @@ def animate_result(robot, result, out, *, reference=None, fps: float = 25.0, dpi
     """
     out = Path(out)
     if not fps > 0:
-        raise AnimationError(f"--fps: expected a frame rate > 0, got {fps!r}")
+        raise AnimationError(f"fps: expected a frame rate > 0, got {fps!r}")
     if not zero_band >= 0:
-        raise AnimationError(f"--zero-band: expected a torque >= 0 N m, got {zero_band!r}")
+        raise AnimationError(f"zero_band: expected a torque >= 0 N m, got {zero_band!r}")
     count = len(result.t)
     if count == 0:
         raise AnimationError("the run has no samples to animate")

@@ -1,7 +1,8 @@
-"""Figures of the experiment: torques (paper Fig. 5), tracking errors (Fig. 6-8), energy.
+"""Figures of the runs: torques (paper Fig. 5), tracking errors (Fig. 6-8), energy, and the
+backlash study's gear deflection and error against play.
 
-Every function takes results of :func:`antibacklash.simulation.simulate`, writes one PNG and
-returns its path. Matplotlib's Agg backend: no screen needed.
+Every function takes results of :func:`antibacklash.simulation.simulate` (or a study's summary
+document), writes one PNG and returns its path. Matplotlib's Agg backend: no screen needed.
 """
 
 from __future__ import annotations
@@ -9,6 +10,9 @@ from __future__ import annotations
 from pathlib import Path
 
 import numpy as np
+
+from ..plants.backlash import ARCMIN
+from ..studies.backlash import run_label as study_label
 
 
 def _plt():
@@ -93,6 +97,57 @@ def energy_figure(results, path) -> Path:
     ax1.legend(handles=[Patch(color="tab:blue", label="without antibacklash"),
                         Patch(color="tab:red", label="with antibacklash")], fontsize=8)
     fig.suptitle("Drive energy per run")
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return Path(path)
+
+
+def deflection_figure(pairs, path) -> Path:
+    """Gear deflection delta = theta_m - phi against time for each drive, the play band +-alpha
+    shaded and the periods with a flank-to-flank crossing marked; one colour per run."""
+    plt = _plt()
+    n = pairs[0][1].u.shape[1]
+    fig, axes = plt.subplots(n, 1, figsize=(10, 2.1 * n + 0.8), sharex=True, constrained_layout=True)
+    colors = ["tab:blue", "tab:red", "tab:green", "tab:purple"]
+    for j, (play, res) in enumerate(pairs):
+        alpha = 0.5 * play * ARCMIN
+        d = res.plant_log["deflection"]
+        t = res.t[: len(d)]
+        cross = res.plant_log.get("crossings")
+        for i, ax in enumerate(np.atleast_1d(axes)):
+            if j == 0:
+                ax.axhspan(-alpha * 1e3, alpha * 1e3, color="0.88", label="play +-alpha")
+            ax.plot(t, d[:, i] * 1e3, color=colors[j % 4], lw=0.9, label=run_label(res))
+            if cross is not None:
+                k = np.flatnonzero(cross[: len(t), i] > 0)
+                ax.plot(t[k], d[k, i] * 1e3, "x", color=colors[j % 4], ms=4,
+                        label=f"crossings ({int(cross[:, i].sum())})")
+            ax.set_ylabel(f"delta{i + 1} [mrad]")
+    for ax in np.atleast_1d(axes):
+        ax.legend(loc="upper right", fontsize=7, ncol=3)
+        ax.grid(alpha=0.3)
+    np.atleast_1d(axes)[-1].set_xlabel("t [s]")
+    fig.suptitle(f"Gear deflection (motor minus link angle) at play {pairs[0][0]:g} arcmin")
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return Path(path)
+
+
+def error_vs_play_figure(doc: dict, path) -> Path:
+    """Maximum tracking error against play, one line per run (dashed without antibacklash)."""
+    plt = _plt()
+    fig, ax = plt.subplots(figsize=(8, 5), constrained_layout=True)
+    for label in dict.fromkeys(study_label(m) for m in doc["runs"]):
+        ms = sorted((m for m in doc["runs"] if study_label(m) == label), key=lambda m: m["play_arcmin"])
+        ls = "--" if ms[0]["antibacklash"] == "none" else "-"
+        ax.plot([m["play_arcmin"] for m in ms], [m["max_error_xy_mm"] for m in ms], ls, marker="o",
+                label=label)
+    ax.set_xlabel("total gear play 2 alpha [arcmin]")
+    ax.set_ylabel("max tracking error |e_xy| [mm]")
+    ax.set_yscale("log")
+    ax.grid(alpha=0.3, which="both")
+    ax.legend(fontsize=8)
+    ax.set_title("Tracking error against gear play (dashed: without antibacklash)")
     fig.savefig(path, dpi=110)
     plt.close(fig)
     return Path(path)

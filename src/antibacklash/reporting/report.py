@@ -17,7 +17,7 @@ import json
 import math
 from pathlib import Path
 
-from .errors import AntibacklashError
+from ..errors import ReportError
 
 REPORT_NAME = "report.html"
 #: Rows of results.csv shown in the report (all rows stay in the CSV).
@@ -63,10 +63,6 @@ figure{margin:1.2em 0}figure img{max-width:100%;border:1px solid #ddd}
 figcaption{color:#444;font-size:.9em}pre{background:#f7f7f7;padding:.8em;overflow:auto;
 font-size:.85em}.ok{color:#17762c}.bad{color:#b00020;font-weight:bold}
 """
-
-
-class ReportError(AntibacklashError, ValueError):
-    """The folder holds nothing a report can be made of."""
 
 
 def _e(text) -> str:
@@ -171,8 +167,8 @@ def _robot_png(robot_dict) -> str:
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
 
-    from .robot import HOME, Robot
-    from .trajectory.figures import draw_robot
+    from ..robot import HOME, Robot
+    from .trajectory import draw_robot
 
     robot = Robot.from_dict(dict(robot_dict))
     fig = Figure(figsize=(5.0, 5.0), layout="constrained")
@@ -209,7 +205,7 @@ def _runs_section(doc: dict) -> str:
     cols = [c for c in RUN_COLUMNS if c in keys] + [c for c in keys if c not in RUN_COLUMNS]
     parts = [_table(cols, runs, row_class=lambda m: "partial" if m.get("partial") else "")]
     try:
-        from .experiment import claims
+        from ..studies.paper import claims
 
         checks = claims(runs)
     except Exception:
@@ -324,7 +320,7 @@ def _load_json(path: Path) -> dict:
 
 def build_report(folder) -> str:
     """The report of an output folder as one HTML document (a string)."""
-    from . import __version__
+    from .. import __version__
 
     folder = Path(folder)
     kind = folder_kind(folder)
@@ -341,7 +337,7 @@ def build_report(folder) -> str:
         if isinstance(doc.get("scenario"), dict):
             sections.append(("scenario", "Scenario", _scenario_section(doc["scenario"], folder)))
     if kind == "sweep":
-        from .sweep.results import read_results
+        from ..studies.sweep.results import read_results
 
         sweep_doc = _load_json(folder / "sweep.json") if (folder / "sweep.json").exists() else None
         results = read_results(folder) if (folder / "results.csv").exists() else None

@@ -363,3 +363,32 @@ def _scatter_each(fig, rows, keys, series, cats, cat_names, cat_of):
             ax.grid(alpha=0.3)
             if m == 0 and j == 0 and (len(cats) > 1):
                 ax.legend(fontsize=6, loc="best")
+
+
+FIGURE_NAME = "sweep.png"
+
+
+def write_sweep_figure(outcome, sweep, *, log=None):
+    """Draw ``sweep.png`` of a finished sweep from its ``results.csv`` into ``outcome.out``.
+
+    Subject to the sweep's ``[figure]`` table (``enabled``, ``metrics``, ``x``, ``y``). A figure
+    problem is a note through ``log``, never an error: the results are the product. Never leaves
+    the figure of earlier results. Sets and returns ``outcome.figure`` (None if none was drawn).
+    """
+    from ..studies.sweep import read_results
+
+    note = log or (lambda text: None)
+    out = Path(outcome.out)
+    fig_path = None
+    if sweep.figure.get("enabled", True) and outcome.ok + outcome.partial:
+        columns, rows = read_results(outcome.results)
+        try:
+            fig_path = sweep_figure(columns, rows, sweep.keys, out / FIGURE_NAME,
+                                    metrics=sweep.figure.get("metrics"), x=sweep.figure.get("x"),
+                                    y=sweep.figure.get("y"), log=note)
+        except Exception as exc:  # noqa: BLE001  (a figure problem is a note)
+            note(f"note: sweep figure not written ({type(exc).__name__}: {exc})")
+    if fig_path is None and (out / FIGURE_NAME).exists():
+        (out / FIGURE_NAME).unlink()
+    outcome.figure = fig_path
+    return fig_path

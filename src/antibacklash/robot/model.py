@@ -1,4 +1,4 @@
-"""The n-RRR planar parallel robot: parameters, kinematics and dynamics (DESIGN.md section 3).
+"""The n-RRR planar parallel robot: parameters, kinematics and dynamics (docs/design.md, section 3).
 
 Leg i joins the base point ``A_i`` to the platform anchor ``p_i`` (platform frame) by a driven
 revolute joint (angle ``phi_i``, absolute), link 1 (``l1``), a passive elbow, link 2 (``l2``,
@@ -27,8 +27,8 @@ from pathlib import Path
 import numpy as np
 
 from . import _kernels as kn
-from . import _schema as sch
-from .errors import ConfigError, RobotConfigError, UnreachablePoseError
+from .. import _schema as sch
+from ..errors import ConfigError, RobotConfigError, UnreachablePoseError
 
 HOME = np.zeros(3)
 
@@ -62,7 +62,7 @@ class Robot:
     """An n-RRR planar parallel robot (n >= 3 legs, redundancy r = n - 3).
 
     Build one with :meth:`default`, :meth:`from_dict` or :meth:`from_toml`; the parameter schema is
-    DESIGN.md section 3 and :meth:`to_dict` returns exactly its keys.
+    docs/design.md, section 3 and :meth:`to_dict` returns exactly its keys.
 
     Attributes (arrays over the legs): ``base`` (n, 2), ``anchor`` (n, 2), ``l1``, ``l2``, ``m1``,
     ``m2``, ``c1``, ``c2``, ``i1``, ``i2``, ``rotor_inertia``, ``elbow``; ``platform_mass``,
@@ -96,8 +96,10 @@ class Robot:
         packed[:, kn.J1], packed[:, kn.J2], packed[:, kn.H] = self._j1, self._j2, self._h
         packed[:, kn.G1] = self.m1 * self.c1 + self.m2 * self.l1
         packed[:, kn.G2] = self.m2 * self.c2
+        packed.flags.writeable = False
         self._legs = packed
         self._plat = np.concatenate((self._mp, self.gravity))
+        self._plat.flags.writeable = False
         try:
             self.inverse_kinematics(HOME)
         except UnreachablePoseError as exc:
@@ -108,12 +110,12 @@ class Robot:
     # ------------------------------------------------------------------ construction and files
     @classmethod
     def default(cls) -> "Robot":
-        """The 4-RRR robot of DESIGN.md section 3 (the paper's once-redundant example)."""
+        """The 4-RRR robot of docs/design.md, section 3 (the paper's once-redundant example)."""
         return cls(default_parameters())
 
     @classmethod
     def from_dict(cls, d: dict, *, source: str | None = None) -> "Robot":
-        """Build a robot from a parameter dictionary (schema of DESIGN.md section 3)."""
+        """Build a robot from a parameter dictionary (schema of docs/design.md, section 3)."""
         return cls(d, source=source)
 
     @classmethod
@@ -201,10 +203,29 @@ class Robot:
         return LegState(phi, theta, e1, e2, rp, sin_t)
 
     def _unreachable(self, pose, leg: int):
+        raise self.unreachable_error(pose, leg)
+
+    def unreachable_error(self, pose, leg: int) -> UnreachablePoseError:
+        """The error for leg ``leg`` (0-based) failing to reach its anchor at ``pose``."""
         d = np.asarray(pose[:2]) + self.anchors(pose)[leg] - self.base[leg]
-        raise UnreachablePoseError(pose, leg, f"the leg cannot span the distance "
-                                   f"{np.hypot(*d):.4g} m (l1 = {self.l1[leg]:.4g} m, "
-                                   f"l2 = {self.l2[leg]:.4g} m)")
+        return UnreachablePoseError(pose, leg, f"the leg cannot span the distance "
+                                    f"{np.hypot(*d):.4g} m (l1 = {self.l1[leg]:.4g} m, "
+                                    f"l2 = {self.l2[leg]:.4g} m)")
+
+    def packed(self, *, rotor_inertia: bool = True) -> tuple[np.ndarray, np.ndarray]:
+        """``(legs, plat)``: the parameters in the layout of the compiled kernels.
+
+        ``legs`` (n, :data:`~antibacklash.robot._kernels.NCOL`) holds one row per leg (columns
+        named in :mod:`antibacklash.robot._kernels`), ``plat = [m, m, I, g_x, g_y]``. Read-only.
+        ``rotor_inertia=False`` gives the link side alone (``J1`` without the rotor inertia), as
+        a plant that models the motor separately needs it.
+        """
+        if rotor_inertia:
+            return self._legs, self._plat
+        legs = self._legs.copy()
+        legs[:, kn.J1] -= self.rotor_inertia
+        legs.flags.writeable = False
+        return legs, self._plat
 
     def inverse_kinematics(self, pose) -> tuple[np.ndarray, np.ndarray]:
         """Drive angles ``phi`` and absolute distal-link angles ``theta`` (rad) at ``pose``.
@@ -464,7 +485,7 @@ def _pose(pose) -> np.ndarray:
 
 # -------------------------------------------------------------------------- parameters / schema
 def default_parameters() -> dict:
-    """The parameter dictionary of :meth:`Robot.default` (DESIGN.md section 3)."""
+    """The parameter dictionary of :meth:`Robot.default` (docs/design.md, section 3)."""
     corners = [(-0.5, -0.5), (0.5, -0.5), (0.5, 0.5), (-0.5, 0.5)]
     legs = []
     for bx, by in corners:

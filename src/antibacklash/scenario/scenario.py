@@ -17,18 +17,19 @@ Schema (every table optional; the defaults are the paper's experiment)::
     [controller]                    # one run ...
     type = "idc"                    # "idc" | "smc" | "gpc"
     antibacklash = "optimal"        # idc/smc: none|paper|optimal; gpc: none|qp|preload
-    kp = 1.0e4                      # any parameter of that controller's constructor
+    kp = 1.0e4                      # any field of that controller's Settings (IDC.Settings, ...)
 
     [[runs]]                        # ... or several (same keys as [controller]); with neither,
     type = "gpc"                    # the paper's eight runs
     antibacklash = "qp"
 
     [plant]
-    type = "rigid"                  # "rigid" | "mixed" | "backlash"
+    type = "rigid"                  # "rigid" | "mixed" | "backlash" (antibacklash.plants.PLANTS)
     max_step = 5e-4                 # s, integration sub-step
     [plant.mismatch]                # the plant differs from the controller's model:
     mass_scale = 1.1                # every mass and inertia of the plant multiplied
-    [plant.backlash]                # parameters of the backlash plant (type = "backlash")
+    [plant.backlash]                # settings of the plant of that type (its Settings fields,
+                                    # e.g. BacklashPlant.Settings; [plant.mixed] likewise)
 
     [noise]
     pose = 1e-6                     # sensor noise std, m / rad (number or 3 values)
@@ -40,22 +41,23 @@ Every error is a :class:`~antibacklash.errors.ScenarioError` naming the file and
 
 from __future__ import annotations
 
-import inspect
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
-from . import _schema as sch
-from .control import CONTROLLERS, default_rl
-from .errors import ConfigError, ScenarioError
-from .robot import Robot
+from .. import _schema as sch
+from ..control import CONTROLLERS, default_rl
+from ..errors import ConfigError, ScenarioError
+from ..plants import PLANTS
+from ..robot import Robot
+from ..simulation import simulate
+from ..trajectory.config import reference_from_scenario
 
 _E = ScenarioError
 TOP_KEYS = ("robot", "period", "rl", "rl_margin", "lb", "ub", "duration", "settle", "path", "law",
             "controller", "runs", "plant", "noise", "output")
-PLANT_TYPES = ("rigid", "mixed", "backlash")
 
 #: The paper's experiment: IDC/SMC/GPC without and with antibacklash, plus IDC "paper" and
 #: GPC "preload" (beyond the paper).
@@ -102,11 +104,8 @@ class Scenario:
     def simulate(self, spec: dict, **options):
         """Simulate one run specification on a fresh plant (RuntimeWarnings of partial runs are
         left to the caller; the result says ``partial``)."""
-        from .simulation import simulate
-
-        return simulate(self.plant_robot(), self.reference, self.controller(spec),
-                        plant=self.make_plant(), noise=self.noise, seed=self.seed,
-                        settle=self.settle, **options)
+        return simulate(self.make_plant(), self.controller(spec), self.reference,
+                        noise=self.noise, seed=self.seed, settle=self.settle, **options)
 
     def plant_robot(self) -> Robot:
         """The plant's robot: the model, scaled by ``plant.mismatch`` if given."""
@@ -118,17 +117,14 @@ class Scenario:
         return self.robot.replace(**{k: scale for k in keys})
 
     def make_plant(self):
-        """A fresh plant of the scenario's type for one run."""
-        from .plant import PLANTS
-
-        robot = self.plant_robot()
-        kind = self.plant["type"]
-        kw = {"max_step": self.plant["max_step"]} if "max_step" in self.plant else {}
-        if kind in PLANTS:
-            return PLANTS[kind](robot, **kw)
-        from .backlash import backlash_plant_from_dict
-
-        return backlash_plant_from_dict(robot, {**self.plant.get("backlash", {}), **kw})
+        """A fresh plant of the scenario's type for one run, from ``[plant.<type>]`` (and
+        ``plant.max_step``); errors name ``plant.<type>.<key>``."""
+        cls = PLANTS[self.plant["type"]]
+        table = dict(self.plant.get(cls.name, {}))
+        if "max_step" in self.plant:
+            table["max_step"] = self.plant["max_step"]
+        return cls.from_dict(self.plant_robot(), table, path=f"plant.{cls.name}", error=_E,
+                             ignore=())
 
     def describe(self) -> dict:
         """The scenario as plain data for summaries."""
@@ -152,12 +148,10 @@ def load_scenario(path=None, *, robot_file=None) -> Scenario:
 
     ``robot_file`` overrides the scenario's robot. Errors name the file and the key.
     """
-    from .trajectory.config import read_toml
-
     if path is None:
         d, source, base = {}, None, Path.cwd()
     else:
-        d, source, base = read_toml(path), str(path), Path(path).parent
+        d, source, base = sch.read_toml(path), str(path), Path(path).parent
     return scenario_from_dict(d, source=source, base_dir=base, robot_file=robot_file)
 
 
@@ -171,8 +165,6 @@ def scenario_from_dict(d: Mapping, *, source: str | None = None, base_dir=None,
 
 
 def _build(d, source, base_dir: Path, robot_file) -> Scenario:
-    from .trajectory.config import reference_from_scenario
-
     sch.check_keys(d, (), TOP_KEYS, error=_E)
     robot = robot_from_scenario(d, base_dir, robot_file)
     reference = reference_from_scenario(d)
@@ -186,8 +178,8 @@ def _build(d, source, base_dir: Path, robot_file) -> Scenario:
         margin = sch.number(d.get("rl_margin", 1.0), "rl_margin", nonnegative=True, error=_E)
         try:
             rl = default_rl(robot, margin)
-        except ValueError as exc:
-            raise _E("rl", "explicit values", message=str(exc).removeprefix("rl: ")) from None
+        except ConfigError as exc:
+            raise exc.within("", _E) from None
     lb = _limit(d, "lb", robot.n)
     ub = _limit(d, "ub", robot.n)
     if "controller" in d and "runs" in d:
@@ -211,19 +203,13 @@ def _build(d, source, base_dir: Path, robot_file) -> Scenario:
                  message="a settling rest needs a path that starts at rest")
     scen = Scenario(robot=robot, reference=reference, runs=runs, rl=rl, lb=lb, ub=ub, plant=plant,
                     noise=noise, seed=seed, settle=settle, source=source, raw=dict(d))
-    for i, spec in enumerate(runs):  # build each controller once: bad parameters fail here
+    for i, spec in enumerate(runs):  # build each controller once: what the robot rules out
         key = "controller" if "controller" in d else f"runs[{i}]"
         try:
             scen.controller(spec)
-        except (TypeError, ValueError) as exc:
-            raise _E(key, "valid controller parameters", message=str(exc)) from None
-    if plant["type"] == "backlash":
-        try:
-            scen.make_plant()
-        except ConfigError:
-            raise
-        except (TypeError, ValueError) as exc:
-            raise _E("plant.backlash", "valid parameters", message=str(exc)) from None
+        except ConfigError as exc:
+            raise exc.within(key, _E) from None
+    scen.make_plant()  # and the plant: its settings against the robot (per-drive lengths, step)
     return scen
 
 
@@ -264,30 +250,27 @@ def _run(spec, path: str) -> dict:
     if "type" not in spec:
         raise _E(f"{path}.type", "a controller type", message="missing key (idc, smc or gpc)")
     kind = sch.choice(spec["type"], f"{path}.type", tuple(CONTROLLERS), error=_E)
-    cls = CONTROLLERS[kind]
-    params = set(inspect.signature(cls.__init__).parameters) - {"self", "model", "rl", "lb", "ub"}
-    sch.check_keys(spec, ("type",), params, path=path, error=_E)
-    if "antibacklash" in spec:
-        sch.choice(spec["antibacklash"], f"{path}.antibacklash", cls.METHODS, error=_E)
+    CONTROLLERS[kind].Settings.from_dict(spec, path=path, error=_E, ignore=("type",))
     return dict(spec)
 
 
 def _plant(p) -> dict:
-    sch.check_keys(p, (), ("type", "max_step", "mismatch", "backlash"), path="plant", error=_E)
-    out = {"type": sch.choice(p.get("type", "rigid"), "plant.type", PLANT_TYPES, error=_E)}
+    sch.check_keys(p, (), ("type", "max_step", "mismatch", *PLANTS), path="plant", error=_E)
+    out = {"type": sch.choice(p.get("type", "rigid"), "plant.type", tuple(PLANTS), error=_E)}
     if "max_step" in p:
         out["max_step"] = sch.number(p["max_step"], "plant.max_step", positive=True, error=_E)
     if "mismatch" in p:
         sch.check_keys(p["mismatch"], (), ("mass_scale",), path="plant.mismatch", error=_E)
         out["mismatch"] = {k: sch.number(v, f"plant.mismatch.{k}", positive=True, error=_E)
                            for k, v in p["mismatch"].items()}
-    if "backlash" in p:
-        if out["type"] != "backlash":
-            raise _E("plant.backlash", 'plant.type = "backlash"',
-                     message='backlash parameters need plant.type = "backlash"')
-        if not isinstance(p["backlash"], Mapping):
-            raise _E("plant.backlash", "a table", p["backlash"])
-        out["backlash"] = dict(p["backlash"])
+    for name in PLANTS:  # the settings table of the plant type
+        if name in p:
+            if out["type"] != name:
+                raise _E(f"plant.{name}", f'plant.type = "{name}"',
+                         message=f'{name} parameters need plant.type = "{name}"')
+            if not isinstance(p[name], Mapping):
+                raise _E(f"plant.{name}", "a table", p[name])
+            out[name] = dict(p[name])
     return out
 
 

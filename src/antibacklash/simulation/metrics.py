@@ -11,6 +11,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..allocation import boxes
+
 
 def sign_changes(u: np.ndarray) -> list[int]:
     """Per drive, how often the torque changes sign (exact zeros are skipped)."""
@@ -25,14 +27,17 @@ def sign_changes(u: np.ndarray) -> list[int]:
 def min_margin(u: np.ndarray, rl: np.ndarray) -> float | None:
     """min over samples and drives with a requirement of s_i u_i - r_i (N m); None if none.
 
+    ``s_i u_i - r_i`` is the slack of ``u_i`` in the box of its requirement (:mod:`allocation.rule`).
+
     Rounded to 1e-9 N m: a torque placed exactly on its bound reads 0, not -1e-16.
     """
     rl = np.asarray(rl, dtype=float)
     req = rl != 0
     if not req.any() or len(u) == 0:
         return None
-    s = np.sign(rl[req])
-    return round(float(np.min(s * u[:, req] - np.abs(rl[req]))), 9) + 0.0
+    lo, hi = boxes(rl, None, None, rl.shape[0])  # the requirement's own box per drive
+    margin = np.minimum(u[:, req] - lo[req], hi[req] - u[:, req])  # rule.slack, per sample
+    return round(float(np.min(margin)), 9) + 0.0
 
 
 def run_metrics(result) -> dict:
@@ -58,18 +63,3 @@ def run_metrics(result) -> dict:
         "peak_torque_nm": [float(v) for v in np.abs(u).max(axis=0)] if len(u) else [],
         "step_time_us_median": float(np.median(result.step_time) * 1e6) if len(u) else 0.0,
     }
-
-
-def jsonable(obj):
-    """Convert NumPy scalars/arrays inside nested dicts/lists into plain Python types."""
-    if isinstance(obj, dict):
-        return {str(k): jsonable(v) for k, v in obj.items()}
-    if isinstance(obj, (list, tuple)):
-        return [jsonable(v) for v in obj]
-    if isinstance(obj, np.ndarray):
-        return jsonable(obj.tolist())
-    if isinstance(obj, np.generic):
-        return obj.item()
-    if isinstance(obj, float) and not np.isfinite(obj):
-        return None
-    return obj

@@ -1,4 +1,4 @@
-"""Path planning (DESIGN.md section 5): segments, orientation, time laws and sampled references.
+"""Path planning (docs/design.md, section 5): segments, orientation, time laws and sampled references.
 
 A :class:`Path` of :class:`Line` and :class:`Arc` segments with an orientation law psi(s), run by a
 time law (:func:`trapezoidal` or the jerk-limited :func:`smooth`) and sampled at a constant period
@@ -9,8 +9,8 @@ into a :class:`Reference` with exact velocities and accelerations::
     ref.check_reachable(robot, margin=0.05)
 
 Scenario tables are read by :func:`path_from_dict`, :func:`law_from_dict` and
-:func:`reference_from_scenario`; :func:`plot_reference` (module :mod:`.figures`, loaded on first
-use) draws the Fig. 3 analogue.
+:func:`reference_from_scenario`; :func:`antibacklash.reporting.plot_reference` draws the Fig. 3
+analogue.
 """
 
 from .config import law_from_dict, path_from_dict, reference_from_scenario, segment_from_dict
@@ -45,20 +45,10 @@ __all__ = [
     "default_reference",
     "law_from_dict",
     "path_from_dict",
-    "plot_reference",
     "reference_from_scenario",
-    "save_fig3",
     "segment_from_dict",
     "smooth",
     "trapezoidal",
     "transmission_table",
 ]
 
-
-def __getattr__(name):
-    # The figure functions import matplotlib; load them only when asked for.
-    if name in ("plot_reference", "save_fig3"):
-        from . import figures
-
-        return getattr(figures, name)
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

@@ -4,7 +4,7 @@ Scenario form (TOML)::
 
     period = 0.001                      # s, default 0.001
 
-    [path]                              # default: the stadium of DESIGN.md section 5
+    [path]                              # default: the stadium of docs/design.md, section 5
     psi = 0.0                           # rad: a number, a list (one value per segment end,
                                         # linear), or {type = "smooth", values = [...]}
     stops = [2]                         # rest between segments[1] and segments[2]
@@ -35,12 +35,11 @@ top-level keys of a scenario (robot, controller, ...) are left to their own read
 from __future__ import annotations
 
 import math
-import tomllib
 from collections.abc import Mapping
-from pathlib import Path as FilePath
 
 from .. import _schema as sch
-from ..errors import ConfigError, PathConfigError, ScenarioError
+from .._schema import read_toml  # noqa: F401  (the scenario and path readers' TOML reader)
+from ..errors import ConfigError, PathConfigError
 from .laws import TimeLaw, smooth, trapezoidal
 from .orientation import KINDS, Orientation
 from .path import DEFAULT_A_MAX, DEFAULT_PERIOD, DEFAULT_V_MAX, Path
@@ -193,14 +192,3 @@ def reference_from_scenario(d, *, source: str | None = None) -> Reference:
         return path.sample(law, period_from_dict(d))
     except ConfigError as exc:
         raise (exc.with_source(source) if source else exc) from None
-
-
-def read_toml(file) -> dict:
-    """Read a TOML file; a syntax error becomes a one-line :class:`ScenarioError`."""
-    file = FilePath(file)
-    with file.open("rb") as fh:
-        try:
-            return tomllib.load(fh)
-        except tomllib.TOMLDecodeError as exc:
-            raise ScenarioError("<file>", "valid TOML", source=str(file),
-                                message=f"not valid TOML ({exc})") from None

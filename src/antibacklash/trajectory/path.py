@@ -1,4 +1,4 @@
-"""A path: segments joined end to end, an orientation law and optional stops (DESIGN.md section 5).
+"""A path: segments joined end to end, an orientation law and optional stops (docs/design.md, section 5).
 
 The path length ``s`` runs from 0 to ``L = sum L_k``; segment ``k`` covers ``[s_k, s_{k+1}]``. The
 platform pose along the path is ``y(s) = [p(s), psi(s)]`` with the derivatives in ``s``
@@ -314,7 +314,7 @@ class Path:
     @classmethod
     def stadium(cls, half_length: float = 0.1, radius: float = 0.08, center=(0.0, 0.0),
                 psi=0.0) -> "Path":
-        """The closed "stadium" path of DESIGN.md section 5, travelled counter-clockwise.
+        """The closed "stadium" path of docs/design.md, section 5, travelled counter-clockwise.
 
         Two straight sides of length ``2 half_length`` at ``y = c_y -+ radius`` joined by half
         circles of ``radius`` about ``c -+ [half_length, 0]``. It starts (and ends) in the middle of
@@ -352,7 +352,7 @@ class Path:
 
 
 def default_reference(period: float = DEFAULT_PERIOD) -> Reference:
-    """The default reference of DESIGN.md section 5.
+    """The default reference of docs/design.md, section 5.
 
     ``Path.stadium()`` (centred on the home pose, psi = 0) with ``trapezoidal(0.5 m/s, 5 m/s^2)``
     sampled every ``period`` (default 1 ms).

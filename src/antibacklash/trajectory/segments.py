@@ -1,4 +1,4 @@
-"""Path segments in the plane: straight lines and circular arcs (DESIGN.md section 5).
+"""Path segments in the plane: straight lines and circular arcs (docs/design.md, section 5).
 
 Every segment is parameterised by its own arc length ``s`` in ``[0, length]`` (m) and gives exactly
 

@@ -54,7 +54,7 @@ Output folder:
   file rewritten through a temporary file and ``os.replace``), so an interrupted sweep loses no
   finished run and never leaves half a row. At the end the rows are sorted by ``index``.
 * ``sweep.json``: the sweep (base scenario, parameters, robot) and the run counts.
-* ``sweep.png``: heatmaps of the figure metrics over the two numeric swept keys, one panel per
+* ``sweep.png`` (:func:`antibacklash.reporting.write_sweep_figure`): heatmaps of the figure metrics over the two numeric swept keys, one panel per
   value of the remaining (categorical) keys; line or scatter plots otherwise.
 
 Running on a cluster
@@ -75,9 +75,9 @@ output folder. A scenario that names a robot file needs that file at the same pa
 workers (or an inline ``[robot]`` table).
 """
 
-from .figure import sweep_figure
 from .results import RESULTS_NAME, ResultsFile, read_results
-from .runner import SweepError, SweepOutcome, run_point, run_sweep, warm_up
+from ...errors import SweepError
+from .runner import SweepOutcome, run_point, run_sweep, warm_up
 from .spec import Point, Sweep, load_sweep, parse_key, set_key, sweep_from_dict
 
 __all__ = [
@@ -93,7 +93,6 @@ __all__ = [
     "run_point",
     "run_sweep",
     "set_key",
-    "sweep_figure",
     "sweep_from_dict",
     "warm_up",
 ]

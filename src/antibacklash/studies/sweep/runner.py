@@ -22,17 +22,12 @@ from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
 
-from ..errors import AntibacklashError
+from ...errors import AntibacklashError, SweepError
 from .results import (ID_COLUMNS, RESULTS_NAME, STATUS_COLUMNS, ResultsFile, flatten_metrics,
                       read_results, write_text_atomic)
 from .spec import Point, Sweep, point_scenario
 
 SWEEP_JSON = "sweep.json"
-FIGURE_NAME = "sweep.png"
-
-
-class SweepError(AntibacklashError, RuntimeError):
-    """A sweep cannot start or continue (output folder, cluster connection, interruption)."""
 
 
 @dataclass(frozen=True)
@@ -58,7 +53,7 @@ class SweepOutcome:
     ok: int
     partial: int
     failed: int
-    figure: Path | None
+    figure: Path | None  # set by antibacklash.reporting.write_sweep_figure
     elapsed_s: float
 
     @property
@@ -97,8 +92,8 @@ def run_point(task: Task) -> list[dict]:
     Returns one row per controller of the scenario (one row with ``scenario_run`` None if the
     scenario cannot be built or its path is unreachable). Never raises for a bad run.
     """
-    from ..analysis.metrics import jsonable
-    from ..scenario import scenario_from_dict
+    from ...scenario import scenario_from_dict
+    from ...simulation import jsonable
 
     point = task.point
     t0 = time.perf_counter()
@@ -126,7 +121,7 @@ def run_point(task: Task) -> list[dict]:
 
 
 def _warm(scenario: dict, base_dir: str) -> float:
-    from ..scenario import scenario_from_dict
+    from ...scenario import scenario_from_dict
 
     t0 = time.perf_counter()
     d = dict(scenario)
@@ -244,8 +239,8 @@ def _connect(client, scheduler: str | None, workers: int | None):
 
 # ---------------------------------------------------------------------------------- sweep
 def _write_json(out: Path, sweep: Sweep, state: dict) -> None:
-    from ..analysis.metrics import jsonable
-    from ..scenario import robot_from_scenario
+    from ...scenario import robot_from_scenario
+    from ...simulation import jsonable
 
     doc = {"sweep": sweep.describe(), **state}
     try:
@@ -265,11 +260,11 @@ def _check_resume(out: Path, sweep: Sweep) -> None:
         return
     if old.get("base_hash") not in (None, sweep.base_hash):
         raise SweepError(f"{out}: the base scenario (or per_run_seed) differs from the one the "
-                         "recorded runs used; choose another --out folder")
+                         "recorded runs used; choose another output folder")
 
 
 def run_sweep(sweep: Sweep, out, *, scheduler: str | None = None, workers: int | None = None,
-              resume: bool = False, client=None, progress: bool = True, figure: bool = True,
+              resume: bool = False, client=None, progress: bool = True,
               log=None) -> SweepOutcome:
     """Run every point of a sweep on Dask and record the results in ``out``.
 
@@ -278,7 +273,8 @@ def run_sweep(sweep: Sweep, out, *, scheduler: str | None = None, workers: int |
     sweep : Sweep
         From :func:`~antibacklash.sweep.load_sweep`.
     out : path-like
-        Output folder (``results.csv``, ``sweep.json``, ``sweep.png``).
+        Output folder (``results.csv``, ``sweep.json``; the figure ``sweep.png`` is
+        :func:`antibacklash.reporting.write_sweep_figure`).
     scheduler : str, optional
         Address of a running Dask scheduler (``tcp://host:8786``); default: a LocalCluster.
     workers : int, optional
@@ -290,8 +286,6 @@ def run_sweep(sweep: Sweep, out, *, scheduler: str | None = None, workers: int |
         Use this client (and its cluster) instead of starting one.
     progress : bool
         Show a progress counter on stderr.
-    figure : bool
-        Write ``sweep.png`` (also subject to the sweep's ``[figure] enabled``).
     log : callable, optional
         ``log(text)`` for notes (default: stderr).
 
@@ -305,16 +299,14 @@ def run_sweep(sweep: Sweep, out, *, scheduler: str | None = None, workers: int |
         Existing results without ``resume``, results of another sweep, no connection to the
         scheduler, the cluster lost, or an interruption (the runs finished so far are kept).
     """
-    from .figure import sweep_figure
-
     if log is None:
         def log(text):
             print(text, file=sys.stderr, flush=True)
     if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int)
                                 or workers < 1):
-        raise SweepError(f"--workers: expected an integer >= 1, got {workers!r}")
+        raise SweepError(f"workers: expected an integer >= 1, got {workers!r}")
     if workers is not None and scheduler:
-        raise SweepError("--workers sizes the local cluster; with --scheduler the workers of "
+        raise SweepError("workers sizes the local cluster; with a scheduler the workers of "
                          "that cluster run the sweep")
     out = Path(out)
     if out.exists() and not out.is_dir():
@@ -324,8 +316,8 @@ def run_sweep(sweep: Sweep, out, *, scheduler: str | None = None, workers: int |
     try:
         table = ResultsFile(path, sweep.keys, resume=resume)
     except FileExistsError:
-        raise SweepError(f"{path} exists: pass --resume to continue that sweep, or choose another "
-                         "--out folder") from None
+        raise SweepError(f"{path} exists: resume that sweep, or choose another output folder",
+                         resumable=True) from None
     except ValueError as exc:
         raise SweepError(str(exc)) from None
     if table.done:
@@ -360,14 +352,14 @@ def run_sweep(sweep: Sweep, out, *, scheduler: str | None = None, workers: int |
                     except (Exception, CancelledError, FutureCancelledError) as exc:
                         raise SweepError(
                             f"lost the Dask cluster after {ran} runs ({_one_line(exc)}); "
-                            f"the finished runs are in {path}: continue with --resume") from None
+                            f"the finished runs are in {path}", resumable=True) from None
                     table.append(rows)
                     ran += 1
                     bar.update(any(r["status"] != "ok" for r in rows))
                     fut.release()
             except KeyboardInterrupt:
                 raise SweepError(f"interrupted after {ran} runs; the finished runs are in {path}: "
-                                 "continue with --resume") from None
+                                 "resume to continue", resumable=True) from None
             finally:
                 bar.close()
                 pending = [f for f, _ in futures.values() if not f.done()]
@@ -379,22 +371,11 @@ def run_sweep(sweep: Sweep, out, *, scheduler: str | None = None, workers: int |
     table.sort()
     columns, rows = read_results(path)
     counts = {s: sum(1 for r in rows if r.get("status") == s) for s in ("ok", "partial", "error")}
-    fig_path = None
-    if figure and sweep.figure.get("enabled", True) and counts["ok"] + counts["partial"]:
-        try:
-            fig_path = sweep_figure(columns, rows, sweep.keys, out / FIGURE_NAME,
-                                    metrics=sweep.figure.get("metrics"), x=sweep.figure.get("x"),
-                                    y=sweep.figure.get("y"), log=log)
-        except Exception as exc:  # the results are the product; a figure problem is a note
-            log(f"note: sweep figure not written ({_one_line(exc)})")
-    if fig_path is None and (out / FIGURE_NAME).exists():
-        (out / FIGURE_NAME).unlink()  # never leave the figure of earlier results
     elapsed = time.perf_counter() - t0
     outcome = SweepOutcome(out=out, results=path, points=len(sweep.points), rows=len(rows),
                            skipped=skipped,
                            ran=ran, ok=counts["ok"], partial=counts["partial"],
-                           failed=counts["error"], figure=fig_path, elapsed_s=elapsed)
+                           failed=counts["error"], figure=None, elapsed_s=elapsed)
     _write_json(out, sweep, {"state": "complete", "rows": len(rows), "ok": counts["ok"],
-                             "partial": counts["partial"], "failed": counts["error"],
-                             "figure": fig_path.name if fig_path else None})
+                             "partial": counts["partial"], "failed": counts["error"]})
     return outcome

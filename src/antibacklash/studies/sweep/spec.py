@@ -21,8 +21,8 @@ from pathlib import Path
 
 import numpy as np
 
-from .. import _schema as sch
-from ..errors import ConfigError, ScenarioError
+from ... import _schema as sch
+from ...errors import ConfigError, ScenarioError
 
 _E = ScenarioError
 SWEEP_KEYS = ("scenario", "per_run_seed", "set", "grid", "random", "figure")
@@ -199,12 +199,11 @@ def point_scenario(base: Mapping, params: Mapping, rid: str, per_run_seed: bool)
 # -------------------------------------------------------------------------------- loading
 def load_sweep(path) -> Sweep:
     """Read and validate a sweep file (TOML); errors name the file and the key path."""
-    from ..trajectory.config import read_toml
 
     path = Path(path)
     if not path.is_file():
         raise FileNotFoundError(errno.ENOENT, "no such sweep file", str(path))
-    d = read_toml(path)
+    d = sch.read_toml(path)
     return sweep_from_dict(d, source=str(path), base_dir=path.parent)
 
 
@@ -233,7 +232,7 @@ def sweep_from_dict(d: Mapping, *, source: str | None = None, base_dir=None) -> 
 
 
 def _build(d, source, base_dir: Path) -> Sweep:
-    from ..scenario import TOP_KEYS
+    from ...scenario import TOP_KEYS
 
     sch.check_keys(d, ("scenario",), SWEEP_KEYS, error=_E)
     base, scen_dir, scen_source = _base(d["scenario"], base_dir)
@@ -318,7 +317,6 @@ def _build(d, source, base_dir: Path) -> Sweep:
 
 
 def _base(value, base_dir: Path):
-    from ..trajectory.config import read_toml
 
     if isinstance(value, str):
         file = Path(value)
@@ -327,7 +325,7 @@ def _base(value, base_dir: Path):
         if not file.exists():
             raise _E("scenario", "an existing scenario file", value,
                      message=f"no such scenario file {value!r} (relative to the sweep file)")
-        return read_toml(file), file.parent, str(file)
+        return sch.read_toml(file), file.parent, str(file)
     if isinstance(value, Mapping):
         return _plain(dict(value), "scenario"), base_dir, None
     raise _E("scenario", "a scenario file name or a [scenario] table", value)
@@ -447,7 +445,7 @@ def _check_scenarios(sweep: Sweep, swept: list[list]) -> None:
     scenario must have no unknown keys and no conflicting tables (structure errors: the swept
     values cannot repair them).
     """
-    from ..scenario import scenario_from_dict
+    from ...scenario import scenario_from_dict
 
     base_dir = Path(sweep.base_dir)
     try:

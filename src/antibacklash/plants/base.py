@@ -1,0 +1,121 @@
+"""What every plant shares: the interface the closed loop drives (docs/design.md, section 7).
+
+A plant holds the robot's physical state and advances it over one control period with the drive
+torques ``u`` held constant (zero-order hold)::
+
+    plant.reset(pose, velocity)
+    pose, velocity = plant.step(u, period)
+    row = plant.record()                 # what the simulator logs per period (may be empty)
+    figures = plant.metrics(log, t)      # the plant's own figures of a run (may be empty)
+
+Every plant is built the same way, from the robot and its settings dataclass (``Plant.Settings``),
+given as keyword arguments or as a scenario table::
+
+    RigidPlant(robot, max_step=2e-4)
+    BacklashPlant.from_dict(robot, {"play_arcmin": 5.0}, path="plant")
+"""
+
+from __future__ import annotations
+
+import math
+from abc import ABC, abstractmethod
+from collections.abc import Mapping
+from typing import ClassVar
+
+import numpy as np
+
+from .. import _schema as sch
+from ..errors import ArgumentError, ConfigError
+from ..robot import Robot
+
+
+class PlantSettings(sch.Settings):
+    """Settings of a plant (fields declared by each plant's subclass)."""
+
+    of = "plant"
+
+
+class Plant(ABC):
+    """Common interface and state of all plants.
+
+    Parameters
+    ----------
+    robot : Robot
+        The physical robot (may differ from the controller's model).
+    settings : Plant.Settings, optional
+        The plant's settings; or give them as keyword arguments (``**params``), not both.
+    """
+
+    #: The plant's name in scenario files (``[plant] type``) and summaries.
+    name: ClassVar[str] = "plant"
+    #: The settings dataclass of this plant.
+    Settings: ClassVar[type[PlantSettings]] = PlantSettings
+
+    def __init__(self, robot: Robot, settings: PlantSettings | None = None, /, **params):
+        if settings is None:
+            settings = self.Settings(**params)
+        elif params:
+            raise ArgumentError(f"{type(self).__name__}: give settings or keyword parameters, "
+                                f"not both (got {sorted(params)})")
+        elif not isinstance(settings, self.Settings):
+            raise ArgumentError(f"settings: expected {self.Settings.__name__}, got "
+                                f"{type(settings).__name__}")
+        self.settings = settings
+        self.robot = robot
+        self.pose = np.zeros(3)
+        self.velocity = np.zeros(3)
+
+    @classmethod
+    def from_dict(cls, robot: Robot, table: Mapping | None, *, path: str = "plant",
+                  error: type[ConfigError] = ConfigError, ignore=("type",)) -> "Plant":
+        """The plant of a scenario table (``[plant]`` without ``type``); errors name ``path.key``."""
+        settings = cls.Settings.from_dict(table, path=path, error=error, ignore=ignore)
+        try:
+            return cls(robot, settings)
+        except ConfigError as exc:
+            raise exc.within(path, error) from None
+
+    # ------------------------------------------------------------------------------ the loop
+    #: Largest integration sub-step, s (set by each plant from its settings).
+    max_step: float = 5e-4
+
+    def substeps(self, period: float) -> int:
+        """Number of integration sub-steps of at most ``max_step`` per control period."""
+        if not period > 0:
+            raise ArgumentError(f"period: expected a period > 0 s, got {period!r}")
+        return max(1, math.ceil(period / self.max_step - 1e-9))
+
+    def reset(self, pose, velocity=(0.0, 0.0, 0.0)) -> None:
+        """Place the robot at ``pose`` (m, m, rad) with platform velocity ``velocity``."""
+        self.robot.inverse_kinematics(pose)  # raises UnreachablePoseError naming the leg
+        self.pose = np.array(pose, dtype=float)
+        self.velocity = np.array(velocity, dtype=float)
+
+    @abstractmethod
+    def step(self, u, period: float) -> tuple[np.ndarray, np.ndarray]:
+        """Advance one period with torques ``u`` (N m) held; returns (pose, velocity)."""
+
+    def torques(self, u) -> np.ndarray:
+        """``u`` as a float array of one finite torque per drive (N m), checked."""
+        u = np.asarray(u, dtype=float)
+        if u.shape != (self.robot.n,):
+            raise ArgumentError(f"u: expected {self.robot.n} drive torques, got shape {u.shape}")
+        if not np.isfinite(u).all():
+            raise ArgumentError(f"u: expected finite drive torques, got {u}")
+        return u
+
+    def drive_velocity(self) -> np.ndarray:
+        """Drive (motor-side link 1) angular velocities phi', rad/s."""
+        return self.robot.drive_velocity(self.pose, self.velocity)
+
+    def record(self) -> dict[str, np.ndarray]:
+        """What the simulator stores per control period beyond the platform state (none here)."""
+        return {}
+
+    def metrics(self, log: Mapping, t) -> dict:
+        """The plant's own figures of a run from its ``record`` rows (none here)."""
+        return {}
+
+    def parameters(self) -> dict:
+        """The plant's type and settings (plain types), for summaries."""
+        return {"type": self.name, **self.settings.to_dict()}

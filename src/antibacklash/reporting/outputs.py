@@ -1,0 +1,172 @@
+"""The output folder of each study: summaries, figures, and the functions that run a study and
+write its folder (docs/design.md, section 10).
+
+* :func:`run_experiment` / :func:`write_experiment`: the paper's experiment (``antibacklash
+  run``): ``fig3_trajectory.png``, ``fig5_torques.png``, ``fig6_idc.png``, ``fig7_smc.png``,
+  ``fig8_gpc.png``, ``energy.png``, ``summary.json`` and ``summary.md``. A run that stops early is
+  kept, marked ``partial`` in both summaries.
+* :func:`run_backlash_study` / :func:`write_study`: the backlash study (``antibacklash
+  backlash``): ``summary.json``, ``summary.md``, ``tracking_*.png``, ``deflection.png``,
+  ``error_vs_play.png``.
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+from pathlib import Path
+
+from ..studies.backlash import run_label, run_study, study_scenario, study_summary
+from ..studies.paper import claims, fmt, pick, run_all, summary
+from ..errors import RunsInterrupted
+from . import figures
+from .trajectory import save_fig3
+
+FIGURE_OF = {"idc": ("fig6_idc.png", "Fig. 6: antibacklash condition within IDC"),
+             "smc": ("fig7_smc.png", "Fig. 7: antibacklash condition within SMC"),
+             "gpc": ("fig8_gpc.png", "Fig. 8: antibacklash condition within GPC")}
+
+
+def _stderr(text: str) -> None:
+    print(text, file=sys.stderr, flush=True)
+
+
+# ------------------------------------------------------------------------ the paper's experiment
+def summary_markdown(doc: dict) -> str:
+    """summary.md: the run table a person reads first, and the paper's claims checked."""
+    sc = doc["scenario"]
+    lines = ["# antibacklash: experiment summary", "",
+             f"Robot `{doc['robot']['name']}` ({len(doc['robot']['legs'])} legs), "
+             f"plant `{sc['plant']['type']}`, {sc['samples']} samples at {sc['period'] * 1e3:g} ms "
+             f"({sc['duration_s']:.3f} s), rl = {sc['rl']} N m.", "",
+             "| controller | antibacklash | max e_xy [mm] | rms e_xy [mm] | max e_psi [mrad] | "
+             "energy u.u [N²m²s] | energy mech [J] | sign changes | min margin [N m] | "
+             "infeasible | peak torque [N m] | step [us] |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    for m in doc["runs"]:
+        flag = " (partial)" if m.get("partial") else ""
+        lines.append(
+            f"| {m['controller'].upper()}{flag} | {m['antibacklash']} | {m['max_error_xy_mm']:.4f} | "
+            f"{m['rms_error_xy_mm']:.4f} | {m['max_error_psi_mrad']:.4f} | {m['energy_u2']:.1f} | "
+            f"{m['energy_mech']:.2f} | {m['sign_changes']} | {fmt(m['min_margin_nm'], '.3f')} | "
+            f"{m['infeasible_steps']} | {[round(v, 1) for v in m['peak_torque_nm']]} | "
+            f"{m['step_time_us_median']:.0f} |")
+    checks = claims(doc["runs"])
+    if checks:
+        lines += ["", "## The paper's claims, measured", ""]
+        lines += [f"- {'holds' if ok else 'DOES NOT HOLD'}: {text}" for ok, text in checks]
+    lines += ["", "Figures: `fig3_trajectory.png`, `fig5_torques.png`, `fig6_idc.png`, "
+              "`fig7_smc.png`, `fig8_gpc.png`, `energy.png`.", ""]
+    return "\n".join(lines)
+
+
+def write_experiment(scenario, results, out, *, interrupted: bool = False) -> dict:
+    """Write figures, summary.json and summary.md; returns the summary document.
+
+    ``interrupted`` marks summaries of a run that was stopped before every run finished.
+    """
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    save_fig3(scenario.reference, scenario.robot, out / "fig3_trajectory.png",
+              getattr(scenario.reference, "path", None))
+    free = pick(results, "idc", False) or pick(results, None, False)
+    held = pick(results, "idc", True) or pick(results, None, True)
+    if free is not None and held is not None:
+        figures.torques_figure(free, held, out / "fig5_torques.png")
+    for ctl, (name, title) in FIGURE_OF.items():
+        runs = [r for r in results if r.info.get("controller") == ctl]
+        if runs:
+            figures.tracking_figure(runs, out / name, title)
+    figures.energy_figure(results, out / "energy.png")
+    doc = summary(scenario, results)
+    text = summary_markdown(doc)
+    if interrupted:
+        doc["interrupted"] = True
+        text = (f"**PARTIAL: interrupted after {len(results)} of {len(scenario.runs)} runs.**\n\n"
+                + text)
+    (out / "summary.json").write_text(json.dumps(doc, indent=2))
+    (out / "summary.md").write_text(text)
+    return doc
+
+
+def run_experiment(scenario, out, *, log=None) -> dict:
+    """Simulate every run (:func:`~antibacklash.studies.paper.run_all`) and write the folder
+    (:func:`write_experiment`); ``log`` defaults to stderr lines. A Ctrl-C writes what finished,
+    marked interrupted, and re-raises :class:`~antibacklash.errors.RunsInterrupted`."""
+    log = _stderr if log is None else log
+    try:
+        results = run_all(scenario, log=log)
+    except RunsInterrupted as stop:
+        if stop.results:
+            write_experiment(scenario, stop.results, out, interrupted=True)
+        raise
+    return write_experiment(scenario, results, out)
+
+
+# ---------------------------------------------------------------------------- the backlash study
+def study_markdown(doc: dict) -> str:
+    """summary.md: the run table and what the study shows, measured."""
+    sc = doc["scenario"]
+    lines = ["# antibacklash: backlash study", "",
+             f"Robot `{doc['robot']['name']}`, backlash plant, {sc['samples']} samples at "
+             f"{sc['period'] * 1e3:g} ms, rl = {sc['rl']} N m. Gap crossings and contact loss "
+             "count after the first 50 ms.", "",
+             "| play ['] | run | max e_xy [mm] | max e_psi [mrad] | energy u.u | gap crossings | "
+             "contact loss | sign changes (command) | min margin [N m] |",
+             "|---|---|---|---|---|---|---|---|---|"]
+    for m in doc["runs"]:
+        flag = " (partial)" if m.get("partial") else ""
+        lines.append(f"| {m['play_arcmin']:g} | {run_label(m)}{flag} | {m['max_error_xy_mm']:.4f} | "
+                     f"{m['max_error_psi_mrad']:.4f} | {m['energy_u2']:.0f} | {m['gap_crossings']} | "
+                     f"{[round(v, 3) for v in m['contact_loss_fraction']]} | {m['sign_changes']} | "
+                     f"{m['min_margin_nm'] if m['min_margin_nm'] is None else round(m['min_margin_nm'], 3)} |")
+    lines += ["", "## Maximum tracking error against play", ""]
+    plays = sorted({m["play_arcmin"] for m in doc["runs"]})
+    if len(plays) > 1:
+        lo, hi = plays[0], plays[-1]
+        lines.append(f"| run | e({lo:g}') [mm] | e({hi:g}') [mm] | ratio |")
+        lines.append("|---|---|---|---|")
+        for label in dict.fromkeys(run_label(m) for m in doc["runs"]):
+            by = {m["play_arcmin"]: m for m in doc["runs"] if run_label(m) == label}
+            if lo in by and hi in by:
+                a, b = by[lo]["max_error_xy_mm"], by[hi]["max_error_xy_mm"]
+                lines.append(f"| {label} | {a:.4f} | {b:.4f} | {b / a:.2f} |")
+    else:
+        lines.append("(one play only: study several plays for the dependence on the play)")
+    lines.append("")
+    return "\n".join(lines)
+
+
+def write_study(scenario, results, out) -> dict:
+    """Write summary.json, summary.md and the figures; returns the summary document."""
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    doc = study_summary(scenario, results)
+    (out / "summary.json").write_text(json.dumps(doc, indent=2))
+    (out / "summary.md").write_text(study_markdown(doc))
+    top = max(p for p, _ in results)
+    at_top = [r for p, r in results if p == top]
+    for ctl in ("idc", "smc", "gpc"):
+        runs = [r for r in at_top if r.info.get("controller") == ctl]
+        if runs:
+            figures.tracking_figure(runs, out / f"tracking_{ctl}.png",
+                                    f"{ctl.upper()} on the backlash plant, play {top:g} arcmin")
+    free = next((r for r in at_top if r.info.get("antibacklash") == "none"), None)
+    held = next((r for r in at_top if r.info.get("antibacklash") != "none"), None)
+    pairs = [(top, r) for r in (free, held) if r is not None and "deflection" in r.plant_log]
+    if pairs:
+        figures.deflection_figure(pairs, out / "deflection.png")
+    figures.error_vs_play_figure(doc, out / "error_vs_play.png")
+    return doc
+
+
+def run_backlash_study(scenario, out, plays=None, *, log=None) -> dict:
+    """The backlash study of a scenario (:func:`~antibacklash.studies.backlash.study_scenario`)
+    at each play (arcmin; default the scenario's), written to ``out``; returns the summary."""
+    log = _stderr if log is None else log
+    scenario, plays = study_scenario(scenario, plays)
+    scenario.reference.check_reachable(scenario.robot)
+    log(f"backlash study: {len(scenario.runs)} runs x {len(plays)} plays "
+        f"({', '.join(f'{p:g}' for p in plays)} arcmin)")
+    results = run_study(scenario, plays, log=log)
+    return write_study(scenario, results, out)
