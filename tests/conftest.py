@@ -1,5 +1,14 @@
+import os
+
 import numpy as np
 import pytest
+from hypothesis import settings
+
+# Property tests are derandomised (a fixed seed per test) unless HYPOTHESIS_PROFILE=dev asks for
+# new random cases: CI never fails at random, a local run can look for new counterexamples.
+settings.register_profile("ci", derandomize=True, print_blob=True)
+settings.register_profile("dev", derandomize=False, print_blob=True)
+settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "ci"))
 
 from antibacklash.errors import UnreachablePoseError
 from antibacklash.robot import Robot, default_parameters

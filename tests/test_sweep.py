@@ -154,7 +154,7 @@ def test_results_file_appends_whole_rows_and_repairs(tmp_path):
     assert rows[1]["error"] == 'bad, "quoted" value' and rows[1]["energy_u2"] is None
     with pytest.raises(FileExistsError):
         ResultsFile(path, ["rl_margin"])
-    with pytest.raises(ValueError, match="another sweep"):
+    with pytest.raises(SweepError, match="another sweep"):
         ResultsFile(path, ["law.v_max"], resume=True)
     with path.open("a") as fh:  # a write cut off in the middle of a line
         fh.write("d,3,0,4.0,o")

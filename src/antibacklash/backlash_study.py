@@ -4,8 +4,16 @@ folder to :func:`antibacklash.reporting.run_backlash_study`); re-exported here."
 import warnings
 
 from .reporting.outputs import study_markdown, write_study
-from .studies.backlash import (DEFAULT_PLAYS, SETTLE, STUDY_RUNS, UNLOAD_RATE, run_label, run_study,
-                               study_scenario, study_summary)
+from .studies.backlash import (
+                               DEFAULT_PLAYS,
+                               SETTLE,
+                               STUDY_RUNS,
+                               UNLOAD_RATE,
+                               run_label,
+                               run_study,
+                               study_scenario,
+                               study_summary,
+)
 
 warnings.warn("antibacklash.backlash_study is deprecated; import from antibacklash.studies.backlash",
               DeprecationWarning, stacklevel=2)

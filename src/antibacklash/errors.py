@@ -37,11 +37,11 @@ class ConfigError(AntibacklashError, ValueError):
         self._message = message
         super().__init__(str(self))
 
-    def with_source(self, source: str) -> "ConfigError":
+    def with_source(self, source: str) -> ConfigError:
         """A copy of this error that names the file it came from."""
         return type(self)(self.key, self.expected, self.got, source, message=self._message)
 
-    def within(self, path: str, error: type["ConfigError"] | None = None) -> "ConfigError":
+    def within(self, path: str, error: type[ConfigError] | None = None) -> ConfigError:
         """This error with its key placed under ``path`` (``kp`` -> ``runs[1].kp``), as ``error``.
 
         How a table's own checks (settings dataclasses, robot files) report the key path of the

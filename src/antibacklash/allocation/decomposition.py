@@ -14,6 +14,8 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.linalg
 
+from ..errors import ArgumentError
+
 __all__ = ["CompleteOrthogonalDecomposition", "complete_orthogonal_decomposition"]
 
 
@@ -111,7 +113,7 @@ class CompleteOrthogonalDecomposition:
         m, n = self.R.shape
         b = np.asarray(b, dtype=float)
         if b.shape != (m,):
-            raise ValueError(f"b: expected shape ({m},), got {b.shape}")
+            raise ArgumentError(f"b: expected shape ({m},), got {b.shape}")
         k = self.rank
         c = self.Q @ b
         u1 = np.zeros(n)
@@ -159,9 +161,9 @@ def complete_orthogonal_decomposition(A, tol: float | None = None
     """
     A = np.asarray(A, dtype=float)
     if A.ndim != 2 or A.shape[0] < 1 or A.shape[1] < 1:
-        raise ValueError(f"A: expected a non-empty 2-D array, got shape {A.shape}")
+        raise ArgumentError(f"A: expected a non-empty 2-D array, got shape {A.shape}")
     if not np.isfinite(A).all():
-        raise ValueError("A: contains NaN or infinite entries")
+        raise ArgumentError("A: contains NaN or infinite entries")
     m, n = A.shape
     H, R, perm = scipy.linalg.qr(A, pivoting=True)  # A[:, perm] = H R, so Q = H^T
     Q = H.T
@@ -171,7 +173,7 @@ def complete_orthogonal_decomposition(A, tol: float | None = None
     else:
         tol = float(tol)
         if not np.isfinite(tol) or tol < 0.0:
-            raise ValueError(f"tol: expected a finite number >= 0, got {tol!r}")
+            raise ArgumentError(f"tol: expected a finite number >= 0, got {tol!r}")
     k = int(np.count_nonzero(diag > tol))
     # With pivoting |R_jj| is non-increasing, so the leading k entries are the large ones.
     if k:

@@ -79,7 +79,7 @@ class Allocation:
     residual: float
 
     @classmethod
-    def from_3x4(cls, out: np.ndarray, method: str, on_infeasible: str) -> "Allocation":
+    def from_3x4(cls, out: np.ndarray, method: str, on_infeasible: str) -> Allocation:
         """The allocation of one compiled 3 x 4 call (the array of :func:`._fast.solve_3x4`).
 
         The fields are views into ``out``; built by setting the slots directly, which costs a
@@ -382,7 +382,7 @@ def distribute(B, b, rl=None, method: str = "optimal", lb=None, ub=None,
     or HiGHS where ``n - rank > 1``).
     """
     try:
-        code, solve = METHODS[method]
+        code = METHODS[method][0]
     except (KeyError, TypeError):
         raise ArgumentError(f"method: expected one of {', '.join(map(repr, METHODS))}, got "
                             f"{method!r}") from None
@@ -411,13 +411,21 @@ def distribute(B, b, rl=None, method: str = "optimal", lb=None, ub=None,
         out = _fast.solve_3x4(Ba, ba, rla, lba, uba, code)
         if out[_fast.OK]:  # the closed form applied
             return Allocation.from_3x4(out, method, on_infeasible)
+    return _general(Ba, ba, rla, lba, uba, method, on_infeasible)
 
-    # General path: u1 and N (closed form for a well-conditioned 3 x 4 B, else the complete
-    # orthogonal decomposition), then the method.
+
+def _general(Ba, ba, rla, lba, uba, method: str, on_infeasible: str, *,
+             closed_form: bool = True) -> Allocation:
+    """The general path of :func:`distribute` (checked arrays): ``u1`` and ``N`` from the closed
+    form of a well-conditioned 3 x 4 ``B`` (``closed_form``) or the complete orthogonal
+    decomposition, then the method of :data:`METHODS`."""
+    m, n = Ba.shape
+    solve = METHODS[method][1]
     _finite(Ba, "B")
     _finite(ba, "b")
     _finite(rla, "rl")
-    ok, u1, nv = _fast.basis_3x4(Ba, ba) if shape == _SHAPE_3X4 else (False, None, None)
+    ok, u1, nv = (_fast.basis_3x4(Ba, ba) if closed_form and Ba.shape == _SHAPE_3X4
+                  else (False, None, None))
     if ok:
         N, rank, residual, Q1 = nv[:, None], 3, 0.0, None
     else:

@@ -11,8 +11,14 @@ import argparse
 import sys
 from pathlib import Path
 
-from ..errors import (AntibacklashError, ConfigError, PlantError, SimulationDivergedError,
-                      SweepError, UnreachablePoseError)
+from ..errors import (
+    AntibacklashError,
+    ConfigError,
+    PlantError,
+    SimulationDivergedError,
+    SweepError,
+    UnreachablePoseError,
+)
 
 EXIT_OK = 0
 #: A run finished partial, a sweep has failed runs, or a computation failed.

@@ -124,8 +124,8 @@ class Controller(ABC):
     lb, ub : float or array_like, optional
         Hard torque limits (N m).
     unload_rate : float, optional
-        A settings field. Beyond the paper: the fastest rate (N m/s) at which a drive with a requirement may move
-        its torque toward its bound. Each step then requires s_i u_i >= max(r_i,
+        A settings field. Beyond the paper: the fastest rate (N m/s) at which a drive with a
+        requirement may move its torque toward its bound. Each step then requires s_i u_i >= max(r_i,
         s_i u_i(k-1) - unload_rate * delta), still one interval per drive for y2. A commanded
         torque that drops by a step toward zero makes a compliant gear overshoot onto the other
         flank; limiting the drop (and raising the other drives through the null space instead)

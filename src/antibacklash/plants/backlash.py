@@ -110,7 +110,7 @@ from collections.abc import Mapping
 import numpy as np
 
 from .. import _schema as sch
-from ..errors import ConfigError, PlantError, ScenarioError, UnreachablePoseError
+from ..errors import ArgumentError, ConfigError, PlantError, ScenarioError, UnreachablePoseError
 from ..robot import HOME, Robot
 from ..robot import _kernels as rk
 from . import _kernels as kn
@@ -536,7 +536,7 @@ def backlash_metrics(t, contact, skip: float = METRICS_SKIP, *, crossings=None, 
     t = np.asarray(t, dtype=float).reshape(-1)
     c = np.asarray(contact)
     if c.ndim != 2:
-        raise ValueError(f"contact: expected an (N, n) array, got shape {c.shape}")
+        raise ArgumentError(f"contact: expected an (N, n) array, got shape {c.shape}")
     rows = min(len(t), len(c))
     t, c = t[:rows], c[:rows]
     keep = t >= skip - 1e-9 * max(1.0, abs(skip))

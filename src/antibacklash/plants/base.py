@@ -67,7 +67,7 @@ class Plant(ABC):
 
     @classmethod
     def from_dict(cls, robot: Robot, table: Mapping | None, *, path: str = "plant",
-                  error: type[ConfigError] = ConfigError, ignore=("type",)) -> "Plant":
+                  error: type[ConfigError] = ConfigError, ignore=("type",)) -> Plant:
         """The plant of a scenario table (``[plant]`` without ``type``); errors name ``path.key``."""
         settings = cls.Settings.from_dict(table, path=path, error=error, ignore=ignore)
         try:

@@ -7,8 +7,14 @@ report of a folder (:mod:`.report`) and the animation (:mod:`.animation`). Every
 results; nothing here changes a number.
 """
 
-from .outputs import (run_backlash_study, run_experiment, study_markdown, summary_markdown,
-                      write_experiment, write_study)
+from .outputs import (
+                      run_backlash_study,
+                      run_experiment,
+                      study_markdown,
+                      summary_markdown,
+                      write_experiment,
+                      write_study,
+)
 from .sweep import sweep_figure, write_sweep_figure
 from .trajectory import plot_reference, save_fig3
 

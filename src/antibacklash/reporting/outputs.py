@@ -16,9 +16,9 @@ import json
 import sys
 from pathlib import Path
 
+from ..errors import RunsInterrupted
 from ..studies.backlash import run_label, run_study, study_scenario, study_summary
 from ..studies.paper import claims, fmt, pick, run_all, summary
-from ..errors import RunsInterrupted
 from . import figures
 from .trajectory import save_fig3
 
@@ -119,7 +119,7 @@ def study_markdown(doc: dict) -> str:
         lines.append(f"| {m['play_arcmin']:g} | {run_label(m)}{flag} | {m['max_error_xy_mm']:.4f} | "
                      f"{m['max_error_psi_mrad']:.4f} | {m['energy_u2']:.0f} | {m['gap_crossings']} | "
                      f"{[round(v, 3) for v in m['contact_loss_fraction']]} | {m['sign_changes']} | "
-                     f"{m['min_margin_nm'] if m['min_margin_nm'] is None else round(m['min_margin_nm'], 3)} |")
+                     f"{fmt(m['min_margin_nm'], '.3f')} |")
     lines += ["", "## Maximum tracking error against play", ""]
     plays = sorted({m["play_arcmin"] for m in doc["runs"]})
     if len(plays) > 1:

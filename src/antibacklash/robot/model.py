@@ -26,9 +26,9 @@ from pathlib import Path
 
 import numpy as np
 
-from . import _kernels as kn
 from .. import _schema as sch
-from ..errors import ConfigError, RobotConfigError, UnreachablePoseError
+from ..errors import ArgumentError, ConfigError, RobotConfigError, UnreachablePoseError
+from . import _kernels as kn
 
 HOME = np.zeros(3)
 
@@ -109,17 +109,17 @@ class Robot:
 
     # ------------------------------------------------------------------ construction and files
     @classmethod
-    def default(cls) -> "Robot":
+    def default(cls) -> Robot:
         """The 4-RRR robot of docs/design.md, section 3 (the paper's once-redundant example)."""
         return cls(default_parameters())
 
     @classmethod
-    def from_dict(cls, d: dict, *, source: str | None = None) -> "Robot":
+    def from_dict(cls, d: dict, *, source: str | None = None) -> Robot:
         """Build a robot from a parameter dictionary (schema of docs/design.md, section 3)."""
         return cls(d, source=source)
 
     @classmethod
-    def from_toml(cls, path) -> "Robot":
+    def from_toml(cls, path) -> Robot:
         """Read a robot TOML file; errors name the file and the key."""
         path = Path(path)
         try:
@@ -156,7 +156,7 @@ class Robot:
             Path(path).write_text(text)
         return text
 
-    def replace(self, **scale) -> "Robot":
+    def replace(self, **scale) -> Robot:
         """A copy with parameters scaled, e.g. ``replace(platform_mass=1.2, m2=0.9)``.
 
         Keys: ``platform_mass``, ``platform_inertia`` and any per-leg mass/inertia/length key; the
@@ -292,7 +292,7 @@ class Robot:
         """
         phi = np.asarray(phi, dtype=float)
         if phi.shape != (self.n,):
-            raise ValueError(f"phi: expected {self.n} drive angles, got shape {phi.shape}")
+            raise ArgumentError(f"phi: expected {self.n} drive angles, got shape {phi.shape}")
         y = np.array(HOME if guess is None else guess, dtype=float)
         for _ in range(max_iter):
             st = self.leg_state(y)
@@ -459,7 +459,7 @@ class Robot:
     def _torques(self, u) -> np.ndarray:
         u = np.asarray(u, dtype=float)
         if u.shape != (self.n,):
-            raise ValueError(f"u: expected {self.n} drive torques, got shape {u.shape}")
+            raise ArgumentError(f"u: expected {self.n} drive torques, got shape {u.shape}")
         return u
 
     def kinetic_energy(self, pose, velocity) -> float:
@@ -475,7 +475,7 @@ class Robot:
 def _vec3(v, name: str) -> np.ndarray:
     a = np.asarray(v, dtype=np.float64)
     if a.shape != (3,):
-        raise ValueError(f"{name}: expected [x, y, psi] (3 values), got shape {a.shape}")
+        raise ArgumentError(f"{name}: expected [x, y, psi] (3 values), got shape {a.shape}")
     return a
 
 

@@ -52,17 +52,17 @@ class Orientation:
             self.values = np.array(vals, dtype=float)
 
     @classmethod
-    def constant(cls, value: float = 0.0) -> "Orientation":
+    def constant(cls, value: float = 0.0) -> Orientation:
         """psi = value (rad) along the whole path."""
         return cls("constant", value)
 
     @classmethod
-    def linear(cls, values) -> "Orientation":
+    def linear(cls, values) -> Orientation:
         """psi linear in the path length inside each segment, ``values`` at the segment ends."""
         return cls("linear", values)
 
     @classmethod
-    def smooth(cls, values) -> "Orientation":
+    def smooth(cls, values) -> Orientation:
         """psi blended by ``h(u) = 10u^3 - 15u^4 + 6u^5`` inside each segment (C2 in s)."""
         return cls("smooth", values)
 

@@ -313,7 +313,7 @@ class Path:
     # ------------------------------------------------------------------------ construction
     @classmethod
     def stadium(cls, half_length: float = 0.1, radius: float = 0.08, center=(0.0, 0.0),
-                psi=0.0) -> "Path":
+                psi=0.0) -> Path:
         """The closed "stadium" path of docs/design.md, section 5, travelled counter-clockwise.
 
         Two straight sides of length ``2 half_length`` at ``y = c_y -+ radius`` joined by half

@@ -14,7 +14,7 @@ from pathlib import Path as FilePath
 import numpy as np
 
 from .. import _schema as sch
-from ..errors import PathConfigError, UnreachablePoseError
+from ..errors import ArgumentError, PathConfigError, UnreachablePoseError
 
 __all__ = ["Reference", "CSV_COLUMNS", "transmission_table"]
 
@@ -103,7 +103,7 @@ class Reference:
             a = np.asarray(getattr(self, name), dtype=float)
             want = (n, 3) if name in ("pose", "velocity", "acceleration") else (n,)
             if a.shape != want:
-                raise ValueError(f"Reference.{name}: expected shape {want}, got {a.shape}")
+                raise ArgumentError(f"Reference.{name}: expected shape {want}, got {a.shape}")
             object.__setattr__(self, name, a)
         object.__setattr__(self, "period", float(self.period))
 
@@ -111,17 +111,17 @@ class Reference:
     def __len__(self) -> int:
         return len(self.t)
 
-    def __getitem__(self, index) -> "Reference":
+    def __getitem__(self, index) -> Reference:
         if not isinstance(index, slice):
             raise TypeError("a Reference is sliced with ref[a:b] (use ref.pose[k] etc. for one "
                             "sample)")
         step = 1 if index.step is None else index.step
         if step <= 0:
-            raise ValueError("Reference slices need a positive step")
+            raise ArgumentError("Reference slices need a positive step")
         arrays = {name: getattr(self, name)[index] for name in _ARRAYS}
         return replace(self, **arrays, period=self.period * step)
 
-    def head(self, duration: float) -> "Reference":
+    def head(self, duration: float) -> Reference:
         """The samples with ``t - t_0 <= duration`` (s)."""
         duration = sch.number(duration, "duration", nonnegative=True, error=PathConfigError)
         if len(self) == 0:
@@ -218,7 +218,7 @@ class Reference:
         return file
 
     @classmethod
-    def from_csv(cls, file) -> "Reference":
+    def from_csv(cls, file) -> Reference:
         """Read a file written by :meth:`to_csv` (``path`` and ``law`` are None)."""
         file = FilePath(file)
         with file.open() as fh:

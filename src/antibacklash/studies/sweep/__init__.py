@@ -50,12 +50,14 @@ Output folder:
   parameters (one column per dotted key), ``status`` (``ok``, ``partial`` when the simulation
   stopped early, ``error`` when the run could not be built or simulated), ``error`` (the one-line
   message), ``wall_s`` and ``cpu_s`` (wall and CPU time of the simulation, s) and the metrics;
-  per-drive lists are flattened into ``name_1`` .. ``name_n``. Every finished run is written at once as whole lines (appended and fsync'ed, or the
-  file rewritten through a temporary file and ``os.replace``), so an interrupted sweep loses no
-  finished run and never leaves half a row. At the end the rows are sorted by ``index``.
+  per-drive lists are flattened into ``name_1`` .. ``name_n``. Every finished run is written at
+  once as whole lines (appended and fsync'ed, or the file rewritten through a temporary file and
+  ``os.replace``), so an interrupted sweep loses no finished run and never leaves half a row. At
+  the end the rows are sorted by ``index``.
 * ``sweep.json``: the sweep (base scenario, parameters, robot) and the run counts.
-* ``sweep.png`` (:func:`antibacklash.reporting.write_sweep_figure`): heatmaps of the figure metrics over the two numeric swept keys, one panel per
-  value of the remaining (categorical) keys; line or scatter plots otherwise.
+* ``sweep.png`` (:func:`antibacklash.reporting.write_sweep_figure`): heatmaps of the figure
+  metrics over the two numeric swept keys, one panel per value of the remaining (categorical)
+  keys; line or scatter plots otherwise.
 
 Running on a cluster
 --------------------
@@ -75,8 +77,8 @@ output folder. A scenario that names a robot file needs that file at the same pa
 workers (or an inline ``[robot]`` table).
 """
 
-from .results import RESULTS_NAME, ResultsFile, read_results
 from ...errors import SweepError
+from .results import RESULTS_NAME, ResultsFile, read_results
 from .runner import SweepOutcome, run_point, run_sweep, warm_up
 from .spec import Point, Sweep, load_sweep, parse_key, set_key, sweep_from_dict
 

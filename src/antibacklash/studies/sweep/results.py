@@ -23,6 +23,8 @@ import threading
 from collections.abc import Mapping
 from pathlib import Path
 
+from ...errors import SweepError
+
 RESULTS_NAME = "results.csv"
 #: Columns every results file starts with (the swept keys follow).
 ID_COLUMNS = ("run_id", "index", "scenario_run")
@@ -181,7 +183,7 @@ class ResultsFile:
             if header[: len(start)] != start:
                 end = header.index("status") if "status" in header else len(header)
                 found = header[len(ID_COLUMNS):end]
-                raise ValueError(f"{self.path} holds another sweep's results (parameters "
+                raise SweepError(f"{self.path} holds another sweep's results (parameters "
                                  f"{', '.join(found) or 'none'}; this sweep: {', '.join(keys)})")
             self.columns = header
             self.done = {r["run_id"] for r in rows}

@@ -23,8 +23,15 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from ...errors import AntibacklashError, SweepError
-from .results import (ID_COLUMNS, RESULTS_NAME, STATUS_COLUMNS, ResultsFile, flatten_metrics,
-                      read_results, write_text_atomic)
+from .results import (
+    ID_COLUMNS,
+    RESULTS_NAME,
+    STATUS_COLUMNS,
+    ResultsFile,
+    flatten_metrics,
+    read_results,
+    write_text_atomic,
+)
 from .spec import Point, Sweep, point_scenario
 
 SWEEP_JSON = "sweep.json"
@@ -318,8 +325,6 @@ def run_sweep(sweep: Sweep, out, *, scheduler: str | None = None, workers: int |
     except FileExistsError:
         raise SweepError(f"{path} exists: resume that sweep, or choose another output folder",
                          resumable=True) from None
-    except ValueError as exc:
-        raise SweepError(str(exc)) from None
     if table.done:
         _check_resume(out, sweep)
     t0 = time.perf_counter()
