@@ -57,7 +57,7 @@ def closed_loop(robot, ref, plant, antibacklash: str):
         return _inline_loop(robot, ref, plant)
     controller = IDC(robot, antibacklash=antibacklash)
     t0 = time.perf_counter()
-    simulate(robot, ref, controller, plant=plant)
+    simulate(plant, controller, ref)
     return time.perf_counter() - t0
 
 

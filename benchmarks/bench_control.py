@@ -15,6 +15,7 @@ import numpy as np
 
 from antibacklash import Robot
 from antibacklash.control import GPC, IDC, SMC
+from antibacklash.plants import RigidPlant
 from antibacklash.reporting import run_experiment
 from antibacklash.scenario import scenario_from_dict
 from antibacklash.simulation import simulate
@@ -28,13 +29,13 @@ CASES = [("IDC", IDC, "none", None), ("IDC", IDC, "optimal", 50), ("IDC", IDC, "
 def main() -> None:
     robot = Robot.default()
     ref = default_reference()
-    simulate(robot, ref.head(0.05), IDC(robot, antibacklash="optimal"))  # compile / warm up
+    simulate(RigidPlant(robot), IDC(robot, antibacklash="optimal"), ref.head(0.05))  # warm up
     print(f"per control step along the default path ({len(ref.t)} steps), medians of 3 runs:")
     base = {}
     for label, cls, ab, target in CASES:
         meds = []
         for _ in range(3):
-            res = simulate(robot, ref, cls(robot, antibacklash=ab))
+            res = simulate(RigidPlant(robot), cls(robot, antibacklash=ab), ref)
             meds.append(float(np.median(res.step_time)) * 1e6)
         med = statistics.median(meds)
         base.setdefault(label, med)

@@ -43,7 +43,7 @@ def timed_sweep(n_workers: int) -> tuple[float, list[dict]]:
         warm = warm_up(client, sweep)
         with tempfile.TemporaryDirectory() as out:
             t0 = time.perf_counter()
-            run_sweep(sweep, out, client=client, progress=False, figure=False)
+            run_sweep(sweep, out, client=client, progress=False)
             wall = time.perf_counter() - t0
             rows = read_results(out)[1]
     mean_wall = sum(r["wall_s"] for r in rows) / len(rows)

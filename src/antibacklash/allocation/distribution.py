@@ -427,6 +427,7 @@ def _general(Ba, ba, rla, lba, uba, method: str, on_infeasible: str, *,
     ok, u1, nv = (_fast.basis_3x4(Ba, ba) if closed_form and Ba.shape == _SHAPE_3X4
                   else (False, None, None))
     if ok:
+        assert u1 is not None and nv is not None  # the closed form gives both when ok
         N, rank, residual, Q1 = nv[:, None], 3, 0.0, None
     else:
         cod = complete_orthogonal_decomposition(Ba)

@@ -60,6 +60,8 @@ def run_path_command(args) -> int:
     csv = reference.to_csv(out / CSV_NAME)
 
     path = reference.path
+    # reference_from_scenario samples a Path by a TimeLaw, so both are set.
+    assert path is not None and reference.law is not None
     worst = np.unravel_index(np.argmin(trans), trans.shape)
     print(f"path: {len(path)} segments, length {path.length:.6g} m, stops {list(path.stops)}")
     print(f"law: {reference.law!r}; motion time {path.duration(reference.law):.6g} s, "

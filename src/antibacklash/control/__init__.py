@@ -11,6 +11,6 @@ from .idc import IDC
 from .smc import SMC
 
 #: Controllers by the names used in scenario files and summaries.
-CONTROLLERS = {"idc": IDC, "smc": SMC, "gpc": GPC}
+CONTROLLERS: dict[str, type[Controller]] = {"idc": IDC, "smc": SMC, "gpc": GPC}
 
 __all__ = ["CONTROLLERS", "Controller", "GPC", "IDC", "SMC", "default_rl"]

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import dataclasses
 from abc import ABC, abstractmethod
-from typing import ClassVar
+from typing import Any, ClassVar
 
 import numpy as np
 
@@ -163,13 +163,14 @@ class Controller(ABC):
         #: The torque box of each drive: requirement and limits together (N m).
         self.lo, self.hi = boxes(self.rl, self.lb, self.ub, model.n)
         self.reference = None
-        self.period = None
-        self._last_u = None
+        self.period: float | None = None
+        self._last_u: np.ndarray | None = None
 
     def requirement(self) -> np.ndarray:
         """The requirement of this step: ``rl``, tightened by ``unload_rate`` when set."""
         if self.unload_rate is None or self._last_u is None or self.antibacklash == "none":
             return self.rl
+        assert self.period is not None  # set by reset(), which also clears _last_u
         s = np.sign(self.rl)
         floor = np.maximum(np.abs(self.rl), s * self._last_u - self.unload_rate * self.period)
         return s * floor
@@ -199,8 +200,8 @@ class Controller(ABC):
 
     def describe(self) -> dict:
         """Parameters for reports (plain types)."""
-        out = {"controller": self.name, "antibacklash": self.antibacklash,
-               "rl": [float(v) for v in self.rl]}
+        out: dict[str, Any] = {"controller": self.name, "antibacklash": self.antibacklash,
+                               "rl": [float(v) for v in self.rl]}
         if self.unload_rate is not None:
             out["unload_rate"] = self.unload_rate
         for key, value in self.settings.to_dict().items():

@@ -103,6 +103,7 @@ class GPC(Controller):
 
     name = "gpc"
     Settings = GPCSettings
+    settings: GPCSettings
     METHODS = GPCSettings.METHODS
 
     def __init__(self, model, settings: GPCSettings | None = None, /, *, rl=None, lb=None,
@@ -137,6 +138,7 @@ class GPC(Controller):
         """B, S = B^T Q B (n x n) and the gradient g = G^T Q (F - w) / delta^4 as an n x N matrix
         (column j: block j), with which H = (T^T T) kron S + lam / delta^4 I."""
         d = self.period
+        assert d is not None, "reset() binds a reference before step()"
         f, b = self.model.dynamics(pose, velocity)
         free = pose + self._steps * d * velocity - 0.5 * (self._steps * d) ** 2 * f  # F, (N, 3)
         r = (free - self._future(k)) / (d * d)                                    # (F - w) / delta^2
@@ -150,6 +152,7 @@ class GPC(Controller):
         lam/delta^4)^-1 (V kron W)^T, i.e. U = -W [(W^T g V) / (sigma_a d_b + rho)] V^T.
         """
         sigma, w = np.linalg.eigh(s)
+        assert self.period is not None, "reset() binds a reference before step()"
         rho = self.lam / self.period**4
         core = (w.T @ gm @ self._v) / (np.outer(sigma, self._d) + rho)
         return -(w @ (core @ self._v[0]))
@@ -165,6 +168,7 @@ class GPC(Controller):
         if self.antibacklash == "none":
             return base
         m = n * self.horizon
+        assert self.period is not None, "reset() binds a reference before step()"
         h = (self._ttt[:, None, :, None] * s[None, :, None, :]).reshape(m, m)
         h.flat[:: m + 1] += self.lam / self.period**4
         u = self._solve_qp(h, gm.T.reshape(-1))[:n]

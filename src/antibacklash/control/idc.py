@@ -51,6 +51,7 @@ class IDC(Controller):
 
     name = "idc"
     Settings = IDCSettings
+    settings: IDCSettings
     METHODS = IDCSettings.METHODS
 
     def __init__(self, model, settings: IDCSettings | None = None, /, *, rl=None, lb=None,

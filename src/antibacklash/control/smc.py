@@ -65,6 +65,7 @@ class SMC(Controller):
 
     name = "smc"
     Settings = SMCSettings
+    settings: SMCSettings
     METHODS = SMCSettings.METHODS
 
     def __init__(self, model, settings: SMCSettings | None = None, /, *, rl=None, lb=None,
@@ -78,9 +79,11 @@ class SMC(Controller):
     def reset(self, reference) -> None:
         super().reset(reference)
         d = self.period
+        assert d is not None  # set by Controller.reset
         self._decay = np.exp(-self.p * d)                  # exp(-P delta)
         self._cbx = 0.5 * d * d * self.lam + d               # C B_X = diag(cbx) B
-        self._prev = None  # (A(k-1), B_X(k-1) u(k-1)) as (pose part, velocity part) pairs
+        # (A(k-1), B_X(k-1) u(k-1)) as (pose part, velocity part) pairs
+        self._prev: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray] | None = None
         self._psi = (np.zeros(3), np.zeros(3))  # filtered perturbation estimate (pose, velocity)
         self._alpha = d / (self.psi_filter + d)
 
@@ -91,6 +94,7 @@ class SMC(Controller):
 
     def step(self, k, pose, velocity) -> Allocation:
         d = self.period
+        assert d is not None, "reset() binds a reference before step()"
         f, b = self.model.dynamics(pose, velocity)
         # A(X(k)) in its pose and velocity halves
         a_y = pose + d * velocity - 0.5 * d * d * f

@@ -264,6 +264,7 @@ class BacklashPlant(Plant):
 
     name = "backlash"
     Settings = BacklashSettings
+    settings: BacklashSettings
 
     def __init__(self, robot: Robot, settings: BacklashSettings | None = None, /, **params):
         super().__init__(robot, settings, **params)

@@ -7,6 +7,7 @@ s = [phi, theta, x, y, psi], for cross-checks of the reduced model.
 from __future__ import annotations
 
 import dataclasses
+from typing import cast
 
 import numpy as np
 
@@ -18,7 +19,8 @@ from .base import Plant, PlantSettings
 def _baumgarte(value, key: str) -> tuple[float, float]:
     if isinstance(value, (str, bytes)) or not hasattr(value, "__len__") or len(value) != 2:
         raise ConfigError(key, "two rates (a, b) >= 0, 1/s", value)
-    return tuple(sch.number(v, sch.join(key, i), nonnegative=True) for i, v in enumerate(value))
+    return cast(tuple[float, float],
+                tuple(sch.number(v, sch.join(key, i), nonnegative=True) for i, v in enumerate(value)))
 
 
 @dataclasses.dataclass(frozen=True, eq=False)
@@ -41,13 +43,14 @@ class MixedPlant(Plant):
 
     name = "mixed"
     Settings = MixedSettings
+    settings: MixedSettings
 
     def __init__(self, robot, settings: MixedSettings | None = None, /, **params):
         super().__init__(robot, settings, **params)
         self.max_step = self.settings.max_step
         self.baumgarte = self.settings.baumgarte
-        self.s = None
-        self.sd = None
+        self.s: np.ndarray | None = None
+        self.sd: np.ndarray | None = None
 
     def reset(self, pose, velocity=(0.0, 0.0, 0.0)) -> None:
         super().reset(pose, velocity)
@@ -91,4 +94,5 @@ class MixedPlant(Plant):
         return s, sd
 
     def drive_velocity(self) -> np.ndarray:
+        assert self.sd is not None, "reset() sets the state"
         return self.sd[: self.robot.n].copy()

@@ -30,6 +30,7 @@ class RigidPlant(Plant):
 
     name = "rigid"
     Settings = RigidSettings
+    settings: RigidSettings
 
     def __init__(self, robot, settings: RigidSettings | None = None, /, **params):
         super().__init__(robot, settings, **params)

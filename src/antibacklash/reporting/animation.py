@@ -51,7 +51,7 @@ def _writer(out: Path, fps: float):
 
     suffix = out.suffix.lower()
     if suffix == ".gif":
-        return manim.PillowWriter(fps=fps), {}
+        return manim.PillowWriter(fps=fps), {}  # type: ignore[arg-type]  # stubs say int; float works
     if suffix == ".mp4":
         try:
             import imageio_ffmpeg
@@ -59,7 +59,7 @@ def _writer(out: Path, fps: float):
             raise AnimationError("MP4 output needs imageio-ffmpeg (pip install "
                                  "'antibacklash[video]'); write a .gif instead") from None
         exe = imageio_ffmpeg.get_ffmpeg_exe()
-        writer = manim.FFMpegWriter(fps=fps, codec="libx264",
+        writer = manim.FFMpegWriter(fps=fps, codec="libx264",  # type: ignore[arg-type]  # float fps
                                     extra_args=["-pix_fmt", "yuv420p", "-vf",
                                                 "pad=ceil(iw/2)*2:ceil(ih/2)*2"])
         return writer, {"animation.ffmpeg_path": exe}
@@ -187,6 +187,7 @@ def animate_result(robot, result, out, *, reference=None, fps: float = 25.0, dpi
         tax.tick_params(labelsize=7)
         if i < n - 1:
             tax.tick_params(labelbottom=False)
+    assert first is not None  # one torque axis per drive, n >= 3
     first.set_xlim(result.t[0], result.t[-1])
     fig.axes[-1].set_xlabel("t [s]", fontsize=8)
 
@@ -207,7 +208,7 @@ def animate_result(robot, result, out, *, reference=None, fps: float = 25.0, dpi
                     cursors[i].set_xdata([result.t[k], result.t[k]])
                     dots[i].set_data([result.t[k]], [u[k, i]])
                     dots[i].set_color(colors[i])
-                joints.set_facecolors(colors)
+                joints.set_facecolor(colors)
                 elbows.set_data(e[:, 0], e[:, 1])
                 order = np.argsort(np.arctan2(a[:, 1] - result.pose[k, 1],
                                               a[:, 0] - result.pose[k, 0]))

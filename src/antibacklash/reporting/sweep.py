@@ -24,6 +24,7 @@ from __future__ import annotations
 import json
 import math
 from pathlib import Path
+from typing import cast
 
 import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
@@ -85,7 +86,8 @@ def metric_values(columns: list[str], rows: list[dict], name: str):
         if any(not isinstance(g, (int, float)) for g in got):
             vals.append(None)
         else:
-            vals.append(float(sum(got) if counts else max(got)))
+            nums = cast(list[float], got)  # every entry a number (checked above)
+            vals.append(float(sum(nums) if counts else max(nums)))
     return vals, f"{name} ({'sum' if counts else 'max'} over drives)"
 
 

@@ -56,6 +56,7 @@ def workspace_map(robot: Robot, psi: float = 0.0, extent: float | None = None,
             trans[j, i] = t.min()
             if home is not None and t.min() > 1e-6:
                 pat = robot.null_sign_pattern(pose)
+                assert pat is not None  # home is not None: redundancy 1
                 same[j, i] = float(np.array_equal(pat, home) or np.array_equal(pat, -home))
     return WorkspaceMap(xs, ys, psi, trans, same, home)
 

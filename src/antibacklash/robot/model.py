@@ -23,6 +23,7 @@ import math
 import tomllib
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -68,6 +69,20 @@ class Robot:
     ``m2``, ``c1``, ``c2``, ``i1``, ``i2``, ``rotor_inertia``, ``elbow``; ``platform_mass``,
     ``platform_inertia``, ``gravity`` (2,), ``name``.
     """
+
+    # Per-leg parameter arrays, set in __init__ from _LEG_KEYS.
+    base: np.ndarray
+    anchor: np.ndarray
+    l1: np.ndarray
+    l2: np.ndarray
+    m1: np.ndarray
+    m2: np.ndarray
+    c1: np.ndarray
+    c2: np.ndarray
+    i1: np.ndarray
+    i2: np.ndarray
+    rotor_inertia: np.ndarray
+    elbow: np.ndarray
 
     def __init__(self, params: dict, *, source: str | None = None):
         try:
@@ -134,7 +149,7 @@ class Robot:
         """The parameters as plain floats/lists, exactly the keys of the schema."""
         legs = []
         for i in range(self.n):
-            leg = {}
+            leg: dict[str, Any] = {}
             for key in _LEG_KEYS:
                 v = getattr(self, key)[i]
                 leg[key] = [float(x) for x in v] if np.ndim(v) else float(v)
@@ -524,7 +539,8 @@ def _validate(d) -> dict:
     for i, leg in enumerate(legs):
         path = f"legs[{i}]"
         sch.check_keys(leg, _LEG_KEYS, path=path, error=err)
-        v = {k: sch.vector(leg[k], f"{path}.{k}", 2, error=err) for k in ("base", "anchor")}
+        v: dict[str, Any] = {k: sch.vector(leg[k], f"{path}.{k}", 2, error=err)
+                             for k in ("base", "anchor")}
         for k in _POSITIVE:
             v[k] = sch.number(leg[k], f"{path}.{k}", positive=True, error=err)
         for k, length in (("c1", "l1"), ("c2", "l2")):

@@ -53,6 +53,7 @@ from ..errors import ConfigError, ScenarioError
 from ..plants import PLANTS
 from ..robot import Robot
 from ..simulation import simulate
+from ..trajectory import Reference
 from ..trajectory.config import reference_from_scenario
 
 _E = ScenarioError
@@ -84,7 +85,7 @@ class Scenario:
     """
 
     robot: Robot
-    reference: object
+    reference: Reference
     runs: list[dict]
     rl: np.ndarray
     lb: object = None

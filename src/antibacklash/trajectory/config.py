@@ -36,6 +36,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping
+from typing import Any
 
 from .. import _schema as sch
 from .._schema import read_toml  # noqa: F401  (the scenario and path readers' TOML reader)
@@ -128,7 +129,7 @@ def path_from_dict(d, *, key: str = "path") -> Path:
         if kind == "stadium":
             sch.check_keys(d, (), ("type", "half_length", "radius", "center", "psi"), path=key,
                            error=_E)
-            kwargs = {}
+            kwargs: dict[str, Any] = {}
             for name in ("half_length", "radius"):
                 if name in d:
                     kwargs[name] = sch.number(d[name], sch.join(key, name), positive=True,

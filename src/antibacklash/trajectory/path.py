@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
+from typing import cast
 
 import numpy as np
 
@@ -152,7 +153,7 @@ class Path:
         if isinstance(psi, Orientation):
             self.orientation = psi
         elif isinstance(psi, (int, float, np.integer, np.floating)) and not isinstance(psi, bool):
-            self.orientation = Orientation.constant(psi)
+            self.orientation = Orientation.constant(cast(float, psi))
         else:
             self.orientation = Orientation.linear(psi)
         self.psi_knots = self.orientation.knots(m)

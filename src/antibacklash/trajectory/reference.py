@@ -10,11 +10,16 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field, replace
 from pathlib import Path as FilePath
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from .. import _schema as sch
 from ..errors import ArgumentError, PathConfigError, UnreachablePoseError
+
+if TYPE_CHECKING:
+    from .laws import TimeLaw
+    from .path import Path
 
 __all__ = ["Reference", "CSV_COLUMNS", "transmission_table"]
 
@@ -94,8 +99,8 @@ class Reference:
     s_dot: np.ndarray
     s_ddot: np.ndarray
     period: float
-    path: object = field(default=None, repr=False)
-    law: object = field(default=None, repr=False)
+    path: Path | None = field(default=None, repr=False)
+    law: TimeLaw | None = field(default=None, repr=False)
 
     def __post_init__(self):
         n = len(self.t)

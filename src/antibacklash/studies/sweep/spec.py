@@ -18,6 +18,7 @@ import re
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -251,7 +252,7 @@ def _build(d, source, base_dir: Path) -> Sweep:
         raise _E("grid", "a [grid] or [random] table with at least one key",
                  message="nothing to vary: give a [grid] or a [random] table with at least one key")
 
-    parsed = {}
+    parsed: dict[str, tuple[str, list]] = {}
     for section, table in (("set", fixed), ("grid", grid), ("random", specs)):
         for key in table:
             where = sch.join(section, key)
@@ -281,7 +282,8 @@ def _build(d, source, base_dir: Path) -> Sweep:
                          message=f"repeats the value {values[i]!r}")
         grid_values[key] = values
 
-    random_desc, samples = {}, [{}]
+    random_desc: dict[str, Any] = {}
+    samples: list[dict[str, Any]] = [{}]
     if specs:
         count = rnd.get("count")
         if isinstance(count, bool) or not isinstance(count, int) or count < 1:
@@ -295,7 +297,9 @@ def _build(d, source, base_dir: Path) -> Sweep:
                  message="count/seed given but no key to sample")
 
     keys = list(grid_values) + list(specs)
-    points, seen, duplicates = [], set(), 0
+    points: list[Point] = []
+    seen: set[str] = set()
+    duplicates = 0
     combos = itertools.product(*grid_values.values()) if grid_values else [()]
     for combo in combos:
         for sample in samples:
