@@ -16,7 +16,7 @@ from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
 from typing import Any, ClassVar, TypeVar
 
-from .errors import ConfigError, ScenarioError
+from .errors import ArgumentError, ConfigError, ScenarioError
 
 S = TypeVar("S", bound="Settings")
 
@@ -116,6 +116,19 @@ class Settings:
 
     def check(self) -> None:
         """Checks that involve several fields (none by default); raise ConfigError."""
+
+    @classmethod
+    def given(cls: type[S], settings: Settings | None, params: Mapping, owner: str) -> S:
+        """``settings`` (an instance of this class), or one made from the keyword ``params`` of
+        ``owner``'s constructor; not both."""
+        if settings is None:
+            return cls(**params)
+        if params:
+            raise ArgumentError(f"{owner}: give settings or keyword parameters, not both (got "
+                                f"{sorted(params)})")
+        if not isinstance(settings, cls):
+            raise ArgumentError(f"settings: expected {cls.__name__}, got {type(settings).__name__}")
+        return settings
 
     @classmethod
     def keys(cls) -> tuple[str, ...]:

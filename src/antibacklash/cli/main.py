@@ -166,6 +166,18 @@ def _cmd_backlash(args) -> int:
     return EXIT_PARTIAL if any(m["partial"] for m in doc["runs"]) else EXIT_OK
 
 
+def _scenario_command(sub, name: str, help: str, scenario_help: str, out: str, handler, *,
+                      robot_help: str = "robot TOML file (overrides the scenario's robot)",
+                      out_help: str = "output folder (default: %(default)s)"):
+    """A subcommand that reads a scenario: ``NAME [SCENARIO] [--robot FILE] [--out PATH]``."""
+    cmd = sub.add_parser(name, help=help)
+    cmd.add_argument("scenario", nargs="?", help=scenario_help)
+    cmd.add_argument("--robot", help=robot_help)
+    cmd.add_argument("--out", default=out, help=out_help)
+    cmd.set_defaults(handler=handler)
+    return cmd
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="antibacklash",
@@ -180,27 +192,19 @@ def build_parser() -> argparse.ArgumentParser:
     show.add_argument("--out", default="out/robot", help="output folder (default: %(default)s)")
     show.set_defaults(handler=_cmd_robot_show)
 
-    path = sub.add_parser("path", help="plan a path and draw its kinematic characteristics (Fig. 3)")
-    path.add_argument("scenario", nargs="?", help="scenario TOML file with [path] and [law] tables")
-    path.add_argument("--robot", help="robot TOML file (default: the scenario's, or the built-in)")
-    path.add_argument("--out", default="out/path", help="output folder (default: %(default)s)")
-    path.set_defaults(handler=_cmd_path)
-
-    run = sub.add_parser("run", help="run a scenario (default: the paper's experiment)")
-    run.add_argument("scenario", nargs="?", help="scenario TOML file (default: the paper's experiment)")
-    run.add_argument("--robot", help="robot TOML file (overrides the scenario's robot)")
-    run.add_argument("--out", default="out/run", help="output folder (default: %(default)s)")
-    run.set_defaults(handler=_cmd_run)
-
-    bl = sub.add_parser("backlash", help="the backlash study: controllers on the gear-backlash plant")
-    bl.add_argument("scenario", nargs="?", help="scenario TOML file (default: the paper's path)")
-    bl.add_argument("--robot", help="robot TOML file (overrides the scenario's robot)")
-    bl.add_argument("--out", default="out/backlash", help="output folder (default: %(default)s)")
+    _scenario_command(sub, "path", "plan a path and draw its kinematic characteristics "
+                             "(Fig. 3)", "scenario TOML file with [path] and [law] tables",
+                             "out/path", _cmd_path,
+                             robot_help="robot TOML file (default: the scenario's, or the built-in)")
+    _scenario_command(sub, "run", "run a scenario (default: the paper's experiment)",
+                      "scenario TOML file (default: the paper's experiment)", "out/run", _cmd_run)
+    bl = _scenario_command(sub, "backlash", "the backlash study: controllers on the gear-backlash "
+                           "plant", "scenario TOML file (default: the paper's path)",
+                           "out/backlash", _cmd_backlash)
     bl.add_argument("--play", nargs="?", const="default", type=_play_or_default,
                     metavar="ARCMIN,...",
                     help="total gear plays to study, arcmin (alone: 1,5,10,20; default: the "
                          "plant's play only)")
-    bl.set_defaults(handler=_cmd_backlash)
 
     sweep = sub.add_parser("sweep", help="run a parameter sweep on Dask (results.csv, figure)")
     sweep.add_argument("sweep", help="sweep TOML file (base scenario + [grid] / [random])")
@@ -218,11 +222,10 @@ def build_parser() -> argparse.ArgumentParser:
     report.add_argument("--out", help="HTML file (default: FOLDER/report.html)")
     report.set_defaults(handler=_cmd_report)
 
-    anim = sub.add_parser("animate", help="animate the robot along the path (GIF or MP4)")
-    anim.add_argument("scenario", nargs="?", help="scenario TOML file (default: the paper's experiment)")
-    anim.add_argument("--robot", help="robot TOML file (overrides the scenario's robot)")
-    anim.add_argument("--out", default="out/animation.gif",
-                      help="animation file, .gif or .mp4 (default: %(default)s)")
+    anim = _scenario_command(sub, "animate", "animate the robot along the path (GIF or MP4)",
+                             "scenario TOML file (default: the paper's experiment)",
+                             "out/animation.gif", _cmd_animate,
+                             out_help="animation file, .gif or .mp4 (default: %(default)s)")
     anim.add_argument("--run", type=int, metavar="K",
                       help="index of the scenario's run to animate (default: the first with "
                            "antibacklash)")
@@ -230,7 +233,6 @@ def build_parser() -> argparse.ArgumentParser:
                       help="frames per second of real time (default: %(default)s)")
     anim.add_argument("--zero-band", type=float, default=0.1, metavar="NM",
                       help="torques within +-NM N m are drawn grey (default: %(default)s)")
-    anim.set_defaults(handler=_cmd_animate)
     return parser
 
 

@@ -68,7 +68,7 @@ def run_path_command(args) -> int:
           f"{len(reference)} samples at {reference.period:g} s")
     print(f"peak path speed {np.max(reference.s_dot):.4g} m/s, peak |s''| "
           f"{np.max(np.abs(reference.s_ddot)):.4g} m/s^2")
-    print(f"smallest transmission {trans[worst]:.3f} (leg {worst[1]}, t = "
+    print(f"smallest transmission {trans[worst]:.3f} (leg {worst[1] + 1}, t = "
           f"{reference.t[worst[0]]:.4f} s), margin {TRANSMISSION_MARGIN:g}")
     print(f"wrote {png}")
     print(f"wrote {csv}")

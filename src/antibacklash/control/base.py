@@ -16,7 +16,7 @@ import numpy as np
 
 from .. import _schema as sch
 from ..allocation import Allocation, boxes
-from ..errors import ArgumentError, ConfigError
+from ..errors import ConfigError
 from ..robot import HOME, Robot
 
 
@@ -141,14 +141,7 @@ class Controller(ABC):
 
     def __init__(self, model: Robot, settings: ControllerSettings | None = None, /, *, rl=None,
                  lb=None, ub=None, **params):
-        if settings is None:
-            settings = self.Settings(**params)
-        elif params:
-            raise ArgumentError(f"{type(self).__name__}: give settings or keyword parameters, "
-                                f"not both (got {sorted(params)})")
-        elif not isinstance(settings, self.Settings):
-            raise ArgumentError(f"settings: expected {self.Settings.__name__}, got "
-                                f"{type(settings).__name__}")
+        settings = self.Settings.given(settings, params, type(self).__name__)
         if settings.antibacklash == "paper" and model.redundancy != 1:
             raise ConfigError("antibacklash", "a method for this robot",
                               message=f"'paper' (the paper's five steps) needs one redundant "

@@ -16,7 +16,7 @@ and the transmitted torque ``tau`` acts on the motor as ``-tau`` and on link 1 a
 The robot's ``rotor_inertia`` (the reflected motor inertia of the rigid model) moves to the motor
 side: the link side is the robot with ``J1 - rotor_inertia``, and ``J_m`` defaults to
 ``rotor_inertia``, so for ``alpha -> 0`` and ``k -> infinity`` this plant tends to
-:class:`~antibacklash.plant.RigidPlant` of the same robot.
+:class:`~antibacklash.plants.RigidPlant` of the same robot.
 
 Backlash laws (``model``)
 -------------------------

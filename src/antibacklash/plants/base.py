@@ -52,14 +52,7 @@ class Plant(ABC):
     Settings: ClassVar[type[PlantSettings]] = PlantSettings
 
     def __init__(self, robot: Robot, settings: PlantSettings | None = None, /, **params):
-        if settings is None:
-            settings = self.Settings(**params)
-        elif params:
-            raise ArgumentError(f"{type(self).__name__}: give settings or keyword parameters, "
-                                f"not both (got {sorted(params)})")
-        elif not isinstance(settings, self.Settings):
-            raise ArgumentError(f"settings: expected {self.Settings.__name__}, got "
-                                f"{type(settings).__name__}")
+        settings = self.Settings.given(settings, params, type(self).__name__)
         self.settings = settings
         self.robot = robot
         self.pose = np.zeros(3)

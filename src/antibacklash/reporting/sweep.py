@@ -105,7 +105,7 @@ def sweep_figure(columns: list[str], rows: list[dict], keys: list[str], path, *,
     Parameters
     ----------
     columns, rows
-        From :func:`~antibacklash.sweep.read_results`.
+        From :func:`~antibacklash.studies.sweep.read_results`.
     keys : list of str
         The swept keys.
     metrics : list of str, optional

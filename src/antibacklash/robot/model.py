@@ -118,8 +118,9 @@ class Robot:
         try:
             self.inverse_kinematics(HOME)
         except UnreachablePoseError as exc:
-            err = RobotConfigError(f"legs[{exc.leg}]", "a robot that reaches the home pose (0, 0, 0)",
-                                   message=f"home pose (0, 0, 0) is unreachable for leg {exc.leg}")
+            leg = exc.leg if exc.leg is not None else 0  # leg_state always names the leg
+            err = RobotConfigError(f"legs[{leg}]", "a robot that reaches the home pose (0, 0, 0)",
+                                   message=f"home pose (0, 0, 0) is unreachable for leg {leg + 1}")
             raise (err.with_source(source) if source else err) from None
 
     # ------------------------------------------------------------------ construction and files

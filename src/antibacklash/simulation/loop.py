@@ -12,7 +12,13 @@ import warnings
 
 import numpy as np
 
-from ..errors import AntibacklashError, ArgumentError, SimulationDivergedError, UnreachablePoseError
+from ..errors import (
+    AntibacklashError,
+    ArgumentError,
+    PlantError,
+    SimulationDivergedError,
+    UnreachablePoseError,
+)
 from ..plants import Plant, RigidPlant
 from ..robot import Robot
 from .result import Result
@@ -90,7 +96,7 @@ def simulate(plant, controller, reference, /, *args, noise: dict | None = None, 
         play under the controller's (pre)load. The settling samples are simulated but not part
         of the result.
     on_failure : {"partial", "raise"}
-        A run that diverges, leaves the workspace or whose controller fails: return what was
+        A run that diverges, leaves the workspace, or whose controller or plant fails: return what was
         computed, marked ``partial`` (default), or raise
         :class:`~antibacklash.errors.SimulationDivergedError` holding it as ``partial``.
 
@@ -172,6 +178,9 @@ def simulate(plant, controller, reference, /, *args, noise: dict | None = None, 
             pose, vel = plant.step(alloc.u, reference.period)
         except UnreachablePoseError as exc:
             done, message = k + 1, (f"diverged at step {k} (t = {reference.t[k]:.4f} s): {exc}")
+            break
+        except PlantError as exc:  # the plant could not advance (its state is kept as it was)
+            done, message = k + 1, f"plant failed at step {k} (t = {reference.t[k]:.4f} s): {exc}"
             break
         for key, value in plant.record().items():
             plant_log.setdefault(key, []).append(value)

@@ -3,10 +3,11 @@
 :func:`run_sweep` submits every run not yet recorded to a Dask cluster (a
 :class:`distributed.LocalCluster` of worker processes by default, or the cluster of a given
 scheduler address, or a given :class:`distributed.Client`), writes each finished run to
-``results.csv`` as it completes (:class:`~antibacklash.sweep.results.ResultsFile`), shows a
-textual progress counter on stderr, and at the end sorts the rows, writes ``sweep.json`` and the
-sweep figure. :func:`run_point` is the task a worker executes; it never raises: a run that cannot
-be built or simulated becomes a row with ``status = "error"`` and its message.
+``results.csv`` as it completes (:class:`~antibacklash.studies.sweep.results.ResultsFile`),
+shows a textual progress counter on stderr, and at the end sorts the rows and writes
+``sweep.json`` (the sweep figure is :func:`antibacklash.reporting.write_sweep_figure`).
+:func:`run_point` is the task a worker executes; it never raises: a run that cannot be built or
+simulated becomes a row with ``status = "error"`` and its message.
 """
 
 from __future__ import annotations
@@ -278,7 +279,7 @@ def run_sweep(sweep: Sweep, out, *, scheduler: str | None = None, workers: int |
     Parameters
     ----------
     sweep : Sweep
-        From :func:`~antibacklash.sweep.load_sweep`.
+        From :func:`~antibacklash.studies.sweep.load_sweep`.
     out : path-like
         Output folder (``results.csv``, ``sweep.json``; the figure ``sweep.png`` is
         :func:`antibacklash.reporting.write_sweep_figure`).

@@ -1,7 +1,7 @@
 """The sweep file: base scenario, parameters by dotted key path, grid and random points.
 
 :func:`load_sweep` / :func:`sweep_from_dict` validate a sweep document (the schema is in
-:mod:`antibacklash.sweep`) and expand it into :class:`Point` objects. Every error is a
+:mod:`antibacklash.studies.sweep`) and expand it into :class:`Point` objects. Every error is a
 :class:`~antibacklash.errors.ScenarioError` naming the sweep file and the key path in it
 (``grid.law.v_max``, ``random.noise.seed.integers``, ...).
 """
@@ -214,7 +214,7 @@ def sweep_from_dict(d: Mapping, *, source: str | None = None, base_dir=None) -> 
     Parameters
     ----------
     d : mapping
-        The sweep document (schema in :mod:`antibacklash.sweep`).
+        The sweep document (schema in :mod:`antibacklash.studies.sweep`).
     source : str, optional
         The sweep file, named in error messages.
     base_dir : path-like, optional
