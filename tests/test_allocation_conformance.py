@@ -55,8 +55,8 @@ def _arrays(rl, lb, ub):
 def test_fast_path_and_general_path_agree(problem, method):
     B, b, rl, lb, ub = problem
     rla, lba, uba = _arrays(rl, lb, ub)
-    out = _fast.solve_3x4(B, b, rla, lba, uba, METHODS[method][0])
-    assert out[_fast.OK]  # well conditioned: the fast path applies
+    ok = _fast.solve_3x4(B, b, rla, lba, uba, METHODS[method][0])[1]
+    assert ok  # well conditioned: the fast path applies
     fast = distribute(B, b, rl, method, lb, ub)
     general = _general(B, b, rla, lba, uba, method, "least-violation", closed_form=False)
     scale = 1.0 + float(np.abs(general.u).max())
@@ -115,8 +115,9 @@ def test_every_compiled_rule_function_equals_its_pure_original(seed, n):
         for x, y in zip(_fast.basis_3x4(B, b), _fast.basis_3x4.py_func(B, b)):
             _same(x, y)
         for code in (_fast.MIN_NORM, _fast.PAPER, _fast.OPTIMAL):
-            _same(_fast.solve_3x4(B, b, rl, lb, ub, code),
-                  _fast.solve_3x4.py_func(B, b, rl, lb, ub, code))
+            for x, y in zip(_fast.solve_3x4(B, b, rl, lb, ub, code),
+                            _fast.solve_3x4.py_func(B, b, rl, lb, ub, code)):
+                _same(x, y)
 
 
 def test_the_interval_rule_on_a_worked_case():

@@ -15,16 +15,16 @@ import math
 import numpy as np
 from numba import njit
 
-from .rule import boxes_of, optimal_y2, paper_steps, tolerance, worst
+from .rule import boxes_into, optimal_y2, paper_steps, tolerance, worst
 
 #: ``B`` counts as well conditioned for the closed form when ``||c|| > FAST_MIN_VOLUME ||B||_F^3``
 #: for its cofactor vector ``c`` (this bounds ``cond_2(B)`` by about ``1 / FAST_MIN_VOLUME``).
 FAST_MIN_VOLUME = 1e-6
 #: Method codes of :func:`solve_3x4`.
 MIN_NORM, PAPER, OPTIMAL = 0, 1, 2
-#: Layout of the array :func:`solve_3x4` returns.
-OK, Y2, U, U1, NV, VIOLATION, AT, CLIPPED, RESIDUAL, FEASIBLE = 0, 1, 2, 6, 10, 14, 15, 16, 17, 18
-SIZE = 19
+#: Layout of the array :func:`solve_3x4` returns first.
+Y2, U, U1, NV, LO, HI = 0, 1, 5, 9, 13, 17
+SIZE = 21
 
 
 @njit(cache=True, inline="always")
@@ -49,7 +49,17 @@ def drop_column(B, j, out):
 
 @njit(cache=True)
 def basis_3x4(B, b):
-    r"""(ok, u1 (4,), N (4,)): minimum-norm solution of ``B u = b`` and unit null vector.
+    """(ok, u1 (4,), N (4,)): :func:`basis_3x4_into` into new arrays."""
+    u1 = np.zeros(4)
+    nv = np.zeros(4)
+    ok = basis_3x4_into(B, b, u1, nv)
+    return ok, u1, nv
+
+
+@njit(cache=True)
+def basis_3x4_into(B, b, u1, nv):
+    r"""Minimum-norm solution ``u1`` of ``B u = b`` and unit null vector ``N``, written into the
+    given (4,) arrays; returns ``ok``.
 
     Null vector: the cofactor (generalised cross product) vector ``c_j = (-1)^j det(B_-j)``
     (``B_-j`` = ``B`` without column ``j``): ``B c = 0`` (Laplace expansion of a matrix with a
@@ -72,10 +82,8 @@ def basis_3x4(B, b):
     for r in range(3):
         for col in range(4):
             fro2 += B[r, col] * B[r, col]
-    u1 = np.zeros(4)
-    nv = np.zeros(4)
     if not vol2 > FAST_MIN_VOLUME * FAST_MIN_VOLUME * fro2 * fro2 * fro2:
-        return False, u1, nv
+        return False
     s = 1.0 / math.sqrt(vol2)
     for j in range(4):
         nv[j] = (-d[j] if j % 2 == 0 else d[j]) * s
@@ -100,27 +108,31 @@ def basis_3x4(B, b):
     t = nv[0] * z[0] + nv[1] * z[1] + nv[2] * z[2] + nv[3] * z[3]
     for j in range(4):
         u1[j] = z[j] - nv[j] * t
-    return True, u1, nv
+    return True
 
 
 @njit(cache=True)
 def solve_3x4(B, b, rl, lb, ub, method):
-    """One distribution of a 3 x 4 system: ``[ok, y2, u (4), u1 (4), N (4), violation, drive,
-    clipped, residual, feasible]`` (indices :data:`OK` ... :data:`FEASIBLE`).
+    """One distribution of a 3 x 4 system: ``(out, ok, feasible, violation, drive, residual)``.
 
-    ``ok`` is 0 when ``B`` is too close to rank deficiency for the closed form (or holds
-    non-finite entries): the general path decides then. ``method``: :data:`MIN_NORM`,
-    :data:`PAPER` or :data:`OPTIMAL`; the boxes are :func:`~.rule.boxes_of` of ``rl``, ``lb``,
-    ``ub``. ``residual`` is ``||b - B u||``, nonzero only where the paper's Step 5 clipped.
+    ``out`` holds ``[y2, u (4), u1 (4), N (4), lo (4), hi (4)]`` (slices at :data:`Y2`,
+    :data:`U`, :data:`U1`, :data:`NV`, :data:`LO`, :data:`HI`; the boxes are those of
+    :func:`~.rule.boxes_into`). ``ok`` is False when ``B`` is too close to rank deficiency for
+    the closed form (or an entry is not finite): the general path decides then. ``method``:
+    :data:`MIN_NORM`, :data:`PAPER` or :data:`OPTIMAL`. ``violation`` (N m) and ``drive`` as in
+    :func:`~.rule.worst` (for a clipped paper result those of ``U*``), ``residual``
+    ``||b - B u||``, nonzero only where the paper's Step 5 clipped.
     """
     out = np.zeros(SIZE)
     if not math.isfinite(b[0] + b[1] + b[2] + rl[0] + rl[1] + rl[2] + rl[3]):
-        return out            # the general path names the bad entry
-    ok, u1, nv = basis_3x4(B, b)
-    if not ok:
-        return out
-    out[OK] = 1.0
-    lo, hi = boxes_of(rl, lb, ub)
+        return out, False, False, 0.0, -1, 0.0  # the general path names the bad entry
+    u1 = out[U1:U1 + 4]
+    nv = out[NV:NV + 4]
+    if not basis_3x4_into(B, b, u1, nv):
+        return out, False, False, 0.0, -1, 0.0
+    lo = out[LO:LO + 4]
+    hi = out[HI:HI + 4]
+    boxes_into(rl, lb, ub, lo, hi)
     u = out[U:U + 4]
     y = 0.0
     v = 0.0
@@ -133,6 +145,7 @@ def solve_3x4(B, b, rl, lb, ub, method):
             y = optimal_y2(u1, nv, lo, hi)
         for j in range(4):
             u[j] = u1[j] + nv[j] * y
+    out[Y2] = y
     if clipped:
         res = 0.0
         for r in range(3):
@@ -140,16 +153,8 @@ def solve_3x4(B, b, rl, lb, ub, method):
             for j in range(4):
                 d -= B[r, j] * u[j]
             res += d * d
-        out[RESIDUAL] = math.sqrt(res)
-    else:
-        v, at = worst(u, lo, hi)
-        if v <= tolerance(u):
-            v = 0.0
-            out[FEASIBLE] = 1.0
-    out[Y2] = y
-    out[U1:U1 + 4] = u1
-    out[NV:NV + 4] = nv
-    out[VIOLATION] = v
-    out[AT] = at
-    out[CLIPPED] = 1.0 if clipped else 0.0
-    return out
+        return out, True, False, v, at, math.sqrt(res)
+    v, at = worst(u, lo, hi)
+    if v <= tolerance(u):
+        return out, True, True, 0.0, at, 0.0
+    return out, True, False, v, at, 0.0

@@ -27,7 +27,7 @@ import numpy as np
 
 from ..errors import ArgumentError, InfeasibleAllocationError
 from . import _fast, rule
-from ._fast import NV, U1, VIOLATION, Y2, U
+from ._fast import LO, NV, U1, Y2, U
 from .decomposition import complete_orthogonal_decomposition
 from .rule import FEASIBILITY_RTOL
 
@@ -39,7 +39,7 @@ _INF: dict = {}  # n -> (array of -inf, array of +inf, zeros): the absent limits
 _SHAPE_3X4 = (3, 4)
 
 
-@dataclass(frozen=True, eq=False, slots=True)
+@dataclass(frozen=True, eq=False)
 class Allocation:
     """The result of :func:`distribute`.
 
@@ -79,32 +79,45 @@ class Allocation:
     residual: float
 
     @classmethod
-    def from_3x4(cls, out: np.ndarray, method: str, on_infeasible: str) -> Allocation:
-        """The allocation of one compiled 3 x 4 call (the array of :func:`._fast.solve_3x4`).
+    def from_3x4(cls, out: np.ndarray, feasible: bool, violation: float, residual: float,
+                 method: str) -> Allocation:
+        """The allocation of one compiled 3 x 4 call (:func:`._fast.solve_3x4`).
 
-        The fields are views into ``out``; built by setting the slots directly, which costs a
-        third of the frozen ``__init__`` on the controllers' path (benchmarks/bench_allocation.py).
+        The controllers' path, where a call costs a few microseconds, so its shape is the
+        measured faster one (benchmarks/bench_allocation.py): the instance is filled without the
+        frozen ``__init__`` (which costs about 1.3 us of nine ``object.__setattr__``), and
+        ``u1``, ``N`` and ``y2``, which a control step rarely reads, become views into ``out``
+        when first read (:meth:`__getattr__`), saving about 0.8 us of array views per call.
+        They are fields like the others for every other use (``repr``, ``dataclasses.replace``,
+        pickling).
         """
-        viol, at, _clipped, residual, feasible = out[VIOLATION:].tolist()
-        if not feasible and on_infeasible == "raise":
-            raise _infeasible(method, viol, int(at))
         a = _new(cls)
-        _SET_U(a, out[U:U1])
-        _SET_U1(a, out[U1:NV])
-        _SET_N(a, out[NV:VIOLATION, None])
-        _SET_Y2(a, out[Y2:U])
-        _SET_FEASIBLE(a, feasible != 0.0)
-        _SET_VIOLATION(a, viol)
-        _SET_METHOD(a, method)
-        _SET_RANK(a, 3)
-        _SET_RESIDUAL(a, residual)
+        a.__dict__.update(u=out[U:U1], feasible=feasible, violation=violation, method=method,
+                          rank=3, residual=residual, _out=out)
         return a
+
+    def __getattr__(self, name: str):
+        # Called only for an attribute the instance does not hold: u1, N, y2 of an allocation
+        # from the compiled path, made from its output array on first read.
+        out = self.__dict__.get("_out")
+        view = _LAZY.get(name)
+        if out is None or view is None:
+            raise AttributeError(f"{type(self).__name__!r} object has no attribute {name!r}")
+        value = self.__dict__[name] = view(out)
+        return value
+
+    def __getstate__(self) -> dict:
+        return {f: getattr(self, f) for f in _FIELDS}
+
+    def __setstate__(self, state: dict) -> None:
+        self.__dict__.update(state)
 
 
 _new = object.__new__
-(_SET_U, _SET_U1, _SET_N, _SET_Y2, _SET_FEASIBLE, _SET_VIOLATION, _SET_METHOD, _SET_RANK,
- _SET_RESIDUAL) = (getattr(Allocation, name).__set__ for name in (
-     "u", "u1", "N", "y2", "feasible", "violation", "method", "rank", "residual"))
+_FIELDS = ("u", "u1", "N", "y2", "feasible", "violation", "method", "rank", "residual")
+#: The fields an allocation of the compiled path makes from its output array when first read.
+_LAZY = {"u1": lambda out: out[U1:NV], "N": lambda out: out[NV:LO, None],
+         "y2": lambda out: out[Y2:U]}
 
 
 def _absent(n: int):
@@ -408,9 +421,11 @@ def distribute(B, b, rl=None, method: str = "optimal", lb=None, ub=None,
         lba, uba = _limits(lb, ub, n)
 
     if code is not None and shape == _SHAPE_3X4:
-        out = _fast.solve_3x4(Ba, ba, rla, lba, uba, code)
-        if out[_fast.OK]:  # the closed form applied
-            return Allocation.from_3x4(out, method, on_infeasible)
+        out, ok, feasible, viol, at, residual = _fast.solve_3x4(Ba, ba, rla, lba, uba, code)
+        if ok:  # the closed form applied
+            if not feasible and on_infeasible == "raise":
+                raise _infeasible(method, viol, at)
+            return Allocation.from_3x4(out, feasible, viol, residual, method)
     return _general(Ba, ba, rla, lba, uba, method, on_infeasible)
 
 

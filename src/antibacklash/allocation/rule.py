@@ -43,18 +43,28 @@ _DAQP_BIG = 1e30
 
 # ------------------------------------------------------------------------------- the boxes
 @njit(cache=True)
-def boxes_of(rl, lb, ub):
-    """``(lo, hi)``: the box of each drive from ``rl``, ``lb``, ``ub`` (arrays of n; infinite
-    limits where there are none, ``rl_i = 0`` for no requirement)."""
-    n = rl.shape[0]
-    lo = lb.copy()
-    hi = ub.copy()
-    for i in range(n):
+def boxes_into(rl, lb, ub, lo, hi):
+    """The box ``lo_i <= u_i <= hi_i`` of each drive from ``rl``, ``lb``, ``ub`` (arrays of n;
+    infinite limits where there are none, ``rl_i = 0`` for no requirement), written into ``lo``
+    and ``hi``: ``lo_i = max(lb_i, rl_i)`` where ``rl_i > 0``, ``hi_i = min(ub_i, rl_i)`` where
+    ``rl_i < 0``, the limits elsewhere."""
+    for i in range(rl.shape[0]):
         r = rl[i]
+        lo[i] = lb[i]
+        hi[i] = ub[i]
         if r > 0.0 and r > lo[i]:
             lo[i] = r
         elif r < 0.0 and r < hi[i]:
             hi[i] = r
+
+
+@njit(cache=True)
+def boxes_of(rl, lb, ub):
+    """``(lo, hi)``: :func:`boxes_into` into new arrays."""
+    n = rl.shape[0]
+    lo = np.empty(n)
+    hi = np.empty(n)
+    boxes_into(rl, lb, ub, lo, hi)
     return lo, hi
 
 
