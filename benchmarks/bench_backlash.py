@@ -1,5 +1,5 @@
 """Speed of the gear-backlash plant: cost of one 1 ms control period and the closed-loop real-time
-factor with IDC on the default path (DESIGN.md section 7, issue 6).
+factor with IDC on the default path (docs/design.md, section 7).
 
 Prints, for the default BacklashPlant (3 arcmin, 2e4 N m/rad, automatic step):
 
@@ -28,24 +28,19 @@ from antibacklash.trajectory import default_reference
 PERIOD = 1e-3
 
 
-class TimedPlant:
-    """Wraps a plant and records the wall time of every step()."""
+def timed(plant):
+    """The plant with its step() timed: (plant, list that receives the wall time of each step)."""
+    times: list[float] = []
+    step = plant.step
 
-    def __init__(self, plant):
-        self.plant = plant
-        self.times: list[float] = []
-
-    def __getattr__(self, name):
-        return getattr(self.plant, name)
-
-    def reset(self, *args, **kw):
-        self.plant.reset(*args, **kw)
-
-    def step(self, u, period):
+    def timed_step(u, period):
         t0 = time.perf_counter()
-        out = self.plant.step(u, period)
-        self.times.append(time.perf_counter() - t0)
+        out = step(u, period)
+        times.append(time.perf_counter() - t0)
         return out
+
+    plant.step = timed_step
+    return plant, times
 
 
 def closed_loop(robot, ref, plant, antibacklash: str):
@@ -107,10 +102,9 @@ def main() -> None:
         for kind in ("rigid", "backlash"):
             walls, costs, plant = [], [], None
             for _ in range(3):
-                inner = RigidPlant(robot) if kind == "rigid" else BacklashPlant(robot)
-                plant = TimedPlant(inner)
+                plant, times = timed(RigidPlant(robot) if kind == "rigid" else BacklashPlant(robot))
                 walls.append(closed_loop(robot, ref, plant, ab))
-                costs.extend(plant.times)
+                costs.extend(times)
             cost = np.array(costs) * 1e6
             rtf = sim_time / min(walls)
             line = (f"IDC antibacklash={ab:8s} {kind:8s} plant period median "
@@ -118,8 +112,8 @@ def main() -> None:
                     f"loop {rtf:5.1f}x real time")
             if kind == "backlash":
                 periods = len(ref.t)
-                line += (f"   ({plant.plant.rk4_steps / periods:.1f} RK4 steps, "
-                         f"{plant.plant.events / periods:.2f} contact changes per period)")
+                line += (f"   ({plant.rk4_steps / periods:.1f} RK4 steps, "
+                         f"{plant.events / periods:.2f} contact changes per period)")
             print(line)
     print("target: backlash plant loop >= 5x real time (the rigid loop is the same run's baseline)")
 

@@ -1,4 +1,4 @@
-"""Acceptance tests of antibacklash.allocation (issue 3; DESIGN.md section 4).
+"""Tests of antibacklash.allocation (docs/design.md, section 4).
 
 Property-based over random B (3 x n, n = 3..6; generic, rank-deficient, badly scaled), right-hand
 sides (consistent or not), sign patterns, margins and limits. Independent references: the SVD

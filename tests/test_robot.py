@@ -133,7 +133,7 @@ def test_input_matrix_rank_and_null_space(robot, robot5, rng):
 
 
 def test_null_space_sign_pattern_over_the_design_box(robot):
-    """DESIGN.md section 3: +-[-1, 1, -1, 1] over |x| <= 0.2 m, |y| <= 0.1 m, psi = 0."""
+    """docs/design.md, section 3: +-[-1, 1, -1, 1] over |x| <= 0.2 m, |y| <= 0.1 m, psi = 0."""
     expected = np.array([-1, 1, -1, 1])
     for x in np.linspace(-0.2, 0.2, 21):
         for y in np.linspace(-0.1, 0.1, 11):
