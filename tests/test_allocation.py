@@ -178,7 +178,7 @@ def redundancy(B) -> int:
 
 
 def methods_for(p: Problem):
-    return [m for m in METHODS if m != "paper" or redundancy(p.B) <= 1]
+    return [m for m in METHODS if not m.startswith("paper") or redundancy(p.B) <= 1]
 
 
 def rel_residual(B, u, b) -> float:
@@ -271,7 +271,7 @@ def test_every_method_solves_the_equation_and_reports_honestly(p):
         # Only the paper's Step 5 may leave u1 + N y2 (clipping at lb/ub), and only when infeasible.
         clipped = not np.allclose(a.u, a.u1 + a.N @ a.y2, rtol=0,
                                   atol=1e-9 * max(1.0, np.abs(a.u).max()))
-        assert not clipped or (method == "paper" and not a.feasible)
+        assert not clipped or (method.startswith("paper") and not a.feasible)
         if not clipped:
             # u = u1 + N y2, a (least-squares) solution of B u = b.
             if p.consistent:

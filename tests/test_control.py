@@ -144,7 +144,7 @@ def test_unknown_keyword_is_an_error(robot, cls):
 
 
 def test_bad_parameters_have_clear_messages(robot):
-    with pytest.raises(ValueError, match="antibacklash: IDC takes one of 'none', 'paper', 'optimal'"):
+    with pytest.raises(ValueError, match="antibacklash: IDC takes one of 'none', 'paper', 'paper-literal', 'optimal'"):
         IDC(robot, antibacklash="qp")
     with pytest.raises(ValueError, match="antibacklash: GPC takes one of"):
         GPC(robot, antibacklash="optimal")

@@ -66,7 +66,10 @@ def test_run_command_writes_all_outputs(tmp_path, capsys):
                  "energy.png", "summary.json", "summary.md"):
         assert (out / name).stat().st_size > 0, name
     doc = json.loads((out / "summary.json").read_text())
-    assert set(doc) == {"robot", "scenario", "runs"}
+    assert set(doc) == {"robot", "scenario", "runs", "torque_agreement", "paper_steps",
+                        "gpc_penalty", "claims"}
+    assert set(doc["claims"]) == {"paper", "ours"}
+    assert doc["gpc_penalty"] == []  # the scenario has no GPC "none" run to compare against
     keys = {"controller", "antibacklash", "max_error_xy_mm", "rms_error_xy_mm",
             "max_error_psi_mrad", "energy_u2", "energy_mech", "sign_changes", "min_margin_nm",
             "infeasible_steps", "peak_torque_nm", "step_time_us_median"}

@@ -21,7 +21,7 @@ from .rule import boxes_into, optimal_y2, paper_steps, tolerance, worst
 #: for its cofactor vector ``c`` (this bounds ``cond_2(B)`` by about ``1 / FAST_MIN_VOLUME``).
 FAST_MIN_VOLUME = 1e-6
 #: Method codes of :func:`solve_3x4`.
-MIN_NORM, PAPER, OPTIMAL = 0, 1, 2
+MIN_NORM, PAPER, OPTIMAL, PAPER_LITERAL = 0, 1, 2, 3
 #: Layout of the array :func:`solve_3x4` returns first.
 Y2, U, U1, NV, LO, HI = 0, 1, 5, 9, 13, 17
 SIZE = 21
@@ -119,8 +119,9 @@ def solve_3x4(B, b, rl, lb, ub, method):
     :data:`U`, :data:`U1`, :data:`NV`, :data:`LO`, :data:`HI`; the boxes are those of
     :func:`~.rule.boxes_into`). ``ok`` is False when ``B`` is too close to rank deficiency for
     the closed form (or an entry is not finite): the general path decides then. ``method``:
-    :data:`MIN_NORM`, :data:`PAPER` or :data:`OPTIMAL`. ``violation`` (N m) and ``drive`` as in
-    :func:`~.rule.worst` (for a clipped paper result those of ``U*``), ``residual``
+    :data:`MIN_NORM`, :data:`PAPER`, :data:`PAPER_LITERAL` or :data:`OPTIMAL`. ``violation``
+    (N m) and ``drive`` as in :func:`~.rule.worst` (for a clipped paper result those of ``U*``),
+    ``residual``
     ``||b - B u||``, nonzero only where the paper's Step 5 clipped.
     """
     out = np.zeros(SIZE)
@@ -138,8 +139,8 @@ def solve_3x4(B, b, rl, lb, ub, method):
     v = 0.0
     at = -1
     clipped = False
-    if method == PAPER:
-        y, v, at, clipped = paper_steps(u1, nv, rl, lo, hi, lb, ub, u)
+    if method == PAPER or method == PAPER_LITERAL:
+        y, v, at, clipped = paper_steps(u1, nv, rl, lo, hi, lb, ub, u, method == PAPER_LITERAL)
     else:
         if method == OPTIMAL:
             y = optimal_y2(u1, nv, lo, hi)

@@ -249,7 +249,7 @@ def _optimal(p: _Problem):
     return y2, p.u1 + p.N @ y2, None
 
 
-def _paper(p: _Problem):
+def _paper(p: _Problem, literal: bool = False):
     """The paper's Steps 1-5 (:func:`~.rule.paper_steps`), one redundant drive at most."""
     r = p.N.shape[1]
     if r > 1:
@@ -257,8 +257,13 @@ def _paper(p: _Problem):
                             f"drive (n - rank = 1), got n - rank = {r}; use method 'optimal'")
     nv = np.ascontiguousarray(p.N[:, 0]) if r else np.zeros(p.u1.shape[0])
     u = np.empty(p.u1.shape[0])
-    y, v, at, clipped = rule.paper_steps(p.u1, nv, p.rl, p.lo, p.hi, p.lb, p.ub, u)
+    y, v, at, clipped = rule.paper_steps(p.u1, nv, p.rl, p.lo, p.hi, p.lb, p.ub, u, literal)
     return np.array([y]) if r else np.zeros(0), u, ((v, at) if clipped else None)
+
+
+def _paper_literal(p: _Problem):
+    """The paper's Steps 1-5 as written (Step 5 checks and clips to the limits only)."""
+    return _paper(p, literal=True)
 
 
 def _qp(p: _Problem):
@@ -288,6 +293,7 @@ def _qp(p: _Problem):
 METHODS: dict[str, tuple[int | None, Callable]] = {
     "min-norm": (_fast.MIN_NORM, _min_norm),
     "paper": (_fast.PAPER, _paper),
+    "paper-literal": (_fast.PAPER_LITERAL, _paper_literal),
     "optimal": (_fast.OPTIMAL, _optimal),
     "qp": (None, _qp),
 }
@@ -311,7 +317,7 @@ def distribute(B, b, rl=None, method: str = "optimal", lb=None, ub=None,
         Requirement per drive, ``rl_i = s_i r_i`` (N m): sign ``s_i`` and margin ``r_i``; drive
         ``i`` is satisfied when ``s_i u_i >= r_i``. A zero entry places no requirement. The
         paper's value is ``[-1, 1, -1, 1]``.
-    method : {"optimal", "paper", "min-norm", "qp"}
+    method : {"optimal", "paper", "paper-literal", "min-norm", "qp"}
         ``"min-norm"``: ``u = u1`` (the unconstrained reference; ``feasible`` tells whether it
         happens to meet ``rl``/``lb``/``ub``).
 
@@ -326,8 +332,8 @@ def distribute(B, b, rl=None, method: str = "optimal", lb=None, ub=None,
         HiGHS linear programs, lexicographically, the worst violation first, then the worst of
         the bounds not forced to that level, and so on), with minimum norm among those.
 
-        ``"paper"``: the five steps of the paper's section 2.3, taken literally for one redundant
-        drive, with ``u2 = N[:, 0]``:
+        ``"paper"``: the five steps of the paper's section 2.3 for one redundant drive, with
+        ``u2 = N[:, 0]``, in the *repaired* reading of Step 5 below:
 
         1. find the drives with ``u1(i)`` outside ``<rl_i, ub>`` (required positive) or
            ``<lb, rl_i>`` (required negative);
@@ -356,6 +362,19 @@ def distribute(B, b, rl=None, method: str = "optimal", lb=None, ub=None,
         No redundancy (``n = rank``): Steps 2-4 have no candidates and Step 5 applies to
         ``u1``. More than one redundant drive is outside the paper's sequence and raises
         ``ValueError`` (use ``"optimal"``).
+
+        Why the repaired reading equals ``"optimal"`` on every feasible problem: each candidate
+        ``y2(i)`` puts drive ``i`` exactly on its bound, i.e. it is an end of that drive's
+        half-line for ``y2``; a candidate that meets every bound lies in the feasible interval
+        ``[a, b]`` and is the end of a half-line, so it is ``a`` or ``b``, and a violated drive
+        exists only when 0 is outside ``[a, b]``, where the only violated drives' candidates in
+        ``[a, b]`` are the end nearest 0: the ``"optimal"`` choice. This is structural, not a
+        property of a path or a sign pattern.
+
+        ``"paper-literal"``: Steps 1-5 as written: ``U*`` is Step 4's choice (the candidate
+        nearest ``rl``), and Step 5 checks it and applies the hard restrictions, clipping into
+        ``[lb, ub]`` only; a ``U*`` that misses another drive's sign or margin is returned
+        flagged infeasible with its violation.
 
         ``"qp"``: ``min ||u||^2`` s.t. ``B u = b`` and the bounds, solved over ``u`` by
         qpsolvers with DAQP (a reference for ``"optimal"`` and a speed baseline). For a

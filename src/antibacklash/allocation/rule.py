@@ -216,7 +216,7 @@ def optimal_y2(u1, nv, lo, hi):
 
 
 @njit(cache=True)
-def paper_steps(u1, nv, rl, lo, hi, lb, ub, u):
+def paper_steps(u1, nv, rl, lo, hi, lb, ub, u, literal=False):
     """The paper's Steps 1-5 for one redundant drive (``u2 = N``), the torques written into ``u``.
 
     Returns ``(y2, violation, drive, clipped)``: ``y2`` of ``U*`` (0 without a candidate), the
@@ -232,6 +232,12 @@ def paper_steps(u1, nv, rl, lo, hi, lb, ub, u):
        requirements are not clipped: ``B u = b`` stays exact for them). No drive in Step 1:
        ``u = u1``. See :func:`~antibacklash.allocation.distribute` for the choices the paper
        leaves open.
+
+    That reading of Step 5 (a candidate that breaks another bound is rejected and the next one
+    tried) is the *repaired* one: on a feasible problem the only candidate that passes is the end
+    of the feasible interval nearest 0, so it equals :func:`optimal_y2` there. ``literal=True``
+    takes Steps 1-5 as written: ``U*`` is Step 4's choice, and Step 5 only checks it and clips it
+    into the hard limits ``[lb, ub]``; ``U*`` may then miss another drive's sign or margin.
     """
     n = u1.shape[0]
     a, b, fixed_ok = interval(u1, nv, lo, hi)
@@ -262,7 +268,7 @@ def paper_steps(u1, nv, rl, lo, hi, lb, ub, u):
             first_d = d
             first = t
         tol = Y_RTOL * (1.0 + abs(t))
-        if fixed_ok and a - tol <= t <= b + tol and d < best:   # Step 5 (check)
+        if not literal and fixed_ok and a - tol <= t <= b + tol and d < best:   # Step 5
             best = d
             y = t
     clip = math.isnan(y)

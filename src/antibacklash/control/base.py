@@ -142,10 +142,11 @@ class Controller(ABC):
     def __init__(self, model: Robot, settings: ControllerSettings | None = None, /, *, rl=None,
                  lb=None, ub=None, **params):
         settings = self.Settings.given(settings, params, type(self).__name__)
-        if settings.antibacklash == "paper" and model.redundancy != 1:
+        if settings.antibacklash.startswith("paper") and model.redundancy != 1:
             raise ConfigError("antibacklash", "a method for this robot",
-                              message=f"'paper' (the paper's five steps) needs one redundant "
-                                      f"drive, this robot has {model.redundancy}; use 'optimal'")
+                              message=f"{settings.antibacklash!r} (the paper's five steps) needs "
+                                      f"one redundant drive, this robot has {model.redundancy}; "
+                                      "use 'optimal'")
         self.settings = settings
         self.model = model
         self.antibacklash = settings.antibacklash

@@ -46,6 +46,13 @@ class GPCSettings(ControllerSettings):
                                 "output weights Q = diag(q) for (x, y, psi), relative")
     lam: float = sch.setting(3e-12, _penalty, "torque penalty lambda, m^2 / (N m)^2")
 
+    def check(self) -> None:
+        super().check()
+        if self.antibacklash == "qp" and self.unload_rate is not None:
+            raise ConfigError("unload_rate", "no unload_rate with 'qp'", self.unload_rate,
+                              message="has no effect with 'qp' (the paper's static box "
+                                      "constraints on every move of the horizon); use 'preload'")
+
 
 _BIG = 1e30
 

@@ -11,7 +11,8 @@ from ..allocation import Allocation, distribute
 from .base import Controller, ControllerSettings, gains
 
 #: Antibacklash names of IDC/SMC and the distribution method behind each.
-DISTRIBUTION = {"none": "min-norm", "paper": "paper", "optimal": "optimal"}
+DISTRIBUTION = {"none": "min-norm", "paper": "paper", "paper-literal": "paper-literal",
+                "optimal": "optimal"}
 
 
 @dataclasses.dataclass(frozen=True, eq=False)

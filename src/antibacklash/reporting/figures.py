@@ -11,6 +11,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..control import GPC
 from ..plants.backlash import ARCMIN
 from ..studies.backlash import run_label as study_label
 
@@ -148,6 +149,34 @@ def error_vs_play_figure(doc: dict, path) -> Path:
     ax.grid(alpha=0.3, which="both")
     ax.legend(fontsize=8)
     ax.set_title("Tracking error against gear play (dashed: without antibacklash)")
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return Path(path)
+
+
+def penalty_figure(doc: dict, path) -> Path:
+    """Max tracking error of GPC none and GPC qp against the torque penalty lambda, with IDC and
+    SMC optimal as horizontal lines: where the claim "QP tracks worse" holds."""
+    plt = _plt()
+    rows = doc.get("gpc_penalty") or []
+    fig, ax = plt.subplots(figsize=(8, 5), constrained_layout=True)
+    for ab, style in (("none", "o--"), ("qp", "s-")):
+        pts = sorted((r["lam"], r["max_error_xy_mm"]) for r in rows if r["antibacklash"] == ab)
+        if pts:
+            ax.plot(*zip(*pts), style, label=f"GPC {ab}")
+    for m in doc.get("runs", []):
+        if m["antibacklash"] == "optimal" and m["controller"] in ("idc", "smc"):
+            ax.axhline(m["max_error_xy_mm"], lw=1, ls=":", color="k" if m["controller"] == "idc"
+                       else "tab:green", label=f"{m['controller'].upper()} optimal")
+    default = GPC.Settings.describe_keys()["lam"][1]
+    ax.axvline(default, color="0.6", lw=0.8, label=f"default lambda {default:.0e}")
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel("GPC torque penalty lambda [m^2 / (N m)^2]")
+    ax.set_ylabel("max tracking error |e_xy| [mm]")
+    ax.grid(alpha=0.3, which="both")
+    ax.legend(fontsize=8)
+    ax.set_title("GPC with and without the paper's box constraints against its torque penalty")
     fig.savefig(path, dpi=110)
     plt.close(fig)
     return Path(path)

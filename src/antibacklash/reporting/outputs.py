@@ -18,7 +18,7 @@ from pathlib import Path
 
 from ..errors import RunsInterrupted
 from ..studies.backlash import run_label, run_study, study_scenario, study_summary
-from ..studies.paper import claims, fmt, pick, run_all, summary
+from ..studies.paper import claims, fmt, gpc_penalty_study, pick, run_all, summary
 from . import figures
 from .trajectory import save_fig3
 
@@ -51,19 +51,58 @@ def summary_markdown(doc: dict) -> str:
             f"{m['energy_mech']:.2f} | {m['sign_changes']} | {fmt(m['min_margin_nm'], '.3f')} | "
             f"{m['infeasible_steps']} | {[round(v, 1) for v in m['peak_torque_nm']]} | "
             f"{m['step_time_us_median']:.0f} |")
-    checks = claims(doc["runs"])
-    if checks:
-        lines += ["", "## The paper's claims, measured", ""]
-        lines += [f"- {'holds' if ok else 'DOES NOT HOLD'}: {text}" for ok, text in checks]
-    lines += ["", "Figures: `fig3_trajectory.png`, `fig5_torques.png`, `fig6_idc.png`, "
-              "`fig7_smc.png`, `fig8_gpc.png`, `energy.png`.", ""]
+    by = {(m["controller"], m["antibacklash"]): m for m in doc["runs"]}
+    steps = doc.get("paper_steps") or []
+    if steps:
+        lines += ["", "## The paper's Steps 1-5, as written and as repaired", "",
+                  "`paper-literal` takes the steps as written: Step 4 picks the candidate nearest "
+                  "rl, Step 5 checks it and clips to the torque limits only. `paper` is the "
+                  "repaired reading: Step 5 rejects a candidate that breaks another bound and "
+                  "tries the next; on a feasible problem that leaves only the end of the feasible "
+                  "y2 interval nearest 0, the `optimal` choice.", "",
+                  "| run | infeasible steps | min margin [N m] | max e_xy [mm] | energy u.u | "
+                  "largest difference to optimal [N m] |", "|---|---|---|---|---|---|"]
+        for r in steps:
+            m = by.get((r["controller"], r["antibacklash"]))
+            if m is not None:
+                lines.append(f"| {r['controller'].upper()} {r['antibacklash']} | "
+                             f"{m['infeasible_steps']} of {m.get('steps', '?')} | "
+                             f"{fmt(m['min_margin_nm'], '.3f')} | {m['max_error_xy_mm']:.4f} | "
+                             f"{m['energy_u2']:.1f} | {r['max_difference_to_optimal_nm']:.3g} |")
+    groups = claims(doc)
+    for group, title in (("paper", "The paper's claims, measured"),
+                         ("ours", "Our claims (beyond the paper), measured")):
+        if groups.get(group):
+            lines += ["", f"## {title}", ""]
+            lines += [f"- {'holds' if ok else 'DOES NOT HOLD'}: {text}" for ok, text in groups[group]]
+    penalty = doc.get("gpc_penalty") or []
+    figures_list = ("`fig3_trajectory.png`, `fig5_torques.png`, `fig6_idc.png`, `fig7_smc.png`, "
+                    "`fig8_gpc.png`, `energy.png`")
+    if penalty:
+        lines += ["", "## GPC against its torque penalty", "",
+                  "| lam [m²/(N m)²] | GPC none max e_xy [mm] | GPC qp max e_xy [mm] | qp / none |",
+                  "|---|---|---|---|"]
+        pairs: dict = {}
+        for r in penalty:
+            pairs.setdefault(r["lam"], {})[r["antibacklash"]] = r["max_error_xy_mm"]
+        for lam, v in sorted(pairs.items()):
+            lines.append(f"| {lam:.0e} | {v['none']:.4f} | {v['qp']:.4f} | "
+                         f"{v['qp'] / v['none']:.2f} |")
+        ref = [f"{k[0].upper()} optimal {by[k]['max_error_xy_mm']:.4f} mm"
+               for k in (("idc", "optimal"), ("smc", "optimal")) if k in by]
+        if ref:
+            lines += ["", f"For comparison: {', '.join(ref)}."]
+        figures_list += ", `gpc_penalty.png`"
+    lines += ["", f"Figures: {figures_list}.", ""]
     return "\n".join(lines)
 
 
-def write_experiment(scenario, results, out, *, interrupted: bool = False) -> dict:
+def write_experiment(scenario, results, out, *, interrupted: bool = False,
+                     penalty: list[dict] | None = None) -> dict:
     """Write figures, summary.json and summary.md; returns the summary document.
 
-    ``interrupted`` marks summaries of a run that was stopped before every run finished.
+    ``interrupted`` marks summaries of a run that was stopped before every run finished;
+    ``penalty`` holds the rows of :func:`~antibacklash.studies.paper.gpc_penalty_study`.
     """
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
@@ -78,7 +117,9 @@ def write_experiment(scenario, results, out, *, interrupted: bool = False) -> di
         if runs:
             figures.tracking_figure(runs, out / name, title)
     figures.energy_figure(results, out / "energy.png")
-    doc = summary(scenario, results)
+    doc = summary(scenario, results, penalty)
+    if penalty:
+        figures.penalty_figure(doc, out / "gpc_penalty.png")
     text = summary_markdown(doc)
     if interrupted:
         doc["interrupted"] = True
@@ -100,7 +141,12 @@ def run_experiment(scenario, out, *, log=None) -> dict:
         if stop.results:
             write_experiment(scenario, stop.results, out, interrupted=True)
         raise
-    return write_experiment(scenario, results, out)
+    try:
+        penalty = gpc_penalty_study(scenario, log=log)
+    except KeyboardInterrupt:  # the runs are complete; only the penalty study is lost
+        write_experiment(scenario, results, out, interrupted=True)
+        raise RunsInterrupted(results) from None
+    return write_experiment(scenario, results, out, penalty=penalty)
 
 
 # ---------------------------------------------------------------------------- the backlash study

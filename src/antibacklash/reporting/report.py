@@ -207,15 +207,18 @@ def _runs_section(doc: dict) -> str:
     try:
         from ..studies.paper import claims
 
-        checks = claims(runs)
-    except Exception:
-        checks = []
-    if checks:
-        parts.append("<h3>The paper's claims, measured</h3><ul>")
-        parts += [f"<li><span class='{'ok' if ok else 'bad'}'>"
-                  f"{'holds' if ok else 'DOES NOT HOLD'}</span>: {_e(text)}</li>"
-                  for ok, text in checks]
-        parts.append("</ul>")
+        groups = claims(doc)
+    except Exception:  # noqa: BLE001  (a folder of another study: no claims to show)
+        groups = {}
+    for group, title in (("paper", "The paper's claims, measured"),
+                         ("ours", "Our claims (beyond the paper), measured")):
+        checks = groups.get(group) or []
+        if checks:
+            parts.append(f"<h3>{title}</h3><ul>")
+            parts += [f"<li><span class='{'ok' if ok else 'bad'}'>"
+                      f"{'holds' if ok else 'DOES NOT HOLD'}</span>: {_e(text)}</li>"
+                      for ok, text in checks]
+            parts.append("</ul>")
     return "".join(parts)
 
 

@@ -60,14 +60,17 @@ _E = ScenarioError
 TOP_KEYS = ("robot", "period", "rl", "rl_margin", "lb", "ub", "duration", "settle", "path", "law",
             "controller", "runs", "plant", "noise", "output")
 
-#: The paper's experiment: IDC/SMC/GPC without and with antibacklash, plus IDC "paper" and
-#: GPC "preload" (beyond the paper).
+#: The paper's experiment: IDC/SMC/GPC without and with antibacklash; the paper's Steps 1-5 in
+#: the repaired reading ("paper", IDC and SMC) and as written (IDC "paper-literal"); GPC
+#: "preload" (beyond the paper).
 PAPER_RUNS = (
     {"type": "idc", "antibacklash": "none"},
     {"type": "idc", "antibacklash": "optimal"},
     {"type": "idc", "antibacklash": "paper"},
+    {"type": "idc", "antibacklash": "paper-literal"},
     {"type": "smc", "antibacklash": "none"},
     {"type": "smc", "antibacklash": "optimal"},
+    {"type": "smc", "antibacklash": "paper"},
     {"type": "gpc", "antibacklash": "none"},
     {"type": "gpc", "antibacklash": "qp"},
     {"type": "gpc", "antibacklash": "preload"},

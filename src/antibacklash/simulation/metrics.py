@@ -52,6 +52,7 @@ def run_metrics(result) -> dict:
         "plant": result.info.get("plant"),
         "partial": bool(result.partial),
         "duration_s": float(len(result.t) * dt),
+        "steps": len(result.t),
         "max_error_xy_mm": float(exy.max() * 1e3),
         "rms_error_xy_mm": float(np.sqrt(np.mean(exy**2)) * 1e3),
         "max_error_psi_mrad": float(np.abs(e[:, 2]).max() * 1e3) if len(e) else 0.0,

@@ -1,7 +1,9 @@
 """The paper's experiment (and any scenario): every run simulated, its summary and the claims.
 
-:func:`run_all` simulates each run of a scenario (a Ctrl-C keeps what finished), :func:`summary`
-is the ``summary.json`` document and :func:`claims` the paper's claims measured on the runs.
+:func:`run_all` simulates each run of a scenario (a Ctrl-C keeps what finished),
+:func:`gpc_penalty_study` runs GPC over its torque penalty, :func:`summary` is the
+``summary.json`` document and :func:`claims` the claims measured on the runs, the paper's and
+ours apart.
 :func:`antibacklash.reporting.run_experiment` runs this and writes the figures and summaries.
 """
 
@@ -11,6 +13,8 @@ import signal
 import threading
 import time
 import warnings
+
+import numpy as np
 
 from ..errors import RunsInterrupted
 from ..simulation import jsonable
@@ -56,58 +60,221 @@ def fmt(v, spec=".3g") -> str:
     return "-" if v is None else format(v, spec)
 
 
-def summary(scenario, results) -> dict:
-    """The summary.json document."""
-    return jsonable({"robot": scenario.robot.to_dict(), "scenario": scenario.describe(),
-                     "runs": [r.metrics() for r in results]})
+#: Torque penalties lambda (m^2 / (N m)^2) of the GPC penalty study, around the default 3e-12.
+GPC_PENALTIES = (3e-13, 1e-12, 2e-12, 3e-12, 1e-11, 3e-11, 1e-10)
+#: Tolerances of the claims: tracking "unchanged" in x, y (relative) and in psi (relative; the
+#: orientation error is a few microradians, the null-space torque moves it by rounding-level
+#: dynamics differences), torques of the approaches "not appreciably" different (relative rms).
+XY_TOLERANCE = 0.05
+PSI_TOLERANCE = 0.25
+TORQUE_TOLERANCE = 0.10
 
 
-def claims(runs: list[dict]) -> list[tuple[bool, str]]:
-    """The paper's claims evaluated on the runs that are present: (holds, statement)."""
-    by = {(m["controller"], m["antibacklash"]): m for m in runs}
+def _key(result) -> tuple[str, str]:
+    return result.info.get("controller"), result.info.get("antibacklash")
+
+
+def torque_agreement(results) -> list[dict]:
+    """How much the torques of the three control laws differ (the paper's reason to show Fig. 5
+    once): for each pair of IDC, SMC, GPC, without antibacklash and with it (IDC/SMC
+    ``"optimal"``, GPC ``"preload"`` and ``"qp"``), the rms of ``u_a - u_b`` relative to the rms
+    of ``u_a`` and the peak difference (N m)."""
+    by = {_key(r): r for r in results}
     out = []
-    for ctl in ("idc", "smc"):
-        base = by.get((ctl, "none"))
-        for ab in ("optimal", "paper"):
-            m = by.get((ctl, ab))
-            if m is None or base is None:
+    groups = (("none", [("idc", "none"), ("smc", "none"), ("gpc", "none")]),
+              ("antibacklash", [("idc", "optimal"), ("smc", "optimal"), ("gpc", "preload"),
+                                ("gpc", "qp")]))
+    for group, keys in groups:
+        present = [k for k in keys if k in by]
+        for i, a in enumerate(present):
+            for b in present[i + 1:]:
+                ua, ub = by[a].u, by[b].u
+                rows = min(len(ua), len(ub))
+                if rows == 0:
+                    continue
+                d = ua[:rows] - ub[:rows]
+                out.append({"group": group, "a": " ".join(a), "b": " ".join(b),
+                            "rms_relative": float(np.sqrt(np.mean(d * d))
+                                                  / np.sqrt(np.mean(ua[:rows] ** 2))),
+                            "peak_difference_nm": float(np.abs(d).max())})
+    return out
+
+
+def steps_readings(results) -> list[dict]:
+    """The paper's Steps 1-5 as repaired (``"paper"``) and as written (``"paper-literal"``)
+    against ``"optimal"`` per controller: the largest torque difference to ``"optimal"`` (N m)."""
+    by = {_key(r): r for r in results}
+    out = []
+    for ctl in ("idc", "smc", "gpc"):
+        opt = by.get((ctl, "optimal"))
+        for ab in ("paper", "paper-literal"):
+            r = by.get((ctl, ab))
+            if r is None or opt is None:
                 continue
-            ok = (m["min_margin_nm"] is not None and m["min_margin_nm"] >= 0
-                  and not any(m["sign_changes"]) and m["infeasible_steps"] == 0)
-            out.append((ok, f"{ctl.upper()} {ab}: every drive keeps its sign with the margin "
-                            f"(min margin {fmt(m['min_margin_nm'])} N m, sign changes "
-                            f"{m['sign_changes']}, infeasible steps {m['infeasible_steps']})"))
-            ratio = m["max_error_xy_mm"] / base["max_error_xy_mm"]
-            out.append((abs(ratio - 1) <= 0.05,
-                        f"{ctl.upper()} {ab}: tracking error equals the unconstrained one within "
-                        f"5% (ratio {ratio:.3f})"))
+            rows = min(len(r.u), len(opt.u))
+            diff = float(np.abs(r.u[:rows] - opt.u[:rows]).max()) if rows else 0.0
+            out.append({"controller": ctl, "antibacklash": ab,
+                        "max_difference_to_optimal_nm": diff})
+    return out
+
+
+def gpc_penalty_study(scenario, penalties=GPC_PENALTIES, *, log=None) -> list[dict]:
+    """GPC ``"none"`` and ``"qp"`` of the scenario at each torque penalty ``lam``: how the claim
+    "GPC qp tracks worse than IDC/SMC optimal" depends on the tuning. Rows of ``lam``,
+    ``antibacklash`` and the run's metrics; empty without GPC runs in the scenario."""
+    specs = {s.get("antibacklash", "none"): s for s in scenario.runs if s["type"] == "gpc"}
+    if "none" not in specs or "qp" not in specs:
+        return []
+    rows = []
+    for lam in penalties:
+        for ab in ("none", "qp"):
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore", RuntimeWarning)
+                m = scenario.simulate({**specs[ab], "lam": lam}).metrics()
+            rows.append({"lam": lam, "antibacklash": ab, **m})
+        if log is not None:
+            none, qp = rows[-2], rows[-1]
+            log(f"GPC lam {lam:.0e}: max |e_xy| none {none['max_error_xy_mm']:.4f} mm, "
+                f"qp {qp['max_error_xy_mm']:.4f} mm")
+    return rows
+
+
+def summary(scenario, results, penalty: list[dict] | None = None) -> dict:
+    """The summary.json document: the robot, the scenario, every run's metrics, the torque
+    agreement of the control laws, the two readings of the paper's steps, the GPC penalty
+    study (when run) and the claims, in two groups (the paper's and ours)."""
+    doc = {"robot": scenario.robot.to_dict(), "scenario": scenario.describe(),
+           "runs": [r.metrics() for r in results], "torque_agreement": torque_agreement(results),
+           "paper_steps": steps_readings(results), "gpc_penalty": penalty or []}
+    doc["claims"] = {group: [{"holds": ok, "claim": text} for ok, text in checks]
+                     for group, checks in claims(doc).items()}
+    return jsonable(doc)
+
+
+def claims(doc: dict) -> dict[str, list[tuple[bool, str]]]:
+    """The claims evaluated on what the summary document holds: ``{"paper": [...], "ours":
+    [...]}``, each a list of (holds, statement). The paper's: the sign requirement is met, the
+    drive energy rises severalfold, the torques of the three laws do not differ appreciably
+    (its reason to show Fig. 5 once), the deficient-rank approach (IDC/SMC) tracks better than
+    the QP approach (GPC qp), which does not use the redundancy. Ours: the null-space torque
+    leaves the tracking unchanged (x, y and psi), GPC preload, the exact-model sanity check and
+    how the paper's Steps 1-5 relate to ``"optimal"``. A document of an earlier version (only
+    ``runs``) gets the checks its runs allow."""
+    runs = doc.get("runs", [])
+    by = {(m["controller"], m["antibacklash"]): m for m in runs}
+    paper: list[tuple[bool, str]] = []
+    ours: list[tuple[bool, str]] = []
+
+    def keeps_sign(m) -> bool:
+        return (m["min_margin_nm"] is not None and m["min_margin_nm"] >= 0
+                and not any(m["sign_changes"]) and m["infeasible_steps"] == 0)
+
+    for key in (("idc", "optimal"), ("smc", "optimal"), ("gpc", "qp")):
+        m = by.get(key)
+        if m is None:
+            continue
+        name = f"{key[0].upper()} {key[1]}"
+        paper.append((keeps_sign(m), f"{name}: every drive keeps its sign with the margin (min "
+                                     f"margin {fmt(m['min_margin_nm'])} N m, sign changes "
+                                     f"{m['sign_changes']}, infeasible steps "
+                                     f"{m['infeasible_steps']})"))
+        base = by.get((key[0], "none"))
+        if base is not None:
             e = m["energy_u2"] / base["energy_u2"]
-            out.append((1.5 <= e <= 20, f"{ctl.upper()} {ab}: drive energy u.u is severalfold "
-                                        f"(x{e:.2f}, expected 1.5-20)"))
-    g0, gq, gp = by.get(("gpc", "none")), by.get(("gpc", "qp")), by.get(("gpc", "preload"))
+            paper.append((1.5 <= e <= 20, f"{name}: the drive energy u.u rises severalfold "
+                                          f"(x{e:.2f} of {key[0].upper()} none, expected 1.5-20)"))
+    for group, label in (("none", "without antibacklash"), ("antibacklash", "with antibacklash")):
+        rows = [r for r in doc.get("torque_agreement", []) if r["group"] == group]
+        if rows:
+            worst = max(rows, key=lambda r: r["rms_relative"])
+            paper.append((worst["rms_relative"] <= TORQUE_TOLERANCE,
+                          f"the torques of the control laws {label} do not differ appreciably "
+                          f"(largest rms difference {worst['rms_relative']:.1%} of the rms torque, "
+                          f"{worst['a']} vs {worst['b']}, tolerance {TORQUE_TOLERANCE:.0%}; peak "
+                          f"difference {max(r['peak_difference_nm'] for r in rows):.1f} N m at the "
+                          "acceleration steps)"))
+    g0, gq = by.get(("gpc", "none")), by.get(("gpc", "qp"))
+    others = {k: by[k]["max_error_xy_mm"] for k in (("idc", "optimal"), ("smc", "optimal"))
+              if k in by}
+    penalty = doc.get("gpc_penalty", [])
+    if gq and others:
+        worse = all(gq["max_error_xy_mm"] > o for o in others.values())
+        text = (f"the deficient-rank approach tracks better than the QP one: GPC qp "
+                f"{gq['max_error_xy_mm']:.4f} mm against IDC/SMC optimal "
+                f"{', '.join(f'{o:.4f}' for o in others.values())} mm")
+        if penalty:  # worse than every deficient-rank run: worse than the worst of them
+            bar = max(others.values())
+            holds = [r["lam"] for r in penalty if r["antibacklash"] == "qp"
+                     and r["max_error_xy_mm"] > bar]
+            fails = [r["lam"] for r in penalty if r["antibacklash"] == "qp"
+                     and r["max_error_xy_mm"] <= bar]
+            text += (f"; it depends on GPC's torque penalty: over lam = "
+                     f"{', '.join(f'{r:.0e}' for r in sorted({r['lam'] for r in penalty}))} it holds "
+                     f"for {_lams(holds)} and fails for {_lams(fails)}")
+        paper.append((worse, text))
     if g0 and gq:
-        ok = gq["min_margin_nm"] is not None and gq["min_margin_nm"] >= 0
-        out.append((ok, f"GPC qp: the sign requirement holds (min margin "
-                        f"{fmt(gq['min_margin_nm'])} N m)"))
-        others = [by[k]["max_error_xy_mm"] for k in (("idc", "optimal"), ("smc", "optimal"))
-                  if k in by]
-        worse = gq["max_error_xy_mm"] > g0["max_error_xy_mm"] and all(
-            gq["max_error_xy_mm"] > o for o in others)
-        out.append((worse, f"GPC qp tracks worse ({gq['max_error_xy_mm']:.4f} mm) than GPC none "
-                           f"({g0['max_error_xy_mm']:.4f} mm) and IDC/SMC optimal "
-                           f"({', '.join(f'{o:.4f}' for o in others)} mm)"))
+        worse = gq["max_error_xy_mm"] > g0["max_error_xy_mm"]
+        text = (f"the QP approach, which does not use the redundancy, tracks worse than the "
+                f"unconstrained GPC ({gq['max_error_xy_mm']:.4f} mm against "
+                f"{g0['max_error_xy_mm']:.4f} mm)")
+        if penalty:
+            pairs: dict[float, dict[str, float]] = {}
+            for r in penalty:
+                pairs.setdefault(r["lam"], {})[r["antibacklash"]] = r["max_error_xy_mm"]
+            ratios = [v["qp"] / v["none"] for v in pairs.values() if {"qp", "none"} <= set(v)]
+            worse = worse and all(q > 1 for q in ratios)
+            text += (f"; at every penalty of the study (qp / none = {min(ratios):.2f} to "
+                     f"{max(ratios):.2f})")
+        paper.append((worse, text))
+
+    for ctl in ("idc", "smc"):
+        base, m = by.get((ctl, "none")), by.get((ctl, "optimal"))
+        if base is None or m is None:
+            continue
+        rxy = m["max_error_xy_mm"] / base["max_error_xy_mm"]
+        rpsi = (m["max_error_psi_mrad"] / base["max_error_psi_mrad"]
+                if base["max_error_psi_mrad"] > 0 else 1.0)
+        ours.append((abs(rxy - 1) <= XY_TOLERANCE and abs(rpsi - 1) <= PSI_TOLERANCE,
+                     f"{ctl.upper()} optimal: the null-space torque leaves the tracking unchanged "
+                     f"(max e_xy x{rxy:.3f}, tolerance {XY_TOLERANCE:.0%}; max e_psi x{rpsi:.3f}, "
+                     f"tolerance {PSI_TOLERANCE:.0%}: {base['max_error_psi_mrad'] * 1e3:.1f} and "
+                     f"{m['max_error_psi_mrad'] * 1e3:.1f} urad)"))
+    gp = by.get(("gpc", "preload"))
     if g0 and gp:
-        ok = gp["min_margin_nm"] is not None and gp["min_margin_nm"] >= 0
         ratio = gp["max_error_xy_mm"] / g0["max_error_xy_mm"]
-        out.append((ok and abs(ratio - 1) <= 0.05,
-                    f"GPC preload: requirement holds (min margin {fmt(gp['min_margin_nm'])} N m) "
-                    f"with the tracking of GPC none (ratio {ratio:.3f})"))
+        ours.append((keeps_sign(gp) and abs(ratio - 1) <= XY_TOLERANCE,
+                     f"GPC preload: the requirement holds (min margin "
+                     f"{fmt(gp['min_margin_nm'])} N m) with the tracking of GPC none (ratio "
+                     f"{ratio:.3f})"))
     ref = by.get(("idc", "none"))
     if ref:
-        out.append((ref["max_error_xy_mm"] <= 0.05,
-                    f"IDC with the exact model tracks within 0.05 mm "
-                    f"({ref['max_error_xy_mm']:.4f} mm)"))
-    return out
+        ours.append((ref["max_error_xy_mm"] <= 0.05,
+                     f"IDC with the exact model tracks within 0.05 mm "
+                     f"({ref['max_error_xy_mm']:.4f} mm)"))
+    for r in doc.get("paper_steps", []):
+        m = by.get((r["controller"], r["antibacklash"]))
+        if m is None:
+            continue
+        name = f"{r['controller'].upper()} {r['antibacklash']}"
+        if r["antibacklash"] == "paper":
+            ours.append((r["max_difference_to_optimal_nm"] <= 1e-6,
+                         f"{name} (Steps 1-5, repaired reading) gives the torques of "
+                         f"\"optimal\" (largest difference {r['max_difference_to_optimal_nm']:.1e} "
+                         "N m): on a feasible problem the only candidate that meets every bound "
+                         "is the end of the feasible y2 interval nearest 0; not an independent "
+                         "confirmation"))
+        else:
+            steps = m.get("steps", "?")
+            ours.append((m["infeasible_steps"] > 0,
+                         f"{name} (Steps 1-5 as written) misses the requirement at "
+                         f"{m['infeasible_steps']} of {steps} steps (min margin "
+                         f"{fmt(m['min_margin_nm'])} N m): Step 4's candidate nearest rl puts "
+                         "one drive on its bound and pushes another across zero"))
+    return {"paper": paper, "ours": ours}
+
+
+def _lams(values) -> str:
+    return ", ".join(f"{v:.0e}" for v in sorted(values)) if values else "none"
 
 
 def pick(results, controller: str | None = None, constrained: bool | None = None):
