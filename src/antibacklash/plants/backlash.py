@@ -496,7 +496,10 @@ class BacklashPlant(Plant):
                 "crossings": self._crossings.copy(), "apart": apart}
 
     def metrics(self, log: Mapping, t) -> dict:
-        """:func:`backlash_metrics` of a run's ``plant_log`` (rows of :meth:`record`)."""
+        """:func:`backlash_metrics` of a run's ``plant_log`` (rows of :meth:`record`); ``t`` is
+        the time since :meth:`reset`, so the start-up time left out (``METRICS_SKIP``, the gears
+        taking up their play from the centre) falls inside a settling rest when there is one,
+        and every crossing along the path counts."""
         if "contact" not in log:  # a run that stopped before its first period
             return backlash_metrics(t, np.zeros((0, self.robot.n)))
         return backlash_metrics(t, log["contact"], crossings=log.get("crossings"),

@@ -106,7 +106,8 @@ class Plant(ABC):
         return {}
 
     def metrics(self, log: Mapping, t) -> dict:
-        """The plant's own figures of a run from its ``record`` rows (none here)."""
+        """The plant's own figures of a run from its ``record`` rows (none here); ``t`` is the
+        time of each row since the plant's :meth:`reset` (a settling rest included), s."""
         return {}
 
     def parameters(self) -> dict:

@@ -156,7 +156,8 @@ def study_markdown(doc: dict) -> str:
     lines = ["# antibacklash: backlash study", "",
              f"Robot `{doc['robot']['name']}`, backlash plant, {sc['samples']} samples at "
              f"{sc['period'] * 1e3:g} ms, rl = {sc['rl']} N m. Gap crossings and contact loss "
-             "count after the first 50 ms.", "",
+             "count from the start of the path (the first 50 ms after the plant's reset, while "
+             "the gears take up their play, lie in the settling rest).", "",
              "| play ['] | run | max e_xy [mm] | max e_psi [mrad] | energy u.u | gap crossings | "
              "contact loss | sign changes (command) | min margin [N m] |",
              "|---|---|---|---|---|---|---|---|---|"]

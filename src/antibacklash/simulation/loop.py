@@ -201,6 +201,7 @@ def simulate(plant, controller, reference, /, *args, noise: dict | None = None, 
     logs = {k: np.asarray(v[sl]) for k, v in plant_log.items()}
     info = controller.describe()
     info["plant"] = plant.name
+    info["plant_parameters"] = plant.parameters()
     t = reference.t[sl] - reference.t[m] if m else reference.t[sl].copy()
     result = Result(t=t, pose=out["pose"][sl], velocity=out["velocity"][sl],
                     reference=reference.pose[sl].copy(), u=u_log[sl], u_min_norm=u1_log[sl],
@@ -208,7 +209,7 @@ def simulate(plant, controller, reference, /, *args, noise: dict | None = None, 
                     drive_velocity=dvel[sl], step_time=step_time[sl], rl=controller.rl.copy(),
                     period=float(reference.period),
                     plant_log=logs, partial=partial, message=message, info=info,
-                    plant_metrics=plant.metrics(logs, t))
+                    plant_metrics=plant.metrics(logs, reference.t[sl] - reference.t[0]))
     if partial and on_failure == "raise" and not stopped:
         raise SimulationDivergedError(message, partial=result)
     return result

@@ -107,12 +107,15 @@ def run_study(scenario, plays, *, log=None) -> list[tuple[float, object]]:
 
 
 def study_summary(scenario, results) -> dict:
-    """summary.json: the experiment's layout, each run with its play and gear metrics."""
+    """summary.json: the experiment's layout, each run with its play, its gear metrics and the
+    parameters of the backlash plant that ran (stiffness, damping, motor inertia, step)."""
     runs = []
     for play, res in results:
         m = res.metrics()
         m["play_arcmin"] = play
         m["unload_rate"] = res.info.get("unload_rate")
+        m["plant_parameters"] = res.info.get("plant_parameters")
         runs.append(m)
-    return jsonable({"robot": scenario.robot.to_dict(), "scenario": scenario.describe(),
-                     "runs": runs})
+    described = scenario.describe()
+    described["plant"] = {**scenario.plant, "type": "backlash"}  # the plant the study ran
+    return jsonable({"robot": scenario.robot.to_dict(), "scenario": described, "runs": runs})
