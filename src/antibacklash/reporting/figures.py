@@ -159,6 +159,8 @@ def penalty_figure(doc: dict, path) -> Path:
     SMC optimal as horizontal lines: where the claim "QP tracks worse" holds."""
     plt = _plt()
     rows = doc.get("gpc_penalty") or []
+    if rows:  # the rows over the penalty, at the output weights of the first
+        rows = [r for r in rows if r.get("q") == rows[0].get("q")]
     fig, ax = plt.subplots(figsize=(8, 5), constrained_layout=True)
     for ab, style in (("none", "o--"), ("qp", "s-")):
         pts = sorted((r["lam"], r["max_error_xy_mm"]) for r in rows if r["antibacklash"] == ab)

@@ -82,11 +82,14 @@ def summary_markdown(doc: dict) -> str:
         lines += ["", "## GPC against its torque penalty", "",
                   "| lam [m²/(N m)²] | GPC none max e_xy [mm] | GPC qp max e_xy [mm] | qp / none |",
                   "|---|---|---|---|"]
+        lines[-2:] = ["| lam [m²/(N m)²] | output weights q | GPC none max e_xy [mm] | "
+                      "GPC qp max e_xy [mm] | qp / none |", "|---|---|---|---|---|"]
         pairs: dict = {}
         for r in penalty:
-            pairs.setdefault(r["lam"], {})[r["antibacklash"]] = r["max_error_xy_mm"]
-        for lam, v in sorted(pairs.items()):
-            lines.append(f"| {lam:.0e} | {v['none']:.4f} | {v['qp']:.4f} | "
+            pairs.setdefault((r["lam"], tuple(r.get("q") or ())), {})[r["antibacklash"]] = \
+                r["max_error_xy_mm"]
+        for (lam, q), v in pairs.items():
+            lines.append(f"| {lam:.0e} | {list(q)} | {v['none']:.4f} | {v['qp']:.4f} | "
                          f"{v['qp'] / v['none']:.2f} |")
         ref = [f"{k[0].upper()} optimal {by[k]['max_error_xy_mm']:.4f} mm"
                for k in (("idc", "optimal"), ("smc", "optimal")) if k in by]

@@ -16,6 +16,7 @@ import warnings
 
 import numpy as np
 
+from ..control import GPC
 from ..errors import RunsInterrupted
 from ..simulation import jsonable
 
@@ -62,6 +63,8 @@ def fmt(v, spec=".3g") -> str:
 
 #: Torque penalties lambda (m^2 / (N m)^2) of the GPC penalty study, around the default 3e-12.
 GPC_PENALTIES = (3e-13, 1e-12, 2e-12, 3e-12, 1e-11, 3e-11, 1e-10)
+#: Output weights q = (x, y, psi) of the study, at the scenario's penalty (the default first).
+GPC_WEIGHTS = ((1.0, 1.0, 0.01), (1.0, 1.0, 0.1), (1.0, 1.0, 1.0))
 #: Tolerances of the claims: tracking "unchanged" in x, y (relative) and in psi (relative; the
 #: orientation error is a few microradians, the null-space torque moves it by rounding-level
 #: dynamics differences), torques of the approaches "not appreciably" different (relative rms).
@@ -118,24 +121,30 @@ def steps_readings(results) -> list[dict]:
     return out
 
 
-def gpc_penalty_study(scenario, penalties=GPC_PENALTIES, *, log=None) -> list[dict]:
-    """GPC ``"none"`` and ``"qp"`` of the scenario at each torque penalty ``lam``: how the claim
-    "GPC qp tracks worse than IDC/SMC optimal" depends on the tuning. Rows of ``lam``,
+def gpc_penalty_study(scenario, penalties=GPC_PENALTIES, weights=GPC_WEIGHTS, *,
+                      log=None) -> list[dict]:
+    """GPC ``"none"`` and ``"qp"`` of the scenario at each torque penalty ``lam`` (output weights
+    of the scenario) and at each output weight ``q`` (penalty of the scenario): how the claim
+    "GPC qp tracks worse than IDC/SMC optimal" depends on the tuning. Rows of ``lam``, ``q``,
     ``antibacklash`` and the run's metrics; empty without GPC runs in the scenario."""
     specs = {s.get("antibacklash", "none"): s for s in scenario.runs if s["type"] == "gpc"}
     if "none" not in specs or "qp" not in specs:
         return []
+    base = GPC.Settings.from_dict(specs["none"], ignore=("type",))
+    settings = [{"lam": lam, "q": list(base.q)} for lam in penalties]
+    settings += [{"lam": base.lam, "q": list(q)} for q in weights
+                 if not np.allclose(q, base.q)]
     rows = []
-    for lam in penalties:
+    for tuning in settings:
         for ab in ("none", "qp"):
             with warnings.catch_warnings():
                 warnings.simplefilter("ignore", RuntimeWarning)
-                m = scenario.simulate({**specs[ab], "lam": lam}).metrics()
-            rows.append({"lam": lam, "antibacklash": ab, **m})
+                m = scenario.simulate({**specs[ab], **tuning}).metrics()
+            rows.append({**tuning, "antibacklash": ab, **m})
         if log is not None:
             none, qp = rows[-2], rows[-1]
-            log(f"GPC lam {lam:.0e}: max |e_xy| none {none['max_error_xy_mm']:.4f} mm, "
-                f"qp {qp['max_error_xy_mm']:.4f} mm")
+            log(f"GPC lam {tuning['lam']:.0e}, q {tuning['q']}: max |e_xy| none "
+                f"{none['max_error_xy_mm']:.4f} mm, qp {qp['max_error_xy_mm']:.4f} mm")
     return rows
 
 
@@ -196,7 +205,7 @@ def claims(doc: dict) -> dict[str, list[tuple[bool, str]]]:
     g0, gq = by.get(("gpc", "none")), by.get(("gpc", "qp"))
     others = {k: by[k]["max_error_xy_mm"] for k in (("idc", "optimal"), ("smc", "optimal"))
               if k in by}
-    penalty = doc.get("gpc_penalty", [])
+    penalty, weights = _penalty_rows(doc.get("gpc_penalty", []))
     if gq and others:
         worse = all(gq["max_error_xy_mm"] > o for o in others.values())
         text = (f"the deficient-rank approach tracks better than the QP one: GPC qp "
@@ -211,6 +220,11 @@ def claims(doc: dict) -> dict[str, list[tuple[bool, str]]]:
             text += (f"; it depends on GPC's torque penalty: over lam = "
                      f"{', '.join(f'{r:.0e}' for r in sorted({r['lam'] for r in penalty}))} it holds "
                      f"for {_lams(holds)} and fails for {_lams(fails)}")
+            for r in weights:
+                if r["antibacklash"] == "qp":
+                    text += (f"; with output weights q = {r['q']} GPC qp tracks "
+                             f"{r['max_error_xy_mm']:.4f} mm ("
+                             f"{'holds' if r['max_error_xy_mm'] > bar else 'fails'})")
         paper.append((worse, text))
     if g0 and gq:
         worse = gq["max_error_xy_mm"] > g0["max_error_xy_mm"]
@@ -218,13 +232,14 @@ def claims(doc: dict) -> dict[str, list[tuple[bool, str]]]:
                 f"unconstrained GPC ({gq['max_error_xy_mm']:.4f} mm against "
                 f"{g0['max_error_xy_mm']:.4f} mm)")
         if penalty:
-            pairs: dict[float, dict[str, float]] = {}
-            for r in penalty:
-                pairs.setdefault(r["lam"], {})[r["antibacklash"]] = r["max_error_xy_mm"]
+            pairs: dict[tuple, dict[str, float]] = {}
+            for r in penalty + weights:
+                pairs.setdefault((r["lam"], tuple(r.get("q") or ())), {})[r["antibacklash"]] = \
+                    r["max_error_xy_mm"]
             ratios = [v["qp"] / v["none"] for v in pairs.values() if {"qp", "none"} <= set(v)]
             worse = worse and all(q > 1 for q in ratios)
-            text += (f"; at every penalty of the study (qp / none = {min(ratios):.2f} to "
-                     f"{max(ratios):.2f})")
+            text += (f"; at every penalty and output weight of the study (qp / none = "
+                     f"{min(ratios):.2f} to {max(ratios):.2f})")
         paper.append((worse, text))
 
     for ctl in ("idc", "smc"):
@@ -271,6 +286,16 @@ def claims(doc: dict) -> dict[str, list[tuple[bool, str]]]:
                          f"{fmt(m['min_margin_nm'])} N m): Step 4's candidate nearest rl puts "
                          "one drive on its bound and pushes another across zero"))
     return {"paper": paper, "ours": ours}
+
+
+def _penalty_rows(rows: list[dict]) -> tuple[list[dict], list[dict]]:
+    """The GPC study's rows over the penalty (at the scenario's output weights, those of its
+    first row) and over the output weights (at the scenario's penalty)."""
+    if not rows:
+        return [], []
+    q0 = rows[0].get("q")
+    over_lam = [r for r in rows if r.get("q") == q0]
+    return over_lam, [r for r in rows if r.get("q") != q0]
 
 
 def _lams(values) -> str:
