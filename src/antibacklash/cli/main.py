@@ -141,6 +141,23 @@ def _cmd_animate(args) -> int:
 
 
 # ------------------------------------------------------------------------------------ backlash
+def _cmd_plan(args) -> int:
+    from ..reporting.outputs import write_plan
+    from ..scenario import load_scenario
+    from ..studies.plan import plan
+
+    scenario = load_scenario(args.scenario, robot_file=args.robot)
+    scenario.reference.check_reachable(scenario.robot)
+    result = plan(scenario, reserve=args.reserve,
+                  log=lambda text: print(text, file=sys.stderr, flush=True))
+    doc = write_plan(scenario, result, args.out)
+    if "antibacklash_time_ratio" in doc:
+        print(f"time-optimal with the sign requirement / limits only: "
+              f"{doc['antibacklash_time_ratio']:.3f}")
+    print(f"wrote {args.out}/plan.json, planned.toml, planned-smooth.toml and figures")
+    return EXIT_OK
+
+
 def plays(text: str) -> list[float]:
     """``--play 1,5,10``: total gear plays, arcmin (argparse type; a bad list is a usage error)."""
     try:
@@ -205,6 +222,13 @@ def build_parser() -> argparse.ArgumentParser:
                     metavar="ARCMIN,...",
                     help="total gear plays to study, arcmin (alone: 1,5,10,20; default: the "
                          "plant's play only)")
+
+    pl = _scenario_command(sub, "plan", "the fastest backlash-free law within the torque limits "
+                           "(plan.json, planned.toml)", "scenario TOML file with finite lb, ub",
+                           "out/plan", _cmd_plan)
+    pl.add_argument("--reserve", type=float, default=0.05, metavar="R",
+                    help="fraction of every drive box kept free for feedback (default: "
+                         "%(default)s)")
 
     sweep = sub.add_parser("sweep", help="run a parameter sweep on Dask (results.csv, figure)")
     sweep.add_argument("sweep", help="sweep TOML file (base scenario + [grid] / [random])")

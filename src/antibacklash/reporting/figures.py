@@ -182,3 +182,46 @@ def penalty_figure(doc: dict, path) -> Path:
     fig.savefig(path, dpi=110)
     plt.close(fig)
     return Path(path)
+
+
+def phase_plane_figure(path_, curves: dict, laws: dict, period: float, out) -> Path:
+    """Path speed ``s'`` over the path length ``s``: the maximum velocity curves (``curves``:
+    label -> (s, s'_max)) and the profile of each law (``laws``: name -> TimeLaw)."""
+    plt = _plt()
+    fig, ax = plt.subplots(figsize=(10, 5.5), constrained_layout=True)
+    for label, (s, v) in curves.items():
+        ax.plot(s, v, lw=2.2, alpha=0.45, label=f"max speed, {label}")
+    for name, law in laws.items():
+        ref = path_.sample(law, period)
+        ax.plot(ref.s, ref.s_dot, lw=1.1, label=f"{name} ({ref.t[-1]:.3f} s)")
+    ax.set_xlabel("path length s [m]")
+    ax.set_ylabel("path speed s' [m/s]")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    ax.set_title("Phase plane: laws and the maximum velocity curves")
+    fig.savefig(out, dpi=110)
+    plt.close(fig)
+    return Path(out)
+
+
+def planned_torques_figure(t, u, lo, hi, lb, ub, out, title: str) -> Path:
+    """Feed-forward drive torques along a planned law with the limits and the sign margins."""
+    plt = _plt()
+    n = u.shape[1]
+    fig, axes = plt.subplots(n, 1, figsize=(10, 2.1 * n + 0.8), sharex=True,
+                             constrained_layout=True)
+    for i, ax in enumerate(np.atleast_1d(axes)):
+        ax.plot(t, u[:, i], lw=1.0, color="tab:blue", label=f"u{i + 1}")
+        for v, style, lab in ((lb[i], "-", "limits"), (ub[i], "-", None),
+                              (lo[i] if lo[i] > lb[i] else None, "--", "sign margin"),
+                              (hi[i] if hi[i] < ub[i] else None, "--", "sign margin")):
+            if v is not None:
+                ax.axhline(v, color="tab:red", lw=0.8, ls=style, label=lab)
+        ax.set_ylabel(f"u{i + 1} [N m]")
+        ax.grid(alpha=0.3)
+        ax.legend(loc="upper right", fontsize=7, ncol=3)
+    np.atleast_1d(axes)[-1].set_xlabel("t [s]")
+    fig.suptitle(title)
+    fig.savefig(out, dpi=110)
+    plt.close(fig)
+    return Path(out)

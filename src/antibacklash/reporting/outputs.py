@@ -220,3 +220,59 @@ def run_backlash_study(scenario, out, plays=None, *, log=None) -> dict:
         f"({', '.join(f'{p:g}' for p in plays)} arcmin)")
     results = run_study(scenario, plays, log=log)
     return write_study(scenario, results, out)
+
+
+# ------------------------------------------------------------------------------------ the plan
+def write_plan(scenario, result, out, *, phase_points: int = 300) -> dict:
+    """Write ``plan.json``, ``planned.toml`` (the scenario with the time-optimal law),
+    ``planned-smooth.toml`` (with the jerk-limited law), ``phase_plane.png`` and
+    ``planned_torques.png``; returns the plan document."""
+    import numpy as np
+    import tomli_w
+
+    from ..allocation import distribute
+    from ..timing import drive_boxes, max_speed
+    from ..timing.along import path_dynamics
+
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    ref = scenario.reference
+    path_, period = ref.path, float(ref.period)
+    doc = {"reserve": result.reserve, "lb": _plain_limit(scenario.lb),
+           "ub": _plain_limit(scenario.ub), "rl": [float(v) for v in scenario.rl],
+           "laws": result.entries()}
+    best, box = result.checks.get("time-optimal"), result.checks.get("time-optimal-box")
+    if best is not None and box is not None and box.duration > 0:
+        doc["antibacklash_time_ratio"] = best.duration / box.duration
+    (out / "plan.json").write_text(json.dumps(doc, indent=2))
+    for name, file in (("time-optimal", "planned.toml"), ("jerk-limited", "planned-smooth.toml")):
+        if name in result.laws:
+            raw = {k: v for k, v in scenario.raw.items() if k not in ("law", "robot", "duration")}
+            raw["robot"] = scenario.robot.to_dict()
+            raw["law"] = result.laws[name].to_dict()
+            (out / file).write_text(tomli_w.dumps(raw))
+    s = np.linspace(0.0, path_.length, phase_points)
+    curves = {"signs and limits": (s, max_speed(path_, scenario.robot, scenario.rl, scenario.lb,
+                                                scenario.ub, s)),
+              "limits only": (s, max_speed(path_, scenario.robot, np.zeros(scenario.robot.n),
+                                           scenario.lb, scenario.ub, s))}
+    figures.phase_plane_figure(path_, curves, result.laws, period, out / "phase_plane.png")
+    if "time-optimal" in result.laws:
+        planned = path_.sample(result.laws["time-optimal"], period)
+        dyn = path_dynamics(scenario.robot, path_, planned.s)
+        b = dyn.force(planned.s_ddot, planned.s_dot)
+        lo, hi = drive_boxes(scenario.robot.n, scenario.rl, scenario.lb, scenario.ub)
+        u = np.array([distribute(dyn.B[k], b[k], scenario.rl, "optimal", scenario.lb,
+                                 scenario.ub).u for k in range(len(planned.t))])
+        lb = np.broadcast_to(np.asarray(scenario.lb, float), (scenario.robot.n,))
+        ub = np.broadcast_to(np.asarray(scenario.ub, float), (scenario.robot.n,))
+        figures.planned_torques_figure(planned.t, u, lo, hi, lb, ub, out / "planned_torques.png",
+                                       f"Feed-forward torques along the time-optimal law "
+                                       f"({planned.t[-1]:.3f} s, reserve {result.reserve:g})")
+    return doc
+
+
+def _plain_limit(v):
+    import numpy as np
+
+    return None if v is None else np.asarray(v, dtype=float).tolist()

@@ -14,7 +14,7 @@ analogue.
 """
 
 from .config import law_from_dict, path_from_dict, reference_from_scenario, segment_from_dict
-from .laws import Profile, Smooth, TimeLaw, Trapezoidal, smooth, trapezoidal
+from .laws import Profile, Smooth, Tabulated, TimeLaw, Trapezoidal, smooth, trapezoidal
 from .orientation import Orientation
 from .path import (
     POSITION_TOLERANCE,
@@ -39,6 +39,7 @@ __all__ = [
     "Schedule",
     "Segment",
     "Smooth",
+    "Tabulated",
     "TANGENT_TOLERANCE",
     "TimeLaw",
     "Trapezoidal",

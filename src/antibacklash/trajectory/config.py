@@ -41,7 +41,7 @@ from typing import Any
 from .. import _schema as sch
 from .._schema import read_toml  # noqa: F401  (the scenario and path readers' TOML reader)
 from ..errors import ConfigError, PathConfigError
-from .laws import TimeLaw, smooth, trapezoidal
+from .laws import Tabulated, TimeLaw, smooth, trapezoidal
 from .orientation import KINDS, Orientation
 from .path import DEFAULT_A_MAX, DEFAULT_PERIOD, DEFAULT_V_MAX, Path
 from .reference import Reference
@@ -51,7 +51,7 @@ __all__ = ["path_from_dict", "segment_from_dict", "law_from_dict", "period_from_
            "reference_from_scenario", "read_toml", "SEGMENT_TYPES", "LAW_TYPES"]
 
 SEGMENT_TYPES = ("line", "arc")
-LAW_TYPES = ("trapezoidal", "smooth")
+LAW_TYPES = ("trapezoidal", "smooth", "table")
 _E = PathConfigError
 
 
@@ -158,14 +158,30 @@ def path_from_dict(d, *, key: str = "path") -> Path:
 def law_from_dict(d, *, key: str = "law") -> TimeLaw:
     """Build a time law from a ``[law]`` table: ``type`` and its limits.
 
-    ``trapezoidal``: ``v_max`` (m/s), ``a_max`` (m/s^2); ``smooth``: also ``j_max`` (m/s^3).
+    ``trapezoidal``: ``v_max`` (m/s), ``a_max`` (m/s^2); ``smooth``: also ``j_max`` (m/s^3);
+    ``table``: ``[[law.sections]]`` with ``distance`` (m), ``durations`` (s) and
+    ``accelerations`` (m/s^2) per section, as :func:`antibacklash.timing.fastest_law` writes it.
     """
     if not isinstance(d, Mapping):
         raise _E(key, "a table", d)
     if "type" not in d:
         raise _E(sch.join(key, "type"), "a value",
-                 message="missing key (\"trapezoidal\" or \"smooth\")")
+                 message="missing key (\"trapezoidal\", \"smooth\" or \"table\")")
     kind = sch.choice(d["type"], sch.join(key, "type"), LAW_TYPES, error=_E)
+    if kind == "table":
+        sch.check_keys(d, ("type", "sections"), path=key, error=_E)
+        if not isinstance(d["sections"], list) or not d["sections"]:
+            raise _E(sch.join(key, "sections"), "a non-empty list of section tables", d["sections"])
+        rows = []
+        for i, sec in enumerate(d["sections"]):
+            where = f"{key}.sections[{i}]"
+            sch.check_keys(sec, ("distance", "durations", "accelerations"), path=where, error=_E)
+            durations = sch.vector(sec["durations"], f"{where}.durations", error=_E)
+            accelerations = sch.vector(sec["accelerations"], f"{where}.accelerations",
+                                       len(durations), error=_E)
+            rows.append((durations, accelerations,
+                         sch.number(sec["distance"], f"{where}.distance", positive=True, error=_E)))
+        return Tabulated(rows)
     names = ("v_max", "a_max") if kind == "trapezoidal" else ("v_max", "a_max", "j_max")
     sch.check_keys(d, ("type", *names), path=key, error=_E)
     vals = [sch.number(d[n], sch.join(key, n), positive=True, error=_E) for n in names]

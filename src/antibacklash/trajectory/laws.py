@@ -35,7 +35,7 @@ import numpy as np
 from .. import _schema as sch
 from ..errors import PathConfigError
 
-__all__ = ["TimeLaw", "Trapezoidal", "Smooth", "Profile", "trapezoidal", "smooth"]
+__all__ = ["TimeLaw", "Trapezoidal", "Smooth", "Tabulated", "Profile", "trapezoidal", "smooth"]
 
 
 class Profile:
@@ -210,3 +210,56 @@ def trapezoidal(v_max: float, a_max: float) -> Trapezoidal:
 def smooth(v_max: float, a_max: float, j_max: float) -> Smooth:
     """Jerk-limited S-curve law: ``v_max`` (m/s), ``a_max`` (m/s^2), ``j_max`` (m/s^3)."""
     return Smooth(v_max, a_max, j_max)
+
+
+class Tabulated(TimeLaw):
+    """A law given as a table: per section of the path (in order, separated by stops), phases of
+    constant acceleration ``(durations_k, accelerations_k)`` from rest to rest.
+
+    What a time-optimal parameterisation produces (:func:`antibacklash.timing.fastest_law`): the
+    profile of a section is exact (``s'`` at the phase ends follows from the durations and
+    accelerations). A tabulated law belongs to its path: :meth:`profile` returns the section whose
+    distance matches.
+
+    Parameters
+    ----------
+    sections : sequence of (durations, accelerations, distance)
+        Per section: phase durations (s), accelerations (m/s^2) and the section length (m).
+    """
+
+    def __init__(self, sections):
+        self.sections = []
+        for k, (durations, accelerations, distance) in enumerate(sections):
+            d = np.asarray(durations, dtype=float)
+            a = np.asarray(accelerations, dtype=float)
+            if d.shape != a.shape or d.ndim != 1 or not (np.isfinite(d).all() and
+                                                          np.isfinite(a).all() and (d >= 0).all()):
+                raise PathConfigError(f"law.sections[{k}]", "durations >= 0 s and accelerations "
+                                      "of one length")
+            self.sections.append(Profile(d, a, np.zeros_like(d), float(distance)))
+        if not self.sections:
+            raise PathConfigError("law.sections", "at least one section")
+        self._next = 0
+
+    def profile(self, distance: float) -> Profile:
+        distance = self._distance(distance)
+        for prof in self.sections:
+            if abs(prof.distance - distance) <= 1e-9 * max(1.0, distance):
+                return prof
+        raise PathConfigError("law", "a table of this path",
+                              message=f"the tabulated law has no section of length "
+                                      f"{distance:.9g} m (it belongs to another path)")
+
+    @property
+    def duration_total(self) -> float:
+        """Motion time over all its sections (s)."""
+        return float(sum(p.duration for p in self.sections))
+
+    def to_dict(self) -> dict:
+        return {"type": "table", "sections": [
+            {"distance": p.distance, "durations": p.durations.tolist(),
+             "accelerations": p.accelerations.tolist()} for p in self.sections]}
+
+    def __repr__(self) -> str:
+        return (f"Tabulated(sections={len(self.sections)}, "
+                f"duration={self.duration_total:.6g} s)")

@@ -231,6 +231,13 @@ class Path:
         """Pose ``[x, y, psi]`` at ``s = 0``."""
         return self.pose(0.0)
 
+    @property
+    def sections(self) -> list[tuple[float, float, int, int]]:
+        """The parts between stops: ``(s_start, s_end, first segment, last segment)`` each (m);
+        a time law runs rest to rest over each."""
+        return [(float(self.boundaries[lo]), float(self.boundaries[hi + 1]), lo, hi)
+                for lo, hi in self._sections]
+
     def locate(self, s, lo=None, hi=None):
         """Segment index and local arc length of path lengths ``s``.
 

@@ -1,0 +1,114 @@
+r"""The platform forces a sign-keeping distribution can produce: a zonotope (docs/design.md, 12).
+
+With every drive in its box ``lo_i <= u_i <= hi_i`` (the sign requirement ``rl`` and the limits
+``lb``, ``ub`` together, :func:`antibacklash.allocation.boxes`), the forces ``b = B u`` form the
+image of the box under ``B`` (3 x n): the zonotope
+
+.. math:: Z = \{ c + \sum_i g_i t_i : |t_i| \le 1 \},\qquad c = B (lo + hi) / 2,\quad
+          g_i = B_i (hi_i - lo_i) / 2 .
+
+In three dimensions every facet of a zonotope is spanned by a pair of generators: for each pair
+``(i, j)`` with ``n = g_i x g_j != 0`` the two facets ``+-n . b <= +-n . c + sum_k |n . g_k|``.
+Pairs of parallel generators (or a drive with a point box) span no facet and are left out;
+parallel normals are merged. The result is the exact H-representation ``F b <= h`` of ``Z``.
+If the generators span less than the plane (rank < 2), ``Z`` has no interior and the
+representation adds the equalities as pairs of inequalities.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..allocation import boxes
+from ..errors import ArgumentError
+
+#: Normals shorter than this (relative to the product of the generators' norms) are parallel.
+PARALLEL_RTOL = 1e-12
+
+
+def drive_boxes(n: int, rl, lb, ub, reserve: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
+    """The finite box of each drive (N m): sign requirement and limits, shrunk by ``reserve``.
+
+    ``reserve`` (a fraction in [0, 1)) moves both ends of every box toward its centre by
+    ``reserve`` times half its width: headroom for the feedback of a controller. Raises
+    :class:`~antibacklash.errors.ArgumentError` for an infinite or empty box (naming the drive,
+    from 1).
+    """
+    if not 0.0 <= reserve < 1.0:
+        raise ArgumentError(f"reserve: expected a fraction in [0, 1), got {reserve!r}")
+    lo, hi = boxes(rl, lb, ub, n)
+    for i in range(n):
+        if not (np.isfinite(lo[i]) and np.isfinite(hi[i])):
+            raise ArgumentError(f"lb, ub: drive {i + 1} needs finite torque limits (its box is "
+                                f"[{lo[i]:g}, {hi[i]:g}] N m)")
+        if lo[i] > hi[i]:
+            raise ArgumentError(f"rl, lb, ub: drive {i + 1} must lie in [{lo[i]:g}, {hi[i]:g}] "
+                                "N m, an empty box")
+    half = 0.5 * (hi - lo)
+    return lo + reserve * half, hi - reserve * half
+
+
+def zonotope(B: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """``(F, h)`` with ``{B u : lo <= u <= hi} = {b : F b <= h}`` for a 3 x n ``B``."""
+    B = np.asarray(B, dtype=float)
+    c = B @ (0.5 * (lo + hi))
+    G = B * (0.5 * (hi - lo))          # generators as columns, (3, n)
+    n = G.shape[1]
+    scale = np.linalg.norm(G, axis=0)
+    normals = []
+    for i in range(n):
+        for j in range(i + 1, n):
+            v = np.cross(G[:, i], G[:, j])
+            size = float(np.linalg.norm(v))
+            if size > PARALLEL_RTOL * scale[i] * scale[j] and size > 0.0:
+                normals.append(v / size)
+    if not normals:  # the generators span a line or a point: describe it by its equalities
+        return _degenerate(G, c)
+    N = np.array(normals)
+    # merge parallel normals (several pairs spanning the same facet plane)
+    keep: list[int] = []
+    for k in range(len(N)):
+        if all(abs(abs(float(N[k] @ N[m])) - 1.0) > 1e-12 for m in keep):
+            keep.append(k)
+    N = N[keep]
+    F = np.vstack((N, -N))
+    h = F @ c + np.abs(F @ G).sum(axis=1)
+    return F, h
+
+
+def _degenerate(G: np.ndarray, c: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    u, s, _ = np.linalg.svd(G)
+    rank = int(np.sum(s > PARALLEL_RTOL * max(1.0, float(s.max(initial=0.0)))))
+    rows, rhs = [], []
+    for k in range(rank, 3):  # directions the zonotope does not extend in: equalities
+        rows += [u[:, k], -u[:, k]]
+        rhs += [float(u[:, k] @ c), -float(u[:, k] @ c)]
+    for k in range(rank):     # and its extent along the others
+        d = u[:, k]
+        half = float(np.abs(d @ G).sum())
+        rows += [d, -d]
+        rhs += [float(d @ c) + half, -float(d @ c) + half]
+    return np.array(rows), np.array(rhs)
+
+
+def feasible_forces(robot, pose, rl, lb, ub, *, reserve: float = 0.0):
+    """``(F, g)``: the exact H-representation ``F b <= g`` of the platform forces ``b = B u``
+    (``y'' + f``, the right-hand side of paper eq. (1)) that some distribution with every drive
+    in its box can produce at ``pose``.
+
+    Parameters
+    ----------
+    robot : Robot
+        Any n-RRR robot, n >= 3.
+    pose : (3,)
+        Platform pose (m, m, rad).
+    rl : (n,)
+        Sign requirement ``rl_i = s_i r_i`` (N m); zeros for none.
+    lb, ub : float or (n,)
+        Finite torque limits (N m).
+    reserve : float
+        Fraction of each box kept free for feedback (see :func:`drive_boxes`).
+    """
+    _, B = robot.dynamics(pose, np.zeros(3))
+    lo, hi = drive_boxes(robot.n, rl, lb, ub, reserve)
+    return zonotope(B, lo, hi)

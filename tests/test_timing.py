@@ -1,0 +1,136 @@
+"""Backlash-free motion within the motors' limits (docs/design.md, section 12): the feasible
+platform forces against an independent LP, the check of a law, the time-optimal law through
+toppra and its independent check at every sample, the plan command."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+from scipy.optimize import linprog
+
+from antibacklash import Robot
+from antibacklash.allocation import boxes
+from antibacklash.cli import main
+from antibacklash.errors import ArgumentError, PathConfigError
+from antibacklash.scenario import load_scenario
+from antibacklash.timing import check_law, fastest_law, feasible_forces
+from antibacklash.timing.along import path_dynamics
+from antibacklash.trajectory import Path, Tabulated, trapezoidal
+
+RL = np.array([-1.0, 1.0, -1.0, 1.0])
+
+
+def _lp_feasible(B, b, lo, hi) -> bool:
+    res = linprog(np.zeros(B.shape[1]), A_eq=B, b_eq=b, bounds=list(zip(lo, hi)), method="highs")
+    return res.status == 0
+
+
+@pytest.mark.parametrize("legs", [3, 4, 5, 6])
+def test_feasible_forces_match_an_lp_inside_and_outside(legs):
+    robot = _robot(legs)
+    rng = np.random.default_rng(legs)
+    rl = np.sign(rng.normal(size=legs)) * (legs > 3)
+    checked = {True: 0, False: 0}
+    for _ in range(60):
+        pose = rng.uniform(-1, 1, 3) * [0.08, 0.05, 0.1]
+        F, g = feasible_forces(robot, pose, rl, -30.0, 30.0)
+        _, B = robot.dynamics(pose, np.zeros(3))
+        lo, hi = boxes(rl, -30.0, 30.0, legs)
+        for scale in (5.0, 40.0):
+            b = rng.normal(scale=scale, size=3)
+            inside = bool(np.all(F @ b <= g + 1e-9 * max(1.0, np.abs(g).max())))
+            assert inside == _lp_feasible(B, b, lo, hi)
+            checked[inside] += 1
+    assert checked[True] > 10 and checked[False] > 10  # both sides were tried
+
+
+def _robot(legs: int) -> Robot:
+    d = Robot.default().to_dict()
+    if legs == 3:
+        d["legs"] = d["legs"][:3]
+    for k in range(4, legs):
+        extra = dict(d["legs"][0])
+        angle = 2 * np.pi * (k + 0.5) / legs
+        extra.update(base=[0.7 * np.cos(angle), 0.7 * np.sin(angle)],
+                     anchor=[0.08 * np.cos(angle), 0.08 * np.sin(angle)])
+        d["legs"].append(extra)
+    return Robot.from_dict(d)
+
+
+def test_feasible_forces_need_finite_limits(robot):
+    with pytest.raises(ArgumentError, match="drive 1 needs finite torque limits"):
+        feasible_forces(robot, np.zeros(3), RL, None, 40.0)
+
+
+def test_the_default_law_checks_feasible_and_can_run_faster(robot):
+    c = check_law(Path.stadium(), trapezoidal(0.5, 5.0), robot, RL, -40.0, 40.0)
+    assert c.feasible and c.min_slack_nm > 0 and c.max_scale > 1.0
+    slow = check_law(Path.stadium(), trapezoidal(0.5 * 3, 5.0 * 9), robot, RL, -40.0, 40.0)
+    assert not slow.feasible and slow.first_infeasible_time is not None
+    assert 1 <= slow.drive <= 4 and slow.missing_nm > 0
+
+
+@pytest.fixture(scope="module")
+def optimal(robot):
+    return fastest_law(Path.stadium(), robot, RL, -40.0, 40.0, reserve=0.05)
+
+
+def test_fastest_law_is_faster_and_feasible_at_every_sample_by_an_independent_lp(robot, optimal):
+    path = Path.stadium()
+    assert isinstance(optimal, Tabulated)
+    assert path.duration(optimal) < path.duration(trapezoidal(0.5, 5.0))
+    ref = path.sample(optimal, 1e-3)
+    dyn = path_dynamics(robot, path, ref.s)
+    b = dyn.force(ref.s_ddot, ref.s_dot)
+    np.testing.assert_allclose(b, ref.acceleration + np.array(
+        [robot.dynamics(p, v)[0] for p, v in zip(ref.pose, ref.velocity)]), atol=1e-6)
+    lo, hi = boxes(RL, -40.0, 40.0, 4)
+    for k in range(len(ref.t)):
+        assert _lp_feasible(dyn.B[k], b[k], lo, hi), ref.t[k]
+
+
+def test_the_sign_requirement_costs_time(robot, optimal):
+    box = fastest_law(Path.stadium(), robot, np.zeros(4), -40.0, 40.0, reserve=0.05)
+    assert Path.stadium().duration(box) < Path.stadium().duration(optimal)
+
+
+def test_no_null_space_means_the_sign_requirement_is_infeasible():
+    from antibacklash.errors import InfeasibleAllocationError
+
+    robot = _robot(3)
+    with pytest.raises(InfeasibleAllocationError, match="at s = "):
+        fastest_law(Path.stadium(), robot, np.array([-1.0, 1.0, -1.0]) * 5.0, -6.0, 6.0)
+
+
+def test_plan_writes_laws_and_runnable_scenarios(tmp_path):
+    scen = tmp_path / "s.toml"
+    scen.write_text("lb = -40.0\nub = 40.0\n")
+    out = tmp_path / "plan"
+    assert main(["plan", str(scen), "--out", str(out)]) == 0
+    doc = json.loads((out / "plan.json").read_text())
+    by = {e["name"]: e for e in doc["laws"]}
+    assert set(by) == {"scenario", "scaled", "jerk-limited", "time-optimal", "time-optimal-box"}
+    assert by["time-optimal-box"]["duration_s"] <= by["time-optimal"]["duration_s"]
+    assert by["time-optimal"]["duration_s"] < by["scenario"]["duration_s"]
+    for name in ("scenario", "jerk-limited", "time-optimal", "time-optimal-box"):
+        assert by[name]["feasible"], name
+    sc = load_scenario(out / "planned.toml")
+    assert isinstance(sc.reference.law, Tabulated)
+    assert sc.reference.t[-1] == pytest.approx(by["time-optimal"]["duration_s"], abs=2e-3)
+    assert load_scenario(out / "planned-smooth.toml").reference.t[-1] == pytest.approx(
+        by["jerk-limited"]["duration_s"], abs=2e-3)
+    for name in ("phase_plane.png", "planned_torques.png"):
+        assert (out / name).stat().st_size > 0
+
+
+def test_plan_needs_finite_limits(tmp_path, capsys):
+    assert main(["plan", "--out", str(tmp_path)]) == 2
+    assert "finite torque limits" in capsys.readouterr().err
+
+
+def test_a_tabulated_law_belongs_to_its_path():
+    law = Tabulated([([1.0], [0.2], 0.1)])
+    with pytest.raises(PathConfigError, match="belongs to another path"):
+        Path.stadium().sample(law, 1e-3)
