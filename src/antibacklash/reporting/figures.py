@@ -25,6 +25,25 @@ def _plt():
     return plt
 
 
+def _finish(fig, ax, path, xlabel: str, ylabel: str, title: str, *, xlog: bool = False,
+            ylog: bool = False) -> Path:
+    """Label, grid and legend of a one-panel figure, written to ``path`` (PNG) and closed."""
+    if xlog:
+        ax.set_xscale("log")
+    if ylog:
+        ax.set_yscale("log")
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+    ax.grid(alpha=0.3, which="both")
+    ax.legend(fontsize=8)
+    ax.set_title(title)
+    fig.savefig(path, dpi=110)
+    import matplotlib.pyplot as plt
+
+    plt.close(fig)
+    return Path(path)
+
+
 def run_label(result) -> str:
     """'IDC, optimal' from a result's description ('+ unload rate' when that option is on)."""
     extra = " + unload rate" if result.info.get("unload_rate") else ""
@@ -143,15 +162,9 @@ def error_vs_play_figure(doc: dict, path) -> Path:
         ls = "--" if ms[0]["antibacklash"] == "none" else "-"
         ax.plot([m["play_arcmin"] for m in ms], [m["max_error_xy_mm"] for m in ms], ls, marker="o",
                 label=label)
-    ax.set_xlabel("total gear play 2 alpha [arcmin]")
-    ax.set_ylabel("max tracking error |e_xy| [mm]")
-    ax.set_yscale("log")
-    ax.grid(alpha=0.3, which="both")
-    ax.legend(fontsize=8)
-    ax.set_title("Tracking error against gear play (dashed: without antibacklash)")
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return Path(path)
+    return _finish(fig, ax, path, "total gear play 2 alpha [arcmin]",
+                   "max tracking error |e_xy| [mm]",
+                   "Tracking error against gear play (dashed: without antibacklash)", ylog=True)
 
 
 def penalty_figure(doc: dict, path) -> Path:
@@ -172,16 +185,10 @@ def penalty_figure(doc: dict, path) -> Path:
                        else "tab:green", label=f"{m['controller'].upper()} optimal")
     default = GPC.Settings.describe_keys()["lam"][1]
     ax.axvline(default, color="0.6", lw=0.8, label=f"default lambda {default:.0e}")
-    ax.set_xscale("log")
-    ax.set_yscale("log")
-    ax.set_xlabel("GPC torque penalty lambda [m^2 / (N m)^2]")
-    ax.set_ylabel("max tracking error |e_xy| [mm]")
-    ax.grid(alpha=0.3, which="both")
-    ax.legend(fontsize=8)
-    ax.set_title("GPC with and without the paper's box constraints against its torque penalty")
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return Path(path)
+    return _finish(fig, ax, path, "GPC torque penalty lambda [m^2 / (N m)^2]",
+                   "max tracking error |e_xy| [mm]",
+                   "GPC with and without the paper's box constraints against its torque penalty",
+                   xlog=True, ylog=True)
 
 
 def phase_plane_figure(path_, curves: dict, laws: dict, period: float, out) -> Path:
@@ -194,14 +201,8 @@ def phase_plane_figure(path_, curves: dict, laws: dict, period: float, out) -> P
     for name, law in laws.items():
         ref = path_.sample(law, period)
         ax.plot(ref.s, ref.s_dot, lw=1.1, label=f"{name} ({ref.t[-1]:.3f} s)")
-    ax.set_xlabel("path length s [m]")
-    ax.set_ylabel("path speed s' [m/s]")
-    ax.grid(alpha=0.3)
-    ax.legend(fontsize=8)
-    ax.set_title("Phase plane: laws and the maximum velocity curves")
-    fig.savefig(out, dpi=110)
-    plt.close(fig)
-    return Path(out)
+    return _finish(fig, ax, out, "path length s [m]", "path speed s' [m/s]",
+                   "Phase plane: laws and the maximum velocity curves")
 
 
 def planned_torques_figure(t, u, lo, hi, lb, ub, out, title: str) -> Path:
