@@ -134,3 +134,38 @@ def test_a_tabulated_law_belongs_to_its_path():
     law = Tabulated([([1.0], [0.2], 0.1)])
     with pytest.raises(PathConfigError, match="belongs to another path"):
         Path.stadium().sample(law, 1e-3)
+
+
+@pytest.mark.parametrize("legs", [5, 6])
+def test_fastest_law_for_more_redundant_robots(legs):
+    robot = _robot(legs)
+    rl = np.array([-1.0, 1.0, -1.0, 1.0] + [1.0] * (legs - 4))
+    law = fastest_law(Path.stadium(), robot, rl, -40.0, 40.0, reserve=0.05)
+    check = check_law(Path.stadium(), law, robot, rl, -40.0, 40.0)
+    assert check.feasible and Path.stadium().duration(law) < 1.906
+
+
+def test_degenerate_generators_still_give_the_exact_set():
+    """Parallel columns (two drives acting alike) and a point box span no facet."""
+    from antibacklash.timing import zonotope
+
+    B = np.array([[1.0, 2.0, 0.0, 0.0], [0.0, 0.0, 1.0, 0.0], [0.0, 0.0, 0.0, 1.0]])
+    lo, hi = np.array([-1.0, -1.0, 0.5, -2.0]), np.array([1.0, 1.0, 0.5, 2.0])
+    F, h = zonotope(B, lo, hi)
+    rng = np.random.default_rng(7)
+    inside = 0
+    for _ in range(300):
+        b = rng.uniform(-4, 4, 3)
+        if rng.random() < 0.5:
+            b[1] = 0.5  # in the plane of the flat zonogon (drive 3's point box)
+        ok = bool(np.all(F @ b <= h + 1e-9))
+        assert ok == _lp_feasible(B, b, lo, hi), b
+        inside += ok
+    assert inside > 20
+    # and a rank-3 set with a pair of parallel columns
+    B3 = np.array([[1.0, 2.0, 0.0, 0.0], [0.0, 0.0, 1.0, 0.0], [0.0, 0.0, 0.0, 1.0]])
+    lo3, hi3 = np.array([-1.0, -1.0, -1.0, -2.0]), np.array([1.0, 1.0, 0.5, 2.0])
+    F3, h3 = zonotope(B3, lo3, hi3)
+    for _ in range(300):
+        b = rng.uniform(-4, 4, 3)
+        assert bool(np.all(F3 @ b <= h3 + 1e-9)) == _lp_feasible(B3, b, lo3, hi3), b

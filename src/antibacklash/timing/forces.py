@@ -11,8 +11,10 @@ In three dimensions every facet of a zonotope is spanned by a pair of generators
 ``(i, j)`` with ``n = g_i x g_j != 0`` the two facets ``+-n . b <= +-n . c + sum_k |n . g_k|``.
 Pairs of parallel generators (or a drive with a point box) span no facet and are left out;
 parallel normals are merged. The result is the exact H-representation ``F b <= h`` of ``Z``.
-If the generators span less than the plane (rank < 2), ``Z`` has no interior and the
-representation adds the equalities as pairs of inequalities.
+If the generators span only a plane (rank 2: a drive box is a point, or columns are
+parallel), ``Z`` is a flat zonogon: the plane as two inequalities and the normals of its edges
+in the plane (``n_0 x g_i``); a line or a point (rank < 2) is written by its equalities and its
+extent.
 """
 
 from __future__ import annotations
@@ -55,15 +57,26 @@ def zonotope(B: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> tuple[np.ndarray,
     G = B * (0.5 * (hi - lo))          # generators as columns, (3, n)
     n = G.shape[1]
     scale = np.linalg.norm(G, axis=0)
-    normals = []
-    for i in range(n):
-        for j in range(i + 1, n):
-            v = np.cross(G[:, i], G[:, j])
-            size = float(np.linalg.norm(v))
-            if size > PARALLEL_RTOL * scale[i] * scale[j] and size > 0.0:
-                normals.append(v / size)
-    if not normals:  # the generators span a line or a point: describe it by its equalities
+    u, sv, _ = np.linalg.svd(G)
+    rank = int(np.sum(sv > PARALLEL_RTOL * max(1.0, float(sv.max(initial=0.0)))))
+    if rank < 2:  # the generators span a line or a point: its equalities and its extent
         return _degenerate(G, c)
+    normals = []
+    if rank == 3:
+        for i in range(n):
+            for j in range(i + 1, n):
+                v = np.cross(G[:, i], G[:, j])
+                size = float(np.linalg.norm(v))
+                if size > PARALLEL_RTOL * scale[i] * scale[j] and size > 0.0:
+                    normals.append(v / size)
+    else:  # a flat zonotope in the plane normal to n0: the plane, and its edges' normals in it
+        n0 = u[:, 2]
+        normals.append(n0)
+        for i in range(n):
+            v = np.cross(n0, G[:, i])
+            size = float(np.linalg.norm(v))
+            if size > PARALLEL_RTOL * scale[i] and size > 0.0:
+                normals.append(v / size)
     N = np.array(normals)
     # merge parallel normals (several pairs spanning the same facet plane)
     keep: list[int] = []
