@@ -77,12 +77,21 @@ def choice(value, path: str, options, *, error=ConfigError):
 def read_toml(file, error: type[ConfigError] = ScenarioError) -> dict:
     """Read a TOML file; a syntax error becomes a one-line ``error`` naming the file."""
     file = Path(file)
-    with file.open("rb") as fh:
-        try:
+    try:
+        with file.open("rb") as fh:
             return tomllib.load(fh)
-        except tomllib.TOMLDecodeError as exc:
-            raise error("<file>", "valid TOML", source=str(file),
-                        message=f"not valid TOML ({exc})") from None
+    except tomllib.TOMLDecodeError as exc:
+        raise error("<file>", "valid TOML", source=str(file),
+                    message=f"not valid TOML ({exc})") from None
+    except UnicodeDecodeError:
+        raise error("<file>", "a TOML text file", source=str(file),
+                    message="not a text file (TOML is UTF-8 text)") from None
+    except IsADirectoryError:
+        raise error("<file>", "a TOML file", source=str(file),
+                    message="is a folder, not a TOML file") from None
+    except PermissionError:
+        raise error("<file>", "a readable file", source=str(file),
+                    message="cannot be read (permission denied)") from None
 
 
 # ---------------------------------------------------------------------------------- settings

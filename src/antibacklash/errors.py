@@ -126,8 +126,10 @@ class SweepError(AntibacklashError, RuntimeError):
     running it again with ``resume=True``.
     """
 
-    def __init__(self, message: str, *, resumable: bool = False):
+    def __init__(self, message: str, *, resumable: bool = False, interrupted: bool = False):
         self.resumable = resumable
+        #: True when a Ctrl-C (or SIGTERM) stopped the sweep (its finished runs are kept).
+        self.interrupted = interrupted
         super().__init__(message)
 
 
@@ -146,6 +148,8 @@ class RunsInterrupted(KeyboardInterrupt):
     result may be partial (stopped at a safe point).
     """
 
-    def __init__(self, results):
+    def __init__(self, results, signum: int | None = None):
         super().__init__()
         self.results = results
+        #: The signal that stopped the study (SIGINT or SIGTERM), None if unknown.
+        self.signum = signum

@@ -8,11 +8,14 @@ report. Library errors end with a one-line message on stderr and the exit code o
 from __future__ import annotations
 
 import argparse
+import os
+import signal
 import sys
 from pathlib import Path
 
 from ..errors import (
     AntibacklashError,
+    ArgumentError,
     ConfigError,
     PlantError,
     SimulationDivergedError,
@@ -25,7 +28,9 @@ EXIT_OK = 0
 EXIT_PARTIAL = 1
 #: Bad input: a file, a key, an argument, a path out of reach.
 EXIT_USAGE = 2
+#: Interrupted by Ctrl-C (SIGINT) or SIGTERM (128 + the signal): what finished is written.
 EXIT_INTERRUPTED = 130
+EXIT_TERMINATED = 143
 
 #: Exit code by error type (the first matching entry; every other library error is bad input).
 EXIT_CODES: tuple[tuple[type[BaseException], int], ...] = (
@@ -50,6 +55,34 @@ def _fail(message: str, code: int = EXIT_USAGE) -> int:
     return code
 
 
+def output_folder(path, flag: str = "--out") -> Path:
+    """The output folder of a command, made and checked before any work: not a file, not under a
+    file, writable (a usage error otherwise)."""
+    out = Path(path)
+    for parent in (out, *out.parents):
+        if parent.exists() and not parent.is_dir():
+            where = "is a file" if parent == out else f"lies under the file {parent}"
+            raise ArgumentError(f"{flag} {out}: {where}, not a folder")
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise ArgumentError(f"{flag} {out}: cannot be made ({exc.strerror})") from None
+    if not os.access(out, os.W_OK | os.X_OK):
+        raise ArgumentError(f"{flag} {out}: not writable")
+    return out
+
+
+def output_file(path, suffixes: tuple[str, ...], flag: str = "--out") -> Path:
+    """An output file of a command: not a folder, with one of ``suffixes``, in a writable folder."""
+    out = Path(path)
+    if out.is_dir():
+        raise ArgumentError(f"{flag} {out}: is a folder; give a file name")
+    if suffixes and out.suffix.lower() not in suffixes:
+        raise ArgumentError(f"{flag} {out}: expected a {' or '.join(suffixes)} file")
+    output_folder(out.parent if str(out.parent) else ".", flag)
+    return out
+
+
 def _load_robot(path: str | None):
     from ..robot import Robot
 
@@ -63,9 +96,8 @@ def _cmd_robot_show(args) -> int:
     from ..reporting.workspace import describe_robot, workspace_figure
 
     robot = _load_robot(args.robot)
+    out = output_folder(args.out)
     print(describe_robot(robot))
-    out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
     png = workspace_figure(robot, out / "workspace.png")
     print(f"wrote {png}")
     return 0
@@ -84,6 +116,7 @@ def _cmd_run(args) -> int:
     from ..scenario import load_scenario
 
     scenario = load_scenario(args.scenario, robot_file=args.robot)
+    output_folder(args.out)
     scenario.reference.check_reachable(scenario.robot)
     what = "the paper's experiment" if args.scenario is None else args.scenario
     print(f"running {what}: {len(scenario.runs)} runs, {len(scenario.reference.t)} samples each",
@@ -120,6 +153,8 @@ def _cmd_sweep(args) -> int:
 def _cmd_report(args) -> int:
     from ..reporting.report import write_report
 
+    if args.out is not None:
+        output_file(args.out, (".html", ".htm"))
     path = write_report(args.folder, args.out)
     print(f"wrote {path}")
     return 0
@@ -131,6 +166,7 @@ def _cmd_animate(args) -> int:
     from ..scenario import load_scenario
 
     scenario = load_scenario(args.scenario, robot_file=args.robot)
+    output_file(args.out, ())  # the file type is the animation's to check
 
     def log(text):
         print(text, file=sys.stderr, flush=True)
@@ -147,6 +183,7 @@ def _cmd_plan(args) -> int:
     from ..studies.plan import plan
 
     scenario = load_scenario(args.scenario, robot_file=args.robot)
+    output_folder(args.out)
     scenario.reference.check_reachable(scenario.robot)
     result = plan(scenario, reserve=args.reserve,
                   log=lambda text: print(text, file=sys.stderr, flush=True))
@@ -176,6 +213,7 @@ def _cmd_backlash(args) -> int:
     from ..studies.backlash import DEFAULT_PLAYS
 
     scenario = load_scenario(args.scenario, robot_file=args.robot)
+    output_folder(args.out)
     chosen = list(DEFAULT_PLAYS) if args.play == "default" else args.play
     doc = run_backlash_study(scenario, args.out, chosen)
     print((Path(args.out) / "summary.md").read_text())
@@ -275,14 +313,16 @@ def main(argv: list[str] | None = None) -> int:
         return int(args.handler(args) or 0)
     except SweepError as exc:  # the library says "resume"; the command line's flag is --resume
         hint = "; continue with --resume" if exc.resumable else ""
-        return _fail(f"{exc}{hint}", exit_code(exc))
+        return _fail(f"{exc}{hint}", EXIT_INTERRUPTED if exc.interrupted else exit_code(exc))
     except AntibacklashError as exc:
         return _fail(str(exc), exit_code(exc))
     except FileNotFoundError as exc:
         return _fail(f"{exc.filename}: no such file")
-    except KeyboardInterrupt:
-        print("antibacklash: interrupted", file=sys.stderr)
-        return EXIT_INTERRUPTED
+    except KeyboardInterrupt as exc:  # RunsInterrupted too: the finished runs are written
+        terminated = getattr(exc, "signum", None) == signal.SIGTERM
+        print(f"antibacklash: {'terminated' if terminated else 'interrupted'}; what finished is "
+              "written and marked", file=sys.stderr)
+        return EXIT_TERMINATED if terminated else EXIT_INTERRUPTED
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -54,8 +54,9 @@ def run_path_command(args) -> int:
         raise (exc.with_source(str(scenario)) if scenario and exc.source is None else exc) from None
     trans = reference.check_reachable(robot, margin=TRANSMISSION_MARGIN)
 
-    out = FilePath(getattr(args, "out", None) or "out/path")
-    out.mkdir(parents=True, exist_ok=True)
+    from .main import output_folder
+
+    out = output_folder(getattr(args, "out", None) or "out/path")
     png = save_fig3(reference, robot, out / FIG3_NAME)
     csv = reference.to_csv(out / CSV_NAME)
 

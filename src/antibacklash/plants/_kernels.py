@@ -34,7 +34,7 @@ BL_TOL = 1e-13
 BL_TOL_SWITCH = 1e-9
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def bl_torque(mode, dz, delta, ddelta, alpha, k, c):
     """Transmitted torque of one gear (N m) in contact mode ``mode`` at delta, delta'.
 
@@ -54,7 +54,7 @@ def bl_torque(mode, dz, delta, ddelta, alpha, k, c):
     return t
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def bl_relative(x, legs, delta, ddelta):
     """delta = theta_m - phi and delta' = theta_m' - J_a y' at state x (in place); bad_leg.
 
@@ -70,7 +70,7 @@ def bl_relative(x, legs, delta, ddelta):
     return bad
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def bl_deriv(x, mode, u, gear, legs, plat, dx):
     """dx/dt of the backlash plant with the contact modes held (in place); bad_leg.
 
@@ -100,7 +100,7 @@ def bl_deriv(x, mode, u, gear, legs, plat, dx):
     return bad
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def bl_rk4(x0, mode, u, h, gear, legs, plat, x1, k1, k2, k3, k4, tmp):
     """One classical RK4 step of length h from x0 into x1 (modes held); bad_leg."""
     m = x0.shape[0]
@@ -125,7 +125,7 @@ def bl_rk4(x0, mode, u, h, gear, legs, plat, x1, k1, k2, k3, k4, tmp):
     return bad
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def bl_switching(mode, dz, delta, ddelta, s, alpha, k, c):
     """Switching functions (rad) of one gear: (g_pos, g_neg, g_off).
 
@@ -146,7 +146,7 @@ def bl_switching(mode, dz, delta, ddelta, s, alpha, k, c):
     return -np.inf, -np.inf, delta + alpha + c / k * ddelta
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def bl_switch(i, target, mode, last, s, crossings, delta, gear):
     """Put gear i into contact mode ``target``; count a move from one flank to the other."""
     if target == 0:
@@ -163,7 +163,7 @@ def bl_switch(i, target, mode, last, s, crossings, delta, gear):
     last[i] = target
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def bl_dense_g(t, h, x0, f0, x1, f1, i, q, mode_i, gear, s0_i):
     """Switching function q of gear i at t in [0, 1] of a step of length h (cubic Hermite).
 
@@ -202,7 +202,7 @@ def bl_dense_g(t, h, x0, f0, x1, f1, i, q, mode_i, gear, s0_i):
     return go
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def bl_dense_root(h, x0, f0, x1, f1, i, q, mode_i, gear, s0_i, g_start, g_end, clear):
     """Earliest t in [0, 1] where switching function q of gear i rises above 0 (dense output).
 
@@ -257,7 +257,7 @@ def bl_dense_root(h, x0, f0, x1, f1, i, q, mode_i, gear, s0_i, g_start, g_end, c
     return hi
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def bl_trial(x, mode, u, h, gear, legs, plat, x1, f0, k2, k3, k4, tmp, d1, dd1, s, s1):
     """One trial RK4 step of length h from x into x1 with the contact modes held.
 
@@ -277,7 +277,7 @@ def bl_trial(x, mode, u, h, gear, legs, plat, x1, f0, k2, k3, k4, tmp, d1, dd1, 
     return -1
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def bl_period(x, s, mode, last, u, period, substeps, gear, legs, plat, max_events,
               crossings, apart, delta, ddelta, backlash, torque):
     """Advance the backlash plant over one control period (all sub-steps), in place.
@@ -409,7 +409,7 @@ def bl_period(x, s, mode, last, u, period, substeps, gear, legs, plat, max_event
     return -1, events, steps
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def bl_outputs(mode, s, delta, ddelta, gear, backlash, torque):
     """Position in the play b and transmitted torque per drive at the current state (in place).
 

@@ -500,7 +500,7 @@ class BacklashPlant(Plant):
         the time since :meth:`reset`, so the start-up time left out (``METRICS_SKIP``, the gears
         taking up their play from the centre) falls inside a settling rest when there is one,
         and every crossing along the path counts."""
-        if "contact" not in log:  # a run that stopped before its first period
+        if np.size(log.get("contact", ())) == 0:  # a run that stopped before its first period
             return backlash_metrics(t, np.zeros((0, self.robot.n)))
         return backlash_metrics(t, log["contact"], crossings=log.get("crossings"),
                                 apart=log.get("apart"))

@@ -14,12 +14,12 @@ from __future__ import annotations
 
 import json
 import sys
-from pathlib import Path
 
 from ..errors import RunsInterrupted
 from ..studies.backlash import run_label, run_study, study_scenario, study_summary
 from ..studies.paper import claims, fmt, gpc_penalty_study, pick, run_all, summary
 from . import figures
+from .folder import OutputFolder
 from .trajectory import save_fig3
 
 FIGURE_OF = {"idc": ("fig6_idc.png", "Fig. 6: antibacklash condition within IDC"),
@@ -102,34 +102,42 @@ def summary_markdown(doc: dict) -> str:
 
 def write_experiment(scenario, results, out, *, interrupted: bool = False,
                      penalty: list[dict] | None = None) -> dict:
-    """Write figures, summary.json and summary.md; returns the summary document.
+    """Write summary.json, summary.md and the figures; returns the summary document.
 
     ``interrupted`` marks summaries of a run that was stopped before every run finished;
-    ``penalty`` holds the rows of :func:`~antibacklash.studies.paper.gpc_penalty_study`.
+    ``penalty`` holds the rows of :func:`~antibacklash.studies.paper.gpc_penalty_study`. The
+    summaries are written first, then the figures; the folder's manifest lists what this run
+    wrote (:class:`~.folder.OutputFolder`), and a Ctrl-C while the figures are written keeps the
+    summaries and says so in the manifest.
     """
-    out = Path(out)
-    out.mkdir(parents=True, exist_ok=True)
-    save_fig3(scenario.reference, scenario.robot, out / "fig3_trajectory.png",
-              getattr(scenario.reference, "path", None))
-    free = pick(results, "idc", False) or pick(results, None, False)
-    held = pick(results, "idc", True) or pick(results, None, True)
-    if free is not None and held is not None:
-        figures.torques_figure(free, held, out / "fig5_torques.png")
-    for ctl, (name, title) in FIGURE_OF.items():
-        runs = [r for r in results if r.info.get("controller") == ctl]
-        if runs:
-            figures.tracking_figure(runs, out / name, title)
-    figures.energy_figure(results, out / "energy.png")
+    folder = OutputFolder(out, "run")
     doc = summary(scenario, results, penalty)
-    if penalty:
-        figures.penalty_figure(doc, out / "gpc_penalty.png")
     text = summary_markdown(doc)
     if interrupted:
         doc["interrupted"] = True
         text = (f"**PARTIAL: interrupted after {len(results)} of {len(scenario.runs)} runs.**\n\n"
                 + text)
-    (out / "summary.json").write_text(json.dumps(doc, indent=2))
-    (out / "summary.md").write_text(text)
+    folder.path("summary.json").write_text(json.dumps(doc, indent=2))
+    folder.path("summary.md").write_text(text)
+    try:
+        save_fig3(scenario.reference, scenario.robot, folder.path("fig3_trajectory.png"),
+                  getattr(scenario.reference, "path", None))
+        free = pick(results, "idc", False) or pick(results, None, False)
+        held = pick(results, "idc", True) or pick(results, None, True)
+        if free is not None and held is not None:
+            figures.torques_figure(free, held, folder.path("fig5_torques.png"))
+        for ctl, (name, title) in FIGURE_OF.items():
+            runs = [r for r in results if r.info.get("controller") == ctl]
+            if runs:
+                figures.tracking_figure(runs, folder.path(name), title)
+        figures.energy_figure(results, folder.path("energy.png"))
+        if penalty:
+            figures.penalty_figure(doc, folder.path("gpc_penalty.png"))
+    except KeyboardInterrupt:
+        folder.close(complete=False, note="interrupted while the figures were written")
+        raise RunsInterrupted(results) from None
+    folder.close(complete=not interrupted,
+                 note="interrupted: the runs finished so far" if interrupted else "")
     return doc
 
 
@@ -187,38 +195,56 @@ def study_markdown(doc: dict) -> str:
     return "\n".join(lines)
 
 
-def write_study(scenario, results, out) -> dict:
-    """Write summary.json, summary.md and the figures; returns the summary document."""
-    out = Path(out)
-    out.mkdir(parents=True, exist_ok=True)
+def write_study(scenario, results, out, *, interrupted: bool = False) -> dict:
+    """Write summary.json, summary.md and the figures (summaries first, listed in the folder's
+    manifest); returns the summary document. ``interrupted`` marks a study stopped before every
+    run finished."""
+    folder = OutputFolder(out, "backlash")
     doc = study_summary(scenario, results)
-    (out / "summary.json").write_text(json.dumps(doc, indent=2))
-    (out / "summary.md").write_text(study_markdown(doc))
-    top = max(p for p, _ in results)
-    at_top = [r for p, r in results if p == top]
-    for ctl in ("idc", "smc", "gpc"):
-        runs = [r for r in at_top if r.info.get("controller") == ctl]
-        if runs:
-            figures.tracking_figure(runs, out / f"tracking_{ctl}.png",
-                                    f"{ctl.upper()} on the backlash plant, play {top:g} arcmin")
-    free = next((r for r in at_top if r.info.get("antibacklash") == "none"), None)
-    held = next((r for r in at_top if r.info.get("antibacklash") != "none"), None)
-    pairs = [(top, r) for r in (free, held) if r is not None and "deflection" in r.plant_log]
-    if pairs:
-        figures.deflection_figure(pairs, out / "deflection.png")
-    figures.error_vs_play_figure(doc, out / "error_vs_play.png")
+    text = study_markdown(doc)
+    if interrupted:
+        doc["interrupted"] = True
+        text = f"**PARTIAL: interrupted after {len(results)} runs.**\n\n" + text
+    folder.path("summary.json").write_text(json.dumps(doc, indent=2))
+    folder.path("summary.md").write_text(text)
+    try:
+        top = max(p for p, _ in results)
+        at_top = [r for p, r in results if p == top]
+        for ctl in ("idc", "smc", "gpc"):
+            runs = [r for r in at_top if r.info.get("controller") == ctl]
+            if runs:
+                figures.tracking_figure(runs, folder.path(f"tracking_{ctl}.png"),
+                                        f"{ctl.upper()} on the backlash plant, play {top:g} arcmin")
+        free = next((r for r in at_top if r.info.get("antibacklash") == "none"), None)
+        held = next((r for r in at_top if r.info.get("antibacklash") != "none"), None)
+        pairs = [(top, r) for r in (free, held) if r is not None and "deflection" in r.plant_log]
+        if pairs:
+            figures.deflection_figure(pairs, folder.path("deflection.png"))
+        figures.error_vs_play_figure(doc, folder.path("error_vs_play.png"))
+    except KeyboardInterrupt:
+        folder.close(complete=False, note="interrupted while the figures were written")
+        raise RunsInterrupted([r for _, r in results]) from None
+    folder.close(complete=not interrupted,
+                 note="interrupted: the runs finished so far" if interrupted else "")
     return doc
 
 
 def run_backlash_study(scenario, out, plays=None, *, log=None) -> dict:
     """The backlash study of a scenario (:func:`~antibacklash.studies.backlash.study_scenario`)
-    at each play (arcmin; default the scenario's), written to ``out``; returns the summary."""
+    at each play (arcmin; default the scenario's), written to ``out``; returns the summary. A
+    Ctrl-C or SIGTERM writes the runs finished so far, marked interrupted, and re-raises
+    :class:`~antibacklash.errors.RunsInterrupted`."""
     log = _stderr if log is None else log
     scenario, plays = study_scenario(scenario, plays)
     scenario.reference.check_reachable(scenario.robot)
     log(f"backlash study: {len(scenario.runs)} runs x {len(plays)} plays "
         f"({', '.join(f'{p:g}' for p in plays)} arcmin)")
-    results = run_study(scenario, plays, log=log)
+    try:
+        results = run_study(scenario, plays, log=log)
+    except RunsInterrupted as stop:
+        if stop.results:
+            write_study(scenario, stop.results, out, interrupted=True)
+        raise
     return write_study(scenario, results, out)
 
 
@@ -234,8 +260,7 @@ def write_plan(scenario, result, out, *, phase_points: int = 300) -> dict:
     from ..timing import drive_boxes, max_speed
     from ..timing.along import path_dynamics
 
-    out = Path(out)
-    out.mkdir(parents=True, exist_ok=True)
+    folder = OutputFolder(out, "plan")
     ref = scenario.reference
     path_, period = ref.path, float(ref.period)
     doc = {"reserve": result.reserve, "lb": _plain_limit(scenario.lb),
@@ -244,19 +269,20 @@ def write_plan(scenario, result, out, *, phase_points: int = 300) -> dict:
     best, box = result.checks.get("time-optimal"), result.checks.get("time-optimal-box")
     if best is not None and box is not None and box.duration > 0:
         doc["antibacklash_time_ratio"] = best.duration / box.duration
-    (out / "plan.json").write_text(json.dumps(doc, indent=2))
+    folder.path("plan.json").write_text(json.dumps(doc, indent=2))
     for name, file in (("time-optimal", "planned.toml"), ("jerk-limited", "planned-smooth.toml")):
         if name in result.laws:
             raw = {k: v for k, v in scenario.raw.items() if k not in ("law", "robot", "duration")}
             raw["robot"] = scenario.robot.to_dict()
             raw["law"] = result.laws[name].to_dict()
-            (out / file).write_text(tomli_w.dumps(raw))
+            folder.path(file).write_text(tomli_w.dumps(raw))
     s = np.linspace(0.0, path_.length, phase_points)
     curves = {"signs and limits": (s, max_speed(path_, scenario.robot, scenario.rl, scenario.lb,
                                                 scenario.ub, s)),
               "limits only": (s, max_speed(path_, scenario.robot, np.zeros(scenario.robot.n),
                                            scenario.lb, scenario.ub, s))}
-    figures.phase_plane_figure(path_, curves, result.laws, period, out / "phase_plane.png")
+    figures.phase_plane_figure(path_, curves, result.laws, period,
+                               folder.path("phase_plane.png"))
     if "time-optimal" in result.laws:
         planned = path_.sample(result.laws["time-optimal"], period)
         dyn = path_dynamics(scenario.robot, path_, planned.s)
@@ -266,9 +292,11 @@ def write_plan(scenario, result, out, *, phase_points: int = 300) -> dict:
                                  scenario.ub).u for k in range(len(planned.t))])
         lb = np.broadcast_to(np.asarray(scenario.lb, float), (scenario.robot.n,))
         ub = np.broadcast_to(np.asarray(scenario.ub, float), (scenario.robot.n,))
-        figures.planned_torques_figure(planned.t, u, lo, hi, lb, ub, out / "planned_torques.png",
+        figures.planned_torques_figure(planned.t, u, lo, hi, lb, ub,
+                                       folder.path("planned_torques.png"),
                                        f"Feed-forward torques along the time-optimal law "
                                        f"({planned.t[-1]:.3f} s, reserve {result.reserve:g})")
+    folder.close(complete=True)
     return doc
 
 

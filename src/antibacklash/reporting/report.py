@@ -123,7 +123,12 @@ def _figure(uri: str, caption: str, alt: str) -> str:
 
 
 def _images(folder: Path) -> list[Path]:
+    from .folder import listed
+
     files = [p for p in folder.iterdir() if p.suffix.lower() in (".png", ".gif") and p.is_file()]
+    names = listed(folder)
+    if names is not None:  # the folder's manifest says which figures belong to its run
+        files = [p for p in files if p.name in names]
     known = list(CAPTIONS)
     return sorted(files, key=lambda p: (known.index(p.name) if p.name in known else len(known),
                                         p.name))

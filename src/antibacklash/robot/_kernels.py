@@ -8,6 +8,10 @@ serves as the cross-check.
 
 Leg parameters are packed in one array ``legs`` (n, NCOL) with the columns below; platform and
 gravity in ``plat = [m, m, I, g_x, g_y]``.
+
+The kernels use NumPy's error model (``error_model="numpy"``): a leg at a singularity or out of
+reach divides by zero into inf/NaN instead of raising, and the ``bad_leg`` they return lets the
+caller raise :class:`~antibacklash.errors.UnreachablePoseError` naming the leg.
 """
 
 from __future__ import annotations
@@ -22,7 +26,7 @@ BX, BY, AX, AY, L1, L2, ELBOW, J1, J2, H, G1, G2 = range(12)
 NCOL = 12
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def leg_pose(px, py, c, s, legs, i):
     """Closed-form inverse kinematics of leg i at E = (px, py), R(psi) = [[c, -s], [s, c]].
 
@@ -51,7 +55,7 @@ def leg_pose(px, py, c, s, legs, i):
     return ok, p, t, e1x, e1y, e2x, e2y, rpx, rpy, e1x * e2y - e1y * e2x
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def leg_rows(legs, i, e1x, e1y, e2x, e2y, rpx, rpy, sin_t):
     """Row i of J_a = d(phi)/dy and of J_theta = d(theta)/dy (6 scalars).
 
@@ -64,7 +68,7 @@ def leg_rows(legs, i, e1x, e1y, e2x, e2y, rpx, rpy, sin_t):
             e1x / d2, e1y / d2, (e1y * rpx - e1x * rpy) / d2)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def leg_kinematics(pose, legs):
     """Inverse kinematics of all legs (arrays over legs), see :func:`leg_pose`.
 
@@ -89,7 +93,7 @@ def leg_kinematics(pose, legs):
     return bad, phi, theta, e1, e2, rp, sin_t
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def jacobians(legs, e1, e2, rp, sin_t):
     """Rows of J_a = d(phi)/dy and J_theta = d(theta)/dy, each (n, 3), see :func:`leg_rows`."""
     n = legs.shape[0]
@@ -101,7 +105,7 @@ def jacobians(legs, e1, e2, rp, sin_t):
     return ja, jt
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def reduced_terms(pose, vel, legs, plat):
     """M_r (3, 3), h (3,), J_a (n, 3) and bad_leg at a state: M_r y'' + h = J_a^T u.
 
@@ -156,7 +160,7 @@ def reduced_terms(pose, vel, legs, plat):
     return m_r, h, ja, bad
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def solve3(m, rhs):
     """Solve M X = rhs for a symmetric positive definite 3 x 3 M (Cholesky), rhs (3, k)."""
     l00 = math.sqrt(m[0, 0])
@@ -180,7 +184,7 @@ def solve3(m, rhs):
     return out
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def dynamics(pose, vel, legs, plat):
     """(f, B, bad_leg) of y'' = -f + B u: f = M_r^-1 h, B = M_r^-1 J_a^T."""
     m_r, h, ja, bad = reduced_terms(pose, vel, legs, plat)
@@ -194,7 +198,7 @@ def dynamics(pose, vel, legs, plat):
     return sol[:, 0].copy(), sol[:, 1:].copy(), bad
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def acceleration(pose, vel, u, legs, plat):
     """(y'', bad_leg) with y'' = M_r^-1 (J_a^T u - h)."""
     m_r, h, ja, bad = reduced_terms(pose, vel, legs, plat)
@@ -207,7 +211,7 @@ def acceleration(pose, vel, u, legs, plat):
     return solve3(m_r, rhs)[:, 0].copy(), bad
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def rk4_reduced(pose, vel, u, dt, substeps, legs, plat):
     """Integrate y'' = M_r^-1 (J_a^T u - h) over ``substeps`` classical RK4 steps of ``dt``.
 

@@ -20,7 +20,6 @@ from __future__ import annotations
 
 import copy
 import math
-import tomllib
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -137,13 +136,7 @@ class Robot:
     @classmethod
     def from_toml(cls, path) -> Robot:
         """Read a robot TOML file; errors name the file and the key."""
-        path = Path(path)
-        try:
-            with path.open("rb") as fh:
-                d = tomllib.load(fh)
-        except tomllib.TOMLDecodeError as exc:
-            raise RobotConfigError("<file>", "valid TOML", source=str(path),
-                                   message=f"not valid TOML ({exc})") from None
+        d = sch.read_toml(path, RobotConfigError)
         return cls(d, source=str(path))
 
     def to_dict(self) -> dict:
@@ -492,6 +485,8 @@ def _vec3(v, name: str) -> np.ndarray:
     a = np.asarray(v, dtype=np.float64)
     if a.shape != (3,):
         raise ArgumentError(f"{name}: expected [x, y, psi] (3 values), got shape {a.shape}")
+    if not (math.isfinite(a[0]) and math.isfinite(a[1]) and math.isfinite(a[2])):
+        raise ArgumentError(f"{name}: expected finite values, got {a.tolist()}")
     return a
 
 

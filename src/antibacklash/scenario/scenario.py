@@ -186,6 +186,14 @@ def _build(d, source, base_dir: Path, robot_file) -> Scenario:
             raise exc.within("", _E) from None
     lb = _limit(d, "lb", robot.n)
     ub = _limit(d, "ub", robot.n)
+    if lb is not None and ub is not None:
+        low = np.broadcast_to(np.asarray(lb, float), (robot.n,))
+        high = np.broadcast_to(np.asarray(ub, float), (robot.n,))
+        bad = np.flatnonzero(low > high)
+        if bad.size:
+            i = int(bad[0])
+            raise _E("ub", "limits with lb <= ub",
+                     message=f"drive {i + 1}: lb = {low[i]:g} N m exceeds ub = {high[i]:g} N m")
     if "controller" in d and "runs" in d:
         raise _E("runs", "either [controller] or [[runs]]",
                  message="give either a [controller] table or [[runs]], not both")

@@ -33,8 +33,10 @@ import time
 import warnings
 from dataclasses import replace
 
+from ..errors import RunsInterrupted
 from ..plants.backlash import DEFAULT_PLAY_ARCMIN
 from ..simulation import jsonable
+from .stopping import stop_signals
 
 DEFAULT_PLAYS = (1.0, 5.0, 10.0, 20.0)
 SETTLE = 0.1  # s of closed-loop rest before the path starts: the gears take up their play
@@ -82,28 +84,38 @@ def run_study(scenario, plays, *, log=None) -> list[tuple[float, object]]:
     """Simulate every run of ``scenario`` on the backlash plant at each play (arcmin).
 
     Returns (play, Result) pairs. The scenario's ``[plant.backlash]`` table gives the other gear
-    parameters.
+    parameters. A Ctrl-C or SIGTERM stops the current run at its next check (kept, partial) and
+    raises :class:`~antibacklash.errors.RunsInterrupted` with the pairs so far.
     """
-    out = []
+    out: list[tuple[float, object]] = []
     total = len(plays) * len(scenario.runs)
     done = 0
     base = dict(scenario.plant.get("backlash", {}))
-    for play in plays:
-        at_play = replace(scenario, plant={**scenario.plant, "type": "backlash",
-                                           "backlash": {**base, "play_arcmin": play}})
-        for spec in scenario.runs:
-            done += 1
-            t0 = time.perf_counter()
-            with warnings.catch_warnings():
-                warnings.simplefilter("ignore", RuntimeWarning)
-                res = at_play.simulate(spec)
-            out.append((play, res))
-            if log is not None:
-                m = res.metrics()
-                state = f"PARTIAL: {res.message}" if res.partial else "ok"
-                log(f"[{done}/{total}] play {play:g}' {run_label(m):28s} {time.perf_counter() - t0:5.1f} s"
-                    f"  max |e_xy| {m['max_error_xy_mm']:.4f} mm  crossings {m['gap_crossings']}  {state}")
+    with stop_signals() as stop:
+        for play in plays:
+            at_play = replace(scenario, plant={**scenario.plant, "type": "backlash",
+                                               "backlash": {**base, "play_arcmin": play}})
+            for spec in scenario.runs:
+                done += 1
+                t0 = time.perf_counter()
+                with warnings.catch_warnings():
+                    warnings.simplefilter("ignore", RuntimeWarning)
+                    res = at_play.simulate(spec, should_stop=stop)
+                out.append((play, res))
+                _log_run(log, done, total, play, res, time.perf_counter() - t0)
+                if stop():
+                    if log is not None:
+                        log(f"interrupted: keeping the {done} runs of {total} done so far")
+                    raise RunsInterrupted(out, stop.signum)
     return out
+
+
+def _log_run(log, done, total, play, res, seconds) -> None:
+    if log is not None:
+        m = res.metrics()
+        state = f"PARTIAL: {res.message}" if res.partial else "ok"
+        log(f"[{done}/{total}] play {play:g}' {run_label(m):28s} {seconds:5.1f} s"
+            f"  max |e_xy| {m['max_error_xy_mm']:.4f} mm  crossings {m['gap_crossings']}  {state}")
 
 
 def study_summary(scenario, results) -> dict:

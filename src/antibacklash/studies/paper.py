@@ -9,8 +9,6 @@ ours apart.
 
 from __future__ import annotations
 
-import signal
-import threading
 import time
 import warnings
 
@@ -19,26 +17,24 @@ import numpy as np
 from ..control import GPC
 from ..errors import RunsInterrupted
 from ..simulation import jsonable
+from .stopping import stop_signals
 
 
 def run_all(scenario, *, log=None) -> list:
     """Simulate every run of the scenario; ``log(text)`` reports progress (one line per run).
 
-    A Ctrl-C (SIGINT, when called from the main thread) stops the current run at its next check
-    (kept, marked partial) and raises :class:`RunsInterrupted` holding every result so far.
+    A Ctrl-C or SIGTERM (when called from the main thread) stops the current run at its next
+    check (kept, marked partial) and raises :class:`RunsInterrupted` holding every result so far
+    (:mod:`.stopping`).
     """
     results = []
     total = len(scenario.runs)
-    stop = []
-    previous = None
-    if threading.current_thread() is threading.main_thread():
-        previous = signal.signal(signal.SIGINT, lambda signum, frame: stop.append(signum))
-    try:
+    with stop_signals() as stop:
         for i, spec in enumerate(scenario.runs, 1):
             t0 = time.perf_counter()
             with warnings.catch_warnings():
                 warnings.simplefilter("ignore", RuntimeWarning)
-                res = scenario.simulate(spec, should_stop=lambda: bool(stop))
+                res = scenario.simulate(spec, should_stop=stop)
             results.append(res)
             if log is not None:
                 m = res.metrics()
@@ -46,13 +42,10 @@ def run_all(scenario, *, log=None) -> list:
                 log(f"[{i}/{total}] {spec['type'].upper():3s} {res.info['antibacklash']:8s} "
                     f"{time.perf_counter() - t0:5.1f} s  max |e_xy| {m['max_error_xy_mm']:.4f} mm  "
                     f"min margin {fmt(m['min_margin_nm'])} N m  {state}")
-            if stop:
+            if stop():
                 if log is not None:
                     log(f"interrupted: keeping the {len(results)} runs of {total} done so far")
-                raise RunsInterrupted(results)
-    finally:
-        if previous is not None:
-            signal.signal(signal.SIGINT, previous)
+                raise RunsInterrupted(results, stop.signum)
     return results
 
 

@@ -365,7 +365,7 @@ def run_sweep(sweep: Sweep, out, *, scheduler: str | None = None, workers: int |
                     fut.release()
             except KeyboardInterrupt:
                 raise SweepError(f"interrupted after {ran} runs; the finished runs are in {path}: "
-                                 "resume to continue", resumable=True) from None
+                                 "resume to continue", resumable=True, interrupted=True) from None
             finally:
                 bar.close()
                 pending = [f for f, _ in futures.values() if not f.done()]

@@ -1,0 +1,123 @@
+"""Nothing lost, nothing silently accepted: bad files and folders, interruption, one run per
+output folder (docs/design.md, section 11)."""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import numpy as np
+import pytest
+
+from antibacklash.cli import main
+from antibacklash.errors import ArgumentError, UnreachablePoseError
+
+
+def _cli(*args, **kw):
+    return subprocess.run([sys.executable, "-m", "antibacklash.cli", *map(str, args)],
+                          capture_output=True, text=True, **kw)
+
+
+@pytest.mark.parametrize("command", ["run", "backlash", "plan", "path"])
+def test_a_folder_or_a_binary_file_as_scenario_is_one_line(tmp_path, command):
+    binary = tmp_path / "b.toml"
+    binary.write_bytes(bytes(range(256)))
+    for bad, says in ((tmp_path, "is a folder"), (binary, "not a text file")):
+        proc = _cli(command, bad, "--out", tmp_path / "o")
+        assert proc.returncode == 2, proc.stderr
+        assert len(proc.stderr.strip().splitlines()) == 1 and says in proc.stderr
+        assert str(bad) in proc.stderr
+
+
+def test_a_binary_robot_or_sweep_file_is_one_line(tmp_path, capsys):
+    binary = tmp_path / "b.toml"
+    binary.write_bytes(b"\xff\xfe\x00garbage")
+    assert main(["robot", "show", str(binary), "--out", str(tmp_path / "o")]) == 2
+    assert main(["sweep", str(binary), "--out", str(tmp_path / "s")]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 2 and all("not a text file" in line for line in err)
+
+
+def test_an_output_folder_that_cannot_be_is_refused_before_any_work(tmp_path, capsys):
+    afile = tmp_path / "f"
+    afile.write_text("x")
+    t0 = time.perf_counter()
+    assert main(["run", "--out", str(afile)]) == 2
+    assert main(["run", "--out", str(afile / "sub")]) == 2
+    assert main(["backlash", "--out", str(afile)]) == 2
+    assert time.perf_counter() - t0 < 5.0  # nothing was simulated
+    err = capsys.readouterr().err
+    assert "is a file, not a folder" in err and "lies under the file" in err
+    assert main(["report", str(tmp_path), "--out", str(tmp_path)]) == 2
+    assert "is a folder; give a file name" in capsys.readouterr().err
+
+
+def test_lb_above_ub_is_a_validation_error(tmp_path, capsys):
+    scen = tmp_path / "s.toml"
+    scen.write_text("lb = [-1.0, 2.0, -1.0, -1.0]\nub = [1.0, 1.0, 1.0, 1.0]\n")
+    assert main(["run", str(scen), "--out", str(tmp_path / "o")]) == 2
+    assert "ub: drive 2: lb = 2 N m exceeds ub = 1 N m" in capsys.readouterr().err
+
+
+def test_far_poses_and_non_finite_velocities_are_typed_errors(robot):
+    with pytest.raises(UnreachablePoseError, match="leg 1"):
+        robot.dynamics([2.0, 0.0, 0.0], np.zeros(3))
+    with pytest.raises(ArgumentError, match="velocity: expected finite values"):
+        robot.dynamics(np.zeros(3), [np.nan, 0.0, 0.0])
+
+
+def _interrupt(args, sig, marker, tmp_path):
+    env = dict(os.environ, PYTHONUNBUFFERED="1")
+    proc = subprocess.Popen([sys.executable, "-m", "antibacklash.cli", *map(str, args)],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env)
+    seen = ""
+    deadline = time.time() + 120
+    while marker not in seen and time.time() < deadline:
+        line = proc.stderr.readline()
+        if not line:
+            break
+        seen += line
+    proc.send_signal(sig)
+    out, err = proc.communicate(timeout=120)
+    return proc.returncode, seen + err
+
+
+@pytest.mark.parametrize("sig, code", [(signal.SIGTERM, 143), (signal.SIGINT, 130)])
+def test_an_interrupted_run_writes_what_finished(tmp_path, sig, code):
+    out = tmp_path / "o"
+    rc, err = _interrupt(["run", "--out", out], sig, "[2/", tmp_path)
+    assert rc == code, err
+    doc = json.loads((out / "summary.json").read_text())
+    assert doc["interrupted"] is True and 2 <= len(doc["runs"]) < 10
+    manifest = json.loads((out / "manifest.json").read_text())
+    assert manifest["complete"] is False and "summary.json" in manifest["files"]
+    assert (out / "summary.md").read_text().startswith("**PARTIAL: interrupted")
+
+
+def test_an_interrupted_backlash_study_writes_what_finished(tmp_path):
+    out = tmp_path / "o"
+    rc, err = _interrupt(["backlash", "--play", "1,2", "--out", out], signal.SIGINT, "[2/",
+                         tmp_path)
+    assert rc == 130, err
+    doc = json.loads((out / "summary.json").read_text())
+    assert doc["interrupted"] is True and 2 <= len(doc["runs"]) < 18
+
+
+def test_an_output_folder_never_mixes_two_runs(tmp_path):
+    scen = tmp_path / "s.toml"
+    scen.write_text('duration = 0.05\n[[runs]]\ntype = "idc"\nantibacklash = "none"\n'
+                    '[[runs]]\ntype = "idc"\nantibacklash = "optimal"\n')
+    out = tmp_path / "o"
+    assert main(["backlash", str(scen), "--out", str(out)]) == 0
+    assert (out / "deflection.png").exists()
+    assert main(["run", str(scen), "--out", str(out)]) == 0
+    assert not (out / "deflection.png").exists() and not (out / "tracking_idc.png").exists()
+    manifest = json.loads((out / "manifest.json").read_text())
+    assert manifest["command"] == "run" and manifest["complete"] is True
+    assert set(manifest["files"]) >= {"summary.json", "summary.md", "fig6_idc.png"}
+    assert main(["report", str(out)]) == 0
+    assert "deflection" not in (out / "report.html").read_text()
