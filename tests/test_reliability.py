@@ -121,3 +121,59 @@ def test_an_output_folder_never_mixes_two_runs(tmp_path):
     assert set(manifest["files"]) >= {"summary.json", "summary.md", "fig6_idc.png"}
     assert main(["report", str(out)]) == 0
     assert "deflection" not in (out / "report.html").read_text()
+
+
+# ------------------------------------------------------------------------------ results.csv
+def _results(tmp_path, text):
+    path = tmp_path / "results.csv"
+    path.write_text(text)
+    return path
+
+
+HEADER = "run_id,index,scenario_run,rl_margin,status,error,wall_s,cpu_s,energy_u2\n"
+ROW = "aa11,0,0,1.0,ok,,0.1,0.1,2.5\n"
+
+
+def test_a_results_header_that_differs_is_never_overwritten(tmp_path):
+    from antibacklash.errors import SweepError
+    from antibacklash.studies.sweep import ResultsFile
+
+    lost = "run_id,index,scenario_run,status,error,wall_s,cpu_s,energy_u2\n"  # rl_margin lost
+    path = _results(tmp_path, lost + ROW)
+    before = path.read_text()
+    with pytest.raises(FileExistsError):
+        ResultsFile(path, ["rl_margin"])
+    with pytest.raises(SweepError, match="another sweep's results"):
+        ResultsFile(path, ["rl_margin"], resume=True)
+    assert path.read_text() == before
+
+
+def test_garbage_and_repeated_rows_are_reported_by_line_and_not_counted(tmp_path):
+    from antibacklash.studies.sweep import ResultsFile
+
+    path = _results(tmp_path, HEADER + ROW + "bb22,x,0,2.0,ok,,0.1,0.1,1.0\n" + ROW
+                    + "cc33,2,0,3.0,fine,,0.1,0.1,1.0\n")
+    rf = ResultsFile(path, ["rl_margin"], resume=True)
+    assert rf.done == {"aa11"}
+    reasons = {line: reason for line, _, reason in rf.rejected}
+    assert set(reasons) == {3, 4, 5}
+    assert "index 'x' is not an integer" in reasons[3] and "a repeat of line 2" in reasons[4]
+    assert "status 'fine'" in reasons[5]
+    rf.sort()
+    kept = (tmp_path / "results.rejected.csv").read_text()
+    assert "bb22,x" in kept and "cc33" in kept  # moved aside, not dropped
+    assert path.read_text() == HEADER + ROW
+
+
+@pytest.mark.parametrize("kind", ["binary", "folder"])
+def test_a_results_file_that_is_no_text_file_is_named(tmp_path, kind):
+    from antibacklash.errors import SweepError
+    from antibacklash.studies.sweep import ResultsFile
+
+    path = tmp_path / "results.csv"
+    if kind == "binary":
+        path.write_bytes(b"\xff\xfe\x00\x01binary")
+    else:
+        path.mkdir()
+    with pytest.raises(SweepError, match=str(path)):
+        ResultsFile(path, ["rl_margin"], resume=True)

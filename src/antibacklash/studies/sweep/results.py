@@ -86,23 +86,82 @@ class _TextRow(dict):
     """A row read back from the file: its values are already CSV text."""
 
 
+_STATUSES = ("ok", "partial", "error")
+_RUN_ID = re.compile(r"[0-9A-Za-z_-]+$")
+
+
+def _text(path: Path) -> str:
+    """The file's text; a folder, a binary file or an unreadable one is a SweepError naming it."""
+    if path.is_dir():
+        raise SweepError(f"{path}: is a folder, not a results file")
+    try:
+        return path.read_text(encoding="utf-8")
+    except UnicodeDecodeError:
+        raise SweepError(f"{path}: not a text file (a results.csv is UTF-8 CSV); the file is "
+                         "kept: move it away or choose another output folder") from None
+    except OSError as exc:
+        raise SweepError(f"{path}: cannot be read ({exc.strerror})") from None
+
+
 def _read_text(path: Path) -> tuple[list[str], list[_TextRow], bool]:
-    """Header, rows (as text) and whether the last line was incomplete."""
-    data = path.read_text(encoding="utf-8")
+    """Header, the valid rows (as text) and whether the last line was incomplete."""
+    header, rows, incomplete, _, _ = _read_lines(path)
+    return header, rows, incomplete
+
+
+def _read_lines(path: Path):
+    """Header, valid rows, incomplete last line, rejected ``(line number, text, reason)`` and
+    the number of data lines. A row is rejected when its field count differs from the
+    header's, its ``run_id``, ``index``, ``scenario_run`` or ``status`` is not one, or it repeats
+    an earlier row's ``(run_id, scenario_run)``: it never counts as a finished run."""
+    data = _text(path)
     incomplete = bool(data) and not data.endswith("\n")
     if incomplete:
         data = data[: data.rfind("\n") + 1]
+    lines = data.splitlines()
     reader = csv.reader(io.StringIO(data))
     try:
         header = next(reader)
     except StopIteration:
-        return [], [], incomplete
-    rows = []
+        return [], [], incomplete, [], 0
+    rows: list[_TextRow] = []
+    rejected: list[tuple[int, str, str]] = []
+    seen: dict[tuple[str, str], int] = {}
+    count = 0
     for values in reader:
+        count += 1
+        number = reader.line_num
+        text = lines[number - 1] if number - 1 < len(lines) else ""
         if len(values) != len(header):
+            rejected.append((number, text, f"{len(values)} fields, the header has {len(header)}"))
             continue
-        rows.append(_TextRow(zip(header, values)))
-    return header, rows, incomplete
+        row = _TextRow(zip(header, values))
+        reason = _invalid(row)
+        if reason is None:
+            key = (row.get("run_id", ""), row.get("scenario_run", ""))
+            if key in seen:
+                reason = f"a repeat of line {seen[key]} (run_id {key[0]})"
+            else:
+                seen[key] = number
+        if reason is not None:
+            rejected.append((number, text, reason))
+            continue
+        rows.append(row)
+    return header, rows, incomplete, rejected, count
+
+
+def _invalid(row: Mapping) -> str | None:
+    """Why a row of the right length is not a recorded run (None: it is one)."""
+    rid = row.get("run_id", "")
+    if not _RUN_ID.match(rid or ""):
+        return f"run_id {rid!r} is not a run identifier"
+    if "index" in row and not _INT.match(row["index"] or ""):
+        return f"index {row['index']!r} is not an integer"
+    if row.get("scenario_run") and not _INT.match(row["scenario_run"]):  # empty: a failed build
+        return f"scenario_run {row['scenario_run']!r} is not an integer"
+    if "status" in row and row["status"] not in _STATUSES:
+        return f"status {row['status']!r} is not one of {', '.join(_STATUSES)}"
+    return None
 
 
 def _umask() -> int:
@@ -164,9 +223,15 @@ class ResultsFile:
     Raises
     ------
     FileExistsError
-        The file exists and ``resume`` is False.
-    ValueError
-        ``resume`` of a file whose parameter columns are not ``keys``.
+        The file holds data lines and ``resume`` is False.
+    SweepError
+        ``resume`` of a file whose header is not this sweep's (a column lost, renamed or of
+        other parameters: the file is never overwritten), a folder, a binary file.
+
+    Rows that cannot be a recorded run (wrong field count, garbage values, a repeat) are in
+    :attr:`rejected` as ``(line, text, reason)``: they do not count as finished, so a resumed
+    sweep runs them again, and the next rewrite of the file moves them to
+    ``results.rejected.csv`` (nothing is dropped silently).
     """
 
     def __init__(self, path, keys: list[str], *, resume: bool = False):
@@ -175,21 +240,26 @@ class ResultsFile:
         self._lock = threading.Lock()
         start = [*ID_COLUMNS, *self.keys, *STATUS_COLUMNS]
         self.done: set[str] = set()
-        header, rows, incomplete = (_read_text(self.path) if self.path.exists()
-                                    else ([], [], False))
-        if rows or incomplete:  # a file holding no row has nothing to lose: started afresh
+        self.rejected: list[tuple[int, str, str]] = []
+        header, rows, incomplete, rejected, lines = (
+            _read_lines(self.path) if self.path.exists() or self.path.is_dir()
+            else ([], [], False, [], 0))
+        if lines or incomplete:  # a file holding no data line has nothing to lose: afresh
             if not resume:
                 raise FileExistsError(self.path)
             if header[: len(start)] != start:
                 end = header.index("status") if "status" in header else len(header)
                 found = header[len(ID_COLUMNS):end]
                 raise SweepError(f"{self.path} holds another sweep's results (parameters "
-                                 f"{', '.join(found) or 'none'}; this sweep: {', '.join(keys)})")
+                                 f"{', '.join(found) or 'none'}; this sweep: "
+                                 f"{', '.join(keys)}); the file is kept: move it away or choose "
+                                 "another output folder")
             self.columns = header
             self.done = {r["run_id"] for r in rows}
             self.rows_recorded = len(rows)
+            self.rejected = rejected
             if incomplete:
-                _atomic_write(self.path, self._render(rows))
+                self._rewrite(rows)
         else:
             self.columns = start
             self.rows_recorded = 0
@@ -224,7 +294,7 @@ class ResultsFile:
             if new:
                 header, old, _ = _read_text(self.path)
                 self.columns = self.columns + new
-                _atomic_write(self.path, self._render([*old, *rows]))
+                self._rewrite([*old, *rows])
             else:
                 data = self._body(rows).encode("utf-8")
                 fd = os.open(self.path, os.O_WRONLY | os.O_APPEND)
@@ -247,7 +317,17 @@ class ResultsFile:
             def order(r):
                 return (int(r.get("index") or 0), int(r.get("scenario_run") or 0))
             rows.sort(key=order)
-            _atomic_write(self.path, self._render(rows))
+            self._rewrite(rows)
+
+    def _rewrite(self, rows) -> None:
+        """Rewrite the file with ``rows``; rejected lines go to ``results.rejected.csv``."""
+        _, _, _, rejected, _ = _read_lines(self.path)
+        if rejected:
+            keep = self.path.with_name(self.path.stem + ".rejected.csv")
+            old = keep.read_text(encoding="utf-8") if keep.exists() else ""
+            text = "".join(f"{line}\n" for _, line, _ in rejected if f"{line}\n" not in old)
+            _atomic_write(keep, old + text)
+        _atomic_write(self.path, self._render(rows))
 
 
 def read_results(path) -> tuple[list[str], list[dict]]:

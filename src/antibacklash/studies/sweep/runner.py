@@ -326,6 +326,9 @@ def run_sweep(sweep: Sweep, out, *, scheduler: str | None = None, workers: int |
     except FileExistsError:
         raise SweepError(f"{path} exists: resume that sweep, or choose another output folder",
                          resumable=True) from None
+    for line, _, reason in table.rejected:
+        log(f"note: {path}: line {line}: {reason}; not counted as a finished run (it runs "
+            "again)")
     if table.done:
         _check_resume(out, sweep)
     t0 = time.perf_counter()
