@@ -6,9 +6,16 @@ import numpy as np
 import pytest
 from PIL import Image
 
-from antibacklash.reporting.animation import (NEGATIVE, POSITIVE, AnimationError, animate, choose_run,
-                                    frame_indices, sign_colors)
 from antibacklash.cli import main
+from antibacklash.reporting.animation import (
+    NEGATIVE,
+    POSITIVE,
+    AnimationError,
+    animate,
+    choose_run,
+    frame_indices,
+    sign_colors,
+)
 from antibacklash.scenario import scenario_from_dict
 
 SCENARIO = """duration = 0.12

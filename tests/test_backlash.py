@@ -5,7 +5,8 @@ import math
 import numpy as np
 import pytest
 
-from antibacklash.robot import _kernels as kn
+from antibacklash.errors import ConfigError, ScenarioError
+from antibacklash.plants import RigidPlant
 from antibacklash.plants.backlash import (
     ARCMIN,
     DEFAULT_DAMPING_RATIO,
@@ -17,9 +18,8 @@ from antibacklash.plants.backlash import (
     backlash_plant_from_dict,
     contact_rate,
 )
-from antibacklash.errors import ConfigError, ScenarioError
-from antibacklash.plants import RigidPlant
 from antibacklash.robot import HOME, Robot, default_parameters
+from antibacklash.robot import _kernels as kn
 
 PERIOD = 1e-3
 

@@ -95,7 +95,7 @@ def test_settings_fields_are_the_scenario_keys():
     for name, cls in CONTROLLERS.items():
         keys = set(cls.Settings.keys())
         assert {"antibacklash", "unload_rate"} <= keys
-        with pytest.raises(errors.ScenarioError, match=rf"runs\[0\]\.nope: unknown key"):
+        with pytest.raises(errors.ScenarioError, match=r"runs\[0\]\.nope: unknown key"):
             scenario_from_dict({"runs": [{"type": name, "nope": 1}]})
     with pytest.raises(errors.ScenarioError, match=r"runs\[1\]\.kd: expected a gain >= 0"):
         scenario_from_dict({"runs": [{"type": "idc"}, {"type": "idc", "kd": [1, -2, 3]}]})

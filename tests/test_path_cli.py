@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 
 from antibacklash.cli import main
-from antibacklash.robot import Robot
 from antibacklash.reporting import plot_reference
+from antibacklash.robot import Robot
 from antibacklash.trajectory import Reference, default_reference
 
 EXAMPLE = FilePath(__file__).resolve().parents[1] / "examples" / "path.toml"

@@ -2,12 +2,11 @@
 
 import numpy as np
 import pytest
+from conftest import five_leg_parameters
 
 from antibacklash import UnreachablePoseError
 from antibacklash.plants import MixedPlant, RigidPlant
 from antibacklash.robot import Robot
-
-from conftest import five_leg_parameters
 
 
 @pytest.mark.parametrize("plant_cls", [RigidPlant, MixedPlant])

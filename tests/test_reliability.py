@@ -177,3 +177,81 @@ def test_a_results_file_that_is_no_text_file_is_named(tmp_path, kind):
         path.mkdir()
     with pytest.raises(SweepError, match=str(path)):
         ResultsFile(path, ["rl_margin"], resume=True)
+
+
+# --------------------------------------------------------------------- bounds and acceptance
+@pytest.mark.parametrize("text, says", [
+    ("period = 1e-9\n", "exceed the limit of 2000000"),
+    ("period = 10.0\n", "period: 10 s is longer than 0.1 s"),
+    ('[path]\nsegments = [{type = "line", start = [0.0, 0.0], end = [1e6, 0.0]}]\n',
+     "exceed the limit"),
+    ("[output]\nfigures = \"banana\"\n", "output: unknown key"),
+])
+def test_work_without_bounds_and_unused_keys_are_refused(tmp_path, capsys, text, says):
+    scen = tmp_path / "s.toml"
+    scen.write_text(text)
+    t0 = time.perf_counter()
+    assert main(["run", str(scen), "--out", str(tmp_path / "o")]) == 2
+    assert time.perf_counter() - t0 < 10.0
+    assert says in capsys.readouterr().err
+
+
+def test_a_random_sweep_beyond_the_run_limit_is_refused(tmp_path, capsys):
+    sweep = tmp_path / "w.toml"
+    sweep.write_text('scenario = {}\n[random]\ncount = 100000000\nseed = 0\n'
+                     '"law.v_max" = { range = [0.2, 0.5] }\n')
+    assert main(["sweep", str(sweep), "--out", str(tmp_path / "o")]) == 2
+    assert "random.count: 100000000 samples exceed the limit" in capsys.readouterr().err
+
+
+def test_duration_cuts_the_sampling():
+    from antibacklash.trajectory import Path, trapezoidal
+
+    whole = Path.stadium().sample(trapezoidal(0.5, 5.0), 1e-3)
+    cut = Path.stadium().sample(trapezoidal(0.5, 5.0), 1e-3, duration=0.25)
+    assert len(cut) == 251 and np.array_equal(cut.pose, whole.pose[:251])
+    np.testing.assert_array_equal(cut.acceleration, whole.head(0.25).acceleration)
+
+
+def test_the_path_command_validates_the_whole_scenario(tmp_path, capsys):
+    scen = tmp_path / "s.toml"
+    scen.write_text('colour = "red"\n')
+    assert main(["path", str(scen), "--out", str(tmp_path / "o")]) == 2
+    scen.write_text('[controller]\ntype = "idc"\nkp = "high"\n')
+    assert main(["path", str(scen), "--out", str(tmp_path / "o")]) == 2
+    err = capsys.readouterr().err
+    assert "colour: unknown key" in err and "controller.kp: expected a gain" in err
+
+
+def test_a_run_that_misses_its_limits_says_so_and_exits_1(tmp_path, capsys):
+    scen = tmp_path / "s.toml"
+    scen.write_text('duration = 0.1\nlb = -0.5\nub = 0.5\n'
+                    '[controller]\ntype = "idc"\nantibacklash = "optimal"\n')
+    assert main(["run", str(scen), "--out", str(tmp_path / "o")]) == 1
+    assert "infeasible at 101 of 101 steps" in capsys.readouterr().err
+
+
+def test_the_literal_steps_do_not_fail_the_experiment(tmp_path):
+    scen = tmp_path / "s.toml"
+    scen.write_text('duration = 0.1\n[[runs]]\ntype = "idc"\nantibacklash = "paper-literal"\n')
+    assert main(["run", str(scen), "--out", str(tmp_path / "o")]) == 0
+
+
+def test_backlash_on_a_rigid_scenario_says_it_replaces_the_plant(tmp_path, capsys):
+    scen = tmp_path / "s.toml"
+    scen.write_text('duration = 0.05\n[plant]\ntype = "rigid"\n'
+                    '[controller]\ntype = "idc"\nantibacklash = "optimal"\n')
+    assert main(["backlash", str(scen), "--out", str(tmp_path / "o")]) == 0
+    assert "plant.type = 'rigid' is replaced by the backlash plant" in capsys.readouterr().err
+
+
+def test_qp_stays_on_the_solution_set_of_a_badly_conditioned_b():
+    from antibacklash.allocation import distribute
+
+    rng = np.random.default_rng(11)
+    for _ in range(50):
+        B = rng.normal(size=(3, 3)) * (10.0 ** rng.uniform(-5, 5, size=(3, 1)))
+        b = B @ rng.normal(scale=5.0, size=3)
+        a = distribute(B, b, np.sign(rng.normal(size=3)), "qp")
+        np.testing.assert_allclose(a.u, a.u1 + a.N @ a.y2, rtol=0,
+                                   atol=1e-12 * max(1.0, np.abs(a.u).max()))

@@ -5,11 +5,10 @@ import math
 
 import numpy as np
 import pytest
+from conftest import five_leg_parameters, random_states
 
 from antibacklash import RobotConfigError, UnreachablePoseError
 from antibacklash.robot import Robot, default_parameters
-
-from conftest import five_leg_parameters, random_states
 
 SCHEMA_LEG_KEYS = {"base", "anchor", "l1", "l2", "m1", "m2", "c1", "c2", "i1", "i2",
                    "rotor_inertia", "elbow"}

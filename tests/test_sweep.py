@@ -12,8 +12,16 @@ import pytest
 from antibacklash.cli import main
 from antibacklash.errors import ScenarioError
 from antibacklash.reporting import sweep_figure, write_sweep_figure
-from antibacklash.studies.sweep import (ResultsFile, SweepError, load_sweep, parse_key,
-                                        read_results, run_sweep, set_key, sweep_from_dict)
+from antibacklash.studies.sweep import (
+    ResultsFile,
+    SweepError,
+    load_sweep,
+    parse_key,
+    read_results,
+    run_sweep,
+    set_key,
+    sweep_from_dict,
+)
 from antibacklash.studies.sweep.results import TIMING_COLUMNS, format_value, parse_value
 
 distributed = pytest.importorskip("distributed")

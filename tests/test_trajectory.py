@@ -21,8 +21,8 @@ from antibacklash.trajectory import (
     path_from_dict,
     reference_from_scenario,
     smooth,
-    trapezoidal,
     transmission_table,
+    trapezoidal,
 )
 
 EXAMPLE = FilePath(__file__).resolve().parents[1] / "examples" / "path.toml"

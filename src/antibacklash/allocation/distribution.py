@@ -285,8 +285,11 @@ def _qp(p: _Problem):
                            primal_tol=1e-12)
     if x is None or not np.isfinite(x).all():  # no solution found: the least violation
         return _optimal(p)
-    u = np.asarray(x, dtype=float)
-    return p.N.T @ (u - p.u1), u, None
+    # The solver meets B u = b to its own tolerance; on a badly conditioned B that can leave u
+    # visibly off the solution set. Its coordinates in the null space, u1 + N y2, are on it
+    # exactly; a bound that this moves u across shows up honestly in the violation.
+    y2 = p.N.T @ (np.asarray(x, dtype=float) - p.u1)
+    return y2, p.u1 + p.N @ y2, None
 
 
 #: The distribution methods by name: ``(code of the compiled 3 x 4 path or None, function)``.

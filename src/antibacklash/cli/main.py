@@ -125,7 +125,7 @@ def _cmd_run(args) -> int:
     out = Path(args.out)
     print((out / "summary.md").read_text())
     print(f"wrote {out}/summary.json, summary.md and figures")
-    return 1 if any(m["partial"] for m in doc["runs"]) else 0
+    return _runs_code(doc, scenario)
 
 
 # --------------------------------------------------------------------------------------- sweep
@@ -177,6 +177,14 @@ def _cmd_animate(args) -> int:
 
 
 # ------------------------------------------------------------------------------------ backlash
+def _runs_code(doc: dict, scenario) -> int:
+    """1 when a run is partial or missed its requirement or limits (``studies.paper.failed``)."""
+    from ..studies.paper import failed
+
+    limits = scenario.lb is not None or scenario.ub is not None
+    return EXIT_PARTIAL if any(failed(m, limits) for m in doc["runs"]) else EXIT_OK
+
+
 def _cmd_plan(args) -> int:
     from ..reporting.outputs import write_plan
     from ..scenario import load_scenario
@@ -218,7 +226,7 @@ def _cmd_backlash(args) -> int:
     doc = run_backlash_study(scenario, args.out, chosen)
     print((Path(args.out) / "summary.md").read_text())
     print(f"wrote {args.out}/summary.json, summary.md and figures")
-    return EXIT_PARTIAL if any(m["partial"] for m in doc["runs"]) else EXIT_OK
+    return _runs_code(doc, scenario)
 
 
 def _scenario_command(sub, name: str, help: str, scenario_help: str, out: str, handler, *,

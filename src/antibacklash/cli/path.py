@@ -8,15 +8,10 @@ folder. Nothing is written when the path is invalid or leaves the workspace.
 
 from __future__ import annotations
 
-from pathlib import Path as FilePath
-
 import numpy as np
 
-from .._schema import read_toml
-from ..errors import ConfigError
 from ..reporting.trajectory import FIG3_NAME, save_fig3
-from ..scenario import robot_from_scenario
-from ..trajectory.config import reference_from_scenario
+from ..scenario import load_scenario
 
 __all__ = ["run_path_command", "CSV_NAME", "TRANSMISSION_MARGIN"]
 
@@ -43,19 +38,12 @@ def run_path_command(args) -> int:
         subclasses (bad file: ``PathConfigError``/``ScenarioError``; unreachable sample:
         ``UnreachablePoseError``), which the command line prints as one line (exit code 2).
     """
-    scenario = getattr(args, "scenario", None)
-    robot_file = getattr(args, "robot", None)
-    d = {} if scenario is None else read_toml(scenario)
-    reference = reference_from_scenario(d, source=None if scenario is None else str(scenario))
-    base = FilePath.cwd() if scenario is None else FilePath(scenario).parent
-    try:
-        robot = robot_from_scenario(d, base, robot_file)
-    except ConfigError as exc:
-        raise (exc.with_source(str(scenario)) if scenario and exc.source is None else exc) from None
-    trans = reference.check_reachable(robot, margin=TRANSMISSION_MARGIN)
-
     from .main import output_folder
 
+    # The whole scenario is validated (unknown keys, controller tables), not only [path]/[law].
+    sc = load_scenario(getattr(args, "scenario", None), robot_file=getattr(args, "robot", None))
+    reference, robot = sc.reference, sc.robot
+    trans = reference.check_reachable(robot, margin=TRANSMISSION_MARGIN)
     out = output_folder(getattr(args, "out", None) or "out/path")
     png = save_fig3(reference, robot, out / FIG3_NAME)
     csv = reference.to_csv(out / CSV_NAME)

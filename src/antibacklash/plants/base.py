@@ -28,6 +28,9 @@ from .. import _schema as sch
 from ..errors import ArgumentError, ConfigError
 from ..robot import Robot
 
+#: The most integration sub-steps a plant takes per control period.
+MAX_SUBSTEPS = 10_000
+
 
 class PlantSettings(sch.Settings):
     """Settings of a plant (fields declared by each plant's subclass)."""
@@ -73,10 +76,16 @@ class Plant(ABC):
     max_step: float = 5e-4
 
     def substeps(self, period: float) -> int:
-        """Number of integration sub-steps of at most ``max_step`` per control period."""
+        """Number of integration sub-steps of at most ``max_step`` per control period (at most
+        :data:`MAX_SUBSTEPS`: a ``ConfigError`` naming ``max_step`` beyond)."""
         if not period > 0:
             raise ArgumentError(f"period: expected a period > 0 s, got {period!r}")
-        return max(1, math.ceil(period / self.max_step - 1e-9))
+        ratio = period / self.max_step if self.max_step > 0 else math.inf
+        if not ratio <= MAX_SUBSTEPS:
+            raise ConfigError("max_step", f"a step >= period / {MAX_SUBSTEPS}", self.max_step,
+                              message=f"{self.max_step:.3g} s would take more than "
+                                      f"{MAX_SUBSTEPS} integration steps per {period:g} s period")
+        return max(1, math.ceil(ratio - 1e-9))
 
     def reset(self, pose, velocity=(0.0, 0.0, 0.0)) -> None:
         """Place the robot at ``pose`` (m, m, rad) with platform velocity ``velocity``."""

@@ -43,13 +43,17 @@ def summary_markdown(doc: dict) -> str:
              "energy u.u [N²m²s] | energy mech [J] | sign changes | min margin [N m] | "
              "infeasible | peak torque [N m] | step [us] |",
              "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    limits = sc.get("lb") is not None or sc.get("ub") is not None
     for m in doc["runs"]:
         flag = " (partial)" if m.get("partial") else ""
+        # a run without antibacklash or limits has no requirement to miss: its sign changes tell
+        infeasible = (f"{m['infeasible_steps']}"
+                      if m["antibacklash"] != "none" or limits else "-")
         lines.append(
             f"| {m['controller'].upper()}{flag} | {m['antibacklash']} | {m['max_error_xy_mm']:.4f} | "
             f"{m['rms_error_xy_mm']:.4f} | {m['max_error_psi_mrad']:.4f} | {m['energy_u2']:.1f} | "
             f"{m['energy_mech']:.2f} | {m['sign_changes']} | {fmt(m['min_margin_nm'], '.3f')} | "
-            f"{m['infeasible_steps']} | {[round(v, 1) for v in m['peak_torque_nm']]} | "
+            f"{infeasible} | {[round(v, 1) for v in m['peak_torque_nm']]} | "
             f"{m['step_time_us_median']:.0f} |")
     by = {(m["controller"], m["antibacklash"]): m for m in doc["runs"]}
     steps = doc.get("paper_steps") or []
@@ -235,6 +239,10 @@ def run_backlash_study(scenario, out, plays=None, *, log=None) -> dict:
     Ctrl-C or SIGTERM writes the runs finished so far, marked interrupted, and re-raises
     :class:`~antibacklash.errors.RunsInterrupted`."""
     log = _stderr if log is None else log
+    given = (scenario.raw.get("plant") or {}).get("type")
+    if given not in (None, "backlash"):
+        log(f"note: the scenario's plant.type = {given!r} is replaced by the backlash plant "
+            "(the plant this study is about)")
     scenario, plays = study_scenario(scenario, plays)
     scenario.reference.check_reachable(scenario.robot)
     log(f"backlash study: {len(scenario.runs)} runs x {len(plays)} plays "

@@ -57,8 +57,10 @@ from ..trajectory import Reference
 from ..trajectory.config import reference_from_scenario
 
 _E = ScenarioError
+#: The longest closed-loop rest before the path, s.
+MAX_SETTLE = 60.0
 TOP_KEYS = ("robot", "period", "rl", "rl_margin", "lb", "ub", "duration", "settle", "path", "law",
-            "controller", "runs", "plant", "noise", "output")
+            "controller", "runs", "plant", "noise")
 
 #: The paper's experiment: IDC/SMC/GPC without and with antibacklash; the paper's Steps 1-5 in
 #: the repaired reading ("paper", IDC and SMC) and as written (IDC "paper-literal"); GPC
@@ -172,8 +174,6 @@ def _build(d, source, base_dir: Path, robot_file) -> Scenario:
     sch.check_keys(d, (), TOP_KEYS, error=_E)
     robot = robot_from_scenario(d, base_dir, robot_file)
     reference = reference_from_scenario(d)
-    if "duration" in d:
-        reference = reference.head(sch.number(d["duration"], "duration", positive=True, error=_E))
     if "rl" in d and "rl_margin" in d:
         raise _E("rl_margin", "either rl or rl_margin", message="give either rl or rl_margin, not both")
     if "rl" in d:
@@ -207,9 +207,10 @@ def _build(d, source, base_dir: Path, robot_file) -> Scenario:
         runs = [dict(r) for r in PAPER_RUNS]
     plant = _plant(d.get("plant", {}))
     noise, seed = _noise(d.get("noise", {}))
-    if "output" in d:
-        sch.check_keys(d["output"], (), ("figures", "save_runs"), path="output", error=_E)
     settle = sch.number(d.get("settle", 0.0), "settle", nonnegative=True, error=_E)
+    if settle > MAX_SETTLE:
+        raise _E("settle", f"a rest <= {MAX_SETTLE:g} s", settle,
+                 message=f"{settle:g} s of rest exceed the limit of {MAX_SETTLE:g} s")
     if settle and np.abs(reference.velocity[0]).max() > 1e-12:
         raise _E("settle", "a path that starts at rest",
                  message="a settling rest needs a path that starts at rest")
@@ -221,7 +222,12 @@ def _build(d, source, base_dir: Path, robot_file) -> Scenario:
             scen.controller(spec)
         except ConfigError as exc:
             raise exc.within(key, _E) from None
-    scen.make_plant()  # and the plant: its settings against the robot (per-drive lengths, step)
+    plant = scen.make_plant()  # and the plant: its settings against the robot (lengths, step)
+    try:
+        plant.substeps(reference.period)
+    except ConfigError as exc:
+        raise exc.within(f"plant.{plant.name}" if plant.name in scen.plant else "plant", _E) \
+            from None
     return scen
 
 
@@ -236,8 +242,10 @@ def robot_from_scenario(d, base_dir: Path, robot_file=None) -> Robot:
         file = Path(value)
         if not file.is_absolute():
             file = base_dir / file
-        if not file.exists():
+        if not value.strip() or not file.exists():
             raise _E("robot", "an existing robot file", value, message=f"no such robot file {value!r}")
+        if not file.is_file():
+            raise _E("robot", "a robot file", value, message=f"{value!r} is not a file")
         return Robot.from_toml(file)
     if isinstance(value, Mapping):
         try:

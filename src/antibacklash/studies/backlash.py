@@ -36,6 +36,7 @@ from dataclasses import replace
 from ..errors import RunsInterrupted
 from ..plants.backlash import DEFAULT_PLAY_ARCMIN
 from ..simulation import jsonable
+from .paper import run_state
 from .stopping import stop_signals
 
 DEFAULT_PLAYS = (1.0, 5.0, 10.0, 20.0)
@@ -102,7 +103,8 @@ def run_study(scenario, plays, *, log=None) -> list[tuple[float, object]]:
                     warnings.simplefilter("ignore", RuntimeWarning)
                     res = at_play.simulate(spec, should_stop=stop)
                 out.append((play, res))
-                _log_run(log, done, total, play, res, time.perf_counter() - t0)
+                _log_run(log, done, total, play, res, time.perf_counter() - t0,
+                         scenario.lb is not None or scenario.ub is not None)
                 if stop():
                     if log is not None:
                         log(f"interrupted: keeping the {done} runs of {total} done so far")
@@ -110,10 +112,10 @@ def run_study(scenario, plays, *, log=None) -> list[tuple[float, object]]:
     return out
 
 
-def _log_run(log, done, total, play, res, seconds) -> None:
+def _log_run(log, done, total, play, res, seconds, limits: bool) -> None:
     if log is not None:
         m = res.metrics()
-        state = f"PARTIAL: {res.message}" if res.partial else "ok"
+        state = run_state(res, limits)
         log(f"[{done}/{total}] play {play:g}' {run_label(m):28s} {seconds:5.1f} s"
             f"  max |e_xy| {m['max_error_xy_mm']:.4f} mm  crossings {m['gap_crossings']}  {state}")
 

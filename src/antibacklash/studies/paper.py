@@ -19,6 +19,36 @@ from ..errors import RunsInterrupted
 from ..simulation import jsonable
 from .stopping import stop_signals
 
+#: Methods expected to miss their requirement (the paper's Steps 1-5 as written): reported, and
+#: not a failed run.
+EXPECTED_TO_MISS = ("paper-literal",)
+
+
+def missed(m: dict, limits: bool) -> bool:
+    """Whether a run missed what it had to meet: a requirement (any antibacklash method) or
+    finite torque limits (``limits``), at some step. A run without antibacklash and without
+    limits has nothing to miss (its sign changes are reported instead)."""
+    if m.get("antibacklash") == "none" and not limits:
+        return False
+    return m.get("infeasible_steps", 0) > 0
+
+
+def failed(m: dict, limits: bool) -> bool:
+    """A run that makes a command's exit code 1: partial, or missed what it had to meet (unless
+    its method is expected to: :data:`EXPECTED_TO_MISS`)."""
+    return bool(m.get("partial")) or (missed(m, limits)
+                                      and m.get("antibacklash") not in EXPECTED_TO_MISS)
+
+
+def run_state(res, limits: bool) -> str:
+    """The state of a run for its progress line: ok, PARTIAL, or infeasible at K of M steps."""
+    m = res.metrics()
+    if res.partial:
+        return f"PARTIAL: {res.message}"
+    if missed(m, limits):
+        return f"infeasible at {m['infeasible_steps']} of {m['steps']} steps"
+    return "ok"
+
 
 def run_all(scenario, *, log=None) -> list:
     """Simulate every run of the scenario; ``log(text)`` reports progress (one line per run).
@@ -38,7 +68,7 @@ def run_all(scenario, *, log=None) -> list:
             results.append(res)
             if log is not None:
                 m = res.metrics()
-                state = f"PARTIAL: {res.message}" if res.partial else "ok"
+                state = run_state(res, scenario.lb is not None or scenario.ub is not None)
                 log(f"[{i}/{total}] {spec['type'].upper():3s} {res.info['antibacklash']:8s} "
                     f"{time.perf_counter() - t0:5.1f} s  max |e_xy| {m['max_error_xy_mm']:.4f} mm  "
                     f"min margin {fmt(m['min_margin_nm'])} N m  {state}")

@@ -188,16 +188,28 @@ def law_from_dict(d, *, key: str = "law") -> TimeLaw:
     return trapezoidal(*vals) if kind == "trapezoidal" else smooth(*vals)
 
 
+#: The longest control period, s: the discretised control laws (SMC's exp(-P delta), GPC's
+#: prediction) assume a period far shorter than the robot's dynamics.
+MAX_PERIOD = 0.1
+
+
 def period_from_dict(d, *, key: str = "period") -> float:
-    """The sampling period (s), ``d[key]`` or :data:`~.path.DEFAULT_PERIOD`."""
-    return sch.number(d.get(key, DEFAULT_PERIOD), key, positive=True, error=_E)
+    """The sampling period (s), ``d[key]`` or :data:`~.path.DEFAULT_PERIOD`; at most
+    :data:`MAX_PERIOD`."""
+    period = sch.number(d.get(key, DEFAULT_PERIOD), key, positive=True, error=_E)
+    if period > MAX_PERIOD:
+        raise _E(key, f"a period <= {MAX_PERIOD:g} s", period,
+                 message=f"{period:g} s is longer than {MAX_PERIOD:g} s: the discretised control "
+                         "laws need a period far shorter than the robot's dynamics")
+    return period
 
 
 def reference_from_scenario(d, *, source: str | None = None) -> Reference:
     """The sampled reference of a scenario dictionary.
 
     Reads only ``path`` (default ``Path.stadium()``), ``law`` (default
-    ``trapezoidal(0.5, 5.0)``) and ``period`` (default 0.001 s); other keys are ignored.
+    ``trapezoidal(0.5, 5.0)``), ``period`` (default 0.001 s) and ``duration`` (s, optional: only
+    the samples up to it are made); other keys are ignored.
     Errors name ``source`` (the file) when given.
     """
     try:
@@ -206,6 +218,8 @@ def reference_from_scenario(d, *, source: str | None = None) -> Reference:
         path = path_from_dict(d["path"]) if "path" in d else Path.stadium()
         law = (law_from_dict(d["law"]) if "law" in d
                else trapezoidal(DEFAULT_V_MAX, DEFAULT_A_MAX))
-        return path.sample(law, period_from_dict(d))
+        duration = (sch.number(d["duration"], "duration", positive=True, error=_E)
+                    if "duration" in d else None)
+        return path.sample(law, period_from_dict(d), duration)
     except ConfigError as exc:
         raise (exc.with_source(source) if source else exc) from None

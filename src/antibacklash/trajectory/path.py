@@ -54,6 +54,8 @@ DEFAULT_A_MAX = 5.0
 """Acceleration limit of the default reference (m/s^2)."""
 
 DEFAULT_PERIOD = 1e-3
+#: The most samples a reference may have (2000 s at 1 ms): a bound checked before allocating.
+MAX_SAMPLES = 2_000_000
 """Sampling period of the default reference (s)."""
 
 
@@ -296,20 +298,35 @@ class Path:
         """Motion time along the whole path with ``law`` (s)."""
         return self.schedule(law).duration
 
-    def sample(self, law: TimeLaw, period: float = DEFAULT_PERIOD) -> Reference:
+    def sample(self, law: TimeLaw, period: float = DEFAULT_PERIOD,
+               duration: float | None = None) -> Reference:
         """The reference ``y_d(t)``, ``y_d'(t)``, ``y_d''(t)`` at ``t_k = k * period``.
 
         Samples ``k = 0 .. K`` with ``K = ceil(T / period)``, ``T`` the motion time, so the last
-        sample is at rest at the end of the path. Derivatives are exact (module notes).
+        sample is at rest at the end of the path; with ``duration`` (s) only the samples up to
+        it. Derivatives are exact (module notes). More than :data:`MAX_SAMPLES` samples is an
+        error (before anything is allocated), naming the count.
         """
         period = sch.number(period, "period", positive=True, error=PathConfigError)
         sched = self.schedule(law)
         count = max(int(math.ceil(sched.duration / period - 1e-9)), 1)
+        whole = True
+        if duration is not None:
+            limit = int(math.floor(duration / period + 1e-9))
+            if limit < count:
+                count, whole = max(limit, 0), False
+        if count + 1 > MAX_SAMPLES:
+            raise PathConfigError("period", f"at most {MAX_SAMPLES} samples",
+                                  message=f"{count + 1} samples of {period:g} s over "
+                                          f"{sched.duration:.6g} s exceed the limit of "
+                                          f"{MAX_SAMPLES} (a longer period, or a duration)")
         t = np.arange(count + 1) * period
         s, sd, sdd, _ = sched.evaluate(t)
-        s[-1], sd[-1], sdd[-1] = self.length, 0.0, 0.0
+        if whole:
+            s[-1], sd[-1], sdd[-1] = self.length, 0.0, 0.0
         sec = sched.section(t)
-        sec[-1] = len(self._sections) - 1
+        if whole:
+            sec[-1] = len(self._sections) - 1
         lo = np.array([a for a, _ in self._sections])[sec]
         hi = np.array([b for _, b in self._sections])[sec]
         pose, d1, d2 = self.geometry(s, lo, hi)

@@ -26,6 +26,8 @@ from ... import _schema as sch
 from ...errors import ConfigError, ScenarioError
 
 _E = ScenarioError
+#: The most runs a sweep may have (checked before any run is made).
+MAX_RUNS = 100_000
 SWEEP_KEYS = ("scenario", "per_run_seed", "set", "grid", "random", "figure")
 RANDOM_KINDS = ("range", "integers", "choice")
 FIGURE_KEYS = ("metrics", "x", "y", "enabled")
@@ -288,6 +290,9 @@ def _build(d, source, base_dir: Path) -> Sweep:
         count = rnd.get("count")
         if isinstance(count, bool) or not isinstance(count, int) or count < 1:
             raise _E("random.count", "an integer >= 1", count)
+        if count > MAX_RUNS:
+            raise _E("random.count", f"at most {MAX_RUNS} runs", count,
+                     message=f"{count} samples exceed the limit of {MAX_RUNS} runs")
         seed = rnd.get("seed", 0)
         if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
             raise _E("random.seed", "an integer >= 0", seed)
@@ -297,6 +302,10 @@ def _build(d, source, base_dir: Path) -> Sweep:
                  message="count/seed given but no key to sample")
 
     keys = list(grid_values) + list(specs)
+    total = math.prod(len(v) for v in grid_values.values()) * len(samples)
+    if total > MAX_RUNS:
+        raise _E("grid", f"at most {MAX_RUNS} runs", total,
+                 message=f"{total} runs (grid x random samples) exceed the limit of {MAX_RUNS}")
     points: list[Point] = []
     seen: set[str] = set()
     duplicates = 0
