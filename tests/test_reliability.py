@@ -255,3 +255,28 @@ def test_qp_stays_on_the_solution_set_of_a_badly_conditioned_b():
         a = distribute(B, b, np.sign(rng.normal(size=3)), "qp")
         np.testing.assert_allclose(a.u, a.u1 + a.N @ a.y2, rtol=0,
                                    atol=1e-12 * max(1.0, np.abs(a.u).max()))
+
+
+def test_an_interrupted_sweep_records_its_state_and_exits_130(tmp_path):
+    pytest.importorskip("distributed")
+    sweep_file = tmp_path / "s.toml"
+    sweep_file.write_text('[scenario]\nduration = 0.8\n[scenario.controller]\ntype = "idc"\n'
+                          '[grid]\nrl_margin = [0.5, 1.0, 1.5, 2.0, 2.5, 3.0]\n'
+                          '"controller.antibacklash" = ["none", "optimal"]\n')
+    out = tmp_path / "out"
+    env = {**os.environ, "PYTHONUNBUFFERED": "1"}
+    proc = subprocess.Popen([sys.executable, "-m", "antibacklash.cli", "sweep", str(sweep_file),
+                             "--out", str(out), "--workers", "1"], stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True, start_new_session=True, env=env)
+    csv = out / "results.csv"
+    deadline = time.monotonic() + 90
+    while time.monotonic() < deadline and proc.poll() is None:
+        if csv.exists() and csv.read_text().count("\n") - 1 >= 2:
+            break
+        time.sleep(0.02)
+    proc.send_signal(signal.SIGINT)
+    _, err = proc.communicate(timeout=60)
+    assert proc.returncode == 130, err
+    assert "Traceback" not in err and "continue with --resume" in err
+    state = json.loads((out / "sweep.json").read_text())
+    assert state["state"] == "interrupted" and state["rows"] >= 2

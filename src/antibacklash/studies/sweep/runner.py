@@ -232,6 +232,9 @@ def _connect(client, scheduler: str | None, workers: int | None):
     try:
         cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
                                dashboard_address=":0", silence_logs=logging.ERROR)
+    except KeyboardInterrupt:
+        raise SweepError("interrupted while the local Dask cluster started; no run was made",
+                         resumable=True, interrupted=True) from None
     except Exception as exc:
         raise SweepError(f"could not start a local Dask cluster of {n} workers "
                          f"({_one_line(exc)})") from None
@@ -242,7 +245,25 @@ def _connect(client, scheduler: str | None, workers: int | None):
         finally:
             c.close()
     finally:
-        cluster.close()
+        with _quiet_dask():  # the shutdown of an interrupted cluster is no news for the user
+            cluster.close()
+
+
+@contextmanager
+def _quiet_dask():
+    """Dask's own loggers at CRITICAL while the block runs."""
+    import logging
+
+    names = ("distributed", "distributed.nanny", "distributed.worker", "distributed.scheduler",
+             "distributed.core", "tornado")
+    levels = {name: logging.getLogger(name).level for name in names}
+    for name in names:
+        logging.getLogger(name).setLevel(logging.CRITICAL)
+    try:
+        yield
+    finally:
+        for name, level in levels.items():
+            logging.getLogger(name).setLevel(level)
 
 
 # ---------------------------------------------------------------------------------- sweep
@@ -269,6 +290,64 @@ def _check_resume(out: Path, sweep: Sweep) -> None:
     if old.get("base_hash") not in (None, sweep.base_hash):
         raise SweepError(f"{out}: the base scenario (or per_run_seed) differs from the one the "
                          "recorded runs used; choose another output folder")
+
+
+def _execute(sweep, table, path, todo, skipped, client, scheduler, workers, progress) -> int:
+    """Submit the runs not yet recorded and append each finished one; returns how many ran."""
+    if not todo:
+        return 0
+    ran = 0
+    bar = _Progress(len(sweep.points), skipped, enabled=progress)
+    with _connect(client, scheduler, workers) as cl:
+        from distributed import as_completed
+        from distributed.client import FutureCancelledError
+        from distributed.scheduler import KilledWorker
+
+        token = secrets.token_hex(4)
+        futures = {}
+        for p in todo:
+            task = Task(sweep.base, sweep.base_dir, p, sweep.per_run_seed)
+            fut = cl.submit(run_point, task, key=f"antibacklash-run-{p.run_id}-{token}",
+                            pure=False, retries=0)
+            futures[fut.key] = (fut, p)
+        try:
+            for fut in as_completed([f for f, _ in futures.values()]):
+                point = futures[fut.key][1]
+                try:
+                    rows = fut.result()
+                except KilledWorker as exc:
+                    rows = [_row(point, None, "error",
+                                 f"the worker running it died ({_one_line(exc)})", 0.0)]
+                except (Exception, CancelledError, FutureCancelledError) as exc:
+                    raise SweepError(
+                        f"lost the Dask cluster after {ran} runs ({_one_line(exc)}); "
+                        f"the finished runs are in {path}", resumable=True) from None
+                table.append(rows)
+                ran += 1
+                bar.update(any(r["status"] != "ok" for r in rows))
+                fut.release()
+        except KeyboardInterrupt:
+            raise SweepError(f"interrupted after {ran} runs; the finished runs are in {path}: "
+                             "resume to continue", resumable=True, interrupted=True) from None
+        finally:
+            bar.close()
+            pending = [f for f, _ in futures.values() if not f.done()]
+            if pending:
+                try:
+                    cl.cancel(pending)
+                except Exception:
+                    pass
+    return ran
+
+
+def _counts(path: Path) -> dict:
+    """Rows and their statuses in a results file (for sweep.json)."""
+    try:
+        _, rows = read_results(path)
+    except SweepError:
+        return {}
+    return {"rows": len(rows), **{s: sum(1 for r in rows if r.get("status") == s)
+                                  for s in ("ok", "partial", "error")}}
 
 
 def run_sweep(sweep: Sweep, out, *, scheduler: str | None = None, workers: int | None = None,
@@ -336,47 +415,13 @@ def run_sweep(sweep: Sweep, out, *, scheduler: str | None = None, workers: int |
     skipped = len(sweep.points) - len(todo)
     _write_json(out, sweep, {"state": "running"})
     ran = 0
-    if todo:
-        bar = _Progress(len(sweep.points), skipped, enabled=progress)
-        with _connect(client, scheduler, workers) as cl:
-            from distributed import as_completed
-            from distributed.client import FutureCancelledError
-            from distributed.scheduler import KilledWorker
-
-            token = secrets.token_hex(4)
-            futures = {}
-            for p in todo:
-                task = Task(sweep.base, sweep.base_dir, p, sweep.per_run_seed)
-                fut = cl.submit(run_point, task, key=f"antibacklash-run-{p.run_id}-{token}",
-                                pure=False, retries=0)
-                futures[fut.key] = (fut, p)
-            try:
-                for fut in as_completed([f for f, _ in futures.values()]):
-                    point = futures[fut.key][1]
-                    try:
-                        rows = fut.result()
-                    except KilledWorker as exc:
-                        rows = [_row(point, None, "error",
-                                     f"the worker running it died ({_one_line(exc)})", 0.0)]
-                    except (Exception, CancelledError, FutureCancelledError) as exc:
-                        raise SweepError(
-                            f"lost the Dask cluster after {ran} runs ({_one_line(exc)}); "
-                            f"the finished runs are in {path}", resumable=True) from None
-                    table.append(rows)
-                    ran += 1
-                    bar.update(any(r["status"] != "ok" for r in rows))
-                    fut.release()
-            except KeyboardInterrupt:
-                raise SweepError(f"interrupted after {ran} runs; the finished runs are in {path}: "
-                                 "resume to continue", resumable=True, interrupted=True) from None
-            finally:
-                bar.close()
-                pending = [f for f, _ in futures.values() if not f.done()]
-                if pending:
-                    try:
-                        cl.cancel(pending)
-                    except Exception:
-                        pass
+    try:
+        ran = _execute(sweep, table, path, todo, skipped, client, scheduler, workers, progress)
+    except SweepError as exc:
+        counts = _counts(path)
+        _write_json(out, sweep, {"state": "interrupted" if exc.interrupted else "failed",
+                                 "message": str(exc), **counts})
+        raise
     table.sort()
     columns, rows = read_results(path)
     counts = {s: sum(1 for r in rows if r.get("status") == s) for s in ("ok", "partial", "error")}

@@ -469,8 +469,9 @@ def _check_scenarios(sweep: Sweep, swept: list[list]) -> None:
             raise _E(f"scenario.{exc.key}" if exc.key != "<root>" else "scenario", exc.expected,
                      exc.got, message=f"the base scenario is invalid: {exc}") from None
     first = sweep.points[0]
+    doc = sweep.scenario_dict(first)  # a key path that cannot exist (runs[5].kp) fails here
     try:
-        scenario_from_dict(sweep.scenario_dict(first), base_dir=base_dir)
+        scenario_from_dict(doc, base_dir=base_dir)
     except ConfigError as exc:
         if (exc._message or "").startswith(("unknown key", "missing key", "give either")):
             raise _E(exc.key, exc.expected, exc.got,
