@@ -280,3 +280,38 @@ def test_an_interrupted_sweep_records_its_state_and_exits_130(tmp_path):
     assert "Traceback" not in err and "continue with --resume" in err
     state = json.loads((out / "sweep.json").read_text())
     assert state["state"] == "interrupted" and state["rows"] >= 2
+
+
+def test_a_sweep_key_that_cannot_exist_is_caught_before_any_run(tmp_path, capsys):
+    sweep = tmp_path / "w.toml"
+    sweep.write_text('scenario = {}\n[grid]\n"runs[5].kp" = [1.0, 2.0]\n')
+    t0 = time.perf_counter()
+    assert main(["sweep", str(sweep), "--out", str(tmp_path / "o")]) == 2
+    assert time.perf_counter() - t0 < 10.0 and not (tmp_path / "o" / "results.csv").exists()
+    assert "runs[5].kp: runs[5]: no such entry" in capsys.readouterr().err
+
+
+def test_an_unreachable_path_names_the_scenario_file(tmp_path, capsys):
+    scen = tmp_path / "far.toml"
+    scen.write_text('[path]\ntype = "stadium"\ncenter = [0.3, 0.2]\n')
+    assert main(["run", str(scen), "--out", str(tmp_path / "o")]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and f"{scen}: path: t = " in err and "leg " in err
+
+
+def test_a_ctrl_c_while_the_figures_are_written_keeps_the_summaries(tmp_path, monkeypatch):
+    from antibacklash.errors import RunsInterrupted
+    from antibacklash.reporting import figures, run_experiment
+    from antibacklash.scenario import scenario_from_dict
+
+    sc = scenario_from_dict({"duration": 0.05, "controller": {"type": "idc"}})
+
+    def interrupt(*args, **kwargs):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(figures, "energy_figure", interrupt)
+    with pytest.raises(RunsInterrupted):
+        run_experiment(sc, tmp_path, log=lambda text: None)
+    assert json.loads((tmp_path / "summary.json").read_text())["runs"]
+    manifest = json.loads((tmp_path / "manifest.json").read_text())
+    assert manifest["complete"] is False and "figures" in manifest["note"]

@@ -80,16 +80,22 @@ class UnreachablePoseError(AntibacklashError, ValueError):
     """
 
     def __init__(self, pose, leg: int | None = None, reason: str = "out of reach",
-                 time: float | None = None):
+                 time: float | None = None, source: str | None = None):
         self.pose = tuple(float(v) for v in pose)
         self.leg = leg
         self.reason = reason
         self.time = time
+        self.source = source
         super().__init__(str(self))
+
+    def with_source(self, source: str | None) -> UnreachablePoseError:
+        """A copy that names the scenario file (and its ``path`` key) the pose came from."""
+        return type(self)(self.pose, self.leg, self.reason, self.time, source)
 
     def __str__(self) -> str:
         x, y, psi = self.pose
-        at = f"t = {self.time:.4f} s: " if self.time is not None else ""
+        at = f"{self.source}: path: " if self.source else ""
+        at += f"t = {self.time:.4f} s: " if self.time is not None else ""
         leg = f"leg {self.leg + 1}" if self.leg is not None else "the robot"
         return (f"{at}pose (x={x:.6g} m, y={y:.6g} m, psi={psi:.6g} rad) is unreachable for "
                 f"{leg}: {self.reason}")

@@ -117,7 +117,7 @@ def _cmd_run(args) -> int:
 
     scenario = load_scenario(args.scenario, robot_file=args.robot)
     output_folder(args.out)
-    scenario.reference.check_reachable(scenario.robot)
+    scenario.check_reachable()
     what = "the paper's experiment" if args.scenario is None else args.scenario
     print(f"running {what}: {len(scenario.runs)} runs, {len(scenario.reference.t)} samples each",
           file=sys.stderr)
@@ -192,7 +192,7 @@ def _cmd_plan(args) -> int:
 
     scenario = load_scenario(args.scenario, robot_file=args.robot)
     output_folder(args.out)
-    scenario.reference.check_reachable(scenario.robot)
+    scenario.check_reachable()
     result = plan(scenario, reserve=args.reserve,
                   log=lambda text: print(text, file=sys.stderr, flush=True))
     doc = write_plan(scenario, result, args.out)

@@ -43,7 +43,7 @@ def run_path_command(args) -> int:
     # The whole scenario is validated (unknown keys, controller tables), not only [path]/[law].
     sc = load_scenario(getattr(args, "scenario", None), robot_file=getattr(args, "robot", None))
     reference, robot = sc.reference, sc.robot
-    trans = reference.check_reachable(robot, margin=TRANSMISSION_MARGIN)
+    trans = sc.check_reachable(margin=TRANSMISSION_MARGIN)
     out = output_folder(getattr(args, "out", None) or "out/path")
     png = save_fig3(reference, robot, out / FIG3_NAME)
     csv = reference.to_csv(out / CSV_NAME)

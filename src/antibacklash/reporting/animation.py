@@ -232,7 +232,7 @@ def animate(scenario, out, *, run: int | None = None, fps: float = 25.0, dpi: in
     _writer(out, fps)  # fail on the file type before simulating
     k = choose_run(scenario, run)
     spec = scenario.runs[k]
-    scenario.reference.check_reachable(scenario.robot)
+    scenario.check_reachable()
     if log is not None:
         log(f"simulating run {k} ({spec['type'].upper()}, antibacklash "
             f"{spec.get('antibacklash', 'none')}): {len(scenario.reference.t)} samples")

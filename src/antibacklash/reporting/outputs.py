@@ -244,7 +244,7 @@ def run_backlash_study(scenario, out, plays=None, *, log=None) -> dict:
         log(f"note: the scenario's plant.type = {given!r} is replaced by the backlash plant "
             "(the plant this study is about)")
     scenario, plays = study_scenario(scenario, plays)
-    scenario.reference.check_reachable(scenario.robot)
+    scenario.check_reachable()
     log(f"backlash study: {len(scenario.runs)} runs x {len(plays)} plays "
         f"({', '.join(f'{p:g}' for p in plays)} arcmin)")
     try:

@@ -49,7 +49,7 @@ import numpy as np
 
 from .. import _schema as sch
 from ..control import CONTROLLERS, default_rl
-from ..errors import ConfigError, ScenarioError
+from ..errors import ConfigError, ScenarioError, UnreachablePoseError
 from ..plants import PLANTS
 from ..robot import Robot
 from ..simulation import simulate
@@ -112,6 +112,17 @@ class Scenario:
         left to the caller; the result says ``partial``)."""
         return simulate(self.make_plant(), self.controller(spec), self.reference,
                         noise=self.noise, seed=self.seed, settle=self.settle, **options)
+
+    def check_reachable(self, margin: float | None = None):
+        """The reference's reachability check (``Reference.check_reachable``) for the robot; an
+        :class:`~antibacklash.errors.UnreachablePoseError` names the scenario file and the
+        time, the pose and the leg."""
+        try:
+            if margin is None:
+                return self.reference.check_reachable(self.robot)
+            return self.reference.check_reachable(self.robot, margin=margin)
+        except UnreachablePoseError as exc:
+            raise exc.with_source(self.source) from None
 
     def plant_robot(self) -> Robot:
         """The plant's robot: the model, scaled by ``plant.mismatch`` if given."""
