@@ -315,3 +315,25 @@ def test_a_ctrl_c_while_the_figures_are_written_keeps_the_summaries(tmp_path, mo
     assert json.loads((tmp_path / "summary.json").read_text())["runs"]
     manifest = json.loads((tmp_path / "manifest.json").read_text())
     assert manifest["complete"] is False and "figures" in manifest["note"]
+
+
+def test_a_non_writable_output_folder_is_refused(tmp_path, monkeypatch, capsys):
+    monkeypatch.setattr(sys.modules["antibacklash.cli.main"].os, "access",
+                        lambda path, mode: False)
+    assert main(["run", "--out", str(tmp_path / "o")]) == 2
+    assert "not writable" in capsys.readouterr().err
+
+
+def test_a_ctrl_c_while_the_cluster_starts_is_one_line_and_130(tmp_path, monkeypatch, capsys):
+    distributed = pytest.importorskip("distributed")
+
+    def interrupted(*args, **kwargs):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(distributed, "LocalCluster", interrupted)
+    sweep = tmp_path / "w.toml"
+    sweep.write_text('scenario = {duration = 0.05}\n[grid]\nrl_margin = [0.5, 1.0]\n')
+    assert main(["sweep", str(sweep), "--out", str(tmp_path / "o"), "--workers", "1"]) == 130
+    err = capsys.readouterr().err
+    assert "interrupted while the local Dask cluster started" in err and "Traceback" not in err
+    assert json.loads((tmp_path / "o" / "sweep.json").read_text())["state"] == "interrupted"
