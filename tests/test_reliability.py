@@ -184,7 +184,7 @@ def test_a_results_file_that_is_no_text_file_is_named(tmp_path, kind):
     ("period = 1e-9\n", "exceed the limit of 2000000"),
     ("period = 10.0\n", "period: 10 s is longer than 0.1 s"),
     ('[path]\nsegments = [{type = "line", start = [0.0, 0.0], end = [1e6, 0.0]}]\n',
-     "exceed the limit"),
+     "unreachable for leg"),  # the geometry is checked before 1e9 samples would be made
     ("[output]\nfigures = \"banana\"\n", "output: unknown key"),
 ])
 def test_work_without_bounds_and_unused_keys_are_refused(tmp_path, capsys, text, says):
@@ -337,3 +337,14 @@ def test_a_ctrl_c_while_the_cluster_starts_is_one_line_and_130(tmp_path, monkeyp
     err = capsys.readouterr().err
     assert "interrupted while the local Dask cluster started" in err and "Traceback" not in err
     assert json.loads((tmp_path / "o" / "sweep.json").read_text())["state"] == "interrupted"
+
+
+def test_reach_is_checked_on_the_geometry_before_the_sampling(tmp_path, capsys):
+    scen = tmp_path / "slow.toml"
+    scen.write_text('[path]\ntype = "stadium"\ncenter = [0.45, 0.0]\n'
+                    '[law]\ntype = "trapezoidal"\nv_max = 0.0005\na_max = 0.01\n')
+    t0 = time.perf_counter()
+    assert main(["run", str(scen), "--out", str(tmp_path / "o")]) == 2
+    assert time.perf_counter() - t0 < 3.0  # 1.8 million samples were not made
+    err = capsys.readouterr().err
+    assert "unreachable for leg" in err and f"{scen}: path: t = " in err

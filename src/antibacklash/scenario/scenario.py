@@ -179,12 +179,14 @@ def scenario_from_dict(d: Mapping, *, source: str | None = None, base_dir=None,
         return _build(d, source, Path(base_dir or Path.cwd()), robot_file)
     except ConfigError as exc:
         raise (exc.with_source(source) if source and exc.source is None else exc) from None
+    except UnreachablePoseError as exc:  # the path's geometry, checked before its sampling
+        raise (exc.with_source(source) if source and exc.source is None else exc) from None
 
 
 def _build(d, source, base_dir: Path, robot_file) -> Scenario:
     sch.check_keys(d, (), TOP_KEYS, error=_E)
     robot = robot_from_scenario(d, base_dir, robot_file)
-    reference = reference_from_scenario(d)
+    reference = reference_from_scenario(d, robot=robot)
     if "rl" in d and "rl_margin" in d:
         raise _E("rl_margin", "either rl or rl_margin", message="give either rl or rl_margin, not both")
     if "rl" in d:

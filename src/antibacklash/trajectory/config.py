@@ -204,12 +204,13 @@ def period_from_dict(d, *, key: str = "period") -> float:
     return period
 
 
-def reference_from_scenario(d, *, source: str | None = None) -> Reference:
+def reference_from_scenario(d, *, source: str | None = None, robot=None) -> Reference:
     """The sampled reference of a scenario dictionary.
 
     Reads only ``path`` (default ``Path.stadium()``), ``law`` (default
     ``trapezoidal(0.5, 5.0)``), ``period`` (default 0.001 s) and ``duration`` (s, optional: only
-    the samples up to it are made); other keys are ignored.
+    the samples up to it are made); other keys are ignored. With ``robot``, the path's reach is
+    checked on its geometry before the law is sampled (``Path.check_reach``).
     Errors name ``source`` (the file) when given.
     """
     try:
@@ -220,6 +221,9 @@ def reference_from_scenario(d, *, source: str | None = None) -> Reference:
                else trapezoidal(DEFAULT_V_MAX, DEFAULT_A_MAX))
         duration = (sch.number(d["duration"], "duration", positive=True, error=_E)
                     if "duration" in d else None)
-        return path.sample(law, period_from_dict(d), duration)
+        period = period_from_dict(d)
+        if robot is not None:  # the geometry first: an unreachable path samples nothing
+            path.check_reach(robot, law)
+        return path.sample(law, period, duration)
     except ConfigError as exc:
         raise (exc.with_source(source) if source else exc) from None

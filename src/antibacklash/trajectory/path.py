@@ -29,7 +29,7 @@ from typing import cast
 import numpy as np
 
 from .. import _schema as sch
-from ..errors import PathConfigError
+from ..errors import PathConfigError, UnreachablePoseError
 from .laws import Profile, TimeLaw, trapezoidal
 from .orientation import Orientation
 from .reference import Reference
@@ -282,6 +282,41 @@ class Path:
     def pose(self, s):
         """Pose ``[x, y, psi]`` at path lengths ``s`` (m, rad)."""
         return self.geometry(s)[0]
+
+    def check_reach(self, robot, law: TimeLaw | None = None, step: float = 1e-3) -> None:
+        """Check on the geometry alone, every ``step`` (m) of path length, that every leg reaches
+        its anchor: cheap, and done before a time law is sampled. Raises
+        :class:`~antibacklash.errors.UnreachablePoseError` at the first point out of reach,
+        with the time ``law`` reaches it when a law is given."""
+        from .reference import transmission_table
+
+        count = max(int(math.ceil(self.length / step)), 1) + 1
+        s = np.linspace(0.0, self.length, min(count, MAX_SAMPLES))
+        pose = self.pose(s)
+        reachable, _ = transmission_table(robot, pose)
+        rows = np.flatnonzero(~reachable.all(axis=1))
+        if rows.size == 0:
+            return
+        k = int(rows[0])
+        time = None if law is None else self._time_at(law, float(s[k]))
+        try:
+            robot.inverse_kinematics(pose[k])
+        except UnreachablePoseError as exc:
+            raise UnreachablePoseError(pose[k], exc.leg, exc.reason, time=time) from None
+        raise UnreachablePoseError(pose[k], int(np.flatnonzero(~reachable[k])[0]),
+                                   "the leg cannot span the distance to its anchor", time=time)
+
+    def _time_at(self, law: TimeLaw, s_target: float) -> float:
+        """The first time the law reaches path length ``s_target`` (bisection on s(t))."""
+        sched = self.schedule(law)
+        lo, hi = 0.0, sched.duration
+        for _ in range(60):
+            mid = 0.5 * (lo + hi)
+            if float(sched.evaluate(np.array([mid]))[0][0]) < s_target:
+                lo = mid
+            else:
+                hi = mid
+        return hi
 
     # --------------------------------------------------------------------------- timing
     def schedule(self, law: TimeLaw) -> Schedule:
