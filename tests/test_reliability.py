@@ -348,3 +348,15 @@ def test_reach_is_checked_on_the_geometry_before_the_sampling(tmp_path, capsys):
     assert time.perf_counter() - t0 < 3.0  # 1.8 million samples were not made
     err = capsys.readouterr().err
     assert "unreachable for leg" in err and f"{scen}: path: t = " in err
+
+
+@pytest.mark.parametrize("text", [
+    '[path]\nsegments = [{type = "arc", center = [0.0, 0.0], radius = 1e-9, start_angle = 0.0, '
+    'sweep = 6.283185307179586}]\n',
+    '[law]\ntype = "trapezoidal"\nv_max = 1e9\na_max = 5.0\n',
+])
+def test_extreme_paths_and_laws_run_or_fail_with_one_line(tmp_path, text):
+    scen = tmp_path / "x.toml"
+    scen.write_text('duration = 0.2\n[controller]\ntype = "idc"\nantibacklash = "optimal"\n' + text)
+    proc = _cli("run", scen, "--out", tmp_path / "o")
+    assert proc.returncode in (0, 1, 2) and "Traceback" not in proc.stderr, proc.stderr
