@@ -17,7 +17,7 @@ import sys
 
 from ..errors import RunsInterrupted
 from ..studies.backlash import run_label, run_study, study_scenario, study_summary
-from ..studies.paper import claims, fmt, gpc_penalty_study, pick, run_all, summary
+from ..studies.paper import claims, fmt, gpc_penalty_study, penalty_pairs, pick, run_all, summary
 from . import figures
 from .folder import OutputFolder
 from .trajectory import save_fig3
@@ -84,15 +84,9 @@ def summary_markdown(doc: dict) -> str:
                     "`fig8_gpc.png`, `energy.png`")
     if penalty:
         lines += ["", "## GPC against its torque penalty", "",
-                  "| lam [m²/(N m)²] | GPC none max e_xy [mm] | GPC qp max e_xy [mm] | qp / none |",
-                  "|---|---|---|---|"]
-        lines[-2:] = ["| lam [m²/(N m)²] | output weights q | GPC none max e_xy [mm] | "
-                      "GPC qp max e_xy [mm] | qp / none |", "|---|---|---|---|---|"]
-        pairs: dict = {}
-        for r in penalty:
-            pairs.setdefault((r["lam"], tuple(r.get("q") or ())), {})[r["antibacklash"]] = \
-                r["max_error_xy_mm"]
-        for (lam, q), v in pairs.items():
+                  "| lam [m²/(N m)²] | output weights q | GPC none max e_xy [mm] | "
+                  "GPC qp max e_xy [mm] | qp / none |", "|---|---|---|---|---|"]
+        for (lam, q), v in penalty_pairs(penalty).items():
             lines.append(f"| {lam:.0e} | {list(q)} | {v['none']:.4f} | {v['qp']:.4f} | "
                          f"{v['qp'] / v['none']:.2f} |")
         ref = [f"{k[0].upper()} optimal {by[k]['max_error_xy_mm']:.4f} mm"
@@ -271,9 +265,9 @@ def write_plan(scenario, result, out, *, phase_points: int = 300) -> dict:
     folder = OutputFolder(out, "plan")
     ref = scenario.reference
     path_, period = ref.path, float(ref.period)
-    doc = {"reserve": result.reserve, "lb": _plain_limit(scenario.lb),
-           "ub": _plain_limit(scenario.ub), "rl": [float(v) for v in scenario.rl],
-           "laws": result.entries()}
+    described = scenario.describe()
+    doc = {"reserve": result.reserve, "lb": described["lb"], "ub": described["ub"],
+           "rl": described["rl"], "laws": result.entries()}
     best, box = result.checks.get("time-optimal"), result.checks.get("time-optimal-box")
     if best is not None and box is not None and box.duration > 0:
         doc["antibacklash_time_ratio"] = best.duration / box.duration
@@ -307,8 +301,3 @@ def write_plan(scenario, result, out, *, phase_points: int = 300) -> dict:
     folder.close(complete=True)
     return doc
 
-
-def _plain_limit(v):
-    import numpy as np
-
-    return None if v is None else np.asarray(v, dtype=float).tolist()

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..allocation import boxes
+from ..allocation import boxes, rule
 
 
 def sign_changes(u: np.ndarray) -> list[int]:
@@ -36,8 +36,9 @@ def min_margin(u: np.ndarray, rl: np.ndarray) -> float | None:
     if not req.any() or len(u) == 0:
         return None
     lo, hi = boxes(rl, None, None, rl.shape[0])  # the requirement's own box per drive
-    margin = np.minimum(u[:, req] - lo[req], hi[req] - u[:, req])  # rule.slack, per sample
-    return round(float(np.min(margin)), 9) + 0.0
+    u = np.ascontiguousarray(u, dtype=float)
+    margin = min(float(rule.slack(row, lo, hi)[req].min()) for row in u)
+    return round(margin, 9) + 0.0
 
 
 def run_metrics(result) -> dict:

@@ -255,11 +255,8 @@ def claims(doc: dict) -> dict[str, list[tuple[bool, str]]]:
                 f"unconstrained GPC ({gq['max_error_xy_mm']:.4f} mm against "
                 f"{g0['max_error_xy_mm']:.4f} mm)")
         if penalty:
-            pairs: dict[tuple, dict[str, float]] = {}
-            for r in penalty + weights:
-                pairs.setdefault((r["lam"], tuple(r.get("q") or ())), {})[r["antibacklash"]] = \
-                    r["max_error_xy_mm"]
-            ratios = [v["qp"] / v["none"] for v in pairs.values() if {"qp", "none"} <= set(v)]
+            ratios = [v["qp"] / v["none"] for v in penalty_pairs(penalty + weights).values()
+                      if {"qp", "none"} <= set(v)]
             worse = worse and all(q > 1 for q in ratios)
             text += (f"; at every penalty and output weight of the study (qp / none = "
                      f"{min(ratios):.2f} to {max(ratios):.2f})")
@@ -309,6 +306,15 @@ def claims(doc: dict) -> dict[str, list[tuple[bool, str]]]:
                          f"{fmt(m['min_margin_nm'])} N m): Step 4's candidate nearest rl puts "
                          "one drive on its bound and pushes another across zero"))
     return {"paper": paper, "ours": ours}
+
+
+def penalty_pairs(rows: list[dict]) -> dict[tuple, dict[str, float]]:
+    """The GPC study's max tracking errors by tuning: ``(lam, q) -> {"none": mm, "qp": mm}``."""
+    pairs: dict[tuple, dict[str, float]] = {}
+    for r in rows:
+        pairs.setdefault((r["lam"], tuple(r.get("q") or ())), {})[r["antibacklash"]] = \
+            r["max_error_xy_mm"]
+    return pairs
 
 
 def _penalty_rows(rows: list[dict]) -> tuple[list[dict], list[dict]]:

@@ -16,23 +16,13 @@ import numpy as np
 from ..errors import ConfigError
 from ..timing import check_law, fastest_law, fastest_smooth_law
 from ..timing.check import LawCheck
-from ..trajectory import Smooth, TimeLaw, Trapezoidal, smooth, trapezoidal
+from ..trajectory import Smooth, TimeLaw, Trapezoidal, smooth
 
 #: A jerk-limited base law for a scenario whose law is not ``smooth``: its acceleration ramps in
 #: this many seconds (``j_max = a_max / JERK_RAMP``).
 JERK_RAMP = 0.02
 #: The "scaled" law runs at this fraction of the scenario law's ``max_scale``.
 SCALE_SAFETY = 0.998
-
-
-def scaled(law: TimeLaw, k: float) -> TimeLaw:
-    """``law`` run ``k`` times faster (``s_k(t) = s(k t)``): limits ``(k v, k^2 a, k^3 j)``."""
-    if isinstance(law, Smooth):
-        return smooth(law.v_max * k, law.a_max * k**2, law.j_max * k**3)
-    if isinstance(law, Trapezoidal):
-        return trapezoidal(law.v_max * k, law.a_max * k**2)
-    raise ConfigError("law", "a trapezoidal or smooth law", type(law).__name__,
-                      message="only a trapezoidal or smooth law can be scaled")
 
 
 @dataclass
@@ -76,7 +66,7 @@ def plan(scenario, *, reserve: float = 0.05, grid: int | None = None, log=None) 
     if isinstance(law, (Smooth, Trapezoidal)) and out.checks["scenario"].max_scale > 0:
         # max_scale is found on the path points of the law's own samples; the faster law is
         # sampled at other points: a 0.2 % smaller factor keeps it on the safe side of rounding
-        check("scaled", scaled(law, SCALE_SAFETY * out.checks["scenario"].max_scale))
+        check("scaled", law.scaled(SCALE_SAFETY * out.checks["scenario"].max_scale))
     base = law if isinstance(law, Smooth) else (
         smooth(law.v_max, law.a_max, law.a_max / JERK_RAMP) if isinstance(law, Trapezoidal)
         else smooth(0.5, 5.0, 5.0 / JERK_RAMP))

@@ -20,7 +20,6 @@ from dataclasses import asdict, dataclass
 import numpy as np
 
 from ..allocation import distribute
-from ..errors import ArgumentError
 from .along import path_dynamics
 from .forces import drive_boxes, zonotope
 
@@ -134,12 +133,6 @@ def _max_scale(along: _Along, scale_max: float, iterations: int = 50) -> float:
         if hi - lo < 1e-6 * hi:
             break
     return lo
-
-
-def require_limits(lb, ub) -> None:
-    """A clear error when the limits a timing question needs are absent."""
-    if lb is None or ub is None:
-        raise ArgumentError("lb, ub: timing needs finite torque limits (give lb and ub, N m)")
 
 
 def max_speed(path, robot, rl, lb, ub, s, *, reserve: float = 0.0) -> np.ndarray:

@@ -95,7 +95,7 @@ def _section_law(robot, path, s0, s1, lo_seg, hi_seg, lo, hi, points, v_max, tim
     timings["toppra"] += time.perf_counter() - t0
     sd = out[1] if out is not None else None
     if sd is None or not np.all(np.isfinite(sd)):
-        k = _first_infeasible(dyn, lo, hi)
+        k = _first_infeasible(dyn, facets)
         where = "" if k is None else (f": at s = {grid[k]:.4g} m (pose {np.round(dyn.pose[k], 4)})"
                                       " not even the static force fits the drive boxes")
         raise InfeasibleAllocationError(f"fastest_law: no backlash-free motion along the path "
@@ -115,9 +115,9 @@ def _speed_cap(points: int, v_max: float):
     return _toppra_constraint(a, b, c)
 
 
-def _first_infeasible(dyn, lo, hi):
-    for k in range(dyn.s.size):
-        F, h = zonotope(dyn.B[k], lo, hi)
+def _first_infeasible(dyn, facets):
+    """The first grid point where even the static force ``c0`` leaves its zonotope."""
+    for k, (F, h) in enumerate(facets):
         if np.any(F @ dyn.c0[k] > h + 1e-9):
             return k
     return None
@@ -181,7 +181,7 @@ def fastest_smooth_law(path, robot, rl, lb, ub, base: Smooth | None = None, *,
     if k <= 0.0:
         raise InfeasibleAllocationError("fastest_smooth_law: no backlash-free motion within the "
                                         "limits, even at rest")
-    return smooth(base.v_max * k, base.a_max * k**2, base.j_max * k**3)
+    return base.scaled(k)
 
 
 __all__ = ["DEFAULT_GRID", "fastest_law", "fastest_smooth_law"]

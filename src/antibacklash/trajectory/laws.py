@@ -148,6 +148,10 @@ class Trapezoidal(TimeLaw):
         tc = max(d - vp * vp / a, 0.0) / vp
         return Profile([ta, tc, ta], [a, 0.0, -a], [0.0, 0.0, 0.0], d)
 
+    def scaled(self, k: float) -> Trapezoidal:
+        """This law run ``k`` times faster (``s_k(t) = s(k t)``): limits ``(k v, k^2 a)``."""
+        return Trapezoidal(self.v_max * k, self.a_max * k**2)
+
     def to_dict(self) -> dict:
         return {"type": "trapezoidal", "v_max": self.v_max, "a_max": self.a_max}
 
@@ -194,6 +198,11 @@ class Smooth(TimeLaw):
             [j, 0.0, -j, 0.0, -j, 0.0, j],
             d,
         )
+
+    def scaled(self, k: float) -> Smooth:
+        """This law run ``k`` times faster (``s_k(t) = s(k t)``): limits ``(k v, k^2 a, k^3 j)``
+        (the S-curve's phases scale with ``1/k``)."""
+        return Smooth(self.v_max * k, self.a_max * k**2, self.j_max * k**3)
 
     def to_dict(self) -> dict:
         return {"type": "smooth", "v_max": self.v_max, "a_max": self.a_max, "j_max": self.j_max}

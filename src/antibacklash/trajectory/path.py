@@ -29,7 +29,7 @@ from typing import cast
 import numpy as np
 
 from .. import _schema as sch
-from ..errors import PathConfigError, UnreachablePoseError
+from ..errors import PathConfigError
 from .laws import Profile, TimeLaw, trapezoidal
 from .orientation import Orientation
 from .reference import Reference
@@ -288,7 +288,7 @@ class Path:
         its anchor: cheap, and done before a time law is sampled. Raises
         :class:`~antibacklash.errors.UnreachablePoseError` at the first point out of reach,
         with the time ``law`` reaches it when a law is given."""
-        from .reference import transmission_table
+        from .reference import out_of_reach, transmission_table
 
         count = max(int(math.ceil(self.length / step)), 1) + 1
         s = np.linspace(0.0, self.length, min(count, MAX_SAMPLES))
@@ -299,12 +299,7 @@ class Path:
             return
         k = int(rows[0])
         time = None if law is None else self._time_at(law, float(s[k]))
-        try:
-            robot.inverse_kinematics(pose[k])
-        except UnreachablePoseError as exc:
-            raise UnreachablePoseError(pose[k], exc.leg, exc.reason, time=time) from None
-        raise UnreachablePoseError(pose[k], int(np.flatnonzero(~reachable[k])[0]),
-                                   "the leg cannot span the distance to its anchor", time=time)
+        raise out_of_reach(robot, pose[k], reachable[k], time)
 
     def _time_at(self, law: TimeLaw, s_target: float) -> float:
         """The first time the law reaches path length ``s_target`` (bisection on s(t))."""

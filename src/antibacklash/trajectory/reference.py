@@ -64,6 +64,18 @@ def transmission_table(robot, pose):
     return reachable, np.where(reachable, trans, 0.0)
 
 
+def out_of_reach(robot, pose, reachable_row, time: float | None = None) -> UnreachablePoseError:
+    """The error for a pose where some leg does not reach (``reachable_row`` of
+    :func:`transmission_table`): the robot's own message naming the leg, at ``time``."""
+    try:
+        robot.inverse_kinematics(pose)
+    except UnreachablePoseError as exc:
+        return UnreachablePoseError(pose, exc.leg, exc.reason, time=time)
+    leg = int(np.flatnonzero(~np.asarray(reachable_row))[0])
+    return UnreachablePoseError(pose, leg, "the leg cannot span the distance to its anchor",
+                                time=time)
+
+
 @dataclass(frozen=True, eq=False)
 class Reference:
     """A sampled reference: ``N`` samples at a constant period.
@@ -186,13 +198,7 @@ class Reference:
         k = int(rows[0])
         pose, time = self.pose[k], float(self.t[k])
         if not reachable[k].all():
-            try:
-                robot.inverse_kinematics(pose)
-            except UnreachablePoseError as exc:
-                raise UnreachablePoseError(pose, exc.leg, exc.reason, time=time) from None
-            leg = int(np.flatnonzero(~reachable[k])[0])
-            raise UnreachablePoseError(pose, leg, "the leg cannot span the distance to its anchor",
-                                       time=time)
+            raise out_of_reach(robot, pose, reachable[k], time)
         leg = int(np.argmin(trans[k]))
         raise UnreachablePoseError(
             pose, leg, f"transmission |sin(theta - phi)| = {trans[k, leg]:.3g} is below the margin "

@@ -341,13 +341,11 @@ def _execute(sweep, table, path, todo, skipped, client, scheduler, workers, prog
 
 
 def _counts(path: Path) -> dict:
-    """Rows and their statuses in a results file (for sweep.json)."""
-    try:
-        _, rows = read_results(path)
-    except SweepError:
-        return {}
-    return {"rows": len(rows), **{s: sum(1 for r in rows if r.get("status") == s)
-                                  for s in ("ok", "partial", "error")}}
+    """The rows of a results file and how many are ok, partial and failed (for sweep.json)."""
+    _, rows = read_results(path)
+    status = [r.get("status") for r in rows]
+    return {"rows": len(rows), "ok": status.count("ok"), "partial": status.count("partial"),
+            "failed": status.count("error")}
 
 
 def run_sweep(sweep: Sweep, out, *, scheduler: str | None = None, workers: int | None = None,
@@ -418,18 +416,18 @@ def run_sweep(sweep: Sweep, out, *, scheduler: str | None = None, workers: int |
     try:
         ran = _execute(sweep, table, path, todo, skipped, client, scheduler, workers, progress)
     except SweepError as exc:
-        counts = _counts(path)
+        try:
+            counts = _counts(path)
+        except SweepError:  # the results file itself is what failed
+            counts = {}
         _write_json(out, sweep, {"state": "interrupted" if exc.interrupted else "failed",
                                  "message": str(exc), **counts})
         raise
     table.sort()
-    columns, rows = read_results(path)
-    counts = {s: sum(1 for r in rows if r.get("status") == s) for s in ("ok", "partial", "error")}
+    counts = _counts(path)
     elapsed = time.perf_counter() - t0
-    outcome = SweepOutcome(out=out, results=path, points=len(sweep.points), rows=len(rows),
-                           skipped=skipped,
-                           ran=ran, ok=counts["ok"], partial=counts["partial"],
-                           failed=counts["error"], figure=None, elapsed_s=elapsed)
-    _write_json(out, sweep, {"state": "complete", "rows": len(rows), "ok": counts["ok"],
-                             "partial": counts["partial"], "failed": counts["error"]})
+    outcome = SweepOutcome(out=out, results=path, points=len(sweep.points), rows=counts["rows"],
+                           skipped=skipped, ran=ran, ok=counts["ok"], partial=counts["partial"],
+                           failed=counts["failed"], figure=None, elapsed_s=elapsed)
+    _write_json(out, sweep, {"state": "complete", **counts})
     return outcome
