@@ -55,7 +55,7 @@ def _arrays(rl, lb, ub):
 def test_fast_path_and_general_path_agree(problem, method):
     B, b, rl, lb, ub = problem
     rla, lba, uba = _arrays(rl, lb, ub)
-    ok = _fast.solve_3x4(B, b, rla, lba, uba, METHODS[method][0])[1]
+    ok = _fast.solve(B, b, rla, lba, uba, METHODS[method][0])[1]
     assert ok  # well conditioned: the fast path applies
     fast = distribute(B, b, rl, method, lb, ub)
     general = _general(B, b, rla, lba, uba, method, "least-violation", closed_form=False)
@@ -67,6 +67,55 @@ def test_fast_path_and_general_path_agree(problem, method):
     assert fast.feasible == general.feasible
     assert fast.violation == pytest.approx(general.violation, abs=1e-9 * scale)
     assert fast.residual == pytest.approx(general.residual, abs=1e-9 * scale)
+    assert (fast.method, fast.rank) == (general.method, general.rank) == (method, 3)
+
+
+@st.composite
+def problems_3xn(draw):
+    """Well-conditioned 3 x n problems (n = 3, 5..8) with sign requirements and, sometimes,
+    limits."""
+    n = draw(st.sampled_from([3, 5, 6, 7, 8]))
+    rng = np.random.default_rng(draw(st.integers(0, 2**32 - 1)))
+    while True:
+        B = rng.normal(size=(3, n))
+        if np.linalg.cond(B) < 50.0:
+            break
+    b = rng.normal(scale=5.0, size=3)
+    scale = 1.0 + float(np.abs(np.linalg.pinv(B) @ b).max())
+    rl = rng.choice([-1.0, 0.0, 1.0], size=n) * rng.uniform(0.0, 1.0, size=n) * scale
+    lb = ub = None
+    if draw(st.booleans()):
+        width = rng.uniform(0.5, 20.0, size=n) * scale
+        lb, ub = -width, width * rng.uniform(0.5, 2.0, size=n)
+    return B, b, rl, lb, ub
+
+
+@SETTINGS
+@given(problems_3xn(), st.sampled_from(["optimal", "min-norm", "paper"]))
+def test_compiled_path_for_any_number_of_legs_agrees_with_the_decomposition(problem, method):
+    """The Householder basis (n != 4) gives the decomposition's u1 and null space (as the
+    projector N N^T: a basis of dimension >= 2 is not unique), and the same torques."""
+    B, b, rl, lb, ub = problem
+    n = B.shape[1]
+    if method == "paper" and n > 4:
+        with pytest.raises(ValueError, match="one redundant drive"):
+            distribute(B, b, rl, method, lb, ub)
+        return
+    lo, hi, _ = _absent(n)
+    rla, lba, uba = rl, lo if lb is None else lb, hi if ub is None else ub
+    assert _fast.solve(B, b, rla, lba, uba, METHODS[method][0])[1]  # the compiled basis applies
+    fast = distribute(B, b, rl, method, lb, ub)
+    general = _general(B, b, rla, lba, uba, method, "least-violation", closed_form=False)
+    scale = 1.0 + float(np.abs(general.u).max())
+    np.testing.assert_allclose(fast.u1, general.u1, rtol=0, atol=1e-9 * scale)
+    np.testing.assert_allclose(fast.N @ fast.N.T, general.N @ general.N.T, rtol=0, atol=1e-9)
+    np.testing.assert_allclose(fast.N.T @ fast.N, np.eye(n - 3), rtol=0, atol=1e-12)
+    np.testing.assert_allclose(B @ fast.N, 0.0, rtol=0, atol=1e-12 * np.abs(B).max())
+    np.testing.assert_allclose(fast.u, fast.u1 + fast.N @ fast.y2, rtol=0, atol=1e-9 * scale)
+    assert fast.feasible == general.feasible
+    if fast.feasible:  # the minimum-norm feasible u is unique
+        np.testing.assert_allclose(fast.u, general.u, rtol=0, atol=1e-7 * scale)
+    assert fast.violation == pytest.approx(general.violation, abs=1e-7 * scale)
     assert (fast.method, fast.rank) == (general.method, general.rank) == (method, 3)
 
 
@@ -109,14 +158,14 @@ def test_every_compiled_rule_function_equals_its_pure_original(seed, n):
     for f in (rule.worst, rule.slack):
         for x, y in zip(np.atleast_1d(f(u1, lo, hi)), np.atleast_1d(f.py_func(u1, lo, hi))):
             _same(x, y)
-    if n == 4:
-        B = rng.normal(size=(3, 4))
-        b = rng.normal(size=3)
-        for x, y in zip(_fast.basis_3x4(B, b), _fast.basis_3x4.py_func(B, b)):
-            _same(x, y)
+    B = rng.normal(size=(3, n))
+    b = rng.normal(size=3)
+    for x, y in zip(_fast.basis(B, b), _fast.basis.py_func(B, b)):
+        _same(x, y)
+    if n <= 4:
         for code in (_fast.MIN_NORM, _fast.PAPER, _fast.OPTIMAL):
-            for x, y in zip(_fast.solve_3x4(B, b, rl, lb, ub, code),
-                            _fast.solve_3x4.py_func(B, b, rl, lb, ub, code)):
+            for x, y in zip(_fast.solve(B, b, rl, lb, ub, code),
+                            _fast.solve.py_func(B, b, rl, lb, ub, code)):
                 _same(x, y)
 
 
@@ -131,3 +180,32 @@ def test_the_interval_rule_on_a_worked_case():
     assert rule.least_violation(u1, nv, lo, hi) == pytest.approx(0.0)
     lo2 = np.array([1.0, -math.inf])  # drive 1 alone: y2 >= sqrt 2, nearest 0 is sqrt 2
     assert rule.optimal_y2(u1, nv, lo2, hi) == pytest.approx(math.sqrt(2))
+
+
+@SETTINGS
+@given(st.integers(0, 2**32 - 1), st.integers(5, 8))
+def test_the_active_set_qp_in_y2_matches_an_independent_solver(seed, n):
+    """:func:`~antibacklash.allocation.rule.min_norm_y2` (Goldfarb-Idnani, compiled) against
+    quadprog on ``min ||y2||^2`` s.t. ``lo - u1 <= N y2 <= hi - u1``: the same minimiser where
+    feasible, and infeasible exactly where a linear program finds no point."""
+    import qpsolvers
+    from scipy.optimize import linprog
+
+    rng = np.random.default_rng(seed)
+    r = n - 3
+    N = np.linalg.qr(rng.normal(size=(n, r)))[0]
+    u1 = rng.normal(scale=3.0, size=n)
+    rl = rng.choice([-1.0, 1.0], size=n) * rng.uniform(0.1, 2.0, size=n)
+    ub = np.where(rng.random(n) < 0.5, rng.uniform(2.0, 10.0, size=n), math.inf)
+    lo, hi = rule.boxes_of(rl, np.full(n, -math.inf), ub)
+    y2, ok = rule.min_norm_y2(u1, N, lo, hi)
+    G = np.vstack([-N[np.isfinite(lo)], N[np.isfinite(hi)]])
+    h = np.concatenate([u1[np.isfinite(lo)] - lo[np.isfinite(lo)],
+                        hi[np.isfinite(hi)] - u1[np.isfinite(hi)]])
+    lp = linprog(np.zeros(r), A_ub=G, b_ub=h, bounds=[(None, None)] * r, method="highs")
+    assert ok == (lp.status == 0)
+    if ok:
+        x = qpsolvers.solve_qp(np.eye(r), np.zeros(r), G, h, solver="quadprog")
+        if x is not None:  # quadprog may give up on a degenerate problem
+            np.testing.assert_allclose(y2, x, rtol=0, atol=1e-7 * (1.0 + np.abs(x).max()))
+        assert (G @ y2 - h).max() <= 1e-9 * (1.0 + np.abs(h).max())

@@ -225,10 +225,27 @@ def test_the_path_command_validates_the_whole_scenario(tmp_path, capsys):
 
 def test_a_run_that_misses_its_limits_says_so_and_exits_1(tmp_path, capsys):
     scen = tmp_path / "s.toml"
-    scen.write_text('duration = 0.1\nlb = -0.5\nub = 0.5\n'
+    scen.write_text('duration = 0.1\nlb = -0.5\nub = 0.5\nrl = [-1.0, 1.0, -1.0, 1.0]\n'
                     '[controller]\ntype = "idc"\nantibacklash = "optimal"\n')
     assert main(["run", str(scen), "--out", str(tmp_path / "o")]) == 1
     assert "infeasible at 101 of 101 steps" in capsys.readouterr().err
+
+
+def test_a_default_requirement_no_pattern_can_keep_names_the_best_and_where_it_fails(
+        tmp_path, capsys):
+    """Without rl the scenario takes the best sign pattern along its path; with limits that no
+    pattern fits, it says so before simulating: the best pattern, its first infeasible time
+    and drive, and what to change."""
+    scen = tmp_path / "s.toml"
+    scen.write_text('duration = 0.1\nlb = -0.5\nub = 0.5\n'
+                    '[controller]\ntype = "idc"\nantibacklash = "optimal"\n')
+    assert main(["run", str(scen), "--out", str(tmp_path / "o")]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1
+    assert "rl: no sign pattern with a margin of 1 N m can be kept along the path within the " \
+           "limits lb and ub: the best, [-1, +1, -1, +1], is missed first at t = 0.000 s by " \
+           "drive 1" in err[0]
+    assert not (tmp_path / "o").exists() or not any((tmp_path / "o").iterdir())
 
 
 def test_the_literal_steps_do_not_fail_the_experiment(tmp_path):

@@ -5,11 +5,12 @@
 so that every drive keeps its required sign with a margin (methods ``"min-norm"``, ``"paper"``,
 ``"optimal"``, ``"qp"``) and returns an :class:`Allocation`. The rule itself (the boxes, the
 interval of ``y2``, the nearest-zero choice, the paper's steps, least violation) is
-:mod:`.rule`.
+:mod:`.rule`; :func:`sign_patterns` finds which sign patterns a path allows and ranks them.
 """
 
 from .decomposition import CompleteOrthogonalDecomposition, complete_orthogonal_decomposition
 from .distribution import FEASIBILITY_RTOL, METHODS, Allocation, distribute, violation
+from .patterns import SignPattern, feed_forward, sign_patterns
 from .rule import boxes
 
 __all__ = [
@@ -17,8 +18,11 @@ __all__ = [
     "CompleteOrthogonalDecomposition",
     "FEASIBILITY_RTOL",
     "METHODS",
+    "SignPattern",
     "boxes",
     "complete_orthogonal_decomposition",
     "distribute",
+    "feed_forward",
+    "sign_patterns",
     "violation",
 ]

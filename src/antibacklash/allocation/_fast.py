@@ -1,11 +1,16 @@
 """The controllers' case of :func:`~antibacklash.allocation.distribute`, in one compiled call.
 
-A ``3 x 4`` full-row-rank ``B`` is what IDC, SMC and GPC ask for every control period (the
-default robot). :func:`basis_3x4` gives its minimum-norm solution and unit null vector in closed
-form (instead of the complete orthogonal decomposition), and :func:`solve_3x4` applies the
-antibacklash rule of :mod:`.rule` to them, the same compiled functions the general path calls,
-so that one call from Python does the whole distribution (a few microseconds). The conformance
-test requires the same results from this path and from the general one.
+A full-row-rank ``3 x n`` ``B`` (a planar n-RRR robot, ``n >= 3`` drives, redundancy
+``r = n - 3``) is what IDC, SMC and GPC ask for every control period. :func:`basis` gives its
+minimum-norm solution ``u1`` and an orthonormal null-space basis ``N`` without the complete
+orthogonal decomposition: in closed form for ``n = 4`` (:func:`basis_3x4_into`, the cofactor
+vector, whose sign is a smooth function of ``B``), by a Householder QR of ``B^T`` otherwise
+(:func:`householder_basis_into`). :func:`solve` applies the antibacklash rule of :mod:`.rule` to
+them, the same compiled functions the general path calls, so that one call from Python does the
+whole distribution for ``r <= 1`` (a few microseconds); for ``r >= 2`` it returns ``u1``, ``N``
+and the boxes, and :func:`~antibacklash.allocation.distribute` solves the small QP in ``y2``
+(DAQP) only when ``u1`` misses a bound. The conformance test requires the same results from this
+path and from the general one.
 """
 
 from __future__ import annotations
@@ -15,16 +20,26 @@ import math
 import numpy as np
 from numba import njit
 
-from .rule import boxes_into, optimal_y2, paper_steps, tolerance, worst
+from .rule import boxes_into, min_norm_y2, optimal_y2, paper_steps, tolerance, worst
 
 #: ``B`` counts as well conditioned for the closed form when ``||c|| > FAST_MIN_VOLUME ||B||_F^3``
-#: for its cofactor vector ``c`` (this bounds ``cond_2(B)`` by about ``1 / FAST_MIN_VOLUME``).
+#: for its cofactor vector ``c`` (n = 4), or ``||B||_F ||R^-1||_F < 1 / FAST_MIN_VOLUME`` for the
+#: triangular factor ``R`` of ``B^T`` (other n); both bound ``cond_2(B)`` by about
+#: ``1 / FAST_MIN_VOLUME``.
 FAST_MIN_VOLUME = 1e-6
-#: Method codes of :func:`solve_3x4`.
+#: Method codes of :func:`solve`.
 MIN_NORM, PAPER, OPTIMAL, PAPER_LITERAL = 0, 1, 2, 3
-#: Layout of the array :func:`solve_3x4` returns first.
-Y2, U, U1, NV, LO, HI = 0, 1, 5, 9, 13, 17
-SIZE = 21
+
+
+def layout(n: int) -> tuple[int, int, int, int, int, int, int]:
+    """Offsets ``(Y2, U, U1, NV, LO, HI, SIZE)`` of the array :func:`solve` returns first for
+    ``n`` drives: ``[y2 (r), u (n), u1 (n), N (n x r, row by row), lo (n), hi (n)]``."""
+    r = n - 3
+    return 0, r, r + n, r + 2 * n, r + 2 * n + n * r, r + 3 * n + n * r, r + 4 * n + n * r
+
+
+#: The layout of the default robot's 3 x 4 case.
+Y2, U, U1, NV, LO, HI, SIZE = layout(4)
 
 
 @njit(cache=True, inline="always")
@@ -112,47 +127,169 @@ def basis_3x4_into(B, b, u1, nv):
 
 
 @njit(cache=True)
-def solve_3x4(B, b, rl, lb, ub, method):
-    """One distribution of a 3 x 4 system: ``(out, ok, feasible, violation, drive, residual)``.
+def householder_basis_into(B, b, u1, nflat):
+    r"""``u1`` and ``N`` of a ``3 x n`` ``B`` from the Householder QR of ``B^T``; returns ``ok``.
 
-    ``out`` holds ``[y2, u (4), u1 (4), N (4), lo (4), hi (4)]`` (slices at :data:`Y2`,
-    :data:`U`, :data:`U1`, :data:`NV`, :data:`LO`, :data:`HI`; the boxes are those of
-    :func:`~.rule.boxes_into`). ``ok`` is False when ``B`` is too close to rank deficiency for
-    the closed form (or an entry is not finite): the general path decides then. ``method``:
-    :data:`MIN_NORM`, :data:`PAPER`, :data:`PAPER_LITERAL` or :data:`OPTIMAL`. ``violation``
-    (N m) and ``drive`` as in :func:`~.rule.worst` (for a clipped paper result those of ``U*``),
-    ``residual``
-    ``||b - B u||``, nonzero only where the paper's Step 5 clipped.
+    ``B^T = Q [R; 0]`` (``Q`` orthogonal ``n x n`` as the product of three reflections
+    ``H_k = I - beta_k v_k v_k^T``, ``R`` upper triangular ``3 x 3``), so ``B = [R^T 0] Q^T``:
+    the last ``n - 3`` columns of ``Q`` span the null space (``N``, written row by row into
+    ``nflat``), and ``u1 = Q_{:, :3} R^{-T} b`` is the solution orthogonal to it, the minimum-norm
+    one. ``ok`` is False unless ``||B||_F ||R^-1||_F < 1 / FAST_MIN_VOLUME`` (since
+    ``||R^-1||_2 = 1 / sigma_min(B)``, this bounds ``cond_2(B)``), which also rejects non-finite
+    entries.
     """
-    out = np.zeros(SIZE)
-    if not math.isfinite(b[0] + b[1] + b[2] + rl[0] + rl[1] + rl[2] + rl[3]):
+    n = B.shape[1]
+    r = n - 3
+    a = np.empty((n, 3))
+    fro2 = 0.0
+    for i in range(n):
+        for k in range(3):
+            a[i, k] = B[k, i]
+            fro2 += B[k, i] * B[k, i]
+    v = np.zeros((n, 3))
+    beta = np.zeros(3)
+    for k in range(3):
+        norm2 = 0.0
+        for i in range(k, n):
+            norm2 += a[i, k] * a[i, k]
+        norm = math.sqrt(norm2)
+        if not norm > 0.0:
+            return False
+        alpha = -norm if a[k, k] >= 0.0 else norm
+        vv = 0.0
+        for i in range(k, n):
+            v[i, k] = a[i, k]
+        v[k, k] -= alpha
+        for i in range(k, n):
+            vv += v[i, k] * v[i, k]
+        beta[k] = 2.0 / vv
+        for j in range(k, 3):
+            t = 0.0
+            for i in range(k, n):
+                t += v[i, k] * a[i, j]
+            t *= beta[k]
+            for i in range(k, n):
+                a[i, j] -= t * v[i, k]
+    r00, r01, r02, r11, r12, r22 = a[0, 0], a[0, 1], a[0, 2], a[1, 1], a[1, 2], a[2, 2]
+    # R^-1 in closed form: its Frobenius norm bounds 1 / sigma_min(B) from above.
+    i00, i11, i22 = 1.0 / r00, 1.0 / r11, 1.0 / r22
+    i01 = -r01 * i00 * i11
+    i12 = -r12 * i11 * i22
+    i02 = (r01 * r12 - r02 * r11) * i00 * i11 * i22
+    inv2 = i00 * i00 + i11 * i11 + i22 * i22 + i01 * i01 + i12 * i12 + i02 * i02
+    if not fro2 * inv2 < 1.0 / (FAST_MIN_VOLUME * FAST_MIN_VOLUME):
+        return False
+    # w = R^-T b (forward substitution), then Q [w; 0] and the columns 3.. of Q, each as
+    # H_0 H_1 H_2 applied to a vector.
+    w0 = b[0] / r00
+    w1 = (b[1] - r01 * w0) / r11
+    w2 = (b[2] - r02 * w0 - r12 * w1) / r22
+    x = np.zeros(n)
+    for col in range(-1, r):
+        for i in range(n):
+            x[i] = 0.0
+        if col < 0:
+            x[0], x[1], x[2] = w0, w1, w2
+        else:
+            x[3 + col] = 1.0
+        for k in range(2, -1, -1):
+            t = 0.0
+            for i in range(k, n):
+                t += v[i, k] * x[i]
+            t *= beta[k]
+            for i in range(k, n):
+                x[i] -= t * v[i, k]
+        if col < 0:
+            for i in range(n):
+                u1[i] = x[i]
+        else:
+            for i in range(n):
+                nflat[i * r + col] = x[i]
+    return True
+
+
+@njit(cache=True)
+def basis_into(B, b, u1, nflat):
+    """``u1`` and ``N`` (row by row into ``nflat``) of a ``3 x n`` ``B``: :func:`basis_3x4_into`
+    for ``n = 4``, :func:`householder_basis_into` otherwise; returns ``ok``."""
+    if B.shape[1] == 4:
+        return basis_3x4_into(B, b, u1, nflat)
+    return householder_basis_into(B, b, u1, nflat)
+
+
+@njit(cache=True)
+def basis(B, b):
+    """(ok, u1 (n,), N (n, n - 3)): :func:`basis_into` into new arrays."""
+    n = B.shape[1]
+    u1 = np.zeros(n)
+    nflat = np.zeros(n * (n - 3))
+    ok = basis_into(B, b, u1, nflat)
+    return ok, u1, nflat.reshape((n, n - 3))
+
+
+@njit(cache=True)
+def solve(B, b, rl, lb, ub, method):
+    """One distribution of a 3 x n system: ``(out, ok, feasible, violation, drive, residual)``.
+
+    ``out`` holds ``[y2 (r), u (n), u1 (n), N (n x r), lo (n), hi (n)]`` at the offsets of
+    :func:`layout` (the boxes are those of :func:`~.rule.boxes_into`). ``ok`` is False when ``B``
+    is too close to rank deficiency for the closed form (or an entry is not finite), or for a
+    paper method with ``r >= 2``: the general path decides then. ``method``: :data:`MIN_NORM`,
+    :data:`PAPER`, :data:`PAPER_LITERAL` or :data:`OPTIMAL`; with ``r >= 2``, :data:`OPTIMAL`
+    solves the QP in ``y2`` (:func:`~.rule.min_norm_y2`); where it is infeasible, ``u = u1`` is
+    returned infeasible and the caller finds the least violation. ``violation`` (N m) and
+    ``drive`` as in :func:`~.rule.worst` (for a clipped paper result those of ``U*``),
+    ``residual`` ``||b - B u||``, nonzero only where the paper's Step 5 clipped.
+    """
+    n = B.shape[1]
+    r = n - 3
+    o_y2, o_u, o_u1, o_nv, o_lo, o_hi, size = 0, r, r + n, r + 2 * n, r + 2 * n + n * r, \
+        r + 3 * n + n * r, r + 4 * n + n * r
+    out = np.zeros(size)
+    check = b[0] + b[1] + b[2]
+    for i in range(n):
+        check += rl[i]
+    if not math.isfinite(check) or (r >= 2 and (method == PAPER or method == PAPER_LITERAL)):
         return out, False, False, 0.0, -1, 0.0  # the general path names the bad entry
-    u1 = out[U1:U1 + 4]
-    nv = out[NV:NV + 4]
-    if not basis_3x4_into(B, b, u1, nv):
+    u1 = out[o_u1:o_u1 + n]
+    nflat = out[o_nv:o_nv + n * r]
+    if not basis_into(B, b, u1, nflat):
         return out, False, False, 0.0, -1, 0.0
-    lo = out[LO:LO + 4]
-    hi = out[HI:HI + 4]
+    lo = out[o_lo:o_lo + n]
+    hi = out[o_hi:o_hi + n]
     boxes_into(rl, lb, ub, lo, hi)
-    u = out[U:U + 4]
+    u = out[o_u:o_u + n]
     y = 0.0
     v = 0.0
     at = -1
     clipped = False
     if method == PAPER or method == PAPER_LITERAL:
+        nv = nflat if r == 1 else np.zeros(n)
         y, v, at, clipped = paper_steps(u1, nv, rl, lo, hi, lb, ub, u, method == PAPER_LITERAL)
+    elif method == OPTIMAL and r >= 2:
+        N = nflat.reshape((n, r))
+        y2, qp_ok = min_norm_y2(u1, N, lo, hi)
+        if not qp_ok:  # infeasible: u = u1, the caller finds the least violation
+            y2[:] = 0.0
+        for j in range(n):
+            t = u1[j]
+            for c in range(r):
+                t += N[j, c] * y2[c]
+            u[j] = t
+        out[o_y2:o_u] = y2
     else:
-        if method == OPTIMAL:
-            y = optimal_y2(u1, nv, lo, hi)
-        for j in range(4):
-            u[j] = u1[j] + nv[j] * y
-    out[Y2] = y
+        if method == OPTIMAL and r == 1:
+            y = optimal_y2(u1, nflat, lo, hi)
+        for j in range(n):
+            u[j] = u1[j] + (nflat[j] * y if r == 1 else 0.0)
+    if r == 1:
+        out[o_y2] = y
     if clipped:
         res = 0.0
-        for r in range(3):
-            d = b[r]
-            for j in range(4):
-                d -= B[r, j] * u[j]
+        for k in range(3):
+            d = b[k]
+            for j in range(n):
+                d -= B[k, j] * u[j]
             res += d * d
         return out, True, False, v, at, math.sqrt(res)
     v, at = worst(u, lo, hi)

@@ -11,9 +11,9 @@ orthonormal null-space basis (``B N = 0``), ``y2`` free. Each drive ``i`` may ca
 
 Together they form one box per drive (:func:`~.rule.boxes`); the *violation* of a torque vector
 is the worst amount (N m) by which it leaves these boxes. :func:`distribute` is a short
-dispatcher: it checks the input, takes ``u1`` and ``N`` from the closed form of a well-conditioned
-``3 x 4`` system (:mod:`._fast`, one compiled call) or from the complete orthogonal
-decomposition, and applies the method of :data:`METHODS`, each a function of the antibacklash
+dispatcher: it checks the input, takes ``u1`` and ``N`` from the compiled basis of a
+well-conditioned ``3 x n`` system (:mod:`._fast`, one compiled call) or from the complete
+orthogonal decomposition, and applies the method of :data:`METHODS`, each a function of the antibacklash
 rule (:mod:`.rule`).
 """
 
@@ -27,7 +27,6 @@ import numpy as np
 
 from ..errors import ArgumentError, InfeasibleAllocationError
 from . import _fast, rule
-from ._fast import LO, NV, U1, Y2, U
 from .decomposition import complete_orthogonal_decomposition
 from .rule import FEASIBILITY_RTOL
 
@@ -36,7 +35,7 @@ __all__ = ["Allocation", "METHODS", "FEASIBILITY_RTOL", "distribute", "violation
 _ON_INFEASIBLE = ("least-violation", "raise")
 _FLOAT = np.dtype(float)
 _INF: dict = {}  # n -> (array of -inf, array of +inf, zeros): the absent limits and requirement
-_SHAPE_3X4 = (3, 4)
+_LAYOUT: dict = {}  # n -> _fast.layout(n)
 
 
 @dataclass(frozen=True, eq=False)
@@ -79,9 +78,10 @@ class Allocation:
     residual: float
 
     @classmethod
-    def from_3x4(cls, out: np.ndarray, feasible: bool, violation: float, residual: float,
-                 method: str) -> Allocation:
-        """The allocation of one compiled 3 x 4 call (:func:`._fast.solve_3x4`).
+    def from_compiled(cls, out: np.ndarray, n: int, feasible: bool, violation: float,
+                      residual: float, method: str) -> Allocation:
+        """The allocation of one compiled 3 x n call (:func:`._fast.solve`, ``out`` in its
+        :func:`~._fast.layout` for ``n`` drives).
 
         The controllers' path, where a call costs a few microseconds, so its shape is the
         measured faster one (benchmarks/bench_allocation.py): the instance is filled without the
@@ -92,8 +92,11 @@ class Allocation:
         pickling).
         """
         a = _new(cls)
-        a.__dict__.update(u=out[U:U1], feasible=feasible, violation=violation, method=method,
-                          rank=3, residual=residual, _out=out)
+        lay = _LAYOUT.get(n)
+        if lay is None:
+            lay = _layout(n)
+        a.__dict__.update(u=out[lay[1]:lay[2]], feasible=feasible, violation=violation,
+                          method=method, rank=3, residual=residual, _out=out, _lay=lay)
         return a
 
     def __getattr__(self, name: str):
@@ -103,7 +106,7 @@ class Allocation:
         view = _LAZY.get(name)
         if out is None or view is None:
             raise AttributeError(f"{type(self).__name__!r} object has no attribute {name!r}")
-        value = self.__dict__[name] = view(out)
+        value = self.__dict__[name] = view(out, self.__dict__["_lay"])
         return value
 
     def __getstate__(self) -> dict:
@@ -116,8 +119,14 @@ class Allocation:
 _new = object.__new__
 _FIELDS = ("u", "u1", "N", "y2", "feasible", "violation", "method", "rank", "residual")
 #: The fields an allocation of the compiled path makes from its output array when first read.
-_LAZY = {"u1": lambda out: out[U1:NV], "N": lambda out: out[NV:LO, None],
-         "y2": lambda out: out[Y2:U]}
+_LAZY = {"u1": lambda out, lay: out[lay[2]:lay[3]],
+         "N": lambda out, lay: out[lay[3]:lay[4]].reshape(lay[2] - lay[1], lay[1]),
+         "y2": lambda out, lay: out[lay[0]:lay[1]]}
+
+
+def _layout(n: int) -> tuple[int, ...]:
+    got = _LAYOUT[n] = _fast.layout(n)
+    return got
 
 
 def _absent(n: int):
@@ -292,7 +301,7 @@ def _qp(p: _Problem):
     return y2, p.u1 + p.N @ y2, None
 
 
-#: The distribution methods by name: ``(code of the compiled 3 x 4 path or None, function)``.
+#: The distribution methods by name: ``(code of the compiled 3 x n path or None, function)``.
 METHODS: dict[str, tuple[int | None, Callable]] = {
     "min-norm": (_fast.MIN_NORM, _min_norm),
     "paper": (_fast.PAPER, _paper),
@@ -442,30 +451,49 @@ def distribute(B, b, rl=None, method: str = "optimal", lb=None, ub=None,
     else:
         lba, uba = _limits(lb, ub, n)
 
-    if code is not None and shape == _SHAPE_3X4:
-        out, ok, feasible, viol, at, residual = _fast.solve_3x4(Ba, ba, rla, lba, uba, code)
-        if ok:  # the closed form applied
+    if code is not None and m == 3 and n >= 3:
+        out, ok, feasible, viol, at, residual = _fast.solve(Ba, ba, rla, lba, uba, code)
+        if ok:  # the compiled basis applied
+            if not feasible and n > 4 and code == _fast.OPTIMAL:  # the least violation
+                feasible, viol, at = _optimal_qp_into(out, n)
             if not feasible and on_infeasible == "raise":
                 raise _infeasible(method, viol, at)
-            return Allocation.from_3x4(out, feasible, viol, residual, method)
+            return Allocation.from_compiled(out, n, feasible, viol, residual, method)
     return _general(Ba, ba, rla, lba, uba, method, on_infeasible)
+
+
+def _optimal_qp_into(out: np.ndarray, n: int) -> tuple[bool, float, int]:
+    """The ``"optimal"`` rule for ``r >= 2`` on a compiled basis (``out`` in the layout of
+    :func:`._fast.layout`): ``y2`` of :func:`~.rule.optimal_y2_qp` and ``u = u1 + N y2`` written
+    into ``out``; returns ``(feasible, violation, drive)``."""
+    lay = _LAYOUT.get(n)
+    y0, iu, iu1, inv, ilo, ihi, size = _layout(n) if lay is None else lay
+    u1, lo, hi = out[iu1:inv], out[ilo:ihi], out[ihi:size]
+    N = out[inv:ilo].reshape(n, iu)
+    y2 = rule.optimal_y2_qp(u1, N, lo, hi)
+    out[y0:iu] = y2
+    u = out[iu:iu1]
+    np.add(u1, N @ y2, out=u)
+    viol, at = rule.worst(u, lo, hi)
+    feasible = viol <= rule.tolerance(u)
+    return feasible, (0.0 if feasible else viol), at
 
 
 def _general(Ba, ba, rla, lba, uba, method: str, on_infeasible: str, *,
              closed_form: bool = True) -> Allocation:
-    """The general path of :func:`distribute` (checked arrays): ``u1`` and ``N`` from the closed
-    form of a well-conditioned 3 x 4 ``B`` (``closed_form``) or the complete orthogonal
+    """The general path of :func:`distribute` (checked arrays): ``u1`` and ``N`` from the compiled
+    basis of a well-conditioned 3 x n ``B`` (``closed_form``) or the complete orthogonal
     decomposition, then the method of :data:`METHODS`."""
     m, n = Ba.shape
     solve = METHODS[method][1]
     _finite(Ba, "B")
     _finite(ba, "b")
     _finite(rla, "rl")
-    ok, u1, nv = (_fast.basis_3x4(Ba, ba) if closed_form and Ba.shape == _SHAPE_3X4
-                  else (False, None, None))
+    ok, u1, N = (_fast.basis(Ba, ba) if closed_form and m == 3 and n >= 3
+                 else (False, None, None))
     if ok:
-        assert u1 is not None and nv is not None  # the closed form gives both when ok
-        N, rank, residual, Q1 = nv[:, None], 3, 0.0, None
+        assert u1 is not None and N is not None  # the compiled basis gives both when ok
+        rank, residual, Q1 = 3, 0.0, None
     else:
         cod = complete_orthogonal_decomposition(Ba)
         u1, residual = cod.solve(ba)

@@ -295,18 +295,208 @@ def paper_steps(u1, nv, rl, lo, hi, lb, ub, u, literal=False):
 # --------------------------------------------------------------- several redundant drives
 def _daqp_min_norm(A: np.ndarray, up: np.ndarray, scale: float, low: np.ndarray | None = None):
     """``min ||y2||^2`` s.t. ``low <= A y2 <= up`` with DAQP; ``y2``, or None if infeasible."""
-    import daqp
-
-    r = A.shape[1]
     bu = np.where(np.isfinite(up), up, _DAQP_BIG)
     bl = np.full(bu.shape[0], -_DAQP_BIG) if low is None else np.where(np.isfinite(low), low,
                                                                        -_DAQP_BIG)
-    sense = np.zeros(bu.shape[0], dtype=c_int)
-    x, _fval, exitflag, _info = daqp.solve(np.eye(r), np.zeros(r), np.ascontiguousarray(A),
-                                           bu, bl, sense, primal_tol=1e-12 * scale)
+    return _daqp(np.ascontiguousarray(A), bu, bl, scale)
+
+
+def _daqp(A: np.ndarray, bu: np.ndarray, bl: np.ndarray, scale: float):
+    """DAQP on ``min ||y2||^2`` s.t. ``bl <= A y2 <= bu`` (finite bounds); ``y2`` or None."""
+    import daqp
+
+    r = A.shape[1]
+    eye = _EYE.get(r)
+    x, _fval, exitflag, _info = daqp.solve(_eye(r) if eye is None else eye, np.zeros(r), A, bu, bl,
+                                           np.zeros(bu.shape[0], dtype=c_int),
+                                           primal_tol=1e-12 * scale)
     if exitflag > 0 and np.isfinite(x).all():
         return np.asarray(x, dtype=float)
     return None
+
+
+_EYE: dict = {}
+
+
+def _eye(r: int) -> np.ndarray:
+    got = _EYE[r] = np.eye(r)
+    return got
+
+
+@njit(cache=True)
+def qp_rows(u1, N, lo, hi):
+    """The bounds of the QP in ``y2``: ``(A, up, low, scale)`` with ``low <= A y2 <= up`` the
+    rows ``lo_i - u1_i <= N_i y2 <= hi_i - u1_i`` of the drives that are bounded and that ``y2``
+    moves (an infinite side as -/+ 1e30, DAQP's absent bound), and the scale of the problem,
+    ``max(1, |u1|, |finite bounds|)`` (N m)."""
+    n, r = N.shape
+    keep = np.zeros(n, dtype=np.bool_)
+    m = 0
+    scale = 1.0
+    for i in range(n):
+        if abs(u1[i]) > scale:
+            scale = abs(u1[i])
+        big = 0.0
+        for j in range(r):
+            if abs(N[i, j]) > big:
+                big = abs(N[i, j])
+        if big > ZERO_N and (lo[i] != -math.inf or hi[i] != math.inf):
+            keep[i] = True
+            m += 1
+    A = np.empty((m, r))
+    up = np.empty(m)
+    low = np.empty(m)
+    k = 0
+    for i in range(n):
+        if not keep[i]:
+            continue
+        for j in range(r):
+            A[k, j] = N[i, j]
+        low[k] = lo[i] - u1[i] if lo[i] != -math.inf else -_DAQP_BIG
+        up[k] = hi[i] - u1[i] if hi[i] != math.inf else _DAQP_BIG
+        if lo[i] != -math.inf and abs(low[k]) > scale:
+            scale = abs(low[k])
+        if hi[i] != math.inf and abs(up[k]) > scale:
+            scale = abs(up[k])
+        k += 1
+    return A, up, low, scale
+
+
+@njit(cache=True)
+def _active_qr(C, act, q, Qa, R):
+    """Modified Gram-Schmidt of the active normals ``C[act[0..q-1]]`` (columns of an ``r x q``
+    matrix) into ``Qa`` (orthonormal columns) and upper triangular ``R``."""
+    r = C.shape[1]
+    for a in range(q):
+        for i in range(r):
+            Qa[i, a] = C[act[a], i]
+        for c in range(a):
+            t = 0.0
+            for i in range(r):
+                t += Qa[i, c] * Qa[i, a]
+            R[c, a] = t
+            for i in range(r):
+                Qa[i, a] -= t * Qa[i, c]
+        t = 0.0
+        for i in range(r):
+            t += Qa[i, a] * Qa[i, a]
+        t = math.sqrt(t)
+        R[a, a] = t
+        for i in range(r):
+            Qa[i, a] /= t
+
+
+@njit(cache=True)
+def min_norm_y2(u1, N, lo, hi):
+    r"""``(y2, ok)``: ``min ||y2||^2`` s.t. ``lo - u1 <= N y2 <= hi - u1`` by the dual active-set
+    method of Goldfarb and Idnani (Math. Programming 27, 1983) for the Hessian ``I``.
+
+    Every bound is a row ``c_j^T y2 >= d_j`` (``c_j = N_i``, ``d_j = lo_i - u1_i`` for a lower
+    bound; ``c_j = -N_i``, ``d_j = u1_i - hi_i`` for an upper one). Starting from the
+    unconstrained minimum ``y2 = 0``, the most violated row ``p`` is added: along the primal
+    direction ``z = (I - P_A) c_p`` (``P_A`` the projector onto the active normals) and the dual
+    direction ``R^-1 Q_A^T c_p``, a full step ``-s_p / z^T z`` makes ``p`` active; a partial step
+    drops the active row whose multiplier reaches 0 first. Each iterate is the minimum-norm
+    point of its active rows, so the first one that violates nothing is the solution. ``ok`` is
+    False when the rows are infeasible (no step can satisfy ``p``) or after ``50 + 10 n``
+    iterations; ``y2`` is then meaningless. Violations below ``1e-12`` of the problem's scale
+    (:func:`qp_rows`) count as met.
+    """
+    n, r = N.shape
+    C, up, low, scale = qp_rows(u1, N, lo, hi)
+    mrows = C.shape[0]
+    # the rows c_j^T y >= d_j: lower bounds first, then upper bounds (negated)
+    cc = np.empty((2 * mrows, r))
+    dd = np.empty(2 * mrows)
+    m = 0
+    for k in range(mrows):
+        if low[k] > -_DAQP_BIG:
+            cc[m, :] = C[k, :]
+            dd[m] = low[k]
+            m += 1
+        if up[k] < _DAQP_BIG:
+            cc[m, :] = -C[k, :]
+            dd[m] = -up[k]
+            m += 1
+    tol = 1e-12 * scale
+    y = np.zeros(r)
+    act = np.empty(r, dtype=np.int64)
+    lam = np.empty(r)
+    Qa = np.empty((r, r))
+    R = np.zeros((r, r))
+    dv = np.empty(r)
+    rv = np.empty(r)
+    z = np.empty(r)
+    q = 0
+    for _ in range(50 + 10 * n):
+        p = -1
+        most = -tol
+        for j in range(m):
+            sj = -dd[j]
+            for i in range(r):
+                sj += cc[j, i] * y[i]
+            if sj < most:
+                most = sj
+                p = j
+        if p < 0:
+            return y, True
+        lam_p = 0.0
+        added = False
+        for _ in range(r + 2):
+            # dv = Qa^T c_p, z = c_p - Qa dv, rv = R^-1 dv
+            for a in range(q):
+                t = 0.0
+                for i in range(r):
+                    t += Qa[i, a] * cc[p, i]
+                dv[a] = t
+            cn = 0.0
+            for i in range(r):
+                t = cc[p, i]
+                cn += t * t
+                for a in range(q):
+                    t -= Qa[i, a] * dv[a]
+                z[i] = t
+            for a in range(q - 1, -1, -1):
+                t = dv[a]
+                for c in range(a + 1, q):
+                    t -= R[a, c] * rv[c]
+                rv[a] = t / R[a, a]
+            zz = 0.0
+            sp = -dd[p]
+            for i in range(r):
+                zz += z[i] * z[i]
+                sp += cc[p, i] * y[i]
+            t1 = math.inf
+            k = -1
+            for a in range(q):
+                if rv[a] > 0.0 and lam[a] / rv[a] < t1:
+                    t1 = lam[a] / rv[a]
+                    k = a
+            t2 = -sp / zz if zz > 1e-24 * cn else math.inf
+            if t1 == math.inf and t2 == math.inf:
+                return y, False  # no step satisfies row p: infeasible
+            t = t2 if t2 <= t1 else t1
+            if t2 < math.inf:
+                for i in range(r):
+                    y[i] += t * z[i]
+            for a in range(q):
+                lam[a] -= t * rv[a]
+            lam_p += t
+            if t2 <= t1:  # full step: p becomes active
+                act[q] = p
+                lam[q] = lam_p
+                q += 1
+                _active_qr(cc, act, q, Qa, R)
+                added = True
+                break
+            for a in range(k, q - 1):  # partial step: drop the blocking row k
+                act[a] = act[a + 1]
+                lam[a] = lam[a + 1]
+            q -= 1
+            _active_qr(cc, act, q, Qa, R)
+        if not added:
+            return y, False
+    return y, False
 
 
 def optimal_y2_qp(u1: np.ndarray, N: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> np.ndarray:
@@ -315,7 +505,8 @@ def optimal_y2_qp(u1: np.ndarray, N: np.ndarray, lo: np.ndarray, hi: np.ndarray)
 
     Drives whose row of ``N`` is zero are left out (no ``y2`` moves them). Feasible case: the
     quadratic program ``min ||y2||^2`` s.t. ``lo - u1 <= N y2 <= hi - u1`` (rows of the bounded
-    drives), solved by DAQP; by ``u1 ⟂ N`` this is the minimum-norm ``u``.
+    drives, :func:`qp_rows`), solved by :func:`min_norm_y2` (compiled, about a microsecond) and,
+    should it give up, DAQP; by ``u1 ⟂ N`` this is the minimum-norm ``u``.
 
     Infeasible case, lexicographic least violation: write every bound as
     ``g_j(y2) = alpha_j + beta_j^T y2 <= 0`` (``g_j`` its violation). The linear program
@@ -325,20 +516,18 @@ def optimal_y2_qp(u1: np.ndarray, N: np.ndarray, lo: np.ndarray, hi: np.ndarray)
     ``min ||y2||^2`` s.t. ``g_j <= level_j`` (DAQP) gives the minimum-norm ``y2`` among those.
     """
     r = N.shape[1]
-    movable = np.abs(N).max(axis=1) > ZERO_N
-    rows = np.flatnonzero((np.isfinite(lo) | np.isfinite(hi)) & movable)
-    if rows.size == 0:
+    N = np.ascontiguousarray(N)
+    y2, ok = min_norm_y2(u1, N, lo, hi)
+    if ok:
+        return y2
+    Nr, up, low, scale = qp_rows(u1, N, lo, hi)
+    if Nr.shape[0] == 0:
         return np.zeros(r)
-    Nr = N[rows]
-    low = lo[rows] - u1[rows]
-    up = hi[rows] - u1[rows]
-    flo = np.isfinite(low)
-    fup = np.isfinite(up)
-    scale = max(1.0, float(np.abs(u1).max()), float(np.abs(low[flo]).max(initial=0.0)),
-                float(np.abs(up[fup]).max(initial=0.0)))
-    y2 = _daqp_min_norm(Nr, up, scale, low)
+    y2 = _daqp(Nr, up, low, scale)  # a second solver where the active-set method gave up
     if y2 is not None:
         return y2
+    flo = low > -_DAQP_BIG
+    fup = up < _DAQP_BIG
 
     from scipy.optimize import linprog
 

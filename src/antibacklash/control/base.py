@@ -16,24 +16,39 @@ import numpy as np
 
 from .. import _schema as sch
 from ..allocation import Allocation, boxes
+from ..allocation.patterns import rank as rank_patterns
 from ..errors import ConfigError
 from ..robot import HOME, Robot
 
 
-def default_rl(robot: Robot, margin: float = 1.0) -> np.ndarray:
-    """The requirement rl = margin * (sign pattern of the home null-space vector), N m.
+def default_rl(robot: Robot, margin: float = 1.0, lb=None, ub=None) -> np.ndarray:
+    """The requirement rl = margin * (best sign pattern at rest at the home pose), N m.
 
-    For a once-redundant robot an internal torque along the null-space vector n can push every
-    drive to the side of zero given by the signs of n, so that is the natural requirement; the
-    overall sign is chosen so that the last drive is positive. For the default robot this is the
-    paper's rl = [-1, 1, -1, 1]. Other redundancies need an explicit ``rl``.
+    The best pattern is the first of :func:`~antibacklash.allocation.sign_patterns` on the one
+    sample "at rest at the home pose" (feed-forward ``B u = f(home, 0)``, the gravity load): the
+    feasible pattern of least drive energy, ties to the one whose last drive is positive. For a
+    once-redundant robot these are the sign patterns of the home null-space vector, so for the
+    default robot this is the paper's rl = [-1, 1, -1, 1]. For a path, the pattern that suits it
+    is ``sign_patterns(robot, reference, margin)[0].rl``. A robot without redundancy cannot
+    choose a pattern: give ``rl``.
     """
-    pattern = robot.null_sign_pattern(HOME)
-    if pattern is None or not np.all(pattern):
+    if robot.redundancy < 1:
         raise ConfigError("rl", "explicit values",
-                          message="no default for this robot (needs redundancy 1 and a null-space "
-                                  "vector without zero entries at home); give rl explicitly")
-    return margin * pattern * np.sign(pattern[-1])
+                          message=f"{robot.name} has no redundant drive, so no internal torque can "
+                                  "choose the drive signs; give rl explicitly (for a path, "
+                                  "sign_patterns(robot, reference, margin)[0].rl is the pattern "
+                                  "its torques keep longest)")
+    f, b = robot.dynamics(HOME, np.zeros(3))
+    n = robot.n
+    low = np.full(n, -np.inf) if lb is None else limits(lb, n, "lb", -np.inf)
+    high = np.full(n, np.inf) if ub is None else limits(ub, n, "ub", np.inf)
+    ranked = rank_patterns(b[None], f[None], np.zeros(1), 1.0, margin if margin > 0 else 1.0,
+                           low, high)
+    if not ranked or not ranked[0].feasible:
+        raise ConfigError("rl", "explicit values",
+                          message=f"no sign pattern with a margin of {margin:g} N m is feasible "
+                                  "at rest at the home pose; give rl explicitly")
+    return margin * ranked[0].pattern
 
 
 def check_rl(rl, n: int) -> np.ndarray:
@@ -120,7 +135,9 @@ class Controller(ABC):
         (``METHODS``).
     rl : array_like, optional
         Requirement per drive, rl_i = s_i r_i (N m). Default :func:`default_rl` (1 N m margin with
-        the home null-space sign pattern). Used to measure feasibility even with ``"none"``.
+        the best sign pattern at rest at the home pose; on a robot without redundancy, no
+        requirement for ``"none"`` and an error otherwise). Used to measure feasibility even with
+        ``"none"``.
     lb, ub : float or array_like, optional
         Hard torque limits (N m).
     unload_rate : float, optional
@@ -151,7 +168,12 @@ class Controller(ABC):
         self.model = model
         self.antibacklash = settings.antibacklash
         self.unload_rate = settings.unload_rate
-        self.rl = default_rl(model) if rl is None else check_rl(rl, model.n)
+        if rl is not None:
+            self.rl = check_rl(rl, model.n)
+        elif model.redundancy == 0 and settings.antibacklash == "none":
+            self.rl = np.zeros(model.n)  # nothing to choose, nothing required
+        else:
+            self.rl = default_rl(model, 1.0, lb, ub)
         self.lb = None if lb is None else limits(lb, model.n, "lb", -np.inf)
         self.ub = None if ub is None else limits(ub, model.n, "ub", np.inf)
         #: The torque box of each drive: requirement and limits together (N m).

@@ -129,6 +129,30 @@ class Robot:
         return cls(default_parameters())
 
     @classmethod
+    def symmetric(cls, n: int, *, base_radius: float = 0.5 * math.sqrt(2.0),
+                  anchor_radius: float = 0.1, gravity=(0.0, 0.0), name: str | None = None,
+                  start_angle: float = -0.75 * math.pi) -> Robot:
+        """A symmetric n-RRR robot: the default robot's legs, ``n`` of them at equal angles.
+
+        Leg ``i`` (from 0) has its base at ``base_radius (cos a_i, sin a_i)`` and its platform
+        anchor at ``anchor_radius (cos a_i, sin a_i)`` (m) with ``a_i = start_angle + 2 pi i / n``
+        (rad), and the default robot's links, masses and inertias; platform 5 kg, 0.05 kg m^2;
+        ``gravity`` (m/s^2, in the plane of motion). ``symmetric(4)`` is :meth:`default`.
+        """
+        if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 3:
+            raise ArgumentError(f"n: expected an integer number of legs >= 3, got {n!r}")
+        d = default_parameters()
+        leg = d["legs"][0]
+        legs = []
+        for i in range(int(n)):
+            a = start_angle + 2.0 * math.pi * i / n
+            c, s = math.cos(a), math.sin(a)
+            legs.append({**leg, "base": [base_radius * c, base_radius * s],
+                         "anchor": [anchor_radius * c, anchor_radius * s]})
+        d.update(name=name or f"{n}-RRR", gravity=[float(g) for g in gravity], legs=legs)
+        return cls(d)
+
+    @classmethod
     def from_dict(cls, d: dict, *, source: str | None = None) -> Robot:
         """Build a robot from a parameter dictionary (schema of docs/design.md, section 3)."""
         return cls(d, source=source)

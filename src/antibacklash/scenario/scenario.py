@@ -6,7 +6,7 @@ Schema (every table optional; the defaults are the paper's experiment)::
                                     # [robot] table with the robot schema; default Robot.default()
     period = 0.001                  # s
     rl = [-1.0, 1.0, -1.0, 1.0]     # N m, rl_i = s_i r_i; or
-    rl_margin = 1.0                 # N m times the home null-space sign pattern (default 1)
+    rl_margin = 1.0                 # N m times the best sign pattern along the path (default 1)
     lb = -50.0                      # optional hard torque limits, N m (number or list)
     ub = 50.0
     duration = 0.5                  # s, optional: run only the first part of the path
@@ -48,7 +48,8 @@ from pathlib import Path
 import numpy as np
 
 from .. import _schema as sch
-from ..control import CONTROLLERS, default_rl
+from ..allocation import sign_patterns
+from ..control import CONTROLLERS
 from ..errors import ConfigError, ScenarioError, UnreachablePoseError
 from ..plants import PLANTS
 from ..robot import Robot
@@ -183,20 +184,35 @@ def scenario_from_dict(d: Mapping, *, source: str | None = None, base_dir=None,
         raise (exc.with_source(source) if source and exc.source is None else exc) from None
 
 
+def path_rl(robot, reference, margin: float, lb=None, ub=None) -> np.ndarray:
+    """The default requirement of a scenario: ``margin`` times the best sign pattern along its
+    path (:func:`~antibacklash.allocation.sign_patterns`: the feasible pattern of least drive
+    energy). Without a feasible pattern: a :class:`~antibacklash.errors.ConfigError` naming the
+    best pattern's first infeasible time and drive, except on a robot without redundancy, which
+    cannot choose its torques: there the default is the pattern its feed-forward keeps at the
+    most samples (GPC ``"qp"`` then keeps it by changing the motion, the paper's section 3)."""
+    m = margin if margin > 0 else 1.0
+    best = sign_patterns(robot, reference, m, lb, ub)[0]
+    if not best.feasible and robot.redundancy > 0:
+        t, drive = best.first_infeasible or (float("nan"), 0)
+        signs = ", ".join(f"{int(v):+d}" for v in best.pattern)
+        given = [k for k, v in (("lb", lb), ("ub", ub)) if v is not None]
+        within = f" within the limits {' and '.join(given)}" if given else ""
+        raise _E("rl", "a sign pattern the path allows",
+                 message=f"no sign pattern with a margin of {m:g} N m can be kept along the "
+                         f"path{within}: the best, [{signs}], is missed first at t = {t:.3f} s "
+                         f"by drive {drive} ({best.feasible_samples} of {best.samples} samples "
+                         "feasible); give rl explicitly, a smaller rl_margin"
+                         + (" or wider limits" if given else ""))
+    return margin * best.pattern
+
+
 def _build(d, source, base_dir: Path, robot_file) -> Scenario:
     sch.check_keys(d, (), TOP_KEYS, error=_E)
     robot = robot_from_scenario(d, base_dir, robot_file)
     reference = reference_from_scenario(d, robot=robot)
     if "rl" in d and "rl_margin" in d:
         raise _E("rl_margin", "either rl or rl_margin", message="give either rl or rl_margin, not both")
-    if "rl" in d:
-        rl = np.array(sch.vector(d["rl"], "rl", robot.n, error=_E))
-    else:
-        margin = sch.number(d.get("rl_margin", 1.0), "rl_margin", nonnegative=True, error=_E)
-        try:
-            rl = default_rl(robot, margin)
-        except ConfigError as exc:
-            raise exc.within("", _E) from None
     lb = _limit(d, "lb", robot.n)
     ub = _limit(d, "ub", robot.n)
     if lb is not None and ub is not None:
@@ -207,6 +223,11 @@ def _build(d, source, base_dir: Path, robot_file) -> Scenario:
             i = int(bad[0])
             raise _E("ub", "limits with lb <= ub",
                      message=f"drive {i + 1}: lb = {low[i]:g} N m exceeds ub = {high[i]:g} N m")
+    if "rl" in d:
+        rl = np.array(sch.vector(d["rl"], "rl", robot.n, error=_E))
+    else:
+        margin = sch.number(d.get("rl_margin", 1.0), "rl_margin", nonnegative=True, error=_E)
+        rl = path_rl(robot, reference, margin, lb, ub)
     if "controller" in d and "runs" in d:
         raise _E("runs", "either [controller] or [[runs]]",
                  message="give either a [controller] table or [[runs]], not both")

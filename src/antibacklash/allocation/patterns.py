@@ -1,0 +1,242 @@
+r"""Sign patterns: which drive signs a path allows, and which costs least (docs/design.md, section 4).
+
+The antibacklash requirement ``rl = r s`` asks each drive ``i`` to keep the sign ``s_i`` with the
+margin ``r`` (N m). Which of the ``2^n`` patterns ``s`` can be kept along a path is a property of
+the robot and the path: at every sample ``k`` of the reference the feed-forward torques solve
+``B_k u = y_d''(t_k) + f(y_d, y_d')`` (paper eq. (1)), all of them ``u = u1_k + N_k y2``, and the
+pattern is feasible at ``k`` when some ``y2`` puts every drive in its box (the exact test of the
+antibacklash rule: an interval for one redundant drive, the small QP in ``y2`` for more, the sign
+of ``u1_k`` itself without redundancy). :func:`sign_patterns` runs that test for every pattern
+at every sample, in one compiled loop per pattern, and ranks the feasible patterns by the drive
+energy ``sum_k ||u_k||^2 delta`` of the ``"optimal"`` distribution (N^2 m^2 s).
+
+A pattern that no null-space direction can reach (no ``y2`` with ``s_i (N y2)_i > 0`` for every
+``i`` at the start of the path) and that the start's feed-forward torques do not already meet is
+infeasible at the first sample and is skipped: for one redundant drive only the two patterns
+``±sign(N)`` remain, for ``r`` redundant drives at most ``2 sum_{j<r} C(n-1, j)``.
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from numba import njit
+
+from ..errors import ArgumentError
+from . import _fast
+from .rule import boxes_of, slack, worst
+
+__all__ = ["SignPattern", "feed_forward", "sign_patterns"]
+
+
+@dataclass(frozen=True)
+class SignPattern:
+    """One sign pattern along a reference (an entry of :func:`sign_patterns`).
+
+    Attributes
+    ----------
+    pattern : ndarray, shape (n,)
+        The signs ``s_i`` (+1 or -1), drive 1 first.
+    rl : ndarray, shape (n,)
+        The requirement ``margin * pattern`` (N m): pass it as ``rl``.
+    feasible : bool
+        True when the pattern can be kept at every sample.
+    feasible_samples, samples : int
+        Samples where it can be kept, of all samples.
+    min_slack : float
+        Smallest ``min_i (s_i u_i - margin)`` of the ``"optimal"`` distribution over the samples
+        (N m; 0 where a drive sits on its bound, negative where the pattern is missed).
+    energy : float
+        ``sum_k ||u_k||^2 delta`` of the ``"optimal"`` distribution (N^2 m^2 s), over all samples.
+    ratio : float
+        ``energy`` over the energy of the unconstrained (minimum-norm) torques.
+    first_infeasible : tuple of (float, int) or None
+        Time (s) of the first sample where the pattern cannot be kept and the drive (from 1) that
+        misses it there; None when feasible.
+    """
+
+    pattern: np.ndarray
+    rl: np.ndarray
+    feasible: bool
+    feasible_samples: int
+    samples: int
+    min_slack: float
+    energy: float
+    ratio: float
+    first_infeasible: tuple[float, int] | None
+
+    def describe(self) -> dict:
+        """Plain types for reports."""
+        return {"pattern": [int(s) for s in self.pattern], "rl": [float(v) for v in self.rl],
+                "feasible": self.feasible, "feasible_samples": self.feasible_samples,
+                "samples": self.samples, "min_slack": self.min_slack, "energy": self.energy,
+                "ratio": self.ratio, "first_infeasible": (None if self.first_infeasible is None
+                                                          else list(self.first_infeasible))}
+
+
+def feed_forward(robot, reference) -> tuple[np.ndarray, np.ndarray]:
+    """``(B, b)`` at every sample: ``B_k = B(y_d)`` (K, 3, n) and ``b_k = y_d'' + f(y_d, y_d')``
+    (K, 3), the feed-forward ``B_k u = b_k`` of the reference (paper eq. (1))."""
+    k = len(reference.t)
+    Bs = np.empty((k, 3, robot.n))
+    bs = np.empty((k, 3))
+    for i in range(k):
+        f, B = robot.dynamics(reference.pose[i], reference.velocity[i])
+        Bs[i] = B
+        bs[i] = reference.acceleration[i] + f
+    return Bs, bs
+
+
+@njit(cache=True)
+def _along(Bs, bs, rl, lb, ub):
+    """``(feasible samples, first infeasible sample, its drive, min slack, sum ||u||^2,
+    sum ||u1||^2, ok)`` of the ``"optimal"`` distribution at every sample; ``ok`` False where
+    the compiled basis did not apply (a sample near a singularity)."""
+    k = Bs.shape[0]
+    n = Bs.shape[2]
+    r = n - 3
+    o_u, o_u1, o_nv = r, r + n, r + 2 * n
+    lo, hi = boxes_of(rl, lb, ub)
+    count = 0
+    first = -1
+    drive = -1
+    least = math.inf
+    e = 0.0
+    e1 = 0.0
+    for j in range(k):
+        out, ok, feasible, _v, at, _res = _fast.solve(Bs[j], bs[j], rl, lb, ub, _fast.OPTIMAL)
+        if not ok:
+            return count, first, drive, least, e, e1, False
+        u = out[o_u:o_u1]
+        u1 = out[o_u1:o_nv]
+        for i in range(n):
+            e += u[i] * u[i]
+            e1 += u1[i] * u1[i]
+        if feasible:
+            count += 1
+        elif first < 0:
+            first = j
+            drive = worst(u, lo, hi)[1]
+        s = slack(u, lo, hi)
+        for i in range(n):
+            if rl[i] != 0.0 and s[i] < least:
+                least = s[i]
+    return count, first, drive, least, e, e1, True
+
+
+def _reachable(B: np.ndarray, pattern: np.ndarray) -> bool:
+    """Whether some null-space direction ``N y2`` has the signs of ``pattern`` (all strict) at
+    ``B``: the requirement ``s_i u_i >= 1`` is feasible on ``B u = 0``."""
+    n = B.shape[1]
+    lb, ub = np.full(n, -math.inf), np.full(n, math.inf)
+    out, ok, feasible, *_ = _fast.solve(B, np.zeros(3), pattern.astype(float), lb, ub,
+                                        _fast.OPTIMAL)
+    return bool(ok and feasible)
+
+
+def sign_patterns(robot, reference, margin: float = 1.0, lb=None, ub=None) -> list[SignPattern]:
+    r"""Every admissible sign pattern along ``reference``, the best first.
+
+    For each pattern ``s`` in ``{-1, +1}^n`` the requirement ``rl = margin * s`` is tested at
+    every sample of the feed-forward ``B_k u = y_d'' + f`` (:func:`feed_forward`) by the exact
+    feasibility test of the antibacklash rule, with the limits ``lb``/``ub``. Patterns that no
+    null-space direction can reach and that the first sample's feed-forward does not meet are
+    skipped (see the module text).
+
+    Parameters
+    ----------
+    robot : Robot
+        The robot (n drives).
+    reference : Reference
+        The sampled path (poses, velocities, accelerations).
+    margin : float
+        Margin ``r > 0`` of every requirement (N m).
+    lb, ub : float or array_like, optional
+        Hard torque limits (N m).
+
+    Returns
+    -------
+    list of SignPattern
+        Feasible patterns by increasing drive energy of the ``"optimal"`` distribution, then the
+        infeasible ones by decreasing number of feasible samples. Ties keep the pattern whose
+        last drive is positive first (then the lexicographic order of the signs). The first
+        entry's ``rl`` is the requirement to pass to a controller.
+
+    Raises
+    ------
+    ArgumentError
+        ``margin`` not a finite number > 0, or limits of the wrong shape.
+    """
+    if isinstance(margin, bool) or not isinstance(margin, (int, float)) or not (
+            math.isfinite(margin) and margin > 0):
+        raise ArgumentError(f"margin: expected a number > 0 (N m), got {margin!r}")
+    n = robot.n
+    lba = _limit(lb, n, "lb", -math.inf)
+    uba = _limit(ub, n, "ub", math.inf)
+    Bs, bs = feed_forward(robot, reference)
+    return rank(Bs, bs, np.asarray(reference.t, dtype=float), float(reference.period), margin,
+                lba, uba)
+
+
+def rank(Bs, bs, t, period: float, margin: float, lb, ub) -> list[SignPattern]:
+    """:func:`sign_patterns` on the feed-forward ``(Bs, bs)`` of samples at times ``t`` (s), ``lb``
+    and ``ub`` arrays of n (infinite: no limit)."""
+    n = Bs.shape[2]
+    samples = Bs.shape[0]
+    found = []
+    for signs in itertools.product((-1.0, 1.0), repeat=n):
+        pattern = np.array(signs)
+        rl = margin * pattern
+        if n > 3 and not _reachable(Bs[0], pattern):
+            got = _fast.solve(Bs[0], bs[0], rl, lb, ub, _fast.OPTIMAL)
+            if not (got[1] and got[2]):
+                continue
+        count, first, drive, least, e, e1, ok = _along(Bs, bs, rl, lb, ub)
+        if not ok:
+            count, first, drive, least, e, e1 = _along_general(Bs, bs, rl, lb, ub)
+        feasible = count == samples
+        found.append(SignPattern(
+            pattern=pattern, rl=rl, feasible=feasible, feasible_samples=int(count),
+            samples=samples, min_slack=float(least) + 0.0, energy=e * period,
+            ratio=(e / e1) if e1 > 0 else (1.0 if e == 0 else math.inf),
+            first_infeasible=None if feasible else (float(t[first]), int(drive) + 1)))
+
+    def key(p: SignPattern):
+        return (not p.feasible, p.energy if p.feasible else -p.feasible_samples,
+                -p.pattern[-1], tuple(p.pattern))
+
+    return sorted(found, key=key)
+
+
+def _along_general(Bs, bs, rl, lb, ub):
+    """:func:`_along` through :func:`~.distribution.distribute` (any sample the compiled basis
+    does not take: near a singularity)."""
+    from .distribution import distribute
+
+    lo, hi = boxes_of(rl, lb, ub)
+    count, first, drive, least, e, e1 = 0, -1, -1, math.inf, 0.0, 0.0
+    for j in range(Bs.shape[0]):
+        a = distribute(Bs[j], bs[j], rl, "optimal", lb, ub)
+        e += float(a.u @ a.u)
+        e1 += float(a.u1 @ a.u1)
+        if a.feasible:
+            count += 1
+        elif first < 0:
+            first, drive = j, worst(a.u, lo, hi)[1]
+        least = min(least, float(slack(a.u, lo, hi)[rl != 0].min(initial=math.inf)))
+    return count, first, drive, least, e, e1
+
+
+def _limit(x, n: int, name: str, default: float) -> np.ndarray:
+    if x is None:
+        return np.full(n, default)
+    try:
+        a = np.broadcast_to(np.asarray(x, dtype=float), (n,)).copy()
+    except (TypeError, ValueError):
+        raise ArgumentError(f"{name}: expected a number or {n} numbers (N m), got {x!r}") from None
+    if np.isnan(a).any():
+        raise ArgumentError(f"{name}: contains NaN")
+    return a
