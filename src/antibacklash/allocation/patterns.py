@@ -200,7 +200,8 @@ def rank(Bs, bs, t, period: float, margin: float, lb, ub) -> list[SignPattern]:
         feasible = count == samples
         found.append(SignPattern(
             pattern=pattern, rl=rl, feasible=feasible, feasible_samples=int(count),
-            samples=samples, min_slack=float(least) + 0.0, energy=e * period,
+            samples=samples, min_slack=0.0 if -1e-9 < least < 0.0 else float(least),
+            energy=e * period,
             ratio=(e / e1) if e1 > 0 else (1.0 if e == 0 else math.inf),
             first_infeasible=None if feasible else (float(t[first]), int(drive) + 1)))
 

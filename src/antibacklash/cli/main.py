@@ -103,6 +103,73 @@ def _cmd_robot_show(args) -> int:
     return 0
 
 
+# --------------------------------------------------------------------------------------- signs
+def _cmd_signs(args) -> int:
+    """``antibacklash signs``: every admissible sign pattern along the scenario's path, ranked."""
+    import json
+
+    from .. import _schema as sch
+    from ..allocation import sign_patterns
+    from ..errors import ScenarioError
+    from ..scenario import robot_from_scenario, scenario_from_dict
+
+    if args.scenario is None:
+        d, source, base = {}, None, Path.cwd()
+    else:
+        d, source, base = sch.read_toml(args.scenario, ScenarioError), args.scenario, \
+            Path(args.scenario).parent
+    robot = robot_from_scenario(d, base, args.robot)
+    # the patterns are the question here: the scenario without a requirement of its own
+    plain = {k: v for k, v in d.items() if k not in ("rl", "rl_margin")}
+    scenario = scenario_from_dict({**plain, "rl": [0.0] * robot.n}, source=source, base_dir=base,
+                                  robot_file=args.robot)
+    if args.margin is not None:
+        margin = args.margin
+    elif "rl" in d:
+        margin = float(max(abs(float(v)) for v in d["rl"]))
+    else:
+        margin = float(d.get("rl_margin", 1.0)) or 1.0
+    out = output_folder(args.out)
+    ranked = sign_patterns(robot, scenario.reference, margin, scenario.lb, scenario.ub)
+    print(signs_table(robot, ranked, margin, limit=args.top))
+    (out / "signs.json").write_text(json.dumps(
+        {"robot": robot.name, "margin_nm": margin, "samples": len(scenario.reference.t),
+         "patterns": [p.describe() for p in ranked]}, indent=1))
+    print(f"wrote {out / 'signs.json'}")
+    return EXIT_OK
+
+
+def signs_table(robot, ranked, margin: float, limit: int | None = None) -> str:
+    """The table of :func:`~antibacklash.allocation.sign_patterns` as Markdown text."""
+    skipped = 2 ** robot.n - len(ranked)
+    lines = [f"sign patterns of {robot.name} (redundancy {robot.redundancy}) with a margin of "
+             f"{margin:g} N m, {len(ranked)} evaluated of {2 ** robot.n}"
+             + (f" (the {skipped} others no null-space direction reaches)" if skipped else "")
+             + ":", "",
+             "| # | pattern | feasible samples | min slack [N m] | energy u.u [N²m²s] | "
+             "x unconstrained | first infeasible |", "|---|---|---|---|---|---|---|"]
+    shown = ranked if limit is None else ranked[:limit]
+    for i, p in enumerate(shown, 1):
+        first = "-" if p.first_infeasible is None else (
+            f"t = {p.first_infeasible[0]:.3f} s, drive {p.first_infeasible[1]}")
+        signs = "[" + ", ".join(f"{int(v):+d}" for v in p.pattern) + "]"
+        lines.append(f"| {i} | {signs} | {p.feasible_samples} of {p.samples} | "
+                     f"{p.min_slack:.3f} | {p.energy:.1f} | {p.ratio:.2f} | {first} |")
+    if len(shown) < len(ranked):
+        lines.append(f"({len(ranked) - len(shown)} more in signs.json)")
+    feasible = [p for p in ranked if p.feasible]
+    lines.append("")
+    if feasible:
+        lines.append(f"best: rl = {[round(float(v), 6) for v in feasible[0].rl]} N m")
+    elif robot.redundancy == 0 and ranked:
+        lines.append("no pattern can be kept along the whole path by a distribution (no "
+                     "redundancy); GPC 'qp' keeps the first, "
+                     f"rl = {[round(float(v), 6) for v in ranked[0].rl]} N m, by changing the motion")
+    else:
+        lines.append("no pattern can be kept along the whole path")
+    return "\n".join(lines)
+
+
 # ---------------------------------------------------------------------------------------- path
 def _cmd_path(args) -> int:
     from .path import run_path_command
@@ -268,6 +335,15 @@ def build_parser() -> argparse.ArgumentParser:
                     metavar="ARCMIN,...",
                     help="total gear plays to study, arcmin (alone: 1,5,10,20; default: the "
                          "plant's play only)")
+
+    sg = _scenario_command(sub, "signs", "rank the drive sign patterns a path allows (feasibility, "
+                           "energy)", "scenario TOML file (default: the paper's experiment)",
+                           "out/signs", _cmd_signs)
+    sg.add_argument("--margin", type=float, metavar="NM",
+                    help="margin of every requirement, N m (default: the scenario's rl_margin, "
+                         "or the largest |rl|, or 1)")
+    sg.add_argument("--top", type=int, default=20, metavar="K",
+                    help="patterns to print (default: %(default)s; all in signs.json)")
 
     pl = _scenario_command(sub, "plan", "the fastest backlash-free law within the torque limits "
                            "(plan.json, planned.toml)", "scenario TOML file with finite lb, ub",

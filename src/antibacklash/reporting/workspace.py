@@ -84,7 +84,7 @@ def describe_robot(robot: Robot) -> str:
              f"gravity [{robot.gravity[0]:g}, {robot.gravity[1]:g}] m/s^2",
              "leg  base [m]            anchor [m]          l1/l2 [m]    m1/m2 [kg]  rotor [kg m^2]  elbow"]
     for i in range(robot.n):
-        lines.append(f"{i:>3}  [{robot.base[i, 0]:+.4f}, {robot.base[i, 1]:+.4f}]  "
+        lines.append(f"{i + 1:>3}  [{robot.base[i, 0]:+.4f}, {robot.base[i, 1]:+.4f}]  "
                      f"[{robot.anchor[i, 0]:+.4f}, {robot.anchor[i, 1]:+.4f}]  "
                      f"{robot.l1[i]:.3f}/{robot.l2[i]:.3f}  {robot.m1[i]:.2f}/{robot.m2[i]:.2f}   "
                      f"{robot.rotor_inertia[i]:.4g}          {int(robot.elbow[i]):+d}")
@@ -99,6 +99,17 @@ def describe_robot(robot: Robot) -> str:
     if pattern is not None:
         lines.append("null-space sign pattern at home: +-[" + ", ".join(f"{int(v):+d}" for v in pattern)
                      + "] (a matching rl keeps every drive's sign by internal preload)")
+    if robot.redundancy >= 1:
+        from ..control import default_rl
+        from ..errors import ConfigError
+
+        try:
+            rl = default_rl(robot)
+            lines.append("default rl (best sign pattern at rest at home, 1 N m): ["
+                         + ", ".join(f"{v:+g}" for v in rl) + "] N m; for a path: "
+                         "`antibacklash signs SCENARIO.toml`")
+        except ConfigError as exc:
+            lines.append(f"default rl: none ({exc})")
     m_r = robot.mass_matrix(HOME)
     lines.append("reduced mass matrix M_r at home: diag = ["
                  + ", ".join(f"{v:.4g}" for v in np.diag(m_r)) + "] (kg, kg, kg m^2)")

@@ -2,13 +2,15 @@
 TOML document (docs/design.md, section 9). The schema is in :mod:`.scenario`."""
 
 from .scenario import (
+                       NON_REDUNDANT_RUNS,
                        PAPER_RUNS,
                        TOP_KEYS,
                        Scenario,
+                       default_runs,
                        load_scenario,
                        robot_from_scenario,
                        scenario_from_dict,
 )
 
-__all__ = ["PAPER_RUNS", "TOP_KEYS", "Scenario", "load_scenario", "robot_from_scenario",
-           "scenario_from_dict"]
+__all__ = ["NON_REDUNDANT_RUNS", "PAPER_RUNS", "TOP_KEYS", "Scenario", "default_runs",
+           "load_scenario", "robot_from_scenario", "scenario_from_dict"]

@@ -79,6 +79,27 @@ PAPER_RUNS = (
     {"type": "gpc", "antibacklash": "preload"},
 )
 
+#: The section-3 case (no redundant drive): each law without antibacklash, and GPC with the
+#: paper's box-constrained QP, which keeps the signs by changing the motion.
+NON_REDUNDANT_RUNS = (
+    {"type": "idc", "antibacklash": "none"},
+    {"type": "smc", "antibacklash": "none"},
+    {"type": "gpc", "antibacklash": "none"},
+    {"type": "gpc", "antibacklash": "qp"},
+)
+
+
+def default_runs(robot) -> list[dict]:
+    """The runs of a scenario without ``[controller]`` or ``[[runs]]``: :data:`PAPER_RUNS` for a
+    once-redundant robot; without the paper's Steps 1-5 (defined for one redundant drive) for
+    more; :data:`NON_REDUNDANT_RUNS` for a robot without redundancy, where no distribution can
+    change a torque."""
+    if robot.redundancy == 1:
+        return [dict(r) for r in PAPER_RUNS]
+    if robot.redundancy == 0:
+        return [dict(r) for r in NON_REDUNDANT_RUNS]
+    return [dict(r) for r in PAPER_RUNS if not r["antibacklash"].startswith("paper")]
+
 
 @dataclass
 class Scenario:
@@ -238,7 +259,7 @@ def _build(d, source, base_dir: Path, robot_file) -> Scenario:
             raise _E("runs", "a non-empty list of run tables", d["runs"])
         runs = [_run(r, f"runs[{i}]") for i, r in enumerate(d["runs"])]
     else:
-        runs = [dict(r) for r in PAPER_RUNS]
+        runs = default_runs(robot)
     plant = _plant(d.get("plant", {}))
     noise, seed = _noise(d.get("noise", {}))
     settle = sch.number(d.get("settle", 0.0), "settle", nonnegative=True, error=_E)

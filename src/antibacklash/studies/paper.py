@@ -191,11 +191,20 @@ def claims(doc: dict) -> dict[str, list[tuple[bool, str]]]:
     the QP approach (GPC qp), which does not use the redundancy. Ours: the null-space torque
     leaves the tracking unchanged (x, y and psi), GPC preload, the exact-model sanity check and
     how the paper's Steps 1-5 relate to ``"optimal"``. A document of an earlier version (only
-    ``runs``) gets the checks its runs allow."""
+    ``runs``) gets the checks its runs allow.
+
+    The claims follow the robot's redundancy (from ``doc["robot"]``): without a redundant drive
+    (the paper's section 3) no null-space torque exists, so the claims of ``"optimal"`` and
+    ``"preload"`` do not apply and are not evaluated; what is checked is that GPC with the
+    box-constrained QP keeps every sign and pays for it in tracking."""
     runs = doc.get("runs", [])
     by = {(m["controller"], m["antibacklash"]): m for m in runs}
     paper: list[tuple[bool, str]] = []
     ours: list[tuple[bool, str]] = []
+    legs = doc.get("robot", {}).get("legs")
+    redundancy = len(legs) - 3 if legs else 1
+    if redundancy == 0:  # the paper's section 3: no internal torque, only GPC's QP can act
+        by = {k: m for k, m in by.items() if k[1] not in ("optimal", "preload")}
 
     def keeps_sign(m) -> bool:
         return (m["min_margin_nm"] is not None and m["min_margin_nm"] >= 0
@@ -206,12 +215,13 @@ def claims(doc: dict) -> dict[str, list[tuple[bool, str]]]:
         if m is None:
             continue
         name = f"{key[0].upper()} {key[1]}"
-        paper.append((keeps_sign(m), f"{name}: every drive keeps its sign with the margin (min "
-                                     f"margin {fmt(m['min_margin_nm'])} N m, sign changes "
+        lead = "without redundancy (section 3), " if redundancy == 0 else ""
+        paper.append((keeps_sign(m), f"{lead}{name}: every drive keeps its sign with the margin "
+                                     f"(min margin {fmt(m['min_margin_nm'])} N m, sign changes "
                                      f"{m['sign_changes']}, infeasible steps "
                                      f"{m['infeasible_steps']})"))
         base = by.get((key[0], "none"))
-        if base is not None:
+        if base is not None and redundancy > 0:  # the preload's cost: no preload without r
             e = m["energy_u2"] / base["energy_u2"]
             paper.append((1.5 <= e <= 20, f"{name}: the drive energy u.u rises severalfold "
                                           f"(x{e:.2f} of {key[0].upper()} none, expected 1.5-20)"))
@@ -251,9 +261,11 @@ def claims(doc: dict) -> dict[str, list[tuple[bool, str]]]:
         paper.append((worse, text))
     if g0 and gq:
         worse = gq["max_error_xy_mm"] > g0["max_error_xy_mm"]
-        text = (f"the QP approach, which does not use the redundancy, tracks worse than the "
-                f"unconstrained GPC ({gq['max_error_xy_mm']:.4f} mm against "
-                f"{g0['max_error_xy_mm']:.4f} mm)")
+        what = (" keeps the signs by changing the motion, so it pays in tracking against"
+                if redundancy == 0 else ", which does not use the redundancy, tracks worse than")
+        factor = gq["max_error_xy_mm"] / g0["max_error_xy_mm"]
+        text = (f"the QP approach{what} the unconstrained GPC ({gq['max_error_xy_mm']:.4f} mm "
+                f"against {g0['max_error_xy_mm']:.4f} mm, x{factor:.1f})")
         if penalty:
             ratios = [v["qp"] / v["none"] for v in penalty_pairs(penalty + weights).values()
                       if {"qp", "none"} <= set(v)]
