@@ -89,7 +89,8 @@ def main() -> None:
         t0 = time.perf_counter()
         run_experiment(scenario_from_dict({}), out, log=lambda s: None)
         wall = time.perf_counter() - t0
-    print(f"whole default experiment (8 runs, figures, summaries): {wall:.1f} s   target <= 60 s")
+    print(f"whole default experiment (every run, the GPC penalty study, figures, summaries): "
+          f"{wall:.1f} s   target <= 60 s")
 
 
 if __name__ == "__main__":
