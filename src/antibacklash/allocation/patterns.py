@@ -27,6 +27,7 @@ from numba import njit
 
 from ..errors import ArgumentError
 from . import _fast
+from .distribution import _limits, distribute
 from .rule import boxes_of, slack, worst
 
 __all__ = ["SignPattern", "feed_forward", "sign_patterns"]
@@ -173,9 +174,7 @@ def sign_patterns(robot, reference, margin: float = 1.0, lb=None, ub=None) -> li
     if isinstance(margin, bool) or not isinstance(margin, (int, float)) or not (
             math.isfinite(margin) and margin > 0):
         raise ArgumentError(f"margin: expected a number > 0 (N m), got {margin!r}")
-    n = robot.n
-    lba = _limit(lb, n, "lb", -math.inf)
-    uba = _limit(ub, n, "ub", math.inf)
+    lba, uba = _limits(lb, ub, robot.n)
     Bs, bs = feed_forward(robot, reference)
     return rank(Bs, bs, np.asarray(reference.t, dtype=float), float(reference.period), margin,
                 lba, uba)
@@ -215,8 +214,6 @@ def rank(Bs, bs, t, period: float, margin: float, lb, ub) -> list[SignPattern]:
 def _along_general(Bs, bs, rl, lb, ub):
     """:func:`_along` through :func:`~.distribution.distribute` (any sample the compiled basis
     does not take: near a singularity)."""
-    from .distribution import distribute
-
     lo, hi = boxes_of(rl, lb, ub)
     count, first, drive, least, e, e1 = 0, -1, -1, math.inf, 0.0, 0.0
     for j in range(Bs.shape[0]):
@@ -230,14 +227,3 @@ def _along_general(Bs, bs, rl, lb, ub):
         least = min(least, float(slack(a.u, lo, hi)[rl != 0].min(initial=math.inf)))
     return count, first, drive, least, e, e1
 
-
-def _limit(x, n: int, name: str, default: float) -> np.ndarray:
-    if x is None:
-        return np.full(n, default)
-    try:
-        a = np.broadcast_to(np.asarray(x, dtype=float), (n,)).copy()
-    except (TypeError, ValueError):
-        raise ArgumentError(f"{name}: expected a number or {n} numbers (N m), got {x!r}") from None
-    if np.isnan(a).any():
-        raise ArgumentError(f"{name}: contains NaN")
-    return a
