@@ -21,12 +21,12 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
 from ..errors import ArgumentError, InfeasibleAllocationError
-from . import _fast, rule
+from . import _fast, continuity, rule
 from ._fast import LO, NV, U1, Y2, U
 from .decomposition import complete_orthogonal_decomposition
 from .rule import FEASIBILITY_RTOL
@@ -230,6 +230,9 @@ class _Problem:
     b: np.ndarray
     rank: int
     Q1: np.ndarray | None
+    #: The keyword options of :func:`distribute` a method may read (``u_prev``, ``unload``,
+    #: ``smoothing``, ``barrier``), None where not given.
+    options: dict = field(default_factory=dict)
 
 
 def _min_norm(p: _Problem):
@@ -299,6 +302,8 @@ METHODS: dict[str, tuple[int | None, Callable]] = {
     "paper-literal": (_fast.PAPER_LITERAL, _paper_literal),
     "optimal": (_fast.OPTIMAL, _optimal),
     "qp": (None, _qp),
+    "rate-qp": (None, continuity.rate_qp),
+    "barrier": (None, continuity.barrier),
 }
 
 
@@ -307,7 +312,8 @@ METHODS: dict[str, tuple[int | None, Callable]] = {
 # --------------------------------------------------------------------------------------------
 
 def distribute(B, b, rl=None, method: str = "optimal", lb=None, ub=None,
-               on_infeasible: str = "least-violation") -> Allocation:
+               on_infeasible: str = "least-violation", *, u_prev=None, unload=None,
+               smoothing=None, barrier=None) -> Allocation:
     r"""Distribute ``B u = b`` over the drives, keeping each drive's torque sign (antibacklash).
 
     Parameters
@@ -320,7 +326,7 @@ def distribute(B, b, rl=None, method: str = "optimal", lb=None, ub=None,
         Requirement per drive, ``rl_i = s_i r_i`` (N m): sign ``s_i`` and margin ``r_i``; drive
         ``i`` is satisfied when ``s_i u_i >= r_i``. A zero entry places no requirement. The
         paper's value is ``[-1, 1, -1, 1]``.
-    method : {"optimal", "paper", "paper-literal", "min-norm", "qp"}
+    method : {"optimal", "paper", "paper-literal", "min-norm", "qp", "rate-qp", "barrier"}
         ``"min-norm"``: ``u = u1`` (the unconstrained reference; ``feasible`` tells whether it
         happens to meet ``rl``/``lb``/``ub``).
 
@@ -384,12 +390,36 @@ def distribute(B, b, rl=None, method: str = "optimal", lb=None, ub=None,
         rank-deficient ``B`` the equality is the consistent reduced system
         ``Q_1 B u = c1`` (eq. (12)), i.e. all least-squares solutions. If the solver finds no
         solution the least-violation ``y2`` of ``"optimal"`` is used.
+
+        ``"rate-qp"``: ``min ||u||^2 + w ||u - u_prev||^2`` over the boxes and the unload
+        constraint ``s_i u_i >= s_i u_prev_i - unload`` (``w`` = ``smoothing``); the projection
+        of ``y* = w N^T (u_prev - u1) / (1 + w)`` onto the feasible set (one redundant drive: a
+        clamp into ``[a, b]``; more: DAQP). Where the unload constraint leaves no solution it is
+        dropped, and where the boxes alone leave none, the least violation of ``"optimal"``.
+
+        ``"barrier"``: ``min ||y2||^2 - mu sum_j log g_j`` over the slacks ``g_j > 0`` of the
+        boxes (and of the unload constraint when given, with the same fallback), ``mu`` =
+        ``barrier``: a point inside the feasible set that moves smoothly with ``u1``, ``N`` and
+        the bounds (one redundant drive: safeguarded scalar Newton; more: damped Newton).
+        See :mod:`.continuity`.
     lb, ub : float or array_like, shape (n,), optional
         Hard torque limits ``lb_i <= u_i <= ub_i`` (N m); infinite entries mean no limit.
     on_infeasible : {"least-violation", "raise"}
         What to do when the result misses a requirement or limit: return it with
         ``feasible=False`` (default) or raise
         :class:`~antibacklash.errors.InfeasibleAllocationError`.
+    u_prev : array_like, shape (n,), optional
+        The previous torque (N m), read by ``"rate-qp"`` (its target) and ``"barrier"`` (the
+        Newton start); the controllers pass the torque they applied last.
+    unload : float, optional
+        ``"rate-qp"``, ``"barrier"``: the largest step (N m per call, >= 0) of a drive with a
+        requirement toward its bound from ``u_prev`` (a constraint, dropped where infeasible).
+    smoothing : float, optional
+        ``"rate-qp"``: the weight ``w >= 0`` of ``||u - u_prev||^2`` (default
+        :data:`.continuity.DEFAULT_SMOOTHING`).
+    barrier : float, optional
+        ``"barrier"``: the barrier parameter ``mu > 0`` (N m^2, default
+        :data:`.continuity.DEFAULT_BARRIER`).
 
     Returns
     -------
@@ -442,17 +472,58 @@ def distribute(B, b, rl=None, method: str = "optimal", lb=None, ub=None,
     else:
         lba, uba = _limits(lb, ub, n)
 
+    options = _options(n, u_prev, unload, smoothing, barrier)
+    fast = continuity.FAST_3X4.get(method)
+    if fast is not None and shape == _SHAPE_3X4:
+        prev = options["u_prev"]
+        mu, w = continuity.parameters(fast, options)
+        out, ok, feasible, viol, at, residual = continuity.solve_3x4(
+            Ba, ba, rla, lba, uba, _absent(n)[2] if prev is None else prev, prev is not None,
+            -1.0 if options["unload"] is None else options["unload"], fast, mu, w)
+        if ok:
+            if not feasible and on_infeasible == "raise":
+                raise _infeasible(method, viol, at)
+            return Allocation.from_3x4(out, feasible, viol, residual, method)
     if code is not None and shape == _SHAPE_3X4:
         out, ok, feasible, viol, at, residual = _fast.solve_3x4(Ba, ba, rla, lba, uba, code)
         if ok:  # the closed form applied
             if not feasible and on_infeasible == "raise":
                 raise _infeasible(method, viol, at)
             return Allocation.from_3x4(out, feasible, viol, residual, method)
-    return _general(Ba, ba, rla, lba, uba, method, on_infeasible)
+    return _general(Ba, ba, rla, lba, uba, method, on_infeasible, options=options)
+
+
+_NO_OPTIONS = {"u_prev": None, "unload": None, "smoothing": None, "barrier": None}
+
+
+def _options(n: int, u_prev, unload, smoothing, barrier) -> dict:
+    """The checked keyword options of :func:`distribute` (None where not given)."""
+    if u_prev is None and unload is None and smoothing is None and barrier is None:
+        return _NO_OPTIONS
+    out = dict(_NO_OPTIONS)
+    if u_prev is not None:
+        a = _finite(_as_array(u_prev, "u_prev"), "u_prev")
+        if a.shape != (n,):
+            raise ArgumentError(f"u_prev: expected shape ({n},) (one torque per drive), got "
+                                f"shape {a.shape}")
+        out["u_prev"] = np.ascontiguousarray(a)
+    for key, value, ok, what in (("unload", unload, lambda v: v >= 0, ">= 0 N m"),
+                                 ("smoothing", smoothing, lambda v: v >= 0, ">= 0"),
+                                 ("barrier", barrier, lambda v: v > 0, "> 0 N m^2")):
+        if value is None:
+            continue
+        if isinstance(value, bool) or not isinstance(value, (int, float, np.floating,
+                                                             np.integer)):
+            raise ArgumentError(f"{key}: expected a number {what}, got {value!r}")
+        v = float(value)
+        if not (math.isfinite(v) and ok(v)):
+            raise ArgumentError(f"{key}: expected a finite number {what}, got {value!r}")
+        out[key] = v
+    return out
 
 
 def _general(Ba, ba, rla, lba, uba, method: str, on_infeasible: str, *,
-             closed_form: bool = True) -> Allocation:
+             closed_form: bool = True, options: dict | None = None) -> Allocation:
     """The general path of :func:`distribute` (checked arrays): ``u1`` and ``N`` from the closed
     form of a well-conditioned 3 x 4 ``B`` (``closed_form``) or the complete orthogonal
     decomposition, then the method of :data:`METHODS`."""
@@ -473,7 +544,7 @@ def _general(Ba, ba, rla, lba, uba, method: str, on_infeasible: str, *,
         Q1 = None if rank == m else cod.Q[:rank]
     lo, hi = rule.boxes_of(rla, lba, uba)
     problem = _Problem(u1=u1, N=N, rl=rla, lb=lba, ub=uba, lo=lo, hi=hi, B=Ba, b=ba, rank=rank,
-                       Q1=Q1)
+                       Q1=Q1, options=_NO_OPTIONS if options is None else options)
     y2, u, clipped = solve(problem)
     if clipped is not None:  # the paper's Step 5 cut U* back into the limits
         viol, at = clipped

@@ -88,6 +88,8 @@ class ControllerSettings(sch.Settings):
     section 6 for the table of names and what each maps to in ``distribute``).
     ``unload_rate``: beyond the paper, the fastest rate (N m/s) at which a drive with a
     requirement may move its torque toward its bound (None: the paper's static requirement).
+    ``smoothing``, ``barrier``: the parameters of the distributions ``"rate-qp"`` and
+    ``"barrier"`` (:mod:`antibacklash.allocation.continuity`; None: their defaults).
     """
 
     #: The antibacklash method names this controller accepts.
@@ -96,6 +98,10 @@ class ControllerSettings(sch.Settings):
 
     antibacklash: str = sch.setting("none", None, "antibacklash method")
     unload_rate: float | None = sch.setting(None, _rate, "fastest unloading toward a bound, N m/s")
+    smoothing: float | None = sch.setting(None, sch.optional(sch.nonnegative),
+                                          "weight w of |u - u_prev|^2 in 'rate-qp' (default 20)")
+    barrier: float | None = sch.setting(None, sch.optional(sch.positive),
+                                        "barrier parameter mu of 'barrier', N m^2 (default 0.5)")
 
     def check(self) -> None:
         if self.antibacklash not in self.METHODS:
@@ -160,14 +166,31 @@ class Controller(ABC):
         self.period: float | None = None
         self._last_u: np.ndarray | None = None
 
-    def requirement(self) -> np.ndarray:
-        """The requirement of this step: ``rl``, tightened by ``unload_rate`` when set."""
-        if self.unload_rate is None or self._last_u is None or self.antibacklash == "none":
+    #: Distribution methods that take the previous torque and the unload step themselves
+    #: (``distribute(..., u_prev=, unload=)``: one problem, with its own fallback).
+    STATEFUL: ClassVar[frozenset[str]] = frozenset({"rate-qp", "barrier"})
+
+    def requirement(self, method: str | None = None) -> np.ndarray:
+        """The requirement of this step: ``rl``, tightened by ``unload_rate`` when set (not for
+        a ``method`` of :attr:`STATEFUL`, which takes the unload step as a constraint)."""
+        if (self.unload_rate is None or self._last_u is None or self.antibacklash == "none"
+                or method in self.STATEFUL):
             return self.rl
         assert self.period is not None  # set by reset(), which also clears _last_u
         s = np.sign(self.rl)
         floor = np.maximum(np.abs(self.rl), s * self._last_u - self.unload_rate * self.period)
         return s * floor
+
+    def state(self, method: str) -> dict:
+        """The keyword options of ``distribute`` for ``method``: for :attr:`STATEFUL` methods
+        the torque applied last (``u_prev``), the unload step ``unload_rate * period`` (N m) and
+        the method's parameter; none for the others."""
+        if method not in self.STATEFUL:
+            return {}
+        st = self.settings
+        unload = None if self.unload_rate is None else self.unload_rate * float(self.period or 0.0)
+        return {"u_prev": self._last_u, "unload": unload, "smoothing": st.smoothing,
+                "barrier": st.barrier}
 
     def applied(self, alloc: Allocation) -> Allocation:
         """Remember the torque of this step (for ``unload_rate``) and pass the allocation on."""

@@ -45,6 +45,8 @@ class GPCSettings(ControllerSettings):
     q: np.ndarray = sch.setting((1.0, 1.0, 0.01), _weights,
                                 "output weights Q = diag(q) for (x, y, psi), relative")
     lam: float = sch.setting(3e-12, _penalty, "torque penalty lambda, m^2 / (N m)^2")
+    distribution: str = sch.setting("optimal", sch.one_of("optimal", "rate-qp", "barrier"),
+                                    "distribution method of 'preload'")
 
     def check(self) -> None:
         super().check()
@@ -90,7 +92,8 @@ class GPC(Controller):
       r_i <= u_i <= ub for s_i = +1 and lb <= u_i <= -r_i for s_i = -1, solved by DAQP with the
       previous active set, shifted by one step, as warm start.
     * ``"preload"`` (beyond the paper): the unconstrained torque plus the null-space term of the
-      ``"optimal"`` distribution rule; since B N = 0 the predicted motion is unchanged.
+      distribution rule ``distribution`` (``"optimal"``, ``"rate-qp"`` or ``"barrier"``); since
+      B N = 0 the predicted motion is unchanged.
 
     Parameters
     ----------
@@ -106,6 +109,9 @@ class GPC(Controller):
         Torque penalty lambda, m^2 / (N m)^2. The default 3e-12 makes the unconstrained GPC track
         the default path about as closely as the default IDC (bandwidth of the same order); much
         smaller values give a dead-beat-like law whose torques chatter.
+    distribution : str
+        The distribution method of ``"preload"``: ``"optimal"`` (default), ``"rate-qp"`` or
+        ``"barrier"``.
     """
 
     name = "gpc"
@@ -169,8 +175,9 @@ class GPC(Controller):
         n = self.model.n
         u_free = self._unconstrained_first(s, gm)
         if self.antibacklash == "preload":
-            return self.applied(distribute(b, b @ u_free, self.requirement(), "optimal", self.lb,
-                                           self.ub))
+            m = self.settings.distribution
+            return self.applied(distribute(b, b @ u_free, self.requirement(m), m, self.lb,
+                                           self.ub, **self.state(m)))
         base = distribute(b, b @ u_free, self.rl, "min-norm", self.lb, self.ub)
         if self.antibacklash == "none":
             return base

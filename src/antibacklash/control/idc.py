@@ -12,7 +12,7 @@ from .base import Controller, ControllerSettings, gains
 
 #: Antibacklash names of IDC/SMC and the distribution method behind each.
 DISTRIBUTION = {"none": "min-norm", "paper": "paper", "paper-literal": "paper-literal",
-                "optimal": "optimal"}
+                "optimal": "optimal", "rate-qp": "rate-qp", "barrier": "barrier"}
 
 
 @dataclasses.dataclass(frozen=True, eq=False)
@@ -34,7 +34,8 @@ class IDC(Controller):
 
     and the torques solve ``B(y) u = q + f(y, y')`` through
     :func:`~antibacklash.allocation.distribute`: minimum norm (``"none"``), the paper's five steps
-    (``"paper"``) or the minimum-norm sign-keeping solution (``"optimal"``).
+    (``"paper"``), the minimum-norm sign-keeping solution (``"optimal"``) or the continuous ones
+    (``"rate-qp"``, ``"barrier"``, :mod:`antibacklash.allocation.continuity`).
 
     Parameters
     ----------
@@ -66,4 +67,6 @@ class IDC(Controller):
         y_d, v_d, a_d = self.desired(k)
         f, b = self.model.dynamics(pose, velocity)
         q = a_d + self.kd * (v_d - velocity) + self.kp * (y_d - pose)
-        return self.applied(distribute(b, q + f, self.requirement(), self._method, self.lb, self.ub))
+        m = self._method
+        return self.applied(distribute(b, q + f, self.requirement(m), m, self.lb, self.ub,
+                                       **self.state(m)))

@@ -116,8 +116,9 @@ class SMC(Controller):
             self._psi = (psi_y, psi_v)
             t_y = t_y + psi_y
             t_v = t_v + psi_v
+        m = self._method
         alloc = self.applied(distribute(self._cbx[:, None] * b, s_next - (self.lam * t_y + t_v),
-                                        self.requirement(), self._method, self.lb, self.ub))
+                                        self.requirement(m), m, self.lb, self.ub, **self.state(m)))
         bu = b @ alloc.u
         self._prev = (a_y, a_v, 0.5 * d * d * bu, d * bu)
         return alloc

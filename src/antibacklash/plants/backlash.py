@@ -95,6 +95,21 @@ not a specific product:
 With these values (default robot) ``Omega = 1.57e3`` rad/s (250 Hz) at the home pose and the
 automatic step is 0.2 ms (6 sub-steps per 1 ms control period).
 
+Sensing (``sensing``)
+---------------------
+``"platform"`` (default): the controller receives the platform pose and velocity themselves.
+``"motor"``: as a real robot of this kind measures, the controller receives the pose computed by
+forward kinematics (Gauss-Newton over all n drives, :meth:`Robot.forward_kinematics`, started
+from the previous measurement) from the motor angles ``theta_m``, quantised to
+``encoder_arcmin`` (``round(theta_m / q) q``) when given, and the velocity
+``lstsq(J_a, theta_m')`` at that pose (the motor velocities, exact). The play is invisible to
+the encoders and becomes a position error. With the gears held on one flank the motor-to-link
+offset is constant and known, ``theta_m - phi = alpha s_i`` plus the elastic twist ``tau / k``,
+``s_i`` the flank, which is the sign of the torque: ``compensation = "flank"`` removes
+``alpha sign(u_i)`` (``u`` the torque applied last; nothing before the first step) from each
+motor angle before the forward kinematics, ``"flank-twist"`` also the static twist ``u_i / k``.
+The simulation's results keep the true platform pose.
+
 Start state (:meth:`BacklashPlant.reset`): motors at the link angles and velocities, every gear
 centred in its play (``delta = b = 0``, teeth apart, no flank touched yet); the first contact is
 therefore not a crossing. The controller's first torques take up the play within a few
@@ -153,6 +168,10 @@ RIGID_MAX_STEP = 5e-4
 METRICS_SKIP = 0.05
 #: Located contact changes per control period before switching at step ends only.
 MAX_EVENTS_PER_PERIOD = 64
+#: What the controller measures (``sensing``).
+SENSING = ("platform", "motor")
+#: The motor-to-link offsets that motor sensing may remove (``compensation``).
+COMPENSATIONS = ("none", "flank", "flank-twist")
 
 # ------------------------------------------------------------------------------- parameters
 @dataclasses.dataclass(frozen=True, eq=False)
@@ -184,6 +203,17 @@ class BacklashSettings(PlantSettings):
                              "backlash law: 'physical' (Nordin et al. 1997) or 'deadzone'")
     max_step: float | None = sch.setting(None, sch.optional(sch.positive),
                                          "integration step, s (> 0); default from the step rule")
+    sensing: str = sch.setting("platform", sch.one_of(*SENSING),
+                               "what the controller measures: 'platform' (the pose itself) or "
+                               "'motor' (forward kinematics of the motor angles)")
+    encoder_arcmin: float | None = sch.setting(
+        None, sch.optional(sch.positive),
+        "motor encoder resolution at the gear output, arcmin (> 0; 'motor' sensing); "
+        "default exact")
+    compensation: str = sch.setting(
+        "none", sch.one_of(*COMPENSATIONS),
+        "motor-to-link offset removed before the forward kinematics ('motor' sensing): 'none', "
+        "'flank' (alpha sign(u)) or 'flank-twist' (alpha sign(u) + u / k)")
 
     def check(self) -> None:
         if self.damping is not None and self.damping_ratio is not None:
@@ -315,6 +345,11 @@ class BacklashPlant(Plant):
                                    f"max_step <= 2 pi / ({MIN_STEPS_PER_CONTACT_PERIOD} Omega) = "
                                    f"{limit:.4g} s (automatic: {rule:.4g} s)"))
         self.max_step = step
+        self.sensing = st.sensing
+        self.compensation = st.compensation
+        self.encoder = None if st.encoder_arcmin is None else st.encoder_arcmin * ARCMIN
+        self._u = np.zeros(n)
+        self._sensed = np.zeros(3)
         self._x = np.zeros(6 + 3 * n)  # pose, velocity, motor angles/velocities, link angles
         self._s = np.zeros(n)
         self._mode = np.zeros(n, dtype=np.int64)
@@ -341,7 +376,9 @@ class BacklashPlant(Plant):
         return {"type": self.name, "model": self.model,
                 "play_arcmin": self.play.tolist(), "stiffness": self.stiffness.tolist(),
                 "damping": self.damping.tolist(), "motor_inertia": self.motor_inertia.tolist(),
-                "motor_friction": self.motor_friction.tolist(), "max_step": self.max_step}
+                "motor_friction": self.motor_friction.tolist(), "max_step": self.max_step,
+                "sensing": self.sensing, "encoder_arcmin": self.settings.encoder_arcmin,
+                "compensation": self.compensation}
 
     def __repr__(self) -> str:
         return (f"BacklashPlant(model={self.model!r}, play={_short(self.play)} arcmin, "
@@ -378,6 +415,28 @@ class BacklashPlant(Plant):
         self._outputs()
         self.events = 0
         self.rk4_steps = 0
+        self._u[:] = 0.0
+        self._sensed = self.pose.copy()
+
+    def measured(self) -> tuple[np.ndarray, np.ndarray]:
+        """The pose and velocity the controller receives (see *Sensing* in the module text):
+        the platform's, or the forward kinematics of the (quantised, compensated) motor
+        angles."""
+        if self.sensing == "platform":
+            return super().measured()
+        n = self.robot.n
+        theta = self._x[6:6 + n].copy()
+        if self.encoder is not None:
+            theta = np.round(theta / self.encoder) * self.encoder
+        if self.compensation != "none":
+            theta -= self.alpha * np.sign(self._u)
+            if self.compensation == "flank-twist":
+                theta -= self._u / self.stiffness
+        pose = self.robot.forward_kinematics(theta, guess=self._sensed)
+        self._sensed = pose
+        ja = self.robot.actuator_jacobian(pose)
+        velocity = np.linalg.lstsq(ja, self._x[6 + n:6 + 2 * n], rcond=None)[0]
+        return pose.copy(), velocity
 
     def _outputs(self) -> None:
         kn.bl_outputs(self._mode, self._s, self._delta, self._ddelta, self._gear, self._b,
@@ -462,6 +521,7 @@ class BacklashPlant(Plant):
     def step(self, u, period: float):
         """Advance one control period with ``u`` held (sub-steps of at most ``max_step``)."""
         u = self.torques(u)
+        self._u = u.copy()
         k = self.substeps(period)
         x_before = self._x.copy()
         status, events, steps = kn.bl_period(

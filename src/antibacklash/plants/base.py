@@ -97,6 +97,11 @@ class Plant(ABC):
     def step(self, u, period: float) -> tuple[np.ndarray, np.ndarray]:
         """Advance one period with torques ``u`` (N m) held; returns (pose, velocity)."""
 
+    def measured(self) -> tuple[np.ndarray, np.ndarray]:
+        """The pose and velocity the controller receives (before sensor noise): the platform's
+        own state here; a plant with other sensors overrides it."""
+        return self.pose.copy(), self.velocity.copy()
+
     def torques(self, u) -> np.ndarray:
         """``u`` as a float array of one finite torque per drive (N m), checked."""
         u = np.asarray(u, dtype=float)

@@ -161,8 +161,13 @@ def simulate(plant, controller, reference, /, *args, noise: dict | None = None, 
             done, message = k, (f"diverged at step {k} (t = {reference.t[k]:.4f} s): tracking error "
                                 f"{err:.3g} exceeds {divergence_limit:g}")
             break
-        meas_p = pose + sigma_p * rng.standard_normal(3) if sigma_p.any() else pose
-        meas_v = vel + sigma_v * rng.standard_normal(3) if sigma_v.any() else vel
+        try:
+            sensed_p, sensed_v = plant.measured()
+        except AntibacklashError as exc:  # e.g. forward kinematics of the motor angles failed
+            done, message = k, f"sensing failed at step {k} (t = {reference.t[k]:.4f} s): {exc}"
+            break
+        meas_p = sensed_p + sigma_p * rng.standard_normal(3) if sigma_p.any() else sensed_p
+        meas_v = sensed_v + sigma_v * rng.standard_normal(3) if sigma_v.any() else sensed_v
         t0 = time.perf_counter()
         try:
             alloc = controller.step(k, meas_p, meas_v)
