@@ -22,6 +22,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
@@ -493,14 +494,14 @@ def distribute(B, b, rl=None, method: str = "optimal", lb=None, ub=None,
     return _general(Ba, ba, rla, lba, uba, method, on_infeasible, options=options)
 
 
-_NO_OPTIONS = {"u_prev": None, "unload": None, "smoothing": None, "barrier": None}
+_NO_OPTIONS: dict[str, Any] = {"u_prev": None, "unload": None, "smoothing": None, "barrier": None}
 
 
 def _options(n: int, u_prev, unload, smoothing, barrier) -> dict:
     """The checked keyword options of :func:`distribute` (None where not given)."""
     if u_prev is None and unload is None and smoothing is None and barrier is None:
         return _NO_OPTIONS
-    out = dict(_NO_OPTIONS)
+    out: dict[str, Any] = dict(_NO_OPTIONS)
     if u_prev is not None:
         a = _finite(_as_array(u_prev, "u_prev"), "u_prev")
         if a.shape != (n,):

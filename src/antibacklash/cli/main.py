@@ -215,6 +215,18 @@ def plays(text: str) -> list[float]:
     return values
 
 
+def margins(text: str) -> list[float]:
+    """``--margin 0.5,1``: torque margins, N m (argparse type; a bad list is a usage error)."""
+    try:
+        values = [float(v) for v in text.split(",") if v.strip()]
+    except ValueError:
+        raise argparse.ArgumentTypeError(
+            f"expected a comma-separated list of margins in N m, got {text!r}") from None
+    if not values or any(not (v == v and v > 0 and v != float("inf")) for v in values):
+        raise argparse.ArgumentTypeError(f"expected margins > 0 N m, got {text!r}")
+    return values
+
+
 def _cmd_backlash(args) -> int:
     from ..reporting import run_backlash_study
     from ..scenario import load_scenario
@@ -223,10 +235,26 @@ def _cmd_backlash(args) -> int:
     scenario = load_scenario(args.scenario, robot_file=args.robot)
     output_folder(args.out)
     chosen = list(DEFAULT_PLAYS) if args.play == "default" else args.play
+    if args.compare_methods:
+        return _compare_methods(scenario, args, chosen)
     doc = run_backlash_study(scenario, args.out, chosen)
     print((Path(args.out) / "summary.md").read_text())
     print(f"wrote {args.out}/summary.json, summary.md and figures")
     return _runs_code(doc, scenario)
+
+
+def _compare_methods(scenario, args, chosen) -> int:
+    """``backlash --compare-methods``: the distribution methods side by side."""
+    from ..reporting.methods import run_method_comparison
+    from ..studies.backlash import DEFAULT_PLAYS
+    from ..studies.methods import DEFAULT_MARGINS
+
+    margins = list(DEFAULT_MARGINS) if args.margin is None else args.margin
+    doc = run_method_comparison(scenario, args.out, list(DEFAULT_PLAYS) if chosen is None
+                                else chosen, margins)
+    print((Path(args.out) / "summary.md").read_text().split("\n## Every run")[0])
+    print(f"wrote {args.out}/summary.json, summary.md and figures")
+    return EXIT_PARTIAL if any(r["partial"] for r in doc["runs"]) else EXIT_OK
 
 
 def _scenario_command(sub, name: str, help: str, scenario_help: str, out: str, handler, *,
@@ -267,7 +295,12 @@ def build_parser() -> argparse.ArgumentParser:
     bl.add_argument("--play", nargs="?", const="default", type=_play_or_default,
                     metavar="ARCMIN,...",
                     help="total gear plays to study, arcmin (alone: 1,5,10,20; default: the "
-                         "plant's play only)")
+                         "plant's play only, with --compare-methods 1,5,10,20)")
+    bl.add_argument("--compare-methods", action="store_true",
+                    help="the distribution methods side by side (none, optimal, optimal + unload "
+                         "rate, rate-qp, barrier) over plays, margins and sensing")
+    bl.add_argument("--margin", type=margins, metavar="NM,...",
+                    help="with --compare-methods: torque margins, N m (default 0.25,0.5,1,2)")
 
     pl = _scenario_command(sub, "plan", "the fastest backlash-free law within the torque limits "
                            "(plan.json, planned.toml)", "scenario TOML file with finite lb, ub",

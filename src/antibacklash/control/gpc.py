@@ -175,9 +175,9 @@ class GPC(Controller):
         n = self.model.n
         u_free = self._unconstrained_first(s, gm)
         if self.antibacklash == "preload":
-            m = self.settings.distribution
-            return self.applied(distribute(b, b @ u_free, self.requirement(m), m, self.lb,
-                                           self.ub, **self.state(m)))
+            rule = self.settings.distribution
+            return self.applied(distribute(b, b @ u_free, self.requirement(rule), rule, self.lb,
+                                           self.ub, **self.state(rule)))
         base = distribute(b, b @ u_free, self.rl, "min-norm", self.lb, self.ub)
         if self.antibacklash == "none":
             return base

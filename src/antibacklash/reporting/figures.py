@@ -226,3 +226,96 @@ def planned_torques_figure(t, u, lo, hi, lb, ub, out, title: str) -> Path:
     fig.savefig(out, dpi=110)
     plt.close(fig)
     return Path(out)
+
+
+def method_comparison_figure(rows, path=None, *, fig=None, ax=None, sensing: str = "platform"):
+    """Gap crossings (summed over the plays) and the maximum platform error (the largest over the
+    plays) against the margin, one line per method, one column per controller, for one sensing.
+
+    ``rows``: the rows of :func:`antibacklash.studies.methods.compare_methods`. Draws into
+    ``ax`` (a 2 x C array of axes) or a new :class:`~matplotlib.figure.Figure` (``fig`` to draw
+    into a given one); saves to ``path`` when given; returns the Figure. Partial runs are
+    drawn with hollow markers.
+    """
+    from matplotlib.figure import Figure
+
+    rows = [r for r in rows if r["sensing"] == sensing]
+    controllers = list(dict.fromkeys(r["controller"] for r in rows))
+    methods = list(dict.fromkeys(r["method"] for r in rows))
+    cols = max(1, len(controllers))
+    if ax is None:
+        fig = fig if fig is not None else Figure(figsize=(4.2 * cols, 6.4), layout="constrained")
+        ax = np.asarray(fig.subplots(2, cols, squeeze=False))
+    else:
+        ax = np.asarray(ax).reshape(2, -1)
+        fig = ax.flat[0].figure
+    for j, ctrl in enumerate(controllers):
+        for method in methods:
+            sel = [r for r in rows if r["controller"] == ctrl and r["method"] == method]
+            margins = sorted({r["margin_nm"] for r in sel})
+            cross = [sum(r["gap_crossings"] for r in sel if r["margin_nm"] == m) for m in margins]
+            err = [max(r["max_error_xy_mm"] for r in sel if r["margin_nm"] == m) for m in margins]
+            part = [any(r["partial"] for r in sel if r["margin_nm"] == m) for m in margins]
+            for i, values in enumerate((cross, err)):
+                line, = ax[i, j].plot(margins, values, "-", label=method)
+                for m, v, p in zip(margins, values, part):
+                    ax[i, j].plot([m], [v], "o", color=line.get_color(),
+                                  mfc="none" if p else line.get_color())
+        ax[0, j].set_title(f"{ctrl}, {sensing} sensing")
+        ax[0, j].set_yscale("symlog", linthresh=1.0)
+        ax[0, j].set_ylabel("gap crossings (sum over plays)")
+        ax[1, j].set_yscale("log")
+        ax[1, j].set_ylabel("max |e_xy| over plays [mm]")
+        for i in range(2):
+            ax[i, j].set_xscale("log", base=2)
+            ax[i, j].set_xlabel("margin [N m]")
+            ax[i, j].grid(True, which="both", alpha=0.3)
+    if controllers:
+        ax[0, 0].legend(fontsize=8)
+    if path is not None:
+        fig.savefig(path, dpi=110)
+    return fig
+
+
+def sensing_figure(rows, path=None, *, fig=None, ax=None, margin: float = 1.0):
+    """The maximum platform error against the play, one line per sensing, one panel per
+    controller and method (rows of :func:`antibacklash.studies.methods.compare_methods` at
+    ``margin``); partial runs hollow. Draws into ``ax`` (an array of axes, one per panel) or a
+    new Figure (or ``fig``); saves to ``path`` when given; returns the Figure."""
+    from matplotlib.figure import Figure
+
+    rows = [r for r in rows if r["margin_nm"] == margin]
+    panels = list(dict.fromkeys((r["controller"], r["method"]) for r in rows))
+    cols = min(5, max(1, len(panels)))
+    nrows = -(-len(panels) // cols) if panels else 1
+    if ax is None:
+        fig = fig if fig is not None else Figure(figsize=(3.6 * cols, 3.0 * nrows),
+                                                 layout="constrained")
+        axes = np.asarray(fig.subplots(nrows, cols, squeeze=False)).ravel()
+    else:
+        axes = np.asarray(ax).ravel()
+        fig = axes[0].figure
+    for a, (ctrl, method) in zip(axes, panels):
+        for sensing in dict.fromkeys(r["sensing"] for r in rows):
+            sel = sorted((r for r in rows if r["controller"] == ctrl and r["method"] == method
+                          and r["sensing"] == sensing), key=lambda r: r["play_arcmin"])
+            if not sel:
+                continue
+            x = [r["play_arcmin"] for r in sel]
+            y = [r["max_error_xy_mm"] for r in sel]
+            line, = a.plot(x, y, "-", label=sensing)
+            for xi, yi, r in zip(x, y, sel):
+                a.plot([xi], [yi], "o", color=line.get_color(),
+                       mfc="none" if r["partial"] else line.get_color())
+        a.set_title(f"{ctrl} {method}", fontsize=9)
+        a.set_yscale("log")
+        a.set_xlabel("play [arcmin]")
+        a.set_ylabel("max |e_xy| [mm]")
+        a.grid(True, which="both", alpha=0.3)
+    for a in axes[len(panels):]:
+        a.set_visible(False)
+    if panels:
+        axes[0].legend(fontsize=7)
+    if path is not None:
+        fig.savefig(path, dpi=110)
+    return fig

@@ -1,0 +1,195 @@
+"""The output folder of ``antibacklash backlash --compare-methods`` (docs/design.md, section 10).
+
+:func:`run_method_comparison` runs :func:`~antibacklash.studies.methods.compare_methods` and
+:func:`~antibacklash.studies.methods.feedforward` and writes ``summary.json`` (every row),
+``summary.md`` (the tables and the checks below) and the figures ``methods_<sensing>.png``
+(crossings and error against the margin per method) and ``sensing.png`` (error against the
+play per sensing).
+
+The checks (:func:`checks`), measured on the rows:
+
+* continuity: for each new method and controller with platform sensing, whether every play with
+  a margin <= 1 N m has 0 gap crossings; its drive energy over that of ``"optimal"`` + unload
+  rate (the largest ratio over those runs); and on the feed-forward along the path, the ratio of
+  ``"optimal"``'s ``max |delta^2 u|`` to the method's (and the same for the null-space part);
+* sensing: per play, the maximum error with motor sensing and no antibacklash (and per arcmin of
+  play), and with each antibacklash method and compensation, its ratio to the same method with
+  platform sensing.
+"""
+
+from __future__ import annotations
+
+import json
+
+from ..errors import RunsInterrupted
+from ..studies.methods import DEFAULT_MARGINS, compare_methods, feedforward
+from . import figures
+from .folder import OutputFolder
+from .outputs import _stderr
+
+NEW_METHODS = ("rate-qp", "barrier")
+REFERENCE = "optimal + unload rate"
+
+
+def _at(rows, **keys):
+    return [r for r in rows if all(r[k] == v for k, v in keys.items())]
+
+
+def checks(rows: list[dict], ff: list[dict]) -> dict:
+    """The measured answers to the study's questions (see the module text); plain types."""
+    out: dict = {"continuity": [], "sensing": []}
+    for ctrl in dict.fromkeys(r["controller"] for r in rows):
+        for method in NEW_METHODS:
+            mine = [r for r in _at(rows, controller=ctrl, method=method, sensing="platform")
+                    if r["margin_nm"] <= 1.0]
+            if not mine:
+                continue
+            ratios = []
+            for r in mine:
+                ref = _at(rows, controller=ctrl, method=REFERENCE, sensing="platform",
+                          play_arcmin=r["play_arcmin"], margin_nm=r["margin_nm"])
+                if ref and ref[0]["energy_u2"] > 0:
+                    ratios.append(r["energy_u2"] / ref[0]["energy_u2"])
+            out["continuity"].append({
+                "controller": ctrl, "method": method,
+                "zero_crossings_margin_le_1": all(r["gap_crossings"] == 0 and not r["partial"]
+                                                  for r in mine),
+                "crossings_margin_le_1": sum(r["gap_crossings"] for r in mine),
+                "energy_ratio_to_reference_max": max(ratios) if ratios else None,
+                "partial_runs": sum(r["partial"] for r in mine)})
+    for method in NEW_METHODS:
+        for margin in dict.fromkeys(f["margin_nm"] for f in ff):
+            mine = [f for f in ff if f["method"] == method and f["margin_nm"] == margin]
+            opt = [f for f in ff if f["method"] == "optimal" and f["margin_nm"] == margin]
+            if mine and opt:
+                m, o = mine[0], opt[0]
+                out.setdefault("feedforward", []).append({
+                    "method": method, "margin_nm": margin,
+                    "d2u_ratio_optimal_over_method": o["max_d2u_nm"] / max(m["max_d2u_nm"], 1e-300),
+                    "d2u_null_ratio_optimal_over_method":
+                        o["max_d2u_null_nm"] / max(m["max_d2u_null_nm"], 1e-300),
+                    "solve_us_median": m["solve_us_median"]})
+    for ctrl in dict.fromkeys(r["controller"] for r in rows):
+        for sensing in dict.fromkeys(r["sensing"] for r in rows):
+            if sensing == "platform":
+                continue
+            for method in dict.fromkeys(r["method"] for r in rows):
+                for play in dict.fromkeys(r["play_arcmin"] for r in rows):
+                    margin = 1.0 if any(r["margin_nm"] == 1.0 for r in rows) else rows[0][
+                        "margin_nm"]
+                    m = _at(rows, controller=ctrl, sensing=sensing, method=method,
+                            play_arcmin=play, margin_nm=margin)
+                    p = _at(rows, controller=ctrl, sensing="platform", method=method,
+                            play_arcmin=play, margin_nm=margin)
+                    if not (m and p):
+                        continue
+                    m, p = m[0], p[0]
+                    out["sensing"].append({
+                        "controller": ctrl, "sensing": sensing, "method": method,
+                        "play_arcmin": play, "margin_nm": margin,
+                        "max_error_xy_mm": m["max_error_xy_mm"],
+                        "platform_max_error_xy_mm": p["max_error_xy_mm"],
+                        "ratio_to_platform": (m["max_error_xy_mm"] / p["max_error_xy_mm"]
+                                              if p["max_error_xy_mm"] > 0 and not (
+                                                  m["partial"] or p["partial"]) else None),
+                        "error_per_arcmin_mm": (m["max_error_xy_mm"] / play
+                                                if play and not m["partial"] else None),
+                        "partial": m["partial"] or p["partial"]})
+    return out
+
+
+def _fmt(v, spec: str = ".3g") -> str:
+    return "-" if v is None else format(v, spec)
+
+
+def methods_markdown(doc: dict) -> str:
+    """summary.md of the comparison: the checks first, then the feed-forward and run tables."""
+    rows, ff, ck = doc["runs"], doc["feedforward"], doc["checks"]
+    lines = ["# antibacklash: distribution methods on the backlash plant", "",
+             f"Plays {doc['plays']} arcmin, margins {doc['margins']} N m; "
+             f"{len(rows)} rows. Errors are of the true platform pose.", "",
+             "## Continuity (platform sensing, margins <= 1 N m, every play)", "",
+             "| controller | method | 0 crossings | crossings | energy / optimal+unload (max) "
+             "| partial |", "|---|---|---|---|---|---|"]
+    for c in ck["continuity"]:
+        lines.append(f"| {c['controller']} | {c['method']} | {c['zero_crossings_margin_le_1']} | "
+                     f"{c['crossings_margin_le_1']} | {_fmt(c['energy_ratio_to_reference_max'])} "
+                     f"| {c['partial_runs']} |")
+    lines += ["", "## Feed-forward along the path (no plant, no feedback)", "",
+              "| method | margin [N m] | energy u.u [N²m²s] | max abs du [N m] | "
+              "max abs d2u [N m] | rms d2u [N m] | max abs d2(u-u1) [N m] | rms d2(u-u1) [N m] "
+              "| min slack [N m] | solve [us] |",
+              "|---|---|---|---|---|---|---|---|---|---|"]
+    for f in ff:
+        lines.append(f"| {f['method']} | {f['margin_nm']:g} | {f['energy_u2']:.1f} | "
+                     f"{f['max_du_nm']:.3f} | {f['max_d2u_nm']:.3f} | {f['rms_d2u_nm']:.4f} | "
+                     f"{f['max_d2u_null_nm']:.3f} | {f['rms_d2u_null_nm']:.4f} | "
+                     f"{_fmt(f['min_slack_nm'], '.4f')} | {f['solve_us_median']:.1f} |")
+    lines += ["", "Ratio of `optimal`'s max |delta^2 u| to the method's (whole u; null-space part):",
+              ""]
+    for f in ck.get("feedforward", []):
+        lines.append(f"* {f['method']}, margin {f['margin_nm']:g} N m: "
+                     f"{f['d2u_ratio_optimal_over_method']:.2f}; "
+                     f"{f['d2u_null_ratio_optimal_over_method']:.2f}")
+    lines += ["", "## Sensing (margin 1 N m): max |e_xy| [mm], ratio to platform sensing", "",
+              "| controller | sensing | method | play ['] | max e_xy | platform | ratio | "
+              "per arcmin | partial |", "|---|---|---|---|---|---|---|---|---|"]
+    for s in ck["sensing"]:
+        lines.append(f"| {s['controller']} | {s['sensing']} | {s['method']} | "
+                     f"{s['play_arcmin']:g} | {s['max_error_xy_mm']:.4f} | "
+                     f"{s['platform_max_error_xy_mm']:.4f} | {_fmt(s['ratio_to_platform'])} | "
+                     f"{_fmt(s['error_per_arcmin_mm'], '.4f')} | {s['partial']} |")
+    lines += ["", "## Every run", "",
+              "| controller | sensing | method | play ['] | margin [N m] | crossings | "
+              "max e_xy [mm] | rms e_xy [mm] | energy u.u | max abs du | max abs d2u | "
+              "rms d2u | step [us] | state |",
+              "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        state = "PARTIAL: " + r["message"] if r["partial"] else "ok"
+        lines.append(f"| {r['controller']} | {r['sensing']} | {r['method']} | "
+                     f"{r['play_arcmin']:g} | {r['margin_nm']:g} | {r['gap_crossings']} | "
+                     f"{r['max_error_xy_mm']:.4f} | {r['rms_error_xy_mm']:.4f} | "
+                     f"{r['energy_u2']:.1f} | {r['max_du_nm']:.3f} | {r['max_d2u_nm']:.3f} | "
+                     f"{r['rms_d2u_nm']:.4f} | {r['step_time_us_median']:.0f} | {state} |")
+    return "\n".join(lines) + "\n"
+
+
+def write_method_comparison(scenario, rows, ff, out, plays, margins, *,
+                            interrupted: bool = False) -> dict:
+    """Write summary.json, summary.md and the figures; returns the summary document."""
+    folder = OutputFolder(out, "backlash --compare-methods")
+    doc = {"plays": list(plays), "margins": list(margins), "runs": rows, "feedforward": ff,
+           "checks": checks(rows, ff), "robot": scenario.robot.to_dict()}
+    text = methods_markdown(doc)
+    if interrupted:
+        doc["interrupted"] = True
+        text = f"**PARTIAL: interrupted after {len(rows)} rows.**\n\n" + text
+    folder.path("summary.json").write_text(json.dumps(doc, indent=2))
+    folder.path("summary.md").write_text(text)
+    for sensing in dict.fromkeys(r["sensing"] for r in rows):
+        name = "methods_" + sensing.replace(" + ", "_").replace(" ", "_") + ".png"
+        figures.method_comparison_figure(rows, folder.path(name), sensing=sensing)
+    if any(r["sensing"] != "platform" for r in rows):
+        figures.sensing_figure(rows, folder.path("sensing.png"))
+    folder.close(complete=not interrupted,
+                 note="interrupted: the runs finished so far" if interrupted else "")
+    return doc
+
+
+def run_method_comparison(scenario, out, plays, margins=DEFAULT_MARGINS, *, log=None,
+                          **select) -> dict:
+    """The comparison of the distribution methods on the backlash plant, written to ``out``
+    (``select``: ``controllers``, ``methods``, ``sensings`` of
+    :func:`~antibacklash.studies.methods.compare_methods`); returns the summary. A Ctrl-C or
+    SIGTERM writes the rows finished so far, marked interrupted, and re-raises."""
+    log = _stderr if log is None else log
+    scenario.check_reachable()
+    ff = feedforward(scenario, margins, select.get("methods"))
+    try:
+        rows = compare_methods(scenario, plays, margins, log=log, **select)
+    except RunsInterrupted as stop:
+        if stop.results:
+            write_method_comparison(scenario, stop.results, ff, out, plays, margins,
+                                    interrupted=True)
+        raise
+    return write_method_comparison(scenario, rows, ff, out, plays, margins)

@@ -1,0 +1,173 @@
+"""The distribution methods side by side on the backlash plant, over play, margin and sensing.
+
+``antibacklash backlash --compare-methods`` (:func:`antibacklash.reporting.run_method_comparison`)
+runs :func:`compare_methods`: every controller of :data:`CONTROLLERS` with every method of
+:data:`METHODS` at every play (arcmin), margin (N m, ``rl`` = margin times the home sign
+pattern) and sensing of :data:`SENSINGS`, and :func:`feedforward` distributes the reference's
+feed-forward ``B u = y_d'' + f`` along the path with each method (no plant, no feedback: the
+distribution's own smoothness and cost). Each run gives one row (:func:`row`): gap crossings,
+maximum and rms platform error (the true pose, not the measured one), drive energy
+``sum u.u delta``, the largest ``|delta u|`` and ``|delta^2 u|`` per period and the median
+controller step time.
+
+Why a low-gain IDC (:data:`CONTROLLERS` ``"IDC soft"``): with motor-side sensing the feedback acts
+on the motor inertia (0.01 kg m^2 at the output, about 1 % of the link-side inertia a drive sees)
+whenever the gear is apart or at the gear mode's frequency; at 1 kHz the default gains
+(``kp = 1e4``, ``kd = 200``) make that loop unstable (the velocity gain per drive is about
+``kd`` times the link-side inertia, and ``c delta / J_m`` far exceeds 2), and so do the study's SMC
+settings. ``kp = 100``, ``kd = 10`` is stable with either sensing, so that the effect of the
+sensing is seen at equal gains.
+"""
+
+from __future__ import annotations
+
+import itertools
+import time
+import warnings
+from dataclasses import replace
+from typing import Any
+
+import numpy as np
+
+from ..allocation import distribute
+from ..control import default_rl
+from ..errors import RunsInterrupted
+from ..simulation import jsonable
+from .backlash import _SMC, DEFAULT_PLAYS, SETTLE, UNLOAD_RATE
+from .stopping import stop_signals
+
+DEFAULT_MARGINS = (0.25, 0.5, 1.0, 2.0)
+#: The methods compared: label -> controller settings.
+METHODS: dict[str, dict[str, Any]] = {
+    "none": {"antibacklash": "none"},
+    "optimal": {"antibacklash": "optimal"},
+    "optimal + unload rate": {"antibacklash": "optimal", "unload_rate": UNLOAD_RATE},
+    "rate-qp": {"antibacklash": "rate-qp"},
+    "barrier": {"antibacklash": "barrier"},
+}
+#: The controllers compared: label -> controller specification (see the module text).
+CONTROLLERS: dict[str, dict[str, Any]] = {
+    "IDC": {"type": "idc"},
+    "SMC": {"type": "smc", **_SMC},
+    "IDC soft": {"type": "idc", "kp": 100.0, "kd": 10.0},
+}
+#: The sensings compared: label -> ``[plant.backlash]`` keys.
+SENSINGS: dict[str, dict[str, Any]] = {
+    "platform": {"sensing": "platform"},
+    "motor": {"sensing": "motor"},
+    "motor + flank": {"sensing": "motor", "compensation": "flank"},
+    "motor + flank-twist": {"sensing": "motor", "compensation": "flank-twist"},
+}
+
+
+def increments(u: np.ndarray) -> tuple[float, float, float]:
+    """``(max |delta u|, max |delta^2 u|, rms delta^2 u)`` over the samples and drives, N m per
+    period (the rms tells a chattering torque from one with a few steps of the time law)."""
+    if len(u) < 3:
+        return 0.0, 0.0, 0.0
+    d2 = np.diff(u, 2, axis=0)
+    return (float(np.abs(np.diff(u, axis=0)).max()), float(np.abs(d2).max()),
+            float(np.sqrt(np.mean(d2 * d2))))
+
+
+def row(res, controller: str, method: str, sensing: str, play: float, margin: float) -> dict:
+    """The figures of one run (plain types)."""
+    m = res.metrics()
+    du, d2u, rms2 = increments(res.u)
+    return {"controller": controller, "method": method, "sensing": sensing, "play_arcmin": play,
+            "margin_nm": margin, "partial": m["partial"], "message": res.message,
+            "gap_crossings": int(sum(m.get("gap_crossings", []))),
+            "max_error_xy_mm": m["max_error_xy_mm"], "rms_error_xy_mm": m["rms_error_xy_mm"],
+            "energy_u2": m["energy_u2"], "max_du_nm": du, "max_d2u_nm": d2u,
+            "rms_d2u_nm": rms2, "min_margin_nm": m["min_margin_nm"], "infeasible_steps": m["infeasible_steps"],
+            "step_time_us_median": m["step_time_us_median"]}
+
+
+def compare_methods(scenario, plays=DEFAULT_PLAYS, margins=DEFAULT_MARGINS, *,
+                    controllers=None, methods=None, sensings=None, log=None) -> list[dict]:
+    """Simulate every controller x method x sensing x play x margin on the backlash plant.
+
+    ``controllers``, ``methods``, ``sensings``: labels of :data:`CONTROLLERS`, :data:`METHODS`,
+    :data:`SENSINGS` (default all). The scenario's ``[plant.backlash]`` table gives the other gear
+    parameters; ``settle`` is :data:`SETTLE` unless the scenario sets it. Runs of ``"none"`` do
+    not depend on the margin (the minimum-norm torque ignores ``rl``): each is simulated once and
+    its row repeated per margin. A Ctrl-C or SIGTERM raises
+    :class:`~antibacklash.errors.RunsInterrupted` with the rows so far.
+    """
+    controllers = list(CONTROLLERS) if controllers is None else list(controllers)
+    methods = list(METHODS) if methods is None else list(methods)
+    sensings = list(SENSINGS) if sensings is None else list(sensings)
+    if "settle" not in scenario.raw:
+        scenario = replace(scenario, settle=SETTLE)
+    base = dict(scenario.plant.get("backlash", {}))
+    cases = list(itertools.product(controllers, sensings, plays, methods, margins))
+    rows: list[dict] = []
+    done: dict = {}
+    with stop_signals() as stop:
+        for i, (ctrl, sensing, play, method, margin) in enumerate(cases, 1):
+            key = (ctrl, sensing, play, method, None if method == "none" else margin)
+            if key in done:
+                rows.append({**done[key], "margin_nm": margin})
+                continue
+            at = replace(scenario, rl=default_rl(scenario.robot, margin),
+                         plant={**scenario.plant, "type": "backlash",
+                                "backlash": {**base, "play_arcmin": play, **SENSINGS[sensing]}})
+            t0 = time.perf_counter()
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore", RuntimeWarning)
+                res = at.simulate({**CONTROLLERS[ctrl], **METHODS[method]}, should_stop=stop)
+            r = done[key] = row(res, ctrl, method, sensing, play, margin)
+            rows.append(r)
+            if log is not None:
+                state = f"PARTIAL: {res.message}" if res.partial else "ok"
+                log(f"[{i}/{len(cases)}] {ctrl:8s} {sensing:19s} play {play:g}' margin "
+                    f"{margin:g} {method:22s} {time.perf_counter() - t0:4.1f} s  crossings "
+                    f"{r['gap_crossings']}  max |e_xy| {r['max_error_xy_mm']:.4f} mm  {state}")
+            if stop():
+                raise RunsInterrupted(rows, stop.signum)
+    return jsonable(rows)
+
+
+def feedforward(scenario, margins=DEFAULT_MARGINS, methods=None) -> list[dict]:
+    """Each method on the reference's feed-forward ``B u = y_d'' + f`` along the path (no plant,
+    no feedback), at each margin: drive energy, ``max |delta u|``, ``max |delta^2 u|``, the same
+    of the null-space part ``u - u1`` (what the method chooses), the least slack of the sign
+    requirement (N m) and the median time of one ``distribute`` call (us)."""
+    robot, ref = scenario.robot, scenario.reference
+    methods = list(METHODS) if methods is None else list(methods)
+    problems = []
+    for k in range(len(ref.t)):
+        f, B = robot.dynamics(ref.pose[k], ref.velocity[k])
+        problems.append((np.ascontiguousarray(B), ref.acceleration[k] + f))
+    dt = float(ref.period)
+    out = []
+    u1 = np.array([distribute(B, b, None, "min-norm").u for B, b in problems])
+    for margin, label in itertools.product(margins, methods):
+        rl = default_rl(robot, margin)
+        spec = METHODS[label]
+        name = "min-norm" if spec["antibacklash"] == "none" else str(spec["antibacklash"])
+        unload = spec.get("unload_rate")
+        u = np.empty((len(problems), robot.n))
+        times = np.empty(len(problems))
+        prev = None
+        for k, (B, b) in enumerate(problems):
+            req = rl
+            kw: dict = {}
+            if name in ("rate-qp", "barrier"):
+                kw = {"u_prev": prev, "unload": None if unload is None else unload * dt}
+            elif unload is not None and prev is not None:  # the controllers' tightened requirement
+                s = np.sign(rl)
+                req = s * np.maximum(np.abs(rl), s * prev - unload * dt)
+            t0 = time.perf_counter()
+            a = distribute(B, b, req, name, **kw)
+            times[k] = time.perf_counter() - t0
+            u[k] = prev = a.u
+        du, d2u, rms2 = increments(u)
+        _, nd2u, nrms2 = increments(u - u1)
+        slack = (np.sign(rl) * u - np.abs(rl)).min() if label != "none" else None
+        out.append({"method": label, "margin_nm": margin, "energy_u2": float((u * u).sum() * dt),
+                    "max_du_nm": du, "max_d2u_nm": d2u, "rms_d2u_nm": rms2,
+                    "max_d2u_null_nm": nd2u, "rms_d2u_null_nm": nrms2,
+                    "min_slack_nm": None if slack is None else float(slack),
+                    "solve_us_median": float(np.median(times) * 1e6)})
+    return out
