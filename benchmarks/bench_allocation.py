@@ -7,7 +7,8 @@ trajectory module, well-conditioned random 3 x 4 problems are used instead (a no
 
 For each problem the cost of one call is the best of a few repeats of a short loop (robust to a
 busy machine); the table shows the median over the problems, in microseconds, and its ratio to
-``distribute(method="optimal")``. The solvers through qpsolvers get the same quadratic program:
+``distribute(method="optimal")``. ``"rate-qp"`` and ``"barrier"`` are timed with the previous
+torque (that of ``"optimal"`` one sample before) and an unload step of 1 N m. The solvers through qpsolvers get the same quadratic program:
 ``min ||u||^2`` s.t. ``B u = b`` and ``s_i u_i >= r_i``.
 
 Run: ``python benchmarks/bench_allocation.py [--samples 200] [--number 20] [--repeat 5]``.
@@ -26,6 +27,8 @@ import numpy as np
 from antibacklash.allocation import distribute
 
 RL = np.array([-1.0, 1.0, -1.0, 1.0])
+#: The methods that keep a drive off its bound (allocation/continuity.py), timed with u_prev.
+CONTINUOUS = ("rate-qp", "barrier")
 
 
 def default_problems(samples: int):
@@ -98,6 +101,14 @@ def main(argv=None) -> int:
     for method in ("min-norm", "paper", "optimal", "qp"):
         cases[f"distribute {method}"] = (
             lambda B, b, method=method: (lambda: distribute(B, b, RL, method=method)))
+    # The continuous methods take the previous torque: that of "optimal" at the sample before
+    # (as a controller passes the torque it applied last), with the study's unload step of 1 N m.
+    previous = {id(B): distribute(*problems[max(k - 1, 0)], RL).u
+                for k, (B, _b) in enumerate(problems)}
+    for method in CONTINUOUS:
+        cases[f"distribute {method}"] = (
+            lambda B, b, method=method: (lambda prev=previous[id(B)]: distribute(
+                B, b, RL, method=method, u_prev=prev, unload=1.0)))
     solver_kw = {"daqp": {}, "quadprog": {}, "osqp": {"eps_abs": 1e-9, "eps_rel": 1e-9,
                                                         "polishing": True}}
     for solver in ("daqp", "quadprog", "osqp"):
@@ -110,7 +121,8 @@ def main(argv=None) -> int:
                 lambda P=qp_data(B, b, sparse=solver == "osqp"): qpsolvers.solve_qp(
                     *P, solver=solver, **kw)))
 
-    # Agreement with "optimal" (max |u - u_optimal| over the problems, N m).
+    # Agreement with "optimal" (max |u - u_optimal| over the problems, N m): the continuous
+    # methods differ from it by design (they keep a drive off its bound).
     reference = [distribute(B, b, RL).u for B, b in problems]
     feasible = {m: sum(distribute(B, b, RL, method=m).feasible for B, b in problems)
                 for m in ("min-norm", "paper", "optimal", "qp")}
@@ -140,6 +152,10 @@ def main(argv=None) -> int:
           + ", ".join(f"{m} {k}/{len(problems)}" for m, k in feasible.items()))
     if "qpsolvers daqp" in medians:
         print(f"optimal is {medians['qpsolvers daqp'] / base:.1f}x faster than qpsolvers+daqp")
+    for method in CONTINUOUS:
+        t = medians[f"distribute {method}"]
+        print(f"{method}: {t:.2f} us per step (target <= 30 us): "
+              f"{'met' if t <= 30.0 else 'NOT met'}")
     return 0
 
 

@@ -69,6 +69,8 @@ DEFAULT_BARRIER_SMOOTHING = DEFAULT_SMOOTHING
 #: Codes of :func:`solve_3x4`.
 RATE_QP, BARRIER = 0, 1
 _NEWTON_ITER = 60
+#: Below this Newton decrement (N m^2) the several-drive barrier takes full Newton steps.
+NEWTON_FULL_STEP = 1e-6
 _DAQP_BIG = 1e30
 
 
@@ -254,26 +256,28 @@ def _daqp_projection(A: np.ndarray, c: np.ndarray, target: np.ndarray, shrink: f
 
 def _barrier_newton(A: np.ndarray, c: np.ndarray, y: np.ndarray, mu: float, w: float,
                     p: np.ndarray) -> np.ndarray:
-    """Damped Newton on ``||y||^2 + w ||y - p||^2 - mu sum log(c + A y)`` from the interior
-    point ``y``."""
+    """Newton on ``||y||^2 + w ||y - p||^2 - mu sum log(c + A y)`` from the interior point
+    ``y``: damped (backtracking to a strictly interior point of sufficient decrease) while the
+    Newton decrement ``lambda^2 = -grad . dy`` is large, full steps once it is below
+    ``NEWTON_FULL_STEP`` (the region of quadratic convergence), until it is at rounding level."""
     def f(z):
         return float(z @ z + w * (z - p) @ (z - p) - mu * np.log(c + A @ z).sum())
 
     fy = f(y)
-    for _ in range(_NEWTON_ITER):
+    for _ in range(2 * _NEWTON_ITER):
         s = c + A @ y
         grad = 2.0 * y + 2.0 * w * (y - p) - mu * (A.T @ (1.0 / s))
         hess = 2.0 * (1.0 + w) * np.eye(y.size) + mu * (A.T * (1.0 / s**2)) @ A
         dy = -np.linalg.solve(hess, grad)
         dec = float(-grad @ dy)
-        if dec <= 1e-24 * (1.0 + fy * fy):
+        if dec <= 1e-30 * (1.0 + abs(fy)):
             break
         t = 1.0
         while True:
             z = y + t * dy
             if (c + A @ z > 0.0).all():
                 fz = f(z)
-                if fz <= fy - 0.25 * t * dec or t < 1e-12:
+                if dec < NEWTON_FULL_STEP or fz <= fy - 0.25 * t * dec:
                     break
             t *= 0.5
             if t < 1e-16:

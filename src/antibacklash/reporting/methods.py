@@ -27,12 +27,40 @@ from . import figures
 from .folder import OutputFolder
 from .outputs import _stderr
 
-NEW_METHODS = ("rate-qp", "barrier")
+NEW_METHODS = ("rate-qp", "rate-qp + unload rate", "barrier", "barrier + unload rate")
 REFERENCE = "optimal + unload rate"
 
 
 def _at(rows, **keys):
     return [r for r in rows if all(r[k] == v for k, v in keys.items())]
+
+
+def _least_margin(rows, ctrl: str, method: str):
+    """The least margin (N m) from which on every larger margin has 0 crossings at every play
+    (platform sensing, complete runs); None if none has."""
+    margins = sorted({r["margin_nm"] for r in rows})
+    ok = [all(r["gap_crossings"] == 0 and not r["partial"]
+              for r in _at(rows, controller=ctrl, method=method, sensing="platform",
+                           margin_nm=m)) and bool(_at(rows, controller=ctrl, method=method,
+                                                      sensing="platform", margin_nm=m))
+          for m in margins]
+    least = None
+    for m, good in zip(reversed(margins), reversed(ok)):
+        if not good:
+            break
+        least = m
+    return least
+
+
+def _slope(points) -> float | None:
+    """Least-squares slope of (play, error) points, mm per arcmin."""
+    if len(points) < 2:
+        return None
+    x = [p for p, _ in points]
+    y = [e for _, e in points]
+    mx, my = sum(x) / len(x), sum(y) / len(y)
+    sxx = sum((a - mx) ** 2 for a in x)
+    return sum((a - mx) * (b - my) for a, b in zip(x, y)) / sxx if sxx > 0 else None
 
 
 def checks(rows: list[dict], ff: list[dict]) -> dict:
@@ -52,6 +80,8 @@ def checks(rows: list[dict], ff: list[dict]) -> dict:
                     ratios.append(r["energy_u2"] / ref[0]["energy_u2"])
             out["continuity"].append({
                 "controller": ctrl, "method": method,
+                "least_margin_zero_crossings": _least_margin(rows, ctrl, method),
+                "reference_least_margin_zero_crossings": _least_margin(rows, ctrl, REFERENCE),
                 "zero_crossings_margin_le_1": all(r["gap_crossings"] == 0 and not r["partial"]
                                                   for r in mine),
                 "crossings_margin_le_1": sum(r["gap_crossings"] for r in mine),
@@ -92,9 +122,20 @@ def checks(rows: list[dict], ff: list[dict]) -> dict:
                         "ratio_to_platform": (m["max_error_xy_mm"] / p["max_error_xy_mm"]
                                               if p["max_error_xy_mm"] > 0 and not (
                                                   m["partial"] or p["partial"]) else None),
-                        "error_per_arcmin_mm": (m["max_error_xy_mm"] / play
-                                                if play and not m["partial"] else None),
                         "partial": m["partial"] or p["partial"]})
+    slopes: dict[tuple, list] = {}
+    for s in out["sensing"]:
+        slopes.setdefault((s["controller"], s["sensing"], s["method"]), []).append(s)
+    out["slopes"] = [{"controller": c, "sensing": se, "method": me,
+                      "slope_mm_per_arcmin": _slope([(s["play_arcmin"], s["max_error_xy_mm"])
+                                                     for s in ss]),
+                      "platform_slope_mm_per_arcmin": _slope(
+                          [(s["play_arcmin"], s["platform_max_error_xy_mm"]) for s in ss]),
+                      "ratio_to_platform_max": max((s["ratio_to_platform"] for s in ss
+                                                    if s["ratio_to_platform"] is not None),
+                                                   default=None)}
+                     for (c, se, me), ss in slopes.items()
+                     if not any(s["partial"] for s in ss)]
     return out
 
 
@@ -110,10 +151,13 @@ def methods_markdown(doc: dict) -> str:
              f"{len(rows)} rows. Errors are of the true platform pose.", "",
              "## Continuity (platform sensing, margins <= 1 N m, every play)", "",
              "| controller | method | 0 crossings | crossings | energy / optimal+unload (max) "
-             "| partial |", "|---|---|---|---|---|---|"]
+             "| least margin with 0 crossings at every play [N m] (optimal+unload) | partial |",
+             "|---|---|---|---|---|---|---|"]
     for c in ck["continuity"]:
         lines.append(f"| {c['controller']} | {c['method']} | {c['zero_crossings_margin_le_1']} | "
                      f"{c['crossings_margin_le_1']} | {_fmt(c['energy_ratio_to_reference_max'])} "
+                     f"| {_fmt(c['least_margin_zero_crossings'], 'g')} "
+                     f"({_fmt(c['reference_least_margin_zero_crossings'], 'g')}) "
                      f"| {c['partial_runs']} |")
     lines += ["", "## Feed-forward along the path (no plant, no feedback)", "",
               "| method | margin [N m] | energy u.u [N²m²s] | max abs du [N m] | "
@@ -131,14 +175,24 @@ def methods_markdown(doc: dict) -> str:
         lines.append(f"* {f['method']}, margin {f['margin_nm']:g} N m: "
                      f"{f['d2u_ratio_optimal_over_method']:.2f}; "
                      f"{f['d2u_null_ratio_optimal_over_method']:.2f}")
-    lines += ["", "## Sensing (margin 1 N m): max |e_xy| [mm], ratio to platform sensing", "",
+    lines += ["", "## Sensing (margin 1 N m): growth of max |e_xy| with the play", "",
+              "Least-squares slope over the plays [mm per arcmin], and the largest ratio of the "
+              "error to that with platform sensing (same controller and method).", "",
+              "| controller | sensing | method | slope | platform slope | max ratio |",
+              "|---|---|---|---|---|---|"]
+    for s in ck["slopes"]:
+        lines.append(f"| {s['controller']} | {s['sensing']} | {s['method']} | "
+                     f"{_fmt(s['slope_mm_per_arcmin'], '.4f')} | "
+                     f"{_fmt(s['platform_slope_mm_per_arcmin'], '.4f')} | "
+                     f"{_fmt(s['ratio_to_platform_max'])} |")
+    lines += ["", "Per play: max |e_xy| [mm] and its ratio to platform sensing.", "",
               "| controller | sensing | method | play ['] | max e_xy | platform | ratio | "
-              "per arcmin | partial |", "|---|---|---|---|---|---|---|---|---|"]
+              "partial |", "|---|---|---|---|---|---|---|---|"]
     for s in ck["sensing"]:
         lines.append(f"| {s['controller']} | {s['sensing']} | {s['method']} | "
                      f"{s['play_arcmin']:g} | {s['max_error_xy_mm']:.4f} | "
                      f"{s['platform_max_error_xy_mm']:.4f} | {_fmt(s['ratio_to_platform'])} | "
-                     f"{_fmt(s['error_per_arcmin_mm'], '.4f')} | {s['partial']} |")
+                     f"{s['partial']} |")
     lines += ["", "## Every run", "",
               "| controller | sensing | method | play ['] | margin [N m] | crossings | "
               "max e_xy [mm] | rms e_xy [mm] | energy u.u | max abs du | max abs d2u | "

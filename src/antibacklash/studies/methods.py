@@ -37,13 +37,17 @@ from .backlash import _SMC, DEFAULT_PLAYS, SETTLE, UNLOAD_RATE
 from .stopping import stop_signals
 
 DEFAULT_MARGINS = (0.25, 0.5, 1.0, 2.0)
-#: The methods compared: label -> controller settings.
+#: The methods compared: label -> controller settings. With ``"rate-qp"`` and ``"barrier"`` the
+#: unload rate is a constraint of the one problem (dropped where infeasible), not a tightened
+#: requirement stacked on the distribution as with ``"optimal"``.
 METHODS: dict[str, dict[str, Any]] = {
     "none": {"antibacklash": "none"},
     "optimal": {"antibacklash": "optimal"},
     "optimal + unload rate": {"antibacklash": "optimal", "unload_rate": UNLOAD_RATE},
     "rate-qp": {"antibacklash": "rate-qp"},
+    "rate-qp + unload rate": {"antibacklash": "rate-qp", "unload_rate": UNLOAD_RATE},
     "barrier": {"antibacklash": "barrier"},
+    "barrier + unload rate": {"antibacklash": "barrier", "unload_rate": UNLOAD_RATE},
 }
 #: The controllers compared: label -> controller specification (see the module text).
 CONTROLLERS: dict[str, dict[str, Any]] = {
@@ -79,7 +83,8 @@ def row(res, controller: str, method: str, sensing: str, play: float, margin: fl
             "gap_crossings": int(sum(m.get("gap_crossings", []))),
             "max_error_xy_mm": m["max_error_xy_mm"], "rms_error_xy_mm": m["rms_error_xy_mm"],
             "energy_u2": m["energy_u2"], "max_du_nm": du, "max_d2u_nm": d2u,
-            "rms_d2u_nm": rms2, "min_margin_nm": m["min_margin_nm"], "infeasible_steps": m["infeasible_steps"],
+            "rms_d2u_nm": rms2, "min_margin_nm": m["min_margin_nm"],
+            "infeasible_steps": m["infeasible_steps"],
             "step_time_us_median": m["step_time_us_median"]}
 
 
