@@ -266,8 +266,10 @@ def method_comparison_figure(rows, path=None, *, fig=None, ax=None, sensing: str
         ax[0, j].set_ylabel("gap crossings (sum over plays)")
         ax[1, j].set_yscale("log")
         ax[1, j].set_ylabel("max |e_xy| over plays [mm]")
+        ticks = sorted({r["margin_nm"] for r in rows})
         for i in range(2):
             ax[i, j].set_xscale("log", base=2)
+            ax[i, j].set_xticks(ticks, [f"{m:g}" for m in ticks])
             ax[i, j].set_xlabel("margin [N m]")
             ax[i, j].grid(True, which="both", alpha=0.3)
     if controllers:

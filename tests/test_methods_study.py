@@ -1,0 +1,79 @@
+"""The method comparison on the backlash plant (studies/methods.py, reporting/methods.py)."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+from antibacklash.reporting.figures import method_comparison_figure, sensing_figure
+from antibacklash.reporting.methods import checks, run_method_comparison
+from antibacklash.scenario import load_scenario
+from antibacklash.studies.methods import compare_methods, feedforward, increments
+
+
+@pytest.fixture(scope="module")
+def short():
+    sc = load_scenario(None)
+    return replace(sc, reference=sc.reference[:250])
+
+
+def test_increments_are_the_first_and_second_differences():
+    u = np.array([[0.0, 0.0], [1.0, 0.0], [3.0, -1.0], [3.0, -1.0]])
+    du, d2u, rms = increments(u)
+    assert du == 2.0 and d2u == 2.0  # steps 1, 2, 0 of drive 1; second differences 1, -2
+    assert rms == pytest.approx(np.sqrt(np.mean(np.diff(u, 2, axis=0) ** 2)))
+
+
+def test_rows_cover_the_grid_and_none_is_simulated_once_per_margin(short):
+    rows = compare_methods(short, (3.0,), (0.5, 1.0), controllers=["IDC soft"],
+                           methods=["none", "rate-qp"], sensings=["platform", "motor + flank"])
+    assert len(rows) == 2 * 2 * 2
+    none = [r for r in rows if r["method"] == "none" and r["sensing"] == "platform"]
+    assert [r["margin_nm"] for r in none] == [0.5, 1.0]
+    assert none[0]["max_error_xy_mm"] == none[1]["max_error_xy_mm"]  # rl does not change min-norm
+    held = [r for r in rows if r["method"] == "rate-qp"]
+    assert all(r["infeasible_steps"] == 0 and not r["partial"] for r in held)
+    assert all(r["min_margin_nm"] >= -1e-9 for r in held)  # slack beyond the margin
+    ck = checks(rows, feedforward(short, (0.5, 1.0), ["optimal", "rate-qp"]))
+    assert {c["method"] for c in ck["sensing"]} == {"none", "rate-qp"}
+    fig = method_comparison_figure(rows)
+    assert len(fig.axes) == 2
+    fig2 = sensing_figure(rows)
+    assert len([a for a in fig2.axes if a.get_visible()]) == 2
+
+
+def test_feedforward_measures_each_method_along_the_path(short):
+    ff = feedforward(short, (1.0,), ["none", "optimal", "rate-qp", "barrier"])
+    by = {f["method"]: f for f in ff}
+    assert by["none"]["max_d2u_null_nm"] == 0.0  # min-norm has no null-space part
+    for m in ("optimal", "rate-qp", "barrier"):
+        assert by[m]["min_slack_nm"] >= -1e-9  # every sign kept with its margin
+        assert by[m]["energy_u2"] >= by["none"]["energy_u2"]
+    assert by["barrier"]["min_slack_nm"] > 0.0  # strictly inside
+
+
+def test_the_command_writes_its_folder(tmp_path, short):
+    """run_method_comparison writes summary.json, summary.md and the figures it lists."""
+    out = tmp_path / "cmp"
+    doc = run_method_comparison(short, out, [3.0], [1.0], log=lambda _t: None,
+                                controllers=["IDC soft"], methods=["optimal", "rate-qp"],
+                                sensings=["platform", "motor"])
+    listed = json.loads((out / "manifest.json").read_text())["files"]
+    assert {"summary.json", "summary.md", "methods_platform.png", "methods_motor.png",
+            "sensing.png"} <= set(listed)
+    assert len(doc["runs"]) == 4
+    assert "## Continuity" in (out / "summary.md").read_text()
+
+
+@pytest.mark.parametrize("arg", ["-1", "x", "0"])
+def test_a_bad_margin_is_a_usage_error(arg, tmp_path):
+    proc = subprocess.run([sys.executable, "-m", "antibacklash.cli", "backlash",
+                           "--compare-methods", f"--margin={arg}", "--out", str(tmp_path)],
+                          capture_output=True, text=True)
+    assert proc.returncode == 2
+    assert "--margin" in proc.stderr and "Traceback" not in proc.stderr
