@@ -274,6 +274,8 @@ def method_comparison_figure(rows, path=None, *, fig=None, ax=None, sensing: str
             ax[i, j].grid(True, which="both", alpha=0.3)
     if controllers:
         ax[0, 0].legend(fontsize=8)
+        if any(r["partial"] for r in rows):
+            fig.suptitle("hollow markers: a run stopped early (partial)", fontsize=9)
     if path is not None:
         fig.savefig(path, dpi=110)
     return fig
