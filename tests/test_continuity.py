@@ -223,3 +223,23 @@ def test_rate_qp_without_a_limiter_is_smoother_than_optimal_on_a_step(robot):
     a = distribute(B, b, rl, "rate-qp", u_prev=prev, smoothing=w)
     np.testing.assert_allclose(a.u, prev * w / (1 + w), atol=1e-12)
     np.testing.assert_allclose(distribute(B, b, rl).u, [1.0, -1.0, 0.0, 0.0], atol=1e-12)
+
+
+@pytest.mark.parametrize("method", ["rate-qp", "barrier"])
+def test_a_twice_redundant_robot_keeps_its_signs(robot5, method):
+    """The 5-RRR robot (r = 2): IDC on the last 0.2 s of the default path, the unload step as a
+    constraint, every step feasible and no drive unloading faster than allowed."""
+    from antibacklash.control import IDC
+    from antibacklash.plants import RigidPlant
+    from antibacklash.simulation import simulate
+    from antibacklash.trajectory import default_reference
+
+    ref = default_reference()[1700:]
+    rl = np.array([-1.0, 1.0, -1.0, 1.0, 0.0])
+    res = simulate(RigidPlant(robot5), IDC(robot5, antibacklash=method, rl=rl,
+                                           unload_rate=1000.0), ref)
+    assert not res.partial, res.message
+    assert res.feasible.all()
+    s = np.sign(rl)
+    assert (s * res.u >= np.abs(rl) - 1e-8).all()
+    assert (s * (res.u[:-1] - res.u[1:])).max() <= 1000.0 * ref.period + 1e-8
