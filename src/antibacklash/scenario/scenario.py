@@ -16,7 +16,7 @@ Schema (every table optional; the defaults are the paper's experiment)::
 
     [controller]                    # one run ...
     type = "idc"                    # "idc" | "smc" | "gpc"
-    antibacklash = "optimal"        # idc/smc: none|paper|optimal; gpc: none|qp|preload
+    antibacklash = "optimal"        # idc/smc: none|paper|optimal|rate-qp|barrier; gpc: none|qp|preload
     kp = 1.0e4                      # any field of that controller's Settings (IDC.Settings, ...)
 
     [[runs]]                        # ... or several (same keys as [controller]); with neither,
