@@ -284,12 +284,18 @@ def method_comparison_figure(rows, path=None, *, fig=None, ax=None, sensing: str
 def sensing_figure(rows, path=None, *, fig=None, ax=None, margin: float = 1.0):
     """The maximum platform error against the play, one line per sensing, one panel per
     controller and method (rows of :func:`antibacklash.studies.methods.compare_methods` at
-    ``margin``); partial runs hollow. Draws into ``ax`` (an array of axes, one per panel) or a
+    ``margin``; only those where a sensing other than the platform's ran through, if any);
+    partial runs hollow. Draws into ``ax`` (an array of axes, one per panel) or a
     new Figure (or ``fig``); saves to ``path`` when given; returns the Figure."""
     from matplotlib.figure import Figure
 
     rows = [r for r in rows if r["margin_nm"] == margin]
     panels = list(dict.fromkeys((r["controller"], r["method"]) for r in rows))
+    # the panels where another sensing than the platform's ran through (a run that diverged at
+    # once has no error to draw); all of them if there is none
+    compared = [p for p in panels if any(r["sensing"] != "platform" and not r["partial"]
+                                         and (r["controller"], r["method"]) == p for r in rows)]
+    panels = compared or panels
     cols = min(5, max(1, len(panels)))
     nrows = -(-len(panels) // cols) if panels else 1
     if ax is None:
