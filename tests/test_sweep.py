@@ -309,6 +309,7 @@ def _synthetic(keys_values, failed=()):
 ])
 def test_sweep_figure_modes(tmp_path, grid):
     columns, rows, keys = _synthetic(grid, failed=(1,))
-    path = sweep_figure(columns, rows, keys, tmp_path / "f.png",
-                        metrics=["max_error_xy_mm", "gap_crossings", "missing"])
-    assert path.stat().st_size > 1000
+    fig = sweep_figure(columns, rows, keys, tmp_path / "f.png",
+                       metrics=["max_error_xy_mm", "gap_crossings", "missing"])
+    assert fig is not None and len(fig.axes) >= 2
+    assert (tmp_path / "f.png").stat().st_size > 1000

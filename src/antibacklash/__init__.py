@@ -18,6 +18,7 @@ from .errors import (
     PathConfigError,
     PlantError,
     ReportError,
+    ResultFileError,
     RobotConfigError,
     RunsInterrupted,
     ScenarioError,
@@ -25,9 +26,8 @@ from .errors import (
     SweepError,
     UnreachablePoseError,
 )
+from .provenance import __version__
 from .robot import Robot
-
-__version__ = "0.1.0"
 
 __all__ = [
     "AnimationError",
@@ -38,6 +38,7 @@ __all__ = [
     "PathConfigError",
     "PlantError",
     "ReportError",
+    "ResultFileError",
     "Robot",
     "RobotConfigError",
     "RunsInterrupted",
@@ -45,4 +46,5 @@ __all__ = [
     "SimulationDivergedError",
     "SweepError",
     "UnreachablePoseError",
+    "__version__",
 ]

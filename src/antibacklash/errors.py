@@ -143,6 +143,10 @@ class ReportError(AntibacklashError, ValueError):
     """A folder holds nothing a report can be made of."""
 
 
+class ResultFileError(AntibacklashError, ValueError):
+    """A saved result cannot be read (no ``result.npz``, a damaged or foreign file)."""
+
+
 class AnimationError(AntibacklashError, ValueError):
     """An animation cannot be made (no such run, an unsupported file type)."""
 

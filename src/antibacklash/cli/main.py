@@ -8,6 +8,7 @@ report. Library errors end with a one-line message on stderr and the exit code o
 from __future__ import annotations
 
 import argparse
+import logging
 import os
 import signal
 import sys
@@ -22,6 +23,9 @@ from ..errors import (
     SweepError,
     UnreachablePoseError,
 )
+from . import conventions
+
+logger = logging.getLogger("antibacklash")
 
 EXIT_OK = 0
 #: A run finished partial, a sweep has failed runs, or a computation failed.
@@ -98,8 +102,10 @@ def _cmd_robot_show(args) -> int:
     robot = _load_robot(args.robot)
     out = output_folder(args.out)
     print(describe_robot(robot))
-    png = workspace_figure(robot, out / "workspace.png")
-    print(f"wrote {png}")
+    fig = workspace_figure(robot)
+    for fmt in args.format:
+        fig.savefig(out / f"workspace.{fmt}", dpi=150)
+        print(f"wrote {out / f'workspace.{fmt}'}")
     return 0
 
 
@@ -119,12 +125,12 @@ def _cmd_run(args) -> int:
     output_folder(args.out)
     scenario.check_reachable()
     what = "the paper's experiment" if args.scenario is None else args.scenario
-    print(f"running {what}: {len(scenario.runs)} runs, {len(scenario.reference.t)} samples each",
-          file=sys.stderr)
-    doc = run_experiment(scenario, args.out)
+    logger.info(
+        f"running {what}: {len(scenario.runs)} runs, {len(scenario.reference.t)} samples each")
+    doc = run_experiment(scenario, args.out, formats=args.format)
     out = Path(args.out)
     print((out / "summary.md").read_text())
-    print(f"wrote {out}/summary.json, summary.md and figures")
+    print(f"wrote {out}/summary.json, summary.md, scenario.toml, runs/ and figures")
     return _runs_code(doc, scenario)
 
 
@@ -142,7 +148,7 @@ def _cmd_sweep(args) -> int:
                      "cluster run the sweep")
     outcome = run_sweep(sweep, args.out, scheduler=args.scheduler, workers=args.workers,
                         resume=args.resume)
-    write_sweep_figure(outcome, sweep, log=lambda text: print(text, file=sys.stderr))
+    write_sweep_figure(outcome, sweep, log=logger.info)
     print(outcome.summary_line())
     figure = f", {outcome.figure.name}" if outcome.figure else ""
     print(f"wrote {outcome.out}/results.csv, sweep.json{figure}")
@@ -162,16 +168,22 @@ def _cmd_report(args) -> int:
 
 # ------------------------------------------------------------------------------------- animate
 def _cmd_animate(args) -> int:
-    from ..reporting.animation import animate
+    from ..reporting.animation import animate, animate_saved
     from ..scenario import load_scenario
 
+    if args.result is not None:  # a saved run: drawn, not simulated again
+        if args.scenario is not None or args.run is not None:
+            return _fail("--result draws a saved run; give no SCENARIO or --run with it")
+        output_file(args.out, ())
+        path, result = animate_saved(args.result, args.out, robot_file=args.robot, fps=args.fps,
+                                     zero_band=args.zero_band)
+        print(f"wrote {path} (saved run {args.result}, t = {result.t[0]:.3f} .. "
+              f"{result.t[-1]:.3f} s)")
+        return 1 if result.partial else 0
     scenario = load_scenario(args.scenario, robot_file=args.robot)
     output_file(args.out, ())  # the file type is the animation's to check
-
-    def log(text):
-        print(text, file=sys.stderr, flush=True)
     path, result, k = animate(scenario, args.out, run=args.run, fps=args.fps,
-                              zero_band=args.zero_band, log=log)
+                              zero_band=args.zero_band)
     print(f"wrote {path} (run {k}, t = {result.t[0]:.3f} .. {result.t[-1]:.3f} s)")
     return 1 if result.partial else 0
 
@@ -194,8 +206,8 @@ def _cmd_plan(args) -> int:
     output_folder(args.out)
     scenario.check_reachable()
     result = plan(scenario, reserve=args.reserve,
-                  log=lambda text: print(text, file=sys.stderr, flush=True))
-    doc = write_plan(scenario, result, args.out)
+                  log=logger.info)
+    doc = write_plan(scenario, result, args.out, formats=args.format)
     if "antibacklash_time_ratio" in doc:
         print(f"time-optimal with the sign requirement / limits only: "
               f"{doc['antibacklash_time_ratio']:.3f}")
@@ -223,9 +235,9 @@ def _cmd_backlash(args) -> int:
     scenario = load_scenario(args.scenario, robot_file=args.robot)
     output_folder(args.out)
     chosen = list(DEFAULT_PLAYS) if args.play == "default" else args.play
-    doc = run_backlash_study(scenario, args.out, chosen)
+    doc = run_backlash_study(scenario, args.out, chosen, formats=args.format)
     print((Path(args.out) / "summary.md").read_text())
-    print(f"wrote {args.out}/summary.json, summary.md and figures")
+    print(f"wrote {args.out}/summary.json, summary.md, scenario.toml, runs/ and figures")
     return _runs_code(doc, scenario)
 
 
@@ -246,6 +258,7 @@ def build_parser() -> argparse.ArgumentParser:
         prog="antibacklash",
         description="Redundant planar parallel robots: models, path control and the antibacklash task.",
     )
+    conventions.add_global_options(parser)
     sub = parser.add_subparsers(dest="command", required=True)
 
     robot = sub.add_parser("robot", help="robot models")
@@ -253,14 +266,17 @@ def build_parser() -> argparse.ArgumentParser:
     show = robot_sub.add_parser("show", help="print a robot's parameters and draw its workspace")
     show.add_argument("robot", nargs="?", help="robot TOML file (default: the built-in 4-RRR robot)")
     show.add_argument("--out", default="out/robot", help="output folder (default: %(default)s)")
+    conventions.add_format_option(show)
     show.set_defaults(handler=_cmd_robot_show)
 
     _scenario_command(sub, "path", "plan a path and draw its kinematic characteristics "
                              "(Fig. 3)", "scenario TOML file with [path] and [law] tables",
                              "out/path", _cmd_path,
                              robot_help="robot TOML file (default: the scenario's, or the built-in)")
-    _scenario_command(sub, "run", "run a scenario (default: the paper's experiment)",
-                      "scenario TOML file (default: the paper's experiment)", "out/run", _cmd_run)
+    run = _scenario_command(sub, "run", "run a scenario (default: the paper's experiment)",
+                            "scenario TOML file (default: the paper's experiment)", "out/run",
+                            _cmd_run)
+    conventions.add_format_option(run)
     bl = _scenario_command(sub, "backlash", "the backlash study: controllers on the gear-backlash "
                            "plant", "scenario TOML file (default: the paper's path)",
                            "out/backlash", _cmd_backlash)
@@ -268,6 +284,7 @@ def build_parser() -> argparse.ArgumentParser:
                     metavar="ARCMIN,...",
                     help="total gear plays to study, arcmin (alone: 1,5,10,20; default: the "
                          "plant's play only)")
+    conventions.add_format_option(bl)
 
     pl = _scenario_command(sub, "plan", "the fastest backlash-free law within the torque limits "
                            "(plan.json, planned.toml)", "scenario TOML file with finite lb, ub",
@@ -275,6 +292,7 @@ def build_parser() -> argparse.ArgumentParser:
     pl.add_argument("--reserve", type=float, default=0.05, metavar="R",
                     help="fraction of every drive box kept free for feedback (default: "
                          "%(default)s)")
+    conventions.add_format_option(pl)
 
     sweep = sub.add_parser("sweep", help="run a parameter sweep on Dask (results.csv, figure)")
     sweep.add_argument("sweep", help="sweep TOML file (base scenario + [grid] / [random])")
@@ -303,6 +321,9 @@ def build_parser() -> argparse.ArgumentParser:
                       help="frames per second of real time (default: %(default)s)")
     anim.add_argument("--zero-band", type=float, default=0.1, metavar="NM",
                       help="torques within +-NM N m are drawn grey (default: %(default)s)")
+    anim.add_argument("--result", metavar="DIR",
+                      help="draw a saved run (a folder with result.npz, e.g. out/run/runs/"
+                           "02_idc_optimal) instead of simulating a scenario")
     return parser
 
 
@@ -318,7 +339,8 @@ def main(argv: list[str] | None = None) -> int:
     except SystemExit as exc:  # argparse has printed the usage error (or --help)
         return exc.code if isinstance(exc.code, int) else EXIT_USAGE
     try:
-        return int(args.handler(args) or 0)
+        with conventions.logging_to_stderr(args, argv):
+            return int(args.handler(args) or 0)
     except SweepError as exc:  # the library says "resume"; the command line's flag is --resume
         hint = "; continue with --resume" if exc.resumable else ""
         return _fail(f"{exc}{hint}", EXIT_INTERRUPTED if exc.interrupted else exit_code(exc))

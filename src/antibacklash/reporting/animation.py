@@ -14,6 +14,8 @@ package (``pip install 'antibacklash[video]'``).
 
 from __future__ import annotations
 
+import json
+import logging
 import warnings
 from pathlib import Path
 
@@ -24,6 +26,8 @@ from matplotlib.lines import Line2D
 from matplotlib.patches import Polygon
 
 from ..errors import AnimationError
+
+logger = logging.getLogger(__name__)
 
 #: Torque sign colours: positive, negative, within the zero band.
 POSITIVE, NEGATIVE, NEAR_ZERO = "#d62728", "#1f77b4", "#9a9a9a"
@@ -82,7 +86,8 @@ def sign_colors(u, zero_band: float = ZERO_BAND) -> list[str]:
 
 
 def animate_result(robot, result, out, *, reference=None, fps: float = 25.0, dpi: int = 80,
-                   zero_band: float = ZERO_BAND, title: str | None = None) -> Path:
+                   zero_band: float = ZERO_BAND, title: str | None = None,
+                   progress: bool | None = None) -> Path:
     """Write the animation of a simulated run.
 
     Parameters
@@ -103,6 +108,8 @@ def animate_result(robot, result, out, *, reference=None, fps: float = 25.0, dpi
         Torques within +-zero_band (N m) are drawn grey.
     title : str, optional
         Default: controller and antibacklash method of the run.
+    progress : bool, optional
+        A progress bar over the frames (default: only on a terminal).
 
     Returns
     -------
@@ -136,8 +143,8 @@ def animate_result(robot, result, out, *, reference=None, fps: float = 25.0, dpi
     ax.set_ylim(lo[1] - pad, hi[1] + pad)
     ax.set_aspect("equal", adjustable="box")
     ax.grid(alpha=0.3)
-    ax.set_xlabel("x [m]")
-    ax.set_ylabel("y [m]")
+    ax.set_xlabel("$x$ [m]")
+    ax.set_ylabel("$y$ [m]")
     ax.plot(ref_pose[:, 0], ref_pose[:, 1], "--", color="#e377c2", lw=1.2, zorder=1)
     travelled, = ax.plot([], [], color="k", lw=1.0, zorder=5)
     link1 = [ax.plot([], [], lw=4.0, solid_capstyle="round", zorder=3)[0] for _ in range(n)]
@@ -157,9 +164,9 @@ def animate_result(robot, result, out, *, reference=None, fps: float = 25.0, dpi
         d = d / (np.hypot(*d) or 1.0)
         labels.append(ax.annotate("", base[i], textcoords="offset points", xytext=22 * d,
                                   ha="center", va="center", fontsize=7, family="monospace"))
-    ax.legend(handles=[Line2D([], [], color=POSITIVE, lw=4, label="u > 0"),
-                       Line2D([], [], color=NEGATIVE, lw=4, label="u < 0"),
-                       Line2D([], [], color=NEAR_ZERO, lw=4, label=f"|u| <= {zero_band:g} N m"),
+    ax.legend(handles=[Line2D([], [], color=POSITIVE, lw=4, label="$u_i > 0$"),
+                       Line2D([], [], color=NEGATIVE, lw=4, label="$u_i < 0$"),
+                       Line2D([], [], color=NEAR_ZERO, lw=4, label=f"$|u_i| \\leq$ {zero_band:g} N m"),
                        Line2D([], [], color="#e377c2", ls="--", label="reference path")],
               loc="upper center", bbox_to_anchor=(0.5, -0.11), fontsize=7, ncol=4,
               frameon=False)
@@ -183,21 +190,25 @@ def animate_result(robot, result, out, *, reference=None, fps: float = 25.0, dpi
             tax.axhline(result.rl[i], color="0.4", lw=0.7, ls=":")
         cursors.append(tax.axvline(result.t[0], color="k", lw=0.8))
         dots.append(tax.plot([], [], "o", ms=5, zorder=5)[0])
-        tax.set_ylabel(f"u{i + 1} [N m]", fontsize=8)
+        tax.set_ylabel(f"$u_{{{i + 1}}}$ [N m]", fontsize=8)
         tax.tick_params(labelsize=7)
         if i < n - 1:
             tax.tick_params(labelbottom=False)
     assert first is not None  # one torque axis per drive, n >= 3
     first.set_xlim(result.t[0], result.t[-1])
-    fig.axes[-1].set_xlabel("t [s]", fontsize=8)
+    fig.axes[-1].set_xlabel("time $t$ [s]", fontsize=8)
 
     out.parent.mkdir(parents=True, exist_ok=True)
     import matplotlib
 
-    with matplotlib.rc_context(rc), warnings.catch_warnings():
+    from ..studies.progress import bar
+
+    with matplotlib.rc_context(rc), warnings.catch_warnings(), \
+            bar(len(idx), "frames", progress, unit="frame") as frames_bar:
         warnings.simplefilter("ignore", UserWarning)
         with writer.saving(fig, str(out), dpi):
             for k, (b, e, a) in zip(idx, frames):
+                frames_bar.update(1)
                 colors = sign_colors(u[k], zero_band)
                 for i in range(n):
                     link1[i].set_data([b[i, 0], e[i, 0]], [b[i, 1], e[i, 1]])
@@ -225,22 +236,70 @@ def animate(scenario, out, *, run: int | None = None, fps: float = 25.0, dpi: in
     """Simulate run ``run`` of a scenario (default :func:`choose_run`) and write its animation.
 
     The path is checked for reachability first (an unreachable path raises
-    :class:`~antibacklash.errors.UnreachablePoseError`). Returns ``(path, result, index)``.
+    :class:`~antibacklash.errors.UnreachablePoseError`). ``log(text)`` (default this module's
+    logger) reports what is simulated. Returns ``(path, result, index)``.
     """
+    log = logger.info if log is None else log
 
     out = Path(out)
     _writer(out, fps)  # fail on the file type before simulating
     k = choose_run(scenario, run)
     spec = scenario.runs[k]
     scenario.check_reachable()
-    if log is not None:
-        log(f"simulating run {k} ({spec['type'].upper()}, antibacklash "
+    log(f"simulating run {k} ({spec['type'].upper()}, antibacklash "
             f"{spec.get('antibacklash', 'none')}): {len(scenario.reference.t)} samples")
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", RuntimeWarning)
         res = scenario.simulate(spec)
-    if res.partial and log is not None:
+    if res.partial:
         log(f"note: the run stopped early ({res.message}); animating what was simulated")
     path = animate_result(scenario.plant_robot(), res, out, reference=scenario.reference,
                           fps=fps, dpi=dpi, zero_band=zero_band)
     return path, res, k
+
+
+def animate_saved(folder, out, *, robot_file=None, fps: float = 25.0, dpi: int = 80,
+                  zero_band: float = ZERO_BAND):
+    """Write the animation of a saved run (:meth:`Result.save
+    <antibacklash.simulation.Result.save>`) without simulating it again.
+
+    Parameters
+    ----------
+    folder : path-like
+        The run's folder (``result.npz``, ``result.json``), e.g. ``out/run/runs/02_idc_optimal``.
+    out : path-like
+        ``.gif`` or ``.mp4``.
+    robot_file : path-like, optional
+        The robot's TOML file; default the robot recorded in ``result.json``.
+    fps, dpi, zero_band
+        As :func:`animate_result`.
+
+    Returns
+    -------
+    (Path, Result)
+
+    Raises
+    ------
+    AnimationError
+        When no robot is recorded and none is given.
+    ResultFileError
+        When the folder holds no readable result.
+    """
+    from ..robot import Robot
+    from ..simulation import Result
+
+    out = Path(out)
+    _writer(out, fps)  # fail on the file type before reading
+    result = Result.load(folder)
+    if robot_file is not None:
+        robot = Robot.from_toml(robot_file)
+    else:
+        meta_file = Path(folder) / "result.json"
+        meta = json.loads(meta_file.read_text()) if meta_file.exists() else {}
+        if not meta.get("robot"):
+            raise AnimationError(f"{folder}: no robot recorded with the run; give --robot")
+        robot = Robot.from_dict(meta["robot"])
+    if robot.n != result.u.shape[1]:
+        raise AnimationError(f"{folder}: the run has {result.u.shape[1]} drives, the robot "
+                             f"{robot.n} legs")
+    return animate_result(robot, result, out, fps=fps, dpi=dpi, zero_band=zero_band), result

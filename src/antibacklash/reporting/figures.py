@@ -1,180 +1,272 @@
-"""Figures of the runs: torques (paper Fig. 5), tracking errors (Fig. 6-8), energy, and the
-backlash study's gear deflection and error against play.
+"""Figures of the runs: drive torques (the paper's Fig. 5), tracking errors (Fig. 6-8), drive
+energy, the backlash study's gear deflection and error against play, the GPC penalty study, and
+the plan's phase plane and feed-forward torques.
 
-Every function takes results of :func:`antibacklash.simulation.simulate` (or a study's summary
-document), writes one PNG and returns its path. Matplotlib's Agg backend: no screen needed.
+Every function draws into ``fig`` (a multi-panel figure) or ``ax`` (a one-panel figure) when
+given one, and otherwise into a new :class:`matplotlib.figure.Figure` held by no pyplot state
+(the backend is never changed); it returns the Figure and saves it only when given ``path``
+(the suffix picks the format). Labels are math text with units; legends sit outside the axes.
+The paper's figure numbers belong to the command line's file names and captions
+(:data:`antibacklash.reporting.outputs.FIGURE_OF`), not to the figures.
 """
 
 from __future__ import annotations
-
-from pathlib import Path
 
 import numpy as np
 
 from ..control import GPC
 from ..plants.backlash import ARCMIN
+from ..simulation.plot import (
+    TIME_LABEL,
+    axes_of,
+    legend_outside,
+    plot_orientation,
+    plot_tracking,
+    run_label,
+    save,
+)
 from ..studies.backlash import run_label as study_label
 
-
-def _plt():
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    return plt
+__all__ = ["deflection_figure", "energy_figure", "error_vs_play_figure", "figure_legend",
+           "penalty_figure", "phase_plane_figure", "planned_torques_figure", "run_label",
+           "torques_figure", "tracking_figure"]
 
 
-def _finish(fig, ax, path, xlabel: str, ylabel: str, title: str, *, xlog: bool = False,
-            ylog: bool = False) -> Path:
-    """Label, grid and legend of a one-panel figure, written to ``path`` (PNG) and closed."""
-    if xlog:
-        ax.set_xscale("log")
-    if ylog:
-        ax.set_yscale("log")
-    ax.set_xlabel(xlabel)
-    ax.set_ylabel(ylabel)
-    ax.grid(alpha=0.3, which="both")
-    ax.legend(fontsize=8)
-    ax.set_title(title)
-    fig.savefig(path, dpi=110)
-    import matplotlib.pyplot as plt
+def _figure(fig, figsize):
+    """``fig``, or a new figure with constrained layout (no pyplot)."""
+    if fig is not None:
+        return fig
+    from matplotlib.figure import Figure
 
-    plt.close(fig)
-    return Path(path)
+    return Figure(figsize=figsize, layout="constrained")
 
 
-def run_label(result) -> str:
-    """'IDC, optimal' from a result's description ('+ unload rate' when that option is on)."""
-    extra = " + unload rate" if result.info.get("unload_rate") else ""
-    return f"{result.info.get('controller', '?').upper()}, {result.info.get('antibacklash', '?')}{extra}"
+def _done(fig, path):
+    if path is not None:
+        save(fig, path)
+    return fig
 
 
-def torques_figure(unconstrained, constrained, path) -> Path:
-    """The drive torques without and with antibacklash, the +-rl band shaded (paper Fig. 5)."""
-    plt = _plt()
+def figure_legend(fig, axes, ncol: int = 4):
+    """One legend for the whole figure above its panels (off the data), from the labelled
+    artists of ``axes`` (each label once)."""
+    seen: dict = {}
+    for ax in np.atleast_1d(axes):
+        for h, lab in zip(*ax.get_legend_handles_labels()):
+            seen.setdefault(lab, h)
+    if seen:
+        fig.legend(list(seen.values()), list(seen), loc="outside upper center", ncol=ncol,
+                   fontsize=8, frameon=False)
+
+
+def _panels(fig, n: int, figsize, **kw):
+    fig = _figure(fig, figsize)
+    axes = np.atleast_1d(fig.subplots(n, 1, sharex=True, **kw))
+    return fig, axes
+
+
+def torques_figure(unconstrained, constrained, path=None, *, fig=None):
+    """The drive torques without and with antibacklash, one panel per drive, the band
+    ``|u_i| < |r_i|`` shaded and ``u_i = r_i`` dashed (the paper's Fig. 5).
+
+    Parameters
+    ----------
+    unconstrained, constrained : Result
+        The runs without and with antibacklash.
+    path : path-like, optional
+        Save the figure there.
+    fig : matplotlib.figure.Figure, optional
+        An empty figure (or subfigure) to draw into.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
     n = unconstrained.u.shape[1]
-    fig, axes = plt.subplots(n, 1, figsize=(10, 2.1 * n + 0.8), sharex=True, constrained_layout=True)
+    fig, axes = _panels(fig, n, (10, 2.0 * n + 1.2))
     rl = constrained.rl
-    for i, ax in enumerate(np.atleast_1d(axes)):
-        ax.axhspan(-abs(rl[i]), abs(rl[i]), color="0.85", label="|u| < |rl_i| (band)")
+    for i, ax in enumerate(axes):
+        ax.axhspan(-abs(rl[i]), abs(rl[i]), color="0.85", label=r"band $|u_i| < |r_i|$")
         ax.axhline(0.0, color="0.4", lw=0.6)
         ax.plot(unconstrained.t, unconstrained.u[:, i], color="tab:blue", lw=1.2,
-                label=f"unconstrained ({run_label(unconstrained)})")
+                label=f"without antibacklash ({run_label(unconstrained)})")
         ax.plot(constrained.t, constrained.u[:, i], color="tab:red", lw=1.2,
-                label=f"antibacklash ({run_label(constrained)})")
+                label=f"with antibacklash ({run_label(constrained)})")
         if rl[i]:
-            ax.axhline(rl[i], color="tab:red", lw=0.8, ls="--", label=f"rl_{i + 1} = {rl[i]:+g} N m")
-        ax.set_ylabel(f"u{i + 1} [N m]")
-        ax.legend(loc="upper right", fontsize=7, ncol=4)
+            ax.axhline(rl[i], color="tab:red", lw=0.8, ls="--", label=r"requirement $u_i = r_i$")
+        ax.set_ylabel(f"$u_{{{i + 1}}}$ [N m]")
         ax.grid(alpha=0.3)
-    np.atleast_1d(axes)[-1].set_xlabel("t [s]")
-    fig.suptitle("Drive torques along the path: unconstrained and with the antibacklash condition")
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return Path(path)
+    axes[-1].set_xlabel(TIME_LABEL)
+    figure_legend(fig, axes)
+    fig.suptitle("Drive torques along the path, without and with the antibacklash condition")
+    return _done(fig, path)
 
 
-def tracking_figure(results, path, title: str) -> Path:
-    """Tracking errors |e_xy| (mm) and e_psi (mrad) against time for several runs (Fig. 6-8)."""
-    plt = _plt()
-    fig, (ax1, ax2) = plt.subplots(2, 1, figsize=(10, 6), sharex=True, constrained_layout=True)
+def tracking_figure(results, path=None, title: str | None = None, *, fig=None):
+    """Position error ``|e_xy|`` (mm) and orientation error ``e_psi`` (mrad) against time for
+    several runs (the paper's Fig. 6-8).
+
+    Parameters
+    ----------
+    results : sequence of Result
+    path : path-like, optional
+        Save the figure there.
+    title : str, optional
+        The figure's title.
+    fig : matplotlib.figure.Figure, optional
+        An empty figure (or subfigure) to draw into.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    fig, (ax1, ax2) = _panels(fig, 2, (10, 6))
     styles = ["-", "--", ":", "-."]
     for j, res in enumerate(results):
-        e = res.error
         ls = styles[j % len(styles)]
-        ax1.plot(res.t, np.hypot(e[:, 0], e[:, 1]) * 1e3, ls, lw=1.2, label=run_label(res))
-        ax2.plot(res.t, e[:, 2] * 1e3, ls, lw=1.2, label=run_label(res))
-    ax1.set_ylabel("position error |e_xy| [mm]")
-    ax2.set_ylabel("orientation error e_psi [mrad]")
-    ax2.set_xlabel("t [s]")
-    for ax in (ax1, ax2):
-        ax.grid(alpha=0.3)
-        ax.legend(loc="upper right", fontsize=8)
-    fig.suptitle(title)
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return Path(path)
+        plot_tracking(res, ax1, legend=False, ls=ls)
+        plot_orientation(res, ax2, legend=False, ls=ls)
+    ax1.set_xlabel("")
+    figure_legend(fig, (ax1,))
+    if title:
+        fig.suptitle(title)
+    return _done(fig, path)
 
 
-def energy_figure(results, path) -> Path:
-    """Bars of the drive-energy measures per run: integral of u.u dt and of |u . phi'| dt."""
-    plt = _plt()
+def energy_figure(results, path=None, *, fig=None):
+    """Bars of the drive-energy measures per run: ``integral u.u dt`` and ``integral |u . phi'|
+    dt`` (blue without, red with antibacklash).
+
+    Parameters
+    ----------
+    results : sequence of Result
+    path : path-like, optional
+        Save the figure there.
+    fig : matplotlib.figure.Figure, optional
+        An empty figure (or subfigure) to draw into.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    from matplotlib.patches import Patch
+
+    fig = _figure(fig, (12, 4.8))
+    ax1, ax2 = fig.subplots(1, 2)
     labels = [run_label(r).replace(", ", "\n") for r in results]
     metrics = [r.metrics() for r in results]
-    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(12, 4.5), constrained_layout=True)
     x = np.arange(len(results))
     colors = ["tab:blue" if m["antibacklash"] == "none" else "tab:red" for m in metrics]
     ax1.bar(x, [m["energy_u2"] for m in metrics], color=colors)
-    ax1.set_ylabel("integral of u . u dt [N^2 m^2 s]")
+    ax1.set_ylabel(r"drive energy $\int u^\mathsf{T} u\,\mathrm{d}t$ [N$^2$m$^2$s]")
     ax2.bar(x, [m["energy_mech"] for m in metrics], color=colors)
-    ax2.set_ylabel("integral of |u . phi'| dt [J]")
+    ax2.set_ylabel(r"mechanical work $\int |u^\mathsf{T} \dot\varphi|\,\mathrm{d}t$ [J]")
     for ax in (ax1, ax2):
         ax.set_xticks(x, labels, fontsize=8)
+        ax.set_xlabel("run (controller, antibacklash method)")
         ax.grid(axis="y", alpha=0.3)
-    from matplotlib.patches import Patch
-
-    ax1.legend(handles=[Patch(color="tab:blue", label="without antibacklash"),
-                        Patch(color="tab:red", label="with antibacklash")], fontsize=8)
+    fig.legend(handles=[Patch(color="tab:blue", label="without antibacklash"),
+                        Patch(color="tab:red", label="with antibacklash")],
+               loc="outside upper center", ncol=2, fontsize=8, frameon=False)
     fig.suptitle("Drive energy per run")
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return Path(path)
+    return _done(fig, path)
 
 
-def deflection_figure(pairs, path) -> Path:
-    """Gear deflection delta = theta_m - phi against time for each drive, the play band +-alpha
-    shaded and the periods with a flank-to-flank crossing marked; one colour per run."""
-    plt = _plt()
+def deflection_figure(pairs, path=None, *, fig=None):
+    """Gear deflection ``delta_i = theta_m,i - phi_i`` against time for each drive, the play
+    band ``+-alpha`` shaded and the periods with a flank-to-flank crossing marked; one colour
+    per run.
+
+    Parameters
+    ----------
+    pairs : sequence of (float, Result)
+        Play (arcmin) and a run on the backlash plant (its ``plant_log`` holds ``deflection``).
+    path : path-like, optional
+        Save the figure there.
+    fig : matplotlib.figure.Figure, optional
+        An empty figure (or subfigure) to draw into.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
     n = pairs[0][1].u.shape[1]
-    fig, axes = plt.subplots(n, 1, figsize=(10, 2.1 * n + 0.8), sharex=True, constrained_layout=True)
+    fig, axes = _panels(fig, n, (10, 2.0 * n + 1.2))
     colors = ["tab:blue", "tab:red", "tab:green", "tab:purple"]
     for j, (play, res) in enumerate(pairs):
         alpha = 0.5 * play * ARCMIN
         d = res.plant_log["deflection"]
         t = res.t[: len(d)]
         cross = res.plant_log.get("crossings")
-        for i, ax in enumerate(np.atleast_1d(axes)):
+        for i, ax in enumerate(axes):
             if j == 0:
-                ax.axhspan(-alpha * 1e3, alpha * 1e3, color="0.88", label="play +-alpha")
+                ax.axhspan(-alpha * 1e3, alpha * 1e3, color="0.88", label=r"play $\pm\alpha$")
             ax.plot(t, d[:, i] * 1e3, color=colors[j % 4], lw=0.9, label=run_label(res))
             if cross is not None:
                 k = np.flatnonzero(cross[: len(t), i] > 0)
                 ax.plot(t[k], d[k, i] * 1e3, "x", color=colors[j % 4], ms=4,
-                        label=f"crossings ({int(cross[:, i].sum())})")
-            ax.set_ylabel(f"delta{i + 1} [mrad]")
-    for ax in np.atleast_1d(axes):
-        ax.legend(loc="upper right", fontsize=7, ncol=3)
-        ax.grid(alpha=0.3)
-    np.atleast_1d(axes)[-1].set_xlabel("t [s]")
+                        label=f"crossings, {run_label(res)}")
+            ax.set_ylabel(f"$\\delta_{{{i + 1}}}$ [mrad]")
+            ax.grid(alpha=0.3)
+    axes[-1].set_xlabel(TIME_LABEL)
+    figure_legend(fig, axes, ncol=3)
     fig.suptitle(f"Gear deflection (motor minus link angle) at play {pairs[0][0]:g} arcmin")
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return Path(path)
+    return _done(fig, path)
 
 
-def error_vs_play_figure(doc: dict, path) -> Path:
-    """Maximum tracking error against play, one line per run (dashed without antibacklash)."""
-    plt = _plt()
-    fig, ax = plt.subplots(figsize=(8, 5), constrained_layout=True)
+def error_vs_play_figure(doc: dict, path=None, *, ax=None):
+    """Maximum tracking error against play, one line per run (dashed without antibacklash).
+
+    Parameters
+    ----------
+    doc : dict
+        The backlash study's ``summary.json`` document.
+    path : path-like, optional
+        Save the figure there.
+    ax : matplotlib.axes.Axes, optional
+        Draw into this axes.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    ax, fig = axes_of(ax, (9, 5))
     for label in dict.fromkeys(study_label(m) for m in doc["runs"]):
-        ms = sorted((m for m in doc["runs"] if study_label(m) == label), key=lambda m: m["play_arcmin"])
+        ms = sorted((m for m in doc["runs"] if study_label(m) == label),
+                    key=lambda m: m["play_arcmin"])
         ls = "--" if ms[0]["antibacklash"] == "none" else "-"
-        ax.plot([m["play_arcmin"] for m in ms], [m["max_error_xy_mm"] for m in ms], ls, marker="o",
-                label=label)
-    return _finish(fig, ax, path, "total gear play 2 alpha [arcmin]",
-                   "max tracking error |e_xy| [mm]",
-                   "Tracking error against gear play (dashed: without antibacklash)", ylog=True)
+        ax.plot([m["play_arcmin"] for m in ms], [m["max_error_xy_mm"] for m in ms], ls,
+                marker="o", label=label)
+    ax.set_yscale("log")
+    ax.set_xlabel(r"total gear play $2\alpha$ [arcmin]")
+    ax.set_ylabel(r"max tracking error $\max_t |e_{xy}|$ [mm]")
+    ax.grid(alpha=0.3, which="both")
+    legend_outside(ax)
+    ax.set_title("Tracking error against gear play (dashed: without antibacklash)")
+    return _done(fig, path)
 
 
-def penalty_figure(doc: dict, path) -> Path:
-    """Max tracking error of GPC none and GPC qp against the torque penalty lambda, with IDC and
-    SMC optimal as horizontal lines: where the claim "QP tracks worse" holds."""
-    plt = _plt()
+def penalty_figure(doc: dict, path=None, *, ax=None):
+    """Max tracking error of GPC none and GPC qp against the torque penalty ``lambda``, with
+    IDC and SMC optimal as horizontal lines: where the claim "QP tracks worse" holds.
+
+    Parameters
+    ----------
+    doc : dict
+        The experiment's ``summary.json`` document (``gpc_penalty`` rows).
+    path : path-like, optional
+        Save the figure there.
+    ax : matplotlib.axes.Axes, optional
+        Draw into this axes.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    ax, fig = axes_of(ax, (9, 5))
     rows = doc.get("gpc_penalty") or []
     if rows:  # the rows over the penalty, at the output weights of the first
         rows = [r for r in rows if r.get("q") == rows[0].get("q")]
-    fig, ax = plt.subplots(figsize=(8, 5), constrained_layout=True)
     for ab, style in (("none", "o--"), ("qp", "s-")):
         pts = sorted((r["lam"], r["max_error_xy_mm"]) for r in rows if r["antibacklash"] == ab)
         if pts:
@@ -184,45 +276,92 @@ def penalty_figure(doc: dict, path) -> Path:
             ax.axhline(m["max_error_xy_mm"], lw=1, ls=":", color="k" if m["controller"] == "idc"
                        else "tab:green", label=f"{m['controller'].upper()} optimal")
     default = GPC.Settings.describe_keys()["lam"][1]
-    ax.axvline(default, color="0.6", lw=0.8, label=f"default lambda {default:.0e}")
-    return _finish(fig, ax, path, "GPC torque penalty lambda [m^2 / (N m)^2]",
-                   "max tracking error |e_xy| [mm]",
-                   "GPC with and without the paper's box constraints against its torque penalty",
-                   xlog=True, ylog=True)
+    ax.axvline(default, color="0.6", lw=0.8, label=f"default $\\lambda$ = {default:.0e}")
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel(r"GPC torque penalty $\lambda$ [m$^2$/(N m)$^2$]")
+    ax.set_ylabel(r"max tracking error $\max_t |e_{xy}|$ [mm]")
+    ax.grid(alpha=0.3, which="both")
+    legend_outside(ax)
+    ax.set_title("GPC with and without the paper's box constraints against its torque penalty")
+    return _done(fig, path)
 
 
-def phase_plane_figure(path_, curves: dict, laws: dict, period: float, out) -> Path:
-    """Path speed ``s'`` over the path length ``s``: the maximum velocity curves (``curves``:
-    label -> (s, s'_max)) and the profile of each law (``laws``: name -> TimeLaw)."""
-    plt = _plt()
-    fig, ax = plt.subplots(figsize=(10, 5.5), constrained_layout=True)
+def phase_plane_figure(path_, curves: dict, laws: dict, period: float, out=None, *, ax=None):
+    """Path speed ``s'`` over the path length ``s``: the maximum velocity curves and the profile
+    of each law.
+
+    Parameters
+    ----------
+    path_ : Path
+        The geometric path.
+    curves : dict
+        Label -> (s, s'_max) arrays, m and m/s.
+    laws : dict
+        Name -> TimeLaw, each sampled at ``period``.
+    period : float
+        Sampling period, s.
+    out : path-like, optional
+        Save the figure there.
+    ax : matplotlib.axes.Axes, optional
+        Draw into this axes.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    ax, fig = axes_of(ax, (11, 5.5))
     for label, (s, v) in curves.items():
         ax.plot(s, v, lw=2.2, alpha=0.45, label=f"max speed, {label}")
     for name, law in laws.items():
         ref = path_.sample(law, period)
         ax.plot(ref.s, ref.s_dot, lw=1.1, label=f"{name} ({ref.t[-1]:.3f} s)")
-    return _finish(fig, ax, out, "path length s [m]", "path speed s' [m/s]",
-                   "Phase plane: laws and the maximum velocity curves")
+    ax.set_xlabel("path length $s$ [m]")
+    ax.set_ylabel(r"path speed $\dot s$ [m/s]")
+    ax.grid(alpha=0.3)
+    legend_outside(ax)
+    ax.set_title("Phase plane: laws and the maximum velocity curves")
+    return _done(fig, out)
 
 
-def planned_torques_figure(t, u, lo, hi, lb, ub, out, title: str) -> Path:
-    """Feed-forward drive torques along a planned law with the limits and the sign margins."""
-    plt = _plt()
+def planned_torques_figure(t, u, lo, hi, lb, ub, out=None, title: str | None = None, *,
+                           fig=None):
+    """Feed-forward drive torques along a planned law with the limits and the sign margins.
+
+    Parameters
+    ----------
+    t : array_like, shape (N,)
+        Time, s.
+    u : array_like, shape (N, n)
+        Drive torques, N m.
+    lo, hi : array_like, shape (n,)
+        The drive boxes of the requirement and limits, N m.
+    lb, ub : array_like, shape (n,)
+        The torque limits, N m.
+    out : path-like, optional
+        Save the figure there.
+    title : str, optional
+        The figure's title.
+    fig : matplotlib.figure.Figure, optional
+        An empty figure (or subfigure) to draw into.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
     n = u.shape[1]
-    fig, axes = plt.subplots(n, 1, figsize=(10, 2.1 * n + 0.8), sharex=True,
-                             constrained_layout=True)
-    for i, ax in enumerate(np.atleast_1d(axes)):
-        ax.plot(t, u[:, i], lw=1.0, color="tab:blue", label=f"u{i + 1}")
+    fig, axes = _panels(fig, n, (10, 2.0 * n + 1.2))
+    for i, ax in enumerate(axes):
+        ax.plot(t, u[:, i], lw=1.0, color="tab:blue", label="feed-forward torque")
         for v, style, lab in ((lb[i], "-", "limits"), (ub[i], "-", None),
                               (lo[i] if lo[i] > lb[i] else None, "--", "sign margin"),
                               (hi[i] if hi[i] < ub[i] else None, "--", "sign margin")):
             if v is not None:
                 ax.axhline(v, color="tab:red", lw=0.8, ls=style, label=lab)
-        ax.set_ylabel(f"u{i + 1} [N m]")
+        ax.set_ylabel(f"$u_{{{i + 1}}}$ [N m]")
         ax.grid(alpha=0.3)
-        ax.legend(loc="upper right", fontsize=7, ncol=3)
-    np.atleast_1d(axes)[-1].set_xlabel("t [s]")
-    fig.suptitle(title)
-    fig.savefig(out, dpi=110)
-    plt.close(fig)
-    return Path(out)
+    axes[-1].set_xlabel(TIME_LABEL)
+    figure_legend(fig, axes, ncol=3)
+    if title:
+        fig.suptitle(title)
+    return _done(fig, out)

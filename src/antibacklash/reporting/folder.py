@@ -2,7 +2,8 @@
 
 A command opens the folder with :class:`OutputFolder`: the files an earlier run listed in its
 manifest are removed first (so no stale figure or summary of that run is left beside the new
-ones), each file is named through :meth:`OutputFolder.path` as it is written, and
+ones), each file is named through :meth:`OutputFolder.path` as it is written (a run's time series
+through :meth:`OutputFolder.save_result`, in a sub-folder of ``runs/``), and
 :meth:`OutputFolder.close` writes the manifest: the files, whether the run completed, and a note
 (why not). :func:`listed` gives the files of a folder's manifest, which the HTML report embeds.
 """
@@ -25,17 +26,34 @@ class OutputFolder:
         self.out.mkdir(parents=True, exist_ok=True)
         self.command = command
         self.files: list[str] = []
+        root = self.out.resolve()
         for name in listed(self.out) or []:  # the previous run's files: not ours any more
-            stale = self.out / name
-            if stale.is_file() and stale.parent == self.out:
+            stale = (self.out / name).resolve()
+            if stale.is_file() and stale.is_relative_to(root) and stale != root / MANIFEST:
                 stale.unlink()
+                for parent in stale.parents:  # the sub-folders it leaves empty (runs/...)
+                    if parent == root or any(parent.iterdir()):
+                        break
+                    parent.rmdir()
         self.close(complete=False, note="being written")
 
     def path(self, name: str) -> Path:
-        """The path of an output file of this run (recorded)."""
+        """The path of an output file of this run (recorded); ``name`` may lie in a sub-folder
+        (``runs/01_idc_none/result.npz``), which is made."""
         if name not in self.files:
             self.files.append(name)
-        return self.out / name
+        file = self.out / name
+        if file.parent != self.out:
+            file.parent.mkdir(parents=True, exist_ok=True)
+        return file
+
+    def save_result(self, name: str, result, robot=None) -> Path:
+        """Write a run's time series into the sub-folder ``name`` (:meth:`Result.save
+        <antibacklash.simulation.Result.save>`: ``result.npz``, ``result.csv``,
+        ``result.json``), recorded; returns the sub-folder."""
+        for file in ("result.npz", "result.csv", "result.json"):
+            self.path(f"{name}/{file}")
+        return result.save(self.out / name, robot=robot)
 
     def close(self, *, complete: bool, note: str = "") -> None:
         """Write the manifest (atomically): the files, ``complete`` and ``note``."""

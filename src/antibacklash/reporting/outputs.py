@@ -8,27 +8,49 @@ write its folder (docs/design.md, section 10).
 * :func:`run_backlash_study` / :func:`write_study`: the backlash study (``antibacklash
   backlash``): ``summary.json``, ``summary.md``, ``tracking_*.png``, ``deflection.png``,
   ``error_vs_play.png``.
+
+Every folder also holds ``scenario.toml`` (:meth:`Scenario.to_toml
+<antibacklash.scenario.Scenario.to_toml>`: ``antibacklash run`` on it reproduces the runs) and
+each run's time series in ``runs/<NN>_<controller>_<method>/`` (:meth:`Result.save
+<antibacklash.simulation.Result.save>`, read back with :meth:`Result.load
+<antibacklash.simulation.Result.load>`). ``formats`` (default ``("png",)``) lists the file
+types each figure is written in (``png``, ``pdf``, ``svg``).
 """
 
 from __future__ import annotations
 
 import json
-import sys
+import logging
 
 from ..errors import RunsInterrupted
-from ..studies.backlash import run_label, run_study, study_scenario, study_summary
+from ..studies.backlash import at_play, run_label, run_study, study_scenario, study_summary
 from ..studies.paper import claims, fmt, gpc_penalty_study, penalty_pairs, pick, run_all, summary
 from . import figures
 from .folder import OutputFolder
-from .trajectory import save_fig3
+from .trajectory import plot_reference
 
-FIGURE_OF = {"idc": ("fig6_idc.png", "Fig. 6: antibacklash condition within IDC"),
-             "smc": ("fig7_smc.png", "Fig. 7: antibacklash condition within SMC"),
-             "gpc": ("fig8_gpc.png", "Fig. 8: antibacklash condition within GPC")}
+logger = logging.getLogger(__name__)
+
+#: Tracking figures of the experiment: file stem (the paper's figure number) and title.
+FIGURE_OF = {"idc": ("fig6_idc", "IDC without and with the antibacklash condition"),
+             "smc": ("fig7_smc", "SMC without and with the antibacklash condition"),
+             "gpc": ("fig8_gpc", "GPC without and with the antibacklash condition")}
+#: The file types of the figures (``--format``).
+FORMATS = ("png", "pdf", "svg")
+SCENARIO_NAME = "scenario.toml"
 
 
-def _stderr(text: str) -> None:
-    print(text, file=sys.stderr, flush=True)
+def _write_figure(folder, fig, stem: str, formats) -> None:
+    """Save ``fig`` as ``stem.<format>`` for each format, recorded in the folder's manifest."""
+    for kind in formats or ("png",):
+        figures.save(fig, folder.path(f"{stem}.{kind}"))
+
+
+def run_folder_name(k: int, result, prefix: str = "") -> str:
+    """``runs/03_idc_paper`` (``k`` from 1): the sub-folder of a run's time series."""
+    tag = str(result.info.get("antibacklash", "none")).replace("-", "_")
+    extra = "_unload" if result.info.get("unload_rate") else ""
+    return f"runs/{prefix}{k:02d}_{result.info.get('controller', 'run')}_{tag}{extra}"
 
 
 # ------------------------------------------------------------------------ the paper's experiment
@@ -99,7 +121,7 @@ def summary_markdown(doc: dict) -> str:
 
 
 def write_experiment(scenario, results, out, *, interrupted: bool = False,
-                     penalty: list[dict] | None = None) -> dict:
+                     penalty: list[dict] | None = None, formats=("png",)) -> dict:
     """Write summary.json, summary.md and the figures; returns the summary document.
 
     ``interrupted`` marks summaries of a run that was stopped before every run finished;
@@ -110,6 +132,8 @@ def write_experiment(scenario, results, out, *, interrupted: bool = False,
     """
     folder = OutputFolder(out, "run")
     doc = summary(scenario, results, penalty)
+    names = [run_folder_name(k, r) for k, r in enumerate(results, 1)]
+    doc["results"] = names
     text = summary_markdown(doc)
     if interrupted:
         doc["interrupted"] = True
@@ -117,20 +141,23 @@ def write_experiment(scenario, results, out, *, interrupted: bool = False,
                 + text)
     folder.path("summary.json").write_text(json.dumps(doc, indent=2))
     folder.path("summary.md").write_text(text)
+    scenario.to_toml(folder.path(SCENARIO_NAME))
     try:
-        save_fig3(scenario.reference, scenario.robot, folder.path("fig3_trajectory.png"),
-                  getattr(scenario.reference, "path", None))
+        for name, res in zip(names, results):
+            folder.save_result(name, res, scenario.plant_robot())
+        _write_figure(folder, plot_reference(scenario.reference, scenario.robot),
+                      "fig3_trajectory", formats)
         free = pick(results, "idc", False) or pick(results, None, False)
         held = pick(results, "idc", True) or pick(results, None, True)
         if free is not None and held is not None:
-            figures.torques_figure(free, held, folder.path("fig5_torques.png"))
-        for ctl, (name, title) in FIGURE_OF.items():
+            _write_figure(folder, figures.torques_figure(free, held), "fig5_torques", formats)
+        for ctl, (stem, title) in FIGURE_OF.items():
             runs = [r for r in results if r.info.get("controller") == ctl]
             if runs:
-                figures.tracking_figure(runs, folder.path(name), title)
-        figures.energy_figure(results, folder.path("energy.png"))
+                _write_figure(folder, figures.tracking_figure(runs, title=title), stem, formats)
+        _write_figure(folder, figures.energy_figure(results), "energy", formats)
         if penalty:
-            figures.penalty_figure(doc, folder.path("gpc_penalty.png"))
+            _write_figure(folder, figures.penalty_figure(doc), "gpc_penalty", formats)
     except KeyboardInterrupt:
         folder.close(complete=False, note="interrupted while the figures were written")
         raise RunsInterrupted(results) from None
@@ -139,23 +166,45 @@ def write_experiment(scenario, results, out, *, interrupted: bool = False,
     return doc
 
 
-def run_experiment(scenario, out, *, log=None) -> dict:
+def run_experiment(scenario, out, *, log=None, formats=("png",), progress=None) -> dict:
     """Simulate every run (:func:`~antibacklash.studies.paper.run_all`) and write the folder
-    (:func:`write_experiment`); ``log`` defaults to stderr lines. A Ctrl-C writes what finished,
-    marked interrupted, and re-raises :class:`~antibacklash.errors.RunsInterrupted`."""
-    log = _stderr if log is None else log
+    (:func:`write_experiment`).
+
+    Parameters
+    ----------
+    scenario : Scenario
+    out : path-like
+        The output folder.
+    log : callable, optional
+        ``log(text)`` for the progress lines (default: this module's logger, level INFO).
+    formats : sequence of str
+        File types of the figures (``png``, ``pdf``, ``svg``).
+    progress : bool, optional
+        A progress bar over the runs (default: only on a terminal).
+
+    Returns
+    -------
+    dict
+        The summary document (``summary.json``).
+
+    Raises
+    ------
+    RunsInterrupted
+        On Ctrl-C or SIGTERM, after what finished is written, marked interrupted.
+    """
+    log = logger.info if log is None else log
     try:
-        results = run_all(scenario, log=log)
+        results = run_all(scenario, log=log, progress=progress)
     except RunsInterrupted as stop:
         if stop.results:
-            write_experiment(scenario, stop.results, out, interrupted=True)
+            write_experiment(scenario, stop.results, out, interrupted=True, formats=formats)
         raise
     try:
         penalty = gpc_penalty_study(scenario, log=log)
     except KeyboardInterrupt:  # the runs are complete; only the penalty study is lost
-        write_experiment(scenario, results, out, interrupted=True)
+        write_experiment(scenario, results, out, interrupted=True, formats=formats)
         raise RunsInterrupted(results) from None
-    return write_experiment(scenario, results, out, penalty=penalty)
+    return write_experiment(scenario, results, out, penalty=penalty, formats=formats)
 
 
 # ---------------------------------------------------------------------------- the backlash study
@@ -193,32 +242,41 @@ def study_markdown(doc: dict) -> str:
     return "\n".join(lines)
 
 
-def write_study(scenario, results, out, *, interrupted: bool = False) -> dict:
+def write_study(scenario, results, out, *, interrupted: bool = False, formats=("png",)) -> dict:
     """Write summary.json, summary.md and the figures (summaries first, listed in the folder's
     manifest); returns the summary document. ``interrupted`` marks a study stopped before every
     run finished."""
     folder = OutputFolder(out, "backlash")
     doc = study_summary(scenario, results)
+    names = [run_folder_name(k, r, f"play{p:g}_") for k, (p, r) in enumerate(results, 1)]
+    doc["results"] = names
     text = study_markdown(doc)
     if interrupted:
         doc["interrupted"] = True
         text = f"**PARTIAL: interrupted after {len(results)} runs.**\n\n" + text
     folder.path("summary.json").write_text(json.dumps(doc, indent=2))
     folder.path("summary.md").write_text(text)
+    plays = list(dict.fromkeys(p for p, _ in results))
+    for j, play in enumerate(plays):  # one scenario per play: `antibacklash run` reproduces it
+        name = SCENARIO_NAME if j == 0 else f"scenario_play{play:g}.toml"
+        at_play(scenario, play).to_toml(folder.path(name))
     try:
+        for name, (_, res) in zip(names, results):
+            folder.save_result(name, res, scenario.plant_robot())
         top = max(p for p, _ in results)
         at_top = [r for p, r in results if p == top]
         for ctl in ("idc", "smc", "gpc"):
             runs = [r for r in at_top if r.info.get("controller") == ctl]
             if runs:
-                figures.tracking_figure(runs, folder.path(f"tracking_{ctl}.png"),
-                                        f"{ctl.upper()} on the backlash plant, play {top:g} arcmin")
+                title = f"{ctl.upper()} on the backlash plant, play {top:g} arcmin"
+                _write_figure(folder, figures.tracking_figure(runs, title=title),
+                              f"tracking_{ctl}", formats)
         free = next((r for r in at_top if r.info.get("antibacklash") == "none"), None)
         held = next((r for r in at_top if r.info.get("antibacklash") != "none"), None)
         pairs = [(top, r) for r in (free, held) if r is not None and "deflection" in r.plant_log]
         if pairs:
-            figures.deflection_figure(pairs, folder.path("deflection.png"))
-        figures.error_vs_play_figure(doc, folder.path("error_vs_play.png"))
+            _write_figure(folder, figures.deflection_figure(pairs), "deflection", formats)
+        _write_figure(folder, figures.error_vs_play_figure(doc), "error_vs_play", formats)
     except KeyboardInterrupt:
         folder.close(complete=False, note="interrupted while the figures were written")
         raise RunsInterrupted([r for _, r in results]) from None
@@ -227,12 +285,15 @@ def write_study(scenario, results, out, *, interrupted: bool = False) -> dict:
     return doc
 
 
-def run_backlash_study(scenario, out, plays=None, *, log=None) -> dict:
+def run_backlash_study(scenario, out, plays=None, *, log=None, formats=("png",),
+                       progress=None) -> dict:
     """The backlash study of a scenario (:func:`~antibacklash.studies.backlash.study_scenario`)
     at each play (arcmin; default the scenario's), written to ``out``; returns the summary. A
     Ctrl-C or SIGTERM writes the runs finished so far, marked interrupted, and re-raises
-    :class:`~antibacklash.errors.RunsInterrupted`."""
-    log = _stderr if log is None else log
+    :class:`~antibacklash.errors.RunsInterrupted`. ``log`` defaults to this module's logger,
+    ``formats`` are the figures' file types, ``progress`` a progress bar over the runs (default:
+    only on a terminal)."""
+    log = logger.info if log is None else log
     given = (scenario.raw.get("plant") or {}).get("type")
     if given not in (None, "backlash"):
         log(f"note: the scenario's plant.type = {given!r} is replaced by the backlash plant "
@@ -242,16 +303,16 @@ def run_backlash_study(scenario, out, plays=None, *, log=None) -> dict:
     log(f"backlash study: {len(scenario.runs)} runs x {len(plays)} plays "
         f"({', '.join(f'{p:g}' for p in plays)} arcmin)")
     try:
-        results = run_study(scenario, plays, log=log)
+        results = run_study(scenario, plays, log=log, progress=progress)
     except RunsInterrupted as stop:
         if stop.results:
-            write_study(scenario, stop.results, out, interrupted=True)
+            write_study(scenario, stop.results, out, interrupted=True, formats=formats)
         raise
-    return write_study(scenario, results, out)
+    return write_study(scenario, results, out, formats=formats)
 
 
 # ------------------------------------------------------------------------------------ the plan
-def write_plan(scenario, result, out, *, phase_points: int = 300) -> dict:
+def write_plan(scenario, result, out, *, phase_points: int = 300, formats=("png",)) -> dict:
     """Write ``plan.json``, ``planned.toml`` (the scenario with the time-optimal law),
     ``planned-smooth.toml`` (with the jerk-limited law), ``phase_plane.png`` and
     ``planned_torques.png``; returns the plan document."""
@@ -283,8 +344,9 @@ def write_plan(scenario, result, out, *, phase_points: int = 300) -> dict:
                                                 scenario.ub, s)),
               "limits only": (s, max_speed(path_, scenario.robot, np.zeros(scenario.robot.n),
                                            scenario.lb, scenario.ub, s))}
-    figures.phase_plane_figure(path_, curves, result.laws, period,
-                               folder.path("phase_plane.png"))
+    scenario.to_toml(folder.path(SCENARIO_NAME))
+    _write_figure(folder, figures.phase_plane_figure(path_, curves, result.laws, period),
+                  "phase_plane", formats)
     if "time-optimal" in result.laws:
         planned = path_.sample(result.laws["time-optimal"], period)
         dyn = path_dynamics(scenario.robot, path_, planned.s)
@@ -294,10 +356,11 @@ def write_plan(scenario, result, out, *, phase_points: int = 300) -> dict:
                                  scenario.ub).u for k in range(len(planned.t))])
         lb = np.broadcast_to(np.asarray(scenario.lb, float), (scenario.robot.n,))
         ub = np.broadcast_to(np.asarray(scenario.ub, float), (scenario.robot.n,))
-        figures.planned_torques_figure(planned.t, u, lo, hi, lb, ub,
-                                       folder.path("planned_torques.png"),
-                                       f"Feed-forward torques along the time-optimal law "
-                                       f"({planned.t[-1]:.3f} s, reserve {result.reserve:g})")
+        title = (f"Feed-forward torques along the time-optimal law ({planned.t[-1]:.3f} s, "
+                 f"reserve {result.reserve:g})")
+        _write_figure(folder, figures.planned_torques_figure(planned.t, u, lo, hi, lb, ub,
+                                                             title=title),
+                      "planned_torques", formats)
     folder.close(complete=True)
     return doc
 

@@ -98,9 +98,10 @@ def _controller_label(r) -> str:
     return f"{str(ctl).upper()} {ab}"
 
 
-def sweep_figure(columns: list[str], rows: list[dict], keys: list[str], path, *, metrics=None,
-                 x: str | None = None, y: str | None = None, log=None) -> Path | None:
-    """Draw the sweep figure (see the module docstring) into ``path`` (PNG).
+def sweep_figure(columns: list[str], rows: list[dict], keys: list[str], path=None, *,
+                 metrics=None, x: str | None = None, y: str | None = None, log=None,
+                 fig=None) -> Figure | None:
+    """Draw the sweep figure (see the module docstring); save it to ``path`` when given.
 
     Parameters
     ----------
@@ -113,10 +114,14 @@ def sweep_figure(columns: list[str], rows: list[dict], keys: list[str], path, *,
         with a note through ``log``.
     x, y : str, optional
         The two keys of the heatmap axes (default: the two numeric swept keys).
+    log : callable, optional
+        ``log(text)`` for notes.
+    fig : matplotlib.figure.Figure, optional
+        An empty figure (or subfigure) to draw into; default a new one (no pyplot state).
 
     Returns
     -------
-    Path or None
+    matplotlib.figure.Figure or None
         None when no run finished or no metric is present.
     """
     note = log or (lambda text: None)
@@ -159,8 +164,9 @@ def sweep_figure(columns: list[str], rows: list[dict], keys: list[str], path, *,
                            else _label(json.loads(t)) for k, t in zip(cat_keys, c)) or "all runs"
                  for c in cats]
 
-    fig = Figure(layout="constrained")
-    FigureCanvasAgg(fig)
+    if fig is None:
+        fig = Figure(layout="constrained")
+        FigureCanvasAgg(fig)
     mode = _mode(rows, axes, numeric, cats, cat_of)
     if mode == "heatmap":
         _heatmaps(fig, rows, axes, series, cats, cat_names, cat_of)
@@ -175,9 +181,9 @@ def sweep_figure(columns: list[str], rows: list[dict], keys: list[str], path, *,
     n = sum(1 for r in done_any)
     fig.suptitle(f"Sweep over {', '.join(varied) or 'one point'}: {n} of {len(rows)} results "
                  "finished")
-    path = Path(path)
-    fig.savefig(path, dpi=100)
-    return path
+    if path is not None:
+        fig.savefig(Path(path), dpi=150)
+    return fig
 
 
 def _mode(rows, axes, numeric, cats, cat_of) -> str:
@@ -385,9 +391,10 @@ def write_sweep_figure(outcome, sweep, *, log=None):
     if sweep.figure.get("enabled", True) and outcome.ok + outcome.partial:
         columns, rows = read_results(outcome.results)
         try:
-            fig_path = sweep_figure(columns, rows, sweep.keys, out / FIGURE_NAME,
-                                    metrics=sweep.figure.get("metrics"), x=sweep.figure.get("x"),
-                                    y=sweep.figure.get("y"), log=note)
+            drawn = sweep_figure(columns, rows, sweep.keys, out / FIGURE_NAME,
+                                 metrics=sweep.figure.get("metrics"), x=sweep.figure.get("x"),
+                                 y=sweep.figure.get("y"), log=note)
+            fig_path = out / FIGURE_NAME if drawn is not None else None
         except Exception as exc:  # noqa: BLE001  (a figure problem is a note)
             note(f"note: sweep figure not written ({type(exc).__name__}: {exc})")
     if fig_path is None and (out / FIGURE_NAME).exists():

@@ -75,14 +75,14 @@ def _plane(ax, reference, robot, path) -> None:
     ax.plot(*pose[0, :2], "o", color=_PATH, ms=6, zorder=8, label="start / end")
     ax.margins(0.08)
     ax.set_aspect("equal", adjustable="datalim")
-    ax.set_xlabel("x [m]")
-    ax.set_ylabel("y [m]")
+    ax.set_xlabel("$x$ [m]")
+    ax.set_ylabel("$y$ [m]")
     ax.grid(True, alpha=0.3)
     ax.set_title("desired path and robot at the start pose")
     ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.09), ncol=3, fontsize=8, frameon=False)
 
 
-def plot_reference(reference, robot, path=None) -> Figure:
+def plot_reference(reference, robot, path=None, *, fig=None) -> Figure:
     """The Fig. 3 analogue: path with the robot, and the kinematic characteristics versus time.
 
     Parameters
@@ -92,14 +92,18 @@ def plot_reference(reference, robot, path=None) -> Figure:
         Drawn at the first sample's pose (``robot.joint_positions``).
     path : Path, optional
         Drawn as a smooth curve with its stops; default ``reference.path`` (else the samples).
+        (The geometric path, not a file: :func:`save_fig3` writes the figure.)
+    fig : matplotlib.figure.Figure, optional
+        An empty figure (or subfigure) to draw into; default a new one (no pyplot state).
 
     Returns
     -------
     matplotlib.figure.Figure
     """
     path = path if path is not None else reference.path
-    fig = Figure(figsize=(17.0, 9.0), layout="constrained")
-    FigureCanvasAgg(fig)  # render with Agg, independent of the pyplot backend
+    if fig is None:
+        fig = Figure(figsize=(17.0, 9.0), layout="constrained")
+        FigureCanvasAgg(fig)  # render with Agg, independent of the pyplot backend
     gs = fig.add_gridspec(3, 4, width_ratios=(1.45, 1.0, 1.0, 1.0))
     _plane(fig.add_subplot(gs[:, 0]), reference, robot, path)
 
@@ -107,19 +111,19 @@ def plot_reference(reference, robot, path=None) -> Figure:
     p, v, a = reference.pose, reference.velocity, reference.acceleration
     cols = [
         ("platform point E", [
-            ("position [m]", [(p[:, 0], "x"), (p[:, 1], "y")]),
+            ("position [m]", [(p[:, 0], "$x$"), (p[:, 1], "$y$")]),
             ("velocity [m/s]", [(v[:, 0], "$\\dot x$"), (v[:, 1], "$\\dot y$")]),
             ("acceleration [m/s$^2$]", [(a[:, 0], "$\\ddot x$"), (a[:, 1], "$\\ddot y$")]),
         ]),
         ("orientation $\\psi$", [
-            ("angle [rad]", [(p[:, 2], "$\\psi$")]),
-            ("angular velocity [rad/s]", [(v[:, 2], "$\\dot\\psi$")]),
-            ("angular acceleration [rad/s$^2$]", [(a[:, 2], "$\\ddot\\psi$")]),
+            ("angle $\\psi$ [rad]", [(p[:, 2], "$\\psi$")]),
+            ("angular velocity $\\dot\\psi$ [rad/s]", [(v[:, 2], "$\\dot\\psi$")]),
+            ("angular acceleration $\\ddot\\psi$ [rad/s$^2$]", [(a[:, 2], "$\\ddot\\psi$")]),
         ]),
         ("along the path", [
-            ("path length [m]", [(reference.s, "s")]),
-            ("path speed [m/s]", [(reference.s_dot, "$\\dot s$")]),
-            ("tangential acceleration [m/s$^2$]", [(reference.s_ddot, "$\\ddot s$")]),
+            ("path length $s$ [m]", [(reference.s, "s")]),
+            ("path speed $\\dot s$ [m/s]", [(reference.s_dot, "$\\dot s$")]),
+            ("tangential acceleration $\\ddot s$ [m/s$^2$]", [(reference.s_ddot, "$\\ddot s$")]),
         ]),
     ]
     colors = ("tab:blue", "tab:orange")
@@ -133,12 +137,14 @@ def plot_reference(reference, robot, path=None) -> Figure:
                         label=name)
             ax.set_ylabel(ylabel)
             ax.grid(True, alpha=0.3)
-            ax.legend(loc="best", fontsize=8)
+            if len(curves) > 1:  # one curve: its name is in the label
+                ax.legend(loc="upper left", bbox_to_anchor=(1.0, 1.0), fontsize=8,
+                          frameon=False, borderaxespad=0.2, handlelength=1.2)
             ax.ticklabel_format(axis="y", style="sci", scilimits=(-3, 4), useOffset=False)
             if r == 0:
                 ax.set_title(title)
             if r == len(rows) - 1:
-                ax.set_xlabel("time t [s]")
+                ax.set_xlabel("time $t$ [s]")
             else:
                 ax.tick_params(labelbottom=False)
     law = reference.law
@@ -147,13 +153,33 @@ def plot_reference(reference, robot, path=None) -> Figure:
     if path is not None:
         info = f"path length {path.length:.4g} m, " + info
     if law is not None:
-        info += f", law: {law!r}"
+        spec = law.to_dict()
+        info += f", law: {spec.pop('type', 'law')} (" + ", ".join(
+            f"{k} = {v:g}" if isinstance(v, (int, float)) else f"{k} = {v}"
+            for k, v in spec.items()) + ")"
     fig.suptitle("Desired trajectory with the kinematic characteristics\n" + info, fontsize=11)
     return fig
 
 
 def save_fig3(reference, robot, file, path=None, *, dpi: int = 120) -> FilePath:
-    """Draw :func:`plot_reference` and write it to ``file`` (PNG); returns the file path."""
+    """Draw :func:`plot_reference` and write it to ``file`` (the suffix picks the format).
+
+    Parameters
+    ----------
+    reference : Reference
+    robot : Robot
+    file : path-like
+        The file to write.
+    path : Path, optional
+        The geometric path drawn (default ``reference.path``).
+    dpi : int
+        Resolution of raster formats.
+
+    Returns
+    -------
+    pathlib.Path
+        ``file``.
+    """
     file = FilePath(file)
     fig = plot_reference(reference, robot, path)
     fig.savefig(file, dpi=dpi)

@@ -105,33 +105,52 @@ def describe_robot(robot: Robot) -> str:
     return "\n".join(lines)
 
 
-def workspace_figure(robot: Robot, path, psi: float = 0.0, resolution: int = 161):
-    """Write the workspace figure (PNG) and return its path.
+def workspace_figure(robot: Robot, path=None, psi: float = 0.0, resolution: int = 161, *,
+                     fig=None):
+    """The workspace figure of a robot.
 
-    Left: reachable region coloured by the worst leg transmission. Right: where the null-space sign
-    pattern equals the home pattern (r = 1). The robot is drawn at the home pose in both.
+    Left: the reachable region coloured by the worst leg transmission. Right: where the
+    null-space sign pattern equals the home pattern (r = 1). The robot is drawn at the home pose
+    in both.
+
+    Parameters
+    ----------
+    robot : Robot
+    path : path-like, optional
+        Save the figure there (the suffix picks the format).
+    psi : float
+        Platform orientation of the map, rad.
+    resolution : int
+        Grid points per axis.
+    fig : matplotlib.figure.Figure, optional
+        An empty figure (or subfigure) to draw into; default a new one (no pyplot state).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
     """
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
     from matplotlib.colors import ListedColormap
+    from matplotlib.figure import Figure
+    from matplotlib.patches import Patch
 
     wm = workspace_map(robot, psi=psi, resolution=resolution)
-    fig, axes = plt.subplots(1, 2, figsize=(12, 5.4), constrained_layout=True)
+    if fig is None:
+        fig = Figure(figsize=(12, 5.6), layout="constrained")
+    axes = fig.subplots(1, 2)
     ext = [wm.x[0], wm.x[-1], wm.y[0], wm.y[-1]]
     im = axes[0].imshow(wm.transmission, origin="lower", extent=ext, cmap="viridis", vmin=0, vmax=1)
-    fig.colorbar(im, ax=axes[0], label="worst leg transmission min |sin(theta_i - phi_i)|")
-    axes[0].set_title(f"Reachable region, psi = {psi:g} rad")
+    fig.colorbar(im, ax=axes[0],
+                 label=r"worst leg transmission $\min_i |\sin(\theta_i - \varphi_i)|$ [-]")
+    axes[0].set_title(f"Reachable region, $\\psi$ = {psi:g} rad")
     if wm.home_pattern is not None:
         cmap = ListedColormap(["#d62728", "#2ca02c"])
         axes[1].imshow(wm.same_pattern, origin="lower", extent=ext, cmap=cmap, vmin=0, vmax=1)
         pat = ", ".join(f"{int(v):+d}" for v in wm.home_pattern)
-        axes[1].set_title(f"Null-space sign pattern +-[{pat}] of the home pose")
-        from matplotlib.patches import Patch
+        axes[1].set_title(f"Null-space sign pattern $\\pm$[{pat}] of the home pose")
         axes[1].legend(handles=[Patch(color="#2ca02c", label="same pattern as home"),
                                 Patch(color="#d62728", label="pattern differs")],
-                       loc="upper right", fontsize=8)
+                       loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0,
+                       fontsize=8, frameon=False)
     else:
         axes[1].imshow(np.isfinite(wm.transmission), origin="lower", extent=ext, cmap="Greys",
                        vmin=0, vmax=2)
@@ -141,12 +160,13 @@ def workspace_figure(robot: Robot, path, psi: float = 0.0, resolution: int = 161
         for i in range(robot.n):
             ax.plot([base[i, 0], elbow[i, 0], anchor[i, 0]], [base[i, 1], elbow[i, 1], anchor[i, 1]],
                     "-o", color="k", lw=1.5, ms=3)
-            ax.annotate(f"A{i + 1}", base[i], textcoords="offset points", xytext=(4, 4), fontsize=8)
+            ax.annotate(f"$A_{{{i + 1}}}$", base[i], textcoords="offset points", xytext=(4, 4),
+                        fontsize=8)
         ax.fill(*np.vstack((anchor, anchor[:1])).T, color="0.6", alpha=0.6, ec="k")
-        ax.set_xlabel("x [m]")
-        ax.set_ylabel("y [m]")
+        ax.set_xlabel("$x$ [m]")
+        ax.set_ylabel("$y$ [m]")
         ax.set_aspect("equal")
-    fig.suptitle(f"{robot.name}: workspace at psi = {psi:g} rad (robot drawn at the home pose)")
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+    fig.suptitle(f"{robot.name}: workspace at $\\psi$ = {psi:g} rad (robot drawn at the home pose)")
+    if path is not None:
+        fig.savefig(path, dpi=150)
+    return fig

@@ -144,14 +144,77 @@ class Scenario:
                              ignore=())
 
     def describe(self) -> dict:
-        """The scenario as plain data for summaries."""
+        """The scenario as plain data for summaries (path and law as their scenario tables)."""
+        path = getattr(self.reference, "path", None)
+        law = getattr(self.reference, "law", None)
         return {"source": self.source, "period": float(self.reference.period),
                 "duration_s": float(self.reference.t[-1] - self.reference.t[0]),
                 "samples": len(self.reference.t), "rl": self.rl.tolist(),
                 "lb": _plain(self.lb), "ub": _plain(self.ub), "plant": self.plant,
                 "noise": self.noise, "seed": self.seed, "settle": self.settle,
-                "path": getattr(self.reference, "path", None).__repr__(),
-                "law": getattr(self.reference, "law", None).__repr__()}
+                "path": path.to_dict() if path is not None else None,
+                "law": law.to_dict() if law is not None else None}
+
+    def to_dict(self) -> dict:
+        """The scenario-file form of this scenario: a document :func:`scenario_from_dict` (and
+        ``antibacklash run``) turns into the same robot, reference, runs and plant.
+
+        The robot is written inline, the requirement as ``rl``, every run in ``[[runs]]``; the
+        path and law tables as the file gave them (the defaults when it gave none).
+
+        Returns
+        -------
+        dict
+            TOML-ready (plain numbers, strings, lists and tables).
+        """
+        d: dict = {"robot": self.robot.to_dict(), "period": float(self.reference.period),
+                   "rl": self.rl.tolist()}
+        for key in ("lb", "ub"):
+            value = getattr(self, key)
+            if value is not None:
+                d[key] = _plain(value)
+        for key in ("duration", "path", "law"):
+            if key in self.raw:
+                d[key] = self.raw[key]
+        if self.settle:
+            d["settle"] = float(self.settle)
+        d["runs"] = [dict(spec) for spec in self.runs]
+        d["plant"] = dict(self.plant)
+        d["noise"] = {**self.noise, "seed": int(self.seed)}
+        return _toml_ready(d)
+
+    def to_toml(self, path=None) -> str:
+        """:meth:`to_dict` as TOML text, also written to ``path`` when given.
+
+        Parameters
+        ----------
+        path : path-like, optional
+            The file to write.
+
+        Returns
+        -------
+        str
+            The TOML document.
+        """
+        import tomli_w
+
+        head = ("# The scenario of this output, complete: `antibacklash run` on this file "
+                "reproduces its runs.\n")
+        text = head + tomli_w.dumps(self.to_dict())
+        if path is not None:
+            Path(path).write_text(text)
+        return text
+
+
+def _toml_ready(v):
+    """Plain Python types for TOML (NumPy scalars and arrays to numbers and lists)."""
+    if isinstance(v, Mapping):
+        return {str(k): _toml_ready(x) for k, x in v.items() if x is not None}
+    if isinstance(v, (list, tuple, np.ndarray)):
+        return [_toml_ready(x) for x in v]
+    if isinstance(v, np.generic):
+        return v.item()
+    return v
 
 
 def _plain(v):

@@ -13,6 +13,35 @@ import numpy as np
 
 from ..allocation import boxes, rule
 
+#: The figures of merit of a run (:func:`run_metrics`): name -> (unit, meaning). Per-drive values
+#: are lists in drive order (drive 1 first). A plant adds its own (:meth:`Plant.metrics`, e.g. the
+#: backlash plant's ``gap_crossings``), listed in :data:`PLANT_METRICS`.
+METRICS: dict[str, tuple[str, str]] = {
+    "controller": ("", "control law: idc, smc or gpc"),
+    "antibacklash": ("", "antibacklash method of the run (none: unconstrained)"),
+    "plant": ("", "plant type: rigid, mixed or backlash"),
+    "partial": ("", "True when the run stopped early"),
+    "duration_s": ("s", "simulated time, steps x period"),
+    "steps": ("", "control periods simulated"),
+    "max_error_xy_mm": ("mm", "max over time of the position error |e_xy| = |(x, y) - (x_d, y_d)|"),
+    "rms_error_xy_mm": ("mm", "root mean square of |e_xy| over time"),
+    "max_error_psi_mrad": ("mrad", "max over time of |psi - psi_d|"),
+    "energy_u2": ("N^2 m^2 s", "drive energy measure, integral of u . u dt"),
+    "energy_mech": ("J", "mechanical work through the drives, integral of |u . phi'| dt"),
+    "sign_changes": ("", "per drive: sign changes of the torque u_i (exact zeros skipped)"),
+    "min_margin_nm": ("N m", "min over time and drives with a requirement of s_i u_i - r_i "
+                      "(None without a requirement); >= 0: every sign kept with its margin"),
+    "infeasible_steps": ("", "control periods whose allocation missed the requirement or limits"),
+    "peak_torque_nm": ("N m", "per drive: max over time of |u_i|"),
+    "step_time_us_median": ("us", "median compute time of one control step"),
+}
+
+#: The backlash plant's figures of merit of a run (:func:`antibacklash.plants.backlash.backlash_metrics`).
+PLANT_METRICS: dict[str, tuple[str, str]] = {
+    "gap_crossings": ("", "per drive: flank-to-flank crossings of the gear play"),
+    "contact_loss_fraction": ("", "per drive: fraction of the time with the teeth apart"),
+}
+
 
 def sign_changes(u: np.ndarray) -> list[int]:
     """Per drive, how often the torque changes sign (exact zeros are skipped)."""
@@ -42,7 +71,18 @@ def min_margin(u: np.ndarray, rl: np.ndarray) -> float | None:
 
 
 def run_metrics(result) -> dict:
-    """All metrics of a :class:`~antibacklash.simulation.Result` as plain Python types."""
+    """All metrics of a run as plain Python types, the keys of :data:`METRICS`.
+
+    Parameters
+    ----------
+    result : Result
+        A closed-loop run (:func:`~antibacklash.simulation.simulate`).
+
+    Returns
+    -------
+    dict
+        Metric name -> value, in the units of :data:`METRICS`.
+    """
     e = result.error
     dt = result.period
     exy = np.hypot(e[:, 0], e[:, 1]) if len(e) else np.zeros(1)

@@ -8,6 +8,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..errors import ResultFileError
 from .metrics import run_metrics
 
 
@@ -53,37 +54,190 @@ class Result:
         return len(self.t)
 
     def metrics(self) -> dict:
-        """The summary figures of a run (plain types; see the experiment's summary.json)."""
+        """The figures of merit of the run: the keys of :data:`~.metrics.METRICS` (and of
+        :data:`~.metrics.PLANT_METRICS` for the backlash plant), plain Python types."""
         out = run_metrics(self)
         out.update(self.plant_metrics)
         return out
 
-    def save(self, directory) -> Path:
-        """Write ``result.npz`` (all arrays), ``result.csv`` (one row per sample) and
-        ``result.json`` (metrics, description, ``partial`` flag) into ``directory``."""
+    # ------------------------------------------------------------------ tables and files
+    def columns(self) -> list[tuple[str, np.ndarray, str]]:
+        """The time series as columns ``(name, values (N,), unit)``, drives numbered from 1 as in
+        the figures (``u1_Nm`` is the torque of drive 1); the unit is also the name's suffix.
+
+        Returns
+        -------
+        list of (str, numpy.ndarray, str)
+            Time ``t_s``; the pose ``x_m, y_m, psi_rad``, its velocity, the reference and the
+            error; per drive the torque ``u{i}_Nm``, the unconstrained torque
+            ``u_min_norm{i}_Nm`` and the drive velocity ``phi_dot{i}_rad_s``; the null-space
+            coordinates ``y2_{j}_Nm``; ``feasible`` (1/0), ``violation_Nm``, ``step_time_us``.
+        """
+        cols: list[tuple[str, np.ndarray, str]] = [("t_s", self.t, "s")]
+        for prefix, arr, units in (("", self.pose, ("m", "m", "rad")),
+                                   ("dot", self.velocity, ("m_s", "m_s", "rad_s")),
+                                   ("ref", self.reference, ("m", "m", "rad")),
+                                   ("err", self.error, ("m", "m", "rad"))):
+            for j, (axis, unit) in enumerate(zip(("x", "y", "psi"), units)):
+                name = {"": axis, "dot": f"{axis}_dot", "ref": f"{axis}_ref",
+                        "err": f"err_{axis}"}[prefix]
+                cols.append((f"{name}_{unit}", arr[:, j], unit.replace("_", "/")))
+        n = self.u.shape[1]
+        cols += [(f"u{i + 1}_Nm", self.u[:, i], "N m") for i in range(n)]
+        cols += [(f"u_min_norm{i + 1}_Nm", self.u_min_norm[:, i], "N m") for i in range(n)]
+        cols += [(f"phi_dot{i + 1}_rad_s", self.drive_velocity[:, i], "rad/s") for i in range(n)]
+        cols += [(f"y2_{j + 1}_Nm", self.y2[:, j], "N m") for j in range(self.y2.shape[1])]
+        cols += [("feasible", self.feasible.astype(float), ""),
+                 ("violation_Nm", self.violation, "N m"),
+                 ("step_time_us", self.step_time * 1e6, "us")]
+        return cols
+
+    def to_dataframe(self):
+        """The time series as a :class:`pandas.DataFrame`, one row per control period.
+
+        Needs pandas (``pip install 'antibacklash[dataframe]'``).
+
+        Returns
+        -------
+        pandas.DataFrame
+            The columns of :meth:`columns` (the names carry the units, drives from 1);
+            ``df.attrs["units"]`` maps each column to its unit, ``df.attrs["metrics"]`` holds
+            :meth:`metrics` and ``df.attrs["info"]`` the run's description.
+
+        Raises
+        ------
+        ImportError
+            When pandas is not installed (the message says how to install it).
+        """
+        try:
+            import pandas as pd
+        except ImportError:
+            raise ImportError("Result.to_dataframe needs pandas: pip install "
+                              "'antibacklash[dataframe]' (or pip install pandas)") from None
+        cols = self.columns()
+        df = pd.DataFrame({name: np.asarray(v) for name, v, _ in cols})
+        df["feasible"] = df["feasible"].astype(bool)
+        df.attrs["units"] = {name: unit for name, _, unit in cols}
+        df.attrs["metrics"] = jsonable(self.metrics())
+        df.attrs["info"] = jsonable(self.info)
+        return df
+
+    def save(self, directory, *, robot=None) -> Path:
+        """Write the run into ``directory``: ``result.npz`` (every array), ``result.csv`` (the
+        columns of :meth:`columns`, one row per sample) and ``result.json`` (metrics,
+        description, ``partial`` flag, provenance).
+
+        Parameters
+        ----------
+        directory : path-like
+            Made if missing.
+        robot : Robot, optional
+            The robot that ran; its parameters go to ``result.json`` (``robot``), so the run can be
+            drawn later (``antibacklash animate --result``).
+
+        Returns
+        -------
+        pathlib.Path
+            ``directory``; :meth:`load` reads it back.
+        """
+        from ..provenance import provenance
+
         d = Path(directory)
         d.mkdir(parents=True, exist_ok=True)
-        arrays = {k: getattr(self, k) for k in ("t", "pose", "velocity", "reference", "u",
-                                                 "u_min_norm", "y2", "feasible", "violation",
-                                                 "drive_velocity", "step_time", "rl")}
+        arrays = {k: getattr(self, k) for k in ARRAYS}
         arrays.update({f"plant_{k}": v for k, v in self.plant_log.items()})
-        np.savez_compressed(d / "result.npz", **arrays, partial=self.partial)
-        n = self.u.shape[1]
-        cols = (["t_s", "x_m", "y_m", "psi_rad", "x_ref_m", "y_ref_m", "psi_ref_rad",
-                 "err_x_m", "err_y_m", "err_psi_rad"] + [f"u{i}_Nm" for i in range(n)]
-                + [f"u_min_norm{i}_Nm" for i in range(n)] + [f"y2_{j}" for j in range(self.y2.shape[1])]
-                + ["feasible", "violation_Nm", "step_time_us"])
-        table = np.column_stack((self.t, self.pose, self.reference, self.error, self.u,
-                                 self.u_min_norm, self.y2, self.feasible.astype(float),
-                                 self.violation, self.step_time * 1e6))
-        header = ",".join(cols)
+        np.savez_compressed(d / "result.npz", **arrays, period=self.period, partial=self.partial)
+        cols = self.columns()
+        table = np.column_stack([v for _, v, _ in cols]) if len(self) else np.zeros((0, len(cols)))
+        header = ",".join(name for name, _, _ in cols)
         if self.partial:
             header = f"# PARTIAL RESULT: {self.message}\n" + header
         np.savetxt(d / "result.csv", table, delimiter=",", header=header, comments="", fmt="%.10g")
         meta = {"partial": self.partial, "message": self.message, "info": self.info,
-                "metrics": self.metrics()}
+                "metrics": self.metrics(), "plant_metrics": self.plant_metrics,
+                "provenance": provenance()}
+        if robot is not None:
+            meta["robot"] = robot.to_dict()
         (d / "result.json").write_text(json.dumps(jsonable(meta), indent=2))
         return d
+
+    @classmethod
+    def load(cls, path) -> Result:
+        """Read a run written by :meth:`save`.
+
+        Parameters
+        ----------
+        path : path-like
+            The folder :meth:`save` wrote, or its ``result.npz``.
+
+        Returns
+        -------
+        Result
+            The same arrays, description and metrics (``load(save(r)).metrics() ==
+            r.metrics()``).
+
+        Raises
+        ------
+        ResultFileError
+            When the folder holds no readable ``result.npz`` (the message names the file).
+        """
+        p = Path(path)
+        npz = p if p.suffix == ".npz" else p / "result.npz"
+        try:
+            with np.load(npz, allow_pickle=False) as data:
+                arrays = {k: data[k] for k in data.files}
+        except (OSError, ValueError, EOFError) as exc:
+            raise ResultFileError(f"{npz}: not a readable result file ({exc})") from None
+        missing = [k for k in ARRAYS if k not in arrays]
+        if missing:
+            raise ResultFileError(f"{npz}: not a result file (missing {', '.join(missing)})")
+        meta: dict = {}
+        js = npz.with_name("result.json")
+        if js.exists():
+            try:
+                meta = json.loads(js.read_text())
+            except ValueError as exc:
+                raise ResultFileError(f"{js}: not a readable JSON file ({exc})") from None
+        t = arrays["t"]
+        if "period" in arrays:
+            period = float(arrays["period"])
+        else:  # written before the period was stored
+            period = float(t[1] - t[0]) if len(t) > 1 else float("nan")
+        plant_log = {k[len("plant_"):]: v for k, v in arrays.items() if k.startswith("plant_")}
+        return cls(**{k: arrays[k] for k in ARRAYS}, period=period, plant_log=plant_log,
+                   partial=bool(arrays.get("partial", meta.get("partial", False))),
+                   message=str(meta.get("message", "")), info=dict(meta.get("info") or {}),
+                   plant_metrics=dict(meta.get("plant_metrics") or {}))
+
+    def plot(self, kind: str = "torques", ax=None, *, path=None, **options):
+        """Draw the run on one axes: ``kind`` = ``"torques"`` (every drive's torque, the
+        requirement's bounds dashed), ``"tracking"`` (|e_xy| in mm) or ``"orientation"``
+        (e_psi in mrad).
+
+        Parameters
+        ----------
+        kind : str
+            One of :data:`~.plot.KINDS`.
+        ax : matplotlib.axes.Axes, optional
+            Draw into this axes (a notebook's own); default a new figure (no pyplot state).
+        path : path-like, optional
+            Also save the figure there (any format Matplotlib writes).
+        **options
+            Passed to the drawing function (:mod:`antibacklash.simulation.plot`).
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+            The figure of ``ax``.
+        """
+        from .plot import plot
+
+        return plot(self, kind, ax, path=path, **options)
+
+
+#: The arrays of a :class:`Result` (``result.npz`` keys, besides ``plant_*``, ``period``).
+ARRAYS = ("t", "pose", "velocity", "reference", "u", "u_min_norm", "y2", "feasible", "violation",
+          "drive_velocity", "step_time", "rl")
 
 
 def jsonable(obj):

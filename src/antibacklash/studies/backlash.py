@@ -35,8 +35,10 @@ from dataclasses import replace
 
 from ..errors import RunsInterrupted
 from ..plants.backlash import DEFAULT_PLAY_ARCMIN
+from ..provenance import provenance
 from ..simulation import jsonable
 from .paper import run_state
+from .progress import bar
 from .stopping import stop_signals
 
 DEFAULT_PLAYS = (1.0, 5.0, 10.0, 20.0)
@@ -81,27 +83,52 @@ def run_label(m: dict) -> str:
     return f"{m['controller'].upper()} {tag}"
 
 
-def run_study(scenario, plays, *, log=None) -> list[tuple[float, object]]:
+def at_play(scenario, play: float):
+    """The scenario on the backlash plant with the total gear play ``play`` (arcmin); the other
+    gear parameters from its ``[plant.backlash]`` table."""
+    base = dict(scenario.plant.get("backlash", {}))
+    return replace(scenario, plant={**scenario.plant, "type": "backlash",
+                                    "backlash": {**base, "play_arcmin": float(play)}})
+
+
+def run_study(scenario, plays, *, log=None, progress=None) -> list[tuple[float, object]]:
     """Simulate every run of ``scenario`` on the backlash plant at each play (arcmin).
 
-    Returns (play, Result) pairs. The scenario's ``[plant.backlash]`` table gives the other gear
-    parameters. A Ctrl-C or SIGTERM stops the current run at its next check (kept, partial) and
-    raises :class:`~antibacklash.errors.RunsInterrupted` with the pairs so far.
+    Parameters
+    ----------
+    scenario : Scenario
+        The study's scenario (:func:`study_scenario`).
+    plays : sequence of float
+        Total gear plays, arcmin.
+    log : callable, optional
+        ``log(text)``: one line per run.
+    progress : bool, optional
+        A progress bar over the runs (default: only on a terminal, :func:`.progress.bar`).
+
+    Returns
+    -------
+    list of (float, Result)
+        (play, result) pairs, in the order run.
+
+    Raises
+    ------
+    RunsInterrupted
+        On Ctrl-C or SIGTERM: the current run stops at its next check (kept, partial), with the
+        pairs so far.
     """
     out: list[tuple[float, object]] = []
     total = len(plays) * len(scenario.runs)
     done = 0
-    base = dict(scenario.plant.get("backlash", {}))
-    with stop_signals() as stop:
+    with stop_signals() as stop, bar(total, "backlash study", progress) as runs_bar:
         for play in plays:
-            at_play = replace(scenario, plant={**scenario.plant, "type": "backlash",
-                                               "backlash": {**base, "play_arcmin": play}})
+            scenario_at = at_play(scenario, play)
             for spec in scenario.runs:
                 done += 1
                 t0 = time.perf_counter()
                 with warnings.catch_warnings():
                     warnings.simplefilter("ignore", RuntimeWarning)
-                    res = at_play.simulate(spec, should_stop=stop)
+                    res = scenario_at.simulate(spec, should_stop=stop)
+                runs_bar.update(1)
                 out.append((play, res))
                 _log_run(log, done, total, play, res, time.perf_counter() - t0,
                          scenario.lb is not None or scenario.ub is not None)
@@ -132,4 +159,5 @@ def study_summary(scenario, results) -> dict:
         runs.append(m)
     described = scenario.describe()
     described["plant"] = {**scenario.plant, "type": "backlash"}  # the plant the study ran
-    return jsonable({"robot": scenario.robot.to_dict(), "scenario": described, "runs": runs})
+    return jsonable({"robot": scenario.robot.to_dict(), "scenario": described, "runs": runs,
+                     "provenance": provenance()})

@@ -16,7 +16,9 @@ import numpy as np
 
 from ..control import GPC
 from ..errors import RunsInterrupted
+from ..provenance import provenance
 from ..simulation import jsonable
+from .progress import bar
 from .stopping import stop_signals
 
 #: Methods expected to miss their requirement (the paper's Steps 1-5 as written): reported, and
@@ -50,8 +52,9 @@ def run_state(res, limits: bool) -> str:
     return "ok"
 
 
-def run_all(scenario, *, log=None) -> list:
-    """Simulate every run of the scenario; ``log(text)`` reports progress (one line per run).
+def run_all(scenario, *, log=None, progress=None) -> list:
+    """Simulate every run of the scenario; ``log(text)`` reports progress (one line per run),
+    ``progress`` shows a bar over the runs (default: only on a terminal, :func:`.progress.bar`).
 
     A Ctrl-C or SIGTERM (when called from the main thread) stops the current run at its next
     check (kept, marked partial) and raises :class:`RunsInterrupted` holding every result so far
@@ -59,12 +62,13 @@ def run_all(scenario, *, log=None) -> list:
     """
     results = []
     total = len(scenario.runs)
-    with stop_signals() as stop:
+    with stop_signals() as stop, bar(total, "runs", progress) as runs_bar:
         for i, spec in enumerate(scenario.runs, 1):
             t0 = time.perf_counter()
             with warnings.catch_warnings():
                 warnings.simplefilter("ignore", RuntimeWarning)
                 res = scenario.simulate(spec, should_stop=stop)
+            runs_bar.update(1)
             results.append(res)
             if log is not None:
                 m = res.metrics()
@@ -177,7 +181,8 @@ def summary(scenario, results, penalty: list[dict] | None = None) -> dict:
     study (when run) and the claims, in two groups (the paper's and ours)."""
     doc = {"robot": scenario.robot.to_dict(), "scenario": scenario.describe(),
            "runs": [r.metrics() for r in results], "torque_agreement": torque_agreement(results),
-           "paper_steps": steps_readings(results), "gpc_penalty": penalty or []}
+           "paper_steps": steps_readings(results), "gpc_penalty": penalty or [],
+           "provenance": provenance()}
     doc["claims"] = {group: [{"holds": ok, "claim": text} for ok, text in checks]
                      for group, checks in claims(doc).items()}
     return jsonable(doc)

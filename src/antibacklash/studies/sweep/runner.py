@@ -4,7 +4,7 @@
 :class:`distributed.LocalCluster` of worker processes by default, or the cluster of a given
 scheduler address, or a given :class:`distributed.Client`), writes each finished run to
 ``results.csv`` as it completes (:class:`~antibacklash.studies.sweep.results.ResultsFile`),
-shows a textual progress counter on stderr, and at the end sorts the rows and writes
+shows its progress (a :mod:`tqdm` bar on a terminal), and at the end sorts the rows and writes
 ``sweep.json`` (the sweep figure is :func:`antibacklash.reporting.write_sweep_figure`).
 :func:`run_point` is the task a worker executes; it never raises: a run that cannot be built or
 simulated becomes a row with ``status = "error"`` and its message.
@@ -13,6 +13,7 @@ simulated becomes a row with ``status = "error"`` and its message.
 from __future__ import annotations
 
 import json
+import logging
 import os
 import secrets
 import sys
@@ -36,6 +37,8 @@ from .results import (
 from .spec import Point, Sweep, point_scenario
 
 SWEEP_JSON = "sweep.json"
+SCENARIO_NAME = "scenario.toml"
+logger = logging.getLogger(__name__)
 
 
 @dataclass(frozen=True)
@@ -157,47 +160,45 @@ def warm_up(client, sweep: Sweep) -> dict:
 
 # ------------------------------------------------------------------------------ progress
 class _Progress:
-    def __init__(self, total: int, skipped: int, stream=None, enabled: bool = True):
+    """The sweep's progress: a :mod:`tqdm.auto` bar on a terminal; elsewhere (a log file, a
+    pipe) a line through ``log`` at most once a second and at the end."""
+
+    def __init__(self, total: int, skipped: int, enabled: bool = True, log=None):
+        from tqdm.auto import tqdm
+
         self.total, self.skipped = total, skipped
         self.done = skipped
         self.failed = 0
-        self.stream = stream if stream is not None else sys.stderr
         self.enabled = enabled
-        self.tty = enabled and hasattr(self.stream, "isatty") and self.stream.isatty()
+        self.log = log or logger.info
+        self.tty = enabled and sys.stderr.isatty()
+        self.bar = tqdm(total=total, initial=skipped, desc="sweep", unit="run", leave=False,
+                        file=sys.stderr, disable=not self.tty, dynamic_ncols=True)
         self.t0 = time.perf_counter()
         self._last = 0.0
-        self._width = 0
 
     def update(self, failed: bool) -> None:
         self.done += 1
         self.failed += bool(failed)
+        self.bar.update(1)
+        if self.failed:
+            self.bar.set_postfix(failed=self.failed)
         now = time.perf_counter()
-        if self.enabled and (self.tty or now - self._last >= 1.0 or self.done == self.total):
+        if self.enabled and not self.tty and (now - self._last >= 1.0 or self.done == self.total):
             self._last = now
-            self._show(now)
+            self.log(self.line(now))
 
-    def _show(self, now: float) -> None:
+    def line(self, now: float) -> str:
+        """``sweep 12/40 runs, 1 failed, 0:31 elapsed, ~1:12 left``."""
         elapsed = now - self.t0
         ran = self.done - self.skipped
         left = self.total - self.done
         eta = f", ~{_clock(elapsed / ran * left)} left" if ran and left else ""
         fail = f", {self.failed} failed" if self.failed else ""
-        bar_n = 24
-        fill = int(bar_n * self.done / max(self.total, 1))
-        line = (f"sweep [{'#' * fill}{'.' * (bar_n - fill)}] {self.done}/{self.total} runs"
-                f"{fail}, {_clock(elapsed)} elapsed{eta}")
-        if self.tty:
-            pad = max(0, self._width - len(line))
-            self.stream.write("\r" + line + " " * pad)
-            self._width = len(line)
-        else:
-            self.stream.write(line + "\n")
-        self.stream.flush()
+        return f"sweep {self.done}/{self.total} runs{fail}, {_clock(elapsed)} elapsed{eta}"
 
     def close(self) -> None:
-        if self.tty and self._width:
-            self.stream.write("\n")
-            self.stream.flush()
+        self.bar.close()
 
 
 def _clock(seconds: float) -> str:
@@ -268,15 +269,30 @@ def _quiet_dask():
 
 # ---------------------------------------------------------------------------------- sweep
 def _write_json(out: Path, sweep: Sweep, state: dict) -> None:
+    from ...provenance import provenance
     from ...scenario import robot_from_scenario
     from ...simulation import jsonable
 
-    doc = {"sweep": sweep.describe(), **state}
+    doc = {"sweep": sweep.describe(), **state, "provenance": provenance()}
     try:
         doc["robot"] = robot_from_scenario(sweep.base, Path(sweep.base_dir)).to_dict()
     except Exception:
         doc["robot"] = None
     write_text_atomic(out / SWEEP_JSON, json.dumps(jsonable(doc), indent=2))
+
+
+def _write_scenario(out: Path, sweep: Sweep, log) -> None:
+    """``scenario.toml``: the sweep's base scenario, complete (robot inline, every run), the
+    file each point varies; ``antibacklash run`` accepts it. A base that is no scenario by
+    itself (the points complete it) is a note."""
+    from ...scenario import scenario_from_dict
+
+    try:
+        base = scenario_from_dict(sweep.base, source=sweep.source, base_dir=sweep.base_dir)
+    except AntibacklashError as exc:
+        log(f"note: {SCENARIO_NAME} not written: the base scenario alone is not runnable ({exc})")
+        return
+    write_text_atomic(out / SCENARIO_NAME, base.to_toml())
 
 
 def _check_resume(out: Path, sweep: Sweep) -> None:
@@ -292,12 +308,13 @@ def _check_resume(out: Path, sweep: Sweep) -> None:
                          "recorded runs used; choose another output folder")
 
 
-def _execute(sweep, table, path, todo, skipped, client, scheduler, workers, progress) -> int:
+def _execute(sweep, table, path, todo, skipped, client, scheduler, workers, progress,
+             log=None) -> int:
     """Submit the runs not yet recorded and append each finished one; returns how many ran."""
     if not todo:
         return 0
     ran = 0
-    bar = _Progress(len(sweep.points), skipped, enabled=progress)
+    bar = _Progress(len(sweep.points), skipped, enabled=progress, log=log)
     with _connect(client, scheduler, workers) as cl:
         from distributed import as_completed
         from distributed.client import FutureCancelledError
@@ -370,9 +387,9 @@ def run_sweep(sweep: Sweep, out, *, scheduler: str | None = None, workers: int |
     client : distributed.Client, optional
         Use this client (and its cluster) instead of starting one.
     progress : bool
-        Show a progress counter on stderr.
+        Show the progress: a bar on a terminal, else a line through ``log`` once a second.
     log : callable, optional
-        ``log(text)`` for notes (default: stderr).
+        ``log(text)`` for notes and progress lines (default: this module's logger, INFO).
 
     Returns
     -------
@@ -385,8 +402,7 @@ def run_sweep(sweep: Sweep, out, *, scheduler: str | None = None, workers: int |
         scheduler, the cluster lost, or an interruption (the runs finished so far are kept).
     """
     if log is None:
-        def log(text):
-            print(text, file=sys.stderr, flush=True)
+        log = logger.info
     if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int)
                                 or workers < 1):
         raise SweepError(f"workers: expected an integer >= 1, got {workers!r}")
@@ -412,9 +428,11 @@ def run_sweep(sweep: Sweep, out, *, scheduler: str | None = None, workers: int |
     todo = [p for p in sweep.points if p.run_id not in table.done]
     skipped = len(sweep.points) - len(todo)
     _write_json(out, sweep, {"state": "running"})
+    _write_scenario(out, sweep, log)
     ran = 0
     try:
-        ran = _execute(sweep, table, path, todo, skipped, client, scheduler, workers, progress)
+        ran = _execute(sweep, table, path, todo, skipped, client, scheduler, workers, progress,
+                       log)
     except SweepError as exc:
         try:
             counts = _counts(path)

@@ -1,0 +1,7 @@
+"""``python -m antibacklash``: the command line (:func:`antibacklash.cli.main`)."""
+
+import sys
+
+from .cli import main
+
+sys.exit(main())
