@@ -48,14 +48,14 @@ def _done(fig, path):
 
 
 def figure_legend(fig, axes, ncol: int = 4):
-    """One legend for the whole figure above its panels (off the data), from the labelled
+    """One legend for the whole figure below its panels (off the data), from the labelled
     artists of ``axes`` (each label once)."""
     seen: dict = {}
     for ax in np.atleast_1d(axes):
         for h, lab in zip(*ax.get_legend_handles_labels()):
             seen.setdefault(lab, h)
     if seen:
-        fig.legend(list(seen.values()), list(seen), loc="outside upper center", ncol=ncol,
+        fig.legend(list(seen.values()), list(seen), loc="outside lower center", ncol=ncol,
                    fontsize=8, frameon=False)
 
 
@@ -167,7 +167,7 @@ def energy_figure(results, path=None, *, fig=None):
         ax.grid(axis="y", alpha=0.3)
     fig.legend(handles=[Patch(color="tab:blue", label="without antibacklash"),
                         Patch(color="tab:red", label="with antibacklash")],
-               loc="outside upper center", ncol=2, fontsize=8, frameon=False)
+               loc="outside lower center", ncol=2, fontsize=8, frameon=False)
     fig.suptitle("Drive energy per run")
     return _done(fig, path)
 

@@ -70,7 +70,7 @@ def _e(text) -> str:
 
 
 def _fmt(v) -> str:
-    if v is None:
+    if v is None or (isinstance(v, (list, tuple, dict)) and not v):
         return "-"
     if isinstance(v, bool):
         return "yes" if v else "no"
@@ -81,7 +81,7 @@ def _fmt(v) -> str:
     if isinstance(v, (list, tuple)):
         return "[" + ", ".join(_fmt(x) for x in v) + "]"
     if isinstance(v, dict):
-        return json.dumps(v)
+        return ", ".join(f"{k} = {_fmt(x)}" for k, x in v.items())
     return str(v)
 
 
@@ -93,10 +93,45 @@ def _cls(text: bool) -> str:
     return " class='t'" if text else ""
 
 
-def _table(columns, rows, *, row_class=None) -> str:
+#: Column headers of the run tables: readable names with units (others: :func:`header`).
+HEADERS = {
+    "controller": "controller", "antibacklash": "antibacklash", "plant": "plant",
+    "partial": "partial", "play_arcmin": "play [arcmin]", "unload_rate": "unload rate [N m/s]",
+    "max_error_xy_mm": "max |e_xy| [mm]", "rms_error_xy_mm": "rms |e_xy| [mm]",
+    "max_error_psi_mrad": "max |e_psi| [mrad]", "energy_u2": "energy u.u [N²m²s]",
+    "energy_mech": "mechanical work [J]", "sign_changes": "sign changes per drive",
+    "min_margin_nm": "min margin [N m]", "infeasible_steps": "infeasible steps",
+    "contact_loss_fraction": "contact loss per drive [-]",
+    "gap_crossings": "gap crossings per drive", "peak_torque_nm": "peak |u_i| [N m]",
+    "duration_s": "duration [s]", "steps": "steps", "step_time_us_median": "step time [µs]",
+    "plant_parameters": "plant parameters", "period": "period [s]", "rl": "rl [N m]",
+    "lb": "lb [N m]", "ub": "ub [N m]", "settle": "settle [s]", "samples": "samples",
+    "torque_agreement": "torque agreement of the control laws",
+    "paper_steps": "the paper's Steps 1-5, two readings", "gpc_penalty": "GPC penalty study",
+    "results": "time series of the runs (Result.load)", "rms_relative": "rms difference / rms torque",
+    "peak_difference_nm": "peak difference [N m]", "lam": "lambda [m²/(N m)²]",
+    "max_difference_to_optimal_nm": "largest difference to optimal [N m]",
+}
+
+
+def header(key: str) -> str:
+    """A readable column header: :data:`HEADERS`, else the key with its unit suffix in
+    brackets (``max_error_xy_mm`` -> ``max error xy [mm]``)."""
+    if key in HEADERS:
+        return HEADERS[key]
+    units = {"mm": "mm", "mrad": "mrad", "nm": "N m", "s": "s", "us": "µs", "arcmin": "arcmin",
+             "m": "m", "rad": "rad", "j": "J"}
+    *words, last = key.split("_") if "_" in key else (key, "")
+    if last.lower() in units and words:
+        return f"{' '.join(words)} [{units[last.lower()]}]"
+    return key.replace("_", " ")
+
+
+def _table(columns, rows, *, row_class=None, headers: bool = False) -> str:
     out = ["<div class='scroll'><table><thead><tr>"]
     texty = {c: any(_is_text(r.get(c)) for r in rows) for c in columns}
-    out += [f"<th{_cls(texty[c])}>{_e(c)}</th>" for c in columns]
+    out += [f"<th{_cls(texty[c])} title='{_e(c)}'>{_e(header(c) if headers else c)}</th>"
+            for c in columns]
     out.append("</tr></thead><tbody>")
     for r in rows:
         cls = row_class(r) if row_class else ""
@@ -107,10 +142,18 @@ def _table(columns, rows, *, row_class=None) -> str:
     return "".join(out)
 
 
-def _kv_table(d: dict) -> str:
-    rows = "".join(f"<tr><th class='t'>{_e(k)}</th><td class='t'>{_e(_fmt(v))}</td></tr>"
-                   for k, v in d.items())
-    return f"<table><tbody>{rows}</tbody></table>"
+def _kv_table(d: dict, *, headers: bool = False) -> str:
+    """Key-value rows; a value that is a list of tables becomes a table of its own."""
+    rows = []
+    for k, v in d.items():
+        name = header(k) if headers else k
+        if isinstance(v, list) and v and all(isinstance(x, dict) for x in v):
+            cols = list(dict.fromkeys(c for x in v for c in x))
+            cell = _table(cols, v, headers=True)
+        else:
+            cell = _e(_fmt(v))
+        rows.append(f"<tr><th class='t'>{_e(name)}</th><td class='t'>{cell}</td></tr>")
+    return f"<table><tbody>{''.join(rows)}</tbody></table>"
 
 
 def _data_uri(data: bytes, mime: str) -> str:
@@ -208,7 +251,8 @@ def _runs_section(doc: dict) -> str:
         return "<p>No runs recorded.</p>"
     keys = list(dict.fromkeys(k for m in runs for k in m))
     cols = [c for c in RUN_COLUMNS if c in keys] + [c for c in keys if c not in RUN_COLUMNS]
-    parts = [_table(cols, runs, row_class=lambda m: "partial" if m.get("partial") else "")]
+    parts = [_table(cols, runs, row_class=lambda m: "partial" if m.get("partial") else "",
+                    headers=True)]
     try:
         from ..studies.paper import claims
 
@@ -227,8 +271,27 @@ def _runs_section(doc: dict) -> str:
     return "".join(parts)
 
 
+def _flat(d: dict, prefix: str = "") -> dict:
+    """Nested tables as dotted keys (``plant.backlash.play_arcmin``)."""
+    out: dict = {}
+    for k, v in d.items():
+        if isinstance(v, dict) and v:
+            out.update(_flat(v, f"{prefix}{k}."))
+        else:
+            out[f"{prefix}{k}"] = v
+    return out
+
+
+def _provenance_section(prov: dict) -> str:
+    """The versions, the date and the command of an output."""
+    rows = {"antibacklash": prov.get("antibacklash"), "date (UTC)": prov.get("date"),
+            "command": prov.get("command"), "Python": prov.get("python")}
+    rows.update({name: v for name, v in (prov.get("versions") or {}).items()})
+    return _kv_table(rows)
+
+
 def _scenario_section(sc: dict, folder: Path) -> str:
-    parts = [_kv_table(sc)]
+    parts = [_kv_table(_flat(sc), headers=True)]
     src = sc.get("source")
     if src:
         for cand in (Path(src), folder / src):
@@ -334,14 +397,17 @@ def build_report(folder) -> str:
     kind = folder_kind(folder)
     sections: list[tuple[str, str, str]] = []
     robot = None
+    provenance = None
     summary = folder / "summary.json"
     if summary.exists():
         doc = _load_json(summary)
         robot = doc.get("robot")
         sections.append(("runs", "Runs (summary.json)", _runs_section(doc)))
-        extra = {k: v for k, v in doc.items() if k not in ("robot", "scenario", "runs")}
+        provenance = doc.get("provenance")
+        extra = {k: v for k, v in doc.items()
+                 if k not in ("robot", "scenario", "runs", "provenance", "claims")}
         if extra:
-            sections.append(("fields", "Other fields", _kv_table(extra)))
+            sections.append(("fields", "Other fields", _kv_table(extra, headers=True)))
         if isinstance(doc.get("scenario"), dict):
             sections.append(("scenario", "Scenario", _scenario_section(doc["scenario"], folder)))
     if kind == "sweep":
@@ -351,8 +417,11 @@ def build_report(folder) -> str:
         results = read_results(folder) if (folder / "results.csv").exists() else None
         sections = _sweep_sections(folder, sweep_doc, results) + sections
         robot = robot or (sweep_doc or {}).get("robot")
+        provenance = (sweep_doc or {}).get("provenance")
     sections.insert(1 if sections else 0, ("figures", "Figures", _figures_section(folder)))
     sections.append(("robot", "Robot", _robot_section(robot)))
+    if provenance:
+        sections.append(("provenance", "Provenance", _provenance_section(provenance)))
 
     title = {"run": "experiment", "backlash": "backlash study", "sweep": "parameter sweep"}[kind]
     head = (f"<!DOCTYPE html>\n<html lang='en'><head><meta charset='utf-8'>"
