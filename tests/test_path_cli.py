@@ -108,7 +108,8 @@ def test_figure_is_labelled(robot):
     fig = plot_reference(default_reference(), robot)
     axes = fig.get_axes()
     assert len(axes) == 10  # the plane and 3 x 3 time plots
-    for ax in axes:
-        assert "[" in ax.get_ylabel() and ax.get_legend() is not None
-    assert axes[0].get_xlabel() == "x [m]"
-    assert sum("time t [s]" == ax.get_xlabel() for ax in axes) == 3
+    for ax in axes:  # units on every axis; a legend where a panel has several curves
+        assert "[" in ax.get_ylabel()
+        assert (ax.get_legend() is not None) == (len(ax.get_lines()) > 1), ax.get_ylabel()
+    assert axes[0].get_xlabel() == "$x$ [m]"
+    assert sum("time $t$ [s]" == ax.get_xlabel() for ax in axes) == 3

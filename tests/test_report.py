@@ -84,7 +84,8 @@ def test_report_of_a_backlash_folder(run_folder, tmp_path):
     assert folder_kind(folder) == "backlash"
     text = build_report(folder)
     _parse(text)
-    assert "backlash study" in text and "gap_crossings" in text and "play_arcmin" in text
+    assert "backlash study" in text
+    assert "gap crossings per drive" in text and "play [arcmin]" in text  # readable, with units
 
 
 def test_report_of_a_sweep_folder(tmp_path):

@@ -297,7 +297,7 @@ def animate_saved(folder, out, *, robot_file=None, fps: float = 25.0, dpi: int =
         meta_file = Path(folder) / "result.json"
         meta = json.loads(meta_file.read_text()) if meta_file.exists() else {}
         if not meta.get("robot"):
-            raise AnimationError(f"{folder}: no robot recorded with the run; give --robot")
+            raise AnimationError(f"{folder}: no robot recorded with the run; give the robot file")
         robot = Robot.from_dict(meta["robot"])
     if robot.n != result.u.shape[1]:
         raise AnimationError(f"{folder}: the run has {result.u.shape[1]} drives, the robot "

@@ -1,7 +1,8 @@
 """Progress bars of the studies: :mod:`tqdm.auto` (a widget in a notebook, text on a terminal),
 off when the output is not a terminal unless asked for.
 
-The lines a study reports (one per run) go through :mod:`logging`; the bar only counts.
+The lines a study reports (one per run) go through :mod:`logging`; the bar only counts. tqdm is
+imported only for a bar that shows.
 """
 
 from __future__ import annotations
@@ -10,9 +11,29 @@ import sys
 from contextlib import contextmanager
 
 
-@contextmanager
-def bar(total: int, desc: str, enabled: bool | None = None, unit: str = "run"):
-    """A progress bar over ``total`` items, closed on leaving the block.
+class _NoBar:
+    """The bar that is not shown: counts nothing, prints nothing."""
+
+    def update(self, n: int = 1) -> None:
+        pass
+
+    def set_postfix(self, **values) -> None:
+        pass
+
+    def close(self) -> None:
+        pass
+
+
+def shown(enabled: bool | None) -> bool:
+    """Whether a bar shows: ``enabled`` if given, else whether stderr is a terminal."""
+    if enabled is not None:
+        return bool(enabled)
+    return hasattr(sys.stderr, "isatty") and sys.stderr.isatty()
+
+
+def new_bar(total: int, desc: str, enabled: bool | None = None, unit: str = "run",
+            initial: int = 0):
+    """A progress bar over ``total`` items (close it when done).
 
     Parameters
     ----------
@@ -24,15 +45,37 @@ def bar(total: int, desc: str, enabled: bool | None = None, unit: str = "run"):
         True: always shown; False: never; None (default): shown only when stderr is a terminal.
     unit : str
         What one item is.
+    initial : int
+        Items already done.
+
+    Returns
+    -------
+    tqdm.tqdm or a bar that shows nothing
+        With ``update(k)``, ``set_postfix(**values)`` and ``close()``.
+    """
+    if not shown(enabled):
+        return _NoBar()
+    from tqdm.auto import tqdm
+
+    return tqdm(total=total, initial=initial, desc=desc, unit=unit, leave=False,
+                file=sys.stderr, dynamic_ncols=True)
+
+
+@contextmanager
+def bar(total: int, desc: str, enabled: bool | None = None, unit: str = "run"):
+    """:func:`new_bar` for the duration of a ``with`` block.
+
+    Parameters
+    ----------
+    total, desc, enabled, unit
+        As :func:`new_bar`.
 
     Yields
     ------
-    tqdm.tqdm
-        Call ``update(k)`` as items finish.
+    tqdm.tqdm or a bar that shows nothing
     """
-    from tqdm.auto import tqdm
-
-    disable = None if enabled is None else not enabled
-    with tqdm(total=total, desc=desc, unit=unit, disable=disable, leave=False,
-              file=sys.stderr, dynamic_ncols=True) as progress:
+    progress = new_bar(total, desc, enabled, unit)
+    try:
         yield progress
+    finally:
+        progress.close()

@@ -164,16 +164,15 @@ class _Progress:
     pipe) a line through ``log`` at most once a second and at the end."""
 
     def __init__(self, total: int, skipped: int, enabled: bool = True, log=None):
-        from tqdm.auto import tqdm
+        from ..progress import new_bar, shown
 
         self.total, self.skipped = total, skipped
         self.done = skipped
         self.failed = 0
         self.enabled = enabled
         self.log = log or logger.info
-        self.tty = enabled and sys.stderr.isatty()
-        self.bar = tqdm(total=total, initial=skipped, desc="sweep", unit="run", leave=False,
-                        file=sys.stderr, disable=not self.tty, dynamic_ncols=True)
+        self.tty = enabled and shown(None)
+        self.bar = new_bar(total, "sweep", self.tty, initial=skipped)
         self.t0 = time.perf_counter()
         self._last = 0.0
 

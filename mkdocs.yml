@@ -1,0 +1,62 @@
+# The documentation site: `mkdocs build --strict` (a test builds it and executes the notebooks).
+site_name: antibacklash
+site_description: Redundantly actuated planar parallel robots, path control and the antibacklash task
+docs_dir: docs
+theme:
+  name: material
+  features:
+    - navigation.sections
+    - content.code.copy
+nav:
+  - Home: index.md
+  - User guide:
+      - The paper's experiment: guide/experiment.md
+      - Torque distribution: allocation_example.md
+      - The backlash study: guide/backlash.md
+      - Backlash-free motion within the limits: guide/planning.md
+      - Sweeps, reports, animations: guide/studies.md
+      - Sweeps on several machines: sweeps.md
+      - Results in Python: guide/results.md
+      - Scenario files and the robot: guide/scenarios.md
+      - When things go wrong: guide/errors.md
+  - Notebooks:
+      - Torque distribution, a walk-through: notebooks/torque_distribution.ipynb
+      - A study with a sweep: notebooks/sweep_study.ipynb
+  - Design: design.md
+  - API reference:
+      - antibacklash: api/index.md
+      - robot: api/robot.md
+      - trajectory: api/trajectory.md
+      - allocation: api/allocation.md
+      - control: api/control.md
+      - plants: api/plants.md
+      - timing: api/timing.md
+      - simulation: api/simulation.md
+      - scenario: api/scenario.md
+      - studies: api/studies.md
+      - reporting: api/reporting.md
+      - cli: api/cli.md
+markdown_extensions:
+  - admonition
+  - tables
+  - toc:
+      permalink: true
+  - pymdownx.superfences
+  - pymdownx.highlight
+plugins:
+  - search
+  - mkdocstrings:
+      handlers:
+        python:
+          paths: [src]
+          options:
+            docstring_style: numpy
+            show_source: false
+            show_root_heading: true
+            members_order: source
+            show_if_no_docstring: false
+            filters: ["!^_"]
+  - mkdocs-jupyter:
+      execute: true
+      allow_errors: false
+      include_source: true
