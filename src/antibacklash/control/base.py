@@ -115,14 +115,17 @@ class Controller(ABC):
     settings : Controller.Settings, optional
         The controller's settings; or give them as keyword arguments (``**params``: the fields
         of ``Settings``, e.g. ``antibacklash="optimal"``, ``kp=1e4``), not both.
-    antibacklash : str
-        Antibacklash method (a settings field); the allowed names depend on the controller
-        (``METHODS``).
     rl : array_like, optional
         Requirement per drive, rl_i = s_i r_i (N m). Default :func:`default_rl` (1 N m margin with
         the home null-space sign pattern). Used to measure feasibility even with ``"none"``.
     lb, ub : float or array_like, optional
         Hard torque limits (N m).
+
+    Other Parameters
+    ----------------
+    antibacklash : str
+        Antibacklash method (a settings field); the allowed names depend on the controller
+        (``METHODS``).
     unload_rate : float, optional
         A settings field. Beyond the paper: the fastest rate (N m/s) at which a drive with a
         requirement may move its torque toward its bound. Each step then requires s_i u_i >= max(r_i,

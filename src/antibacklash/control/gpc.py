@@ -96,7 +96,10 @@ class GPC(Controller):
     ----------
     model : Robot
     settings : GPCSettings, optional
-        Or its fields as keyword arguments:
+        Or its fields as keyword arguments (below).
+
+    Other Parameters
+    ----------------
     horizon : int
         Prediction horizon N (steps, default 10).
     q : float or (3,) array

@@ -41,12 +41,19 @@ class IDC(Controller):
     model : Robot
         The controller's model.
     settings : IDCSettings, optional
-        Or its fields as keyword arguments:
+        Or its fields as keyword arguments (below).
+    rl, lb, ub
+        See :class:`~antibacklash.control.base.Controller`.
+
+    Other Parameters
+    ----------------
     kp : float or (3,) array
         Position gains K_P, 1/s^2 (default 1e4: 100 rad/s natural frequency).
     kd : float or (3,) array
         Velocity gains K_D, 1/s (default 200: critical damping with the default K_P).
-    antibacklash, rl, lb, ub, unload_rate
+    antibacklash : str
+        See :class:`~antibacklash.control.base.Controller`.
+    unload_rate : float, optional
         See :class:`~antibacklash.control.base.Controller`.
     """
 

@@ -47,7 +47,10 @@ class SMC(Controller):
     Parameters
     ----------
     settings : SMCSettings, optional
-        Or its fields as keyword arguments:
+        Or its fields as keyword arguments (below).
+
+    Other Parameters
+    ----------------
     lam : float or (3,) array
         Lambda of the sliding surface, 1/s (default 100).
     p : float or (3,) array

@@ -13,9 +13,6 @@ import numpy as np
 
 from ..allocation import boxes, rule
 
-#: The figures of merit of a run (:func:`run_metrics`): name -> (unit, meaning). Per-drive values
-#: are lists in drive order (drive 1 first). A plant adds its own (:meth:`Plant.metrics`, e.g. the
-#: backlash plant's ``gap_crossings``), listed in :data:`PLANT_METRICS`.
 METRICS: dict[str, tuple[str, str]] = {
     "controller": ("", "control law: idc, smc or gpc"),
     "antibacklash": ("", "antibacklash method of the run (none: unconstrained)"),
@@ -35,12 +32,16 @@ METRICS: dict[str, tuple[str, str]] = {
     "peak_torque_nm": ("N m", "per drive: max over time of |u_i|"),
     "step_time_us_median": ("us", "median compute time of one control step"),
 }
+"""The figures of merit of a run (:func:`run_metrics`): name -> (unit, meaning). Per-drive values
+are lists in drive order (drive 1 first). A plant adds its own (``Plant.metrics``, e.g. the
+backlash plant's ``gap_crossings``), listed in :data:`PLANT_METRICS`."""
 
-#: The backlash plant's figures of merit of a run (:func:`antibacklash.plants.backlash.backlash_metrics`).
 PLANT_METRICS: dict[str, tuple[str, str]] = {
     "gap_crossings": ("", "per drive: flank-to-flank crossings of the gear play"),
     "contact_loss_fraction": ("", "per drive: fraction of the time with the teeth apart"),
 }
+"""The backlash plant's figures of merit of a run
+(:func:`antibacklash.plants.backlash.backlash_metrics`): name -> (unit, meaning)."""
 
 
 def sign_changes(u: np.ndarray) -> list[int]:

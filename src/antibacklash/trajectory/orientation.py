@@ -30,14 +30,14 @@ KINDS = ("constant", "linear", "smooth")
 class Orientation:
     """psi along a path: ``constant``, ``linear`` or ``smooth`` between values at segment ends.
 
+    Use the constructors :meth:`constant`, :meth:`linear`, :meth:`smooth`.
+
     Parameters
     ----------
     kind : {"constant", "linear", "smooth"}
     values : float or sequence of float
         ``constant``: one value (rad). ``linear`` / ``smooth``: one value per segment end, i.e.
         ``len(segments) + 1`` values (checked when the path is built).
-
-    Use the constructors :meth:`constant`, :meth:`linear`, :meth:`smooth`.
     """
 
     def __init__(self, kind: str, values):
