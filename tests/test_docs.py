@@ -1,9 +1,14 @@
 """The documentation site builds without a warning, and its notebooks run: in a temporary
 folder, leaving every other file as it was and Matplotlib's backend as the kernel set it."""
 
+import ast
+import importlib
+import inspect
 import os
+import re
 import subprocess
 import sys
+import textwrap
 from pathlib import Path
 
 import pytest
@@ -80,3 +85,101 @@ def test_site_builds_in_strict_mode(jupyter_home, tmp_path):
     assert "u1_Nm" in rendered and "backend unchanged" in rendered  # executed when built
     assert "antibacklash.simulation.Result.to_dataframe" in (
         site / "api/simulation/index.html").read_text()
+
+
+# --------------------------------------------------------------------------- docstrings
+#: The modules of the API reference (docs/api): their public functions and classes are checked.
+API_MODULES = ["antibacklash", "antibacklash.provenance", "antibacklash.errors"] + [
+    f"antibacklash.{m}" for m in (
+        "robot", "trajectory", "allocation", "control", "plants", "timing", "simulation",
+        "scenario", "studies", "reporting", "cli", "reporting.figures", "simulation.plot",
+        "reporting.workspace", "reporting.animation", "reporting.report", "reporting.outputs",
+        "reporting.folder", "studies.paper", "studies.backlash", "studies.plan", "studies.sweep",
+        "studies.progress")]
+
+
+def _sections(doc: str | None) -> set[str]:
+    """The numpydoc section titles of a docstring (a title underlined with dashes)."""
+    return set(re.findall(r"^(\w[\w ]*)\n-{3,}\s*$", doc or "", re.M))
+
+
+def _returns_value(func) -> bool:
+    """Whether the function's own body returns a value or yields (nested functions aside)."""
+    try:
+        tree = ast.parse(textwrap.dedent(inspect.getsource(func))).body[0]
+    except (OSError, TypeError):
+        return False
+    stack = list(ast.iter_child_nodes(tree))
+    while stack:
+        node = stack.pop()
+        if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef, ast.ClassDef, ast.Lambda)):
+            continue
+        if isinstance(node, ast.Return) and node.value is not None and not (
+                isinstance(node.value, ast.Constant) and node.value.value is None):
+            return True
+        if isinstance(node, (ast.Yield, ast.YieldFrom)):
+            return True
+        stack.extend(ast.iter_child_nodes(node))
+    return False
+
+
+def _arguments(func) -> list[str]:
+    try:
+        return [p for p in inspect.signature(func).parameters if p not in ("self", "cls")]
+    except (TypeError, ValueError):
+        return []
+
+
+def _method_doc(cls, name: str) -> str | None:
+    """A method's docstring, or the one it inherits (as :func:`inspect.getdoc` finds it)."""
+    for base in cls.__mro__:
+        member = vars(base).get(name)
+        func = getattr(member, "__func__", member)
+        if getattr(func, "__doc__", None):
+            return inspect.cleandoc(func.__doc__)
+    return None
+
+
+def docstring_problems() -> list[tuple[str, str]]:
+    """(name, what is missing) for every public function, method and class of the API."""
+    out, seen = [], set()
+
+    def check_function(func, name, doc):
+        if not doc:
+            out.append((name, "no docstring"))
+            return
+        sections = _sections(doc)
+        if _arguments(func) and not sections & {"Parameters", "Other Parameters"}:
+            out.append((name, "no Parameters section"))
+        if _returns_value(func) and not sections & {"Returns", "Yields"}:
+            out.append((name, "no Returns section"))
+
+    for modname in API_MODULES:
+        module = importlib.import_module(modname)
+        names = getattr(module, "__all__", None) or [n for n in vars(module) if n[0] != "_"]
+        for attr in names:
+            obj = getattr(module, attr, None)
+            if not str(getattr(obj, "__module__", "")).startswith("antibacklash") or id(obj) in seen:
+                continue
+            seen.add(id(obj))
+            name = f"{obj.__module__}.{obj.__qualname__}"
+            if inspect.isfunction(obj):
+                check_function(obj, name, inspect.getdoc(obj))
+            elif inspect.isclass(obj):
+                if not inspect.getdoc(obj):
+                    out.append((name, "no docstring"))
+                for mname, member in vars(obj).items():
+                    func = getattr(member, "__func__", member)
+                    if mname[0] != "_" and inspect.isfunction(func) and id(func) not in seen:
+                        seen.add(id(func))
+                        check_function(func, f"{name}.{mname}", _method_doc(obj, mname))
+    return sorted(set(out))
+
+
+def test_public_api_has_numpydoc_parameters_and_returns():
+    assert docstring_problems() == []
+
+
+def test_api_pages_render_the_checked_modules():
+    pages = "".join(p.read_text() for p in (ROOT / "docs" / "api").glob("*.md"))
+    assert set(API_MODULES) <= set(re.findall(r"^::: (antibacklash[\w.]*)", pages, re.M))

@@ -38,7 +38,17 @@ class ConfigError(AntibacklashError, ValueError):
         super().__init__(str(self))
 
     def with_source(self, source: str) -> ConfigError:
-        """A copy of this error that names the file it came from."""
+        """A copy of this error that names the file it came from.
+
+        Parameters
+        ----------
+        source : str
+            The file.
+
+        Returns
+        -------
+        ConfigError
+        """
         return type(self)(self.key, self.expected, self.got, source, message=self._message)
 
     def within(self, path: str, error: type[ConfigError] | None = None) -> ConfigError:
@@ -46,6 +56,17 @@ class ConfigError(AntibacklashError, ValueError):
 
         How a table's own checks (settings dataclasses, robot files) report the key path of the
         document that holds the table.
+
+        Parameters
+        ----------
+        path : str
+            The key path to prefix (``runs[1]``).
+        error : type, optional
+            The error type of the copy (default this one's).
+
+        Returns
+        -------
+        ConfigError
         """
         key = self.key if not path else (f"{path}{self.key}" if self.key.startswith("[")
                                          else f"{path}.{self.key}")
@@ -89,7 +110,17 @@ class UnreachablePoseError(AntibacklashError, ValueError):
         super().__init__(str(self))
 
     def with_source(self, source: str | None) -> UnreachablePoseError:
-        """A copy that names the scenario file (and its ``path`` key) the pose came from."""
+        """A copy that names the scenario file (and its ``path`` key) the pose came from.
+
+        Parameters
+        ----------
+        source : str or None
+            The scenario file.
+
+        Returns
+        -------
+        UnreachablePoseError
+        """
         return type(self)(self.pose, self.leg, self.reason, self.time, source)
 
     def __str__(self) -> str:

@@ -29,7 +29,13 @@ _command: str | None = None
 
 
 def set_command(argv: list[str] | None) -> None:
-    """Record the command line of this process (the CLI calls it; None forgets it)."""
+    """Record the command line of this process (the CLI calls it).
+
+    Parameters
+    ----------
+    argv : list of str or None
+        The command and its arguments; None forgets a recorded one.
+    """
     global _command
     _command = None if argv is None else shlex.join(argv)
 

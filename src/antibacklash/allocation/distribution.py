@@ -90,6 +90,23 @@ class Allocation:
         when first read (:meth:`__getattr__`), saving about 0.8 us of array views per call.
         They are fields like the others for every other use (``repr``, ``dataclasses.replace``,
         pickling).
+
+        Parameters
+        ----------
+        out : numpy.ndarray
+            The compiled call's output array (``y2``, ``u``, ``u1``, ``N`` at the offsets of
+            :mod:`._fast`).
+        feasible : bool
+        violation : float
+            N m.
+        residual : float
+            |B u - b|.
+        method : str
+            The distribution method's name.
+
+        Returns
+        -------
+        Allocation
         """
         a = _new(cls)
         a.__dict__.update(u=out[U:U1], feasible=feasible, violation=violation, method=method,

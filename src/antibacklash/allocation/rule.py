@@ -70,7 +70,22 @@ def boxes_of(rl, lb, ub):
 
 def boxes(rl, lb, ub, n: int) -> tuple[np.ndarray, np.ndarray]:
     """:func:`boxes_of` for optional arguments: ``rl``, ``lb``, ``ub`` None or n values (a scalar
-    limit applies to every drive)."""
+    limit applies to every drive).
+
+    Parameters
+    ----------
+    rl : array_like or None
+        Requirement rl_i = s_i r_i, N m.
+    lb, ub : float, array_like or None
+        Torque limits, N m.
+    n : int
+        Number of drives.
+
+    Returns
+    -------
+    (numpy.ndarray, numpy.ndarray)
+        ``lo`` and ``hi``, each (n,), N m (infinite where unbounded).
+    """
     rla = np.zeros(n) if rl is None else np.asarray(rl, dtype=float)
     lba = np.full(n, -np.inf) if lb is None else np.broadcast_to(np.asarray(lb, float), (n,))
     uba = np.full(n, np.inf) if ub is None else np.broadcast_to(np.asarray(ub, float), (n,))

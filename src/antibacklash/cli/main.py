@@ -47,7 +47,17 @@ EXIT_CODES: tuple[tuple[type[BaseException], int], ...] = (
 )
 
 def exit_code(exc: BaseException) -> int:
-    """The exit code of a library error (:data:`EXIT_CODES`)."""
+    """The exit code of a library error.
+
+    Parameters
+    ----------
+    exc : BaseException
+
+    Returns
+    -------
+    int
+        The code of the first matching type in :data:`EXIT_CODES` (2, bad input, otherwise).
+    """
     for cls, code in EXIT_CODES:
         if isinstance(exc, cls):
             return code
@@ -254,6 +264,12 @@ def _scenario_command(sub, name: str, help: str, scenario_help: str, out: str, h
 
 
 def build_parser() -> argparse.ArgumentParser:
+    """The ``antibacklash`` argument parser, every subcommand with its options.
+
+    Returns
+    -------
+    argparse.ArgumentParser
+    """
     parser = argparse.ArgumentParser(
         prog="antibacklash",
         description="Redundant planar parallel robots: models, path control and the antibacklash task.",
@@ -332,7 +348,18 @@ def _play_or_default(text: str):
 
 
 def main(argv: list[str] | None = None) -> int:
-    """Run the command line; returns the exit code (:data:`EXIT_CODES`)."""
+    """Run the command line.
+
+    Parameters
+    ----------
+    argv : list of str, optional
+        The arguments after ``antibacklash`` (default ``sys.argv[1:]``).
+
+    Returns
+    -------
+    int
+        The exit code (:data:`EXIT_CODES`): 0 ok, 1 partial, 2 bad input, 130/143 interrupted.
+    """
     parser = build_parser()
     try:
         args = parser.parse_args(argv)

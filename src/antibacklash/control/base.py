@@ -27,6 +27,17 @@ def default_rl(robot: Robot, margin: float = 1.0) -> np.ndarray:
     drive to the side of zero given by the signs of n, so that is the natural requirement; the
     overall sign is chosen so that the last drive is positive. For the default robot this is the
     paper's rl = [-1, 1, -1, 1]. Other redundancies need an explicit ``rl``.
+
+    Parameters
+    ----------
+    robot : Robot
+    margin : float
+        |r_i|, N m.
+
+    Returns
+    -------
+    numpy.ndarray, shape (n,)
+        rl_i = s_i * margin, N m.
     """
     pattern = robot.null_sign_pattern(HOME)
     if pattern is None or not np.all(pattern):
@@ -164,7 +175,13 @@ class Controller(ABC):
         self._last_u: np.ndarray | None = None
 
     def requirement(self) -> np.ndarray:
-        """The requirement of this step: ``rl``, tightened by ``unload_rate`` when set."""
+        """The requirement of this step: ``rl``, tightened by ``unload_rate`` when set.
+
+        Returns
+        -------
+        numpy.ndarray, shape (n,)
+            N m.
+        """
         if self.unload_rate is None or self._last_u is None or self.antibacklash == "none":
             return self.rl
         assert self.period is not None  # set by reset(), which also clears _last_u
@@ -173,19 +190,47 @@ class Controller(ABC):
         return s * floor
 
     def applied(self, alloc: Allocation) -> Allocation:
-        """Remember the torque of this step (for ``unload_rate``) and pass the allocation on."""
+        """Remember the torque of this step (for ``unload_rate``) and pass the allocation on.
+
+        Parameters
+        ----------
+        alloc : Allocation
+            The distribution of this step.
+
+        Returns
+        -------
+        Allocation
+            ``alloc``.
+        """
         self._last_u = alloc.u
         return alloc
 
     def reset(self, reference) -> None:
-        """Bind to a reference (arrays ``pose``, ``velocity``, ``acceleration``, ``period``)."""
+        """Bind to a reference (arrays ``pose``, ``velocity``, ``acceleration``, ``period``).
+
+        Parameters
+        ----------
+        reference : Reference
+            The path to follow.
+        """
         self.reference = reference
         self.period = float(reference.period)
         self._ref = (reference.pose, reference.velocity, reference.acceleration, len(reference.t) - 1)
         self._last_u = None
 
     def desired(self, k: int):
-        """(y_d, y_d', y_d'') at sample k, held at the last sample beyond the end."""
+        """(y_d, y_d', y_d'') at sample k, held at the last sample beyond the end.
+
+        Parameters
+        ----------
+        k : int
+            Sample index.
+
+        Returns
+        -------
+        (numpy.ndarray, numpy.ndarray, numpy.ndarray)
+            Desired pose, velocity and acceleration, each (3,).
+        """
         pose, vel, acc, last = self._ref
         if k > last:
             k = last
@@ -193,10 +238,31 @@ class Controller(ABC):
 
     @abstractmethod
     def step(self, k: int, pose, velocity) -> Allocation:
-        """Drive torques for sample k from the measured pose and velocity."""
+        """Drive torques for sample k from the measured pose and velocity.
+
+        Parameters
+        ----------
+        k : int
+            Sample index.
+        pose : numpy.ndarray, shape (3,)
+            Measured pose, m and rad.
+        velocity : numpy.ndarray, shape (3,)
+            Measured velocity, m/s and rad/s.
+
+        Returns
+        -------
+        Allocation
+            The torques ``u`` and how they were distributed.
+        """
 
     def describe(self) -> dict:
-        """Parameters for reports (plain types)."""
+        """Parameters for reports (plain types).
+
+        Returns
+        -------
+        dict
+            ``controller``, ``antibacklash`` and the settings.
+        """
         out: dict[str, Any] = {"controller": self.name, "antibacklash": self.antibacklash,
                                "rl": [float(v) for v in self.rl]}
         if self.unload_rate is not None:

@@ -215,6 +215,21 @@ def contact_rate(robot: Robot, stiffness, damping, motor_inertia, pose=HOME,
     omega^2 = 0``, which bounds every eigenvalue of the robot linearised at ``pose`` with all
     gears in contact (for an eigenvector x with x^T M x = 1, lambda^2 + c lambda + k = 0 with
     c <= gamma, k <= omega^2).
+
+    Parameters
+    ----------
+    robot : Robot
+    stiffness, damping, motor_inertia : float or array_like
+        Gear stiffness (N m/rad), damping (N m s/rad) and motor inertia (kg m^2) per drive.
+    pose : array_like, shape (3,)
+        Where the link-side inertia is evaluated.
+    motor_friction : float or array_like
+        Viscous motor friction, N m s/rad.
+
+    Returns
+    -------
+    float
+        Omega, rad/s.
     """
     n = robot.n
     k = np.broadcast_to(np.asarray(stiffness, float), (n,))
@@ -333,11 +348,27 @@ class BacklashPlant(Plant):
     # ------------------------------------------------------------------------------ settings
     @staticmethod
     def step_rule(rate: float) -> float:
-        """Automatic step for a contact rate Omega: min(2 pi / (20 Omega), 0.5 ms)."""
+        """Automatic step for a contact rate Omega: min(2 pi / (20 Omega), 0.5 ms).
+
+        Parameters
+        ----------
+        rate : float
+            Omega, rad/s.
+
+        Returns
+        -------
+        float
+            The integration step, s.
+        """
         return min(2.0 * math.pi / (STEPS_PER_CONTACT_PERIOD * rate), RIGID_MAX_STEP)
 
     def parameters(self) -> dict:
-        """The plant's parameters as used (plain types; per-drive lists), for summaries."""
+        """The plant's parameters as used (plain types; per-drive lists), for summaries.
+
+        Returns
+        -------
+        dict
+        """
         return {"type": self.name, "model": self.model,
                 "play_arcmin": self.play.tolist(), "stiffness": self.stiffness.tolist(),
                 "damping": self.damping.tolist(), "motor_inertia": self.motor_inertia.tolist(),
@@ -355,6 +386,13 @@ class BacklashPlant(Plant):
         Every gear starts in the middle of its play (``delta = b = 0``, teeth apart, no flank
         touched), except gears without play, which are springs and start on the +1 flank label.
         With the automatic step, the step rule is re-evaluated at ``pose`` (the smaller applies).
+
+        Parameters
+        ----------
+        pose : array_like, shape (3,)
+            m and rad.
+        velocity : array_like, shape (3,)
+            m/s and rad/s.
         """
         super().reset(pose, velocity)
         n = self.robot.n
@@ -400,6 +438,13 @@ class BacklashPlant(Plant):
 
         The gear modes are re-derived from the new deflection on the next step (a gear pressed
         past its flank enters contact at once).
+
+        Parameters
+        ----------
+        angle : array_like, shape (n,), optional
+            Motor angles, rad.
+        velocity : array_like, shape (n,), optional
+            Motor velocities, rad/s.
         """
         n = self.robot.n
         if angle is not None:
@@ -443,7 +488,12 @@ class BacklashPlant(Plant):
         return self._tau.copy()
 
     def drive_velocity(self) -> np.ndarray:
-        """Motor velocities (the drives' rotor side), rad/s: the motors' power is u . this."""
+        """Motor velocities (the drives' rotor side), rad/s: the motors' power is u . this.
+
+        Returns
+        -------
+        numpy.ndarray, shape (n,)
+        """
         return self.motor_velocity
 
     def energy(self) -> float:
@@ -451,6 +501,10 @@ class BacklashPlant(Plant):
 
         ``1/2 y'^T M_r y' + sum 1/2 J_m theta_m'^2 + sum 1/2 k (delta - b)^2`` (link-only
         ``M_r``). Conserved for ``u = 0`` without damping and friction.
+
+        Returns
+        -------
+        float
         """
         m_r, _, _, bad = rk.reduced_terms(self.pose, np.zeros(3), self._legs, self._plat)
         v = self.velocity
@@ -460,7 +514,20 @@ class BacklashPlant(Plant):
 
     # ----------------------------------------------------------------------------- stepping
     def step(self, u, period: float):
-        """Advance one control period with ``u`` held (sub-steps of at most ``max_step``)."""
+        """Advance one control period with ``u`` held (sub-steps of at most ``max_step``).
+
+        Parameters
+        ----------
+        u : array_like, shape (n,)
+            Motor torques, N m.
+        period : float
+            s.
+
+        Returns
+        -------
+        (numpy.ndarray, numpy.ndarray)
+            The platform pose and velocity at the end of the period.
+        """
         u = self.torques(u)
         k = self.substeps(period)
         x_before = self._x.copy()
@@ -489,6 +556,11 @@ class BacklashPlant(Plant):
         ``torque`` tau (N m), ``contact`` (+1 / -1 flank, 0 apart), ``crossings`` (moves from
         one flank to the other during the last period, counted inside the period), ``apart``
         (fraction of the last period with the teeth apart); each (n,).
+
+        Returns
+        -------
+        dict of str to numpy.ndarray
+            ``deflection``, ``contact``, ``crossings``, ``apart`` per drive, ...
         """
         apart = self._apart / self._period if self._period > 0 else (self._mode == 0) * 1.0
         return {"deflection": self._delta.copy(), "backlash": self._b.copy(),
@@ -499,7 +571,20 @@ class BacklashPlant(Plant):
         """:func:`backlash_metrics` of a run's ``plant_log`` (rows of :meth:`record`); ``t`` is
         the time since :meth:`reset`, so the start-up time left out (``METRICS_SKIP``, the gears
         taking up their play from the centre) falls inside a settling rest when there is one,
-        and every crossing along the path counts."""
+        and every crossing along the path counts.
+
+        Parameters
+        ----------
+        log : mapping
+            The rows of :meth:`record`, stacked per key.
+        t : array_like
+            Times of the rows since :meth:`reset`, s.
+
+        Returns
+        -------
+        dict
+            ``contact_loss_fraction`` and ``gap_crossings`` per drive.
+        """
         if np.size(log.get("contact", ())) == 0:  # a run that stopped before its first period
             return backlash_metrics(t, np.zeros((0, self.robot.n)))
         return backlash_metrics(t, log["contact"], crossings=log.get("crossings"),

@@ -64,7 +64,25 @@ class Plant(ABC):
     @classmethod
     def from_dict(cls, robot: Robot, table: Mapping | None, *, path: str = "plant",
                   error: type[ConfigError] = ConfigError, ignore=("type",)) -> Plant:
-        """The plant of a scenario table (``[plant]`` without ``type``); errors name ``path.key``."""
+        """The plant of a scenario table (``[plant]`` without ``type``); errors name ``path.key``.
+
+        Parameters
+        ----------
+        robot : Robot
+            The plant's robot.
+        table : mapping or None
+            The plant's settings (``[plant.<type>]``).
+        path : str
+            Key path named in errors.
+        error : type
+            The error type raised for a bad key.
+        ignore : tuple of str
+            Keys of ``table`` that are not settings.
+
+        Returns
+        -------
+        Plant
+        """
         settings = cls.Settings.from_dict(table, path=path, error=error, ignore=ignore)
         try:
             return cls(robot, settings)
@@ -77,7 +95,17 @@ class Plant(ABC):
 
     def substeps(self, period: float) -> int:
         """Number of integration sub-steps of at most ``max_step`` per control period (at most
-        :data:`MAX_SUBSTEPS`: a ``ConfigError`` naming ``max_step`` beyond)."""
+        :data:`MAX_SUBSTEPS`: a ``ConfigError`` naming ``max_step`` beyond).
+
+        Parameters
+        ----------
+        period : float
+            Control period, s.
+
+        Returns
+        -------
+        int
+        """
         if not period > 0:
             raise ArgumentError(f"period: expected a period > 0 s, got {period!r}")
         ratio = period / self.max_step if self.max_step > 0 else math.inf
@@ -88,17 +116,53 @@ class Plant(ABC):
         return max(1, math.ceil(ratio - 1e-9))
 
     def reset(self, pose, velocity=(0.0, 0.0, 0.0)) -> None:
-        """Place the robot at ``pose`` (m, m, rad) with platform velocity ``velocity``."""
+        """Place the robot at ``pose`` (m, m, rad) with platform velocity ``velocity``.
+
+        Parameters
+        ----------
+        pose : array_like, shape (3,)
+            m and rad.
+        velocity : array_like, shape (3,)
+            m/s and rad/s.
+        """
         self.robot.inverse_kinematics(pose)  # raises UnreachablePoseError naming the leg
         self.pose = np.array(pose, dtype=float)
         self.velocity = np.array(velocity, dtype=float)
 
     @abstractmethod
     def step(self, u, period: float) -> tuple[np.ndarray, np.ndarray]:
-        """Advance one period with torques ``u`` (N m) held; returns (pose, velocity)."""
+        """Advance one period with torques ``u`` (N m) held; returns (pose, velocity).
+
+        Parameters
+        ----------
+        u : array_like, shape (n,)
+            Drive torques, N m, held over the period.
+        period : float
+            s.
+
+        Returns
+        -------
+        (numpy.ndarray, numpy.ndarray)
+            The pose and velocity at the end of the period.
+        """
 
     def torques(self, u) -> np.ndarray:
-        """``u`` as a float array of one finite torque per drive (N m), checked."""
+        """``u`` as a float array of one finite torque per drive (N m), checked.
+
+        Parameters
+        ----------
+        u : array_like
+            Drive torques, N m.
+
+        Returns
+        -------
+        numpy.ndarray, shape (n,)
+
+        Raises
+        ------
+        ArgumentError
+            A wrong length or a non-finite torque.
+        """
         u = np.asarray(u, dtype=float)
         if u.shape != (self.robot.n,):
             raise ArgumentError(f"u: expected {self.robot.n} drive torques, got shape {u.shape}")
@@ -107,18 +171,46 @@ class Plant(ABC):
         return u
 
     def drive_velocity(self) -> np.ndarray:
-        """Drive (motor-side link 1) angular velocities phi', rad/s."""
+        """Drive (motor-side link 1) angular velocities phi', rad/s.
+
+        Returns
+        -------
+        numpy.ndarray, shape (n,)
+        """
         return self.robot.drive_velocity(self.pose, self.velocity)
 
     def record(self) -> dict[str, np.ndarray]:
-        """What the simulator stores per control period beyond the platform state (none here)."""
+        """What the simulator stores per control period beyond the platform state (none here).
+
+        Returns
+        -------
+        dict of str to numpy.ndarray
+        """
         return {}
 
     def metrics(self, log: Mapping, t) -> dict:
         """The plant's own figures of a run from its ``record`` rows (none here); ``t`` is the
-        time of each row since the plant's :meth:`reset` (a settling rest included), s."""
+        time of each row since the plant's :meth:`reset` (a settling rest included), s.
+
+        Parameters
+        ----------
+        log : mapping
+            The rows of :meth:`record`, stacked per key.
+        t : array_like
+            Times of the rows since :meth:`reset`, s.
+
+        Returns
+        -------
+        dict
+            Metric name -> value (plain types).
+        """
         return {}
 
     def parameters(self) -> dict:
-        """The plant's type and settings (plain types), for summaries."""
+        """The plant's type and settings (plain types), for summaries.
+
+        Returns
+        -------
+        dict
+        """
         return {"type": self.name, **self.settings.to_dict()}

@@ -82,7 +82,24 @@ class MixedPlant(Plant):
         return self.pose.copy(), self.velocity.copy()
 
     def project(self, s, sd, tol: float = 1e-13, max_iter: int = 5):
-        """Coordinate projection onto the constraint manifold (minimum-norm corrections)."""
+        """Coordinate projection onto the constraint manifold (minimum-norm corrections).
+
+        Parameters
+        ----------
+        s : numpy.ndarray
+            Mixed coordinates.
+        sd : numpy.ndarray
+            Their velocities.
+        tol : float
+            Constraint tolerance, m.
+        max_iter : int
+            Gauss-Newton iterations at most.
+
+        Returns
+        -------
+        (numpy.ndarray, numpy.ndarray)
+            ``s`` and ``sd`` on the constraint manifold.
+        """
         r = self.robot
         for _ in range(max_iter):
             phi = r.constraints(s)

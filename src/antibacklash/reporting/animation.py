@@ -37,7 +37,22 @@ SUFFIXES = (".gif", ".mp4")
 
 
 def choose_run(scenario, run: int | None = None) -> int:
-    """The index of the run to animate: ``run``, else the first run with antibacklash, else 0."""
+    """The index of the run to animate: ``run``, else the first run with antibacklash, else 0.
+
+    Parameters
+    ----------
+    scenario : Scenario
+    run : int, optional
+
+    Returns
+    -------
+    int
+
+    Raises
+    ------
+    AnimationError
+        An index outside the scenario's runs.
+    """
     n = len(scenario.runs)
     if run is not None:
         if isinstance(run, bool) or not isinstance(run, int) or not 0 <= run < n:
@@ -72,7 +87,22 @@ def _writer(out: Path, fps: float):
 
 
 def frame_indices(count: int, period: float, fps: float) -> tuple[np.ndarray, float]:
-    """Sample indices of the frames and the frame rate that plays them in real time."""
+    """Sample indices of the frames and the frame rate that plays them in real time.
+
+    Parameters
+    ----------
+    count : int
+        Samples of the run.
+    period : float
+        Sampling period, s.
+    fps : float
+        Wanted frames per second.
+
+    Returns
+    -------
+    (numpy.ndarray, float)
+        Sample indices and the frame rate, 1/s.
+    """
     step = max(1, int(round(1.0 / (fps * period))))
     idx = np.arange(0, count, step)
     if count and idx[-1] != count - 1:
@@ -81,7 +111,20 @@ def frame_indices(count: int, period: float, fps: float) -> tuple[np.ndarray, fl
 
 
 def sign_colors(u, zero_band: float = ZERO_BAND) -> list[str]:
-    """The colour of each drive for torques ``u`` (N m)."""
+    """The colour of each drive for torques ``u`` (N m).
+
+    Parameters
+    ----------
+    u : array_like, shape (n,)
+        Torques, N m.
+    zero_band : float
+        Half-width of the grey band, N m.
+
+    Returns
+    -------
+    list of str
+        :data:`POSITIVE`, :data:`NEGATIVE` or :data:`NEAR_ZERO` per drive.
+    """
     return [POSITIVE if v > zero_band else NEGATIVE if v < -zero_band else NEAR_ZERO for v in u]
 
 
@@ -238,6 +281,23 @@ def animate(scenario, out, *, run: int | None = None, fps: float = 25.0, dpi: in
     The path is checked for reachability first (an unreachable path raises
     :class:`~antibacklash.errors.UnreachablePoseError`). ``log(text)`` (default this module's
     logger) reports what is simulated. Returns ``(path, result, index)``.
+
+    Parameters
+    ----------
+    scenario : Scenario
+    out : path-like
+        ``.gif`` or ``.mp4``.
+    run : int, optional
+        Index of the run.
+    fps, dpi, zero_band
+        As :func:`animate_result`.
+    log : callable, optional
+        ``log(text)``.
+
+    Returns
+    -------
+    (Path, Result, int)
+        The file, the simulated run and its index.
     """
     log = logger.info if log is None else log
 

@@ -49,7 +49,16 @@ def _done(fig, path):
 
 def figure_legend(fig, axes, ncol: int = 4):
     """One legend for the whole figure below its panels (off the data), from the labelled
-    artists of ``axes`` (each label once)."""
+    artists of ``axes`` (each label once).
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+        A figure with constrained layout (the legend takes its place outside the panels).
+    axes : sequence of matplotlib.axes.Axes
+    ncol : int
+        Columns of the legend.
+    """
     seen: dict = {}
     for ax in np.atleast_1d(axes):
         for h, lab in zip(*ax.get_legend_handles_labels()):

@@ -38,8 +38,18 @@ class OutputFolder:
         self.close(complete=False, note="being written")
 
     def path(self, name: str) -> Path:
-        """The path of an output file of this run (recorded); ``name`` may lie in a sub-folder
-        (``runs/01_idc_none/result.npz``), which is made."""
+        """The path of an output file of this run (recorded in the manifest).
+
+        Parameters
+        ----------
+        name : str
+            Relative to the folder; may lie in a sub-folder (``runs/01_idc_none/result.npz``),
+            which is made.
+
+        Returns
+        -------
+        pathlib.Path
+        """
         if name not in self.files:
             self.files.append(name)
         file = self.out / name
@@ -48,15 +58,37 @@ class OutputFolder:
         return file
 
     def save_result(self, name: str, result, robot=None) -> Path:
-        """Write a run's time series into the sub-folder ``name`` (:meth:`Result.save
-        <antibacklash.simulation.Result.save>`: ``result.npz``, ``result.csv``,
-        ``result.json``), recorded; returns the sub-folder."""
+        """Write a run's time series into the sub-folder ``name``, recorded.
+
+        Parameters
+        ----------
+        name : str
+            The sub-folder, e.g. ``runs/02_idc_optimal``.
+        result : Result
+            Written by :meth:`Result.save <antibacklash.simulation.Result.save>`
+            (``result.npz``, ``result.csv``, ``result.json``).
+        robot : Robot, optional
+            Recorded in ``result.json``.
+
+        Returns
+        -------
+        pathlib.Path
+            The sub-folder.
+        """
         for file in ("result.npz", "result.csv", "result.json"):
             self.path(f"{name}/{file}")
         return result.save(self.out / name, robot=robot)
 
     def close(self, *, complete: bool, note: str = "") -> None:
-        """Write the manifest (atomically): the files, ``complete`` and ``note``."""
+        """Write the manifest (atomically).
+
+        Parameters
+        ----------
+        complete : bool
+            Whether the run finished.
+        note : str
+            Why not (or anything a reader should know).
+        """
         doc = {"command": self.command, "complete": complete, "note": note, "files": self.files}
         fd, tmp = tempfile.mkstemp(dir=self.out, prefix=".manifest-", suffix=".json")
         with os.fdopen(fd, "w") as fh:
@@ -65,7 +97,17 @@ class OutputFolder:
 
 
 def listed(folder) -> list[str] | None:
-    """The files of a folder's manifest (None without a readable manifest)."""
+    """The files of a folder's manifest.
+
+    Parameters
+    ----------
+    folder : path-like
+
+    Returns
+    -------
+    list of str or None
+        Relative paths; None without a readable manifest.
+    """
     try:
         doc = json.loads((Path(folder) / MANIFEST).read_text())
     except (OSError, ValueError):

@@ -47,7 +47,21 @@ def _write_figure(folder, fig, stem: str, formats) -> None:
 
 
 def run_folder_name(k: int, result, prefix: str = "") -> str:
-    """``runs/03_idc_paper`` (``k`` from 1): the sub-folder of a run's time series."""
+    """The sub-folder of a run's time series, e.g. ``runs/03_idc_paper``.
+
+    Parameters
+    ----------
+    k : int
+        The run's number, from 1.
+    result : Result
+        Its controller and method name the folder.
+    prefix : str
+        Before the number (the backlash study's ``play5_``).
+
+    Returns
+    -------
+    str
+    """
     tag = str(result.info.get("antibacklash", "none")).replace("-", "_")
     extra = "_unload" if result.info.get("unload_rate") else ""
     return f"runs/{prefix}{k:02d}_{result.info.get('controller', 'run')}_{tag}{extra}"
@@ -55,7 +69,17 @@ def run_folder_name(k: int, result, prefix: str = "") -> str:
 
 # ------------------------------------------------------------------------ the paper's experiment
 def summary_markdown(doc: dict) -> str:
-    """summary.md: the run table a person reads first, and the paper's claims checked."""
+    """summary.md: the run table a person reads first, and the paper's claims checked.
+
+    Parameters
+    ----------
+    doc : dict
+        The experiment's ``summary.json`` document.
+
+    Returns
+    -------
+    str
+    """
     sc = doc["scenario"]
     lines = ["# antibacklash: experiment summary", "",
              f"Robot `{doc['robot']['name']}` ({len(doc['robot']['legs'])} legs), "
@@ -129,6 +153,22 @@ def write_experiment(scenario, results, out, *, interrupted: bool = False,
     summaries are written first, then the figures; the folder's manifest lists what this run
     wrote (:class:`~.folder.OutputFolder`), and a Ctrl-C while the figures are written keeps the
     summaries and says so in the manifest.
+
+    Parameters
+    ----------
+    scenario : Scenario
+    results : sequence of Result
+    out : path-like
+        The output folder.
+    interrupted : bool
+    penalty : list of dict, optional
+    formats : sequence of str
+        File types of the figures (``png``, ``pdf``, ``svg``).
+
+    Returns
+    -------
+    dict
+        The summary document.
     """
     folder = OutputFolder(out, "run")
     doc = summary(scenario, results, penalty)
@@ -209,7 +249,17 @@ def run_experiment(scenario, out, *, log=None, formats=("png",), progress=None) 
 
 # ---------------------------------------------------------------------------- the backlash study
 def study_markdown(doc: dict) -> str:
-    """summary.md: the run table and what the study shows, measured."""
+    """summary.md: the run table and what the study shows, measured.
+
+    Parameters
+    ----------
+    doc : dict
+        The study's ``summary.json`` document.
+
+    Returns
+    -------
+    str
+    """
     sc = doc["scenario"]
     lines = ["# antibacklash: backlash study", "",
              f"Robot `{doc['robot']['name']}`, backlash plant, {sc['samples']} samples at "
@@ -245,7 +295,24 @@ def study_markdown(doc: dict) -> str:
 def write_study(scenario, results, out, *, interrupted: bool = False, formats=("png",)) -> dict:
     """Write summary.json, summary.md and the figures (summaries first, listed in the folder's
     manifest); returns the summary document. ``interrupted`` marks a study stopped before every
-    run finished."""
+    run finished.
+
+    Parameters
+    ----------
+    scenario : Scenario
+    results : sequence of (float, Result)
+        (play, run) pairs.
+    out : path-like
+        The output folder.
+    interrupted : bool
+    formats : sequence of str
+        File types of the figures (``png``, ``pdf``, ``svg``).
+
+    Returns
+    -------
+    dict
+        The summary document.
+    """
     folder = OutputFolder(out, "backlash")
     doc = study_summary(scenario, results)
     names = [run_folder_name(k, r, f"play{p:g}_") for k, (p, r) in enumerate(results, 1)]
@@ -292,7 +359,25 @@ def run_backlash_study(scenario, out, plays=None, *, log=None, formats=("png",),
     Ctrl-C or SIGTERM writes the runs finished so far, marked interrupted, and re-raises
     :class:`~antibacklash.errors.RunsInterrupted`. ``log`` defaults to this module's logger,
     ``formats`` are the figures' file types, ``progress`` a progress bar over the runs (default:
-    only on a terminal)."""
+    only on a terminal).
+
+    Parameters
+    ----------
+    scenario : Scenario
+    out : path-like
+        The output folder.
+    plays : sequence of float, optional
+        Total gear plays, arcmin.
+    log : callable, optional
+    formats : sequence of str
+        File types of the figures (``png``, ``pdf``, ``svg``).
+    progress : bool, optional
+
+    Returns
+    -------
+    dict
+        The summary document (``summary.json``).
+    """
     log = logger.info if log is None else log
     given = (scenario.raw.get("plant") or {}).get("type")
     if given not in (None, "backlash"):
@@ -315,7 +400,25 @@ def run_backlash_study(scenario, out, plays=None, *, log=None, formats=("png",),
 def write_plan(scenario, result, out, *, phase_points: int = 300, formats=("png",)) -> dict:
     """Write ``plan.json``, ``planned.toml`` (the scenario with the time-optimal law),
     ``planned-smooth.toml`` (with the jerk-limited law), ``phase_plane.png`` and
-    ``planned_torques.png``; returns the plan document."""
+    ``planned_torques.png``; returns the plan document.
+
+    Parameters
+    ----------
+    scenario : Scenario
+    result : Plan
+        From :func:`~antibacklash.studies.plan.plan`.
+    out : path-like
+        The output folder.
+    phase_points : int
+        Points of the maximum velocity curves.
+    formats : sequence of str
+        File types of the figures (``png``, ``pdf``, ``svg``).
+
+    Returns
+    -------
+    dict
+        The plan document (``plan.json``).
+    """
     import numpy as np
     import tomli_w
 

@@ -116,7 +116,17 @@ HEADERS = {
 
 def header(key: str) -> str:
     """A readable column header: :data:`HEADERS`, else the key with its unit suffix in
-    brackets (``max_error_xy_mm`` -> ``max error xy [mm]``)."""
+    brackets (``max_error_xy_mm`` -> ``max error xy [mm]``).
+
+    Parameters
+    ----------
+    key : str
+        A metric or field name.
+
+    Returns
+    -------
+    str
+    """
     if key in HEADERS:
         return HEADERS[key]
     units = {"mm": "mm", "mrad": "mrad", "nm": "N m", "s": "s", "us": "µs", "arcmin": "arcmin",
@@ -355,7 +365,16 @@ def _sweep_sections(folder: Path, sweep_doc, results) -> list[tuple[str, str, st
 
 # --------------------------------------------------------------------------------- report
 def folder_kind(folder) -> str:
-    """``"sweep"``, ``"backlash"`` or ``"run"``: what kind of output folder ``folder`` is.
+    """What kind of output folder ``folder`` is.
+
+    Parameters
+    ----------
+    folder : path-like
+
+    Returns
+    -------
+    str
+        ``"sweep"``, ``"backlash"`` or ``"run"``.
 
     Raises
     ------
@@ -390,7 +409,17 @@ def _load_json(path: Path) -> dict:
 
 
 def build_report(folder) -> str:
-    """The report of an output folder as one HTML document (a string)."""
+    """The report of an output folder as one HTML document (a string).
+
+    Parameters
+    ----------
+    folder : path-like
+        An output folder of run, backlash or sweep.
+
+    Returns
+    -------
+    str
+    """
     from .. import __version__
 
     folder = Path(folder)
@@ -439,7 +468,18 @@ def build_report(folder) -> str:
 
 
 def write_report(folder, out=None) -> Path:
-    """Write the report of ``folder`` to ``out`` (default ``folder/report.html``); returns it."""
+    """Write the report of ``folder`` to ``out`` (default ``folder/report.html``); returns it.
+
+    Parameters
+    ----------
+    folder : path-like
+    out : path-like, optional
+        The HTML file.
+
+    Returns
+    -------
+    pathlib.Path
+    """
     text = build_report(folder)
     out = Path(out) if out is not None else Path(folder) / REPORT_NAME
     out.parent.mkdir(parents=True, exist_ok=True)

@@ -382,6 +382,18 @@ def write_sweep_figure(outcome, sweep, *, log=None):
     Subject to the sweep's ``[figure]`` table (``enabled``, ``metrics``, ``x``, ``y``). A figure
     problem is a note through ``log``, never an error: the results are the product. Never leaves
     the figure of earlier results. Sets and returns ``outcome.figure`` (None if none was drawn).
+
+    Parameters
+    ----------
+    outcome : SweepOutcome
+        From :func:`~antibacklash.studies.sweep.run_sweep`.
+    sweep : Sweep
+    log : callable, optional
+        ``log(text)`` for notes.
+
+    Returns
+    -------
+    pathlib.Path or None
     """
     from ..studies.sweep import read_results
 

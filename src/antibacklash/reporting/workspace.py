@@ -38,6 +38,20 @@ def workspace_map(robot: Robot, psi: float = 0.0, extent: float | None = None,
 
     ``extent`` (m) is the half width of the grid around the origin; by default the reach of the
     longest leg plus the base spread.
+
+    Parameters
+    ----------
+    robot : Robot
+    psi : float
+        Platform orientation, rad.
+    extent : float, optional
+        Half width of the grid, m.
+    resolution : int
+        Grid points per axis.
+
+    Returns
+    -------
+    WorkspaceMap
     """
     if extent is None:
         extent = _reach_extent(robot, psi)
@@ -77,7 +91,16 @@ def _reach_extent(robot: Robot, psi: float) -> float:
 
 
 def describe_robot(robot: Robot) -> str:
-    """A plain-text description: parameters and key properties at the home pose."""
+    """A plain-text description: parameters and key properties at the home pose.
+
+    Parameters
+    ----------
+    robot : Robot
+
+    Returns
+    -------
+    str
+    """
     lines = [f"robot {robot.name!r}: {robot.n} legs (n-RRR), 3 degrees of freedom, "
              f"degree of redundancy r = {robot.redundancy}",
              f"platform: mass {robot.platform_mass:g} kg, inertia {robot.platform_inertia:g} kg m^2, "

@@ -125,22 +125,65 @@ class Robot:
     # ------------------------------------------------------------------ construction and files
     @classmethod
     def default(cls) -> Robot:
-        """The 4-RRR robot of docs/design.md, section 3 (the paper's once-redundant example)."""
+        """The 4-RRR robot of docs/design.md, section 3 (the paper's once-redundant example).
+
+        Returns
+        -------
+        Robot
+        """
         return cls(default_parameters())
 
     @classmethod
     def from_dict(cls, d: dict, *, source: str | None = None) -> Robot:
-        """Build a robot from a parameter dictionary (schema of docs/design.md, section 3)."""
+        """Build a robot from a parameter dictionary (schema of docs/design.md, section 3).
+
+        Parameters
+        ----------
+        d : dict
+            The parameters (``name``, ``gravity``, ``platform``, ``legs``).
+        source : str, optional
+            The file they came from, named in errors.
+
+        Returns
+        -------
+        Robot
+
+        Raises
+        ------
+        RobotConfigError
+            A missing or invalid key (the message names it).
+        """
         return cls(d, source=source)
 
     @classmethod
     def from_toml(cls, path) -> Robot:
-        """Read a robot TOML file; errors name the file and the key."""
+        """Read a robot TOML file; errors name the file and the key.
+
+        Parameters
+        ----------
+        path : path-like
+            A robot TOML file.
+
+        Returns
+        -------
+        Robot
+
+        Raises
+        ------
+        RobotConfigError
+            A missing or invalid key, or a file that is not TOML.
+        """
         d = sch.read_toml(path, RobotConfigError)
         return cls(d, source=str(path))
 
     def to_dict(self) -> dict:
-        """The parameters as plain floats/lists, exactly the keys of the schema."""
+        """The parameters as plain floats/lists, exactly the keys of the schema.
+
+        Returns
+        -------
+        dict
+            ``name``, ``gravity``, ``platform`` and ``legs``; :meth:`from_dict` rebuilds the robot.
+        """
         legs = []
         for i in range(self.n):
             leg: dict[str, Any] = {}
@@ -157,7 +200,18 @@ class Robot:
         }
 
     def to_toml(self, path=None) -> str:
-        """The parameters as TOML text; also written to ``path`` when given."""
+        """The parameters as TOML text; also written to ``path`` when given.
+
+        Parameters
+        ----------
+        path : path-like, optional
+            The file to write.
+
+        Returns
+        -------
+        str
+            The TOML document.
+        """
         import tomli_w
 
         text = tomli_w.dumps(self.to_dict())
@@ -170,6 +224,16 @@ class Robot:
 
         Keys: ``platform_mass``, ``platform_inertia`` and any per-leg mass/inertia/length key; the
         value multiplies that parameter (for every leg). Used to build mismatched controller models.
+
+        Parameters
+        ----------
+        **scale : float
+            Factor per parameter name.
+
+        Returns
+        -------
+        Robot
+            The scaled copy.
         """
         d = copy.deepcopy(self.to_dict())
         for key, factor in scale.items():
@@ -194,7 +258,18 @@ class Robot:
 
     # ------------------------------------------------------------------------------ kinematics
     def anchors(self, pose) -> np.ndarray:
-        """Anchor vectors R(psi) p_i in the base frame, (n, 2)."""
+        """Anchor vectors R(psi) p_i in the base frame, (n, 2).
+
+        Parameters
+        ----------
+        pose : array_like, shape (3,)
+            Platform pose (x, y, psi), m and rad.
+
+        Returns
+        -------
+        numpy.ndarray, shape (n, 2)
+            m.
+        """
         c, s = math.cos(pose[2]), math.sin(pose[2])
         a = self.anchor
         return np.stack((c * a[:, 0] - s * a[:, 1], s * a[:, 0] + c * a[:, 1]), axis=-1)
@@ -204,6 +279,21 @@ class Robot:
 
         With d = E + R(psi) p_i - A_i, |d| = D, the angle between link 1 and d is
         alpha = acos((l1^2 + D^2 - l2^2) / (2 l1 D)) and phi = atan2(d) + elbow * alpha.
+
+        Parameters
+        ----------
+        pose : array_like, shape (3,)
+            Platform pose (x, y, psi), m and rad.
+
+        Returns
+        -------
+        LegState
+            phi, theta, the unit vectors of both links, R(psi) p_i and sin(theta - phi) per leg.
+
+        Raises
+        ------
+        UnreachablePoseError
+            Naming the first leg that cannot reach its anchor.
         """
         pose = _pose(pose)
         bad, phi, theta, e1, e2, rp, sin_t = kn.leg_kinematics(pose, self._legs)
@@ -215,7 +305,19 @@ class Robot:
         raise self.unreachable_error(pose, leg)
 
     def unreachable_error(self, pose, leg: int) -> UnreachablePoseError:
-        """The error for leg ``leg`` (0-based) failing to reach its anchor at ``pose``."""
+        """The error for leg ``leg`` (0-based) failing to reach its anchor at ``pose``.
+
+        Parameters
+        ----------
+        pose : array_like, shape (3,)
+            Platform pose (x, y, psi), m and rad.
+        leg : int
+            0-based leg index.
+
+        Returns
+        -------
+        UnreachablePoseError
+        """
         d = np.asarray(pose[:2]) + self.anchors(pose)[leg] - self.base[leg]
         return UnreachablePoseError(pose, leg, f"the leg cannot span the distance "
                                     f"{np.hypot(*d):.4g} m (l1 = {self.l1[leg]:.4g} m, "
@@ -228,6 +330,16 @@ class Robot:
         named in :mod:`antibacklash.robot._kernels`), ``plat = [m, m, I, g_x, g_y]``. Read-only.
         ``rotor_inertia=False`` gives the link side alone (``J1`` without the rotor inertia), as
         a plant that models the motor separately needs it.
+
+        Parameters
+        ----------
+        rotor_inertia : bool
+            Include the rotor inertia in ``J1``.
+
+        Returns
+        -------
+        (numpy.ndarray, numpy.ndarray)
+            ``legs`` and ``plat``.
         """
         if rotor_inertia:
             return self._legs, self._plat
@@ -240,18 +352,50 @@ class Robot:
         """Drive angles ``phi`` and absolute distal-link angles ``theta`` (rad) at ``pose``.
 
         Raises :class:`UnreachablePoseError` naming the leg when a leg cannot reach its anchor.
+
+        Parameters
+        ----------
+        pose : array_like, shape (3,)
+            Platform pose (x, y, psi), m and rad.
+
+        Returns
+        -------
+        (numpy.ndarray, numpy.ndarray)
+            ``phi`` and ``theta``, each (n,), rad.
         """
         st = self.leg_state(pose)
         return st.phi, st.theta
 
     def joint_positions(self, pose) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Base joints A, elbows C and platform anchors P in the base frame, each (n, 2), m."""
+        """Base joints A, elbows C and platform anchors P in the base frame, each (n, 2), m.
+
+        Parameters
+        ----------
+        pose : array_like, shape (3,)
+            Platform pose (x, y, psi), m and rad.
+
+        Returns
+        -------
+        (numpy.ndarray, numpy.ndarray, numpy.ndarray)
+            A, C and P, each (n, 2), m.
+        """
         st = self.leg_state(pose)
         elbow = self.base + self.l1[:, None] * st.e1
         return self.base.copy(), elbow, np.asarray(pose[:2], dtype=float) + st.rp
 
     def transmission(self, pose) -> np.ndarray:
-        """Per-leg transmission measure |sin(theta_i - phi_i)| (0 at a leg singularity)."""
+        """Per-leg transmission measure |sin(theta_i - phi_i)| (0 at a leg singularity).
+
+        Parameters
+        ----------
+        pose : array_like, shape (3,)
+            Platform pose (x, y, psi), m and rad.
+
+        Returns
+        -------
+        numpy.ndarray, shape (n,)
+            |sin(theta_i - phi_i)| per leg (0: singular).
+        """
         return np.abs(self.leg_state(pose).sin_t)
 
     def _jacobians(self, st: LegState) -> tuple[np.ndarray, np.ndarray]:
@@ -264,11 +408,32 @@ class Robot:
         return kn.jacobians(self._legs, st.e1, st.e2, st.rp, st.sin_t)
 
     def actuator_jacobian(self, pose) -> np.ndarray:
-        """J_a = d(phi)/d(y), (n, 3): phi' = J_a y'."""
+        """J_a = d(phi)/d(y), (n, 3): phi' = J_a y'.
+
+        Parameters
+        ----------
+        pose : array_like, shape (3,)
+            Platform pose (x, y, psi), m and rad.
+
+        Returns
+        -------
+        numpy.ndarray, shape (n, 3)
+            J_a with phi' = J_a y'.
+        """
         return self._jacobians(self.leg_state(pose))[0]
 
     def velocity_map(self, pose) -> np.ndarray:
-        """R = ds/dy, (2n + 3, 3): s' = R y' with s = [phi, theta, x, y, psi]."""
+        """R = ds/dy, (2n + 3, 3): s' = R y' with s = [phi, theta, x, y, psi].
+
+        Parameters
+        ----------
+        pose : array_like, shape (3,)
+            Platform pose (x, y, psi), m and rad.
+
+        Returns
+        -------
+        numpy.ndarray
+        """
         ja, jt = self._jacobians(self.leg_state(pose))
         return np.vstack((ja, jt, np.eye(3)))
 
@@ -278,6 +443,16 @@ class Robot:
         For r = 1 the vector is the generalised cross product of the three columns of J_a
         (cofactors, n_j = (-1)^j det(J_a^T without column j)), normalised: a smooth function of
         the pose, so its sign pattern is meaningful across the workspace. For r > 1 an SVD basis.
+
+        Parameters
+        ----------
+        pose : array_like, shape (3,)
+            Platform pose (x, y, psi), m and rad.
+
+        Returns
+        -------
+        numpy.ndarray, shape (n, r)
+            Orthonormal columns N with B N = 0.
         """
         ja = self.actuator_jacobian(pose)
         if self.n == 4:
@@ -287,7 +462,20 @@ class Robot:
         return vt[3:].T.copy()
 
     def null_sign_pattern(self, pose, tol: float = 1e-9) -> np.ndarray | None:
-        """Signs (+1/-1/0) of the null-space vector for r = 1 (None otherwise)."""
+        """Signs (+1/-1/0) of the null-space vector for r = 1 (None otherwise).
+
+        Parameters
+        ----------
+        pose : array_like, shape (3,)
+            Platform pose (x, y, psi), m and rad.
+        tol : float
+            Components below it count as zero.
+
+        Returns
+        -------
+        numpy.ndarray or None
+            +1 / -1 / 0 per drive for r = 1; None for another redundancy.
+        """
         if self.redundancy != 1:
             return None
         v = self.null_space(pose)[:, 0]
@@ -298,6 +486,22 @@ class Robot:
 
         Iterates y <- y + lstsq(J_a(y), wrap(phi - phi(y))) from ``guess`` (default the home
         pose). Raises :class:`UnreachablePoseError` if it does not converge.
+
+        Parameters
+        ----------
+        phi : array_like, shape (n,)
+            Drive angles, rad.
+        guess : array_like, shape (3,), optional
+            Start of the Newton iteration (default the home pose).
+        tol : float
+            Tolerance on the drive angles, rad.
+        max_iter : int
+            Newton iterations at most.
+
+        Returns
+        -------
+        numpy.ndarray, shape (3,)
+            The pose (x, y, psi).
         """
         phi = np.asarray(phi, dtype=float)
         if phi.shape != (self.n,):
@@ -315,12 +519,34 @@ class Robot:
 
     # ------------------------------------------------------------------------- mixed dynamics
     def coordinates(self, pose) -> np.ndarray:
-        """Dependent coordinates s = [phi, theta, x, y, psi] at ``pose``, (2n + 3,)."""
+        """Dependent coordinates s = [phi, theta, x, y, psi] at ``pose``, (2n + 3,).
+
+        Parameters
+        ----------
+        pose : array_like, shape (3,)
+            Platform pose (x, y, psi), m and rad.
+
+        Returns
+        -------
+        numpy.ndarray, shape (2n + 3,)
+            s = [phi, theta, x, y, psi].
+        """
         phi, theta = self.inverse_kinematics(pose)
         return np.concatenate((phi, theta, np.asarray(pose, dtype=float)))
 
     def split(self, s):
-        """(phi, theta, pose) views of a dependent-coordinate vector s."""
+        """(phi, theta, pose) views of a dependent-coordinate vector s.
+
+        Parameters
+        ----------
+        s : array_like, shape (2n + 3,)
+            Mixed coordinates [phi, theta, x, y, psi], rad and m.
+
+        Returns
+        -------
+        (numpy.ndarray, numpy.ndarray, numpy.ndarray)
+            phi (n,), theta (n,) and the pose (3,).
+        """
         n = self.n
         return s[:n], s[n:2 * n], s[2 * n:]
 
@@ -330,6 +556,15 @@ class Robot:
         Leg kinetic energy: 1/2 J1 phi'^2 + 1/2 J2 theta'^2 + h cos(theta - phi) phi' theta' with
         J1 = i1 + m1 c1^2 + rotor_inertia + m2 l1^2, J2 = i2 + m2 c2^2, h = m2 l1 c2; platform
         1/2 m (x'^2 + y'^2) + 1/2 I psi'^2.
+
+        Parameters
+        ----------
+        s : array_like, shape (2n + 3,)
+            Mixed coordinates [phi, theta, x, y, psi], rad and m.
+
+        Returns
+        -------
+        numpy.ndarray, shape (2n + 3, 2n + 3)
         """
         n = self.n
         phi, theta, _ = self.split(np.asarray(s, dtype=float))
@@ -348,6 +583,17 @@ class Robot:
 
         g_phi = h sin(theta - phi) theta'^2 + (m1 c1 + m2 l1) perp(e1) . g,
         g_theta = -h sin(theta - phi) phi'^2 + m2 c2 perp(e2) . g,  g_platform = [m g, 0].
+
+        Parameters
+        ----------
+        s : array_like, shape (2n + 3,)
+            Mixed coordinates [phi, theta, x, y, psi], rad and m.
+        sd : array_like, shape (2n + 3,)
+            Their time derivatives.
+
+        Returns
+        -------
+        numpy.ndarray, shape (2n + 3,)
         """
         n = self.n
         phi, theta, _ = self.split(np.asarray(s, dtype=float))
@@ -364,7 +610,18 @@ class Robot:
         return out
 
     def constraints(self, s) -> np.ndarray:
-        """Phi(s), (2n,): leg i gives A_i + l1 e(phi_i) + l2 e(theta_i) - E - R(psi) p_i."""
+        """Phi(s), (2n,): leg i gives A_i + l1 e(phi_i) + l2 e(theta_i) - E - R(psi) p_i.
+
+        Parameters
+        ----------
+        s : array_like, shape (2n + 3,)
+            Mixed coordinates [phi, theta, x, y, psi], rad and m.
+
+        Returns
+        -------
+        numpy.ndarray, shape (2n,)
+            Phi(s), m (0 on the constraint manifold).
+        """
         phi, theta, pose = self.split(np.asarray(s, dtype=float))
         e1 = np.stack((np.cos(phi), np.sin(phi)), axis=-1)
         e2 = np.stack((np.cos(theta), np.sin(theta)), axis=-1)
@@ -372,7 +629,18 @@ class Robot:
         return r.reshape(-1)
 
     def constraint_jacobian(self, s) -> np.ndarray:
-        """Phi_s(s) = dPhi/ds, (2n, 2n + 3)."""
+        """Phi_s(s) = dPhi/ds, (2n, 2n + 3).
+
+        Parameters
+        ----------
+        s : array_like, shape (2n + 3,)
+            Mixed coordinates [phi, theta, x, y, psi], rad and m.
+
+        Returns
+        -------
+        numpy.ndarray, shape (2n, 2n + 3)
+            Phi_s.
+        """
         n = self.n
         phi, theta, pose = self.split(np.asarray(s, dtype=float))
         jac = np.zeros((2 * n, 2 * n + 3))
@@ -392,6 +660,17 @@ class Robot:
         """(d/dt Phi_s) s', (2n,): the velocity-product terms of the constraint acceleration.
 
         Leg i: -l1 e(phi) phi'^2 - l2 e(theta) theta'^2 + R(psi) p_i psi'^2.
+
+        Parameters
+        ----------
+        s : array_like, shape (2n + 3,)
+            Mixed coordinates [phi, theta, x, y, psi], rad and m.
+        sd : array_like, shape (2n + 3,)
+            Their time derivatives.
+
+        Returns
+        -------
+        numpy.ndarray, shape (2n,)
         """
         phi, theta, pose = self.split(np.asarray(s, dtype=float))
         phid, thetad, posed = self.split(np.asarray(sd, dtype=float))
@@ -413,6 +692,22 @@ class Robot:
             [Phi_s  0      ] [-lambda] = [ -(Phi_s)' s' - 2 a Phi_s s' - b^2 Phi     ]
 
         with Baumgarte parameters ``(a, b)`` (1/s) stabilising the constraint drift.
+
+        Parameters
+        ----------
+        s : array_like, shape (2n + 3,)
+            Mixed coordinates [phi, theta, x, y, psi], rad and m.
+        sd : array_like, shape (2n + 3,)
+            Their time derivatives.
+        u : array_like, shape (n,)
+            Drive torques, N m.
+        baumgarte : (float, float)
+            Baumgarte gains (alpha, beta) of the constraint stabilisation.
+
+        Returns
+        -------
+        numpy.ndarray, shape (2n + 3,)
+            s''.
         """
         n = self.n
         s = np.asarray(s, dtype=float)
@@ -442,13 +737,36 @@ class Robot:
         return m_r, h, ja
 
     def mass_matrix(self, pose) -> np.ndarray:
-        """Reduced mass matrix M_r = R^T M R (3 x 3, symmetric positive definite), kg / kg m^2."""
+        """Reduced mass matrix M_r = R^T M R (3 x 3, symmetric positive definite), kg / kg m^2.
+
+        Parameters
+        ----------
+        pose : array_like, shape (3,)
+            Platform pose (x, y, psi), m and rad.
+
+        Returns
+        -------
+        numpy.ndarray, shape (3, 3)
+            The reduced mass matrix M_r (kg, kg m^2).
+        """
         return self._reduced(pose, np.zeros(3))[0]
 
     def dynamics(self, pose, velocity) -> tuple[np.ndarray, np.ndarray]:
         """(f, B) of the reduced model y'' = -f(y, y') + B(y) u (paper eq. (1)).
 
         f = M_r^-1 h (3,), B = M_r^-1 J_a^T (3, n).
+
+        Parameters
+        ----------
+        pose : array_like, shape (3,)
+            Platform pose (x, y, psi), m and rad.
+        velocity : array_like, shape (3,)
+            Platform velocity (x', y', psi'), m/s and rad/s.
+
+        Returns
+        -------
+        (numpy.ndarray, numpy.ndarray)
+            ``f`` (3,) and ``B`` (3, n): y'' = -f + B u.
         """
         pose = _pose(pose)
         f, b, bad = kn.dynamics(pose, _vec3(velocity, "velocity"), self._legs, self._plat)
@@ -457,7 +775,22 @@ class Robot:
         return f, b
 
     def acceleration(self, pose, velocity, u) -> np.ndarray:
-        """Platform acceleration y'' = M_r^-1 (J_a^T u - h) for drive torques u (N m)."""
+        """Platform acceleration y'' = M_r^-1 (J_a^T u - h) for drive torques u (N m).
+
+        Parameters
+        ----------
+        pose : array_like, shape (3,)
+            Platform pose (x, y, psi), m and rad.
+        velocity : array_like, shape (3,)
+            Platform velocity (x', y', psi'), m/s and rad/s.
+        u : array_like, shape (n,)
+            Drive torques, N m.
+
+        Returns
+        -------
+        numpy.ndarray, shape (3,)
+            y'' = -f + B u, m/s^2 and rad/s^2.
+        """
         pose = _pose(pose)
         acc, bad = kn.acceleration(pose, _vec3(velocity, "velocity"), self._torques(u), self._legs,
                                    self._plat)
@@ -472,12 +805,38 @@ class Robot:
         return u
 
     def kinetic_energy(self, pose, velocity) -> float:
-        """T = 1/2 y'^T M_r y' (J)."""
+        """T = 1/2 y'^T M_r y' (J).
+
+        Parameters
+        ----------
+        pose : array_like, shape (3,)
+            Platform pose (x, y, psi), m and rad.
+        velocity : array_like, shape (3,)
+            Platform velocity (x', y', psi'), m/s and rad/s.
+
+        Returns
+        -------
+        float
+            J.
+        """
         v = np.asarray(velocity, dtype=float)
         return 0.5 * float(v @ self.mass_matrix(pose) @ v)
 
     def drive_velocity(self, pose, velocity) -> np.ndarray:
-        """phi' = J_a y' (rad/s)."""
+        """phi' = J_a y' (rad/s).
+
+        Parameters
+        ----------
+        pose : array_like, shape (3,)
+            Platform pose (x, y, psi), m and rad.
+        velocity : array_like, shape (3,)
+            Platform velocity (x', y', psi'), m/s and rad/s.
+
+        Returns
+        -------
+        numpy.ndarray, shape (n,)
+            phi', rad/s.
+        """
         return self.actuator_jacobian(pose) @ np.asarray(velocity, dtype=float)
 
 
@@ -496,7 +855,13 @@ def _pose(pose) -> np.ndarray:
 
 # -------------------------------------------------------------------------- parameters / schema
 def default_parameters() -> dict:
-    """The parameter dictionary of :meth:`Robot.default` (docs/design.md, section 3)."""
+    """The parameter dictionary of :meth:`Robot.default` (docs/design.md, section 3).
+
+    Returns
+    -------
+    dict
+        The parameter dictionary of :meth:`Robot.default`.
+    """
     corners = [(-0.5, -0.5), (0.5, -0.5), (0.5, 0.5), (-0.5, 0.5)]
     legs = []
     for bx, by in corners:

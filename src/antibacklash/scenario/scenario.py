@@ -103,20 +103,57 @@ class Scenario:
     raw: dict = field(default_factory=dict)
 
     def controller(self, spec: dict):
-        """Build the controller of one run specification."""
+        """Build the controller of one run specification.
+
+        Parameters
+        ----------
+        spec : dict
+            ``type``, ``antibacklash`` and the controller's settings.
+
+        Returns
+        -------
+        Controller
+        """
         params = {k: v for k, v in spec.items() if k != "type"}
         return CONTROLLERS[spec["type"]](self.robot, rl=self.rl, lb=self.lb, ub=self.ub, **params)
 
     def simulate(self, spec: dict, **options):
         """Simulate one run specification on a fresh plant (RuntimeWarnings of partial runs are
-        left to the caller; the result says ``partial``)."""
+        left to the caller; the result says ``partial``).
+
+        Parameters
+        ----------
+        spec : dict
+            One run specification.
+        **options
+            Passed to :func:`~antibacklash.simulation.simulate`.
+
+        Returns
+        -------
+        Result
+        """
         return simulate(self.make_plant(), self.controller(spec), self.reference,
                         noise=self.noise, seed=self.seed, settle=self.settle, **options)
 
     def check_reachable(self, margin: float | None = None):
         """The reference's reachability check (``Reference.check_reachable``) for the robot; an
         :class:`~antibacklash.errors.UnreachablePoseError` names the scenario file and the
-        time, the pose and the leg."""
+        time, the pose and the leg.
+
+        Parameters
+        ----------
+        margin : float, optional
+            Smallest admissible leg transmission.
+
+        Returns
+        -------
+        numpy.ndarray
+            The transmission of every leg at every sample.
+
+        Raises
+        ------
+        UnreachablePoseError
+        """
         try:
             if margin is None:
                 return self.reference.check_reachable(self.robot)
@@ -125,7 +162,12 @@ class Scenario:
             raise exc.with_source(self.source) from None
 
     def plant_robot(self) -> Robot:
-        """The plant's robot: the model, scaled by ``plant.mismatch`` if given."""
+        """The plant's robot: the model, scaled by ``plant.mismatch`` if given.
+
+        Returns
+        -------
+        Robot
+        """
         mismatch = self.plant.get("mismatch") or {}
         if not mismatch:
             return self.robot
@@ -135,7 +177,12 @@ class Scenario:
 
     def make_plant(self):
         """A fresh plant of the scenario's type for one run, from ``[plant.<type>]`` (and
-        ``plant.max_step``); errors name ``plant.<type>.<key>``."""
+        ``plant.max_step``); errors name ``plant.<type>.<key>``.
+
+        Returns
+        -------
+        Plant
+        """
         cls = PLANTS[self.plant["type"]]
         table = dict(self.plant.get(cls.name, {}))
         if "max_step" in self.plant:
@@ -144,7 +191,12 @@ class Scenario:
                              ignore=())
 
     def describe(self) -> dict:
-        """The scenario as plain data for summaries (path and law as their scenario tables)."""
+        """The scenario as plain data for summaries (path and law as their scenario tables).
+
+        Returns
+        -------
+        dict
+        """
         path = getattr(self.reference, "path", None)
         law = getattr(self.reference, "law", None)
         return {"source": self.source, "period": float(self.reference.period),
@@ -227,6 +279,21 @@ def load_scenario(path=None, *, robot_file=None) -> Scenario:
     """Read and validate a scenario file (None: the paper's experiment).
 
     ``robot_file`` overrides the scenario's robot. Errors name the file and the key.
+
+    Parameters
+    ----------
+    path : path-like, optional
+        The scenario TOML file.
+    robot_file : path-like, optional
+
+    Returns
+    -------
+    Scenario
+
+    Raises
+    ------
+    ScenarioError
+        Naming the file and the key.
     """
     if path is None:
         d, source, base = {}, None, Path.cwd()
@@ -237,7 +304,23 @@ def load_scenario(path=None, *, robot_file=None) -> Scenario:
 
 def scenario_from_dict(d: Mapping, *, source: str | None = None, base_dir=None,
                        robot_file=None) -> Scenario:
-    """Validate a scenario dictionary (the TOML document)."""
+    """Validate a scenario dictionary (the TOML document).
+
+    Parameters
+    ----------
+    d : mapping
+        The scenario document.
+    source : str, optional
+        The file it came from, named in errors.
+    base_dir : path-like, optional
+        Folder of relative file names (default the working folder).
+    robot_file : path-like, optional
+        Overrides the scenario's robot.
+
+    Returns
+    -------
+    Scenario
+    """
     try:
         return _build(d, source, Path(base_dir or Path.cwd()), robot_file)
     except ConfigError as exc:
@@ -308,7 +391,20 @@ def _build(d, source, base_dir: Path, robot_file) -> Scenario:
 
 
 def robot_from_scenario(d, base_dir: Path, robot_file=None) -> Robot:
-    """The scenario's robot: ``robot_file`` if given, else its ``robot`` key, else the default."""
+    """The scenario's robot: ``robot_file`` if given, else its ``robot`` key, else the default.
+
+    Parameters
+    ----------
+    d : mapping
+        The scenario document.
+    base_dir : pathlib.Path
+        Folder that relative robot files are taken from.
+    robot_file : path-like, optional
+
+    Returns
+    -------
+    Robot
+    """
     if robot_file is not None:
         return Robot.from_toml(robot_file)
     value = d.get("robot")

@@ -45,7 +45,18 @@ PLANT_METRICS: dict[str, tuple[str, str]] = {
 
 
 def sign_changes(u: np.ndarray) -> list[int]:
-    """Per drive, how often the torque changes sign (exact zeros are skipped)."""
+    """Per drive, how often the torque changes sign (exact zeros are skipped).
+
+    Parameters
+    ----------
+    u : array_like, shape (N, n)
+        Drive torques over time, N m.
+
+    Returns
+    -------
+    list of int
+        Sign changes of each drive, drive 1 first.
+    """
     counts = []
     for col in np.asarray(u).T:
         s = np.sign(col)
@@ -60,6 +71,18 @@ def min_margin(u: np.ndarray, rl: np.ndarray) -> float | None:
     ``s_i u_i - r_i`` is the slack of ``u_i`` in the box of its requirement (:mod:`allocation.rule`).
 
     Rounded to 1e-9 N m: a torque placed exactly on its bound reads 0, not -1e-16.
+
+    Parameters
+    ----------
+    u : array_like, shape (N, n)
+        Drive torques over time, N m.
+    rl : array_like, shape (n,)
+        The requirement rl_i = s_i r_i, N m (0: no requirement on that drive).
+
+    Returns
+    -------
+    float or None
+        The smallest slack, N m; None without a requirement or samples.
     """
     rl = np.asarray(rl, dtype=float)
     req = rl != 0

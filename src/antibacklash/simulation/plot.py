@@ -24,7 +24,18 @@ TIME_LABEL = "time $t$ [s]"
 
 
 def axes_of(ax, figsize=(8.0, 3.6)):
-    """``ax`` and its figure, or a new one-axes figure (constrained layout, no pyplot)."""
+    """``ax`` and its figure, or a new one-axes figure (constrained layout, no pyplot).
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes or None
+    figsize : (float, float)
+        Size of a new figure, inches.
+
+    Returns
+    -------
+    (matplotlib.axes.Axes, matplotlib.figure.Figure)
+    """
     if ax is not None:
         return ax, ax.figure
     from matplotlib.figure import Figure
@@ -34,7 +45,19 @@ def axes_of(ax, figsize=(8.0, 3.6)):
 
 
 def legend_outside(ax, **options):
-    """The legend of ``ax`` to the right of it, off the data (None when nothing is labelled)."""
+    """The legend of ``ax`` to the right of it, off the data.
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes
+    **options
+        Passed to :meth:`~matplotlib.axes.Axes.legend` (override the placement).
+
+    Returns
+    -------
+    matplotlib.legend.Legend or None
+        None when nothing in ``ax`` is labelled.
+    """
     handles, labels = ax.get_legend_handles_labels()
     if not handles:
         return None
@@ -45,14 +68,36 @@ def legend_outside(ax, **options):
 
 
 def save(fig, path, *, dpi: int = 150) -> Path:
-    """Save ``fig`` to ``path`` (the suffix picks the format: png, pdf, svg, ...)."""
+    """Save ``fig`` to ``path`` (the suffix picks the format: png, pdf, svg, ...).
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+    path : path-like
+    dpi : int
+        Resolution of raster formats.
+
+    Returns
+    -------
+    pathlib.Path
+        ``path``.
+    """
     path = Path(path)
     fig.savefig(path, dpi=dpi)
     return path
 
 
 def run_label(result) -> str:
-    """``IDC, optimal`` from a result's description (``+ unload rate`` when that option is on)."""
+    """``IDC, optimal`` from a result's description (``+ unload rate`` when that option is on).
+
+    Parameters
+    ----------
+    result : Result
+
+    Returns
+    -------
+    str
+    """
     extra = " + unload rate" if result.info.get("unload_rate") else ""
     return (f"{str(result.info.get('controller', '?')).upper()}, "
             f"{result.info.get('antibacklash', '?')}{extra}")

@@ -54,8 +54,14 @@ class Result:
         return len(self.t)
 
     def metrics(self) -> dict:
-        """The figures of merit of the run: the keys of :data:`~.metrics.METRICS` (and of
-        :data:`~.metrics.PLANT_METRICS` for the backlash plant), plain Python types."""
+        """The figures of merit of the run.
+
+        Returns
+        -------
+        dict
+            The keys of :data:`~.metrics.METRICS` (and of :data:`~.metrics.PLANT_METRICS` for the
+            backlash plant), plain Python types.
+        """
         out = run_metrics(self)
         out.update(self.plant_metrics)
         return out
@@ -241,7 +247,19 @@ ARRAYS = ("t", "pose", "velocity", "reference", "u", "u_min_norm", "y2", "feasib
 
 
 def jsonable(obj):
-    """Convert NumPy scalars/arrays inside nested dicts/lists into plain Python types."""
+    """Convert NumPy scalars/arrays inside nested dicts/lists into plain Python types.
+
+    Parameters
+    ----------
+    obj : object
+        Nested dicts, lists and tuples of NumPy and Python values.
+
+    Returns
+    -------
+    object
+        The same structure with plain ``dict``, ``list``, ``int``, ``float`` (non-finite floats
+        as None), ``bool`` and ``str``: ready for :func:`json.dumps`.
+    """
     if isinstance(obj, dict):
         return {str(k): jsonable(v) for k, v in obj.items()}
     if isinstance(obj, (list, tuple)):

@@ -64,7 +64,18 @@ STUDY_RUNS = (
 def study_scenario(scenario, plays=None):
     """The scenario of the study: the study's runs (:data:`STUDY_RUNS`) unless the scenario names
     its own (``[controller]`` or ``[[runs]]``), :data:`SETTLE` unless it sets ``settle``; and the
-    plays, arcmin (default: the scenario's own play)."""
+    plays, arcmin (default: the scenario's own play).
+
+    Parameters
+    ----------
+    scenario : Scenario
+    plays : sequence of float, optional
+        arcmin.
+
+    Returns
+    -------
+    (Scenario, list of float)
+    """
     changes = {}
     if not (scenario.raw.get("controller") or scenario.raw.get("runs")):
         changes["runs"] = [dict(r) for r in STUDY_RUNS]
@@ -76,7 +87,17 @@ def study_scenario(scenario, plays=None):
 
 
 def run_label(m: dict) -> str:
-    """A run's label in the study's tables and figures, e.g. ``IDC optimal + unload rate``."""
+    """A run's label in the study's tables and figures, e.g. ``IDC optimal + unload rate``.
+
+    Parameters
+    ----------
+    m : dict
+        A run's metrics (``controller``, ``antibacklash``, ``unload_rate``).
+
+    Returns
+    -------
+    str
+    """
     tag = m["antibacklash"]
     if m.get("unload_rate"):
         tag += " + unload rate"
@@ -85,7 +106,18 @@ def run_label(m: dict) -> str:
 
 def at_play(scenario, play: float):
     """The scenario on the backlash plant with the total gear play ``play`` (arcmin); the other
-    gear parameters from its ``[plant.backlash]`` table."""
+    gear parameters from its ``[plant.backlash]`` table.
+
+    Parameters
+    ----------
+    scenario : Scenario
+    play : float
+        Total gear play, arcmin.
+
+    Returns
+    -------
+    Scenario
+    """
     base = dict(scenario.plant.get("backlash", {}))
     return replace(scenario, plant={**scenario.plant, "type": "backlash",
                                     "backlash": {**base, "play_arcmin": float(play)}})
@@ -149,7 +181,17 @@ def _log_run(log, done, total, play, res, seconds, limits: bool) -> None:
 
 def study_summary(scenario, results) -> dict:
     """summary.json: the experiment's layout, each run with its play, its gear metrics and the
-    parameters of the backlash plant that ran (stiffness, damping, motor inertia, step)."""
+    parameters of the backlash plant that ran (stiffness, damping, motor inertia, step).
+
+    Parameters
+    ----------
+    scenario : Scenario
+    results : sequence of (float, Result)
+
+    Returns
+    -------
+    dict
+    """
     runs = []
     for play, res in results:
         m = res.metrics()

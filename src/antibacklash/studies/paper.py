@@ -29,7 +29,19 @@ EXPECTED_TO_MISS = ("paper-literal",)
 def missed(m: dict, limits: bool) -> bool:
     """Whether a run missed what it had to meet: a requirement (any antibacklash method) or
     finite torque limits (``limits``), at some step. A run without antibacklash and without
-    limits has nothing to miss (its sign changes are reported instead)."""
+    limits has nothing to miss (its sign changes are reported instead).
+
+    Parameters
+    ----------
+    m : dict
+        A run's metrics.
+    limits : bool
+        Whether the scenario has torque limits.
+
+    Returns
+    -------
+    bool
+    """
     if m.get("antibacklash") == "none" and not limits:
         return False
     return m.get("infeasible_steps", 0) > 0
@@ -37,13 +49,36 @@ def missed(m: dict, limits: bool) -> bool:
 
 def failed(m: dict, limits: bool) -> bool:
     """A run that makes a command's exit code 1: partial, or missed what it had to meet (unless
-    its method is expected to: :data:`EXPECTED_TO_MISS`)."""
+    its method is expected to: :data:`EXPECTED_TO_MISS`).
+
+    Parameters
+    ----------
+    m : dict
+        A run's metrics.
+    limits : bool
+        Whether the scenario has torque limits.
+
+    Returns
+    -------
+    bool
+    """
     return bool(m.get("partial")) or (missed(m, limits)
                                       and m.get("antibacklash") not in EXPECTED_TO_MISS)
 
 
 def run_state(res, limits: bool) -> str:
-    """The state of a run for its progress line: ok, PARTIAL, or infeasible at K of M steps."""
+    """The state of a run for its progress line: ok, PARTIAL, or infeasible at K of M steps.
+
+    Parameters
+    ----------
+    res : Result
+    limits : bool
+        Whether the scenario has torque limits.
+
+    Returns
+    -------
+    str
+    """
     m = res.metrics()
     if res.partial:
         return f"PARTIAL: {res.message}"
@@ -59,6 +94,24 @@ def run_all(scenario, *, log=None, progress=None) -> list:
     A Ctrl-C or SIGTERM (when called from the main thread) stops the current run at its next
     check (kept, marked partial) and raises :class:`RunsInterrupted` holding every result so far
     (:mod:`.stopping`).
+
+    Parameters
+    ----------
+    scenario : Scenario
+    log : callable, optional
+        ``log(text)``.
+    progress : bool, optional
+        The progress bar.
+
+    Returns
+    -------
+    list of Result
+        In the order of ``scenario.runs``.
+
+    Raises
+    ------
+    RunsInterrupted
+        On Ctrl-C or SIGTERM, holding the results so far.
     """
     results = []
     total = len(scenario.runs)
@@ -84,7 +137,18 @@ def run_all(scenario, *, log=None, progress=None) -> list:
 
 
 def fmt(v, spec=".3g") -> str:
-    """A number for a table, "-" for None."""
+    """A number for a table, "-" for None.
+
+    Parameters
+    ----------
+    v : float or None
+    spec : str
+        Format specification.
+
+    Returns
+    -------
+    str
+    """
     return "-" if v is None else format(v, spec)
 
 
@@ -108,7 +172,17 @@ def torque_agreement(results) -> list[dict]:
     """How much the torques of the three control laws differ (the paper's reason to show Fig. 5
     once): for each pair of IDC, SMC, GPC, without antibacklash and with it (IDC/SMC
     ``"optimal"``, GPC ``"preload"`` and ``"qp"``), the rms of ``u_a - u_b`` relative to the rms
-    of ``u_a`` and the peak difference (N m)."""
+    of ``u_a`` and the peak difference (N m).
+
+    Parameters
+    ----------
+    results : sequence of Result
+
+    Returns
+    -------
+    list of dict
+        One row per pair of laws compared.
+    """
     by = {_key(r): r for r in results}
     out = []
     groups = (("none", [("idc", "none"), ("smc", "none"), ("gpc", "none")]),
@@ -132,7 +206,17 @@ def torque_agreement(results) -> list[dict]:
 
 def steps_readings(results) -> list[dict]:
     """The paper's Steps 1-5 as repaired (``"paper"``) and as written (``"paper-literal"``)
-    against ``"optimal"`` per controller: the largest torque difference to ``"optimal"`` (N m)."""
+    against ``"optimal"`` per controller: the largest torque difference to ``"optimal"`` (N m).
+
+    Parameters
+    ----------
+    results : sequence of Result
+
+    Returns
+    -------
+    list of dict
+        One row per reading.
+    """
     by = {_key(r): r for r in results}
     out = []
     for ctl in ("idc", "smc", "gpc"):
@@ -153,7 +237,23 @@ def gpc_penalty_study(scenario, penalties=GPC_PENALTIES, weights=GPC_WEIGHTS, *,
     """GPC ``"none"`` and ``"qp"`` of the scenario at each torque penalty ``lam`` (output weights
     of the scenario) and at each output weight ``q`` (penalty of the scenario): how the claim
     "GPC qp tracks worse than IDC/SMC optimal" depends on the tuning. Rows of ``lam``, ``q``,
-    ``antibacklash`` and the run's metrics; empty without GPC runs in the scenario."""
+    ``antibacklash`` and the run's metrics; empty without GPC runs in the scenario.
+
+    Parameters
+    ----------
+    scenario : Scenario
+    penalties : sequence of float
+        Torque penalties lambda, m^2/(N m)^2.
+    weights : sequence of (float, float, float)
+        Output weights q.
+    log : callable, optional
+        ``log(text)``: one line per tuning.
+
+    Returns
+    -------
+    list of dict
+        One row per tuning and method: ``lam``, ``q``, ``antibacklash`` and the metrics.
+    """
     specs = {s.get("antibacklash", "none"): s for s in scenario.runs if s["type"] == "gpc"}
     if "none" not in specs or "qp" not in specs:
         return []
@@ -178,7 +278,20 @@ def gpc_penalty_study(scenario, penalties=GPC_PENALTIES, weights=GPC_WEIGHTS, *,
 def summary(scenario, results, penalty: list[dict] | None = None) -> dict:
     """The summary.json document: the robot, the scenario, every run's metrics, the torque
     agreement of the control laws, the two readings of the paper's steps, the GPC penalty
-    study (when run) and the claims, in two groups (the paper's and ours)."""
+    study (when run) and the claims, in two groups (the paper's and ours).
+
+    Parameters
+    ----------
+    scenario : Scenario
+    results : sequence of Result
+    penalty : list of dict, optional
+        The rows of :func:`gpc_penalty_study`.
+
+    Returns
+    -------
+    dict
+        Plain types, ready for JSON.
+    """
     doc = {"robot": scenario.robot.to_dict(), "scenario": scenario.describe(),
            "runs": [r.metrics() for r in results], "torque_agreement": torque_agreement(results),
            "paper_steps": steps_readings(results), "gpc_penalty": penalty or [],
@@ -196,7 +309,18 @@ def claims(doc: dict) -> dict[str, list[tuple[bool, str]]]:
     the QP approach (GPC qp), which does not use the redundancy. Ours: the null-space torque
     leaves the tracking unchanged (x, y and psi), GPC preload, the exact-model sanity check and
     how the paper's Steps 1-5 relate to ``"optimal"``. A document of an earlier version (only
-    ``runs``) gets the checks its runs allow."""
+    ``runs``) gets the checks its runs allow.
+
+    Parameters
+    ----------
+    doc : dict
+        The ``summary.json`` document.
+
+    Returns
+    -------
+    dict
+        ``{"paper": [(holds, text), ...], "ours": [...]}``.
+    """
     runs = doc.get("runs", [])
     by = {(m["controller"], m["antibacklash"]): m for m in runs}
     paper: list[tuple[bool, str]] = []
@@ -314,7 +438,17 @@ def claims(doc: dict) -> dict[str, list[tuple[bool, str]]]:
 
 
 def penalty_pairs(rows: list[dict]) -> dict[tuple, dict[str, float]]:
-    """The GPC study's max tracking errors by tuning: ``(lam, q) -> {"none": mm, "qp": mm}``."""
+    """The GPC study's max tracking errors by tuning: ``(lam, q) -> {"none": mm, "qp": mm}``.
+
+    Parameters
+    ----------
+    rows : list of dict
+        The rows of :func:`gpc_penalty_study`.
+
+    Returns
+    -------
+    dict
+    """
     pairs: dict[tuple, dict[str, float]] = {}
     for r in rows:
         pairs.setdefault((r["lam"], tuple(r.get("q") or ())), {})[r["antibacklash"]] = \
@@ -337,7 +471,20 @@ def _lams(values) -> str:
 
 
 def pick(results, controller: str | None = None, constrained: bool | None = None):
-    """The first result matching a controller type and whether antibacklash is on."""
+    """The first result matching a controller type and whether antibacklash is on.
+
+    Parameters
+    ----------
+    results : sequence of Result
+    controller : str, optional
+        ``idc``, ``smc`` or ``gpc`` (default any).
+    constrained : bool, optional
+        With (True) or without (False) antibacklash (default either).
+
+    Returns
+    -------
+    Result or None
+    """
     for r in results:
         if controller is not None and r.info.get("controller") != controller:
             continue

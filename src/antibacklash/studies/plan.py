@@ -34,7 +34,12 @@ class Plan:
     reserve: float = 0.0
 
     def entries(self) -> list[dict]:
-        """plan.json's entries: name, duration, feasible, peak torque, min slack, max scale."""
+        """plan.json's entries: name, duration, feasible, peak torque, min slack, max scale.
+
+        Returns
+        -------
+        list of dict
+        """
         return [{"name": name, "duration_s": c.duration, "feasible": c.feasible,
                  "peak_torque_nm": c.peak_torque_nm, "min_slack_nm": c.min_slack_nm,
                  "max_scale": c.max_scale, "first_infeasible_time": c.first_infeasible_time,
@@ -45,7 +50,21 @@ class Plan:
 def plan(scenario, *, reserve: float = 0.05, grid: int | None = None, log=None) -> Plan:
     """The five laws of the module docstring for ``scenario`` (which needs finite ``lb`` and
     ``ub``), each checked against the scenario's full limits; the planned laws keep ``reserve``
-    of every drive box free for feedback."""
+    of every drive box free for feedback.
+
+    Parameters
+    ----------
+    scenario : Scenario
+    reserve : float
+        Fraction of every drive box kept free for feedback.
+    grid : int, optional
+        Grid points of the path for toppra.
+    log : callable, optional
+
+    Returns
+    -------
+    Plan
+    """
     if scenario.lb is None or scenario.ub is None:
         raise ConfigError("lb, ub", "finite torque limits",
                           message="planning needs finite torque limits: give lb and ub (N m)")

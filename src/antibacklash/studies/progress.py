@@ -25,7 +25,17 @@ class _NoBar:
 
 
 def shown(enabled: bool | None) -> bool:
-    """Whether a bar shows: ``enabled`` if given, else whether stderr is a terminal."""
+    """Whether a bar shows.
+
+    Parameters
+    ----------
+    enabled : bool or None
+        True / False; None: whether stderr is a terminal.
+
+    Returns
+    -------
+    bool
+    """
     if enabled is not None:
         return bool(enabled)
     return hasattr(sys.stderr, "isatty") and sys.stderr.isatty()

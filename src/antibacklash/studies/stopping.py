@@ -35,7 +35,13 @@ class Stop:
 @contextmanager
 def stop_signals() -> Iterator[Stop]:
     """A :class:`Stop` fed by SIGINT and SIGTERM while the block runs (main thread only; in
-    another thread it never stops), the previous handlers restored afterwards."""
+    another thread it never stops), the previous handlers restored afterwards.
+
+    Yields
+    ------
+    Stop
+        Call it: True once a signal came.
+    """
     stop = Stop()
     previous = {}
     if threading.current_thread() is threading.main_thread():

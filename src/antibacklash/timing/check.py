@@ -41,7 +41,12 @@ class LawCheck:
     peak_torque_nm: list[float]
 
     def to_dict(self) -> dict:
-        """Plain values (for plan.json)."""
+        """Plain values (for plan.json).
+
+        Returns
+        -------
+        dict
+        """
         return asdict(self)
 
 
@@ -138,7 +143,26 @@ def _max_scale(along: _Along, scale_max: float, iterations: int = 50) -> float:
 def max_speed(path, robot, rl, lb, ub, s, *, reserve: float = 0.0) -> np.ndarray:
     """The maximum velocity curve: at each path length ``s`` (m) the largest path speed ``s'``
     (m/s) with which some ``s''`` keeps the platform force in the zonotope of the drive boxes
-    (a two-variable linear program per point, HiGHS); 0 where not even rest is feasible."""
+    (a two-variable linear program per point, HiGHS); 0 where not even rest is feasible.
+
+    Parameters
+    ----------
+    path : Path
+    robot : Robot
+    rl : array_like
+        N m.
+    lb, ub : float or array_like
+        Torque limits, N m.
+    s : array_like
+        Path lengths, m.
+    reserve : float
+        Fraction of every drive box kept free.
+
+    Returns
+    -------
+    numpy.ndarray
+        s'_max at each ``s``, m/s.
+    """
     from scipy.optimize import linprog
 
     lo, hi = drive_boxes(robot.n, np.asarray(rl, float), lb, ub, reserve)

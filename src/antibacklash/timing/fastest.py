@@ -151,6 +151,11 @@ def fastest_law(path, robot, rl, lb, ub, *, v_max: float | None = None, reserve:
     InfeasibleAllocationError
         When no motion is feasible (even at rest, a point of the path needs forces outside the
         drive boxes); the message names the first such point.
+
+    Returns
+    -------
+    Tabulated
+        The time-optimal law.
     """
     lo, hi = drive_boxes(robot.n, np.asarray(rl, dtype=float), lb, ub, reserve)
     if v_max is not None and not v_max > 0:
@@ -173,7 +178,26 @@ def fastest_smooth_law(path, robot, rl, lb, ub, base: Smooth | None = None, *,
                        reserve: float = 0.0, period: float = 1e-3) -> Smooth:
     """The fastest jerk-limited law of the ``smooth`` type within the limits: ``base`` (default
     ``smooth(0.5, 5, 250)``) time-scaled by the largest feasible factor ``k``, i.e. limits
-    ``(k v, k^2 a, k^3 j)`` (the S-curve's phases scale with ``1/k``)."""
+    ``(k v, k^2 a, k^3 j)`` (the S-curve's phases scale with ``1/k``).
+
+    Parameters
+    ----------
+    path : Path
+    robot : Robot
+    rl : array_like
+        N m.
+    lb, ub : float or array_like
+        Torque limits, N m.
+    base : Smooth, optional
+        The law to scale.
+    reserve : float
+    period : float
+        Sampling period of the check, s.
+
+    Returns
+    -------
+    Smooth
+    """
     from .check import check_law
 
     base = smooth(0.5, 5.0, 250.0) if base is None else base

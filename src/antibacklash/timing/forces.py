@@ -35,6 +35,22 @@ def drive_boxes(n: int, rl, lb, ub, reserve: float = 0.0) -> tuple[np.ndarray, n
     ``reserve`` times half its width: headroom for the feedback of a controller. Raises
     :class:`~antibacklash.errors.ArgumentError` for an infinite or empty box (naming the drive,
     from 1).
+
+    Parameters
+    ----------
+    n : int
+        Number of drives.
+    rl : array_like
+        N m.
+    lb, ub : float or array_like
+        Torque limits, N m.
+    reserve : float
+        Fraction of each box kept free.
+
+    Returns
+    -------
+    (numpy.ndarray, numpy.ndarray)
+        ``lo``, ``hi``, N m.
     """
     if not 0.0 <= reserve < 1.0:
         raise ArgumentError(f"reserve: expected a fraction in [0, 1), got {reserve!r}")
@@ -51,7 +67,19 @@ def drive_boxes(n: int, rl, lb, ub, reserve: float = 0.0) -> tuple[np.ndarray, n
 
 
 def zonotope(B: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """``(F, h)`` with ``{B u : lo <= u <= hi} = {b : F b <= h}`` for a 3 x n ``B``."""
+    """``(F, h)`` with ``{B u : lo <= u <= hi} = {b : F b <= h}`` for a 3 x n ``B``.
+
+    Parameters
+    ----------
+    B : numpy.ndarray, shape (3, n)
+    lo, hi : numpy.ndarray, shape (n,)
+        The drive box, N m.
+
+    Returns
+    -------
+    (numpy.ndarray, numpy.ndarray)
+        ``F`` and ``h``.
+    """
     B = np.asarray(B, dtype=float)
     c = B @ (0.5 * (lo + hi))
     G = B * (0.5 * (hi - lo))          # generators as columns, (3, n)
@@ -121,6 +149,11 @@ def feasible_forces(robot, pose, rl, lb, ub, *, reserve: float = 0.0):
         Finite torque limits (N m).
     reserve : float
         Fraction of each box kept free for feedback (see :func:`drive_boxes`).
+
+    Returns
+    -------
+    (numpy.ndarray, numpy.ndarray)
+        ``F`` and ``g``.
     """
     _, B = robot.dynamics(pose, np.zeros(3))
     lo, hi = drive_boxes(robot.n, rl, lb, ub, reserve)

@@ -74,7 +74,18 @@ def _angle(d: Mapping, name: str, path: str) -> float:
 
 
 def segment_from_dict(d, path: str = "segment") -> Segment:
-    """A :class:`~.segments.Line` or :class:`~.segments.Arc` from its table (``type`` first)."""
+    """A :class:`~.segments.Line` or :class:`~.segments.Arc` from its table (``type`` first).
+
+    Parameters
+    ----------
+    d : mapping
+    path : str
+        Named in errors.
+
+    Returns
+    -------
+    Segment
+    """
     if not isinstance(d, Mapping):
         raise _E(path, "a segment table", d)
     if "type" not in d:
@@ -119,6 +130,17 @@ def path_from_dict(d, *, key: str = "path") -> Path:
     segment tables), optional ``psi``, ``stops``. ``type = "stadium"`` (the default otherwise):
     optional ``half_length``, ``radius``, ``center``, ``psi`` (defaults of :meth:`Path.stadium`).
     ``key`` is the dotted key path of the table, used in error messages.
+
+    Parameters
+    ----------
+    d : mapping
+        The ``[path]`` table.
+    key : str
+        Named in errors.
+
+    Returns
+    -------
+    Path
     """
     if not isinstance(d, Mapping):
         raise _E(key, "a table", d)
@@ -161,6 +183,17 @@ def law_from_dict(d, *, key: str = "law") -> TimeLaw:
     ``trapezoidal``: ``v_max`` (m/s), ``a_max`` (m/s^2); ``smooth``: also ``j_max`` (m/s^3);
     ``table``: ``[[law.sections]]`` with ``distance`` (m), ``durations`` (s) and
     ``accelerations`` (m/s^2) per section, as :func:`antibacklash.timing.fastest_law` writes it.
+
+    Parameters
+    ----------
+    d : mapping
+        The ``[law]`` table.
+    key : str
+        Named in errors.
+
+    Returns
+    -------
+    TimeLaw
     """
     if not isinstance(d, Mapping):
         raise _E(key, "a table", d)
@@ -212,6 +245,17 @@ def reference_from_scenario(d, *, source: str | None = None, robot=None) -> Refe
     the samples up to it are made); other keys are ignored. With ``robot``, the path's reach is
     checked on its geometry before the law is sampled (``Path.check_reach``).
     Errors name ``source`` (the file) when given.
+
+    Parameters
+    ----------
+    d : mapping
+        The scenario document.
+    source : str, optional
+    robot : Robot, optional
+
+    Returns
+    -------
+    Reference
     """
     try:
         if not isinstance(d, Mapping):

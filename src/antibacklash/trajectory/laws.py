@@ -78,7 +78,18 @@ class Profile:
         return float(np.max(self._v0, initial=0.0))
 
     def evaluate(self, t):
-        """``s``, ``s'``, ``s''``, ``s'''`` at times ``t`` (s), each shaped like ``t``."""
+        """``s``, ``s'``, ``s''``, ``s'''`` at times ``t`` (s), each shaped like ``t``.
+
+        Parameters
+        ----------
+        t : float or array_like
+            Times, s.
+
+        Returns
+        -------
+        tuple of numpy.ndarray
+            ``(s, s', s'', s''')``, m, m/s, m/s^2, m/s^3.
+        """
         t = np.asarray(t, dtype=float)
         m = len(self.durations)
         if m == 0:
@@ -111,15 +122,42 @@ class TimeLaw(ABC):
 
     @abstractmethod
     def profile(self, distance: float) -> Profile:
-        """The motion over ``distance`` (m, >= 0), starting and ending at rest."""
+        """The motion over ``distance`` (m, >= 0), starting and ending at rest.
+
+        Parameters
+        ----------
+        distance : float
+            Path length to travel, m (>= 0).
+
+        Returns
+        -------
+        Profile
+        """
 
     def duration(self, distance: float) -> float:
-        """Motion time over ``distance`` (s)."""
+        """Motion time over ``distance`` (s).
+
+        Parameters
+        ----------
+        distance : float
+            Path length to travel, m (>= 0).
+
+        Returns
+        -------
+        float
+            s.
+        """
         return self.profile(distance).duration
 
     @abstractmethod
     def to_dict(self) -> dict:
-        """The scenario-file form (``[law]`` table)."""
+        """The scenario-file form (``[law]`` table).
+
+        Returns
+        -------
+        dict
+            ``type`` and the law's limits.
+        """
 
     @staticmethod
     def _distance(distance) -> float:
@@ -149,7 +187,17 @@ class Trapezoidal(TimeLaw):
         return Profile([ta, tc, ta], [a, 0.0, -a], [0.0, 0.0, 0.0], d)
 
     def scaled(self, k: float) -> Trapezoidal:
-        """This law run ``k`` times faster (``s_k(t) = s(k t)``): limits ``(k v, k^2 a)``."""
+        """This law run ``k`` times faster (``s_k(t) = s(k t)``): limits ``(k v, k^2 a)``.
+
+        Parameters
+        ----------
+        k : float
+            Speed-up factor (> 0).
+
+        Returns
+        -------
+        Trapezoidal
+        """
         return Trapezoidal(self.v_max * k, self.a_max * k**2)
 
     def to_dict(self) -> dict:
@@ -201,7 +249,17 @@ class Smooth(TimeLaw):
 
     def scaled(self, k: float) -> Smooth:
         """This law run ``k`` times faster (``s_k(t) = s(k t)``): limits ``(k v, k^2 a, k^3 j)``
-        (the S-curve's phases scale with ``1/k``)."""
+        (the S-curve's phases scale with ``1/k``).
+
+        Parameters
+        ----------
+        k : float
+            Speed-up factor (> 0).
+
+        Returns
+        -------
+        Smooth
+        """
         return Smooth(self.v_max * k, self.a_max * k**2, self.j_max * k**3)
 
     def to_dict(self) -> dict:
@@ -212,12 +270,38 @@ class Smooth(TimeLaw):
 
 
 def trapezoidal(v_max: float, a_max: float) -> Trapezoidal:
-    """Trapezoidal-speed law: speed limit ``v_max`` (m/s), acceleration limit ``a_max`` (m/s^2)."""
+    """Trapezoidal-speed law: speed limit ``v_max`` (m/s), acceleration limit ``a_max`` (m/s^2).
+
+    Parameters
+    ----------
+    v_max : float
+        Speed limit, m/s (> 0).
+    a_max : float
+        Acceleration limit, m/s^2 (> 0).
+
+    Returns
+    -------
+    Trapezoidal
+    """
     return Trapezoidal(v_max, a_max)
 
 
 def smooth(v_max: float, a_max: float, j_max: float) -> Smooth:
-    """Jerk-limited S-curve law: ``v_max`` (m/s), ``a_max`` (m/s^2), ``j_max`` (m/s^3)."""
+    """Jerk-limited S-curve law: ``v_max`` (m/s), ``a_max`` (m/s^2), ``j_max`` (m/s^3).
+
+    Parameters
+    ----------
+    v_max : float
+        Speed limit, m/s (> 0).
+    a_max : float
+        Acceleration limit, m/s^2 (> 0).
+    j_max : float
+        Jerk limit, m/s^3 (> 0).
+
+    Returns
+    -------
+    Smooth
+    """
     return Smooth(v_max, a_max, j_max)
 
 

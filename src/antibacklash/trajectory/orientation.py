@@ -53,21 +53,60 @@ class Orientation:
 
     @classmethod
     def constant(cls, value: float = 0.0) -> Orientation:
-        """psi = value (rad) along the whole path."""
+        """psi = value (rad) along the whole path.
+
+        Parameters
+        ----------
+        value : float
+            rad.
+
+        Returns
+        -------
+        Orientation
+        """
         return cls("constant", value)
 
     @classmethod
     def linear(cls, values) -> Orientation:
-        """psi linear in the path length inside each segment, ``values`` at the segment ends."""
+        """psi linear in the path length inside each segment, ``values`` at the segment ends.
+
+        Parameters
+        ----------
+        values : sequence of float
+            rad, one per segment end.
+
+        Returns
+        -------
+        Orientation
+        """
         return cls("linear", values)
 
     @classmethod
     def smooth(cls, values) -> Orientation:
-        """psi blended by ``h(u) = 10u^3 - 15u^4 + 6u^5`` inside each segment (C2 in s)."""
+        """psi blended by ``h(u) = 10u^3 - 15u^4 + 6u^5`` inside each segment (C2 in s).
+
+        Parameters
+        ----------
+        values : sequence of float
+            rad, one per segment end.
+
+        Returns
+        -------
+        Orientation
+        """
         return cls("smooth", values)
 
     def knots(self, segments: int) -> np.ndarray:
-        """The values at the ``segments + 1`` segment ends (rad)."""
+        """The values at the ``segments + 1`` segment ends (rad).
+
+        Parameters
+        ----------
+        segments : int
+
+        Returns
+        -------
+        numpy.ndarray
+        """
         if self.kind == "constant":
             return np.full(segments + 1, self.values[0])
         if len(self.values) != segments + 1:
@@ -106,7 +145,12 @@ class Orientation:
         return p0 + d * h, d * h1 / length, d * h2 / length**2
 
     def to_dict(self):
-        """The scenario-file form: a number (constant) or ``{type, values}``."""
+        """The scenario-file form: a number (constant) or ``{type, values}``.
+
+        Returns
+        -------
+        float or dict
+        """
         if self.kind == "constant":
             return float(self.values[0])
         return {"type": self.kind, "values": [float(x) for x in self.values]}

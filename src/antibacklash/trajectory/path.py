@@ -91,13 +91,34 @@ class Schedule:
             [t0 + p.knots for t0, p in zip(self.start_times, self.profiles)]))
 
     def section(self, t):
-        """Index of the section active at time ``t`` (right-continuous at the stops)."""
+        """Index of the section active at time ``t`` (right-continuous at the stops).
+
+        Parameters
+        ----------
+        t : float
+            Time, s.
+
+        Returns
+        -------
+        int
+        """
         t = np.asarray(t, dtype=float)
         k = np.searchsorted(self.start_times, t, side="right") - 1
         return np.clip(k, 0, len(self.profiles) - 1)
 
     def evaluate(self, t):
-        """``s``, ``s'``, ``s''``, ``s'''`` (m, m/s, m/s^2, m/s^3) at times ``t`` (s)."""
+        """``s``, ``s'``, ``s''``, ``s'''`` (m, m/s, m/s^2, m/s^3) at times ``t`` (s).
+
+        Parameters
+        ----------
+        t : float or array_like
+            Times, s.
+
+        Returns
+        -------
+        tuple of numpy.ndarray
+            ``(s, s', s'', s''')``, each shaped like ``t``.
+        """
         t = np.asarray(t, dtype=float)
         k = self.section(t)
         out = [np.zeros(t.shape) for _ in range(4)]
@@ -245,6 +266,18 @@ class Path:
 
         A point on a junction belongs to the following segment (except ``s = L``). ``lo``/``hi``
         restrict the index (used inside a section, so that round-off cannot cross a stop).
+
+        Parameters
+        ----------
+        s : float or array_like
+            Path lengths, m (0 <= s <= length).
+        lo, hi : array_like, optional
+            Segment indices to search between (a warm start for sorted ``s``).
+
+        Returns
+        -------
+        (numpy.ndarray, numpy.ndarray)
+            Segment indices and arc lengths within those segments, m.
         """
         s = np.clip(np.asarray(s, dtype=float), 0.0, self.length)
         idx = np.searchsorted(self.boundaries, s, side="right") - 1
@@ -257,6 +290,18 @@ class Path:
 
         Returns three arrays of shape ``s.shape + (3,)``: ``[x, y, psi]`` (m, rad),
         ``[t_x, t_y, psi_s]`` (1, rad/m) and ``[kappa n_x, kappa n_y, psi_ss]`` (1/m, rad/m^2).
+
+        Parameters
+        ----------
+        s : float or array_like
+            Path lengths, m (0 <= s <= length).
+        lo, hi : array_like, optional
+            Segment indices to search between (a warm start for sorted ``s``).
+
+        Returns
+        -------
+        (numpy.ndarray, numpy.ndarray, numpy.ndarray)
+            ``y``, ``y_s``, ``y_ss``, each (N, 3).
         """
         s = np.asarray(s, dtype=float)
         shape = s.shape
@@ -280,14 +325,38 @@ class Path:
         return pose, d1, d2
 
     def pose(self, s):
-        """Pose ``[x, y, psi]`` at path lengths ``s`` (m, rad)."""
+        """Pose ``[x, y, psi]`` at path lengths ``s`` (m, rad).
+
+        Parameters
+        ----------
+        s : float or array_like
+            Path lengths, m (0 <= s <= length).
+
+        Returns
+        -------
+        numpy.ndarray, shape (3,) or (N, 3)
+        """
         return self.geometry(s)[0]
 
     def check_reach(self, robot, law: TimeLaw | None = None, step: float = 1e-3) -> None:
         """Check on the geometry alone, every ``step`` (m) of path length, that every leg reaches
         its anchor: cheap, and done before a time law is sampled. Raises
         :class:`~antibacklash.errors.UnreachablePoseError` at the first point out of reach,
-        with the time ``law`` reaches it when a law is given."""
+        with the time ``law`` reaches it when a law is given.
+
+        Parameters
+        ----------
+        robot : Robot
+        law : TimeLaw, optional
+            With it, the error gives the time at which the law would reach the point.
+        step : float
+            Spacing of the checked points, m.
+
+        Raises
+        ------
+        UnreachablePoseError
+            At the first point a leg cannot reach.
+        """
         from .reference import out_of_reach, transmission_table
 
         count = max(int(math.ceil(self.length / step)), 1) + 1
@@ -315,7 +384,16 @@ class Path:
 
     # --------------------------------------------------------------------------- timing
     def schedule(self, law: TimeLaw) -> Schedule:
-        """The law run rest to rest over each section between stops."""
+        """The law run rest to rest over each section between stops.
+
+        Parameters
+        ----------
+        law : TimeLaw
+
+        Returns
+        -------
+        Schedule
+        """
         if not isinstance(law, TimeLaw):
             raise TypeError(f"law: expected a TimeLaw (trapezoidal(...), smooth(...)), got "
                             f"{type(law).__name__}")
@@ -325,7 +403,17 @@ class Path:
         return Schedule(profiles, offsets)
 
     def duration(self, law: TimeLaw) -> float:
-        """Motion time along the whole path with ``law`` (s)."""
+        """Motion time along the whole path with ``law`` (s).
+
+        Parameters
+        ----------
+        law : TimeLaw
+
+        Returns
+        -------
+        float
+            s, every section between stops from rest to rest.
+        """
         return self.schedule(law).duration
 
     def sample(self, law: TimeLaw, period: float = DEFAULT_PERIOD,
@@ -336,6 +424,18 @@ class Path:
         sample is at rest at the end of the path; with ``duration`` (s) only the samples up to
         it. Derivatives are exact (module notes). More than :data:`MAX_SAMPLES` samples is an
         error (before anything is allocated), naming the count.
+
+        Parameters
+        ----------
+        law : TimeLaw
+        period : float
+            Sampling period, s.
+        duration : float, optional
+            Only the samples up to this time, s.
+
+        Returns
+        -------
+        Reference
         """
         period = sch.number(period, "period", positive=True, error=PathConfigError)
         sched = self.schedule(law)
@@ -376,6 +476,21 @@ class Path:
         the bottom side, ``c + [0, -radius]``, heading in +x. Length ``4 h + 2 pi r``.
         Five segments: half of the bottom side, right half circle, top side, left half circle,
         other half of the bottom side.
+
+        Parameters
+        ----------
+        half_length : float
+            Half the length of each straight line, m.
+        radius : float
+            Radius of the half circles, m.
+        center : (float, float)
+            Centre of the stadium, m.
+        psi : float
+            Constant platform orientation, rad.
+
+        Returns
+        -------
+        Path
         """
         h = sch.number(half_length, "half_length", positive=True, error=PathConfigError)
         r = sch.number(radius, "radius", positive=True, error=PathConfigError)
@@ -391,7 +506,12 @@ class Path:
         return cls(segments, psi=psi)
 
     def to_dict(self) -> dict:
-        """The scenario-file form of the ``[path]`` table."""
+        """The scenario-file form of the ``[path]`` table.
+
+        Returns
+        -------
+        dict
+        """
         d = {"segments": [seg.to_dict() for seg in self.segments],
              "psi": self.orientation.to_dict()}
         if self.stops:
@@ -411,5 +531,14 @@ def default_reference(period: float = DEFAULT_PERIOD) -> Reference:
 
     ``Path.stadium()`` (centred on the home pose, psi = 0) with ``trapezoidal(0.5 m/s, 5 m/s^2)``
     sampled every ``period`` (default 1 ms).
+
+    Parameters
+    ----------
+    period : float
+        Sampling period, s.
+
+    Returns
+    -------
+    Reference
     """
     return Path.stadium().sample(trapezoidal(DEFAULT_V_MAX, DEFAULT_A_MAX), period)

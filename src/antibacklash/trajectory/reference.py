@@ -139,7 +139,17 @@ class Reference:
         return replace(self, **arrays, period=self.period * step)
 
     def head(self, duration: float) -> Reference:
-        """The samples with ``t - t_0 <= duration`` (s)."""
+        """The samples with ``t - t_0 <= duration`` (s).
+
+        Parameters
+        ----------
+        duration : float
+            s.
+
+        Returns
+        -------
+        Reference
+        """
         duration = sch.number(duration, "duration", nonnegative=True, error=PathConfigError)
         if len(self) == 0:
             return self
@@ -217,12 +227,26 @@ class Reference:
 
     # ----------------------------------------------------------------------------- files
     def table(self) -> np.ndarray:
-        """The samples as an ``(N, 13)`` array in the order of :data:`CSV_COLUMNS`."""
+        """The samples as an ``(N, 13)`` array in the order of :data:`CSV_COLUMNS`.
+
+        Returns
+        -------
+        numpy.ndarray
+        """
         return np.column_stack((self.t, self.s, self.s_dot, self.s_ddot, self.pose,
                                 self.velocity, self.acceleration))
 
     def to_csv(self, file) -> FilePath:
-        """Write the samples as CSV with a header row ``name [unit]`` (:data:`CSV_COLUMNS`)."""
+        """Write the samples as CSV with a header row ``name [unit]`` (:data:`CSV_COLUMNS`).
+
+        Parameters
+        ----------
+        file : path-like
+
+        Returns
+        -------
+        pathlib.Path
+        """
         file = FilePath(file)
         header = ",".join(f"{name} [{unit}]" for name, unit in CSV_COLUMNS)
         np.savetxt(file, self.table(), delimiter=",", header=header, comments="", fmt="%.12g")
@@ -230,7 +254,16 @@ class Reference:
 
     @classmethod
     def from_csv(cls, file) -> Reference:
-        """Read a file written by :meth:`to_csv` (``path`` and ``law`` are None)."""
+        """Read a file written by :meth:`to_csv` (``path`` and ``law`` are None).
+
+        Parameters
+        ----------
+        file : path-like
+
+        Returns
+        -------
+        Reference
+        """
         file = FilePath(file)
         with file.open() as fh:
             header = fh.readline().strip()

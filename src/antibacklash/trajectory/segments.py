@@ -48,22 +48,68 @@ class Segment(ABC):
 
     @abstractmethod
     def position(self, s):
-        """Point ``p(s)`` in the base frame (m): ``(2,)`` for a scalar ``s``, else ``(N, 2)``."""
+        """Point ``p(s)`` in the base frame (m): ``(2,)`` for a scalar ``s``, else ``(N, 2)``.
+
+        Parameters
+        ----------
+        s : float or array_like
+            Arc length along the segment, m (0 <= s <= length).
+
+        Returns
+        -------
+        numpy.ndarray, shape (2,) or (N, 2)
+        """
 
     @abstractmethod
     def tangent(self, s):
-        """Unit tangent ``t(s) = dp/ds``."""
+        """Unit tangent ``t(s) = dp/ds``.
+
+        Parameters
+        ----------
+        s : float or array_like
+            Arc length along the segment, m (0 <= s <= length).
+
+        Returns
+        -------
+        numpy.ndarray, shape (2,) or (N, 2)
+        """
 
     @abstractmethod
     def curvature(self, s):
-        """Signed curvature ``kappa(s)`` (1/m): ``d^2 p/ds^2 = kappa n``, > 0 turning CCW."""
+        """Signed curvature ``kappa(s)`` (1/m): ``d^2 p/ds^2 = kappa n``, > 0 turning CCW.
+
+        Parameters
+        ----------
+        s : float or array_like
+            Arc length along the segment, m (0 <= s <= length).
+
+        Returns
+        -------
+        float or numpy.ndarray
+            1/m, shaped like ``s``.
+        """
 
     @abstractmethod
     def to_dict(self) -> dict:
-        """Parameters as plain floats, the keys of the scenario file's segment table."""
+        """Parameters as plain floats, the keys of the scenario file's segment table.
+
+        Returns
+        -------
+        dict
+        """
 
     def normal(self, s):
-        """Left unit normal ``n(s) = perp(t(s)) = [-t_y, t_x]``."""
+        """Left unit normal ``n(s) = perp(t(s)) = [-t_y, t_x]``.
+
+        Parameters
+        ----------
+        s : float or array_like
+            Arc length along the segment, m (0 <= s <= length).
+
+        Returns
+        -------
+        numpy.ndarray, shape (2,) or (N, 2)
+        """
         return _perp(self.tangent(s))
 
     @property
@@ -196,7 +242,18 @@ class Arc(Segment):
         return self._r * abs(self._sweep)
 
     def angle(self, s):
-        """Polar angle ``a(s) = start_angle + sign(sweep) s / r`` (rad)."""
+        """Polar angle ``a(s) = start_angle + sign(sweep) s / r`` (rad).
+
+        Parameters
+        ----------
+        s : float or array_like
+            Arc length along the segment, m (0 <= s <= length).
+
+        Returns
+        -------
+        float or numpy.ndarray
+            rad, shaped like ``s``.
+        """
         return self._a0 + self._sigma * np.asarray(s, dtype=float) / self._r
 
     def position(self, s):

@@ -282,7 +282,13 @@ class ResultsFile:
         return buf.getvalue()
 
     def append(self, rows: list[Mapping]) -> None:
-        """Record the rows of one finished run (all of them, or none if interrupted)."""
+        """Record the rows of one finished run (all of them, or none if interrupted).
+
+        Parameters
+        ----------
+        rows : list of mapping
+            One row per controller of the run.
+        """
         if not rows:
             return
         with self._lock:
@@ -334,6 +340,15 @@ def read_results(path) -> tuple[list[str], list[dict]]:
     """Read a ``results.csv``: its columns and its rows with typed values.
 
     A directory means its ``results.csv``. An incomplete last line is ignored.
+
+    Parameters
+    ----------
+    path : path-like
+        The file, or its folder.
+
+    Returns
+    -------
+    (list of str, list of dict)
     """
     path = Path(path)
     if path.is_dir():

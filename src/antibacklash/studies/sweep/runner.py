@@ -16,7 +16,6 @@ import json
 import logging
 import os
 import secrets
-import sys
 import time
 import warnings
 from concurrent.futures import CancelledError
@@ -73,7 +72,12 @@ class SweepOutcome:
         return self.partial == 0 and self.failed == 0
 
     def summary_line(self) -> str:
-        """One line for the terminal."""
+        """One line for the terminal.
+
+        Returns
+        -------
+        str
+        """
         before = f", {self.skipped} recorded before" if self.skipped else ""
         rows = f" ({self.rows} results, one per controller)" if self.rows != self.points else ""
         return (f"{self.points} runs{rows}{before}: {self.ok} ok, {self.partial} partial, "
@@ -102,6 +106,16 @@ def run_point(task: Task) -> list[dict]:
 
     Returns one row per controller of the scenario (one row with ``scenario_run`` None if the
     scenario cannot be built or its path is unreachable). Never raises for a bad run.
+
+    Parameters
+    ----------
+    task : Task
+        The base scenario, its folder, the point and the seed rule.
+
+    Returns
+    -------
+    list of dict
+        One row per controller.
     """
     from ...scenario import scenario_from_dict
     from ...simulation import jsonable
@@ -153,6 +167,16 @@ def warm_up(client, sweep: Sweep) -> dict:
 
     Runs the first 10 ms of the sweep's first scenario on each worker (Numba compiles, or loads
     from its cache, once per process). Returns ``{worker address: seconds}``.
+
+    Parameters
+    ----------
+    client : distributed.Client
+    sweep : Sweep
+
+    Returns
+    -------
+    dict
+        Worker address -> seconds.
     """
     d = sweep.scenario_dict(sweep.points[0])
     return client.run(_warm, d, sweep.base_dir)

@@ -52,6 +52,10 @@ def parse_key(key: str, where: str = "key") -> list:
     ------
     ScenarioError
         For an empty or malformed path.
+
+    Returns
+    -------
+    list of str and int
     """
     if not isinstance(key, str) or not key:
         raise _E(where, "a dotted key path such as 'law.v_max'", key)
@@ -84,6 +88,21 @@ def set_key(d: dict, key: str, value, *, where: str | None = None) -> dict:
     ScenarioError
         When the path runs through a value that is not a table (or not a list for an index),
         or an index is out of range. ``where`` (default ``key``) names the entry.
+
+    Parameters
+    ----------
+    d : dict
+        The nested document.
+    key : str
+        Dotted key path.
+    value : object
+    where : str, optional
+        Named in errors.
+
+    Returns
+    -------
+    dict
+        ``d``.
     """
     parts = parse_key(key, where or key)
     node = d
@@ -172,7 +191,16 @@ class Sweep:
         return len(self.points)
 
     def scenario_dict(self, point: Point) -> dict:
-        """The scenario document of one run: the base with the point's values set."""
+        """The scenario document of one run: the base with the point's values set.
+
+        Parameters
+        ----------
+        point : Point
+
+        Returns
+        -------
+        dict
+        """
         return point_scenario(self.base, point.params, point.run_id, self.per_run_seed)
 
     @property
@@ -181,7 +209,12 @@ class Sweep:
         return run_id({"base": self.base, "per_run_seed": self.per_run_seed})
 
     def describe(self) -> dict:
-        """The sweep as plain data (``sweep.json``)."""
+        """The sweep as plain data (``sweep.json``).
+
+        Returns
+        -------
+        dict
+        """
         return {"source": self.source, "scenario_source": self.scenario_source or "inline",
                 "base": self.base, "base_dir": self.base_dir, "base_hash": self.base_hash,
                 "set": self.fixed, "grid": self.grid, "random": self.random, "keys": self.keys,
@@ -201,7 +234,16 @@ def point_scenario(base: Mapping, params: Mapping, rid: str, per_run_seed: bool)
 
 # -------------------------------------------------------------------------------- loading
 def load_sweep(path) -> Sweep:
-    """Read and validate a sweep file (TOML); errors name the file and the key path."""
+    """Read and validate a sweep file (TOML); errors name the file and the key path.
+
+    Parameters
+    ----------
+    path : path-like
+
+    Returns
+    -------
+    Sweep
+    """
 
     path = Path(path)
     if not path.is_file():
@@ -227,6 +269,10 @@ def sweep_from_dict(d: Mapping, *, source: str | None = None, base_dir=None) -> 
     ScenarioError
         Malformed sweep, unknown scenario keys, or a base scenario that is invalid in a key no
         swept parameter touches.
+
+    Returns
+    -------
+    Sweep
     """
     try:
         return _build(d, source, Path(base_dir or Path.cwd()))
