@@ -2,8 +2,9 @@
 
 Plans the scenario's path (default: the stadium with the trapezoidal law at 1 ms), checks that the
 robot reaches every sample with transmission >= :data:`TRANSMISSION_MARGIN`, then writes
-``fig3_trajectory.png`` (the Fig. 3 analogue) and ``reference.csv`` (the samples) into the output
-folder. Nothing is written when the path is invalid or leaves the workspace.
+``fig3_trajectory.png`` (the Fig. 3 analogue), ``reference.csv`` (the samples) and
+``scenario.toml`` (the scenario, complete) into the output folder. Nothing is written when the
+path is invalid or leaves the workspace.
 """
 
 from __future__ import annotations
@@ -47,6 +48,8 @@ def run_path_command(args) -> int:
     out = output_folder(getattr(args, "out", None) or "out/path")
     png = save_fig3(reference, robot, out / FIG3_NAME)
     csv = reference.to_csv(out / CSV_NAME)
+    scenario_file = out / "scenario.toml"  # the scenario planned, complete (robot inline)
+    sc.to_toml(scenario_file)
 
     path = reference.path
     # reference_from_scenario samples a Path by a TimeLaw, so both are set.
@@ -61,4 +64,5 @@ def run_path_command(args) -> int:
           f"{reference.t[worst[0]]:.4f} s), margin {TRANSMISSION_MARGIN:g}")
     print(f"wrote {png}")
     print(f"wrote {csv}")
+    print(f"wrote {scenario_file}")
     return 0

@@ -162,7 +162,7 @@ def energy_figure(results, path=None, *, fig=None):
 
     fig = _figure(fig, (12, 4.8))
     ax1, ax2 = fig.subplots(1, 2)
-    labels = [run_label(r).replace(", ", "\n") for r in results]
+    labels = [run_label(r) for r in results]
     metrics = [r.metrics() for r in results]
     x = np.arange(len(results))
     colors = ["tab:blue" if m["antibacklash"] == "none" else "tab:red" for m in metrics]
@@ -171,7 +171,7 @@ def energy_figure(results, path=None, *, fig=None):
     ax2.bar(x, [m["energy_mech"] for m in metrics], color=colors)
     ax2.set_ylabel(r"mechanical work $\int |u^\mathsf{T} \dot\varphi|\,\mathrm{d}t$ [J]")
     for ax in (ax1, ax2):
-        ax.set_xticks(x, labels, fontsize=8)
+        ax.set_xticks(x, labels, fontsize=8, rotation=35, ha="right", rotation_mode="anchor")
         ax.set_xlabel("run (controller, antibacklash method)")
         ax.grid(axis="y", alpha=0.3)
     fig.legend(handles=[Patch(color="tab:blue", label="without antibacklash"),
@@ -248,7 +248,7 @@ def error_vs_play_figure(doc: dict, path=None, *, ax=None):
                 marker="o", label=label)
     ax.set_yscale("log")
     ax.set_xlabel(r"total gear play $2\alpha$ [arcmin]")
-    ax.set_ylabel(r"max tracking error $\max_t |e_{xy}|$ [mm]")
+    ax.set_ylabel(r"max tracking error $|e_{xy}|$ over the run [mm]")
     ax.grid(alpha=0.3, which="both")
     legend_outside(ax)
     ax.set_title("Tracking error against gear play (dashed: without antibacklash)")
@@ -289,7 +289,7 @@ def penalty_figure(doc: dict, path=None, *, ax=None):
     ax.set_xscale("log")
     ax.set_yscale("log")
     ax.set_xlabel(r"GPC torque penalty $\lambda$ [m$^2$/(N m)$^2$]")
-    ax.set_ylabel(r"max tracking error $\max_t |e_{xy}|$ [mm]")
+    ax.set_ylabel(r"max tracking error $|e_{xy}|$ over the run [mm]")
     ax.grid(alpha=0.3, which="both")
     legend_outside(ax)
     ax.set_title("GPC with and without the paper's box constraints against its torque penalty")

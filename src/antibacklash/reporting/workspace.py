@@ -163,7 +163,7 @@ def workspace_figure(robot: Robot, path=None, psi: float = 0.0, resolution: int 
     ext = [wm.x[0], wm.x[-1], wm.y[0], wm.y[-1]]
     im = axes[0].imshow(wm.transmission, origin="lower", extent=ext, cmap="viridis", vmin=0, vmax=1)
     fig.colorbar(im, ax=axes[0],
-                 label=r"worst leg transmission $\min_i |\sin(\theta_i - \varphi_i)|$ [-]")
+                 label=r"worst leg transmission $|\sin(\theta_i - \varphi_i)|$, least over the legs [-]")
     axes[0].set_title(f"Reachable region, $\\psi$ = {psi:g} rad")
     if wm.home_pattern is not None:
         cmap = ListedColormap(["#d62728", "#2ca02c"])
