@@ -23,6 +23,7 @@ import json
 import logging
 
 from ..errors import RunsInterrupted
+from ..provenance import provenance
 from ..studies.backlash import at_play, run_label, run_study, study_scenario, study_summary
 from ..studies.paper import claims, fmt, gpc_penalty_study, penalty_pairs, pick, run_all, summary
 from . import figures
@@ -435,6 +436,7 @@ def write_plan(scenario, result, out, *, phase_points: int = 300, formats=("png"
     best, box = result.checks.get("time-optimal"), result.checks.get("time-optimal-box")
     if best is not None and box is not None and box.duration > 0:
         doc["antibacklash_time_ratio"] = best.duration / box.duration
+    doc["provenance"] = provenance()
     folder.path("plan.json").write_text(json.dumps(doc, indent=2))
     for name, file in (("time-optimal", "planned.toml"), ("jerk-limited", "planned-smooth.toml")):
         if name in result.laws:

@@ -111,6 +111,8 @@ HEADERS = {
     "results": "time series of the runs (Result.load)", "rms_relative": "rms difference / rms torque",
     "peak_difference_nm": "peak difference [N m]", "lam": "lambda [m²/(N m)²]",
     "max_difference_to_optimal_nm": "largest difference to optimal [N m]",
+    "rl_margin": "margin |r_i| [N m]", "v_max": "v_max [m/s]", "a_max": "a_max [m/s²]",
+    "mass_scale": "mass scale [-]", "stiffness": "stiffness [N m/rad]",
 }
 
 

@@ -31,6 +31,8 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.colors import LogNorm, Normalize
 from matplotlib.figure import Figure
 
+from .report import header
+
 #: Heatmap columns beyond this many categories fall back to scatter plots.
 MAX_PANELS = 8
 _DONE = ("ok", "partial")
@@ -66,6 +68,24 @@ def _distinct(values) -> list:
     return out
 
 
+def key_label(key: str) -> str:
+    """An axis label for a swept key: its last part readable with its unit
+    (``plant.backlash.play_arcmin`` -> ``plant.backlash: play [arcmin]``).
+
+    Parameters
+    ----------
+    key : str
+        A dotted scenario key.
+
+    Returns
+    -------
+    str
+    """
+    head, _, last = key.rpartition(".")
+    text = header(last)
+    return f"{head}: {text}" if head else text
+
+
 def metric_values(columns: list[str], rows: list[dict], name: str):
     """The values of metric ``name`` per row (float or None) and its axis label; None if absent."""
     if name in columns:
@@ -73,7 +93,7 @@ def metric_values(columns: list[str], rows: list[dict], name: str):
         for r in rows:
             v = r.get(name)
             vals.append(float(v) if isinstance(v, (int, float)) else None)
-        return vals, name
+        return vals, header(name)
     drive_cols = sorted((c for c in columns if c.startswith(name + "_")
                          and c[len(name) + 1:].isdigit()), key=lambda c: int(c[len(name) + 1:]))
     if not drive_cols:
@@ -88,7 +108,8 @@ def metric_values(columns: list[str], rows: list[dict], name: str):
         else:
             nums = cast(list[float], got)  # every entry a number (checked above)
             vals.append(float(sum(nums) if counts else max(nums)))
-    return vals, f"{name} ({'sum' if counts else 'max'} over drives)"
+    label = header(name).replace(" per drive", "")
+    return vals, f"{label}, {'sum' if counts else 'max'} over the drives"
 
 
 def _controller_label(r) -> str:
@@ -266,8 +287,8 @@ def _heatmaps(fig, rows, axes, series, cats, cat_names, cat_of):
             ax.set_yticks(range(len(ys)), [_label(v) for v in ys], fontsize=8)
             ax.set_xlim(-0.5, len(xs) - 0.5)
             ax.set_ylim(-0.5, len(ys) - 0.5)
-            ax.set_xlabel(kx)
-            ax.set_ylabel(ky)
+            ax.set_xlabel(key_label(kx))
+            ax.set_ylabel(key_label(ky))
             ax.set_title(f"{label}\n{cat_names[c]}", fontsize=9)
         if mesh is not None:
             fig.colorbar(mesh, ax=fig.axes[-ncol:], label=label, shrink=0.9)
@@ -308,8 +329,8 @@ def _scatter2(fig, rows, axes, series, cats, cat_names, cat_of):
                 a, b = zip(*bad)
                 ax.scatter(a, b, marker="x", color="tab:red", s=30, label="failed")
                 ax.legend(fontsize=7, loc="best")
-            ax.set_xlabel(kx)
-            ax.set_ylabel(ky)
+            ax.set_xlabel(key_label(kx))
+            ax.set_ylabel(key_label(ky))
             ax.grid(alpha=0.3)
             ax.set_title(f"{label}\n{cat_names[c]}", fontsize=9)
         if sc is not None:
@@ -331,7 +352,7 @@ def _lines(fig, rows, kx, series, cats, cat_names, cat_of):
             if bad:
                 for b in bad:
                     ax.axvline(b, color="tab:red", lw=0.8, ls=":")
-        ax.set_xlabel(kx)
+        ax.set_xlabel(key_label(kx))
         ax.set_ylabel(label)
         ax.grid(alpha=0.3)
         if len(cats) > 1 or cat_names[0] != "all runs":
@@ -366,7 +387,7 @@ def _scatter_each(fig, rows, keys, series, cats, cat_names, cat_of):
                 if pts:
                     a, b = zip(*pts)
                     ax.scatter(a, b, s=14, label=cat_names[c])
-            ax.set_xlabel(k)
+            ax.set_xlabel(key_label(k))
             ax.set_ylabel(label)
             ax.grid(alpha=0.3)
             if m == 0 and j == 0 and (len(cats) > 1):
