@@ -72,10 +72,12 @@ def test_site_builds_in_strict_mode(jupyter_home, tmp_path):
     pytest.importorskip("mkdocs")
     site = tmp_path / "site"
     env = {**os.environ, "NO_MKDOCS_2_WARNING": "1"}
+    before = _snapshot()
     proc = subprocess.run([sys.executable, "-m", "mkdocs", "build", "--strict", "-f",
                            str(ROOT / "mkdocs.yml"), "-d", str(site)], cwd=tmp_path,
                           capture_output=True, text=True, env=env)
     assert proc.returncode == 0, proc.stdout[-3000:] + proc.stderr[-3000:]
+    assert _snapshot() == before  # the build and its notebook runs wrote into tmp only
     assert "WARNING" not in proc.stderr.replace("[IPKernelApp] WARNING", "")
     for page in ("index.html", "api/simulation/index.html", "guide/results/index.html",
                  "notebooks/torque_distribution/index.html",
