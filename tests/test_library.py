@@ -260,6 +260,8 @@ def test_quiet_and_verbose_set_the_level_of_the_library_log(tmp_path, capsys):
     assert "[1/3] IDC" in capsys.readouterr().err  # the progress lines, through logging
     assert main(["-q", "run", str(scen), "--out", str(tmp_path / "b")]) == 0
     assert "[1/3]" not in capsys.readouterr().err
+    assert main(["run", str(scen), "-q", "--out", str(tmp_path / "b")]) == 0  # after it too
+    assert "[1/3]" not in capsys.readouterr().err
     import logging
     assert not logging.getLogger("antibacklash").handlers  # the command's handler is gone
 

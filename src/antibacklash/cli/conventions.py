@@ -30,6 +30,27 @@ def add_global_options(parser: argparse.ArgumentParser) -> None:
                        help="only warnings and errors on stderr (no progress lines)")
 
 
+def add_level_options_to_commands(parser: argparse.ArgumentParser) -> None:
+    """``-v`` / ``-q`` after a command too (``antibacklash run -q``), on every subcommand.
+
+    Parameters
+    ----------
+    parser : argparse.ArgumentParser
+        The top-level parser, its subcommands added (nested ones are reached too).
+    """
+    for action in parser._actions:
+        if isinstance(action, argparse._SubParsersAction):
+            for cmd in dict.fromkeys(action.choices.values()):
+                group = cmd.add_mutually_exclusive_group()
+                # SUPPRESS: a subcommand's default never overrides the flag given before it
+                group.add_argument("-v", "--verbose", action="count", default=argparse.SUPPRESS,
+                                   help="more output: the library's debug messages")
+                group.add_argument("-q", "--quiet", action="store_true",
+                                   default=argparse.SUPPRESS,
+                                   help="only warnings and errors on stderr")
+                add_level_options_to_commands(cmd)
+
+
 def formats(text: str) -> tuple[str, ...]:
     """``--format png,pdf``: figure file types (argparse type; a bad list is a usage error)."""
     chosen = tuple(dict.fromkeys(f.strip().lower().lstrip(".") for f in text.split(",")

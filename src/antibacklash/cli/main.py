@@ -340,6 +340,7 @@ def build_parser() -> argparse.ArgumentParser:
     anim.add_argument("--result", metavar="DIR",
                       help="draw a saved run (a folder with result.npz, e.g. out/run/runs/"
                            "02_idc_optimal) instead of simulating a scenario")
+    conventions.add_level_options_to_commands(parser)
     return parser
 
 

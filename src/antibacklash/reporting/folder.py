@@ -11,11 +11,13 @@ through :meth:`OutputFolder.save_result`, in a sub-folder of ``runs/``), and
 from __future__ import annotations
 
 import json
+import logging
 import os
 import tempfile
 from pathlib import Path
 
 MANIFEST = "manifest.json"
+logger = logging.getLogger(__name__)
 
 
 class OutputFolder:
@@ -77,7 +79,9 @@ class OutputFolder:
         """
         for file in ("result.npz", "result.csv", "result.json"):
             self.path(f"{name}/{file}")
-        return result.save(self.out / name, robot=robot)
+        saved = result.save(self.out / name, robot=robot)
+        logger.debug("wrote %s/result.npz, result.csv, result.json", saved)
+        return saved
 
     def close(self, *, complete: bool, note: str = "") -> None:
         """Write the manifest (atomically).

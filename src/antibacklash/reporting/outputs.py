@@ -44,7 +44,7 @@ SCENARIO_NAME = "scenario.toml"
 def _write_figure(folder, fig, stem: str, formats) -> None:
     """Save ``fig`` as ``stem.<format>`` for each format, recorded in the folder's manifest."""
     for kind in formats or ("png",):
-        figures.save(fig, folder.path(f"{stem}.{kind}"))
+        logger.debug("wrote %s", figures.save(fig, folder.path(f"{stem}.{kind}")))
 
 
 def run_folder_name(k: int, result, prefix: str = "") -> str:
