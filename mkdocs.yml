@@ -2,6 +2,8 @@
 site_name: antibacklash
 site_description: Redundantly actuated planar parallel robots, path control and the antibacklash task
 docs_dir: docs
+exclude_docs: |
+  hooks.py
 theme:
   name: material
   features:
@@ -36,6 +38,9 @@ nav:
       - studies: api/studies.md
       - reporting: api/reporting.md
       - cli: api/cli.md
+# The guide's pages take their sections from README.md (docs/hooks.py).
+hooks:
+  - docs/hooks.py
 markdown_extensions:
   - admonition
   - tables
