@@ -31,6 +31,25 @@ def default_rl(robot: Robot, margin: float = 1.0, lb=None, ub=None) -> np.ndarra
     default robot this is the paper's rl = [-1, 1, -1, 1]. For a path, the pattern that suits it
     is ``sign_patterns(robot, reference, margin)[0].rl``. A robot without redundancy cannot
     choose a pattern: give ``rl``.
+
+    Parameters
+    ----------
+    robot : Robot
+        The robot.
+    margin : float
+        |r_i|, N m.
+    lb, ub : float or array_like, optional
+        Hard torque limits, N m.
+
+    Returns
+    -------
+    numpy.ndarray, shape (n,)
+        rl_i = s_i * margin, N m.
+
+    Raises
+    ------
+    ConfigError
+        On a robot without redundancy, or when no pattern is feasible at rest at home.
     """
     if robot.redundancy < 1:
         raise ConfigError("rl", "explicit values",
@@ -136,9 +155,6 @@ class Controller(ABC):
     settings : Controller.Settings, optional
         The controller's settings; or give them as keyword arguments (``**params``: the fields
         of ``Settings``, e.g. ``antibacklash="optimal"``, ``kp=1e4``), not both.
-    antibacklash : str
-        Antibacklash method (a settings field); the allowed names depend on the controller
-        (``METHODS``).
     rl : array_like, optional
         Requirement per drive, rl_i = s_i r_i (N m). Default :func:`default_rl` (1 N m margin with
         the best sign pattern at rest at the home pose; on a robot without redundancy, no
@@ -146,6 +162,12 @@ class Controller(ABC):
         ``"none"``.
     lb, ub : float or array_like, optional
         Hard torque limits (N m).
+
+    Other Parameters
+    ----------------
+    antibacklash : str
+        Antibacklash method (a settings field); the allowed names depend on the controller
+        (``METHODS``).
     unload_rate : float, optional
         A settings field. Beyond the paper: the fastest rate (N m/s) at which a drive with a
         requirement may move its torque toward its bound. Each step then requires s_i u_i >= max(r_i,
@@ -194,7 +216,18 @@ class Controller(ABC):
 
     def requirement(self, method: str | None = None) -> np.ndarray:
         """The requirement of this step: ``rl``, tightened by ``unload_rate`` when set (not for
-        a ``method`` of :attr:`STATEFUL`, which takes the unload step as a constraint)."""
+        a ``method`` of :attr:`STATEFUL`, which takes the unload step as a constraint).
+
+        Parameters
+        ----------
+        method : str, optional
+            The distribution method of this step.
+
+        Returns
+        -------
+        numpy.ndarray, shape (n,)
+            N m.
+        """
         if (self.unload_rate is None or self._last_u is None or self.antibacklash == "none"
                 or method in self.STATEFUL):
             return self.rl
@@ -215,19 +248,47 @@ class Controller(ABC):
                 "barrier": st.barrier}
 
     def applied(self, alloc: Allocation) -> Allocation:
-        """Remember the torque of this step (for ``unload_rate``) and pass the allocation on."""
+        """Remember the torque of this step (for ``unload_rate``) and pass the allocation on.
+
+        Parameters
+        ----------
+        alloc : Allocation
+            The distribution of this step.
+
+        Returns
+        -------
+        Allocation
+            ``alloc``.
+        """
         self._last_u = alloc.u
         return alloc
 
     def reset(self, reference) -> None:
-        """Bind to a reference (arrays ``pose``, ``velocity``, ``acceleration``, ``period``)."""
+        """Bind to a reference (arrays ``pose``, ``velocity``, ``acceleration``, ``period``).
+
+        Parameters
+        ----------
+        reference : Reference
+            The path to follow.
+        """
         self.reference = reference
         self.period = float(reference.period)
         self._ref = (reference.pose, reference.velocity, reference.acceleration, len(reference.t) - 1)
         self._last_u = None
 
     def desired(self, k: int):
-        """(y_d, y_d', y_d'') at sample k, held at the last sample beyond the end."""
+        """(y_d, y_d', y_d'') at sample k, held at the last sample beyond the end.
+
+        Parameters
+        ----------
+        k : int
+            Sample index.
+
+        Returns
+        -------
+        (numpy.ndarray, numpy.ndarray, numpy.ndarray)
+            Desired pose, velocity and acceleration, each (3,).
+        """
         pose, vel, acc, last = self._ref
         if k > last:
             k = last
@@ -235,10 +296,31 @@ class Controller(ABC):
 
     @abstractmethod
     def step(self, k: int, pose, velocity) -> Allocation:
-        """Drive torques for sample k from the measured pose and velocity."""
+        """Drive torques for sample k from the measured pose and velocity.
+
+        Parameters
+        ----------
+        k : int
+            Sample index.
+        pose : numpy.ndarray, shape (3,)
+            Measured pose, m and rad.
+        velocity : numpy.ndarray, shape (3,)
+            Measured velocity, m/s and rad/s.
+
+        Returns
+        -------
+        Allocation
+            The torques ``u`` and how they were distributed.
+        """
 
     def describe(self) -> dict:
-        """Parameters for reports (plain types)."""
+        """Parameters for reports (plain types).
+
+        Returns
+        -------
+        dict
+            ``controller``, ``antibacklash`` and the settings.
+        """
         out: dict[str, Any] = {"controller": self.name, "antibacklash": self.antibacklash,
                                "rl": [float(v) for v in self.rl]}
         if self.unload_rate is not None:

@@ -25,7 +25,7 @@ from ..errors import RunsInterrupted
 from ..studies.methods import DEFAULT_MARGINS, compare_methods, feedforward
 from . import figures
 from .folder import OutputFolder
-from .outputs import _stderr
+from .outputs import logger
 
 NEW_METHODS = ("rate-qp", "rate-qp + unload rate", "barrier", "barrier + unload rate")
 REFERENCE = "optimal + unload rate"
@@ -236,7 +236,7 @@ def run_method_comparison(scenario, out, plays, margins=DEFAULT_MARGINS, *, log=
     (``select``: ``controllers``, ``methods``, ``sensings`` of
     :func:`~antibacklash.studies.methods.compare_methods`); returns the summary. A Ctrl-C or
     SIGTERM writes the rows finished so far, marked interrupted, and re-raises."""
-    log = _stderr if log is None else log
+    log = logger.info if log is None else log
     scenario.check_reachable()
     ff = feedforward(scenario, margins, select.get("methods"))
     try:

@@ -31,6 +31,8 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.colors import LogNorm, Normalize
 from matplotlib.figure import Figure
 
+from .report import header
+
 #: Heatmap columns beyond this many categories fall back to scatter plots.
 MAX_PANELS = 8
 _DONE = ("ok", "partial")
@@ -66,6 +68,24 @@ def _distinct(values) -> list:
     return out
 
 
+def key_label(key: str) -> str:
+    """An axis label for a swept key: its last part readable with its unit
+    (``plant.backlash.play_arcmin`` -> ``plant.backlash: play [arcmin]``).
+
+    Parameters
+    ----------
+    key : str
+        A dotted scenario key.
+
+    Returns
+    -------
+    str
+    """
+    head, _, last = key.rpartition(".")
+    text = header(last)
+    return f"{head}: {text}" if head else text
+
+
 def metric_values(columns: list[str], rows: list[dict], name: str):
     """The values of metric ``name`` per row (float or None) and its axis label; None if absent."""
     if name in columns:
@@ -73,7 +93,7 @@ def metric_values(columns: list[str], rows: list[dict], name: str):
         for r in rows:
             v = r.get(name)
             vals.append(float(v) if isinstance(v, (int, float)) else None)
-        return vals, name
+        return vals, header(name)
     drive_cols = sorted((c for c in columns if c.startswith(name + "_")
                          and c[len(name) + 1:].isdigit()), key=lambda c: int(c[len(name) + 1:]))
     if not drive_cols:
@@ -88,7 +108,8 @@ def metric_values(columns: list[str], rows: list[dict], name: str):
         else:
             nums = cast(list[float], got)  # every entry a number (checked above)
             vals.append(float(sum(nums) if counts else max(nums)))
-    return vals, f"{name} ({'sum' if counts else 'max'} over drives)"
+    label = header(name).replace(" per drive", "")
+    return vals, f"{label}, {'sum' if counts else 'max'} over the drives"
 
 
 def _controller_label(r) -> str:
@@ -98,9 +119,10 @@ def _controller_label(r) -> str:
     return f"{str(ctl).upper()} {ab}"
 
 
-def sweep_figure(columns: list[str], rows: list[dict], keys: list[str], path, *, metrics=None,
-                 x: str | None = None, y: str | None = None, log=None) -> Path | None:
-    """Draw the sweep figure (see the module docstring) into ``path`` (PNG).
+def sweep_figure(columns: list[str], rows: list[dict], keys: list[str], path=None, *,
+                 metrics=None, x: str | None = None, y: str | None = None, log=None,
+                 fig=None) -> Figure | None:
+    """Draw the sweep figure (see the module docstring); save it to ``path`` when given.
 
     Parameters
     ----------
@@ -113,10 +135,14 @@ def sweep_figure(columns: list[str], rows: list[dict], keys: list[str], path, *,
         with a note through ``log``.
     x, y : str, optional
         The two keys of the heatmap axes (default: the two numeric swept keys).
+    log : callable, optional
+        ``log(text)`` for notes.
+    fig : matplotlib.figure.Figure, optional
+        An empty figure (or subfigure) to draw into; default a new one (no pyplot state).
 
     Returns
     -------
-    Path or None
+    matplotlib.figure.Figure or None
         None when no run finished or no metric is present.
     """
     note = log or (lambda text: None)
@@ -159,8 +185,9 @@ def sweep_figure(columns: list[str], rows: list[dict], keys: list[str], path, *,
                            else _label(json.loads(t)) for k, t in zip(cat_keys, c)) or "all runs"
                  for c in cats]
 
-    fig = Figure(layout="constrained")
-    FigureCanvasAgg(fig)
+    if fig is None:
+        fig = Figure(layout="constrained")
+        FigureCanvasAgg(fig)
     mode = _mode(rows, axes, numeric, cats, cat_of)
     if mode == "heatmap":
         _heatmaps(fig, rows, axes, series, cats, cat_names, cat_of)
@@ -175,9 +202,9 @@ def sweep_figure(columns: list[str], rows: list[dict], keys: list[str], path, *,
     n = sum(1 for r in done_any)
     fig.suptitle(f"Sweep over {', '.join(varied) or 'one point'}: {n} of {len(rows)} results "
                  "finished")
-    path = Path(path)
-    fig.savefig(path, dpi=100)
-    return path
+    if path is not None:
+        fig.savefig(Path(path), dpi=150)
+    return fig
 
 
 def _mode(rows, axes, numeric, cats, cat_of) -> str:
@@ -260,8 +287,8 @@ def _heatmaps(fig, rows, axes, series, cats, cat_names, cat_of):
             ax.set_yticks(range(len(ys)), [_label(v) for v in ys], fontsize=8)
             ax.set_xlim(-0.5, len(xs) - 0.5)
             ax.set_ylim(-0.5, len(ys) - 0.5)
-            ax.set_xlabel(kx)
-            ax.set_ylabel(ky)
+            ax.set_xlabel(key_label(kx))
+            ax.set_ylabel(key_label(ky))
             ax.set_title(f"{label}\n{cat_names[c]}", fontsize=9)
         if mesh is not None:
             fig.colorbar(mesh, ax=fig.axes[-ncol:], label=label, shrink=0.9)
@@ -302,8 +329,8 @@ def _scatter2(fig, rows, axes, series, cats, cat_names, cat_of):
                 a, b = zip(*bad)
                 ax.scatter(a, b, marker="x", color="tab:red", s=30, label="failed")
                 ax.legend(fontsize=7, loc="best")
-            ax.set_xlabel(kx)
-            ax.set_ylabel(ky)
+            ax.set_xlabel(key_label(kx))
+            ax.set_ylabel(key_label(ky))
             ax.grid(alpha=0.3)
             ax.set_title(f"{label}\n{cat_names[c]}", fontsize=9)
         if sc is not None:
@@ -325,7 +352,7 @@ def _lines(fig, rows, kx, series, cats, cat_names, cat_of):
             if bad:
                 for b in bad:
                     ax.axvline(b, color="tab:red", lw=0.8, ls=":")
-        ax.set_xlabel(kx)
+        ax.set_xlabel(key_label(kx))
         ax.set_ylabel(label)
         ax.grid(alpha=0.3)
         if len(cats) > 1 or cat_names[0] != "all runs":
@@ -360,7 +387,7 @@ def _scatter_each(fig, rows, keys, series, cats, cat_names, cat_of):
                 if pts:
                     a, b = zip(*pts)
                     ax.scatter(a, b, s=14, label=cat_names[c])
-            ax.set_xlabel(k)
+            ax.set_xlabel(key_label(k))
             ax.set_ylabel(label)
             ax.grid(alpha=0.3)
             if m == 0 and j == 0 and (len(cats) > 1):
@@ -376,6 +403,18 @@ def write_sweep_figure(outcome, sweep, *, log=None):
     Subject to the sweep's ``[figure]`` table (``enabled``, ``metrics``, ``x``, ``y``). A figure
     problem is a note through ``log``, never an error: the results are the product. Never leaves
     the figure of earlier results. Sets and returns ``outcome.figure`` (None if none was drawn).
+
+    Parameters
+    ----------
+    outcome : SweepOutcome
+        From :func:`~antibacklash.studies.sweep.run_sweep`.
+    sweep : Sweep
+    log : callable, optional
+        ``log(text)`` for notes.
+
+    Returns
+    -------
+    pathlib.Path or None
     """
     from ..studies.sweep import read_results
 
@@ -385,9 +424,10 @@ def write_sweep_figure(outcome, sweep, *, log=None):
     if sweep.figure.get("enabled", True) and outcome.ok + outcome.partial:
         columns, rows = read_results(outcome.results)
         try:
-            fig_path = sweep_figure(columns, rows, sweep.keys, out / FIGURE_NAME,
-                                    metrics=sweep.figure.get("metrics"), x=sweep.figure.get("x"),
-                                    y=sweep.figure.get("y"), log=note)
+            drawn = sweep_figure(columns, rows, sweep.keys, out / FIGURE_NAME,
+                                 metrics=sweep.figure.get("metrics"), x=sweep.figure.get("x"),
+                                 y=sweep.figure.get("y"), log=note)
+            fig_path = out / FIGURE_NAME if drawn is not None else None
         except Exception as exc:  # noqa: BLE001  (a figure problem is a note)
             note(f"note: sweep figure not written ({type(exc).__name__}: {exc})")
     if fig_path is None and (out / FIGURE_NAME).exists():

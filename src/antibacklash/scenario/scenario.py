@@ -125,20 +125,57 @@ class Scenario:
     raw: dict = field(default_factory=dict)
 
     def controller(self, spec: dict):
-        """Build the controller of one run specification."""
+        """Build the controller of one run specification.
+
+        Parameters
+        ----------
+        spec : dict
+            ``type``, ``antibacklash`` and the controller's settings.
+
+        Returns
+        -------
+        Controller
+        """
         params = {k: v for k, v in spec.items() if k != "type"}
         return CONTROLLERS[spec["type"]](self.robot, rl=self.rl, lb=self.lb, ub=self.ub, **params)
 
     def simulate(self, spec: dict, **options):
         """Simulate one run specification on a fresh plant (RuntimeWarnings of partial runs are
-        left to the caller; the result says ``partial``)."""
+        left to the caller; the result says ``partial``).
+
+        Parameters
+        ----------
+        spec : dict
+            One run specification.
+        **options
+            Passed to :func:`~antibacklash.simulation.simulate`.
+
+        Returns
+        -------
+        Result
+        """
         return simulate(self.make_plant(), self.controller(spec), self.reference,
                         noise=self.noise, seed=self.seed, settle=self.settle, **options)
 
     def check_reachable(self, margin: float | None = None):
         """The reference's reachability check (``Reference.check_reachable``) for the robot; an
         :class:`~antibacklash.errors.UnreachablePoseError` names the scenario file and the
-        time, the pose and the leg."""
+        time, the pose and the leg.
+
+        Parameters
+        ----------
+        margin : float, optional
+            Smallest admissible leg transmission.
+
+        Returns
+        -------
+        numpy.ndarray
+            The transmission of every leg at every sample.
+
+        Raises
+        ------
+        UnreachablePoseError
+        """
         try:
             if margin is None:
                 return self.reference.check_reachable(self.robot)
@@ -147,7 +184,12 @@ class Scenario:
             raise exc.with_source(self.source) from None
 
     def plant_robot(self) -> Robot:
-        """The plant's robot: the model, scaled by ``plant.mismatch`` if given."""
+        """The plant's robot: the model, scaled by ``plant.mismatch`` if given.
+
+        Returns
+        -------
+        Robot
+        """
         mismatch = self.plant.get("mismatch") or {}
         if not mismatch:
             return self.robot
@@ -157,7 +199,12 @@ class Scenario:
 
     def make_plant(self):
         """A fresh plant of the scenario's type for one run, from ``[plant.<type>]`` (and
-        ``plant.max_step``); errors name ``plant.<type>.<key>``."""
+        ``plant.max_step``); errors name ``plant.<type>.<key>``.
+
+        Returns
+        -------
+        Plant
+        """
         cls = PLANTS[self.plant["type"]]
         table = dict(self.plant.get(cls.name, {}))
         if "max_step" in self.plant:
@@ -166,14 +213,82 @@ class Scenario:
                              ignore=())
 
     def describe(self) -> dict:
-        """The scenario as plain data for summaries."""
+        """The scenario as plain data for summaries (path and law as their scenario tables).
+
+        Returns
+        -------
+        dict
+        """
+        path = getattr(self.reference, "path", None)
+        law = getattr(self.reference, "law", None)
         return {"source": self.source, "period": float(self.reference.period),
                 "duration_s": float(self.reference.t[-1] - self.reference.t[0]),
                 "samples": len(self.reference.t), "rl": self.rl.tolist(),
                 "lb": _plain(self.lb), "ub": _plain(self.ub), "plant": self.plant,
                 "noise": self.noise, "seed": self.seed, "settle": self.settle,
-                "path": getattr(self.reference, "path", None).__repr__(),
-                "law": getattr(self.reference, "law", None).__repr__()}
+                "path": path.to_dict() if path is not None else None,
+                "law": law.to_dict() if law is not None else None}
+
+    def to_dict(self) -> dict:
+        """The scenario-file form of this scenario: a document :func:`scenario_from_dict` (and
+        ``antibacklash run``) turns into the same robot, reference, runs and plant.
+
+        The robot is written inline, the requirement as ``rl``, every run in ``[[runs]]``; the
+        path and law tables as the file gave them (the defaults when it gave none).
+
+        Returns
+        -------
+        dict
+            TOML-ready (plain numbers, strings, lists and tables).
+        """
+        d: dict = {"robot": self.robot.to_dict(), "period": float(self.reference.period),
+                   "rl": self.rl.tolist()}
+        for key in ("lb", "ub"):
+            value = getattr(self, key)
+            if value is not None:
+                d[key] = _plain(value)
+        for key in ("duration", "path", "law"):
+            if key in self.raw:
+                d[key] = self.raw[key]
+        if self.settle:
+            d["settle"] = float(self.settle)
+        d["runs"] = [dict(spec) for spec in self.runs]
+        d["plant"] = dict(self.plant)
+        d["noise"] = {**self.noise, "seed": int(self.seed)}
+        return _toml_ready(d)
+
+    def to_toml(self, path=None) -> str:
+        """:meth:`to_dict` as TOML text, also written to ``path`` when given.
+
+        Parameters
+        ----------
+        path : path-like, optional
+            The file to write.
+
+        Returns
+        -------
+        str
+            The TOML document.
+        """
+        import tomli_w
+
+        head = ("# The scenario of this output, complete: `antibacklash run` on this file "
+                "reproduces its runs.\n")
+        text = head + tomli_w.dumps(self.to_dict())
+        if path is not None:
+            Path(path).write_text(text)
+        return text
+
+
+def _toml_ready(v):
+    """Plain Python types for TOML (NumPy scalars and arrays to numbers and lists)."""
+    if isinstance(v, Mapping):
+        return {str(k): _toml_ready(x) for k, x in v.items() if x is not None}
+    if isinstance(v, (list, tuple, np.ndarray)):
+        return [_toml_ready(x) for x in v]
+    if isinstance(v, np.generic):
+        return v.item()
+    return v
 
 
 def _plain(v):
@@ -186,6 +301,21 @@ def load_scenario(path=None, *, robot_file=None) -> Scenario:
     """Read and validate a scenario file (None: the paper's experiment).
 
     ``robot_file`` overrides the scenario's robot. Errors name the file and the key.
+
+    Parameters
+    ----------
+    path : path-like, optional
+        The scenario TOML file.
+    robot_file : path-like, optional
+
+    Returns
+    -------
+    Scenario
+
+    Raises
+    ------
+    ScenarioError
+        Naming the file and the key.
     """
     if path is None:
         d, source, base = {}, None, Path.cwd()
@@ -196,7 +326,23 @@ def load_scenario(path=None, *, robot_file=None) -> Scenario:
 
 def scenario_from_dict(d: Mapping, *, source: str | None = None, base_dir=None,
                        robot_file=None) -> Scenario:
-    """Validate a scenario dictionary (the TOML document)."""
+    """Validate a scenario dictionary (the TOML document).
+
+    Parameters
+    ----------
+    d : mapping
+        The scenario document.
+    source : str, optional
+        The file it came from, named in errors.
+    base_dir : path-like, optional
+        Folder of relative file names (default the working folder).
+    robot_file : path-like, optional
+        Overrides the scenario's robot.
+
+    Returns
+    -------
+    Scenario
+    """
     try:
         return _build(d, source, Path(base_dir or Path.cwd()), robot_file)
     except ConfigError as exc:
@@ -287,7 +433,20 @@ def _build(d, source, base_dir: Path, robot_file) -> Scenario:
 
 
 def robot_from_scenario(d, base_dir: Path, robot_file=None) -> Robot:
-    """The scenario's robot: ``robot_file`` if given, else its ``robot`` key, else the default."""
+    """The scenario's robot: ``robot_file`` if given, else its ``robot`` key, else the default.
+
+    Parameters
+    ----------
+    d : mapping
+        The scenario document.
+    base_dir : pathlib.Path
+        Folder that relative robot files are taken from.
+    robot_file : path-like, optional
+
+    Returns
+    -------
+    Robot
+    """
     if robot_file is not None:
         return Robot.from_toml(robot_file)
     value = d.get("robot")
