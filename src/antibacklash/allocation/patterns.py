@@ -70,7 +70,13 @@ class SignPattern:
     first_infeasible: tuple[float, int] | None
 
     def describe(self) -> dict:
-        """Plain types for reports."""
+        """Plain types for reports.
+
+        Returns
+        -------
+        dict
+            The attributes as lists, floats and ints (``first_infeasible`` as ``[t, drive]``).
+        """
         return {"pattern": [int(s) for s in self.pattern], "rl": [float(v) for v in self.rl],
                 "feasible": self.feasible, "feasible_samples": self.feasible_samples,
                 "samples": self.samples, "min_slack": self.min_slack, "energy": self.energy,
@@ -80,7 +86,21 @@ class SignPattern:
 
 def feed_forward(robot, reference) -> tuple[np.ndarray, np.ndarray]:
     """``(B, b)`` at every sample: ``B_k = B(y_d)`` (K, 3, n) and ``b_k = y_d'' + f(y_d, y_d')``
-    (K, 3), the feed-forward ``B_k u = b_k`` of the reference (paper eq. (1))."""
+    (K, 3), the feed-forward ``B_k u = b_k`` of the reference (paper eq. (1)).
+
+    Parameters
+    ----------
+    robot : Robot
+        The robot (n drives).
+    reference : Reference
+        The sampled path.
+
+    Returns
+    -------
+    tuple of numpy.ndarray
+        ``B`` (K, 3, n), 1/(kg m) etc. as in :meth:`~antibacklash.Robot.dynamics`, and ``b``
+        (K, 3), m/s^2 and rad/s^2.
+    """
     k = len(reference.t)
     Bs = np.empty((k, 3, robot.n))
     bs = np.empty((k, 3))

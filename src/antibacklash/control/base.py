@@ -239,7 +239,18 @@ class Controller(ABC):
     def state(self, method: str) -> dict:
         """The keyword options of ``distribute`` for ``method``: for :attr:`STATEFUL` methods
         the torque applied last (``u_prev``), the unload step ``unload_rate * period`` (N m) and
-        the method's parameter; none for the others."""
+        the method's parameter; none for the others.
+
+        Parameters
+        ----------
+        method : str
+            The distribution method of this step.
+
+        Returns
+        -------
+        dict
+            Keyword arguments for :func:`~antibacklash.allocation.distribute`.
+        """
         if method not in self.STATEFUL:
             return {}
         st = self.settings

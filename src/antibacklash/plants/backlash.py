@@ -459,7 +459,13 @@ class BacklashPlant(Plant):
     def measured(self) -> tuple[np.ndarray, np.ndarray]:
         """The pose and velocity the controller receives (see *Sensing* in the module text):
         the platform's, or the forward kinematics of the (quantised, compensated) motor
-        angles."""
+        angles.
+
+        Returns
+        -------
+        tuple of numpy.ndarray
+            Pose ``[x, y, psi]`` (m, m, rad) and velocity (m/s, m/s, rad/s).
+        """
         if self.sensing == "platform":
             return super().measured()
         n = self.robot.n

@@ -148,7 +148,13 @@ class Plant(ABC):
 
     def measured(self) -> tuple[np.ndarray, np.ndarray]:
         """The pose and velocity the controller receives (before sensor noise): the platform's
-        own state here; a plant with other sensors overrides it."""
+        own state here; a plant with other sensors overrides it.
+
+        Returns
+        -------
+        tuple of numpy.ndarray
+            Pose ``[x, y, psi]`` (m, m, rad) and velocity (m/s, m/s, rad/s).
+        """
         return self.pose.copy(), self.velocity.copy()
 
     def torques(self, u) -> np.ndarray:

@@ -143,6 +143,23 @@ class Robot:
         anchor at ``anchor_radius (cos a_i, sin a_i)`` (m) with ``a_i = start_angle + 2 pi i / n``
         (rad), and the default robot's links, masses and inertias; platform 5 kg, 0.05 kg m^2;
         ``gravity`` (m/s^2, in the plane of motion). ``symmetric(4)`` is :meth:`default`.
+
+        Parameters
+        ----------
+        n : int
+            Number of legs, >= 3 (redundancy n - 3).
+        base_radius, anchor_radius : float
+            Radii of the base joints and of the platform anchors, m.
+        gravity : (2,) array_like
+            Gravity in the plane, m/s^2.
+        name : str, optional
+            Default ``"<n>-RRR"``.
+        start_angle : float
+            Angle of leg 1, rad (default -3 pi / 4, the default robot's).
+
+        Returns
+        -------
+        Robot
         """
         if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 3:
             raise ArgumentError(f"n: expected an integer number of legs >= 3, got {n!r}")

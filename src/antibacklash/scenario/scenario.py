@@ -93,7 +93,18 @@ def default_runs(robot) -> list[dict]:
     """The runs of a scenario without ``[controller]`` or ``[[runs]]``: :data:`PAPER_RUNS` for a
     once-redundant robot; without the paper's Steps 1-5 (defined for one redundant drive) for
     more; :data:`NON_REDUNDANT_RUNS` for a robot without redundancy, where no distribution can
-    change a torque."""
+    change a torque.
+
+    Parameters
+    ----------
+    robot : Robot
+        The scenario's robot.
+
+    Returns
+    -------
+    list of dict
+        Run tables (``type``, ``antibacklash``).
+    """
     if robot.redundancy == 1:
         return [dict(r) for r in PAPER_RUNS]
     if robot.redundancy == 0:
