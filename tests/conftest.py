@@ -8,6 +8,9 @@ from hypothesis import settings
 # new random cases: CI never fails at random, a local run can look for new counterexamples.
 settings.register_profile("ci", derandomize=True, print_blob=True)
 settings.register_profile("dev", derandomize=False, print_blob=True)
+# tools/mutation.py: no deadline (mutated code runs through trampolines, kernels without Numba)
+# and fewer examples, so that one pass over a module takes minutes.
+settings.register_profile("mutation", derandomize=True, deadline=None, max_examples=25)
 settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "ci"))
 
 from antibacklash.errors import UnreachablePoseError

@@ -1,0 +1,224 @@
+"""Mutation testing of the core with mutmut: the score per module and the surviving mutants.
+
+Each *target* (``control``, ``rule``, ...) names the modules to mutate and the few test files
+that exercise them. For each target the script stages a copy of the project under
+``build/mutation/<target>/`` (``src/``, ``tests/``, ``pyproject.toml`` with a generated
+``[tool.mutmut]`` table), runs ``mutmut run`` there (at low priority, ``nice -n 10``) and reads
+``mutmut results --all true`` back. The working tree is never touched.
+
+mutmut 3 mutates a function by renaming it and calling it through a Python *trampoline*; it skips
+every decorated function, so the Numba-compiled ``@njit`` kernels would not be mutated at all.
+For the targets marked ``kernels`` the staged copy of those modules loses its ``@njit(...)``
+lines and the run sets ``NUMBA_DISABLE_JIT=1``: Numba then leaves every ``njit`` function as the
+plain Python function it wraps (the ``.py_func`` the conformance tests compare with), so the
+mutated kernels run as Python and other compiled code can still call them. The other targets run
+with Numba on. ``tests/test_allocation_conformance.py`` (compiled against ``.py_func``) has no
+meaning without the compiler and is never selected for a ``kernels`` target.
+
+The run is far too slow for CI (minutes per target on two cores). Usage::
+
+    python tools/mutation.py                      # every target
+    python tools/mutation.py control rule         # some targets
+    python tools/mutation.py --list               # the targets, their modules and tests
+    python tools/mutation.py control --max-children 2 --show   # + the diff of each survivor
+    python tools/mutation.py control --report-only            # the last run's results again
+
+A target's state stays in its staging folder, so a run interrupted by Ctrl-C goes on where it
+stopped (mutmut's own bookkeeping); ``--fresh`` starts it again from the current sources.
+The score of a module is killed / all mutants, where "killed" counts mutants that made a selected
+test fail or time out; a mutant no selected test reaches ("no tests") counts as surviving.
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import os
+import re
+import shutil
+import subprocess
+import sys
+from collections import defaultdict
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+STAGE = ROOT / "build" / "mutation"
+PACKAGE = "src/antibacklash"
+
+
+@dataclasses.dataclass(frozen=True)
+class Target:
+    """Modules to mutate (globs under src/antibacklash) and the tests that select them."""
+
+    modules: tuple[str, ...]
+    tests: tuple[str, ...]
+    #: Strip ``@njit`` from these modules and run with NUMBA_DISABLE_JIT=1.
+    kernels: bool = False
+    #: Extra pytest arguments (a ``-k`` filter, ...).
+    pytest_args: tuple[str, ...] = ()
+
+
+TARGETS: dict[str, Target] = {
+    "control": Target(("control/*.py",), ("tests/test_control.py", "tests/test_control_laws.py")),
+    "rule": Target(("allocation/rule.py",), ("tests/test_allocation.py",), kernels=True),
+    "distribution": Target(("allocation/distribution.py",),
+                           ("tests/test_allocation.py", "tests/test_allocation_conformance.py")),
+    "plants": Target(("plants/base.py", "plants/rigid.py", "plants/mixed.py", "plants/backlash.py"),
+                     ("tests/test_plant.py", "tests/test_backlash.py")),
+    "plant-kernels": Target(("plants/_kernels.py",), ("tests/test_backlash.py",), kernels=True),
+    "trajectory": Target(("trajectory/laws.py", "trajectory/segments.py"), ("tests/test_trajectory.py",)),
+    "robot-kernels": Target(("robot/_kernels.py",), ("tests/test_robot.py",), kernels=True),
+}
+
+#: mutmut's verdicts that count as killed.
+KILLED = ("killed", "timeout", "segfault", "caught by type check")
+
+_NJIT = re.compile(r"^[ \t]*@njit\b.*\n", re.MULTILINE)
+
+
+def strip_njit(source: str) -> str:
+    """The module without its single-line ``@njit(...)`` decorators."""
+    return _NJIT.sub("", source)
+
+
+def mutmut_table(target: Target) -> str:
+    """The ``[tool.mutmut]`` table of a staged target (its test files that exist)."""
+    def toml_list(items) -> str:
+        return "[" + ", ".join(f'"{x}"' for x in items) + "]"
+
+    only = [f"{PACKAGE}/{m}" for m in target.modules]
+    tests = [t for t in target.tests if (ROOT / t).exists()]
+    return ("\n[tool.mutmut]\n"
+            'source_paths = ["src"]\n'
+            f"only_mutate = {toml_list(only)}\n"
+            f"pytest_add_cli_args_test_selection = {toml_list(tests)}\n"
+            f"pytest_add_cli_args = {toml_list(('-p', 'no:cacheprovider', *target.pytest_args))}\n"
+            "use_git_change_detection = false\n")
+
+
+def stage(name: str, target: Target, fresh: bool) -> Path:
+    """Copy the project to build/mutation/<name> (kept between runs unless ``fresh``)."""
+    where = STAGE / name
+    if fresh and where.exists():
+        shutil.rmtree(where)
+    ignore = shutil.ignore_patterns("__pycache__", "*.nbi", "*.nbc", ".hypothesis")
+    for folder in ("src", "tests"):
+        dest = where / folder
+        if dest.exists():
+            shutil.rmtree(dest)
+        shutil.copytree(ROOT / folder, dest, ignore=ignore)
+    text = (ROOT / "pyproject.toml").read_text()
+    (where / "pyproject.toml").write_text(text.split("\n[tool.mutmut]")[0] + mutmut_table(target))
+    if target.kernels:
+        for pattern in target.modules:
+            for path in (where / PACKAGE).glob(pattern):
+                path.write_text(strip_njit(path.read_text()))
+    return where
+
+
+def environment(target: Target) -> dict[str, str]:
+    env = dict(os.environ)
+    env["HYPOTHESIS_PROFILE"] = "mutation"
+    env["PYTHONDONTWRITEBYTECODE"] = "1"
+    if target.kernels:
+        env["NUMBA_DISABLE_JIT"] = "1"
+    return env
+
+
+def mutmut(where: Path, env: dict[str, str], *args: str, capture: bool = False):
+    cmd = ["nice", "-n", "10", sys.executable, "-m", "mutmut", *args]
+    return subprocess.run(cmd, cwd=where, env=env, text=True, check=False,
+                          stdout=subprocess.PIPE if capture else None)
+
+
+_RESULT = re.compile(r"^\s+(\S+): (.+)$")
+
+
+def parse_results(text: str) -> dict[str, str]:
+    """``mutmut results --all true`` as {mutant name: status}."""
+    out = {}
+    for line in text.splitlines():
+        m = _RESULT.match(line)
+        if m:
+            out[m.group(1)] = m.group(2).strip()
+    return out
+
+
+def module_of(mutant: str) -> str:
+    """antibacklash.control.smc.xǁSMCǁstep__mutmut_3 -> antibacklash.control.smc."""
+    return re.split(r"\.x[_ǁ]", mutant, maxsplit=1)[0]
+
+
+def scores(results: dict[str, str]) -> dict[str, tuple[int, int]]:
+    """{module: (killed, total)}."""
+    table: dict[str, list[int]] = defaultdict(lambda: [0, 0])
+    for name, status in results.items():
+        row = table[module_of(name)]
+        row[0] += status in KILLED
+        row[1] += 1
+    return {k: (v[0], v[1]) for k, v in sorted(table.items())}
+
+
+def report(name: str, results: dict[str, str], show: bool, where: Path, env) -> tuple[int, int]:
+    print(f"\n== {name}")
+    total_k = total_n = 0
+    for module, (k, n) in scores(results).items():
+        print(f"  {module:45s} {k:4d} / {n:4d} killed  {100 * k / max(n, 1):5.1f}%")
+        total_k, total_n = total_k + k, total_n + n
+    survivors = sorted(m for m, s in results.items() if s not in KILLED)
+    if survivors:
+        print(f"  surviving ({len(survivors)}):")
+        for m in survivors:
+            print(f"    {m}: {results[m]}")
+            if show:
+                diff = mutmut(where, env, "show", m, capture=True).stdout
+                print("      " + "\n      ".join(diff.strip().splitlines()[1:]))
+    return total_k, total_n
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("targets", nargs="*", metavar="target",
+                        help=f"targets to run (default: all): {', '.join(TARGETS)}")
+    parser.add_argument("--list", action="store_true", help="list the targets and exit")
+    parser.add_argument("--max-children", type=int, default=1, help="parallel mutants (default 1)")
+    parser.add_argument("--show", action="store_true", help="print the diff of each survivor")
+    parser.add_argument("--fresh", action="store_true", help="forget the previous run of a target")
+    parser.add_argument("--report-only", action="store_true",
+                        help="print the results of the last run without running mutmut")
+    args = parser.parse_args(argv)
+    unknown = [t for t in args.targets if t not in TARGETS]
+    if unknown:
+        parser.error(f"unknown target {unknown[0]!r}; choose from {', '.join(TARGETS)}")
+    if args.max_children < 1:
+        parser.error("--max-children must be >= 1")
+    names = args.targets or list(TARGETS)
+    if args.list:
+        for name in names:
+            t = TARGETS[name]
+            jit = "  (njit stripped, NUMBA_DISABLE_JIT=1)" if t.kernels else ""
+            print(f"{name:14s} {' '.join(t.modules)}  <-  {' '.join(t.tests)}{jit}")
+        return 0
+    overall = [0, 0]
+    for name in names:
+        target = TARGETS[name]
+        env = environment(target)
+        if args.report_only:
+            where = STAGE / name
+            if not (where / "mutants").exists():
+                print(f"\n== {name}: no previous run in {where}")
+                continue
+        else:
+            where = stage(name, target, args.fresh)
+            mutmut(where, env, "run", "--max-children", str(args.max_children))
+        results = parse_results(mutmut(where, env, "results", "--all", "true", capture=True).stdout)
+        k, n = report(name, results, args.show, where, env)
+        overall[0] += k
+        overall[1] += n
+    if overall[1]:
+        print(f"\noverall: {overall[0]} / {overall[1]} killed  {100 * overall[0] / overall[1]:.1f}%")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
