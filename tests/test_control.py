@@ -178,3 +178,155 @@ def test_paper_method_needs_one_redundant_drive(robot5):
     with pytest.raises(ValueError, match="'paper' .* needs one redundant drive, this robot has 2"):
         IDC(robot5, antibacklash="paper", rl=[-1, 1, -1, 1, 0])
     IDC(robot5, antibacklash="optimal", rl=[-1, 1, -1, 1, 0])  # the general rule works for r = 2
+
+
+# ------------------------------------------------------------------------ settings, messages
+#: (controller, keyword arguments, key, expected, got (... : not compared, a nan), the one-line
+#: message when it is not "key: expected ..., got ...")
+BAD = [
+    (IDC, dict(unload_rate=-1.0), "unload_rate", "a rate > 0 N m/s (or None)", -1.0, None),
+    (IDC, dict(unload_rate=0.0), "unload_rate", "a rate > 0 N m/s (or None)", 0.0, None),
+    (IDC, dict(unload_rate=True), "unload_rate", "a rate > 0 N m/s (or None)", True, None),
+    (IDC, dict(unload_rate="x"), "unload_rate", "a rate > 0 N m/s (or None)", "x", None),
+    (IDC, dict(unload_rate=np.inf), "unload_rate", "a rate > 0 N m/s (or None)", np.inf, None),
+    (IDC, dict(rl=[1, 2]), "rl", "4 finite values (rl_i = s_i r_i, N m)", [1, 2], None),
+    (SMC, dict(rl=["a", 1, 1, 1]), "rl", "4 finite values (rl_i = s_i r_i, N m)", ["a", 1, 1, 1], None),
+    (IDC, dict(rl=[1, np.nan, 1, 1]), "rl", "4 finite values (rl_i = s_i r_i, N m)", ..., None),
+    (IDC, dict(kp=[1, 2]), "kp", "a gain >= 0 or three of them (x, y, psi)", [1, 2], None),
+    (IDC, dict(kp="x"), "kp", "a gain >= 0 or three of them (x, y, psi)", "x", None),
+    (SMC, dict(lam=[1, np.inf, 1]), "lam", "a gain >= 0 or three of them (x, y, psi)", ..., None),
+    (IDC, dict(kd=-1), "kd", "a gain >= 0 or three of them (x, y, psi)", -1, None),
+    (IDC, dict(lb="x"), "lb", "a number or 4 numbers", "x", None),
+    (SMC, dict(ub=[1, 2]), "ub", "a number or 4 numbers", [1, 2], None),
+    (GPC, dict(lb=[1, 2, 3, np.nan]), "lb", "a number or 4 numbers", ..., None),
+    (GPC, dict(horizon=True), "horizon", "an integer >= 1", True, None),
+    (GPC, dict(horizon=2.0), "horizon", "an integer >= 1", 2.0, None),
+    (GPC, dict(horizon=0), "horizon", "an integer >= 1", 0, None),
+    (GPC, dict(q=[0, 0, 0]), "q", "three weights >= 0, not all zero", [0, 0, 0], None),
+    (GPC, dict(q="x"), "q", "three weights >= 0, not all zero", "x", None),
+    (GPC, dict(q=[1, -1, 1]), "q", "three weights >= 0, not all zero", [1, -1, 1], None),
+    (GPC, dict(q=[np.inf, 1, 1]), "q", "three weights >= 0, not all zero", ..., None),
+    (GPC, dict(lam=0.0), "lam", "a penalty > 0 (it makes G^T G + lam regular)", 0.0, None),
+    (GPC, dict(lam="x"), "lam", None, "x", "lam: expected a number, got 'x'"),
+    (SMC, dict(antibacklash="qp"), "antibacklash", "one of 'none', 'paper', 'paper-literal', 'optimal'",
+     "qp", "antibacklash: SMC takes one of 'none', 'paper', 'paper-literal', 'optimal', got 'qp'"),
+    (GPC, dict(antibacklash="optimal"), "antibacklash", "one of 'none', 'qp', 'preload'", "optimal",
+     "antibacklash: GPC takes one of 'none', 'qp', 'preload', got 'optimal'"),
+    (GPC, dict(antibacklash="qp", unload_rate=5.0), "unload_rate", "no unload_rate with 'qp'", 5.0,
+     "unload_rate: has no effect with 'qp' (the paper's static box constraints on every move of "
+     "the horizon); use 'preload'"),
+    (GPC, dict(antibacklash="qp", rl=RL, ub=0.5), "rl, lb, ub", "a non-empty torque box per drive",
+     None, "rl, lb, ub: drive 2 must lie in [1, 0.5] N m, an empty box for the qp method"),
+]
+
+
+@pytest.mark.parametrize("cls, kwargs, key, expected, got, message", BAD,
+                         ids=[f"{c.name}-{next(iter(kw))}-{i}" for i, (c, kw, *_) in enumerate(BAD)])
+def test_each_bad_setting_names_its_key_and_what_was_expected(robot, cls, kwargs, key, expected, got,
+                                                              message):
+    """The error of a bad setting: its key, what was expected, what was given, one line."""
+    with pytest.raises(ValueError) as info:
+        cls(robot, **kwargs)
+    e = info.value
+    assert e.key == key
+    if expected is not None:
+        assert e.expected == expected
+    if got is not ...:
+        assert e.got == got
+    want = message or f"{key}: expected {expected}, got {next(iter(kwargs.values()))!r}"
+    assert str(e) == want
+    assert "\n" not in str(e)
+
+
+def test_paper_method_message_names_the_redundancy(robot5):
+    with pytest.raises(ValueError) as info:
+        SMC(robot5, antibacklash="paper", rl=[-1, 1, -1, 1, 0])
+    assert (info.value.key, info.value.expected) == ("antibacklash", "a method for this robot")
+    assert str(info.value) == ("antibacklash: 'paper' (the paper's five steps) needs one redundant "
+                               "drive, this robot has 2; use 'optimal'")
+
+
+def test_no_default_rl_without_one_redundant_drive(robot5):
+    with pytest.raises(ValueError) as info:
+        default_rl(robot5)
+    assert (info.value.key, info.value.expected) == ("rl", "explicit values")
+    assert str(info.value) == ("rl: no default for this robot (needs redundancy 1 and a null-space "
+                               "vector without zero entries at home); give rl explicitly")
+    with pytest.raises(ValueError, match="^rl: no default"):
+        IDC(robot5)
+
+
+def test_default_rl_follows_the_null_space_signs_with_the_last_drive_positive(robot):
+    """Reordering the legs reorders the requirement; the overall sign makes the last one > 0."""
+    from antibacklash.robot import Robot, default_parameters
+
+    params = default_parameters()
+    params["legs"] = [params["legs"][i] for i in (0, 1, 3, 2)]
+    swapped = Robot.from_dict(params)
+    assert default_rl(swapped).tolist() == [1.0, -1.0, -1.0, 1.0]
+    assert default_rl(robot, margin=2.5).tolist() == (2.5 * RL).tolist()
+
+
+def test_valid_edge_settings_are_accepted(robot):
+    """Zero gains, a rate below 1, a horizon of 1, a zero weight, a box of one point."""
+    c = IDC(robot, kp=0.0, kd=[0, 1, 2], unload_rate=0.5)
+    assert c.kp.tolist() == [0.0, 0.0, 0.0] and c.kd.dtype == float and c.unload_rate == 0.5
+    assert IDC(robot, rl=[-1, 1, -1, 1]).rl.dtype == float
+    g = GPC(robot, horizon=1, q=[1, 1, 0])
+    assert g.horizon == 1 and g.q.tolist() == [1.0, 1.0, 0.0] and g.q.dtype == float
+    assert GPC(robot, antibacklash="preload", unload_rate=5.0).unload_rate == 5.0
+    GPC(robot, antibacklash="qp", rl=RL, ub=1.0)  # drive 2 in [1, 1]: a box of one point
+
+
+def test_limits_and_boxes(robot):
+    from antibacklash.control.base import limits
+
+    assert limits(None, 4, "lb", -np.inf).tolist() == [-np.inf] * 4
+    a = limits(3, 4, "ub", np.inf)
+    assert a.tolist() == [3.0] * 4 and a.dtype == float
+    c = SMC(robot, rl=RL, lb=-50, ub=[40, 30, 20, 10])
+    assert c.lb.tolist() == [-50.0] * 4 and c.ub.tolist() == [40.0, 30.0, 20.0, 10.0]
+    assert c.lo.tolist() == [-50.0, 1.0, -50.0, 1.0] and c.hi.tolist() == [-1.0, 30.0, -1.0, 10.0]
+    d = IDC(robot)
+    assert d.lb is None and d.ub is None
+
+
+def test_settings_object_or_keywords_not_both(robot):
+    from antibacklash.control.gpc import GPCSettings
+    from antibacklash.control.idc import IDCSettings
+    from antibacklash.control.smc import SMCSettings
+
+    assert IDC(robot, IDCSettings(kp=5.0)).kp.tolist() == [5.0] * 3
+    assert SMC(robot, SMCSettings(p=7.0)).p.tolist() == [7.0] * 3
+    assert GPC(robot, GPCSettings(horizon=3)).horizon == 3
+    with pytest.raises(ValueError) as info:
+        GPC(robot, GPCSettings(horizon=3), horizon=4)
+    assert str(info.value) == "GPC: give settings or keyword parameters, not both (got ['horizon'])"
+
+
+def test_describe_gives_the_settings_in_plain_types(robot):
+    assert IDC(robot, antibacklash="optimal", unload_rate=2.0).describe() == {
+        "controller": "idc", "antibacklash": "optimal", "rl": [-1.0, 1.0, -1.0, 1.0],
+        "unload_rate": 2.0, "kp": [1e4] * 3, "kd": [200.0] * 3}
+    assert GPC(robot).describe() == {"controller": "gpc", "antibacklash": "none",
+                                     "rl": [-1.0, 1.0, -1.0, 1.0], "horizon": 10,
+                                     "q": [1.0, 1.0, 0.01], "lam": 3e-12}
+
+
+def test_requirement_after_a_step_is_the_unload_floor(robot, short_reference):
+    """s_i u_i(k) >= max(r_i, s_i u_i(k-1) - unload_rate delta); the paper's rl without a rate,
+    with 'none', and before the first step."""
+    rate = 2000.0
+    c = IDC(robot, antibacklash="optimal", rl=RL, unload_rate=rate)
+    c.reset(short_reference)
+    assert c.requirement() is c.rl
+    u0 = c.step(10, short_reference.pose[10], short_reference.velocity[10]).u
+    s = np.sign(RL)
+    want = s * np.maximum(np.abs(RL), s * u0 - rate * short_reference.period)
+    assert np.allclose(c.requirement(), want, rtol=1e-12) and not np.allclose(want, RL)
+    c.reset(short_reference)
+    assert c.requirement() is c.rl
+    n = IDC(robot, antibacklash="none", rl=RL, unload_rate=rate)
+    n.reset(short_reference)
+    n.step(10, short_reference.pose[10], short_reference.velocity[10])
+    assert n.requirement() is n.rl

@@ -45,7 +45,7 @@ def allclose(a, b):
 
 
 # ------------------------------------------------------------------------ IDC, eq. (3)
-@pytest.mark.parametrize("k", [40, 449, 460])
+@pytest.mark.parametrize("k", [40, 456, 470])  # inside, the last sample (456), beyond it
 def test_idc_step_is_eq_3(robot, ref, k):
     """eq. (3): B u = q + f with q = y_d'' + K_D (y_d' - y') + K_P (y_d - y), minimum norm;
     beyond the last sample the reference is held there."""
@@ -275,7 +275,7 @@ def gpc_matrices(robot, ref, k, pose, vel, horizon, q, lam):
     return big_g, big_f, w, h, g
 
 
-@pytest.mark.parametrize("k", [30, 445])
+@pytest.mark.parametrize("k", [30, 452])  # at 452 the window w runs past the last sample (456)
 def test_gpc_step_is_eq_25(robot, ref, k):
     """eq. (22)-(25): u = (G^T Q G + lam)^-1 G^T Q (w - f), first move, with the free response f
     of the frozen model (dynamics term included) and w the poses of samples k+1 .. k+N."""
@@ -292,11 +292,11 @@ def test_gpc_step_is_eq_25(robot, ref, k):
 def test_gpc_qp_is_eq_26_to_30(robot, ref):
     """eq. (26)-(30): min 1/2 u^T H u + (f - w)^T G u over the boxes u_i in <rl_i, ub> (s_i = +1),
     <lb, rl_i> (s_i = -1) on every move of the horizon; first move, against quadprog."""
-    horizon, q, lam, ub = 6, np.array([1.0, 1.0, 0.01]), 3e-12, 40.0
+    horizon, q, lam, ub = 6, np.array([1.0, 1.0, 0.01]), 3e-12, 100.0
     c = GPC(robot, antibacklash="qp", rl=RL, lb=-ub, ub=ub, horizon=horizon, q=q, lam=lam)
     c.reset(ref)
-    k = 300
-    pose, vel = ref.pose[k] + DY, ref.velocity[k] + DV
+    k = 400  # the first move: drive 1 on its requirement, the others inside their boxes
+    pose, vel = ref.pose[k] + 0.1 * DY, ref.velocity[k] + 0.1 * DV
     _, _, _, h, g = gpc_matrices(robot, ref, k, pose, vel, horizon, q, lam)
     lo = np.tile(np.where(RL > 0, RL, -ub), horizon)
     hi = np.tile(np.where(RL < 0, RL, ub), horizon)
@@ -340,3 +340,65 @@ def test_gpc_with_a_tiny_penalty_is_dead_beat(robot, ref):
     poses, _ = closed_loop(robot, GPC(robot, horizon=30, lam=1e-24), ref[:20], ref.pose[0] + DY,
                            ref.velocity[0])
     assert np.all(np.abs(poses[1:] - ref.pose[1:20]) < 1e-2 * np.abs(DY))
+
+
+# ------------------------------------------------------------------------ limits, the record
+def law_system(robot, ref, c, k, pose, vel):
+    """(A, b) of the system each law hands to the distribution: B u = q + f (eq. (3)),
+    C B_X u = F (eq. (5)), B u = B u_GPC (eq. (25), 'preload')."""
+    f, b = robot.dynamics(pose, vel)
+    if isinstance(c, IDC):
+        return b, ref.acceleration[k] + c.kd * (ref.velocity[k] - vel) + c.kp * (ref.pose[k] - pose) + f
+    if isinstance(c, SMC):
+        u, _, b_x = smc_reference(robot, ref, k, pose, vel, c.lam, c.p, c.k, c.phi)
+        a = np.hstack([np.diag(c.lam), np.eye(3)]) @ b_x
+        return a, a @ u
+    free = GPC(robot, horizon=c.horizon, q=c.q, lam=c.lam)
+    free.reset(ref)
+    return b, b @ free.step(k, pose, vel).u
+
+
+@pytest.mark.parametrize("cls, method", [(IDC, "optimal"), (SMC, "optimal"), (GPC, "preload"),
+                                         (IDC, "none"), (GPC, "none")])
+@pytest.mark.parametrize("side", ["lb", "ub"])
+def test_torque_limits_reach_the_distribution(robot, ref, cls, method, side):
+    """lb, ub (and rl) go with the law's system to distribute: a limit that binds changes u
+    exactly as distribute does for the same system."""
+    k = 100
+    pose, vel = ref.pose[k], ref.velocity[k]
+    c = cls(robot, antibacklash=method, rl=RL)
+    c.reset(ref)
+    u = c.step(k, pose, vel).u
+    cut = np.full(4, np.inf)
+    i = int(np.argmax(u)) if side == "ub" else int(np.argmin(u))
+    cut[i] = abs(u[i]) - 0.5
+    limits = {side: cut if side == "ub" else -cut}
+    c = cls(robot, antibacklash=method, rl=RL, **limits)
+    c.reset(ref)
+    got = c.step(k, pose, vel)
+    a, rhs = law_system(robot, ref, c, k, pose, vel)
+    want = distribute(a, rhs, RL, "min-norm" if method == "none" else "optimal", c.lb, c.ub)
+    assert allclose(got.u, want.u)
+    assert got.feasible == want.feasible and got.violation == pytest.approx(want.violation, rel=1e-9)
+    if method != "none":
+        assert not want.feasible and not np.allclose(want.u, u)
+
+
+def test_gpc_qp_step_records_the_unconstrained_torque_and_the_null_space_part(robot, ref):
+    """The Allocation of a 'qp' step: u1 the eq. (25) torque distributed at minimum norm,
+    N the null space of B, y2 = N^T (u - u1), method 'qp', full rank, the residual
+    |B (u - u_free)| of the motion the constraints cost."""
+    c = GPC(robot, antibacklash="qp", rl=RL, horizon=6)
+    free = GPC(robot, horizon=6)
+    c.reset(ref)
+    free.reset(ref)
+    k = 400
+    pose, vel = ref.pose[k] + 0.1 * DY, ref.velocity[k] + 0.1 * DV
+    _, b = robot.dynamics(pose, vel)
+    a, u_free = c.step(k, pose, vel), free.step(k, pose, vel).u
+    assert allclose(a.u1, min_norm(b, b @ u_free))
+    assert np.allclose(b @ a.N, 0.0, atol=1e-12) and np.allclose(a.N.T @ a.N, np.eye(1))
+    assert allclose(a.y2, a.N.T @ (a.u - a.u1))
+    assert a.method == "qp" and a.rank == 3 and a.feasible is True and a.violation == 0.0
+    assert a.residual == pytest.approx(np.linalg.norm(b @ (a.u - u_free)), rel=1e-9)
+    assert a.residual > 1.0  # the boxes cost motion: the first move is not the free one
