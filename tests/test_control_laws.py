@@ -131,12 +131,13 @@ def test_smc_switching_term_is_minus_k_sat_of_eq_6(robot, ref, ds):
 
 
 def test_smc_sign_switching_with_zero_boundary_layer(robot, ref):
-    """eq. (6) with phi = 0: the pure sign of the paper, sign(0) = 0."""
+    """eq. (6) with phi = 0: the pure sign of the paper, sign(0) = 0 (psi on its reference)."""
     gains = dict(SMC_GAINS, phi=0.0)
     c = SMC(robot, **gains)
     c.reset(ref)
     k = 60
-    pose, vel = ref.pose[k] + DY, ref.velocity[k] + DV
+    on_psi = np.array([1.0, 1.0, 0.0])
+    pose, vel = ref.pose[k] + on_psi * DY, ref.velocity[k] + on_psi * DV
     want, _, _ = smc_reference(robot, ref, k, pose, vel, gains["lam"], gains["p"], gains["k"], 1e-300)
     assert allclose(c.step(k, pose, vel).u, want)
 

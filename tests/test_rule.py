@@ -1,0 +1,174 @@
+"""The pieces of the antibacklash rule (allocation/rule.py) against their definitions in NumPy.
+
+Each piece is compared with a plain computation of what its docstring defines, on seeded random
+problems with infinite limits, requirements of both signs, drives without a requirement and
+drives the null space cannot move. The compiled functions are called as users call them.
+"""
+
+import numpy as np
+import pytest
+from scipy.optimize import linprog
+
+from antibacklash.allocation import rule
+
+CASES = 40
+
+
+def problem(rng, n=4):
+    """(u1, nv, rl, lb, ub, lo, hi): a random problem with every kind of drive."""
+    u1 = rng.normal(scale=5.0, size=n)
+    nv = rng.normal(size=n)
+    nv /= np.linalg.norm(nv)
+    rl = rng.choice([-1.0, 0.0, 1.0], size=n) * rng.uniform(0.2, 3.0, size=n)
+    lb = np.where(rng.random(n) < 0.5, -np.inf, -rng.uniform(2.0, 20.0, size=n))
+    ub = np.where(rng.random(n) < 0.5, np.inf, rng.uniform(2.0, 20.0, size=n))
+    lo = np.where(rl > 0, np.maximum(lb, rl), lb)
+    hi = np.where(rl < 0, np.minimum(ub, rl), ub)
+    return u1, nv, rl, lb, ub, lo, hi
+
+
+@pytest.fixture
+def problems():
+    rng = np.random.default_rng(20261215)
+    return [problem(rng) for _ in range(CASES)]
+
+
+def test_boxes_are_the_requirement_within_the_limits(problems):
+    """lo_i = max(lb_i, rl_i) where rl_i > 0, hi_i = min(ub_i, rl_i) where rl_i < 0."""
+    for _, _, rl, lb, ub, lo, hi in problems:
+        got = rule.boxes(rl, lb, ub, 4)
+        assert np.array_equal(got[0], lo) and np.array_equal(got[1], hi)
+        assert got[0].dtype == float and got[1].dtype == float
+        into = (np.empty(4), np.empty(4))
+        rule.boxes_into(rl, lb, ub, *into)
+        assert np.array_equal(into[0], lo) and np.array_equal(into[1], hi)
+
+
+def test_boxes_of_absent_and_scalar_limits():
+    rl = np.array([-1.0, 2.0, 0.0])
+    lo, hi = rule.boxes(rl, None, None, 3)
+    assert lo.tolist() == [-np.inf, 2.0, -np.inf] and hi.tolist() == [-1.0, np.inf, np.inf]
+    lo, hi = rule.boxes(None, -5, 4, 3)
+    assert lo.tolist() == [-5.0] * 3 and hi.tolist() == [4.0] * 3
+    lo, hi = rule.boxes([-1, 2, 0], [-3, 3, -3], 1.5, 3)  # integers; a limit tighter than rl
+    assert lo.tolist() == [-3.0, 3.0, -3.0] and hi.tolist() == [-1.0, 1.5, 1.5]
+
+
+def test_worst_is_the_largest_miss_and_its_drive(problems):
+    rng = np.random.default_rng(1)
+    for u1, _, _, _, _, lo, hi in problems:
+        u = u1 + rng.normal(scale=3.0, size=4)
+        miss = np.maximum(lo - u, u - hi)
+        v, at = rule.worst(u, lo, hi)
+        if miss.max() > 0:
+            assert v == miss.max() and at == int(np.argmax(miss))
+        else:
+            assert (v, at) == (0.0, -1)
+
+
+def test_worst_inside_every_box_and_on_a_bound():
+    lo, hi = np.array([-1.0, 0.5]), np.array([1.0, 2.0])
+    assert rule.worst(np.array([0.0, 1.0]), lo, hi) == (0.0, -1)
+    assert rule.worst(np.array([-1.0, 2.0]), lo, hi) == (0.0, -1)      # on its bounds: met
+    assert rule.worst(np.array([1.5, 0.0]), lo, hi) == (0.5, 0)       # ties keep the first drive
+    assert rule.worst(np.array([0.0, 2.25]), lo, hi) == (0.25, 1)
+
+
+def test_slack_is_the_distance_to_the_nearer_bound(problems):
+    for u1, _, _, _, _, lo, hi in problems:
+        assert np.array_equal(rule.slack(u1, lo, hi), np.minimum(u1 - lo, hi - u1))
+    assert rule.slack(np.array([0.5]), np.array([-np.inf]), np.array([np.inf]))[0] == np.inf
+
+
+def test_tolerance_is_relative_beyond_one_newton_metre():
+    assert rule.tolerance(np.array([0.1, -0.5])) == rule.FEASIBILITY_RTOL
+    assert rule.tolerance(np.array([3.0, -40.0])) == 40.0 * rule.FEASIBILITY_RTOL
+
+
+def reference_interval(u1, nv, lo, hi):
+    """[a, b] from the range of each movable drive (empty for an empty box lo_i > hi_i); fixed
+    drives must meet their bounds."""
+    a, b, ok = -np.inf, np.inf, True
+    for i in range(len(u1)):
+        if abs(nv[i]) <= rule.ZERO_N:
+            ok = ok and lo[i] <= u1[i] <= hi[i]
+            continue
+        ends = ((lo[i] - u1[i]) / nv[i], (hi[i] - u1[i]) / nv[i])  # N_i < 0 swaps them
+        a, b = max(a, ends[int(nv[i] < 0)]), min(b, ends[int(nv[i] > 0)])
+    return a, b, ok
+
+
+def test_interval_is_the_intersection_of_each_drives_range(problems):
+    """lo <= u1 + N y2 <= hi for y2 in [a, b]; a drive with |N_i| <= ZERO_N only says whether it
+    meets its bounds."""
+    rng = np.random.default_rng(2)
+    for u1, nv, _, _, _, lo, hi in problems:
+        nv = nv.copy()
+        if rng.random() < 0.3:
+            nv[rng.integers(4)] = rng.choice([0.0, 0.5 * rule.ZERO_N, -0.5 * rule.ZERO_N])
+        a, b, ok = rule.interval(u1, nv, lo, hi)
+        want = reference_interval(u1, nv, lo, hi)
+        assert np.allclose([a, b], want[:2], rtol=1e-12, atol=0) and ok == want[2]
+        for y in np.linspace(a, b, 5) if a <= b and np.isfinite([a, b]).all() else []:
+            u = u1 + nv * y
+            movable = np.abs(nv) > rule.ZERO_N
+            assert np.all(u[movable] >= lo[movable] - 1e-9) and np.all(u[movable] <= hi[movable] + 1e-9)
+
+
+def test_interval_of_a_tiny_null_space_entry_and_of_a_fixed_drive_out_of_its_box():
+    lo, hi = np.array([1.0, -np.inf]), np.array([np.inf, -1.0])
+    a, b, ok = rule.interval(np.array([0.0, 0.0]), np.array([rule.ZERO_N * 2, 1.0]), lo, hi)
+    assert a == pytest.approx(1.0 / (2 * rule.ZERO_N)) and b == -1.0 and ok
+    a, b, ok = rule.interval(np.array([0.0, 0.0]), np.array([rule.ZERO_N, 1.0]), lo, hi)
+    assert (a, b, ok) == (-np.inf, -1.0, False)
+    a, b, ok = rule.interval(np.array([2.0, 0.0]), np.array([-rule.ZERO_N, 1.0]), lo, hi)
+    assert (a, b, ok) == (-np.inf, -1.0, True)
+
+
+@pytest.mark.parametrize("a, b, want", [(-1.0, 2.0, 0.0), (0.0, 2.0, 0.0), (-3.0, 0.0, 0.0),
+                                        (0.5, 2.0, 0.5), (-3.0, -0.25, -0.25)])
+def test_nearest_zero_clips_zero_into_the_interval(a, b, want):
+    assert rule.nearest_zero(a, b) == want
+
+
+def reference_least_violation(u1, nv, lo, hi):
+    """min_y max_j (alpha_j + beta_j y) as a linear program in (y, t) (HiGHS)."""
+    rows = []
+    for i in range(len(u1)):
+        if abs(nv[i]) <= rule.ZERO_N:
+            continue
+        if np.isfinite(lo[i]):
+            rows.append((lo[i] - u1[i], -nv[i]))
+        if np.isfinite(hi[i]):
+            rows.append((u1[i] - hi[i], nv[i]))
+    alpha, beta = np.array(rows).T
+    res = linprog([0.0, 1.0], A_ub=np.column_stack([beta, -np.ones(len(rows))]), b_ub=-alpha,
+                  bounds=[(None, None), (None, None)], method="highs")
+    return res.x[0], res.x[1], alpha, beta
+
+
+def test_least_violation_is_the_minimax_of_the_bounds(problems):
+    """An empty interval: the y2 of least worst violation, against a linear program."""
+    checked = 0
+    for u1, nv, _, _, _, lo, hi in problems:
+        a, b, _ = rule.interval(u1, nv, lo, hi)
+        if a <= b:
+            continue
+        y_ref, level, alpha, beta = reference_least_violation(u1, nv, lo, hi)
+        y = rule.least_violation(u1, nv, lo, hi)
+        assert np.max(alpha + beta * y) == pytest.approx(level, rel=1e-9, abs=1e-12)
+        assert y == pytest.approx(y_ref, rel=1e-7, abs=1e-9)
+        assert rule.optimal_y2(u1, nv, lo, hi) == y
+        checked += 1
+    assert checked >= 5
+
+
+def test_optimal_y2_is_the_feasible_point_nearest_zero(problems):
+    checked = 0
+    for u1, nv, _, _, _, lo, hi in problems:
+        a, b, _ = reference_interval(u1, nv, lo, hi)
+        if a > b:
+            continue
+        assert rule.optimal_y2(u1, nv, lo, hi) == pytest.approx(np.clip(0.0, a, b), abs=1e-12)
+        checked += 1
+    assert checked >= 5
