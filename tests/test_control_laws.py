@@ -77,7 +77,7 @@ def test_idc_antibacklash_solves_eq_9(robot, ref, method):
 
 
 # ------------------------------------------------------------------------ SMC, eq. (4)-(8)
-def smc_reference(robot, ref, k, pose, vel, lam, p, K, phi, psi=(np.zeros(3), np.zeros(3))):
+def smc_reference(robot, ref, k, pose, vel, lam, p, K, phi, psi=None):
     """u(k) of the discrete sliding mode law, written out from the paper.
 
     eq. (4): X(k+1) = A(X) + B_X u, A(X) = [y + delta y' - delta^2/2 f; y' - delta f],
@@ -86,6 +86,7 @@ def smc_reference(robot, ref, k, pose, vel, lam, p, K, phi, psi=(np.zeros(3), np
     eq. (5): C B_X u = s(k+1) - C (A(X(k)) + Psi - X_d(k+1)), minimum norm.
     """
     d = ref.period
+    psi = np.zeros(6) if psi is None else np.concatenate(psi)
     f, b = robot.dynamics(pose, vel)
     x = np.concatenate([pose, vel])
     a_x = np.concatenate([pose + d * vel - 0.5 * d * d * f, vel - d * f])
@@ -96,7 +97,7 @@ def smc_reference(robot, ref, k, pose, vel, lam, p, K, phi, psi=(np.zeros(3), np
     x_d1 = np.concatenate([ref.pose[min(k + 1, last)], ref.velocity[min(k + 1, last)]])
     s = c @ (x - x_d)
     s_next = np.exp(-p * d) * s - K * np.clip(s / phi, -1.0, 1.0)
-    rhs = s_next - c @ (a_x + np.concatenate(psi) - x_d1)
+    rhs = s_next - c @ (a_x + psi - x_d1)
     return min_norm(c @ b_x, rhs), a_x, b_x
 
 
@@ -198,7 +199,7 @@ def test_smc_antibacklash_solves_eq_5(robot, ref, method):
     assert np.all(np.sign(RL) * u >= np.abs(RL) - 1e-9)
 
 
-def closed_loop(robot, controller, reference, pose0, vel0=np.zeros(3), disturbance=None):
+def closed_loop(robot, controller, reference, pose0, vel0=(0.0, 0.0, 0.0), disturbance=None):
     """Run the controller on a rigid plant of ``robot``; the plant gets u + disturbance."""
     plant = RigidPlant(robot)
     plant.reset(pose0, vel0)
