@@ -404,3 +404,24 @@ def test_gpc_qp_step_records_the_unconstrained_torque_and_the_null_space_part(ro
     assert a.method == "qp" and a.rank == 3 and a.feasible is True and a.violation == 0.0
     assert a.residual == pytest.approx(np.linalg.norm(b @ (a.u - u_free)), rel=1e-9)
     assert a.residual > 1.0  # the boxes cost motion: the first move is not the free one
+
+
+def test_gpc_qp_warm_start_is_the_shifted_active_set(robot, ref):
+    """DAQP starts each step from the bounds active at the previous solution, moved one move
+    earlier (the last move repeated); sense flags 3 at a lower bound, 1 at an upper one."""
+    from antibacklash.control.gpc import shifted_active_set
+
+    lo = np.array([-1.0, 1.0, -5.0, 0.0, -1.0, 1.0, -5.0, 0.0, -1.0, 1.0, -5.0, 0.0])
+    hi = np.array([2.0, 3.0, -2.0, 9.0] * 3)
+    x = np.array([-1.0, 2.0, -2.0, 4.0, 0.5, 3.0, -5.0 + 5e-10, 9.0, -1.0, 1.0, -3.0, 1.0])
+    flags = shifted_active_set(x, lo, hi, 4)
+    assert flags.dtype == np.int32
+    assert flags.tolist() == [0, 1, 3, 1, 3, 3, 0, 0, 3, 3, 0, 0]
+    # The warm start changes DAQP's path, not the solution: warm = cold along a run.
+    warm = GPC(robot, antibacklash="qp", rl=RL, horizon=6)
+    warm.reset(ref)
+    for k in range(395, 405):
+        pose, vel = ref.pose[k] + 0.1 * DY, ref.velocity[k] + 0.1 * DV
+        cold = GPC(robot, antibacklash="qp", rl=RL, horizon=6)
+        cold.reset(ref)
+        assert np.allclose(warm.step(k, pose, vel).u, cold.step(k, pose, vel).u, rtol=1e-7, atol=1e-7)

@@ -172,3 +172,65 @@ def test_optimal_y2_is_the_feasible_point_nearest_zero(problems):
         assert rule.optimal_y2(u1, nv, lo, hi) == pytest.approx(np.clip(0.0, a, b), abs=1e-12)
         checked += 1
     assert checked >= 5
+
+
+def several_redundant(rng, n=5, r=2):
+    """(u1, N, lo, hi): N with orthonormal columns, a drive N cannot move (a zero row, its box
+    missed by u1), boxes with infinite sides."""
+    u1, _, _, _, _, lo, hi = problem(rng, n)
+    N = np.linalg.qr(rng.normal(size=(n, r)))[0]
+    N[n - 1] = 0.0
+    lo[n - 1], hi[n - 1] = u1[n - 1] + 1.0, np.inf
+    return u1, N, lo, hi
+
+
+def test_optimal_y2_qp_is_the_minimum_norm_y2_in_the_boxes():
+    """Several redundant drives, feasible: min ||y2||^2 s.t. lo <= u1 + N y2 <= hi on the drives
+    N moves, against quadprog."""
+    import qpsolvers
+
+    rng = np.random.default_rng(7)
+    checked = 0
+    for _ in range(60):
+        u1, N, lo, hi = several_redundant(rng)
+        rows = slice(0, 4)
+        G = np.vstack([N[rows], -N[rows]])
+        h = np.concatenate([hi[rows] - u1[rows], u1[rows] - lo[rows]])
+        keep = np.isfinite(h)
+        want = qpsolvers.solve_qp(np.eye(2), np.zeros(2), G[keep], h[keep], solver="quadprog")
+        if want is None:
+            continue
+        y2 = rule.optimal_y2_qp(u1, N, lo, hi)
+        assert y2.dtype == float and y2.shape == (2,)
+        assert np.allclose(y2, want, rtol=1e-7, atol=1e-9)
+        checked += 1
+    assert checked >= 10
+
+
+def test_optimal_y2_qp_of_an_infeasible_box_has_the_least_worst_violation():
+    """Several redundant drives, no y2 meets every bound: the worst violation is the least
+    possible (a linear program in (y2, t))."""
+    rng = np.random.default_rng(8)
+    checked = 0
+    for _ in range(60):
+        u1, N, lo, hi = several_redundant(rng)
+        u1 = 4.0 * u1
+        rows = slice(0, 4)
+        beta = np.vstack([-N[rows], N[rows]])
+        alpha = np.concatenate([lo[rows] - u1[rows], u1[rows] - hi[rows]])
+        keep = np.isfinite(alpha)
+        beta, alpha = beta[keep], alpha[keep]
+        res = linprog([0.0, 0.0, 1.0], A_ub=np.column_stack([beta, -np.ones(len(alpha))]),
+                      b_ub=-alpha, bounds=[(None, None)] * 2 + [(0.0, None)], method="highs")
+        if res.x[-1] <= 1e-6:
+            continue
+        y2 = rule.optimal_y2_qp(u1, N, lo, hi)
+        assert np.max(alpha + beta @ y2) == pytest.approx(res.x[-1], rel=1e-6)
+        checked += 1
+    assert checked >= 10
+
+
+def test_optimal_y2_qp_without_a_bound_it_can_move():
+    N = np.array([[1.0, 0.0], [0.0, 1.0], [0.0, 0.0]])
+    lo, hi = np.array([-np.inf, -np.inf, 2.0]), np.array([np.inf, np.inf, np.inf])
+    assert rule.optimal_y2_qp(np.array([1.0, 2.0, 0.0]), N, lo, hi).tolist() == [0.0, 0.0]

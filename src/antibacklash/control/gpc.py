@@ -68,6 +68,14 @@ def horizon_matrix(horizon: int) -> np.ndarray:
     return np.where(i >= j, i - j + 0.5, 0.0)
 
 
+def shifted_active_set(x, lo, hi, n: int) -> np.ndarray:
+    """DAQP's warm start for the next step: the bounds active at the solution ``x`` of this one
+    (sense flags: 1 = active at the upper bound, 3 = active at the lower bound, 0 = free), moved
+    one move (n torques) earlier, the last move repeated."""
+    active = np.where(np.abs(x - lo) < 1e-9, 3, np.where(np.abs(x - hi) < 1e-9, 1, 0))
+    return np.concatenate((active[n:], active[-n:])).astype(np.int32)
+
+
 class GPC(Controller):
     r"""Generalized predictive control on the model linearised at the current state.
 
@@ -195,9 +203,5 @@ class GPC(Controller):
         if exitflag < 1:
             raise InfeasibleAllocationError(f"GPC qp: DAQP found no solution (exit flag {exitflag})")
         x = np.asarray(x)
-        # Warm start of the next step: the active bounds, shifted by one horizon step.
-        n = self.model.n
-        # DAQP's sense flags: 1 = active, + 2 = at the lower bound.
-        active = np.where(np.abs(x - lo) < 1e-9, 3, np.where(np.abs(x - hi) < 1e-9, 1, 0))
-        self._sense = np.concatenate((active[n:], active[-n:])).astype(np.int32)
+        self._sense = shifted_active_set(x, lo, hi, self.model.n)
         return x
