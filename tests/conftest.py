@@ -12,6 +12,7 @@ settings.register_profile("dev", derandomize=False, print_blob=True)
 # and fewer examples, so that one pass over a module takes minutes.
 settings.register_profile("mutation", derandomize=True, deadline=None, max_examples=25)
 settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "ci"))
+_MUTATION_EXAMPLES = 25 if os.environ.get("HYPOTHESIS_PROFILE") == "mutation" else None
 
 from antibacklash.errors import UnreachablePoseError
 from antibacklash.robot import Robot, default_parameters
@@ -54,3 +55,15 @@ def random_states(robot, count, rng, *, box=(0.15, 0.1, 0.3), speed=(0.5, 0.5, 2
 @pytest.fixture
 def rng():
     return np.random.default_rng(20261213)
+
+
+def pytest_collection_modifyitems(items):
+    """Under the "mutation" profile, cap every property test at its examples (a test's own
+    settings would otherwise keep its max_examples)."""
+    if _MUTATION_EXAMPLES is None:
+        return
+    for item in items:
+        test = getattr(item, "obj", None)
+        own = getattr(test, "_hypothesis_internal_use_settings", None)
+        if own is not None and own.max_examples > _MUTATION_EXAMPLES:
+            test._hypothesis_internal_use_settings = settings(own, max_examples=_MUTATION_EXAMPLES)

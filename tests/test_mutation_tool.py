@@ -1,7 +1,7 @@
 """tools/mutation.py without running mutmut: its arguments, the staged copy, the score table."""
 
 import importlib.util
-import os
+import subprocess
 import sys
 from pathlib import Path
 
@@ -36,7 +36,7 @@ def test_list_and_bad_arguments(tool, capsys):
     assert tool.main(["--list", "control", "rule"]) == 0
     out = capsys.readouterr().out.splitlines()
     assert [line.split()[0] for line in out] == ["control", "rule"]
-    assert "NUMBA_DISABLE_JIT=1" in out[1] and "NUMBA" not in out[0]
+    assert "as Python: allocation/rule.py allocation/_fast.py" in out[1] and "Python" not in out[0]
     with pytest.raises(SystemExit) as info:
         tool.main(["contrl"])
     assert info.value.code == 2
@@ -79,7 +79,17 @@ def test_staged_copy_has_its_mutmut_table(tool, tmp_path, monkeypatch):
     assert text.count("[tool.mutmut]") == 1
     assert 'only_mutate = ["src/antibacklash/allocation/rule.py"]' in text
     assert "@njit" not in (where / "src/antibacklash/allocation/rule.py").read_text()
-    assert "@njit" in (where / "src/antibacklash/allocation/_fast.py").read_text()
-    assert tool.environment(tool.TARGETS["rule"])["NUMBA_DISABLE_JIT"] == "1"
-    assert tool.environment(tool.TARGETS["control"]).get("NUMBA_DISABLE_JIT") == \
-        os.environ.get("NUMBA_DISABLE_JIT")
+    assert "@njit" not in (where / "src/antibacklash/allocation/_fast.py").read_text()
+    assert "@njit" in (where / "src/antibacklash/robot/_kernels.py").read_text()
+    assert tool.environment(tool.TARGETS["rule"])["HYPOTHESIS_PROFILE"] == "mutation"
+
+
+def test_staged_tests_of_an_earlier_revision(tool, tmp_path, monkeypatch):
+    """--tests-from REV: that revision's tests, today's conftest.py (the hypothesis profile)."""
+    monkeypatch.setattr(tool, "STAGE", tmp_path)
+    first = subprocess.run(["git", "rev-list", "--max-parents=0", "HEAD"], cwd=ROOT, text=True,
+                           stdout=subprocess.PIPE, check=True).stdout.split()[0]
+    where = tool.stage("control", tool.TARGETS["control"], fresh=True, tests_from=first)
+    assert (where / "tests" / "conftest.py").read_text() == (ROOT / "tests" / "conftest.py").read_text()
+    assert not (where / "tests" / "test_control_laws.py").exists()
+    assert "test_control_laws" not in (where / "pyproject.toml").read_text()

@@ -8,12 +8,12 @@ that exercise them. For each target the script stages a copy of the project unde
 
 mutmut 3 mutates a function by renaming it and calling it through a Python *trampoline*; it skips
 every decorated function, so the Numba-compiled ``@njit`` kernels would not be mutated at all.
-For the targets marked ``kernels`` the staged copy of those modules loses its ``@njit(...)``
-lines and the run sets ``NUMBA_DISABLE_JIT=1``: Numba then leaves every ``njit`` function as the
-plain Python function it wraps (the ``.py_func`` the conformance tests compare with), so the
-mutated kernels run as Python and other compiled code can still call them. The other targets run
-with Numba on. ``tests/test_allocation_conformance.py`` (compiled against ``.py_func``) has no
-meaning without the compiler and is never selected for a ``kernels`` target.
+For a target with ``strip`` modules the staged copy of those modules loses its ``@njit(...)``
+lines: the mutated kernels and the compiled code that calls them (``allocation/_fast.py`` for
+the rule, which could not call a trampoline) run as plain Python, the ``.py_func`` the
+conformance tests compare with; the rest stays compiled. ``tests/test_allocation_conformance.py``
+(compiled against ``.py_func``) is never selected for such a target. Property tests run under
+the hypothesis profile ``mutation`` (no deadline, at most 25 examples, tests/conftest.py).
 
 The run is far too slow for CI (minutes per target on two cores). Usage::
 
@@ -52,23 +52,31 @@ class Target:
 
     modules: tuple[str, ...]
     tests: tuple[str, ...]
-    #: Strip ``@njit`` from these modules and run with NUMBA_DISABLE_JIT=1.
-    kernels: bool = False
+    #: Modules (globs) whose ``@njit`` lines are removed in the staged copy: the mutated
+    #: kernels and the compiled code that calls them (which cannot call a trampoline).
+    strip: tuple[str, ...] = ()
     #: Extra pytest arguments (a ``-k`` filter, ...).
     pytest_args: tuple[str, ...] = ()
+
+    @property
+    def kernels(self) -> bool:
+        """Whether compiled kernels run as Python in this target."""
+        return bool(self.strip)
 
 
 TARGETS: dict[str, Target] = {
     "control": Target(("control/*.py",), ("tests/test_control.py", "tests/test_control_laws.py")),
     "rule": Target(("allocation/rule.py",), ("tests/test_rule.py", "tests/test_allocation.py"),
-                   kernels=True),
+                   strip=("allocation/rule.py", "allocation/_fast.py")),
     "distribution": Target(("allocation/distribution.py",),
                            ("tests/test_allocation.py", "tests/test_allocation_conformance.py")),
     "plants": Target(("plants/base.py", "plants/rigid.py", "plants/mixed.py", "plants/backlash.py"),
                      ("tests/test_plant.py", "tests/test_backlash.py")),
-    "plant-kernels": Target(("plants/_kernels.py",), ("tests/test_backlash.py",), kernels=True),
+    "plant-kernels": Target(("plants/_kernels.py",), ("tests/test_backlash.py",),
+                            strip=("plants/_kernels.py",)),
     "trajectory": Target(("trajectory/laws.py", "trajectory/segments.py"), ("tests/test_trajectory.py",)),
-    "robot-kernels": Target(("robot/_kernels.py",), ("tests/test_robot.py",), kernels=True),
+    "robot-kernels": Target(("robot/_kernels.py",), ("tests/test_robot.py",),
+                            strip=("robot/_kernels.py", "plants/_kernels.py")),
 }
 
 #: mutmut's verdicts that count as killed.
@@ -82,13 +90,13 @@ def strip_njit(source: str) -> str:
     return _NJIT.sub("", source)
 
 
-def mutmut_table(target: Target) -> str:
-    """The ``[tool.mutmut]`` table of a staged target (its test files that exist)."""
+def mutmut_table(target: Target, where: Path = ROOT) -> str:
+    """The ``[tool.mutmut]`` table of a target staged in ``where`` (its test files there)."""
     def toml_list(items) -> str:
         return "[" + ", ".join(f'"{x}"' for x in items) + "]"
 
     only = [f"{PACKAGE}/{m}" for m in target.modules]
-    tests = [t for t in target.tests if (ROOT / t).exists()]
+    tests = [t for t in target.tests if (where / t).exists()]
     return ("\n[tool.mutmut]\n"
             'source_paths = ["src"]\n'
             f"only_mutate = {toml_list(only)}\n"
@@ -97,8 +105,10 @@ def mutmut_table(target: Target) -> str:
             "use_git_change_detection = false\n")
 
 
-def stage(name: str, target: Target, fresh: bool) -> Path:
-    """Copy the project to build/mutation/<name> (kept between runs unless ``fresh``)."""
+def stage(name: str, target: Target, fresh: bool, tests_from: str | None = None) -> Path:
+    """Copy the project to build/mutation/<name> (kept between runs unless ``fresh``); the tests
+    of git revision ``tests_from`` instead of the working tree's, with today's conftest.py (it
+    holds the hypothesis profile of the run)."""
     where = STAGE / name
     if fresh and where.exists():
         shutil.rmtree(where)
@@ -107,13 +117,20 @@ def stage(name: str, target: Target, fresh: bool) -> Path:
         dest = where / folder
         if dest.exists():
             shutil.rmtree(dest)
-        shutil.copytree(ROOT / folder, dest, ignore=ignore)
+        if folder == "tests" and tests_from:
+            where.mkdir(parents=True, exist_ok=True)
+            archive = subprocess.run(["git", "archive", tests_from, "tests"], cwd=ROOT, check=True,
+                                     stdout=subprocess.PIPE).stdout
+            subprocess.run(["tar", "-x", "-C", str(where)], input=archive, check=True)
+            shutil.copy2(ROOT / "tests" / "conftest.py", dest / "conftest.py")
+        else:
+            shutil.copytree(ROOT / folder, dest, ignore=ignore)
     text = (ROOT / "pyproject.toml").read_text()
-    (where / "pyproject.toml").write_text(text.split("\n[tool.mutmut]")[0] + mutmut_table(target))
-    if target.kernels:
-        for pattern in target.modules:
-            for path in (where / PACKAGE).glob(pattern):
-                path.write_text(strip_njit(path.read_text()))
+    (where / "pyproject.toml").write_text(text.split("\n[tool.mutmut]")[0]
+                                          + mutmut_table(target, where))
+    for pattern in target.strip:
+        for path in (where / PACKAGE).glob(pattern):
+            path.write_text(strip_njit(path.read_text()))
     return where
 
 
@@ -121,8 +138,6 @@ def environment(target: Target) -> dict[str, str]:
     env = dict(os.environ)
     env["HYPOTHESIS_PROFILE"] = "mutation"
     env["PYTHONDONTWRITEBYTECODE"] = "1"
-    if target.kernels:
-        env["NUMBA_DISABLE_JIT"] = "1"
     return env
 
 
@@ -187,6 +202,9 @@ def main(argv=None) -> int:
     parser.add_argument("--fresh", action="store_true", help="forget the previous run of a target")
     parser.add_argument("--report-only", action="store_true",
                         help="print the results of the last run without running mutmut")
+    parser.add_argument("--tests-from", metavar="REV",
+                        help="run the tests of this git revision (e.g. to score the tests of an "
+                             "earlier commit against today's code)")
     args = parser.parse_args(argv)
     unknown = [t for t in args.targets if t not in TARGETS]
     if unknown:
@@ -197,7 +215,7 @@ def main(argv=None) -> int:
     if args.list:
         for name in names:
             t = TARGETS[name]
-            jit = "  (njit stripped, NUMBA_DISABLE_JIT=1)" if t.kernels else ""
+            jit = f"  (as Python: {' '.join(t.strip)})" if t.kernels else ""
             print(f"{name:14s} {' '.join(t.modules)}  <-  {' '.join(t.tests)}{jit}")
         return 0
     overall = [0, 0]
@@ -210,7 +228,7 @@ def main(argv=None) -> int:
                 print(f"\n== {name}: no previous run in {where}")
                 continue
         else:
-            where = stage(name, target, args.fresh)
+            where = stage(name, target, args.fresh, args.tests_from)
             mutmut(where, env, "run", "--max-children", str(args.max_children))
         results = parse_results(mutmut(where, env, "results", "--all", "true", capture=True).stdout)
         k, n = report(name, results, args.show, where, env)
