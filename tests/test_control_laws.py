@@ -365,25 +365,30 @@ def law_system(robot, ref, c, k, pose, vel):
 @pytest.mark.parametrize("side", ["lb", "ub"])
 def test_torque_limits_reach_the_distribution(robot, ref, cls, method, side):
     """lb, ub (and rl) go with the law's system to distribute: a limit that binds changes u
-    exactly as distribute does for the same system."""
+    exactly as distribute does for the same system ('none': it is what makes the step
+    infeasible, no requirement given)."""
     k = 100
     pose, vel = ref.pose[k], ref.velocity[k]
-    c = cls(robot, antibacklash=method, rl=RL)
+    rl = np.zeros(4) if method == "none" else RL
+    c = cls(robot, antibacklash=method, rl=rl)
     c.reset(ref)
     u = c.step(k, pose, vel).u
     cut = np.full(4, np.inf)
     i = int(np.argmax(u)) if side == "ub" else int(np.argmin(u))
     cut[i] = abs(u[i]) - 0.5
     limits = {side: cut if side == "ub" else -cut}
-    c = cls(robot, antibacklash=method, rl=RL, **limits)
+    c = cls(robot, antibacklash=method, rl=rl, **limits)
     c.reset(ref)
     got = c.step(k, pose, vel)
     a, rhs = law_system(robot, ref, c, k, pose, vel)
-    want = distribute(a, rhs, RL, "min-norm" if method == "none" else "optimal", c.lb, c.ub)
+    want = distribute(a, rhs, rl, "min-norm" if method == "none" else "optimal", c.lb, c.ub)
     assert allclose(got.u, want.u)
     assert got.feasible == want.feasible and got.violation == pytest.approx(want.violation, rel=1e-9)
-    if method != "none":
-        assert not want.feasible and not np.allclose(want.u, u)
+    assert not want.feasible
+    if method == "none":
+        assert want.violation == pytest.approx(0.5, rel=1e-9)
+    else:
+        assert not np.allclose(want.u, u)
 
 
 def test_gpc_qp_step_records_the_unconstrained_torque_and_the_null_space_part(robot, ref):
