@@ -234,3 +234,70 @@ def test_optimal_y2_qp_without_a_bound_it_can_move():
     N = np.array([[1.0, 0.0], [0.0, 1.0], [0.0, 0.0]])
     lo, hi = np.array([-np.inf, -np.inf, 2.0]), np.array([np.inf, np.inf, np.inf])
     assert rule.optimal_y2_qp(np.array([1.0, 2.0, 0.0]), N, lo, hi).tolist() == [0.0, 0.0]
+
+
+def test_least_violation_leaves_out_the_drives_it_cannot_move():
+    """|N_i| <= ZERO_N (also exactly ZERO_N, either sign, and before the others): that drive's
+    bounds are not lines of the minimax; with no line at all y2 = 0."""
+    rng = np.random.default_rng(9)
+    checked = 0
+    for _ in range(80):
+        u1, nv, _, _, _, lo, hi = problem(rng)
+        nv[0] = rng.choice([0.0, rule.ZERO_N, -rule.ZERO_N])
+        lo[0], hi[0] = u1[0] + 50.0, np.inf   # violated by far: would dominate if it counted
+        a, b, _ = rule.interval(u1, nv, lo, hi)
+        if a <= b:
+            continue
+        y_ref, level, alpha, beta = reference_least_violation(u1, nv, lo, hi)
+        assert rule.least_violation(u1, nv, lo, hi) == pytest.approx(y_ref, rel=1e-7, abs=1e-9)
+        checked += 1
+    assert checked >= 5
+    assert rule.least_violation(np.array([1.0, 2.0]), np.zeros(2), np.array([3.0, 3.0]),
+                                np.array([np.inf, np.inf])) == 0.0
+
+
+def reference_paper(u1, nv, rl, lo, hi, lb, ub, literal):
+    """The paper's Steps 1-5 as docs/design.md section 4 states them (see rule.paper_steps)."""
+    a, b, fixed_ok = reference_interval(u1, nv, lo, hi)
+    q = nv @ (rl - u1)
+    cands = []                                               # (d, drive, y2(i)) in drive order
+    for i in range(len(u1)):
+        r = rl[i]
+        out = (r > 0 and (u1[i] < r or u1[i] > ub[i])) or (r < 0 and (u1[i] > r or u1[i] < lb[i]))
+        if out and abs(nv[i]) > rule.ZERO_N:
+            t = (r - u1[i]) / nv[i]
+            cands.append((abs(t - q), i, t))
+    order = sorted(cands)                                    # by |y2(i) - q|, ties: lower drive
+    passing = [t for _, _, t in order if not literal and fixed_ok
+               and a - rule.Y_RTOL * (1 + abs(t)) <= t <= b + rule.Y_RTOL * (1 + abs(t))]
+    clip = not passing
+    y = passing[0] if passing else (order[0][2] if order else 0.0)
+    u = u1 + nv * y
+    miss = np.maximum(lo - u, u - hi)
+    v, at = (miss.max(), int(np.argmax(miss))) if miss.max() > 0 else (0.0, -1)
+    if not clip or v <= rule.FEASIBILITY_RTOL * max(1.0, np.abs(u).max()):
+        return y, v, at, False, u
+    clipped_u = np.clip(u, lb, ub)
+    return y, v, at, bool(np.any(clipped_u != u)), clipped_u
+
+
+@pytest.mark.parametrize("literal", [False, True])
+def test_paper_steps_follow_steps_1_to_5(literal):
+    """Step 1 (drives outside <rl_i, ub> or <lb, rl_i>), Step 2 (y2(i) puts drive i on rl_i),
+    Step 4 (order by |y2(i) - q|, q = N^T (rl - u1)), Step 5 (the first candidate inside every
+    box, repaired; or U* checked and clipped into [lb, ub]), against a plain implementation."""
+    rng = np.random.default_rng(10 + literal)
+    kinds = set()
+    for _ in range(200):
+        u1, nv, rl, lb, ub, lo, hi = problem(rng)
+        if rng.random() < 0.2:
+            nv[rng.integers(4)] = 0.0
+        u = np.empty(4)
+        got = rule.paper_steps(u1, nv, rl, lo, hi, lb, ub, u, literal)
+        want = reference_paper(u1, nv, rl, lo, hi, lb, ub, literal)
+        assert got[0] == pytest.approx(want[0], rel=1e-12, abs=1e-12)
+        assert got[1] == pytest.approx(want[1], rel=1e-9, abs=1e-12) and got[2] == want[2]
+        assert got[3] == want[3]
+        assert np.allclose(u, want[4], rtol=1e-12, atol=1e-12)
+        kinds.add((want[1] > 0, want[3]))
+    assert kinds == {(False, False), (True, False), (True, True)}  # met, missed, clipped
