@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 import qpsolvers
 
+from antibacklash.allocation import distribute
 from antibacklash.control import GPC, IDC, SMC, default_rl
 from antibacklash.control.gpc import horizon_matrix
 from antibacklash.simulation import simulate
@@ -330,3 +331,32 @@ def test_requirement_after_a_step_is_the_unload_floor(robot, short_reference):
     n.reset(short_reference)
     n.step(10, short_reference.pose[10], short_reference.velocity[10])
     assert n.requirement() is n.rl
+
+
+def test_no_default_rl_with_a_zero_in_the_null_space_vector():
+    """Two identical legs: the null-space vector is e_3 - e_4, zero for the drives 1 and 2, so no
+    internal torque preloads them and there is no default rl."""
+    from antibacklash.robot import Robot, default_parameters
+
+    params = default_parameters()
+    params["legs"] = [params["legs"][i] for i in (0, 1, 2, 2)]
+    with pytest.raises(ValueError, match="^rl: no default for this robot"):
+        default_rl(Robot.from_dict(params))
+
+
+def test_an_unbound_controller_has_no_reference(robot, short_reference):
+    c = SMC(robot)
+    assert c.reference is None and c.period is None
+    c.reset(short_reference)
+    assert c.reference is short_reference and c.period == short_reference.period
+
+
+def test_gpc_none_measures_feasibility_against_rl(robot, short_reference):
+    """'none' applies the eq. (25) torque and reports how far it misses rl."""
+    g = GPC(robot, rl=RL)
+    g.reset(short_reference)
+    k = 100
+    pose, vel = short_reference.pose[k], short_reference.velocity[k]
+    a = g.step(k, pose, vel)
+    want = distribute(robot.dynamics(pose, vel)[1], robot.dynamics(pose, vel)[1] @ a.u, RL, "min-norm")
+    assert not a.feasible and a.violation == pytest.approx(want.violation, rel=1e-9) and a.violation > 0

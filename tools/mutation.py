@@ -22,6 +22,7 @@ The run is far too slow for CI (minutes per target on two cores). Usage::
     python tools/mutation.py --list               # the targets, their modules and tests
     python tools/mutation.py control --max-children 2 --show   # + the diff of each survivor
     python tools/mutation.py control --report-only            # the last run's results again
+    python tools/mutation.py control --survivors              # after new tests: the survivors
 
 A target's state stays in its staging folder, so a run interrupted by Ctrl-C goes on where it
 stopped (mutmut's own bookkeeping); ``--fresh`` starts it again from the current sources.
@@ -202,6 +203,9 @@ def main(argv=None) -> int:
     parser.add_argument("--fresh", action="store_true", help="forget the previous run of a target")
     parser.add_argument("--report-only", action="store_true",
                         help="print the results of the last run without running mutmut")
+    parser.add_argument("--survivors", action="store_true",
+                        help="run again only the mutants that survived the last run (after new "
+                             "tests; the killed ones stay killed)")
     parser.add_argument("--tests-from", metavar="REV",
                         help="run the tests of this git revision (e.g. to score the tests of an "
                              "earlier commit against today's code)")
@@ -228,8 +232,13 @@ def main(argv=None) -> int:
                 print(f"\n== {name}: no previous run in {where}")
                 continue
         else:
-            where = stage(name, target, args.fresh, args.tests_from)
-            mutmut(where, env, "run", "--max-children", str(args.max_children))
+            again: list[str] = []
+            if args.survivors and (STAGE / name / "mutants").exists():
+                last = parse_results(mutmut(STAGE / name, env, "results", "--all", "true",
+                                            capture=True).stdout)
+                again = sorted(m for m, status in last.items() if status not in KILLED)
+            where = stage(name, target, args.fresh and not args.survivors, args.tests_from)
+            mutmut(where, env, "run", "--max-children", str(args.max_children), *again)
         results = parse_results(mutmut(where, env, "results", "--all", "true", capture=True).stdout)
         k, n = report(name, results, args.show, where, env)
         overall[0] += k
