@@ -116,6 +116,13 @@ def test_interval_is_the_intersection_of_each_drives_range(problems):
 
 
 def test_interval_of_a_tiny_null_space_entry_and_of_a_fixed_drive_out_of_its_box():
+    """|N_i| <= ZERO_N (exactly ZERO_N included) fixes the drive; a fixed drive exactly on a
+    bound meets it."""
+    for nz in (rule.ZERO_N, -rule.ZERO_N):
+        assert rule.interval(np.array([0.0]), np.array([nz]), np.array([1.0]), np.array([2.0]))[2] is False
+        assert rule.interval(np.array([3.0]), np.array([nz]), np.array([1.0]), np.array([2.0]))[2] is False
+    for on in (1.0, 2.0):
+        assert rule.interval(np.array([on]), np.array([0.0]), np.array([1.0]), np.array([2.0]))[2] is True
     lo, hi = np.array([1.0, -np.inf]), np.array([np.inf, -1.0])
     a, b, ok = rule.interval(np.array([0.0, 0.0]), np.array([rule.ZERO_N * 2, 1.0]), lo, hi)
     assert a == pytest.approx(1.0 / (2 * rule.ZERO_N)) and b == -1.0 and ok
@@ -290,8 +297,16 @@ def test_paper_steps_follow_steps_1_to_5(literal):
     kinds = set()
     for _ in range(200):
         u1, nv, rl, lb, ub, lo, hi = problem(rng)
-        if rng.random() < 0.2:
-            nv[rng.integers(4)] = 0.0
+        j = rng.integers(4)
+        edge = rng.integers(6)
+        if edge == 0:
+            nv[j] = rng.choice([0.0, rule.ZERO_N, -rule.ZERO_N])
+        elif edge == 1 and rl[j] != 0:
+            u1[j] = rl[j]                              # on its requirement: met (Step 1)
+        elif edge == 2:
+            u1[j] = ub[j] if np.isfinite(ub[j]) else u1[j]   # on a limit: met
+        elif edge == 3:
+            u1[j] = lb[j] if np.isfinite(lb[j]) else u1[j]
         u = np.empty(4)
         got = rule.paper_steps(u1, nv, rl, lo, hi, lb, ub, u, literal)
         want = reference_paper(u1, nv, rl, lo, hi, lb, ub, literal)
@@ -301,3 +316,30 @@ def test_paper_steps_follow_steps_1_to_5(literal):
         assert np.allclose(u, want[4], rtol=1e-12, atol=1e-12)
         kinds.add((want[1] > 0, want[3]))
     assert kinds == {(False, False), (True, False), (True, True)}  # met, missed, clipped
+
+
+def test_optimal_y2_qp_of_an_infeasible_box_is_the_minimum_norm_at_its_violations():
+    """No y2 of smaller norm violates no bound more than the result does (quadprog): the last
+    step of the lexicographic least violation."""
+    import qpsolvers
+
+    rng = np.random.default_rng(11)
+    checked = 0
+    for _ in range(60):
+        u1, N, lo, hi = several_redundant(rng)
+        u1 = 4.0 * u1
+        rows = slice(0, 4)
+        beta = np.vstack([-N[rows], N[rows]])
+        alpha = np.concatenate([lo[rows] - u1[rows], u1[rows] - hi[rows]])
+        keep = np.isfinite(alpha)
+        beta, alpha = beta[keep], alpha[keep]
+        y2 = rule.optimal_y2_qp(u1, N, lo, hi)
+        level = np.maximum(alpha + beta @ y2, 0.0)
+        if level.max() <= 1e-6:
+            continue
+        smaller = qpsolvers.solve_qp(np.eye(2), np.zeros(2), beta, level - alpha + 1e-9,
+                                     solver="quadprog")
+        assert smaller is not None
+        assert np.linalg.norm(y2) <= np.linalg.norm(smaller) + 1e-6 * max(1.0, np.linalg.norm(y2))
+        checked += 1
+    assert checked >= 10
