@@ -34,6 +34,7 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
+import json
 import os
 import re
 import shutil
@@ -103,7 +104,8 @@ def mutmut_table(target: Target, where: Path = ROOT) -> str:
             f"only_mutate = {toml_list(only)}\n"
             f"pytest_add_cli_args_test_selection = {toml_list(tests)}\n"
             f"pytest_add_cli_args = {toml_list(('-p', 'no:cacheprovider', *target.pytest_args))}\n"
-            "use_git_change_detection = false\n")
+            "use_git_change_detection = false\n"
+            'also_copy = ["examples"]\n')
 
 
 def stage(name: str, target: Target, fresh: bool, tests_from: str | None = None) -> Path:
@@ -114,7 +116,7 @@ def stage(name: str, target: Target, fresh: bool, tests_from: str | None = None)
     if fresh and where.exists():
         shutil.rmtree(where)
     ignore = shutil.ignore_patterns("__pycache__", "*.nbi", "*.nbc", ".hypothesis")
-    for folder in ("src", "tests"):
+    for folder in ("src", "tests", "examples"):  # examples/: scenario files some tests read
         dest = where / folder
         if dest.exists():
             shutil.rmtree(dest)
@@ -240,6 +242,16 @@ def main(argv=None) -> int:
             where = stage(name, target, args.fresh and not args.survivors, args.tests_from)
             mutmut(where, env, "run", "--max-children", str(args.max_children), *again)
         results = parse_results(mutmut(where, env, "results", "--all", "true", capture=True).stdout)
+        saved = where / "results.json"
+        if args.survivors and again:
+            # mutmut marks every mutant its changed tests reach as not checked; the ones not run
+            # again were killed before.
+            results = {m: ("killed" if s == "not checked" and m not in again else s)
+                       for m, s in results.items()}
+        if args.report_only and saved.exists():
+            results = json.loads(saved.read_text())
+        else:
+            saved.write_text(json.dumps(results, indent=0, ensure_ascii=False))
         k, n = report(name, results, args.show, where, env)
         overall[0] += k
         overall[1] += n
