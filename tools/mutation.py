@@ -235,9 +235,12 @@ def main(argv=None) -> int:
                 continue
         else:
             again: list[str] = []
+            last: dict[str, str] = {}
             if args.survivors and (STAGE / name / "mutants").exists():
-                last = parse_results(mutmut(STAGE / name, env, "results", "--all", "true",
-                                            capture=True).stdout)
+                previous = STAGE / name / "results.json"  # the verdicts as last reported
+                last = (json.loads(previous.read_text()) if previous.exists() else
+                        parse_results(mutmut(STAGE / name, env, "results", "--all", "true",
+                                             capture=True).stdout))
                 again = sorted(m for m, status in last.items() if status not in KILLED)
             where = stage(name, target, args.fresh and not args.survivors, args.tests_from)
             mutmut(where, env, "run", "--max-children", str(args.max_children), *again)
@@ -245,8 +248,8 @@ def main(argv=None) -> int:
         saved = where / "results.json"
         if args.survivors and again:
             # mutmut marks every mutant its changed tests reach as not checked; the ones not run
-            # again were killed before.
-            results = {m: ("killed" if s == "not checked" and m not in again else s)
+            # again keep their verdict (killed).
+            results = {m: (last.get(m, s) if s == "not checked" and m not in again else s)
                        for m, s in results.items()}
         if args.report_only and saved.exists():
             results = json.loads(saved.read_text())
