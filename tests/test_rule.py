@@ -343,3 +343,31 @@ def test_optimal_y2_qp_of_an_infeasible_box_is_the_minimum_norm_at_its_violation
         assert np.linalg.norm(y2) <= np.linalg.norm(smaller) + 1e-6 * max(1.0, np.linalg.norm(y2))
         checked += 1
     assert checked >= 10
+
+
+@pytest.mark.parametrize("literal", [False, True])
+@pytest.mark.parametrize("n0", [0.0, rule.ZERO_N, -rule.ZERO_N])
+def test_paper_a_violating_drive_the_null_space_cannot_move_gives_no_candidate(literal, n0):
+    """Step 2 needs u2(i) != 0: a drive with |N_i| <= ZERO_N that misses its requirement gives
+    no y2(i); without any candidate U* = u1, and the miss is reported."""
+    u1, nv, rl = np.array([0.0, 0.0]), np.array([n0, 1.0]), np.array([1.0, 0.0])
+    lo, hi = rule.boxes(rl, None, None, 2)
+    lb, ub = np.full(2, -np.inf), np.full(2, np.inf)
+    u = np.empty(2)
+    assert rule.paper_steps(u1, nv, rl, lo, hi, lb, ub, u, literal) == (0.0, 1.0, 0, False)
+    assert u.tolist() == [0.0, 0.0]
+
+
+@pytest.mark.parametrize("side", ["lb", "ub"])
+def test_paper_clipping_reports_only_torques_it_moved(side):
+    """Step 5's hard restrictions: a drive exactly on its limit is not clipped (U* misses another
+    drive's requirement, so the clipping step runs)."""
+    u1 = np.array([-5.0 if side == "lb" else 5.0, 0.0, 0.0])
+    nv = np.array([0.0, 0.6, -0.8])
+    rl = np.array([0.0, 1.0, 1.0])
+    lb = np.array([-5.0 if side == "lb" else -np.inf, -np.inf, -np.inf])
+    ub = np.array([5.0 if side == "ub" else np.inf, np.inf, np.inf])
+    lo, hi = rule.boxes(rl, lb, ub, 3)
+    u = np.empty(3)
+    y, v, at, clipped = rule.paper_steps(u1, nv, rl, lo, hi, lb, ub, u, True)
+    assert v > 0 and not clipped and u[0] == u1[0]
