@@ -76,8 +76,7 @@ TARGETS: dict[str, Target] = {
                      ("tests/test_plant.py", "tests/test_backlash.py")),
     "plant-kernels": Target(("plants/_kernels.py",), ("tests/test_backlash.py",),
                             strip=("plants/_kernels.py",)),
-    "trajectory": Target(("trajectory/laws.py", "trajectory/segments.py"),
-                         ("tests/test_trajectory.py", "tests/test_timing.py")),
+    "trajectory": Target(("trajectory/laws.py", "trajectory/segments.py"), ("tests/test_trajectory.py",)),
     "robot-kernels": Target(("robot/_kernels.py",), ("tests/test_robot.py",),
                             strip=("robot/_kernels.py", "plants/_kernels.py")),
 }
