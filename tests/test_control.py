@@ -209,8 +209,10 @@ BAD = [
     (GPC, dict(q=[np.inf, 1, 1]), "q", "three weights >= 0, not all zero", ..., None),
     (GPC, dict(lam=0.0), "lam", "a penalty > 0 (it makes G^T G + lam regular)", 0.0, None),
     (GPC, dict(lam="x"), "lam", None, "x", "lam: expected a number, got 'x'"),
-    (SMC, dict(antibacklash="qp"), "antibacklash", "one of 'none', 'paper', 'paper-literal', 'optimal'",
-     "qp", "antibacklash: SMC takes one of 'none', 'paper', 'paper-literal', 'optimal', got 'qp'"),
+    (SMC, dict(antibacklash="qp"), "antibacklash",
+     "one of 'none', 'paper', 'paper-literal', 'optimal', 'rate-qp', 'barrier'", "qp",
+     "antibacklash: SMC takes one of 'none', 'paper', 'paper-literal', 'optimal', 'rate-qp', "
+     "'barrier', got 'qp'"),
     (GPC, dict(antibacklash="optimal"), "antibacklash", "one of 'none', 'qp', 'preload'", "optimal",
      "antibacklash: GPC takes one of 'none', 'qp', 'preload', got 'optimal'"),
     (GPC, dict(antibacklash="qp", unload_rate=5.0), "unload_rate", "no unload_rate with 'qp'", 5.0,
@@ -247,14 +249,22 @@ def test_paper_method_message_names_the_redundancy(robot5):
                                "drive, this robot has 2; use 'optimal'")
 
 
-def test_no_default_rl_without_one_redundant_drive(robot5):
+def test_no_default_rl_without_a_redundant_drive():
+    """A robot without redundancy has no internal torque to choose the signs with: a method that
+    needs rl asks for it (and says how to find one); "none" requires nothing."""
+    from antibacklash.robot import Robot
+
+    robot3 = Robot.symmetric(3)
     with pytest.raises(ValueError) as info:
-        default_rl(robot5)
+        default_rl(robot3)
     assert (info.value.key, info.value.expected) == ("rl", "explicit values")
-    assert str(info.value) == ("rl: no default for this robot (needs redundancy 1 and a null-space "
-                               "vector without zero entries at home); give rl explicitly")
-    with pytest.raises(ValueError, match="^rl: no default"):
-        IDC(robot5)
+    assert str(info.value) == (
+        "rl: 3-RRR has no redundant drive, so no internal torque can choose the drive signs; give "
+        "rl explicitly (for a path, sign_patterns(robot, reference, margin)[0].rl is the pattern "
+        "its torques keep longest)")
+    with pytest.raises(ValueError, match="^rl: 3-RRR has no redundant drive"):
+        IDC(robot3, antibacklash="optimal")
+    assert not IDC(robot3).rl.any()
 
 
 def test_default_rl_follows_the_null_space_signs_with_the_last_drive_positive(robot):
@@ -311,7 +321,8 @@ def test_describe_gives_the_settings_in_plain_types(robot):
         "unload_rate": 2.0, "kp": [1e4] * 3, "kd": [200.0] * 3}
     assert GPC(robot).describe() == {"controller": "gpc", "antibacklash": "none",
                                      "rl": [-1.0, 1.0, -1.0, 1.0], "horizon": 10,
-                                     "q": [1.0, 1.0, 0.01], "lam": 3e-12}
+                                     "q": [1.0, 1.0, 0.01], "lam": 3e-12,
+                                     "distribution": "optimal"}
 
 
 def test_requirement_after_a_step_is_the_unload_floor(robot, short_reference):
@@ -340,7 +351,8 @@ def test_no_default_rl_with_a_zero_in_the_null_space_vector():
 
     params = default_parameters()
     params["legs"] = [params["legs"][i] for i in (0, 1, 2, 2)]
-    with pytest.raises(ValueError, match="^rl: no default for this robot"):
+    with pytest.raises(ValueError, match="^rl: no sign pattern with a margin of 1 N m is feasible "
+                                         "at rest at the home pose"):
         default_rl(Robot.from_dict(params))
 
 

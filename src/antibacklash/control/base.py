@@ -330,13 +330,14 @@ class Controller(ABC):
         Returns
         -------
         dict
-            ``controller``, ``antibacklash`` and the settings.
+            ``controller``, ``antibacklash``, ``rl`` and the settings that are set (an optional
+            one left at None, such as ``unload_rate``, is left out).
         """
         out: dict[str, Any] = {"controller": self.name, "antibacklash": self.antibacklash,
                                "rl": [float(v) for v in self.rl]}
         if self.unload_rate is not None:
             out["unload_rate"] = self.unload_rate
         for key, value in self.settings.to_dict().items():
-            if key not in ("antibacklash", "unload_rate"):
-                out[key] = value
+            if key not in ("antibacklash", "unload_rate") and value is not None:
+                out[key] = value  # an optional setting left at None is not described
         return out
