@@ -114,8 +114,15 @@ class Allocation:
         lay = _LAYOUT.get(n)
         if lay is None:
             lay = _layout(n)
-        a.__dict__.update(u=out[lay[1]:lay[2]], feasible=feasible, violation=violation,
-                          method=method, rank=3, residual=residual, _out=out, _lay=lay)
+        d = a.__dict__
+        d["u"] = out[lay[1]:lay[2]]
+        d["feasible"] = feasible
+        d["violation"] = violation
+        d["method"] = method
+        d["rank"] = 3
+        d["residual"] = residual
+        d["_out"] = out
+        d["_lay"] = lay
         return a
 
     def __getattr__(self, name: str):
@@ -500,9 +507,21 @@ def distribute(B, b, rl=None, method: str = "optimal", lb=None, ub=None,
     else:
         lba, uba = _limits(lb, ub, n)
 
-    options = _options(n, u_prev, unload, smoothing, barrier)
-    fast = continuity.FAST_3X4.get(method)
-    if fast is not None and shape == _SHAPE_3X4:
+    if u_prev is None and unload is None and smoothing is None and barrier is None:
+        options = _NO_OPTIONS
+    else:
+        options = _options(n, u_prev, unload, smoothing, barrier)
+    if code is not None:  # a method of the rule: the compiled 3 x n path
+        if m == 3 and n >= 3:
+            out, ok, feasible, viol, at, residual = _fast.solve(Ba, ba, rla, lba, uba, code)
+            if ok:  # the compiled basis applied
+                if not feasible and n > 4 and code == _fast.OPTIMAL:  # the least violation
+                    feasible, viol, at = _optimal_qp_into(out, n)
+                if not feasible and on_infeasible == "raise":
+                    raise _infeasible(method, viol, at)
+                return Allocation.from_compiled(out, n, feasible, viol, residual, method)
+    elif shape == _SHAPE_3X4 and method in continuity.FAST_3X4:  # the compiled 3 x 4 path
+        fast = continuity.FAST_3X4[method]
         prev = options["u_prev"]
         mu, w = continuity.parameters(fast, options)
         out, ok, feasible, viol, at, residual = continuity.solve_3x4(
@@ -512,14 +531,6 @@ def distribute(B, b, rl=None, method: str = "optimal", lb=None, ub=None,
             if not feasible and on_infeasible == "raise":
                 raise _infeasible(method, viol, at)
             return Allocation.from_compiled(out, 4, feasible, viol, residual, method)
-    if code is not None and m == 3 and n >= 3:
-        out, ok, feasible, viol, at, residual = _fast.solve(Ba, ba, rla, lba, uba, code)
-        if ok:  # the compiled basis applied
-            if not feasible and n > 4 and code == _fast.OPTIMAL:  # the least violation
-                feasible, viol, at = _optimal_qp_into(out, n)
-            if not feasible and on_infeasible == "raise":
-                raise _infeasible(method, viol, at)
-            return Allocation.from_compiled(out, n, feasible, viol, residual, method)
     return _general(Ba, ba, rla, lba, uba, method, on_infeasible, options=options)
 
 
