@@ -36,26 +36,30 @@ CASES = [("IDC", IDC, "none", None), ("IDC", IDC, "optimal", 50), ("IDC", IDC, "
 LEG_CASES = [("IDC", IDC, "optimal"), ("SMC", SMC, "optimal"), ("GPC", GPC, "qp")]
 
 
-def per_legs(ref, legs=(3, 4, 5, 6), repeats: int = 3) -> None:
-    """Per-step medians of IDC/SMC + optimal and GPC + qp on symmetric n-RRR robots."""
-    times: dict[tuple[str, int], float] = {}
+def per_legs(ref, legs=(3, 4, 5, 6), repeats: int = 5) -> None:
+    """Per-step medians of IDC/SMC + optimal and GPC + qp on symmetric n-RRR robots, the robots
+    interleaved in each repeat (so that a slow spell of a shared machine falls on all of them)."""
+    times: dict[tuple[str, int], list[float]] = {}
     partial: set[tuple[str, int]] = set()
+    robots = {}
     for n in legs:
         robot = Robot.symmetric(n)
-        rl = sign_patterns(robot, ref)[0].rl
-        simulate(RigidPlant(robot), IDC(robot, antibacklash="optimal", rl=rl), ref.head(0.05))
-        for label, cls, ab in LEG_CASES:
-            meds = []
-            for _ in range(repeats):
+        robots[n] = robot, sign_patterns(robot, ref)[0].rl
+        simulate(RigidPlant(robot), IDC(robot, antibacklash="optimal", rl=robots[n][1]),
+                 ref.head(0.05))  # compile and warm up
+    for _ in range(repeats):
+        for n in legs:
+            robot, rl = robots[n]
+            for label, cls, ab in LEG_CASES:
                 with warnings.catch_warnings():
                     warnings.simplefilter("ignore", RuntimeWarning)  # a run that stops early
                     res = simulate(RigidPlant(robot), cls(robot, antibacklash=ab, rl=rl), ref)
-                meds.append(float(np.median(res.step_time)) * 1e6)
+                times.setdefault((label, n), []).append(float(np.median(res.step_time)) * 1e6)
                 if res.partial:
                     partial.add((label, n))
-            times[label, n] = statistics.median(meds)
+    times = {k: statistics.median(v) for k, v in times.items()}  # type: ignore[misc]
     print(f"per control step on symmetric n-RRR robots (best sign pattern of the path as rl), "
-          f"medians of {repeats} runs, x = ratio to the 4-RRR (target <= 2x):")
+          f"medians of {repeats} interleaved runs, x = ratio to the 4-RRR (target <= 2x):")
     print("  " + " " * 14 + "".join(f"{f'{n}-RRR':>18s}" for n in legs))
     for label, _, ab in LEG_CASES:
         cells = "".join(f"{times[label, n]:8.1f}{'*' if (label, n) in partial else ' '}us "
