@@ -209,3 +209,24 @@ def test_the_active_set_qp_in_y2_matches_an_independent_solver(seed, n):
         if x is not None:  # quadprog may give up on a degenerate problem
             np.testing.assert_allclose(y2, x, rtol=0, atol=1e-7 * (1.0 + np.abs(x).max()))
         assert (G @ y2 - h).max() <= 1e-9 * (1.0 + np.abs(h).max())
+
+
+def test_the_active_set_qp_never_adds_a_row_beyond_the_dimension():
+    """A badly scaled 3 x 6 problem whose rounding left a tiny nonzero primal step with r rows
+    already active: the pure original (bounds-checked) runs through and the compiled method
+    agrees with it."""
+    B = np.array([[4.02640794e-02, -1.06030277e+01, -2.48512717e+04, 3.96664832e+01,
+                   6.73572028e+01, 4.25261405e+02],
+                  [-6.23411310e-02, 4.68036528e+00, -3.15121691e+03, -2.03619584e+01,
+                   2.33831142e+01, -4.71777030e+01],
+                  [3.28013806e-05, -3.04427898e-04, 2.18374094e+00, -6.70776972e-04,
+                   -3.59881331e-02, 5.96266368e-02]])
+    b = np.array([-1.36215237e+05, 5.30712184e+03, 8.00672189e+00])
+    rl = np.array([-926.83439415, 0.0, 977.09998296, 345.09490642, 0.0, -332.74948459])
+    ok, u1, N = _fast.basis(B, b)
+    assert ok
+    lo, hi = rule.boxes_of(rl, np.full(6, -math.inf), np.full(6, math.inf))
+    y_pure, ok_pure = rule.min_norm_y2.py_func(u1, N, lo, hi)
+    y_fast, ok_fast = rule.min_norm_y2(u1, N, lo, hi)
+    assert ok_pure == ok_fast
+    np.testing.assert_allclose(y_fast, y_pure, rtol=1e-12)

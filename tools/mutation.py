@@ -69,7 +69,8 @@ class Target:
 TARGETS: dict[str, Target] = {
     "control": Target(("control/*.py",), ("tests/test_control.py", "tests/test_control_laws.py")),
     "rule": Target(("allocation/rule.py",), ("tests/test_rule.py", "tests/test_allocation.py"),
-                   strip=("allocation/rule.py", "allocation/_fast.py")),
+                   strip=("allocation/rule.py", "allocation/_fast.py", "allocation/continuity.py",
+                          "allocation/patterns.py")),
     "distribution": Target(("allocation/distribution.py",),
                            ("tests/test_allocation.py", "tests/test_allocation_conformance.py")),
     "plants": Target(("plants/base.py", "plants/rigid.py", "plants/mixed.py", "plants/backlash.py"),

@@ -487,7 +487,8 @@ def min_norm_y2(u1, N, lo, hi):
                 if rv[a] > 0.0 and lam[a] / rv[a] < t1:
                     t1 = lam[a] / rv[a]
                     k = a
-            t2 = -sp / zz if zz > 1e-24 * cn else math.inf
+            # z = 0 when the active normals span R^r (q = r), whatever the rounding says
+            t2 = -sp / zz if q < r and zz > 1e-20 * cn else math.inf
             if t1 == math.inf and t2 == math.inf:
                 return y, False  # no step satisfies row p: infeasible
             t = t2 if t2 <= t1 else t1
