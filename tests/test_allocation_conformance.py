@@ -182,35 +182,6 @@ def test_the_interval_rule_on_a_worked_case():
     assert rule.optimal_y2(u1, nv, lo2, hi) == pytest.approx(math.sqrt(2))
 
 
-@SETTINGS
-@given(st.integers(0, 2**32 - 1), st.integers(5, 8))
-def test_the_active_set_qp_in_y2_matches_an_independent_solver(seed, n):
-    """:func:`~antibacklash.allocation.rule.min_norm_y2` (Goldfarb-Idnani, compiled) against
-    quadprog on ``min ||y2||^2`` s.t. ``lo - u1 <= N y2 <= hi - u1``: the same minimiser where
-    feasible, and infeasible exactly where a linear program finds no point."""
-    import qpsolvers
-    from scipy.optimize import linprog
-
-    rng = np.random.default_rng(seed)
-    r = n - 3
-    N = np.linalg.qr(rng.normal(size=(n, r)))[0]
-    u1 = rng.normal(scale=3.0, size=n)
-    rl = rng.choice([-1.0, 1.0], size=n) * rng.uniform(0.1, 2.0, size=n)
-    ub = np.where(rng.random(n) < 0.5, rng.uniform(2.0, 10.0, size=n), math.inf)
-    lo, hi = rule.boxes_of(rl, np.full(n, -math.inf), ub)
-    y2, ok = rule.min_norm_y2(u1, N, lo, hi)
-    G = np.vstack([-N[np.isfinite(lo)], N[np.isfinite(hi)]])
-    h = np.concatenate([u1[np.isfinite(lo)] - lo[np.isfinite(lo)],
-                        hi[np.isfinite(hi)] - u1[np.isfinite(hi)]])
-    lp = linprog(np.zeros(r), A_ub=G, b_ub=h, bounds=[(None, None)] * r, method="highs")
-    assert ok == (lp.status == 0)
-    if ok:
-        x = qpsolvers.solve_qp(np.eye(r), np.zeros(r), G, h, solver="quadprog")
-        if x is not None:  # quadprog may give up on a degenerate problem
-            np.testing.assert_allclose(y2, x, rtol=0, atol=1e-7 * (1.0 + np.abs(x).max()))
-        assert (G @ y2 - h).max() <= 1e-9 * (1.0 + np.abs(h).max())
-
-
 def test_the_active_set_qp_never_adds_a_row_beyond_the_dimension():
     """A badly scaled 3 x 6 problem whose rounding left a tiny nonzero primal step with r rows
     already active: the pure original (bounds-checked) runs through and the compiled method

@@ -371,3 +371,82 @@ def test_paper_clipping_reports_only_torques_it_moved(side):
     u = np.empty(3)
     y, v, at, clipped = rule.paper_steps(u1, nv, rl, lo, hi, lb, ub, u, True)
     assert v > 0 and not clipped and u[0] == u1[0]
+
+
+def _gi_problem(rng, n):
+    r = n - 3
+    N = np.linalg.qr(rng.normal(size=(n, r)))[0]
+    N[rng.random(n) < 0.1] = 0.0  # a drive the null space cannot move
+    u1 = rng.normal(scale=3.0, size=n)
+    rl = rng.choice([-1.0, 0.0, 1.0], size=n) * rng.uniform(0.1, 2.0, size=n)
+    lb = np.where(rng.random(n) < 0.5, -rng.uniform(2.0, 10.0, size=n), -np.inf)
+    ub = np.where(rng.random(n) < 0.5, rng.uniform(2.0, 10.0, size=n), np.inf)
+    lo, hi = rule.boxes_of(rl, lb, ub)
+    return u1, N, lo, hi
+
+
+def test_qp_rows_are_the_bounded_drives_the_null_space_moves():
+    """Rows lo_i - u1_i <= N_i y2 <= hi_i - u1_i of the drives with a finite bound and a nonzero
+    row of N (an infinite side as -/+1e30), and the scale max(1, |u1|, |finite bounds|)."""
+    rng = np.random.default_rng(7)
+    for _ in range(CASES):
+        n = int(rng.integers(5, 9))
+        u1, N, lo, hi = _gi_problem(rng, n)
+        A, up, low, scale = rule.qp_rows(u1, N, lo, hi)
+        keep = (np.abs(N).max(axis=1) > rule.ZERO_N) & (np.isfinite(lo) | np.isfinite(hi))
+        np.testing.assert_array_equal(A, N[keep])
+        np.testing.assert_array_equal(low, np.where(np.isfinite(lo[keep]), lo[keep] - u1[keep],
+                                                    -1e30))
+        np.testing.assert_array_equal(up, np.where(np.isfinite(hi[keep]), hi[keep] - u1[keep],
+                                                   1e30))
+        finite = np.concatenate([(lo - u1)[keep & np.isfinite(lo)],
+                                 (hi - u1)[keep & np.isfinite(hi)]])
+        assert scale == max(1.0, np.abs(u1).max(), np.abs(finite).max(initial=0.0))
+
+
+def test_min_norm_y2_is_the_minimiser_of_quadprog_and_infeasible_where_hiGHS_finds_no_point():
+    """The dual active-set method (Goldfarb-Idnani, Hessian I) against quadprog on
+    min ||y2||^2 s.t. lo - u1 <= N y2 <= hi - u1, for r = 2..5; infeasible exactly where a
+    HiGHS linear program finds no point. A drive N cannot move is no row of the QP (no y2
+    changes it; the caller's check of u sees its box)."""
+    import qpsolvers
+
+    rng = np.random.default_rng(11)
+    feasible = infeasible = 0
+    for _ in range(3 * CASES):
+        n = int(rng.integers(5, 9))
+        r = n - 3
+        u1, N, lo, hi = _gi_problem(rng, n)
+        y2, ok = rule.min_norm_y2(u1, N, lo, hi)
+        movable = np.abs(N).max(axis=1) > rule.ZERO_N
+        flo, fhi = np.isfinite(lo) & movable, np.isfinite(hi) & movable
+        G = np.vstack([-N[flo], N[fhi]])
+        h = np.concatenate([u1[flo] - lo[flo], hi[fhi] - u1[fhi]])
+        lp = linprog(np.zeros(r), A_ub=G, b_ub=h, bounds=[(None, None)] * r, method="highs")
+        assert ok == (lp.status == 0)
+        if not ok:
+            infeasible += 1
+            continue
+        feasible += 1
+        assert (G @ y2 - h).max() <= 1e-9 * (1.0 + np.abs(h).max())
+        want = qpsolvers.solve_qp(np.eye(r), np.zeros(r), G, h, solver="quadprog")
+        if want is not None:
+            np.testing.assert_allclose(y2, want, rtol=0, atol=1e-7 * (1.0 + np.abs(want).max()))
+    assert feasible > 20 and infeasible > 5  # both kinds were tested
+
+
+def test_min_norm_y2_without_a_violated_bound_is_zero_and_one_bound_is_met_exactly():
+    """y2 = 0 when u1 meets every box; a single violated lower bound l on drive i gives the
+    projection y2 = (l - u1_i) N_i / ||N_i||^2, which puts drive i exactly on its bound."""
+    rng = np.random.default_rng(3)
+    N = np.linalg.qr(rng.normal(size=(6, 3)))[0]
+    u1 = np.zeros(6)
+    lo, hi = np.full(6, -1.0), np.full(6, 1.0)
+    y2, ok = rule.min_norm_y2(u1, N, lo, hi)
+    assert ok and not y2.any()
+    lo = np.full(6, -np.inf)
+    lo[2] = 0.5
+    y2, ok = rule.min_norm_y2(u1, N, lo, np.full(6, np.inf))
+    assert ok
+    np.testing.assert_allclose(y2, 0.5 * N[2] / (N[2] @ N[2]), rtol=1e-12)
+    assert N[2] @ y2 == pytest.approx(0.5, rel=1e-12)
