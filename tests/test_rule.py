@@ -450,3 +450,33 @@ def test_min_norm_y2_without_a_violated_bound_is_zero_and_one_bound_is_met_exact
     assert ok
     np.testing.assert_allclose(y2, 0.5 * N[2] / (N[2] @ N[2]), rtol=1e-12)
     assert N[2] @ y2 == pytest.approx(0.5, rel=1e-12)
+
+
+def test_min_norm_y2_drops_rows_that_stop_binding():
+    """Problems with many violated bounds on directions far from orthogonal (two-sided boxes,
+    large u1): the dual method adds rows and drops those whose multiplier reaches zero; the
+    result is still quadprog's minimiser."""
+    import qpsolvers
+
+    rng = np.random.default_rng(5)
+    checked = 0
+    for _ in range(2 * CASES):
+        r = int(rng.integers(2, 6))
+        n = r + 3 + int(rng.integers(0, 3))
+        N = rng.normal(size=(n, r))
+        N[:, 0] += 2.0 * rng.normal(size=n)  # correlated rows
+        N = np.linalg.qr(N)[0]
+        u1 = rng.normal(scale=6.0, size=n)
+        inside = u1 + N @ rng.normal(scale=4.0, size=r)  # a feasible point
+        lo = inside - rng.uniform(0.0, 1.0, size=n)
+        hi = inside + rng.uniform(0.0, 1.0, size=n)
+        y2, ok = rule.min_norm_y2(u1, N, lo, hi)
+        G = np.vstack([-N, N])
+        h = np.concatenate([u1 - lo, hi - u1])
+        want = qpsolvers.solve_qp(np.eye(r), np.zeros(r), G, h, solver="quadprog")
+        if want is None:
+            continue
+        assert ok
+        np.testing.assert_allclose(y2, want, rtol=0, atol=1e-7 * (1.0 + np.abs(want).max()))
+        checked += 1
+    assert checked > 30
