@@ -57,13 +57,13 @@ def per_legs(ref, legs=(3, 4, 5, 6), repeats: int = 5) -> None:
                 times.setdefault((label, n), []).append(float(np.median(res.step_time)) * 1e6)
                 if res.partial:
                     partial.add((label, n))
-    times = {k: statistics.median(v) for k, v in times.items()}  # type: ignore[misc]
+    med = {k: statistics.median(v) for k, v in times.items()}
     print(f"per control step on symmetric n-RRR robots (best sign pattern of the path as rl), "
           f"medians of {repeats} interleaved runs, x = ratio to the 4-RRR (target <= 2x):")
     print("  " + " " * 14 + "".join(f"{f'{n}-RRR':>18s}" for n in legs))
     for label, _, ab in LEG_CASES:
-        cells = "".join(f"{times[label, n]:8.1f}{'*' if (label, n) in partial else ' '}us "
-                        f"{times[label, n] / times[label, 4]:4.2f}x" for n in legs)
+        cells = "".join(f"{med[label, n]:8.1f}{'*' if (label, n) in partial else ' '}us "
+                        f"{med[label, n] / med[label, 4]:4.2f}x" for n in legs)
         print(f"  {label + ' + ' + ab:14s}{cells}")
     if partial:
         print("  * the run stopped early (diverged): a robot without redundancy cannot keep a "

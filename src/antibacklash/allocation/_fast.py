@@ -31,6 +31,7 @@ FAST_MIN_VOLUME = 1e-6
 MIN_NORM, PAPER, OPTIMAL, PAPER_LITERAL = 0, 1, 2, 3
 
 
+@njit(cache=True)
 def layout(n: int) -> tuple[int, int, int, int, int, int, int]:
     """Offsets ``(Y2, U, U1, NV, LO, HI, SIZE)`` of the array :func:`solve` returns first for
     ``n`` drives: ``[y2 (r), u (n), u1 (n), N (n x r, row by row), lo (n), hi (n)]``."""
@@ -243,8 +244,7 @@ def solve(B, b, rl, lb, ub, method):
     """
     n = B.shape[1]
     r = n - 3
-    o_y2, o_u, o_u1, o_nv, o_lo, o_hi, size = 0, r, r + n, r + 2 * n, r + 2 * n + n * r, \
-        r + 3 * n + n * r, r + 4 * n + n * r
+    o_y2, o_u, o_u1, o_nv, o_lo, o_hi, size = layout(n)
     out = np.zeros(size)
     check = b[0] + b[1] + b[2]
     for i in range(n):

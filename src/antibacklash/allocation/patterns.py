@@ -118,8 +118,7 @@ def _along(Bs, bs, rl, lb, ub):
     the compiled basis did not apply (a sample near a singularity)."""
     k = Bs.shape[0]
     n = Bs.shape[2]
-    r = n - 3
-    o_u, o_u1, o_nv = r, r + n, r + 2 * n
+    _, o_u, o_u1, o_nv, _, _, _ = _fast.layout(n)
     lo, hi = boxes_of(rl, lb, ub)
     count = 0
     first = -1

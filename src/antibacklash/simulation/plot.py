@@ -174,16 +174,9 @@ def plot_tracking(result, ax=None, *, label: str | None = None, path=None, legen
     -------
     matplotlib.figure.Figure
     """
-    ax, fig = axes_of(ax)
     e = result.error
-    ax.plot(result.t, np.hypot(e[:, 0], e[:, 1]) * 1e3, label=label or run_label(result),
-            **{"lw": 1.2, **style})
-    ax.set_xlabel(TIME_LABEL)
-    ax.set_ylabel("position error $|e_{xy}|$ [mm]")
-    ax.grid(alpha=0.3)
-    if legend:
-        legend_outside(ax)
-    return _done(fig, path)
+    return _error_line(result, np.hypot(e[:, 0], e[:, 1]) * 1e3,
+                       "position error $|e_{xy}|$ [mm]", ax, label, path, legend, style)
 
 
 def plot_orientation(result, ax=None, *, label: str | None = None, path=None,
@@ -208,11 +201,17 @@ def plot_orientation(result, ax=None, *, label: str | None = None, path=None,
     -------
     matplotlib.figure.Figure
     """
+    return _error_line(result, result.error[:, 2] * 1e3, r"orientation error $e_\psi$ [mrad]", ax,
+                       label, path, legend, style)
+
+
+def _error_line(result, values, ylabel: str, ax, label, path, legend: bool, style):
+    """One tracking-error line of a run against time (:func:`plot_tracking`,
+    :func:`plot_orientation`)."""
     ax, fig = axes_of(ax)
-    ax.plot(result.t, result.error[:, 2] * 1e3, label=label or run_label(result),
-            **{"lw": 1.2, **style})
+    ax.plot(result.t, values, label=label or run_label(result), **{"lw": 1.2, **style})
     ax.set_xlabel(TIME_LABEL)
-    ax.set_ylabel(r"orientation error $e_\psi$ [mrad]")
+    ax.set_ylabel(ylabel)
     ax.grid(alpha=0.3)
     if legend:
         legend_outside(ax)
