@@ -13,7 +13,10 @@ import pytest
 from antibacklash.reporting.figures import method_comparison_figure, sensing_figure
 from antibacklash.reporting.methods import checks, run_method_comparison
 from antibacklash.scenario import load_scenario
-from antibacklash.studies.methods import compare_methods, feedforward, increments
+from antibacklash.allocation.rule import boxes
+from antibacklash.control import default_rl
+from antibacklash.studies.methods import (compare_methods, feedforward, increments,
+                                          smoothest_d2u)
 
 
 @pytest.fixture(scope="module")
@@ -55,6 +58,23 @@ def test_feedforward_measures_each_method_along_the_path(short):
         assert by[m]["min_slack_nm"] >= -1e-9  # every sign kept with its margin
         assert by[m]["energy_u2"] >= by["none"]["energy_u2"]
     assert by["barrier"]["min_slack_nm"] > 0.0  # strictly inside
+
+
+def test_no_method_is_smoother_than_the_linear_programs_bound(short):
+    """The least max |delta^2 u| over every distribution that keeps the signs (HiGHS over the
+    whole path) is attained by torques that meet B u = b and the boxes, and no method's
+    feed-forward beats it."""
+    margin = 1.0
+    bound, u = smoothest_d2u(short, margin)
+    lo, hi = boxes(default_rl(short.robot, margin), short.lb, short.ub, short.robot.n)
+    for k in range(len(u)):
+        f, B = short.robot.dynamics(short.reference.pose[k], short.reference.velocity[k])
+        np.testing.assert_allclose(B @ u[k], short.reference.acceleration[k] + f, atol=1e-6)
+    assert (u >= lo - 1e-7).all() and (u <= hi + 1e-7).all()
+    assert increments(u)[1] == pytest.approx(bound, rel=1e-6, abs=1e-9)
+    assert bound > 0.1  # the path's acceleration steps force a step of the torques
+    for f in feedforward(short, (margin,), ["optimal", "rate-qp", "barrier"]):
+        assert f["max_d2u_nm"] >= bound - 1e-6, f["method"]
 
 
 def test_the_command_writes_its_folder(tmp_path, short):

@@ -64,6 +64,73 @@ def test_flank_compensation_removes_the_play_when_the_gears_sit_on_their_flanks(
     assert errors[1] < 0.15 * errors[0] and errors[2] < 0.25 * errors[1]
 
 
+def test_the_twist_model_is_the_exact_hold_solution_of_the_motor_gear_ode():
+    """Phi, Gamma of twist_model against an independent integration of
+    J_m s'' + (c + f_m) s' + k s = v with v held, and its steady state v / k."""
+    from scipy.integrate import solve_ivp
+
+    from antibacklash.plants.backlash import twist_model
+
+    k, c, jm, fm, dt = np.array([2e4, 1e4]), np.array([2.8, 0.5]), np.array([0.01, 0.02]), \
+        np.array([0.0, 0.3]), 1e-3
+    phi, gam = twist_model(k, c, jm, dt, fm)
+    x0, v = np.array([[1e-4, -0.2], [0.0, 0.1]]), np.array([3.0, -2.0])
+    for i in range(2):
+        sol = solve_ivp(lambda t, x: [x[1], (v[i] - (c[i] + fm[i]) * x[1] - k[i] * x[0]) / jm[i]],
+                        (0.0, dt), x0[i], rtol=1e-11, atol=1e-14)
+        np.testing.assert_allclose(phi[i] @ x0[i] + gam[i] * v[i], sol.y[:, -1], rtol=1e-7,
+                                   atol=1e-12)
+    x = np.zeros((2, 2))
+    for _ in range(3000):
+        x = np.einsum("nij,nj->ni", phi, x) + gam * v[:, None]
+    np.testing.assert_allclose(x[:, 0], v / k, rtol=1e-6)
+    np.testing.assert_allclose(x[:, 1], 0.0, atol=1e-9)
+
+
+def test_the_gear_model_follows_the_twist_through_a_torque_step(robot):
+    """A torque step sets the motor-gear mode ringing: the gear-model compensation follows the
+    true twist (delta - b) and its rate, so that the measured pose and velocity are nearer the
+    platform's than with the static twist u / k or with the raw motor velocity."""
+    u0 = np.array([3.0, 2.0, -3.0, 4.0])
+    err = {}
+    for comp in ("flank-twist", "gear-model"):
+        plant = BacklashPlant(robot, play_arcmin=5.0, sensing="motor", compensation=comp)
+        plant.reset(HOME)
+        for _ in range(30):
+            plant.step(u0, 1e-3)
+        worst_p = worst_v = 0.0
+        for _ in range(4):  # the 4 ms after a 5 N m step: the ringing at its largest
+            plant.step(u0 + 5.0 * np.sign(u0), 1e-3)
+            assert (plant.contact == np.sign(u0)).all()
+            pose, vel = plant.measured()
+            worst_p = max(worst_p, np.hypot(*(pose - plant.pose)[:2]))
+            worst_v = max(worst_v, np.hypot(*(vel - plant.velocity)[:2]))
+        err[comp] = worst_p, worst_v
+    assert err["gear-model"][0] < 0.2 * err["flank-twist"][0]
+    assert err["gear-model"][1] < 0.2 * err["flank-twist"][1]
+
+
+def test_with_the_gear_model_motor_sensing_tracks_as_platform_sensing_does(robot):
+    """Soft IDC with antibacklash and the unload rate: the true error with motor-side sensing and
+    the gear-model compensation stays within 20 % of the platform-sensing error (the issue's
+    test; the flank offset alone leaves the twist, and the plain motor velocity the ringing)."""
+    from antibacklash.control import IDC, default_rl
+    from antibacklash.simulation import simulate
+    from antibacklash.trajectory import default_reference
+
+    ref = default_reference()[:600]
+    rl = default_rl(robot, 1.0)
+    err = {}
+    for sensing, comp in (("platform", "none"), ("motor", "flank"), ("motor", "gear-model")):
+        plant = BacklashPlant(robot, play_arcmin=10.0, sensing=sensing, compensation=comp)
+        ctrl = IDC(robot, rl=rl, kp=100.0, kd=10.0, antibacklash="rate-qp", unload_rate=1000.0)
+        res = simulate(plant, ctrl, ref)
+        assert not res.partial, res.message
+        err[comp] = res.metrics()["max_error_xy_mm"]
+    assert err["gear-model"] < 1.2 * err["none"]
+    assert err["flank"] > 1.2 * err["none"]
+
+
 def test_encoder_resolution_quantises_the_motor_angles(robot):
     q = 0.5
     plant = _stepped(robot, sensing="motor", encoder_arcmin=q)

@@ -108,6 +108,18 @@ offset is constant and known, ``theta_m - phi = alpha s_i`` plus the elastic twi
 ``s_i`` the flank, which is the sign of the torque: ``compensation = "flank"`` removes
 ``alpha sign(u_i)`` (``u`` the torque applied last; nothing before the first step) from each
 motor angle before the forward kinematics, ``"flank-twist"`` also the static twist ``u_i / k``.
+``"gear-model"`` removes the flank offset and the twist ``sigma_i`` of the motor-gear model
+that a drive's own parameters give, the motor oscillating against a held link on the flank of
+its torque,
+
+.. math:: J_m \sigma'' + (c + f_m) \sigma' + k \sigma = u - f_m \varphi'
+    \quad (\text{link acceleration neglected: } J_m \varphi'' \ll u),
+
+driven by the applied torques and advanced with each period's exact zero-order-hold solution
+(:func:`twist_model`); its rate ``sigma'`` is removed from the motor velocities too, so that
+the controller receives the link-side velocity, not the motor's oscillation against the gear.
+(A torque step of the time law sets the 250 Hz motor-gear mode ringing: the static twist
+``u / k`` misses that ringing and the motor velocity carries it at full amplitude.)
 The simulation's results keep the true platform pose.
 
 Start state (:meth:`BacklashPlant.reset`): motors at the link angles and velocities, every gear
@@ -146,6 +158,7 @@ __all__ = [
     "backlash_metrics",
     "backlash_plant_from_dict",
     "contact_rate",
+    "twist_model",
 ]
 
 #: One arc minute in rad.
@@ -171,7 +184,7 @@ MAX_EVENTS_PER_PERIOD = 64
 #: What the controller measures (``sensing``).
 SENSING = ("platform", "motor")
 #: The motor-to-link offsets that motor sensing may remove (``compensation``).
-COMPENSATIONS = ("none", "flank", "flank-twist")
+COMPENSATIONS = ("none", "flank", "flank-twist", "gear-model")
 
 # ------------------------------------------------------------------------------- parameters
 @dataclasses.dataclass(frozen=True, eq=False)
@@ -213,7 +226,8 @@ class BacklashSettings(PlantSettings):
     compensation: str = sch.setting(
         "none", sch.one_of(*COMPENSATIONS),
         "motor-to-link offset removed before the forward kinematics ('motor' sensing): 'none', "
-        "'flank' (alpha sign(u)) or 'flank-twist' (alpha sign(u) + u / k)")
+        "'flank' (alpha sign(u)), 'flank-twist' (alpha sign(u) + u / k) or 'gear-model' "
+        "(alpha sign(u) + the twist of the motor-gear model, from angles and velocities)")
 
     def check(self) -> None:
         if self.damping is not None and self.damping_ratio is not None:
@@ -276,6 +290,48 @@ def contact_rate(robot: Robot, stiffness, damping, motor_inertia, pose=HOME,
     omega2 = float(np.linalg.eigvalsh(sk[:, None] * w * sk[None, :]).max())
     gamma = float(np.linalg.eigvalsh(sc[:, None] * w * sc[None, :]).max() + np.max(fm / jm))
     return 0.5 * gamma + math.sqrt(0.25 * gamma * gamma + omega2)
+
+
+def twist_model(stiffness, damping, motor_inertia, period: float,
+                motor_friction=0.0) -> tuple[np.ndarray, np.ndarray]:
+    r"""Exact zero-order-hold discretisation of each drive's motor-gear twist model.
+
+    The twist ``sigma`` of a motor on the flank of its gear against a held link,
+    ``J_m sigma'' + (c + f_m) sigma' + k sigma = v`` (``v`` the torque, N m, held over the
+    period), as ``x(k+1) = Phi x(k) + Gamma v(k)`` with ``x = [sigma, sigma']`` (rad, rad/s):
+    ``[[Phi, Gamma], [0, 1]] = expm([[A, b], [0, 0]] delta)``, ``A = [[0, 1], [-k/J_m,
+    -(c + f_m)/J_m]]``, ``b = [0, 1/J_m]``.
+
+    Parameters
+    ----------
+    stiffness, damping, motor_inertia : array_like, shape (n,)
+        ``k`` (N m/rad), ``c`` (N m s/rad), ``J_m`` (kg m^2) per drive.
+    period : float
+        The hold time ``delta``, s.
+    motor_friction : float or array_like
+        ``f_m``, N m s/rad.
+
+    Returns
+    -------
+    Phi : numpy.ndarray, shape (n, 2, 2)
+    Gamma : numpy.ndarray, shape (n, 2)
+        rad/(N m) and rad/(N m s).
+    """
+    from scipy.linalg import expm
+
+    k = np.atleast_1d(np.asarray(stiffness, float))
+    n = k.size
+    c = np.broadcast_to(np.asarray(damping, float), (n,))
+    jm = np.broadcast_to(np.asarray(motor_inertia, float), (n,))
+    fm = np.broadcast_to(np.asarray(motor_friction, float), (n,))
+    phi, gam = np.empty((n, 2, 2)), np.empty((n, 2))
+    for i in range(n):
+        a = np.array([[0.0, 1.0, 0.0],
+                      [-k[i] / jm[i], -(c[i] + fm[i]) / jm[i], 1.0 / jm[i]],
+                      [0.0, 0.0, 0.0]])
+        e = expm(a * float(period))
+        phi[i], gam[i] = e[:2, :2], e[:2, 2]
+    return phi, gam
 
 
 # ------------------------------------------------------------------------------------ plant
@@ -363,6 +419,8 @@ class BacklashPlant(Plant):
         self.sensing = st.sensing
         self.compensation = st.compensation
         self.encoder = None if st.encoder_arcmin is None else st.encoder_arcmin * ARCMIN
+        self._twist = np.zeros((n, 2))  # "gear-model": [sigma, sigma'] per drive
+        self._twist_at: tuple[float, np.ndarray, np.ndarray] | None = None  # (period, Phi, Gamma)
         self._u = np.zeros(n)
         self._sensed = np.zeros(3)
         self._x = np.zeros(6 + 3 * n)  # pose, velocity, motor angles/velocities, link angles
@@ -454,6 +512,7 @@ class BacklashPlant(Plant):
         self.events = 0
         self.rk4_steps = 0
         self._u[:] = 0.0
+        self._twist[:] = 0.0
         self._sensed = self.pose.copy()
 
     def measured(self) -> tuple[np.ndarray, np.ndarray]:
@@ -472,15 +531,31 @@ class BacklashPlant(Plant):
         theta = self._x[6:6 + n].copy()
         if self.encoder is not None:
             theta = np.round(theta / self.encoder) * self.encoder
+        omega = self._x[6 + n:6 + 2 * n].copy()
         if self.compensation != "none":
             theta -= self.alpha * np.sign(self._u)
             if self.compensation == "flank-twist":
                 theta -= self._u / self.stiffness
+            elif self.compensation == "gear-model":
+                theta -= self._twist[:, 0]
+                omega -= self._twist[:, 1]
         pose = self.robot.forward_kinematics(theta, guess=self._sensed)
         self._sensed = pose
         ja = self.robot.actuator_jacobian(pose)
-        velocity = np.linalg.lstsq(ja, self._x[6 + n:6 + 2 * n], rcond=None)[0]
+        velocity = np.linalg.lstsq(ja, omega, rcond=None)[0]
         return pose.copy(), velocity
+
+    def _advance_twist(self, u: np.ndarray, period: float) -> None:
+        """One period of the ``"gear-model"`` twist (:func:`twist_model`), driven by ``u`` less
+        the motor friction on the link-side velocity (the motor velocity less the twist rate)."""
+        if self._twist_at is None or self._twist_at[0] != period:
+            self._twist_at = (period, *twist_model(self.stiffness, self.damping,
+                                                   self.motor_inertia, period,
+                                                   self.motor_friction))
+        _, phi, gam = self._twist_at
+        n = self.robot.n
+        v = u - self.motor_friction * (self._x[6 + n:6 + 2 * n] - self._twist[:, 1])
+        self._twist = np.einsum("nij,nj->ni", phi, self._twist) + gam * v[:, None]
 
     def _outputs(self) -> None:
         kn.bl_outputs(self._mode, self._s, self._delta, self._ddelta, self._gear, self._b,
@@ -594,6 +669,8 @@ class BacklashPlant(Plant):
             The platform pose and velocity at the end of the period.
         """
         u = self.torques(u)
+        if self.compensation == "gear-model":
+            self._advance_twist(u, float(period))
         self._u = u.copy()
         k = self.substeps(period)
         x_before = self._x.copy()

@@ -11,7 +11,9 @@ The checks (:func:`checks`), measured on the rows:
 * continuity: for each new method and controller with platform sensing, whether every play with
   a margin <= 1 N m has 0 gap crossings; its drive energy over that of ``"optimal"`` + unload
   rate (the largest ratio over those runs); and on the feed-forward along the path, the ratio of
-  ``"optimal"``'s ``max |delta^2 u|`` to the method's (and the same for the null-space part);
+  ``"optimal"``'s ``max |delta^2 u|`` to the method's (and the same for the null-space part),
+  beside the least ``max |delta^2 u|`` that any distribution can have
+  (:func:`~antibacklash.studies.methods.smoothest_d2u`);
 * sensing: per play, the maximum error with motor sensing and no antibacklash (and per arcmin of
   play), and with each antibacklash method and compensation, its ratio to the same method with
   platform sensing.
@@ -22,7 +24,7 @@ from __future__ import annotations
 import json
 
 from ..errors import RunsInterrupted
-from ..studies.methods import DEFAULT_MARGINS, compare_methods, feedforward
+from ..studies.methods import DEFAULT_MARGINS, compare_methods, feedforward, smoothest_d2u
 from . import figures
 from .folder import OutputFolder
 from .outputs import logger
@@ -63,8 +65,10 @@ def _slope(points) -> float | None:
     return sum((a - mx) * (b - my) for a, b in zip(x, y)) / sxx if sxx > 0 else None
 
 
-def checks(rows: list[dict], ff: list[dict]) -> dict:
-    """The measured answers to the study's questions (see the module text); plain types."""
+def checks(rows: list[dict], ff: list[dict], bounds: dict | None = None) -> dict:
+    """The measured answers to the study's questions (see the module text); plain types.
+    ``bounds``: margin (N m) -> the least ``max |delta^2 u|`` of any distribution (N m)."""
+    bounds = bounds or {}
     out: dict = {"continuity": [], "sensing": []}
     for ctrl in dict.fromkeys(r["controller"] for r in rows):
         for method in NEW_METHODS:
@@ -98,6 +102,8 @@ def checks(rows: list[dict], ff: list[dict]) -> dict:
                     "d2u_ratio_optimal_over_method": o["max_d2u_nm"] / max(m["max_d2u_nm"], 1e-300),
                     "d2u_null_ratio_optimal_over_method":
                         o["max_d2u_null_nm"] / max(m["max_d2u_null_nm"], 1e-300),
+                    "optimal_d2u_nm": o["max_d2u_nm"], "method_d2u_nm": m["max_d2u_nm"],
+                    "d2u_lower_bound_nm": bounds.get(margin),
                     "solve_us_median": m["solve_us_median"]})
     for ctrl in dict.fromkeys(r["controller"] for r in rows):
         for sensing in dict.fromkeys(r["sensing"] for r in rows):
@@ -175,6 +181,18 @@ def methods_markdown(doc: dict) -> str:
         lines.append(f"* {f['method']}, margin {f['margin_nm']:g} N m: "
                      f"{f['d2u_ratio_optimal_over_method']:.2f}; "
                      f"{f['d2u_null_ratio_optimal_over_method']:.2f}")
+    seen = set()
+    for f in ck.get("feedforward", []):
+        bound, margin = f.get("d2u_lower_bound_nm"), f["margin_nm"]
+        if bound is None or margin in seen:
+            continue
+        seen.add(margin)
+        tenth = f["optimal_d2u_nm"] / 10.0
+        lines.append(f"* Margin {margin:g} N m: no distribution of this feed-forward has max "
+                     f"|delta^2 u| below {bound:.3f} N m (linear program over the path); a tenth "
+                     f"of `optimal`'s is {tenth:.3f} N m, "
+                     + ("so 10x lower is not attainable on this path." if bound > tenth else
+                        "so 10x lower is attainable in principle."))
     lines += ["", "## Sensing (margin 1 N m): growth of max |e_xy| with the play", "",
               "Least-squares slope over the plays [mm per arcmin], and the largest ratio of the "
               "error to that with platform sensing (same controller and method).", "",
@@ -196,24 +214,27 @@ def methods_markdown(doc: dict) -> str:
     lines += ["", "## Every run", "",
               "| controller | sensing | method | play ['] | margin [N m] | crossings | "
               "max e_xy [mm] | rms e_xy [mm] | energy u.u | max abs du | max abs d2u | "
-              "rms d2u | step [us] | state |",
-              "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+              "rms d2u | max abs d2(u-u1) | step [us] | state |",
+              "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         state = "PARTIAL: " + r["message"] if r["partial"] else "ok"
         lines.append(f"| {r['controller']} | {r['sensing']} | {r['method']} | "
                      f"{r['play_arcmin']:g} | {r['margin_nm']:g} | {r['gap_crossings']} | "
                      f"{r['max_error_xy_mm']:.4f} | {r['rms_error_xy_mm']:.4f} | "
                      f"{r['energy_u2']:.1f} | {r['max_du_nm']:.3f} | {r['max_d2u_nm']:.3f} | "
-                     f"{r['rms_d2u_nm']:.4f} | {r['step_time_us_median']:.0f} | {state} |")
+                     f"{r['rms_d2u_nm']:.4f} | {_fmt(r.get('max_d2u_null_nm'), '.3f')} | "
+                     f"{r['step_time_us_median']:.0f} | {state} |")
     return "\n".join(lines) + "\n"
 
 
 def write_method_comparison(scenario, rows, ff, out, plays, margins, *,
-                            interrupted: bool = False) -> dict:
-    """Write summary.json, summary.md and the figures; returns the summary document."""
+                            interrupted: bool = False, bounds: dict | None = None) -> dict:
+    """Write summary.json, summary.md and the figures; returns the summary document
+    (``bounds``: margin -> :func:`~antibacklash.studies.methods.smoothest_d2u`'s bound)."""
     folder = OutputFolder(out, "backlash --compare-methods")
     doc = {"plays": list(plays), "margins": list(margins), "runs": rows, "feedforward": ff,
-           "checks": checks(rows, ff), "robot": scenario.robot.to_dict()}
+           "d2u_lower_bound_nm": {str(m): b for m, b in (bounds or {}).items()},
+           "checks": checks(rows, ff, bounds), "robot": scenario.robot.to_dict()}
     text = methods_markdown(doc)
     if interrupted:
         doc["interrupted"] = True
@@ -239,11 +260,17 @@ def run_method_comparison(scenario, out, plays, margins=DEFAULT_MARGINS, *, log=
     log = logger.info if log is None else log
     scenario.check_reachable()
     ff = feedforward(scenario, margins, select.get("methods"))
+    bounds = {}
+    for margin in margins:
+        try:
+            bounds[margin] = smoothest_d2u(scenario, margin)[0]
+        except RuntimeError as exc:  # no distribution keeps the signs: the runs will say so
+            log(f"margin {margin:g} N m: {exc}")
     try:
         rows = compare_methods(scenario, plays, margins, log=log, **select)
     except RunsInterrupted as stop:
         if stop.results:
             write_method_comparison(scenario, stop.results, ff, out, plays, margins,
-                                    interrupted=True)
+                                    interrupted=True, bounds=bounds)
         raise
-    return write_method_comparison(scenario, rows, ff, out, plays, margins)
+    return write_method_comparison(scenario, rows, ff, out, plays, margins, bounds=bounds)

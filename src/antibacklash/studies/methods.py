@@ -7,8 +7,11 @@ pattern) and sensing of :data:`SENSINGS`, and :func:`feedforward` distributes th
 feed-forward ``B u = y_d'' + f`` along the path with each method (no plant, no feedback: the
 distribution's own smoothness and cost). Each run gives one row (:func:`row`): gap crossings,
 maximum and rms platform error (the true pose, not the measured one), drive energy
-``sum u.u delta``, the largest ``|delta u|`` and ``|delta^2 u|`` per period and the median
-controller step time.
+``sum u.u delta``, the largest ``|delta u|`` and ``|delta^2 u|`` per period (of ``u`` and of its
+null-space part ``u - u1``, the part the method chooses) and the median controller step time.
+:func:`smoothest_d2u` is the least ``max |delta^2 u|`` that any distribution of the feed-forward
+can have (a linear program over the whole path): on a path whose accelerations step, the
+feasible set itself steps, and that bound, not the method, sets the largest ``|delta^2 u|``.
 
 Why a low-gain IDC (:data:`CONTROLLERS` ``"IDC soft"``): with motor-side sensing the feedback acts
 on the motor inertia (0.01 kg m^2 at the output, about 1 % of the link-side inertia a drive sees)
@@ -16,7 +19,13 @@ whenever the gear is apart or at the gear mode's frequency; at 1 kHz the default
 (``kp = 1e4``, ``kd = 200``) make that loop unstable (the velocity gain per drive is about
 ``kd`` times the link-side inertia, and ``c delta / J_m`` far exceeds 2), and so do the study's SMC
 settings. ``kp = 100``, ``kd = 10`` is stable with either sensing, so that the effect of the
-sensing is seen at equal gains.
+sensing is seen at equal gains. The ``"gear-model"`` compensation (the motor-gear twist removed
+from angles and velocities, :class:`~antibacklash.plants.BacklashPlant`) removes the motor's
+oscillation from the feedback, but the default gains still do not converge with it: the rigid
+model of IDC does not know the gear, and with the unload rate the rate-limited drops ratchet the
+internal preload up within tens of milliseconds. The compensations assume every gear on the flank
+of its torque, which only antibacklash gives: without it (``"none"``) or while the play is taken
+up at the start, the assumed flank is wrong by up to the whole play.
 """
 
 from __future__ import annotations
@@ -30,6 +39,7 @@ from typing import Any
 import numpy as np
 
 from ..allocation import distribute
+from ..allocation.rule import boxes
 from ..control import default_rl
 from ..errors import RunsInterrupted
 from ..simulation import jsonable
@@ -61,6 +71,7 @@ SENSINGS: dict[str, dict[str, Any]] = {
     "motor": {"sensing": "motor"},
     "motor + flank": {"sensing": "motor", "compensation": "flank"},
     "motor + flank-twist": {"sensing": "motor", "compensation": "flank-twist"},
+    "motor + gear model": {"sensing": "motor", "compensation": "gear-model"},
 }
 
 
@@ -78,12 +89,13 @@ def row(res, controller: str, method: str, sensing: str, play: float, margin: fl
     """The figures of one run (plain types)."""
     m = res.metrics()
     du, d2u, rms2 = increments(res.u)
+    _, nd2u, _ = increments(res.u - res.u_min_norm)
     return {"controller": controller, "method": method, "sensing": sensing, "play_arcmin": play,
             "margin_nm": margin, "partial": m["partial"], "message": res.message,
             "gap_crossings": int(sum(m.get("gap_crossings", []))),
             "max_error_xy_mm": m["max_error_xy_mm"], "rms_error_xy_mm": m["rms_error_xy_mm"],
             "energy_u2": m["energy_u2"], "max_du_nm": du, "max_d2u_nm": d2u,
-            "rms_d2u_nm": rms2, "min_margin_nm": m["min_margin_nm"],
+            "rms_d2u_nm": rms2, "max_d2u_null_nm": nd2u, "min_margin_nm": m["min_margin_nm"],
             "infeasible_steps": m["infeasible_steps"],
             "step_time_us_median": m["step_time_us_median"]}
 
@@ -133,6 +145,76 @@ def compare_methods(scenario, plays=DEFAULT_PLAYS, margins=DEFAULT_MARGINS, *,
     return jsonable(rows)
 
 
+def _feedforward_problems(scenario) -> list[tuple[np.ndarray, np.ndarray]]:
+    """``(B, b)`` of ``B u = y_d'' + f`` at every sample of the scenario's reference."""
+    robot, ref = scenario.robot, scenario.reference
+    problems = []
+    for k in range(len(ref.t)):
+        f, B = robot.dynamics(ref.pose[k], ref.velocity[k])
+        problems.append((np.ascontiguousarray(B), ref.acceleration[k] + f))
+    return problems
+
+
+def smoothest_d2u(scenario, margin: float) -> tuple[float, np.ndarray]:
+    r"""The least ``max |delta^2 u|`` (N m per period) that *any* distribution of the reference's
+    feed-forward can have with the sign requirement at ``margin`` (N m) and the scenario's limits:
+    a bound no method, causal or with the whole path in advance, can beat.
+
+    The linear program (HiGHS) over the torques of every sample and the bound ``t``:
+
+    .. math:: \min t \quad\text{s.t.}\quad B_k u_k = y_{d,k}'' + f_k,\
+        lo \le u_k \le hi,\ -t \le u_{k+1} - 2 u_k + u_{k-1} \le t,
+
+    ``lo``, ``hi`` the boxes of the requirement ``rl = margin * s`` (the home sign pattern) and
+    the limits (:func:`antibacklash.allocation.rule.boxes`).
+
+    Parameters
+    ----------
+    scenario : Scenario
+    margin : float
+        N m.
+
+    Returns
+    -------
+    bound : float
+        The least ``max |delta^2 u|``, N m per period.
+    u : numpy.ndarray, shape (K, n)
+        Torques that attain it, N m (one of many: the program fixes only the largest step).
+
+    Raises
+    ------
+    RuntimeError
+        The program has no solution (no distribution keeps the signs along the path).
+    """
+    from scipy import sparse
+    from scipy.optimize import linprog
+
+    problems = _feedforward_problems(scenario)
+    robot = scenario.robot
+    n, kk = robot.n, len(problems)
+    lo, hi = boxes(default_rl(robot, margin), scenario.lb, scenario.ub, n)
+    nv = n * kk + 1  # u_0 .. u_{K-1}, then t
+    a_eq = sparse.block_diag([B for B, _ in problems] + [sparse.csr_matrix((0, 1))], "csr")
+    b_eq = np.concatenate([b for _, b in problems])
+    m = (kk - 2) * n
+    rows = np.repeat(np.arange(m), 3)
+    base = np.arange(m)
+    cols = np.stack([base, base + n, base + 2 * n], axis=1).ravel()
+    d2 = sparse.csr_matrix((np.tile([1.0, -2.0, 1.0], m), (rows, cols)), shape=(m, nv - 1))
+    tcol = sparse.csr_matrix(np.ones((m, 1)))
+    a_ub = sparse.vstack([sparse.hstack([d2, -tcol]), sparse.hstack([-d2, -tcol])], "csr")
+    bounds = np.column_stack([np.tile(lo, kk), np.tile(hi, kk)])
+    bounds = np.vstack([np.where(np.isfinite(bounds), bounds, np.nan), [0.0, np.nan]])
+    c = np.zeros(nv)
+    c[-1] = 1.0
+    res = linprog(c, A_ub=a_ub, b_ub=np.zeros(2 * m), A_eq=a_eq, b_eq=b_eq,
+                  bounds=[(None if np.isnan(a) else a, None if np.isnan(b) else b)
+                          for a, b in bounds], method="highs")
+    if res.status != 0:
+        raise RuntimeError(f"smoothest_d2u: {res.message}")
+    return float(res.x[-1]), res.x[:-1].reshape(kk, n)
+
+
 def feedforward(scenario, margins=DEFAULT_MARGINS, methods=None) -> list[dict]:
     """Each method on the reference's feed-forward ``B u = y_d'' + f`` along the path (no plant,
     no feedback), at each margin: drive energy, ``max |delta u|``, ``max |delta^2 u|``, the same
@@ -140,10 +222,7 @@ def feedforward(scenario, margins=DEFAULT_MARGINS, methods=None) -> list[dict]:
     requirement (N m) and the median time of one ``distribute`` call (us)."""
     robot, ref = scenario.robot, scenario.reference
     methods = list(METHODS) if methods is None else list(methods)
-    problems = []
-    for k in range(len(ref.t)):
-        f, B = robot.dynamics(ref.pose[k], ref.velocity[k])
-        problems.append((np.ascontiguousarray(B), ref.acceleration[k] + f))
+    problems = _feedforward_problems(scenario)
     dt = float(ref.period)
     out = []
     u1 = np.array([distribute(B, b, None, "min-norm").u for B, b in problems])
