@@ -15,7 +15,7 @@ from typing import Any, ClassVar
 import numpy as np
 
 from .. import _schema as sch
-from ..allocation import Allocation, boxes
+from ..allocation import Allocation, boxes, distribute
 from ..allocation.patterns import rank as rank_patterns
 from ..errors import ConfigError
 from ..robot import HOME, Robot
@@ -145,6 +145,7 @@ class ControllerSettings(sch.Settings):
                                       f", got {self.antibacklash!r}")
 
 
+
 class Controller(ABC):
     """Base of IDC, SMC and GPC.
 
@@ -209,6 +210,8 @@ class Controller(ABC):
         self.reference = None
         self.period: float | None = None
         self._last_u: np.ndarray | None = None
+        #: The distribution method of each step (set by the controller).
+        self.method: str | None = None
 
     #: Distribution methods that take the previous torque and the unload step themselves
     #: (``distribute(..., u_prev=, unload=)``: one problem, with its own fallback).
@@ -257,6 +260,25 @@ class Controller(ABC):
         unload = None if self.unload_rate is None else self.unload_rate * float(self.period or 0.0)
         return {"u_prev": self._last_u, "unload": unload, "smoothing": st.smoothing,
                 "barrier": st.barrier}
+
+    def allocate(self, B, b) -> Allocation:
+        """``B u = b`` distributed by :attr:`method` with this step's requirement
+        (:meth:`requirement`) and state (:meth:`state`), remembered as the torque applied
+        (:meth:`applied`).
+
+        Parameters
+        ----------
+        B : numpy.ndarray, shape (3, n)
+        b : numpy.ndarray, shape (3,)
+
+        Returns
+        -------
+        Allocation
+        """
+        m = self.method
+        assert m is not None, "the controller sets its distribution method"
+        return self.applied(distribute(B, b, self.requirement(m), m, self.lb, self.ub,
+                                       **self.state(m)))
 
     def applied(self, alloc: Allocation) -> Allocation:
         """Remember the torque of this step (for ``unload_rate``) and pass the allocation on.

@@ -136,6 +136,8 @@ class GPC(Controller):
         self.horizon = self.settings.horizon
         self.q = self.settings.q
         self.lam = self.settings.lam
+        if self.antibacklash == "preload":
+            self.method = self.settings.distribution
         self._t = horizon_matrix(self.horizon)
         self._ttt = self._t.T @ self._t
         self._d, self._v = np.linalg.eigh(self._ttt)
@@ -186,9 +188,7 @@ class GPC(Controller):
         n = self.model.n
         u_free = self._unconstrained_first(s, gm)
         if self.antibacklash == "preload":
-            rule = self.settings.distribution
-            return self.applied(distribute(b, b @ u_free, self.requirement(rule), rule, self.lb,
-                                           self.ub, **self.state(rule)))
+            return self.allocate(b, b @ u_free)
         base = distribute(b, b @ u_free, self.rl, "min-norm", self.lb, self.ub)
         if self.antibacklash == "none":
             return base

@@ -7,7 +7,7 @@ import dataclasses
 import numpy as np
 
 from .. import _schema as sch
-from ..allocation import Allocation, distribute
+from ..allocation import Allocation
 from .base import Controller, ControllerSettings, gains
 
 #: Antibacklash names of IDC/SMC and the distribution method behind each.
@@ -68,12 +68,10 @@ class IDC(Controller):
         super().__init__(model, settings, rl=rl, lb=lb, ub=ub, **params)
         self.kp = self.settings.kp
         self.kd = self.settings.kd
-        self._method = DISTRIBUTION[self.antibacklash]
+        self.method = DISTRIBUTION[self.antibacklash]
 
     def step(self, k, pose, velocity) -> Allocation:
         y_d, v_d, a_d = self.desired(k)
         f, b = self.model.dynamics(pose, velocity)
         q = a_d + self.kd * (v_d - velocity) + self.kp * (y_d - pose)
-        m = self._method
-        return self.applied(distribute(b, q + f, self.requirement(m), m, self.lb, self.ub,
-                                       **self.state(m)))
+        return self.allocate(b, q + f)

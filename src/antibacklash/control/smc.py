@@ -7,7 +7,7 @@ import dataclasses
 import numpy as np
 
 from .. import _schema as sch
-from ..allocation import Allocation, distribute
+from ..allocation import Allocation
 from .base import Controller, ControllerSettings, gains
 from .idc import DISTRIBUTION
 
@@ -77,7 +77,7 @@ class SMC(Controller):
         st = self.settings
         self.lam, self.p, self.k, self.phi, self.psi_filter = (st.lam, st.p, st.k, st.phi,
                                                                st.psi_filter)
-        self._method = DISTRIBUTION[self.antibacklash]
+        self.method = DISTRIBUTION[self.antibacklash]
 
     def reset(self, reference) -> None:
         super().reset(reference)
@@ -119,9 +119,7 @@ class SMC(Controller):
             self._psi = (psi_y, psi_v)
             t_y = t_y + psi_y
             t_v = t_v + psi_v
-        m = self._method
-        alloc = self.applied(distribute(self._cbx[:, None] * b, s_next - (self.lam * t_y + t_v),
-                                        self.requirement(m), m, self.lb, self.ub, **self.state(m)))
+        alloc = self.allocate(self._cbx[:, None] * b, s_next - (self.lam * t_y + t_v))
         bu = b @ alloc.u
         self._prev = (a_y, a_v, 0.5 * d * d * bu, d * bu)
         return alloc

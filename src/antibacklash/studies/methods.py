@@ -38,9 +38,9 @@ from typing import Any
 
 import numpy as np
 
-from ..allocation import distribute
+from ..allocation import distribute, feed_forward
 from ..allocation.rule import boxes
-from ..control import default_rl
+from ..control import IDC, default_rl
 from ..errors import RunsInterrupted
 from ..simulation import jsonable
 from .backlash import _SMC, DEFAULT_PLAYS, SETTLE, UNLOAD_RATE
@@ -147,15 +147,12 @@ def compare_methods(scenario, plays=DEFAULT_PLAYS, margins=DEFAULT_MARGINS, *,
 
 def _feedforward_problems(scenario) -> list[tuple[np.ndarray, np.ndarray]]:
     """``(B, b)`` of ``B u = y_d'' + f`` at every sample of the scenario's reference."""
-    robot, ref = scenario.robot, scenario.reference
-    problems = []
-    for k in range(len(ref.t)):
-        f, B = robot.dynamics(ref.pose[k], ref.velocity[k])
-        problems.append((np.ascontiguousarray(B), ref.acceleration[k] + f))
-    return problems
+    Bs, bs = feed_forward(scenario.robot, scenario.reference)
+    return [(np.ascontiguousarray(B), b) for B, b in zip(Bs, bs)]
 
 
-def smoothest_d2u(scenario, margin: float) -> tuple[float, np.ndarray]:
+def smoothest_d2u(scenario, margin: float, *, null_space: bool = False
+                  ) -> tuple[float, np.ndarray]:
     r"""The least ``max |delta^2 u|`` (N m per period) that *any* distribution of the reference's
     feed-forward can have with the sign requirement at ``margin`` (N m) and the scenario's limits:
     a bound no method, causal or with the whole path in advance, can beat.
@@ -166,13 +163,17 @@ def smoothest_d2u(scenario, margin: float) -> tuple[float, np.ndarray]:
         lo \le u_k \le hi,\ -t \le u_{k+1} - 2 u_k + u_{k-1} \le t,
 
     ``lo``, ``hi`` the boxes of the requirement ``rl = margin * s`` (the home sign pattern) and
-    the limits (:func:`antibacklash.allocation.rule.boxes`).
+    the limits (:func:`antibacklash.allocation.rule.boxes`). With ``null_space`` the bound is
+    on the second difference of ``u - u1`` (``u1`` the minimum-norm torque), the part that a
+    distribution chooses.
 
     Parameters
     ----------
     scenario : Scenario
     margin : float
         N m.
+    null_space : bool
+        Bound ``|delta^2 (u - u1)|`` instead of ``|delta^2 u|``.
 
     Returns
     -------
@@ -207,7 +208,11 @@ def smoothest_d2u(scenario, margin: float) -> tuple[float, np.ndarray]:
     bounds = np.vstack([np.where(np.isfinite(bounds), bounds, np.nan), [0.0, np.nan]])
     c = np.zeros(nv)
     c[-1] = 1.0
-    res = linprog(c, A_ub=a_ub, b_ub=np.zeros(2 * m), A_eq=a_eq, b_eq=b_eq,
+    shift = np.zeros(m)
+    if null_space:  # -t <= d2 u - d2 u1 <= t
+        u1 = np.concatenate([np.linalg.lstsq(B, b, rcond=None)[0] for B, b in problems])
+        shift = d2 @ u1
+    res = linprog(c, A_ub=a_ub, b_ub=np.concatenate([shift, -shift]), A_eq=a_eq, b_eq=b_eq,
                   bounds=[(None if np.isnan(a) else a, None if np.isnan(b) else b)
                           for a, b in bounds], method="highs")
     if res.status != 0:
@@ -228,24 +233,17 @@ def feedforward(scenario, margins=DEFAULT_MARGINS, methods=None) -> list[dict]:
     u1 = np.array([distribute(B, b, None, "min-norm").u for B, b in problems])
     for margin, label in itertools.product(margins, methods):
         rl = default_rl(robot, margin)
-        spec = METHODS[label]
-        name = "min-norm" if spec["antibacklash"] == "none" else str(spec["antibacklash"])
-        unload = spec.get("unload_rate")
+        # IDC without feedback at the reference is the feed-forward; its allocate() applies the
+        # method as the controllers do (the requirement, u_prev, the unload step)
+        ctrl = IDC(robot, rl=rl, kp=0.0, kd=0.0, **METHODS[label])
+        ctrl.reset(ref)
         u = np.empty((len(problems), robot.n))
         times = np.empty(len(problems))
-        prev = None
         for k, (B, b) in enumerate(problems):
-            req = rl
-            kw: dict = {}
-            if name in ("rate-qp", "barrier"):
-                kw = {"u_prev": prev, "unload": None if unload is None else unload * dt}
-            elif unload is not None and prev is not None:  # the controllers' tightened requirement
-                s = np.sign(rl)
-                req = s * np.maximum(np.abs(rl), s * prev - unload * dt)
             t0 = time.perf_counter()
-            a = distribute(B, b, req, name, **kw)
+            a = ctrl.allocate(B, b)
             times[k] = time.perf_counter() - t0
-            u[k] = prev = a.u
+            u[k] = a.u
         du, d2u, rms2 = increments(u)
         _, nd2u, nrms2 = increments(u - u1)
         slack = (np.sign(rl) * u - np.abs(rl)).min() if label != "none" else None
