@@ -35,18 +35,12 @@ FREE = [("idc", "none", False), ("smc", "none", False), ("gpc", "none", False)]
 @pytest.mark.parametrize("play", PLAYS)
 @pytest.mark.parametrize("run", HOLDING)
 def test_antibacklash_keeps_every_gear_on_one_flank(study, play, run):
-    """Counted from the start of the path. SMC's start of motion (its perturbation estimate
-    excites the motor-gear mode while every drive sits on its 1 N m bound) can lift a gear off
-    its flank at a small play: at most a few crossings, in the first 50 ms only."""
-    m, res = study[(play,) + run]
+    """Counted from the start of the path, whose first acceleration step sets the motor-gear
+    mode ringing while every drive sits on its 1 N m bound: the study's tunings leave that mode
+    enough damping that no gear leaves its flank, SMC included."""
+    m, _ = study[(play,) + run]
     assert m["min_margin_nm"] >= 0
-    if run[0] != "smc":
-        assert m["gap_crossings"] == [0, 0, 0, 0]
-        return
-    free, _ = study[(play, "smc", "none", False)]
-    assert sum(m["gap_crossings"]) <= 4 and sum(m["gap_crossings"]) < sum(free["gap_crossings"]) / 10
-    crossed = res.plant_log["crossings"].sum(axis=1) > 0
-    assert res.t[crossed].max(initial=0.0) < 0.05
+    assert m["gap_crossings"] == [0, 0, 0, 0]
 
 
 @pytest.mark.parametrize("play", PLAYS)

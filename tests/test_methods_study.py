@@ -97,3 +97,23 @@ def test_a_bad_margin_is_a_usage_error(arg, tmp_path):
                           capture_output=True, text=True)
     assert proc.returncode == 2
     assert "--margin" in proc.stderr and "Traceback" not in proc.stderr
+
+
+@pytest.mark.parametrize("method", ["rate-qp + unload rate", "barrier + unload rate", "rate-qp",
+                                    "barrier"])
+def test_the_studys_smc_keeps_every_flank_with_a_margin_below_1_nm(short, method):
+    """The path's first acceleration step (about 22 N m in one period) sets the 225 Hz
+    motor-gear mode ringing. The study's SMC gains (Lambda = P = 25/s) leave that mode its
+    damping, so the transmitted torque of a drive held at its bound keeps its sign with 0.5 and
+    1 N m margins, at 1' (the play a gear lifted off its flank crosses soonest) and at 20'; the
+    drive energy stays within 1.1x of optimal + unload rate."""
+    rows = compare_methods(short, (1.0, 20.0), (0.5, 1.0), controllers=["SMC"],
+                           methods=["optimal + unload rate", method], sensings=["platform"])
+    ref = {(r["play_arcmin"], r["margin_nm"]): r for r in rows
+           if r["method"] == "optimal + unload rate"}
+    for r in rows:
+        assert not r["partial"] and r["infeasible_steps"] == 0
+        assert r["gap_crossings"] == 0, (r["method"], r["play_arcmin"], r["margin_nm"])
+        assert r["min_margin_nm"] >= -1e-9
+        assert r["energy_u2"] <= 1.1 * ref[(r["play_arcmin"], r["margin_nm"])]["energy_u2"]
+        assert r["max_error_xy_mm"] < 0.01  # IDC: 0.015 mm

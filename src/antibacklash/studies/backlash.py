@@ -22,9 +22,27 @@ critical damping):
   centred in their play and take it up under the controllers' load before the motion, as on a
   real machine; otherwise the first milliseconds, where every gear crosses half its play, would
   dominate the maximum tracking error.
-* The rigid-plant tunings of SMC (one-step perturbation estimate, P = 200/s) and GPC
-  (lam = 3e-12) excite that mode and diverge within tens of milliseconds; the study uses SMC with
-  P = 100/s and a 50 ms filter on the perturbation estimate, and GPC with lam = 1e-10.
+* The rigid-plant tunings of SMC (one-step perturbation estimate, Lambda = 100/s, P = 200/s)
+  and GPC (lam = 3e-12) excite that mode and diverge within tens of milliseconds; the study uses
+  GPC with lam = 1e-10 and SMC (:data:`_SMC`) with a 50 ms filter on the perturbation estimate
+  and Lambda = P = 25/s, for this reason: the sliding surface and the reaching law give the error
+  ``e'' + (Lambda + P) e' + Lambda P e = 0``, a velocity feedback ``Lambda + P`` on the platform.
+  In the gear mode the link side swings against the motor (by their inertia ratio, about 1 %),
+  so that feedback acts on the motor as a negative damping of up to ``(Lambda + P) / 2`` on the
+  mode's decay rate. Measured after the path's first acceleration step (22 N m in one period on
+  drive 0; envelope of ``tau - u``), the ringing decays at 97/s without feedback, 92/s with
+  Lambda = P = 25/s and 40/s with Lambda = 100/s, P = 100/s. At 40/s the ringing lasts long
+  enough to swing the transmitted torque of a drive held at its 1 N m bound through zero (2
+  crossings at 1' with every method with an unload rate, 200-1400 at 10' and 20' for
+  ``"rate-qp"`` and ``"barrier"`` without one; the drive's command keeps its sign with the
+  margin, the ringing reaches it through the platform and through the loop's own response: that
+  drive's command swings by about 4 N m at the mode's period), and at rest the
+  loop keeps the gears held by their bound torque bouncing in a contact limit cycle (10', 1 N m:
+  teeth apart 4-64 % of the last 50 ms of the rest, and 1 crossing); at 92/s no gear crosses,
+  at any play from 1' to 20' and any margin from 0.25 N m, with ``"optimal"`` + unload rate and
+  with ``"rate-qp"`` and ``"barrier"``, with or without one. The switching term is too small to matter
+  (``K = 1e-6`` m/s per step is about 1e-3 m/s^2, some 5e-3 N m), and the tracking comes from the
+  perturbation estimate, not the gains (4.2 um against 4.1 um at Lambda = P = 100/s).
 """
 
 from __future__ import annotations
@@ -44,7 +62,8 @@ from .stopping import stop_signals
 DEFAULT_PLAYS = (1.0, 5.0, 10.0, 20.0)
 SETTLE = 0.1  # s of closed-loop rest before the path starts: the gears take up their play
 UNLOAD_RATE = 1000.0  # N m/s: 1 N m margin per 1 ms period
-_SMC = {"p": 100.0, "psi_filter": 0.05}
+#: The study's SMC tuning (see the module text): a loop that leaves the motor-gear mode its damping.
+_SMC = {"lam": 25.0, "p": 25.0, "psi_filter": 0.05}
 _GPC = {"lam": 1e-10}
 
 #: The study's runs (controller specifications as in scenario files).

@@ -26,6 +26,18 @@ model of IDC does not know the gear, and with the unload rate the rate-limited d
 internal preload up within tens of milliseconds. The compensations assume every gear on the flank
 of its torque, which only antibacklash gives: without it (``"none"``) or while the play is taken
 up at the start, the assumed flank is wrong by up to the whole play.
+
+Why the study's SMC (:data:`CONTROLLERS` ``"SMC"``, ``lam = p = 25``, ``psi_filter = 0.05``, from
+:mod:`.backlash`): with platform sensing the sliding surface and reaching law are a velocity
+feedback ``lam + p`` on the platform, which in the gear mode (link side and motor swinging against
+each other) takes up to ``(lam + p) / 2`` off the mode's decay rate. The path's acceleration steps
+set the mode ringing, and a drive held at its bound sees that ringing in its transmitted torque,
+not in its command. At ``lam = p = 100`` the decay falls from 97/s to 40/s and the torque of a
+drive held with a 1 N m margin swings through zero (2 crossings at 1' with every method with an
+unload rate; ``"rate-qp"`` and ``"barrier"`` without one chatter across the play at 10' and 20');
+at ``lam = p = 25`` (92/s) every method with an unload rate, and both new methods without one,
+keep 0 crossings at every play and margin from 0.25 N m. The perturbation estimate keeps the
+tracking (4.2 um). Motor-side sensing still makes this SMC diverge, as the default IDC.
 """
 
 from __future__ import annotations
