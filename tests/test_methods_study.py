@@ -10,13 +10,12 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
+from antibacklash.allocation.rule import boxes
+from antibacklash.control import default_rl
 from antibacklash.reporting.figures import method_comparison_figure, sensing_figure
 from antibacklash.reporting.methods import checks, run_method_comparison
 from antibacklash.scenario import load_scenario
-from antibacklash.allocation.rule import boxes
-from antibacklash.control import default_rl
-from antibacklash.studies.methods import (compare_methods, feedforward, increments,
-                                          smoothest_d2u)
+from antibacklash.studies.methods import compare_methods, feedforward, increments, smoothest_d2u
 
 
 @pytest.fixture(scope="module")
