@@ -76,8 +76,10 @@ def test_the_twist_model_is_the_exact_hold_solution_of_the_motor_gear_ode():
     phi, gam = twist_model(k, c, jm, dt, fm)
     x0, v = np.array([[1e-4, -0.2], [0.0, 0.1]]), np.array([3.0, -2.0])
     for i in range(2):
-        sol = solve_ivp(lambda t, x: [x[1], (v[i] - (c[i] + fm[i]) * x[1] - k[i] * x[0]) / jm[i]],
-                        (0.0, dt), x0[i], rtol=1e-11, atol=1e-14)
+        def ode(t, x, i=i):
+            return [x[1], (v[i] - (c[i] + fm[i]) * x[1] - k[i] * x[0]) / jm[i]]
+
+        sol = solve_ivp(ode, (0.0, dt), x0[i], rtol=1e-11, atol=1e-14)
         np.testing.assert_allclose(phi[i] @ x0[i] + gam[i] * v[i], sol.y[:, -1], rtol=1e-7,
                                    atol=1e-12)
     x = np.zeros((2, 2))
