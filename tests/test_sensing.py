@@ -64,29 +64,35 @@ def test_flank_compensation_removes_the_play_when_the_gears_sit_on_their_flanks(
     assert errors[1] < 0.15 * errors[0] and errors[2] < 0.25 * errors[1]
 
 
-def test_the_twist_model_is_the_exact_hold_solution_of_the_motor_gear_ode():
+def test_the_twist_model_is_the_exact_hold_solution_of_the_gear_ode(robot):
     """Phi, Gamma of twist_model against an independent integration of
-    J_m s'' + (c + f_m) s' + k s = v with v held, and its steady state v / k."""
+    sigma'' = J_m^-1 (v - f_m sigma') - W (K sigma + C sigma') with v held; its equilibrium
+    K^-1 W^-1 J_m^-1 v, and for a held link (W = J_m^-1) the static twist v / k."""
     from scipy.integrate import solve_ivp
 
-    from antibacklash.plants.backlash import twist_model
+    from antibacklash.plants.backlash import gear_inverse_inertia, twist_model
 
-    k, c, jm, fm, dt = np.array([2e4, 1e4]), np.array([2.8, 0.5]), np.array([0.01, 0.02]), \
-        np.array([0.0, 0.3]), 1e-3
-    phi, gam = twist_model(k, c, jm, dt, fm)
-    x0, v = np.array([[1e-4, -0.2], [0.0, 0.1]]), np.array([3.0, -2.0])
-    for i in range(2):
-        def ode(t, x, i=i):
-            return [x[1], (v[i] - (c[i] + fm[i]) * x[1] - k[i] * x[0]) / jm[i]]
+    n = robot.n
+    k, c = np.array([2e4, 1e4, 3e4, 2e4]), np.array([2.8, 0.5, 1.0, 2.0])
+    jm, fm, dt = np.array([0.01, 0.02, 0.01, 0.015]), np.array([0.0, 0.3, 0.0, 0.1]), 1e-3
+    w = gear_inverse_inertia(robot, jm, [0.02, -0.01, 0.1])
+    phi, gam = twist_model(w, k, c, jm, dt, fm)
+    x0 = np.array([1e-4, -2e-4, 0.0, 5e-5, -0.2, 0.1, 0.0, 0.3])
+    v = np.array([3.0, -2.0, 1.0, 4.0])
 
-        sol = solve_ivp(ode, (0.0, dt), x0[i], rtol=1e-11, atol=1e-14)
-        np.testing.assert_allclose(phi[i] @ x0[i] + gam[i] * v[i], sol.y[:, -1], rtol=1e-7,
-                                   atol=1e-12)
-    x = np.zeros((2, 2))
-    for _ in range(3000):
-        x = np.einsum("nij,nj->ni", phi, x) + gam * v[:, None]
-    np.testing.assert_allclose(x[:, 0], v / k, rtol=1e-6)
-    np.testing.assert_allclose(x[:, 1], 0.0, atol=1e-9)
+    def ode(t, x):
+        s, sd = x[:n], x[n:]
+        return np.concatenate([sd, (v - fm * sd) / jm - w @ (k * s + c * sd)])
+
+    sol = solve_ivp(ode, (0.0, dt), x0, rtol=1e-11, atol=1e-14)
+    np.testing.assert_allclose(phi @ x0 + gam @ v, sol.y[:, -1], rtol=1e-7, atol=1e-12)
+    for wm, want in ((w, np.linalg.solve(w * k[None, :], v / jm)), (np.diag(1.0 / jm), v / k)):
+        phi, gam = twist_model(wm, k, c, jm, dt)
+        x = np.zeros(2 * n)
+        for _ in range(5000):
+            x = phi @ x + gam @ v
+        np.testing.assert_allclose(x[:n], want, rtol=1e-6)
+        np.testing.assert_allclose(x[n:], 0.0, atol=1e-9)
 
 
 def test_the_gear_model_follows_the_twist_through_a_torque_step(robot):

@@ -108,18 +108,20 @@ offset is constant and known, ``theta_m - phi = alpha s_i`` plus the elastic twi
 ``s_i`` the flank, which is the sign of the torque: ``compensation = "flank"`` removes
 ``alpha sign(u_i)`` (``u`` the torque applied last; nothing before the first step) from each
 motor angle before the forward kinematics, ``"flank-twist"`` also the static twist ``u_i / k``.
-``"gear-model"`` removes the flank offset and the twist ``sigma_i`` of the motor-gear model
-that a drive's own parameters give, the motor oscillating against a held link on the flank of
-its torque,
+``"gear-model"`` removes the flank offset and the twists ``sigma`` of the gears' contact model,
+every gear on the flank of its torque and the robot linearised at the measured pose (the
+velocity terms left out),
 
-.. math:: J_m \sigma'' + (c + f_m) \sigma' + k \sigma = u - f_m \varphi'
-    \quad (\text{link acceleration neglected: } J_m \varphi'' \ll u),
+.. math:: \sigma'' = J_m^{-1} (u - f_m \varphi') - J_m^{-1} f_m \sigma' - W (K \sigma + C \sigma'),
+    \qquad W = J_m^{-1} + J_a M_r^{-1} J_a^T
 
-driven by the applied torques and advanced with each period's exact zero-order-hold solution
-(:func:`twist_model`); its rate ``sigma'`` is removed from the motor velocities too, so that
-the controller receives the link-side velocity, not the motor's oscillation against the gear.
-(A torque step of the time law sets the 250 Hz motor-gear mode ringing: the static twist
-``u / k`` misses that ringing and the motor velocity carries it at full amplitude.)
+(``W`` the inverse inertia the gears see, as in :func:`contact_rate`; diagonal ``J_m``, ``f_m``,
+``K``, ``C``), driven by the applied torques and advanced each period by its exact
+zero-order-hold solution (:func:`twist_model`, ``W`` at the pose measured last); the rates
+``sigma'`` are removed from the motor velocities too, so that the controller receives the
+link-side velocity, not the motors' oscillation against their gears. (A torque step of the time
+law sets the 250 Hz motor-gear mode ringing: the static twist ``u / k`` misses that ringing and
+the motor velocity carries it at full amplitude.)
 The simulation's results keep the true platform pose.
 
 Start state (:meth:`BacklashPlant.reset`): motors at the link angles and velocities, every gear
@@ -158,6 +160,7 @@ __all__ = [
     "backlash_metrics",
     "backlash_plant_from_dict",
     "contact_rate",
+    "gear_inverse_inertia",
     "twist_model",
 ]
 
@@ -280,30 +283,53 @@ def contact_rate(robot: Robot, stiffness, damping, motor_inertia, pose=HOME,
     c = np.broadcast_to(np.asarray(damping, float), (n,))
     jm = np.broadcast_to(np.asarray(motor_inertia, float), (n,))
     fm = np.broadcast_to(np.asarray(motor_friction, float), (n,))
-    pose = np.asarray(pose, dtype=float)
-    legs, plat = robot.packed(rotor_inertia=False)
-    m_r, _, ja, bad = rk.reduced_terms(pose, np.zeros(3), legs, plat)
-    if bad >= 0:
-        raise robot.unreachable_error(pose, bad)
-    w = np.diag(1.0 / jm) + ja @ np.linalg.solve(m_r, ja.T)
+    w = gear_inverse_inertia(robot, jm, pose)
     sk, sc = np.sqrt(k), np.sqrt(c)
     omega2 = float(np.linalg.eigvalsh(sk[:, None] * w * sk[None, :]).max())
     gamma = float(np.linalg.eigvalsh(sc[:, None] * w * sc[None, :]).max() + np.max(fm / jm))
     return 0.5 * gamma + math.sqrt(0.25 * gamma * gamma + omega2)
 
 
-def twist_model(stiffness, damping, motor_inertia, period: float,
-                motor_friction=0.0) -> tuple[np.ndarray, np.ndarray]:
-    r"""Exact zero-order-hold discretisation of each drive's motor-gear twist model.
-
-    The twist ``sigma`` of a motor on the flank of its gear against a held link,
-    ``J_m sigma'' + (c + f_m) sigma' + k sigma = v`` (``v`` the torque, N m, held over the
-    period), as ``x(k+1) = Phi x(k) + Gamma v(k)`` with ``x = [sigma, sigma']`` (rad, rad/s):
-    ``[[Phi, Gamma], [0, 1]] = expm([[A, b], [0, 0]] delta)``, ``A = [[0, 1], [-k/J_m,
-    -(c + f_m)/J_m]]``, ``b = [0, 1/J_m]``.
+def gear_inverse_inertia(robot: Robot, motor_inertia, pose=HOME) -> np.ndarray:
+    """``W = diag(1 / J_m) + J_a M_r^{-1} J_a^T`` at ``pose`` (link-side ``M_r``): the inverse
+    inertia the gears see, 1/(kg m^2) (n, n).
 
     Parameters
     ----------
+    robot : Robot
+    motor_inertia : array_like, shape (n,)
+        ``J_m``, kg m^2.
+    pose : array_like, shape (3,)
+        m and rad.
+
+    Returns
+    -------
+    numpy.ndarray, shape (n, n)
+    """
+    pose = np.asarray(pose, dtype=float)
+    jm = np.broadcast_to(np.asarray(motor_inertia, float), (robot.n,))
+    legs, plat = robot.packed(rotor_inertia=False)
+    m_r, _, ja, bad = rk.reduced_terms(pose, np.zeros(3), legs, plat)
+    if bad >= 0:
+        raise robot.unreachable_error(pose, bad)
+    return np.diag(1.0 / jm) + ja @ np.linalg.solve(m_r, ja.T)
+
+
+def twist_model(w, stiffness, damping, motor_inertia, period: float,
+                motor_friction=0.0) -> tuple[np.ndarray, np.ndarray]:
+    r"""Exact zero-order-hold discretisation of the gears' twist model.
+
+    The twists ``sigma`` (n,) of gears on their flanks, ``sigma'' = J_m^-1 v - J_m^-1 f_m sigma'
+    - W (K sigma + C sigma')`` (``v`` the torques, N m, held over the period), as
+    ``x(k+1) = Phi x(k) + Gamma v(k)`` with ``x = [sigma; sigma']`` (rad, rad/s):
+    ``[[Phi, Gamma], [0, I]] = expm([[A, B], [0, 0]] delta)``, ``A = [[0, I], [-W K,
+    -(W C + J_m^-1 f_m)]]``, ``B = [0; J_m^-1]``. With ``W = J_m^-1`` (a held link) each drive
+    is ``J_m sigma'' + (c + f_m) sigma' + k sigma = v``.
+
+    Parameters
+    ----------
+    w : array_like, shape (n, n)
+        The inverse inertia the gears see (:func:`gear_inverse_inertia`), 1/(kg m^2).
     stiffness, damping, motor_inertia : array_like, shape (n,)
         ``k`` (N m/rad), ``c`` (N m s/rad), ``J_m`` (kg m^2) per drive.
     period : float
@@ -313,25 +339,25 @@ def twist_model(stiffness, damping, motor_inertia, period: float,
 
     Returns
     -------
-    Phi : numpy.ndarray, shape (n, 2, 2)
-    Gamma : numpy.ndarray, shape (n, 2)
+    Phi : numpy.ndarray, shape (2n, 2n)
+    Gamma : numpy.ndarray, shape (2n, n)
         rad/(N m) and rad/(N m s).
     """
     from scipy.linalg import expm
 
-    k = np.atleast_1d(np.asarray(stiffness, float))
-    n = k.size
+    w = np.atleast_2d(np.asarray(w, float))
+    n = w.shape[0]
+    k = np.broadcast_to(np.asarray(stiffness, float), (n,))
     c = np.broadcast_to(np.asarray(damping, float), (n,))
     jm = np.broadcast_to(np.asarray(motor_inertia, float), (n,))
     fm = np.broadcast_to(np.asarray(motor_friction, float), (n,))
-    phi, gam = np.empty((n, 2, 2)), np.empty((n, 2))
-    for i in range(n):
-        a = np.array([[0.0, 1.0, 0.0],
-                      [-k[i] / jm[i], -(c[i] + fm[i]) / jm[i], 1.0 / jm[i]],
-                      [0.0, 0.0, 0.0]])
-        e = expm(a * float(period))
-        phi[i], gam[i] = e[:2, :2], e[:2, 2]
-    return phi, gam
+    a = np.zeros((3 * n, 3 * n))
+    a[:n, n:2 * n] = np.eye(n)
+    a[n:2 * n, :n] = -w * k[None, :]
+    a[n:2 * n, n:2 * n] = -w * c[None, :] - np.diag(fm / jm)
+    a[n:2 * n, 2 * n:] = np.diag(1.0 / jm)
+    e = expm(a * float(period))
+    return e[:2 * n, :2 * n], e[:2 * n, 2 * n:]
 
 
 # ------------------------------------------------------------------------------------ plant
@@ -419,8 +445,7 @@ class BacklashPlant(Plant):
         self.sensing = st.sensing
         self.compensation = st.compensation
         self.encoder = None if st.encoder_arcmin is None else st.encoder_arcmin * ARCMIN
-        self._twist = np.zeros((n, 2))  # "gear-model": [sigma, sigma'] per drive
-        self._twist_at: tuple[float, np.ndarray, np.ndarray] | None = None  # (period, Phi, Gamma)
+        self._twist = np.zeros(2 * n)  # "gear-model": [sigma; sigma']
         self._u = np.zeros(n)
         self._sensed = np.zeros(3)
         self._x = np.zeros(6 + 3 * n)  # pose, velocity, motor angles/velocities, link angles
@@ -537,8 +562,8 @@ class BacklashPlant(Plant):
             if self.compensation == "flank-twist":
                 theta -= self._u / self.stiffness
             elif self.compensation == "gear-model":
-                theta -= self._twist[:, 0]
-                omega -= self._twist[:, 1]
+                theta -= self._twist[:n]
+                omega -= self._twist[n:]
         pose = self.robot.forward_kinematics(theta, guess=self._sensed)
         self._sensed = pose
         ja = self.robot.actuator_jacobian(pose)
@@ -546,16 +571,15 @@ class BacklashPlant(Plant):
         return pose.copy(), velocity
 
     def _advance_twist(self, u: np.ndarray, period: float) -> None:
-        """One period of the ``"gear-model"`` twist (:func:`twist_model`), driven by ``u`` less
-        the motor friction on the link-side velocity (the motor velocity less the twist rate)."""
-        if self._twist_at is None or self._twist_at[0] != period:
-            self._twist_at = (period, *twist_model(self.stiffness, self.damping,
-                                                   self.motor_inertia, period,
-                                                   self.motor_friction))
-        _, phi, gam = self._twist_at
+        """One period of the ``"gear-model"`` twists (:func:`twist_model` with ``W`` at the pose
+        measured last), driven by ``u`` less the motor friction on the link-side velocity (the
+        motor velocities less the twist rates)."""
         n = self.robot.n
-        v = u - self.motor_friction * (self._x[6 + n:6 + 2 * n] - self._twist[:, 1])
-        self._twist = np.einsum("nij,nj->ni", phi, self._twist) + gam * v[:, None]
+        w = gear_inverse_inertia(self.robot, self.motor_inertia, self._sensed)
+        phi, gam = twist_model(w, self.stiffness, self.damping, self.motor_inertia, period,
+                               self.motor_friction)
+        v = u - self.motor_friction * (self._x[6 + n:6 + 2 * n] - self._twist[n:])
+        self._twist = phi @ self._twist + gam @ v
 
     def _outputs(self) -> None:
         kn.bl_outputs(self._mode, self._s, self._delta, self._ddelta, self._gear, self._b,
