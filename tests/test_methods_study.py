@@ -47,6 +47,8 @@ def test_rows_cover_the_grid_and_none_is_simulated_once_per_margin(short):
     assert len(fig.axes) == 2
     fig2 = sensing_figure(rows)
     assert len([a for a in fig2.axes if a.get_visible()]) == 2
+    fig3 = sensing_figure(rows, methods=["rate-qp"])
+    assert [a.get_title() for a in fig3.axes if a.get_visible()] == ["IDC soft rate-qp"]
 
 
 def test_feedforward_measures_each_method_along_the_path(short):

@@ -429,22 +429,27 @@ def method_comparison_figure(rows, path=None, *, fig=None, ax=None, sensing: str
     return fig
 
 
-def sensing_figure(rows, path=None, *, fig=None, ax=None, margin: float = 1.0):
+def sensing_figure(rows, path=None, *, fig=None, ax=None, margin: float = 1.0, methods=None):
     """The maximum platform error against the play, one line per sensing, one panel per
     controller and method (rows of :func:`antibacklash.studies.methods.compare_methods` at
-    ``margin``; only those where a sensing other than the platform's ran through, if any);
-    partial runs hollow. Draws into ``ax`` (an array of axes, one per panel) or a
-    new Figure (or ``fig``); saves to ``path`` when given; returns the Figure."""
+    ``margin``, of ``methods`` when given; only those where a sensing other than the platform's
+    ran through, if any); partial runs hollow, runs that stopped before the path left out.
+    Draws into ``ax`` (an array of axes, one per panel) or a new Figure (or ``fig``); saves to
+    ``path`` when given; returns the Figure."""
     from matplotlib.figure import Figure
 
-    rows = [r for r in rows if r["margin_nm"] == margin]
+    rows = [r for r in rows if r["margin_nm"] == margin and r["max_error_xy_mm"] > 0
+            and (methods is None or r["method"] in methods)]
     panels = list(dict.fromkeys((r["controller"], r["method"]) for r in rows))
     # the panels where another sensing than the platform's ran through (a run that diverged at
     # once has no error to draw); all of them if there is none
     compared = [p for p in panels if any(r["sensing"] != "platform" and not r["partial"]
                                          and (r["controller"], r["method"]) == p for r in rows)]
     panels = compared or panels
-    cols = min(5, max(1, len(panels)))
+    # a row per controller where the methods fit in one; one colour per sensing in every panel
+    cols = min(5, max(1, len(dict.fromkeys(m for _, m in panels))))
+    sensings = list(dict.fromkeys(r["sensing"] for r in rows))
+    colours = {se: f"C{i}" for i, se in enumerate(sensings)}
     nrows = -(-len(panels) // cols) if panels else 1
     if ax is None:
         fig = fig if fig is not None else Figure(figsize=(3.6 * cols, 3.0 * nrows),
@@ -454,14 +459,14 @@ def sensing_figure(rows, path=None, *, fig=None, ax=None, margin: float = 1.0):
         axes = np.asarray(ax).ravel()
         fig = axes[0].figure
     for a, (ctrl, method) in zip(axes, panels):
-        for sensing in dict.fromkeys(r["sensing"] for r in rows):
+        for sensing in sensings:
             sel = sorted((r for r in rows if r["controller"] == ctrl and r["method"] == method
                           and r["sensing"] == sensing), key=lambda r: r["play_arcmin"])
             if not sel:
                 continue
             x = [r["play_arcmin"] for r in sel]
             y = [r["max_error_xy_mm"] for r in sel]
-            line, = a.plot(x, y, "-", label=sensing)
+            line, = a.plot(x, y, "-", label=sensing, color=colours[sensing])
             for xi, yi, r in zip(x, y, sel):
                 a.plot([xi], [yi], "o", color=line.get_color(),
                        mfc="none" if r["partial"] else line.get_color())
@@ -473,7 +478,14 @@ def sensing_figure(rows, path=None, *, fig=None, ax=None, margin: float = 1.0):
     for a in axes[len(panels):]:
         a.set_visible(False)
     if panels:
-        axes[0].legend(fontsize=7)
+        from matplotlib.lines import Line2D
+
+        handles = [Line2D([], [], color=colours[se], marker="o", label=se) for se in sensings]
+        if ax is None:
+            fig.legend(handles=handles, loc="outside lower center", ncols=len(sensings),
+                       fontsize=8)
+        else:
+            axes[0].legend(handles=handles, fontsize=7)
     if path is not None:
         fig.savefig(path, dpi=110)
     return fig
