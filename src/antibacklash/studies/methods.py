@@ -19,13 +19,14 @@ whenever the gear is apart or at the gear mode's frequency; at 1 kHz the default
 (``kp = 1e4``, ``kd = 200``) make that loop unstable (the velocity gain per drive is about
 ``kd`` times the link-side inertia, and ``c delta / J_m`` far exceeds 2), and so do the study's SMC
 settings. ``kp = 100``, ``kd = 10`` is stable with either sensing, so that the effect of the
-sensing is seen at equal gains. The ``"gear-model"`` compensation (the motor-gear twist removed
-from angles and velocities, :class:`~antibacklash.plants.BacklashPlant`) removes the motor's
-oscillation from the feedback, but the default gains still do not converge with it: the rigid
-model of IDC does not know the gear, and with the unload rate the rate-limited drops ratchet the
-internal preload up within tens of milliseconds. The compensations assume every gear on the flank
-of its torque, which only antibacklash gives: without it (``"none"``) or while the play is taken
-up at the start, the assumed flank is wrong by up to the whole play.
+sensing is seen at equal gains. The ``"gear-model"`` compensation (the gears' twists removed
+from angles and velocities, :class:`~antibacklash.plants.BacklashPlant`) removes the motors'
+oscillation from the feedback: with it the default IDC and the study's SMC run with motor-side
+sensing and track at 1' as with platform sensing, but at larger plays their torques ring (the
+take-up of the play at the start is outside the model), the unload rate turns the ringing into a
+growing internal preload, and the error grows with the play. The compensations assume every gear
+on the flank of its torque, which only antibacklash gives: without it (``"none"``) or while the
+play is taken up at the start, the assumed flank is wrong by up to the whole play.
 
 Why the study's SMC (:data:`CONTROLLERS` ``"SMC"``, ``lam = p = 25``, ``psi_filter = 0.05``, from
 :mod:`.backlash`): with platform sensing the sliding surface and reaching law are a velocity
@@ -37,7 +38,7 @@ drive held with a 1 N m margin swings through zero (2 crossings at 1' with every
 unload rate; ``"rate-qp"`` and ``"barrier"`` without one chatter across the play at 10' and 20');
 at ``lam = p = 25`` (92/s) every method with an unload rate, and both new methods without one,
 keep 0 crossings at every play and margin from 0.25 N m. The perturbation estimate keeps the
-tracking (4.2 um). Motor-side sensing still makes this SMC diverge, as the default IDC.
+tracking (4.2 um). With motor-side sensing it needs the gear model, as the default IDC.
 """
 
 from __future__ import annotations
