@@ -22,9 +22,10 @@ settings. ``kp = 100``, ``kd = 10`` is stable with either sensing, so that the e
 sensing is seen at equal gains. The ``"gear-model"`` compensation (the gears' twists removed
 from angles and velocities, :class:`~antibacklash.plants.BacklashPlant`) removes the motors'
 oscillation from the feedback: with it the default IDC and the study's SMC run with motor-side
-sensing and track at 1' as with platform sensing, but at larger plays their torques ring (the
-take-up of the play at the start is outside the model), the unload rate turns the ringing into a
-growing internal preload, and the error grows with the play. The compensations assume every gear
+sensing and track at 1' as with platform sensing, but at larger plays the take-up of the play at
+the start (outside the model) sets their torques ringing, the unload rate turns the ringing into a
+growing internal preload, and the error grows with the play (SMC settles within 0.2 s of the
+path, IDC does not). The compensations assume every gear
 on the flank of its torque, which only antibacklash gives: without it (``"none"``) or while the
 play is taken up at the start, the assumed flank is wrong by up to the whole play.
 
