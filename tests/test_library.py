@@ -274,4 +274,9 @@ def test_format_writes_each_figure_in_each_type(tmp_path):
     for stem in ("fig3_trajectory", "fig5_torques", "fig6_idc", "energy"):
         for kind in ("png", "pdf", "svg"):
             assert (out / f"{stem}.{kind}").stat().st_size > 0, (stem, kind)
+    listed = (out / "summary.md").read_text().split("Figures: ")[1].split("\n")[0]
+    for name in (p.name for p in out.iterdir() if p.suffix in (".png", ".pdf", ".svg")):
+        assert f"`{name}`" in listed, name  # the summary names each figure written, no other
+    assert listed.count("`") == 2 * len([p for p in out.iterdir()
+                                         if p.suffix in (".png", ".pdf", ".svg")])
     assert main(["run", str(scen), "--out", str(out), "--format", "bmp"]) == 2

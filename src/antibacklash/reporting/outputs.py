@@ -19,8 +19,11 @@ types each figure is written in (``png``, ``pdf``, ``svg``).
 
 from __future__ import annotations
 
+import functools
 import json
 import logging
+from collections.abc import Callable
+from typing import Any
 
 from ..errors import RunsInterrupted
 from ..provenance import provenance
@@ -127,8 +130,9 @@ def summary_markdown(doc: dict) -> str:
             lines += ["", f"## {title}", ""]
             lines += [f"- {'holds' if ok else 'DOES NOT HOLD'}: {text}" for ok, text in groups[group]]
     penalty = doc.get("gpc_penalty") or []
-    figures_list = ("`fig3_trajectory.png`, `fig5_torques.png`, `fig6_idc.png`, `fig7_smc.png`, "
-                    "`fig8_gpc.png`, `energy.png`")
+    files = doc.get("figures") or [f"{s}.png" for s in ("fig3_trajectory", "fig5_torques",
+                                                        "fig6_idc", "fig7_smc", "fig8_gpc",
+                                                        "energy")]
     if penalty:
         lines += ["", "## GPC against its torque penalty", "",
                   "| lam [m²/(N m)²] | output weights q | GPC none max e_xy [mm] | "
@@ -140,9 +144,26 @@ def summary_markdown(doc: dict) -> str:
                for k in (("idc", "optimal"), ("smc", "optimal")) if k in by]
         if ref:
             lines += ["", f"For comparison: {', '.join(ref)}."]
-        figures_list += ", `gpc_penalty.png`"
-    lines += ["", f"Figures: {figures_list}.", ""]
+    lines += ["", "Figures: " + ", ".join(f"`{f}`" for f in files) + ".", ""]
     return "\n".join(lines)
+
+
+def _experiment_figures(scenario, results, doc, penalty) -> dict[str, Callable[[], Any]]:
+    """The figures of an experiment's folder: file stem -> a function that draws it."""
+    plots: dict[str, Callable[[], Any]] = {
+        "fig3_trajectory": lambda: plot_reference(scenario.reference, scenario.robot)}
+    free = pick(results, "idc", False) or pick(results, None, False)
+    held = pick(results, "idc", True) or pick(results, None, True)
+    if free is not None and held is not None:
+        plots["fig5_torques"] = lambda: figures.torques_figure(free, held)
+    for ctl, (stem, title) in FIGURE_OF.items():
+        runs = [r for r in results if r.info.get("controller") == ctl]
+        if runs:
+            plots[stem] = functools.partial(figures.tracking_figure, runs, title=title)
+    plots["energy"] = lambda: figures.energy_figure(results)
+    if penalty:
+        plots["gpc_penalty"] = lambda: figures.penalty_figure(doc)
+    return plots
 
 
 def write_experiment(scenario, results, out, *, interrupted: bool = False,
@@ -175,6 +196,8 @@ def write_experiment(scenario, results, out, *, interrupted: bool = False,
     doc = summary(scenario, results, penalty)
     names = [run_folder_name(k, r) for k, r in enumerate(results, 1)]
     doc["results"] = names
+    plots = _experiment_figures(scenario, results, doc, penalty)
+    doc["figures"] = [f"{stem}.{kind}" for stem in plots for kind in formats or ("png",)]
     text = summary_markdown(doc)
     if interrupted:
         doc["interrupted"] = True
@@ -186,19 +209,8 @@ def write_experiment(scenario, results, out, *, interrupted: bool = False,
     try:
         for name, res in zip(names, results):
             folder.save_result(name, res, scenario.plant_robot())
-        _write_figure(folder, plot_reference(scenario.reference, scenario.robot),
-                      "fig3_trajectory", formats)
-        free = pick(results, "idc", False) or pick(results, None, False)
-        held = pick(results, "idc", True) or pick(results, None, True)
-        if free is not None and held is not None:
-            _write_figure(folder, figures.torques_figure(free, held), "fig5_torques", formats)
-        for ctl, (stem, title) in FIGURE_OF.items():
-            runs = [r for r in results if r.info.get("controller") == ctl]
-            if runs:
-                _write_figure(folder, figures.tracking_figure(runs, title=title), stem, formats)
-        _write_figure(folder, figures.energy_figure(results), "energy", formats)
-        if penalty:
-            _write_figure(folder, figures.penalty_figure(doc), "gpc_penalty", formats)
+        for stem, draw in plots.items():
+            _write_figure(folder, draw(), stem, formats)
     except KeyboardInterrupt:
         folder.close(complete=False, note="interrupted while the figures were written")
         raise RunsInterrupted(results) from None
