@@ -15,6 +15,7 @@ nav:
       - The paper's experiment: guide/experiment.md
       - Torque distribution: allocation_example.md
       - The backlash study: guide/backlash.md
+      - Gears that stay engaged, motor-side sensing: guide/continuity.md
       - Backlash-free motion within the limits: guide/planning.md
       - Sweeps, reports, animations: guide/studies.md
       - Sweeps on several machines: sweeps.md
