@@ -67,7 +67,8 @@ def test_run_command_writes_all_outputs(tmp_path, capsys):
         assert (out / name).stat().st_size > 0, name
     doc = json.loads((out / "summary.json").read_text())
     assert set(doc) == {"robot", "scenario", "runs", "torque_agreement", "paper_steps",
-                        "gpc_penalty", "claims", "provenance", "results"}
+                        "gpc_penalty", "claims", "provenance", "results", "figures"}
+    assert set(doc["figures"]) == {p.name for p in out.glob("*.png")}  # no fig7: no SMC run
     assert set(doc["claims"]) == {"paper", "ours"}
     assert doc["gpc_penalty"] == []  # the scenario has no GPC "none" run to compare against
     keys = {"controller", "antibacklash", "max_error_xy_mm", "rms_error_xy_mm",
