@@ -254,8 +254,10 @@ def _connect(client, scheduler: str | None, workers: int | None):
         return
     n = (os.cpu_count() or 1) if workers is None else workers
     try:
+        # CRITICAL: a worker that outlives the scheduler at an interruption logs its failed
+        # heartbeat with a traceback (an ERROR); the runs' own errors come back as rows
         cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
-                               dashboard_address=":0", silence_logs=logging.ERROR)
+                               dashboard_address=":0", silence_logs=logging.CRITICAL)
     except KeyboardInterrupt:
         raise SweepError("interrupted while the local Dask cluster started; no run was made",
                          resumable=True, interrupted=True) from None
