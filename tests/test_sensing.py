@@ -64,40 +64,45 @@ def test_flank_compensation_removes_the_play_when_the_gears_sit_on_their_flanks(
     assert errors[1] < 0.15 * errors[0] and errors[2] < 0.25 * errors[1]
 
 
-def test_the_twist_model_is_the_exact_hold_solution_of_the_gear_ode(robot):
-    """Phi, Gamma of twist_model against an independent integration of
-    sigma'' = J_m^-1 (v - f_m sigma') - W (K sigma + C sigma') with v held; its equilibrium
-    K^-1 W^-1 J_m^-1 v, and for a held link (W = J_m^-1) the static twist v / k."""
+def test_the_gear_model_integrates_its_ode_in_contact_and_in_the_play(robot):
+    """gear_model_period against an independent integration of d'' = (v - f_m d') / J_m -
+    W tau(d, d') where every gear stays on its positive flank (the law is then linear), and
+    free flight inside the play (tau = 0: d = v t^2 / (2 J_m))."""
     from scipy.integrate import solve_ivp
 
-    from antibacklash.plants.backlash import gear_inverse_inertia, twist_model
+    from antibacklash.plants import _kernels as kn
+    from antibacklash.plants.backlash import gear_inverse_inertia
 
-    n = robot.n
-    k, c = np.array([2e4, 1e4, 3e4, 2e4]), np.array([2.8, 0.5, 1.0, 2.0])
-    jm, fm, dt = np.array([0.01, 0.02, 0.01, 0.015]), np.array([0.0, 0.3, 0.0, 0.1]), 1e-3
+    plant = BacklashPlant(robot, play_arcmin=10.0, motor_friction=[0.0, 0.3, 0.0, 0.1])
+    g = plant._gear
+    a, k, c, jm, fm = g[:, kn.GA], g[:, kn.GK], g[:, kn.GC], g[:, kn.GJM], g[:, kn.GFM]
     w = gear_inverse_inertia(robot, jm, [0.02, -0.01, 0.1])
-    phi, gam = twist_model(w, k, c, jm, dt, fm)
-    x0 = np.array([1e-4, -2e-4, 0.0, 5e-5, -0.2, 0.1, 0.0, 0.3])
-    v = np.array([3.0, -2.0, 1.0, 4.0])
+    v = np.array([20.0, 15.0, 25.0, 18.0])
+    d0 = a + np.linalg.solve(w * k[None, :], v / jm) + 1e-6
+    dv0 = np.array([0.01, -0.02, 0.0, 0.015])
+    d, dv = d0.copy(), dv0.copy()
+    kn.gear_model_period(d, dv, v, w, g, 1e-3, 40)
 
     def ode(t, x):
-        s, sd = x[:n], x[n:]
-        return np.concatenate([sd, (v - fm * sd) / jm - w @ (k * s + c * sd)])
+        tau = k * (x[:4] - a) + c * x[4:]
+        return np.concatenate([x[4:], (v - fm * x[4:]) / jm - w @ tau])
 
-    sol = solve_ivp(ode, (0.0, dt), x0, rtol=1e-11, atol=1e-14)
-    np.testing.assert_allclose(phi @ x0 + gam @ v, sol.y[:, -1], rtol=1e-7, atol=1e-12)
-    for wm, want in ((w, np.linalg.solve(w * k[None, :], v / jm)), (np.diag(1.0 / jm), v / k)):
-        phi, gam = twist_model(wm, k, c, jm, dt)
-        x = np.zeros(2 * n)
-        for _ in range(5000):
-            x = phi @ x + gam @ v
-        np.testing.assert_allclose(x[:n], want, rtol=1e-6)
-        np.testing.assert_allclose(x[n:], 0.0, atol=1e-9)
+    sol = solve_ivp(ode, (0.0, 1e-3), np.concatenate([d0, dv0]), rtol=1e-11, atol=1e-15)
+    np.testing.assert_allclose(d, sol.y[:4, -1], rtol=1e-6, atol=1e-12)
+    np.testing.assert_allclose(dv, sol.y[4:, -1], rtol=1e-5, atol=1e-9)
+    assert (d > a).all()
+    d, dv = np.zeros(4), np.zeros(4)  # centred, a small torque: free flight
+    u = np.array([0.5, -0.5, 0.5, -0.5])
+    g0 = g.copy()
+    g0[:, kn.GFM] = 0.0
+    kn.gear_model_period(d, dv, u, w, g0, 1e-3, 10)
+    np.testing.assert_allclose(d, 0.5 * u / jm * 1e-6, rtol=1e-12)
+    assert (np.abs(d) < a).all()
 
 
 def test_the_gear_model_follows_the_twist_through_a_torque_step(robot):
     """A torque step sets the motor-gear mode ringing: the gear-model compensation follows the
-    true twist (delta - b) and its rate, so that the measured pose and velocity are nearer the
+    true deflection and its rate, so that the measured pose and velocity are nearer the
     platform's than with the static twist u / k or with the raw motor velocity."""
     u0 = np.array([3.0, 2.0, -3.0, 4.0])
     err = {}
@@ -118,10 +123,12 @@ def test_the_gear_model_follows_the_twist_through_a_torque_step(robot):
     assert err["gear-model"][1] < 0.2 * err["flank-twist"][1]
 
 
-def test_with_the_gear_model_motor_sensing_tracks_as_platform_sensing_does(robot):
-    """Soft IDC with antibacklash and the unload rate: the true error with motor-side sensing and
-    the gear-model compensation stays within 20 % of the platform-sensing error (the issue's
-    test; the flank offset alone leaves the twist, and the plain motor velocity the ringing)."""
+@pytest.mark.parametrize("gains", [{"kp": 100.0, "kd": 10.0}, {}], ids=["soft", "default"])
+def test_with_the_gear_model_motor_sensing_tracks_as_platform_sensing_does(robot, gains):
+    """IDC with antibacklash and the unload rate: the true error with motor-side sensing and the
+    gear-model compensation stays within 20 % of the platform-sensing error (the issue's test),
+    with soft gains and with the default ones. With the soft gains the flank offset alone leaves
+    the twist and the ringing (with the default ones that loop diverges)."""
     from antibacklash.control import IDC, default_rl
     from antibacklash.simulation import simulate
     from antibacklash.trajectory import default_reference
@@ -129,14 +136,18 @@ def test_with_the_gear_model_motor_sensing_tracks_as_platform_sensing_does(robot
     ref = default_reference()[:600]
     rl = default_rl(robot, 1.0)
     err = {}
-    for sensing, comp in (("platform", "none"), ("motor", "flank"), ("motor", "gear-model")):
+    cases = [("platform", "none"), ("motor", "gear-model")] + (
+        [("motor", "flank")] if gains else [])
+    for sensing, comp in cases:
         plant = BacklashPlant(robot, play_arcmin=10.0, sensing=sensing, compensation=comp)
-        ctrl = IDC(robot, rl=rl, kp=100.0, kd=10.0, antibacklash="rate-qp", unload_rate=1000.0)
+        ctrl = IDC(robot, rl=rl, antibacklash="rate-qp", unload_rate=1000.0, **gains)
         res = simulate(plant, ctrl, ref)
         assert not res.partial, res.message
+        assert sum(res.metrics()["gap_crossings"]) == 0
         err[comp] = res.metrics()["max_error_xy_mm"]
     assert err["gear-model"] < 1.2 * err["none"]
-    assert err["flank"] > 1.2 * err["none"]
+    if gains:
+        assert err["flank"] > 1.2 * err["none"]
 
 
 def test_encoder_resolution_quantises_the_motor_angles(robot):

@@ -428,3 +428,54 @@ def bl_outputs(mode, s, delta, ddelta, gear, backlash, torque):
         backlash[i] = b
         torque[i] = bl_torque(mode[i], gear[i, GDZ], delta[i], ddelta[i], a, gear[i, GK],
                               gear[i, GC])
+
+
+# ------------------------------------------------------------ the gear model of motor sensing
+@njit(cache=True)
+def _model_acceleration(d, dv, v, w, gear, out):
+    """``d'' = (v - f_m d') / J_m - W tau(d, d')`` of :func:`gear_model_period` into ``out``."""
+    n = d.shape[0]
+    tau = np.empty(n)
+    for i in range(n):
+        a, k, c = gear[i, GA], gear[i, GK], gear[i, GC]
+        if d[i] > a:
+            tau[i] = max(0.0, k * (d[i] - a) + c * dv[i])
+        elif d[i] < -a:
+            tau[i] = min(0.0, k * (d[i] + a) + c * dv[i])
+        else:
+            tau[i] = 0.0
+    for i in range(n):
+        s = 0.0
+        for j in range(n):
+            s += w[i, j] * tau[j]
+        out[i] = (v[i] - gear[i, GFM] * dv[i]) / gear[i, GJM] - s
+
+
+@njit(cache=True)
+def gear_model_period(d, dv, v, w, gear, period, steps):
+    """Advance the gears' model over one period in place: deflections ``d`` (rad) and their
+    rates ``dv`` (rad/s), ``d'' = (v - f_m d') / J_m - W tau(d, d')`` with ``v`` (N m) held,
+    ``W`` (n, n) the inverse inertia the gears see and ``tau`` the dead-zone contact law whose
+    pulling part is cut off (``tau = max(0, k (d - alpha) + c d')`` beyond ``+alpha``, the
+    mirror beyond ``-alpha``, 0 inside the play); ``steps`` RK4 steps."""
+    n = d.shape[0]
+    h = period / steps
+    k1, k2, k3, k4 = np.empty(n), np.empty(n), np.empty(n), np.empty(n)
+    dt, vt = np.empty(n), np.empty(n)
+    for _ in range(steps):
+        _model_acceleration(d, dv, v, w, gear, k1)
+        for i in range(n):
+            dt[i] = d[i] + 0.5 * h * dv[i]
+            vt[i] = dv[i] + 0.5 * h * k1[i]
+        _model_acceleration(dt, vt, v, w, gear, k2)
+        for i in range(n):
+            dt[i] = d[i] + 0.5 * h * (dv[i] + 0.5 * h * k1[i])
+            vt[i] = dv[i] + 0.5 * h * k2[i]
+        _model_acceleration(dt, vt, v, w, gear, k3)
+        for i in range(n):
+            dt[i] = d[i] + h * (dv[i] + 0.5 * h * k2[i])
+            vt[i] = dv[i] + h * k3[i]
+        _model_acceleration(dt, vt, v, w, gear, k4)
+        for i in range(n):
+            d[i] += h * dv[i] + h * h / 6.0 * (k1[i] + k2[i] + k3[i])
+            dv[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])

@@ -108,20 +108,26 @@ offset is constant and known, ``theta_m - phi = alpha s_i`` plus the elastic twi
 ``s_i`` the flank, which is the sign of the torque: ``compensation = "flank"`` removes
 ``alpha sign(u_i)`` (``u`` the torque applied last; nothing before the first step) from each
 motor angle before the forward kinematics, ``"flank-twist"`` also the static twist ``u_i / k``.
-``"gear-model"`` removes the flank offset and the twists ``sigma`` of the gears' contact model,
-every gear on the flank of its torque and the robot linearised at the measured pose (the
-velocity terms left out),
+``"gear-model"`` removes instead the deflections ``d`` (play and twist) of a model of the gears
+driven by the applied torques, with the robot linearised at the measured pose (the velocity
+terms left out),
 
-.. math:: \sigma'' = J_m^{-1} (u - f_m \varphi') - J_m^{-1} f_m \sigma' - W (K \sigma + C \sigma'),
+.. math:: d'' = J_m^{-1} (u - f_m \varphi') - J_m^{-1} f_m d' - W \tau(d, d'),
     \qquad W = J_m^{-1} + J_a M_r^{-1} J_a^T
 
-(``W`` the inverse inertia the gears see, as in :func:`contact_rate`; diagonal ``J_m``, ``f_m``,
-``K``, ``C``), driven by the applied torques and advanced each period by its exact
-zero-order-hold solution (:func:`twist_model`, ``W`` at the pose measured last); the rates
-``sigma'`` are removed from the motor velocities too, so that the controller receives the
-link-side velocity, not the motors' oscillation against their gears. (A torque step of the time
-law sets the 250 Hz motor-gear mode ringing: the static twist ``u / k`` misses that ringing and
-the motor velocity carries it at full amplitude.)
+(``W`` the inverse inertia the gears see, as in :func:`contact_rate`, at the pose measured last;
+``tau`` the dead-zone law with its pulling part cut off; diagonal ``J_m``, ``f_m``), started as
+the plant starts (every gear centred in its play; a real drive establishes its start by an
+engagement move) and advanced each period by RK4 at twice the plant's sub-steps
+(:func:`~antibacklash.plants._kernels.gear_model_period`); the rates ``d'`` are removed from
+the motor velocities too, so that the controller receives the link-side velocity, not the
+motors' oscillation against their gears. The static offsets miss two things the model has: the
+take-up of the play at the start (the first measurement, before any torque, has no flank to
+remove, and until the play is taken up the flank of the torque is the wrong one) and the
+ringing of the 250 Hz motor-gear mode that each torque step of the time law sets off (which the
+static twist ``u / k`` misses and the motor velocity carries at full amplitude). Like the
+offsets, the model assumes that the gears stay on their flanks once there (antibacklash): an
+impact of a gear crossing its play is outside it.
 The simulation's results keep the true platform pose.
 
 Start state (:meth:`BacklashPlant.reset`): motors at the link angles and velocities, every gear
@@ -161,7 +167,6 @@ __all__ = [
     "backlash_plant_from_dict",
     "contact_rate",
     "gear_inverse_inertia",
-    "twist_model",
 ]
 
 #: One arc minute in rad.
@@ -230,7 +235,7 @@ class BacklashSettings(PlantSettings):
         "none", sch.one_of(*COMPENSATIONS),
         "motor-to-link offset removed before the forward kinematics ('motor' sensing): 'none', "
         "'flank' (alpha sign(u)), 'flank-twist' (alpha sign(u) + u / k) or 'gear-model' "
-        "(alpha sign(u) + the twist of the motor-gear model, from angles and velocities)")
+        "(the deflections of the gears' model, from angles and velocities)")
 
     def check(self) -> None:
         if self.damping is not None and self.damping_ratio is not None:
@@ -313,51 +318,6 @@ def gear_inverse_inertia(robot: Robot, motor_inertia, pose=HOME) -> np.ndarray:
     if bad >= 0:
         raise robot.unreachable_error(pose, bad)
     return np.diag(1.0 / jm) + ja @ np.linalg.solve(m_r, ja.T)
-
-
-def twist_model(w, stiffness, damping, motor_inertia, period: float,
-                motor_friction=0.0) -> tuple[np.ndarray, np.ndarray]:
-    r"""Exact zero-order-hold discretisation of the gears' twist model.
-
-    The twists ``sigma`` (n,) of gears on their flanks, ``sigma'' = J_m^-1 v - J_m^-1 f_m sigma'
-    - W (K sigma + C sigma')`` (``v`` the torques, N m, held over the period), as
-    ``x(k+1) = Phi x(k) + Gamma v(k)`` with ``x = [sigma; sigma']`` (rad, rad/s):
-    ``[[Phi, Gamma], [0, I]] = expm([[A, B], [0, 0]] delta)``, ``A = [[0, I], [-W K,
-    -(W C + J_m^-1 f_m)]]``, ``B = [0; J_m^-1]``. With ``W = J_m^-1`` (a held link) each drive
-    is ``J_m sigma'' + (c + f_m) sigma' + k sigma = v``.
-
-    Parameters
-    ----------
-    w : array_like, shape (n, n)
-        The inverse inertia the gears see (:func:`gear_inverse_inertia`), 1/(kg m^2).
-    stiffness, damping, motor_inertia : array_like, shape (n,)
-        ``k`` (N m/rad), ``c`` (N m s/rad), ``J_m`` (kg m^2) per drive.
-    period : float
-        The hold time ``delta``, s.
-    motor_friction : float or array_like
-        ``f_m``, N m s/rad.
-
-    Returns
-    -------
-    Phi : numpy.ndarray, shape (2n, 2n)
-    Gamma : numpy.ndarray, shape (2n, n)
-        rad/(N m) and rad/(N m s).
-    """
-    from scipy.linalg import expm
-
-    w = np.atleast_2d(np.asarray(w, float))
-    n = w.shape[0]
-    k = np.broadcast_to(np.asarray(stiffness, float), (n,))
-    c = np.broadcast_to(np.asarray(damping, float), (n,))
-    jm = np.broadcast_to(np.asarray(motor_inertia, float), (n,))
-    fm = np.broadcast_to(np.asarray(motor_friction, float), (n,))
-    a = np.zeros((3 * n, 3 * n))
-    a[:n, n:2 * n] = np.eye(n)
-    a[n:2 * n, :n] = -w * k[None, :]
-    a[n:2 * n, n:2 * n] = -w * c[None, :] - np.diag(fm / jm)
-    a[n:2 * n, 2 * n:] = np.diag(1.0 / jm)
-    e = expm(a * float(period))
-    return e[:2 * n, :2 * n], e[:2 * n, 2 * n:]
 
 
 # ------------------------------------------------------------------------------------ plant
@@ -445,7 +405,7 @@ class BacklashPlant(Plant):
         self.sensing = st.sensing
         self.compensation = st.compensation
         self.encoder = None if st.encoder_arcmin is None else st.encoder_arcmin * ARCMIN
-        self._twist = np.zeros(2 * n)  # "gear-model": [sigma; sigma']
+        self._model = np.zeros(2 * n)  # "gear-model": the deflections and their rates
         self._u = np.zeros(n)
         self._sensed = np.zeros(3)
         self._x = np.zeros(6 + 3 * n)  # pose, velocity, motor angles/velocities, link angles
@@ -537,7 +497,7 @@ class BacklashPlant(Plant):
         self.events = 0
         self.rk4_steps = 0
         self._u[:] = 0.0
-        self._twist[:] = 0.0
+        self._model[:] = 0.0
         self._sensed = self.pose.copy()
 
     def measured(self) -> tuple[np.ndarray, np.ndarray]:
@@ -557,29 +517,29 @@ class BacklashPlant(Plant):
         if self.encoder is not None:
             theta = np.round(theta / self.encoder) * self.encoder
         omega = self._x[6 + n:6 + 2 * n].copy()
-        if self.compensation != "none":
+        if self.compensation == "gear-model":
+            theta -= self._model[:n]
+            omega -= self._model[n:]
+        elif self.compensation != "none":
             theta -= self.alpha * np.sign(self._u)
             if self.compensation == "flank-twist":
                 theta -= self._u / self.stiffness
-            elif self.compensation == "gear-model":
-                theta -= self._twist[:n]
-                omega -= self._twist[n:]
         pose = self.robot.forward_kinematics(theta, guess=self._sensed)
         self._sensed = pose
         ja = self.robot.actuator_jacobian(pose)
         velocity = np.linalg.lstsq(ja, omega, rcond=None)[0]
         return pose.copy(), velocity
 
-    def _advance_twist(self, u: np.ndarray, period: float) -> None:
-        """One period of the ``"gear-model"`` twists (:func:`twist_model` with ``W`` at the pose
-        measured last), driven by ``u`` less the motor friction on the link-side velocity (the
-        motor velocities less the twist rates)."""
+    def _advance_model(self, u: np.ndarray, period: float) -> None:
+        """One period of the ``"gear-model"`` deflections (``W`` at the pose measured last),
+        driven by ``u`` less the motor friction on the link-side velocity (the motor velocities
+        less the deflection rates)."""
         n = self.robot.n
         w = gear_inverse_inertia(self.robot, self.motor_inertia, self._sensed)
-        phi, gam = twist_model(w, self.stiffness, self.damping, self.motor_inertia, period,
-                               self.motor_friction)
-        v = u - self.motor_friction * (self._x[6 + n:6 + 2 * n] - self._twist[n:])
-        self._twist = phi @ self._twist + gam @ v
+        v = u - self.motor_friction * (self._x[6 + n:6 + 2 * n] - self._model[n:])
+        d, dv = self._model[:n].copy(), self._model[n:].copy()
+        kn.gear_model_period(d, dv, v, w, self._gear, float(period), 2 * self.substeps(period))
+        self._model[:n], self._model[n:] = d, dv
 
     def _outputs(self) -> None:
         kn.bl_outputs(self._mode, self._s, self._delta, self._ddelta, self._gear, self._b,
@@ -694,7 +654,7 @@ class BacklashPlant(Plant):
         """
         u = self.torques(u)
         if self.compensation == "gear-model":
-            self._advance_twist(u, float(period))
+            self._advance_model(u, float(period))
         self._u = u.copy()
         k = self.substeps(period)
         x_before = self._x.copy()
