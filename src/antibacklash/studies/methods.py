@@ -13,21 +13,20 @@ null-space part ``u - u1``, the part the method chooses) and the median controll
 can have (a linear program over the whole path): on a path whose accelerations step, the
 feasible set itself steps, and that bound, not the method, sets the largest ``|delta^2 u|``.
 
-Why a low-gain IDC (:data:`CONTROLLERS` ``"IDC soft"``): with motor-side sensing the feedback acts
+Why a low-gain IDC (:data:`CONTROLLERS` ``"IDC soft"``): with motor-side sensing and only the
+static offsets removed (``"flank"``, ``"flank-twist"``) the feedback acts
 on the motor inertia (0.01 kg m^2 at the output, about 1 % of the link-side inertia a drive sees)
 whenever the gear is apart or at the gear mode's frequency; at 1 kHz the default gains
 (``kp = 1e4``, ``kd = 200``) make that loop unstable (the velocity gain per drive is about
 ``kd`` times the link-side inertia, and ``c delta / J_m`` far exceeds 2), and so do the study's SMC
 settings. ``kp = 100``, ``kd = 10`` is stable with either sensing, so that the effect of the
-sensing is seen at equal gains. The ``"gear-model"`` compensation (the gears' twists removed
-from angles and velocities, :class:`~antibacklash.plants.BacklashPlant`) removes the motors'
-oscillation from the feedback: with it the default IDC and the study's SMC run with motor-side
-sensing and track at 1' as with platform sensing, but at larger plays the take-up of the play at
-the start (outside the model) sets their torques ringing, the unload rate turns the ringing into a
-growing internal preload, and the error grows with the play (SMC settles within 0.2 s of the
-path, IDC does not). The compensations assume every gear
-on the flank of its torque, which only antibacklash gives: without it (``"none"``) or while the
-play is taken up at the start, the assumed flank is wrong by up to the whole play.
+sensing is seen at equal gains. The ``"gear-model"`` compensation (the deflections of a model of
+the gears, play and twist, removed from angles and velocities,
+:class:`~antibacklash.plants.BacklashPlant`) removes the motors' oscillation and the take-up of
+the play from the feedback: with it the default IDC and the study's SMC track with motor-side
+sensing as with platform sensing. The compensations assume the gears on the flank of their
+torque once there, which only antibacklash gives: without it (``"none"``) an impact across the
+play is outside the model.
 
 Why the study's SMC (:data:`CONTROLLERS` ``"SMC"``, ``lam = p = 25``, ``psi_filter = 0.05``, from
 :mod:`.backlash`): with platform sensing the sliding surface and reaching law are a velocity
@@ -39,7 +38,7 @@ drive held with a 1 N m margin swings through zero (2 crossings at 1' with every
 unload rate; ``"rate-qp"`` and ``"barrier"`` without one chatter across the play at 10' and 20');
 at ``lam = p = 25`` (92/s) every method with an unload rate, and both new methods without one,
 keep 0 crossings at every play and margin from 0.25 N m. The perturbation estimate keeps the
-tracking (4.2 um). With motor-side sensing it needs the gear model, as the default IDC.
+tracking (4.2 um). With motor-side sensing it needs the gear model, as the default IDC does.
 """
 
 from __future__ import annotations
