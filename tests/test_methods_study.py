@@ -74,8 +74,10 @@ def test_no_method_is_smoother_than_the_linear_programs_bound(short):
     assert (u >= lo - 1e-7).all() and (u <= hi + 1e-7).all()
     assert increments(u)[1] == pytest.approx(bound, rel=1e-6, abs=1e-9)
     assert bound > 0.1  # the path's acceleration steps force a step of the torques
+    null_bound, _ = smoothest_d2u(short, margin, null_space=True)
     for f in feedforward(short, (margin,), ["optimal", "rate-qp", "barrier"]):
         assert f["max_d2u_nm"] >= bound - 1e-6, f["method"]
+        assert f["max_d2u_null_nm"] >= null_bound - 1e-6, f["method"]
 
 
 def test_the_command_writes_its_folder(tmp_path, short):

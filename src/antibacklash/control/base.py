@@ -145,7 +145,6 @@ class ControllerSettings(sch.Settings):
                                       f", got {self.antibacklash!r}")
 
 
-
 class Controller(ABC):
     """Base of IDC, SMC and GPC.
 

@@ -537,9 +537,8 @@ class BacklashPlant(Plant):
         n = self.robot.n
         w = gear_inverse_inertia(self.robot, self.motor_inertia, self._sensed)
         v = u - self.motor_friction * (self._x[6 + n:6 + 2 * n] - self._model[n:])
-        d, dv = self._model[:n].copy(), self._model[n:].copy()
-        kn.gear_model_period(d, dv, v, w, self._gear, float(period), 2 * self.substeps(period))
-        self._model[:n], self._model[n:] = d, dv
+        kn.gear_model_period(self._model[:n], self._model[n:], v, w, self._gear, float(period),
+                             2 * self.substeps(period))
 
     def _outputs(self) -> None:
         kn.bl_outputs(self._mode, self._s, self._delta, self._ddelta, self._gear, self._b,

@@ -217,8 +217,7 @@ def smoothest_d2u(scenario, margin: float, *, null_space: bool = False
     d2 = sparse.csr_matrix((np.tile([1.0, -2.0, 1.0], m), (rows, cols)), shape=(m, nv - 1))
     tcol = sparse.csr_matrix(np.ones((m, 1)))
     a_ub = sparse.vstack([sparse.hstack([d2, -tcol]), sparse.hstack([-d2, -tcol])], "csr")
-    bounds = np.column_stack([np.tile(lo, kk), np.tile(hi, kk)])
-    bounds = np.vstack([np.where(np.isfinite(bounds), bounds, np.nan), [0.0, np.nan]])
+    bounds = np.vstack([np.column_stack([np.tile(lo, kk), np.tile(hi, kk)]), [0.0, np.inf]])
     c = np.zeros(nv)
     c[-1] = 1.0
     shift = np.zeros(m)
@@ -226,8 +225,7 @@ def smoothest_d2u(scenario, margin: float, *, null_space: bool = False
         u1 = np.concatenate([np.linalg.lstsq(B, b, rcond=None)[0] for B, b in problems])
         shift = d2 @ u1
     res = linprog(c, A_ub=a_ub, b_ub=np.concatenate([shift, -shift]), A_eq=a_eq, b_eq=b_eq,
-                  bounds=[(None if np.isnan(a) else a, None if np.isnan(b) else b)
-                          for a, b in bounds], method="highs")
+                  bounds=bounds, method="highs")
     if res.status != 0:
         raise RuntimeError(f"smoothest_d2u: {res.message}")
     return float(res.x[-1]), res.x[:-1].reshape(kk, n)
