@@ -3,7 +3,10 @@ factor with IDC on the default path (docs/design.md, section 7).
 
 Prints, for the default BacklashPlant (3 arcmin, 2e4 N m/rad, automatic step):
 
-* the median cost of one period with the gears preloaded (no contact changes);
+* the median cost of one period with the gears preloaded (no contact changes), and of the same
+  period with motor-side sensing (one measurement: the forward kinematics of the motor angles)
+  without and with the ``"gear-model"`` compensation (its model advanced in the step), with
+  their ratios;
 * in closed loop with IDC (``antibacklash="none"`` and ``"optimal"``): the median and mean cost of
   the plant's period (contact changes included), the RK4 steps and contact changes per period,
   and the real-time factor of the whole loop (simulated time / wall time, best of 3);
@@ -20,8 +23,8 @@ import time
 
 import numpy as np
 
-from antibacklash.plants.backlash import BacklashPlant
 from antibacklash.plants import RigidPlant
+from antibacklash.plants.backlash import BacklashPlant
 from antibacklash.robot import HOME, Robot
 from antibacklash.trajectory import default_reference
 
@@ -71,10 +74,13 @@ def _inline_loop(robot, ref, plant, kp=1.0e4, kd=200.0):
     return time.perf_counter() - t0
 
 
-def preloaded_period_us(robot, repeat: int = 20, number: int = 200) -> float:
-    plant = BacklashPlant(robot)
+def preloaded_period_us(robot, repeat: int = 20, number: int = 200, **settings) -> float:
+    """Median cost of one period (``step``, and ``measured`` when the plant senses the motors)
+    with the gears preloaded, us."""
+    plant = BacklashPlant(robot, **settings)
     plant.reset(HOME)
     u = 2.0 * robot.null_space(HOME)[:, 0]
+    motor = plant.sensing == "motor"
     for _ in range(300):  # take up the play, let the impacts die out
         plant.step(u, PERIOD)
     samples = []
@@ -82,6 +88,8 @@ def preloaded_period_us(robot, repeat: int = 20, number: int = 200) -> float:
         t0 = time.perf_counter()
         for _ in range(number):
             plant.step(u, PERIOD)
+            if motor:
+                plant.measured()
         samples.append((time.perf_counter() - t0) / number * 1e6)
     return statistics.median(samples)
 
@@ -98,6 +106,12 @@ def main() -> None:
     t_pre = preloaded_period_us(robot)
     print(f"backlash plant, one period, gears preloaded       median {t_pre:7.1f} us   "
           f"(target well under 200 us, aim < 100 us)")
+    t_motor = preloaded_period_us(robot, sensing="motor")
+    t_gear = preloaded_period_us(robot, sensing="motor", compensation="gear-model")
+    print(f"  the same, motor sensing (+ measured)              median {t_motor:7.1f} us   "
+          f"({t_motor / t_pre:.2f}x)")
+    print(f"  the same, motor sensing + gear model (+ measured) median {t_gear:7.1f} us   "
+          f"({t_gear / t_pre:.2f}x; the model {t_gear / t_motor:.2f}x motor sensing alone)")
     for ab in ("none", "optimal"):
         for kind in ("rigid", "backlash"):
             walls, costs, plant = [], [], None

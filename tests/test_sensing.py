@@ -72,11 +72,16 @@ def test_the_gear_model_integrates_its_ode_in_contact_and_in_the_play(robot):
 
     from antibacklash.plants import _kernels as kn
     from antibacklash.plants.backlash import gear_inverse_inertia
+    from antibacklash.robot import _kernels as rk
 
     plant = BacklashPlant(robot, play_arcmin=10.0, motor_friction=[0.0, 0.3, 0.0, 0.1])
     g = plant._gear
     a, k, c, jm, fm = g[:, kn.GA], g[:, kn.GK], g[:, kn.GC], g[:, kn.GJM], g[:, kn.GFM]
     w = gear_inverse_inertia(robot, jm, [0.02, -0.01, 0.1])
+    m_r, _, ja, _ = rk.reduced_terms(np.array([0.02, -0.01, 0.1]), np.zeros(3),
+                                     *robot.packed(rotor_inertia=False))
+    np.testing.assert_allclose(w, np.diag(1.0 / jm) + ja @ np.linalg.solve(m_r, ja.T),
+                               rtol=1e-12)  # the inverse inertia the gears see
     v = np.array([20.0, 15.0, 25.0, 18.0])
     d0 = a + np.linalg.solve(w * k[None, :], v / jm) + 1e-6
     dv0 = np.array([0.01, -0.02, 0.0, 0.015])

@@ -432,6 +432,24 @@ def bl_outputs(mode, s, delta, ddelta, gear, backlash, torque):
 
 # ------------------------------------------------------------ the gear model of motor sensing
 @njit(cache=True)
+def inverse_inertia(pose, legs, plat, jm):
+    """``(W, bad_leg)``: ``W = diag(1 / J_m) + J_a M_r^-1 J_a^T`` (n, n) at ``pose`` (link-side
+    ``M_r``), the inverse inertia the gears see; ``bad_leg >= 0`` where the pose is out of
+    reach (``W`` then undefined)."""
+    n = jm.shape[0]
+    w = np.zeros((n, n))
+    m_r, _, ja, bad = reduced_terms(pose, np.zeros(3), legs, plat)
+    if bad >= 0:
+        return w, bad
+    x = solve3(m_r, np.ascontiguousarray(ja.T))  # M_r^-1 J_a^T (3, n)
+    for i in range(n):
+        for j in range(n):
+            w[i, j] = ja[i, 0] * x[0, j] + ja[i, 1] * x[1, j] + ja[i, 2] * x[2, j]
+        w[i, i] += 1.0 / jm[i]
+    return w, bad
+
+
+@njit(cache=True)
 def _model_acceleration(d, dv, v, w, gear, out):
     """``d'' = (v - f_m d') / J_m - W tau(d, d')`` of :func:`gear_model_period` into ``out``."""
     n = d.shape[0]
@@ -455,9 +473,9 @@ def _model_acceleration(d, dv, v, w, gear, out):
 def gear_model_period(d, dv, v, w, gear, period, steps):
     """Advance the gears' model over one period in place: deflections ``d`` (rad) and their
     rates ``dv`` (rad/s), ``d'' = (v - f_m d') / J_m - W tau(d, d')`` with ``v`` (N m) held,
-    ``W`` (n, n) the inverse inertia the gears see and ``tau`` the dead-zone contact law whose
-    pulling part is cut off (``tau = max(0, k (d - alpha) + c d')`` beyond ``+alpha``, the
-    mirror beyond ``-alpha``, 0 inside the play); ``steps`` RK4 steps."""
+    ``W`` (n, n) the inverse inertia the gears see (:func:`inverse_inertia`) and ``tau`` the
+    dead-zone contact law whose pulling part is cut off (``tau = max(0, k (d - alpha) + c d')``
+    beyond ``+alpha``, the mirror beyond ``-alpha``, 0 inside the play); ``steps`` RK4 steps."""
     n = d.shape[0]
     h = period / steps
     k1, k2, k3, k4 = np.empty(n), np.empty(n), np.empty(n), np.empty(n)

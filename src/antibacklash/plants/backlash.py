@@ -312,12 +312,11 @@ def gear_inverse_inertia(robot: Robot, motor_inertia, pose=HOME) -> np.ndarray:
     numpy.ndarray, shape (n, n)
     """
     pose = np.asarray(pose, dtype=float)
-    jm = np.broadcast_to(np.asarray(motor_inertia, float), (robot.n,))
-    legs, plat = robot.packed(rotor_inertia=False)
-    m_r, _, ja, bad = rk.reduced_terms(pose, np.zeros(3), legs, plat)
+    jm = np.ascontiguousarray(np.broadcast_to(np.asarray(motor_inertia, float), (robot.n,)))
+    w, bad = kn.inverse_inertia(pose, *robot.packed(rotor_inertia=False), jm)
     if bad >= 0:
         raise robot.unreachable_error(pose, bad)
-    return np.diag(1.0 / jm) + ja @ np.linalg.solve(m_r, ja.T)
+    return w
 
 
 # ------------------------------------------------------------------------------------ plant
@@ -535,7 +534,9 @@ class BacklashPlant(Plant):
         driven by ``u`` less the motor friction on the link-side velocity (the motor velocities
         less the deflection rates)."""
         n = self.robot.n
-        w = gear_inverse_inertia(self.robot, self.motor_inertia, self._sensed)
+        w, bad = kn.inverse_inertia(self._sensed, self._legs, self._plat, self.motor_inertia)
+        if bad >= 0:
+            raise self.robot.unreachable_error(self._sensed, bad)
         v = u - self.motor_friction * (self._x[6 + n:6 + 2 * n] - self._model[n:])
         kn.gear_model_period(self._model[:n], self._model[n:], v, w, self._gear, float(period),
                              2 * self.substeps(period))
