@@ -17,8 +17,7 @@ PLAYS = (1.0, 20.0)
 def study():
     # 0.45 s: acceleration, the first line and the start of the first half circle, where the
     # minimum-norm torques of every drive change sign.
-    sc = scenario_from_dict({"duration": 0.45, "settle": 0.1})
-    sc.runs = [dict(r) for r in STUDY_RUNS]
+    sc = scenario_from_dict({"duration": 0.45, "settle": 0.1}).replace(runs=STUDY_RUNS)
     out = {}
     for play, res in run_study(sc, PLAYS):
         assert not res.partial, res.message

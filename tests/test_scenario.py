@@ -9,16 +9,31 @@ import pytest
 
 from antibacklash import ConfigError
 from antibacklash.cli import main
-from antibacklash.scenario import PAPER_RUNS, load_scenario, scenario_from_dict
+from antibacklash.control import CONTROLLERS, GPC, IDC, SMC
+from antibacklash.errors import ArgumentError, ScenarioError
+from antibacklash.plants import BacklashPlant, MixedPlant, RigidPlant
+from antibacklash.scenario import (
+    PAPER_RUNS,
+    Mismatch,
+    PlantSpec,
+    RunSpec,
+    load_scenario,
+    scenario_from_dict,
+)
+from antibacklash.studies.backlash import at_play, study_scenario
 
 EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
 
 
 def test_default_scenario_is_the_papers_experiment():
     sc = scenario_from_dict({})
-    assert sc.runs == [dict(r) for r in PAPER_RUNS]
+    assert [(r.controller, r.settings) for r in sc.runs] == [
+        (CONTROLLERS[r["type"]], CONTROLLERS[r["type"]].Settings(antibacklash=r["antibacklash"]))
+        for r in PAPER_RUNS]
+    assert list(sc.runs) == [dict(r) for r in PAPER_RUNS]  # each run's table, as a mapping
     assert sc.rl.tolist() == [-1.0, 1.0, -1.0, 1.0]
-    assert sc.plant == {"type": "rigid"}
+    assert sc.plant.plant is RigidPlant and sc.plant.settings == RigidPlant.Settings()
+    assert sc.plant.to_dict() == {"type": "rigid"}
     assert len(sc.reference.t) == 1907
 
 
@@ -122,3 +137,118 @@ def test_interrupted_run_keeps_the_finished_runs(tmp_path):
     doc = json.loads((out / "summary.json").read_text())
     assert doc["interrupted"] is True and 2 <= len(doc["runs"]) < 12
     assert (out / "summary.md").read_text().startswith("**PARTIAL: interrupted")
+
+
+# ------------------------------------------------------------------------- typed specifications
+def test_settings_replace_checks_the_new_values_with_the_fields_checks():
+    base = IDC.Settings(antibacklash="optimal")
+    new = base.replace(kp=2e4, unload_rate=500)
+    assert new.kp.tolist() == [2e4] * 3 and new.unload_rate == 500.0
+    assert base.kp.tolist() == [1e4] * 3 and base.unload_rate is None  # frozen, unchanged
+    with pytest.raises(ConfigError) as bad:
+        base.replace(kp=-1)
+    assert (bad.value.key, bad.value.got) == ("kp", -1) and "gain >= 0" in str(bad.value)
+    with pytest.raises(ConfigError, match="antibacklash: .*one of 'none'"):
+        base.replace(antibacklash="qp")  # the cross-field check of the class, too
+    with pytest.raises(ConfigError, match=r"^gain: unknown key \(allowed: antibacklash"):
+        base.replace(gain=2)
+
+
+def test_settings_compare_by_value():
+    a, b = SMC.Settings(lam=25.0), SMC.Settings(lam=[25.0, 25.0, 25.0])
+    assert a == b and hash(a) == hash(b) and a is not b
+    assert a != SMC.Settings() and a != GPC.Settings(lam=25.0)
+    assert a.changed() == {"lam": [25.0, 25.0, 25.0]} and SMC.Settings().changed() == {}
+    assert SMC.Settings.from_dict(a.changed()) == a
+
+
+def test_a_run_spec_is_a_controller_class_and_its_settings():
+    spec = RunSpec.from_dict({"type": "gpc", "antibacklash": "qp", "lam": 1e-10}, path="runs[0]")
+    assert spec.controller is GPC and spec.settings == GPC.Settings(antibacklash="qp", lam=1e-10)
+    assert spec.to_dict() == {"type": "gpc", "antibacklash": "qp", "lam": 1e-10}
+    assert spec["type"] == "gpc" and spec.get("horizon") is None and dict(spec) == spec.to_dict()
+    varied = spec.replace(horizon=5)
+    assert varied.settings.horizon == 5 and spec.settings.horizon == 10
+    assert RunSpec.from_dict(varied.to_dict()) == varied and varied != spec
+    with pytest.raises(ScenarioError, match=r"^runs\[2\]\.horizon: "):
+        RunSpec.from_dict({"type": "gpc", "horizon": 0}, path="runs[2]")
+    with pytest.raises(ArgumentError, match="expected GPCSettings"):
+        RunSpec(GPC, IDC.Settings())
+    sc = scenario_from_dict({"duration": 0.05, "runs": [spec.to_dict()]})
+    first, second = sc.controller(sc.runs[0]), sc.controller(sc.runs[0])
+    assert first is not second and first.settings is sc.runs[0].settings  # fresh, same settings
+
+
+def test_a_plant_spec_is_a_plant_class_its_settings_and_the_mismatch():
+    spec = PlantSpec.from_dict({"type": "mixed", "max_step": 1e-4,
+                                "mismatch": {"mass_scale": 1.1}, "mixed": {"baumgarte": [5, 5]}})
+    assert spec.plant is MixedPlant and spec.mismatch == Mismatch(mass_scale=1.1)
+    assert spec.settings == MixedPlant.Settings(max_step=1e-4, baumgarte=(5.0, 5.0))
+    assert spec.to_dict() == {"type": "mixed", "max_step": 1e-4, "mismatch": {"mass_scale": 1.1},
+                              "mixed": {"baumgarte": (5.0, 5.0)}}
+    assert PlantSpec.from_dict(spec.to_dict()) == spec
+    model = scenario_from_dict({}).robot
+    plant = spec.build(model)
+    assert plant.settings is spec.settings
+    assert plant.robot.platform_mass == pytest.approx(1.1 * model.platform_mass)
+    # another plant class keeps the mismatch and the shared settings that were changed
+    gear = spec.replace(plant=BacklashPlant, play_arcmin=4.0)
+    assert gear.plant is BacklashPlant and gear.mismatch == spec.mismatch
+    assert gear.settings == BacklashPlant.Settings(max_step=1e-4, play_arcmin=4.0)
+    assert PlantSpec(RigidPlant).replace(plant=BacklashPlant).settings == BacklashPlant.Settings()
+    with pytest.raises(ConfigError, match="^play_arcmin: "):
+        gear.replace(play_arcmin=-1.0)
+    with pytest.raises(ScenarioError, match=r"^plant\.backlash\.stiffness: "):
+        PlantSpec.from_dict({"type": "backlash", "backlash": {"stiffness": 0}})
+
+
+def test_scenario_replace_checks_and_records_what_it_changed():
+    sc = scenario_from_dict({"duration": 0.05}, source="s.toml")
+    assert sc.given == frozenset()
+    with pytest.raises(AttributeError):
+        sc.settle = 0.1  # frozen: vary it with replace
+    varied = sc.replace(runs=[{"type": "idc", "antibacklash": "optimal"}], settle=0.02)
+    assert varied.given == {"runs", "settle"} and sc.settle == 0.0
+    assert varied.runs == (RunSpec(IDC, IDC.Settings(antibacklash="optimal")),)
+    with pytest.raises(ScenarioError, match=r"^s\.toml: runs\[0\]\.kp: expected a gain"):
+        sc.replace(runs=[{"type": "idc", "kp": -1}])
+    with pytest.raises(ScenarioError, match=r"^s\.toml: settle: "):
+        sc.replace(settle=-1.0)
+    with pytest.raises(ArgumentError, match="reference"):
+        sc.replace(reference=sc.reference)
+
+
+def _specs(sc):
+    return (sc.runs, sc.plant, sc.rl.tolist(), sc.settle, sc.noise, sc.seed)
+
+
+@pytest.mark.parametrize("doc", [
+    {},
+    {"duration": 0.05, "settle": 0.01, "rl_margin": 2.0, "lb": -40.0, "ub": [40, 40, 40, 40],
+     "runs": [{"type": "smc", "antibacklash": "optimal", "lam": [25, 30, 35],
+               "unload_rate": 1000.0}, {"type": "gpc", "antibacklash": "preload"}],
+     "plant": {"type": "backlash", "max_step": 2e-4, "mismatch": {"mass_scale": 0.95},
+               "backlash": {"play_arcmin": [1, 2, 3, 4], "sensing": "motor"}},
+     "noise": {"pose": 1e-6, "seed": 3}},
+])
+def test_a_written_scenario_loads_back_to_the_same_specs(doc, tmp_path):
+    sc = scenario_from_dict(doc)
+    file = tmp_path / "scenario.toml"
+    sc.to_toml(file)
+    again = load_scenario(file)
+    assert _specs(again) == _specs(sc)
+    assert again.robot.to_dict() == sc.robot.to_dict()
+    assert again.reference.t.tolist() == sc.reference.t.tolist()
+
+
+def test_a_varied_scenario_writes_the_settings_it_runs(tmp_path):
+    sc = load_scenario(EXAMPLES / "scenario.toml")
+    study, _ = study_scenario(sc.replace(runs=[{"type": "gpc", "antibacklash": "qp"}]))
+    at = at_play(study, 7.0).replace(runs=[study.runs[0].replace(lam=2e-10)])
+    file = tmp_path / "scenario.toml"
+    at.to_toml(file)
+    written = load_scenario(file)
+    assert _specs(written) == _specs(at)
+    assert written.plant.settings.play_arcmin == 7.0 and written.plant.plant is BacklashPlant
+    assert written.plant.mismatch.mass_scale == 1.05  # the example's mismatch, kept
+    assert written.runs[0].settings.lam == 2e-10 and written.settle == study.settle

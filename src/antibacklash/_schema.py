@@ -10,6 +10,7 @@ scenario table by :meth:`Settings.from_dict` with the table's key path in every 
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
 import tomllib
 from collections.abc import Callable, Mapping, Sequence
@@ -161,7 +162,22 @@ class Settings:
             raise exc.within(path, error) from None
 
     def replace(self: S, **changes) -> S:
-        """A copy with some fields changed (checked again)."""
+        """A copy with some fields changed: each new value goes through its field's check and the
+        class's :meth:`check` again, so a bad value raises the same
+        :class:`~antibacklash.errors.ConfigError` (key, expected, got) as at construction; an
+        unknown field is a ConfigError naming the allowed keys.
+
+        Parameters
+        ----------
+        **changes
+            Field name -> new value.
+
+        Returns
+        -------
+        Settings
+            Of the same class; ``self`` is unchanged (frozen).
+        """
+        check_keys(changes, (), self.keys())
         return dataclasses.replace(self, **changes)
 
     def to_dict(self) -> dict[str, Any]:
@@ -171,6 +187,42 @@ class Settings:
             v = getattr(self, f.name)
             out[f.name] = v.tolist() if hasattr(v, "tolist") else v
         return out
+
+    def changed(self) -> dict[str, Any]:
+        """The fields whose checked value differs from the checked default, as in
+        :meth:`to_dict`: the smallest table that :meth:`from_dict` turns back into equal
+        settings (``cls.from_dict(s.changed()) == s``).
+
+        Returns
+        -------
+        dict
+        """
+        defaults = _defaults(type(self))
+        return {k: v for k, v in self.to_dict().items() if v != defaults[k]}
+
+    def __eq__(self, other) -> bool:
+        """Equal when of the same class with equal field values (arrays compared by value)."""
+        if not isinstance(other, Settings):
+            return NotImplemented
+        return type(self) is type(other) and self.to_dict() == other.to_dict()
+
+    def __hash__(self) -> int:
+        return hash((type(self), _frozen(self.to_dict())))
+
+
+@functools.cache
+def _defaults(cls: type[Settings]) -> dict[str, Any]:
+    """The checked defaults of a settings class, as in :meth:`Settings.to_dict`."""
+    return cls().to_dict()
+
+
+def _frozen(v):
+    """A hashable form of plain data (lists and dicts to tuples)."""
+    if isinstance(v, Mapping):
+        return tuple((k, _frozen(x)) for k, x in v.items())
+    if isinstance(v, (list, tuple)):
+        return tuple(_frozen(x) for x in v)
+    return v
 
 
 # ------------------------------------------------------------------------- field checks

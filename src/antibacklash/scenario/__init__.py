@@ -1,5 +1,7 @@
-"""Scenario files -> objects: robot, reference, controllers, plant and options in one validated
-TOML document (docs/design.md, section 9). The schema is in :mod:`.scenario`."""
+"""Scenario files -> objects: robot, reference, runs, plant and options in one validated TOML
+document (docs/design.md, section 9). The schema is in :mod:`.scenario`; a run is a
+:class:`RunSpec` (a controller class and its settings), the plant a :class:`PlantSpec` (a plant
+class, its settings and the :class:`Mismatch`), both in :mod:`.specs`."""
 
 from .scenario import (
                        NON_REDUNDANT_RUNS,
@@ -11,6 +13,8 @@ from .scenario import (
                        robot_from_scenario,
                        scenario_from_dict,
 )
+from .specs import Mismatch, PlantSpec, RunSpec
 
-__all__ = ["NON_REDUNDANT_RUNS", "PAPER_RUNS", "TOP_KEYS", "Scenario", "default_runs",
-           "load_scenario", "robot_from_scenario", "scenario_from_dict"]
+__all__ = ["NON_REDUNDANT_RUNS", "PAPER_RUNS", "TOP_KEYS", "Mismatch", "PlantSpec", "RunSpec",
+           "Scenario", "default_runs", "load_scenario", "robot_from_scenario",
+           "scenario_from_dict"]

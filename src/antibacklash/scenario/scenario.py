@@ -41,6 +41,7 @@ Every error is a :class:`~antibacklash.errors.ScenarioError` naming the file and
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -49,13 +50,13 @@ import numpy as np
 
 from .. import _schema as sch
 from ..allocation import sign_patterns
-from ..control import CONTROLLERS
-from ..errors import ConfigError, ScenarioError, UnreachablePoseError
+from ..errors import ArgumentError, ConfigError, ScenarioError, UnreachablePoseError
 from ..plants import PLANTS
 from ..robot import Robot
 from ..simulation import simulate
 from ..trajectory import Reference
 from ..trajectory.config import reference_from_scenario
+from .specs import PlantSpec, RunSpec
 
 _E = ScenarioError
 #: The longest closed-loop rest before the path, s.
@@ -112,52 +113,132 @@ def default_runs(robot) -> list[dict]:
     return [dict(r) for r in PAPER_RUNS if not r["antibacklash"].startswith("paper")]
 
 
-@dataclass
+#: The scenario fields a study may set with :meth:`Scenario.replace` and the document keys that
+#: set each (``Scenario.given`` names the fields the document set).
+_GIVEN_BY = {"robot": ("robot",), "rl": ("rl", "rl_margin"), "lb": ("lb",), "ub": ("ub",),
+             "runs": ("controller", "runs"), "plant": ("plant",), "noise": ("noise",),
+             "seed": ("noise",), "settle": ("settle",)}
+
+
+@dataclass(frozen=True)
 class Scenario:
     """A validated scenario: what to simulate and how.
 
-    ``robot`` is the controller's model (and the plant's, unless ``mismatch`` scales the plant),
-    ``reference`` the sampled path, ``runs`` the controller specifications
-    (``{"type", "antibacklash", **parameters}``), ``rl``/``lb``/``ub`` the torque requirement and
-    limits, ``plant`` the plant specification, ``noise`` and ``seed`` the sensor noise.
+    ``robot`` is the controller's model (the plant's robot is ``plant.robot_for(robot)``: the
+    model with the mismatch), ``reference`` the sampled path, ``runs`` the runs
+    (:class:`~antibacklash.scenario.RunSpec`: a controller class and its settings),
+    ``rl``/``lb``/``ub`` the torque requirement and limits, ``plant`` the plant
+    (:class:`~antibacklash.scenario.PlantSpec`: a plant class, its settings and the mismatch),
+    ``noise`` and ``seed`` the sensor noise, ``settle`` the rest before the path, s. ``given``
+    names the fields the scenario document set (the others are the defaults); ``raw`` is the
+    document itself, kept to write ``scenario.toml`` back out (path, law and duration as given).
+
+    Frozen: vary it with :meth:`replace`. Run and plant tables (mappings) given to the
+    constructor are read as by a scenario file (:meth:`RunSpec.from_dict`,
+    :meth:`PlantSpec.from_dict`).
     """
 
     robot: Robot
     reference: Reference
-    runs: list[dict]
+    runs: tuple[RunSpec, ...]
     rl: np.ndarray
     lb: object = None
     ub: object = None
-    plant: dict = field(default_factory=lambda: {"type": "rigid"})
+    plant: PlantSpec = field(default_factory=lambda: PlantSpec(PLANTS["rigid"]))
     noise: dict = field(default_factory=dict)
     seed: int = 0
     settle: float = 0.0
     source: str | None = None
-    raw: dict = field(default_factory=dict)
+    raw: dict = field(default_factory=dict, repr=False)
+    given: frozenset[str] = frozenset()
 
-    def controller(self, spec: dict):
-        """Build the controller of one run specification.
+    def __post_init__(self) -> None:
+        runs = tuple(r if isinstance(r, RunSpec) else RunSpec.from_dict(r, path=f"runs[{i}]")
+                     for i, r in enumerate(self.runs))
+        object.__setattr__(self, "runs", runs)
+        if not isinstance(self.plant, PlantSpec):
+            object.__setattr__(self, "plant", PlantSpec.from_dict(self.plant))
+
+    def replace(self, **changes) -> Scenario:
+        """This scenario with some fields changed, checked as a scenario file's values are:
+        ``runs`` (run specs or tables) and ``plant`` (a spec or a ``[plant]`` table) against the
+        robot, ``settle`` against the path. The changed fields join :attr:`given`.
 
         Parameters
         ----------
-        spec : dict
-            ``type``, ``antibacklash`` and the controller's settings.
+        **changes
+            Fields of :data:`_GIVEN_BY` (``runs``, ``plant``, ``settle``, ``rl``, ``noise``,
+            ...); vary a run or the plant through its spec, e.g.
+            ``scenario.replace(plant=scenario.plant.replace(play_arcmin=5.0))``.
+
+        Returns
+        -------
+        Scenario
+
+        Raises
+        ------
+        ScenarioError
+            A bad value, under its key path (``runs[1].kp``, ``plant.backlash.stiffness``).
+        ArgumentError
+            A field that is not a scenario setting (``reference``, ``raw``, ...).
+        """
+        bad = sorted(set(changes) - set(_GIVEN_BY))
+        if bad:
+            raise ArgumentError(f"Scenario.replace: {', '.join(bad)} cannot be replaced (allowed: "
+                                f"{', '.join(sorted(_GIVEN_BY))}); load another scenario document")
+        try:
+            if "settle" in changes:
+                changes["settle"] = _settle(changes["settle"], self.reference)
+            if "noise" in changes:
+                changes["noise"] = _noise(changes["noise"])[0]
+            if "seed" in changes:
+                changes["seed"] = _noise({"seed": changes["seed"]})[1]
+            new = dataclasses.replace(self, given=self.given | set(changes), **changes)
+            if "runs" in changes:
+                new._check_runs(None)
+            if "plant" in changes:
+                new._check_plant(None)
+        except ConfigError as exc:
+            raise (exc.with_source(self.source) if self.source and exc.source is None
+                   else exc) from None
+        return new
+
+    def run(self, spec) -> RunSpec:
+        """``spec`` as a run of this scenario: a :class:`RunSpec` as it is, a run table (mapping)
+        read as by a scenario file.
+
+        Parameters
+        ----------
+        spec : RunSpec or mapping
+
+        Returns
+        -------
+        RunSpec
+        """
+        return spec if isinstance(spec, RunSpec) else RunSpec.from_dict(spec)
+
+    def controller(self, spec):
+        """Build a fresh controller of one run on the scenario's model and drive bounds.
+
+        Parameters
+        ----------
+        spec : RunSpec or mapping
+            One of :attr:`runs`, or a run table (``type``, ``antibacklash``, settings).
 
         Returns
         -------
         Controller
         """
-        params = {k: v for k, v in spec.items() if k != "type"}
-        return CONTROLLERS[spec["type"]](self.robot, rl=self.rl, lb=self.lb, ub=self.ub, **params)
+        return self.run(spec).build(self.robot, rl=self.rl, lb=self.lb, ub=self.ub)
 
-    def simulate(self, spec: dict, **options):
-        """Simulate one run specification on a fresh plant (RuntimeWarnings of partial runs are
-        left to the caller; the result says ``partial``).
+    def simulate(self, spec, **options):
+        """Simulate one run on a fresh plant (RuntimeWarnings of partial runs are left to the
+        caller; the result says ``partial``).
 
         Parameters
         ----------
-        spec : dict
-            One run specification.
+        spec : RunSpec or mapping
+            One of :attr:`runs`, or a run table.
         **options
             Passed to :func:`~antibacklash.simulation.simulate`.
 
@@ -195,36 +276,45 @@ class Scenario:
             raise exc.with_source(self.source) from None
 
     def plant_robot(self) -> Robot:
-        """The plant's robot: the model, scaled by ``plant.mismatch`` if given.
+        """The plant's robot: the model with the plant's mismatch (``plant.robot_for``).
 
         Returns
         -------
         Robot
         """
-        mismatch = self.plant.get("mismatch") or {}
-        if not mismatch:
-            return self.robot
-        scale = mismatch.get("mass_scale", 1.0)
-        keys = ("platform_mass", "platform_inertia", "m1", "m2", "i1", "i2", "rotor_inertia")
-        return self.robot.replace(**{k: scale for k in keys})
+        return self.plant.robot_for(self.robot)
 
     def make_plant(self):
-        """A fresh plant of the scenario's type for one run, from ``[plant.<type>]`` (and
-        ``plant.max_step``); errors name ``plant.<type>.<key>``.
+        """A fresh plant for one run (``plant.build(robot)``).
 
         Returns
         -------
         Plant
         """
-        cls = PLANTS[self.plant["type"]]
-        table = dict(self.plant.get(cls.name, {}))
-        if "max_step" in self.plant:
-            table["max_step"] = self.plant["max_step"]
-        return cls.from_dict(self.plant_robot(), table, path=f"plant.{cls.name}", error=_E,
-                             ignore=())
+        return self.plant.build(self.robot)
+
+    def _check_runs(self, keys) -> None:
+        """Build each run's controller once against the robot (what the robot rules out:
+        ``"paper"`` on r != 1, an empty GPC box, per-drive lists of the wrong length); errors
+        under ``keys[i]`` (default ``runs[i]``)."""
+        for i, spec in enumerate(self.runs):
+            try:
+                self.controller(spec)
+            except ConfigError as exc:
+                raise exc.within(keys[i] if keys else f"runs[{i}]", _E) from None
+
+    def _check_plant(self, key: str | None) -> None:
+        """Build the plant once against the robot and the period (lengths, step); errors under
+        ``key`` (default ``plant.<type>``)."""
+        key = key or f"plant.{self.plant.name}"
+        try:
+            self.make_plant().substeps(self.reference.period)
+        except ConfigError as exc:
+            raise exc.within(key, _E) from None
 
     def describe(self) -> dict:
-        """The scenario as plain data for summaries (path and law as their scenario tables).
+        """The scenario as plain data for summaries (path and law as their scenario tables, the
+        plant as its ``[plant]`` table, :meth:`PlantSpec.to_dict`).
 
         Returns
         -------
@@ -235,7 +325,7 @@ class Scenario:
         return {"source": self.source, "period": float(self.reference.period),
                 "duration_s": float(self.reference.t[-1] - self.reference.t[0]),
                 "samples": len(self.reference.t), "rl": self.rl.tolist(),
-                "lb": _plain(self.lb), "ub": _plain(self.ub), "plant": self.plant,
+                "lb": _plain(self.lb), "ub": _plain(self.ub), "plant": self.plant.to_dict(),
                 "noise": self.noise, "seed": self.seed, "settle": self.settle,
                 "path": path.to_dict() if path is not None else None,
                 "law": law.to_dict() if law is not None else None}
@@ -244,8 +334,10 @@ class Scenario:
         """The scenario-file form of this scenario: a document :func:`scenario_from_dict` (and
         ``antibacklash run``) turns into the same robot, reference, runs and plant.
 
-        The robot is written inline, the requirement as ``rl``, every run in ``[[runs]]``; the
-        path and law tables as the file gave them (the defaults when it gave none).
+        The robot is written inline, the requirement as ``rl``, every run in ``[[runs]]`` and
+        the plant from their specs (:meth:`RunSpec.to_dict`, :meth:`PlantSpec.to_dict`: what
+        ran, also after :meth:`replace`); the path and law tables and the duration as the
+        document gave them (the defaults when it gave none).
 
         Returns
         -------
@@ -263,8 +355,8 @@ class Scenario:
                 d[key] = self.raw[key]
         if self.settle:
             d["settle"] = float(self.settle)
-        d["runs"] = [dict(spec) for spec in self.runs]
-        d["plant"] = dict(self.plant)
+        d["runs"] = [spec.to_dict() for spec in self.runs]
+        d["plant"] = self.plant.to_dict()
         d["noise"] = {**self.noise, "seed": int(self.seed)}
         return _toml_ready(d)
 
@@ -410,36 +502,25 @@ def _build(d, source, base_dir: Path, robot_file) -> Scenario:
         raise _E("runs", "either [controller] or [[runs]]",
                  message="give either a [controller] table or [[runs]], not both")
     if "controller" in d:
-        runs = [_run(d["controller"], "controller")]
+        runs = [RunSpec.from_dict(d["controller"], path="controller")]
     elif "runs" in d:
         if not isinstance(d["runs"], list) or not d["runs"]:
             raise _E("runs", "a non-empty list of run tables", d["runs"])
-        runs = [_run(r, f"runs[{i}]") for i, r in enumerate(d["runs"])]
+        runs = [RunSpec.from_dict(r, path=f"runs[{i}]") for i, r in enumerate(d["runs"])]
     else:
-        runs = default_runs(robot)
-    plant = _plant(d.get("plant", {}))
+        runs = [RunSpec.from_dict(r) for r in default_runs(robot)]
+    plant = PlantSpec.from_dict(d.get("plant", {}))
     noise, seed = _noise(d.get("noise", {}))
-    settle = sch.number(d.get("settle", 0.0), "settle", nonnegative=True, error=_E)
-    if settle > MAX_SETTLE:
-        raise _E("settle", f"a rest <= {MAX_SETTLE:g} s", settle,
-                 message=f"{settle:g} s of rest exceed the limit of {MAX_SETTLE:g} s")
-    if settle and np.abs(reference.velocity[0]).max() > 1e-12:
-        raise _E("settle", "a path that starts at rest",
-                 message="a settling rest needs a path that starts at rest")
-    scen = Scenario(robot=robot, reference=reference, runs=runs, rl=rl, lb=lb, ub=ub, plant=plant,
-                    noise=noise, seed=seed, settle=settle, source=source, raw=dict(d))
-    for i, spec in enumerate(runs):  # build each controller once: what the robot rules out
-        key = "controller" if "controller" in d else f"runs[{i}]"
-        try:
-            scen.controller(spec)
-        except ConfigError as exc:
-            raise exc.within(key, _E) from None
-    plant = scen.make_plant()  # and the plant: its settings against the robot (lengths, step)
-    try:
-        plant.substeps(reference.period)
-    except ConfigError as exc:
-        raise exc.within(f"plant.{plant.name}" if plant.name in scen.plant else "plant", _E) \
-            from None
+    settle = _settle(d.get("settle", 0.0), reference)
+    given = frozenset(name for name, keys in _GIVEN_BY.items() if any(k in d for k in keys))
+    scen = Scenario(robot=robot, reference=reference, runs=tuple(runs), rl=rl, lb=lb, ub=ub,
+                    plant=plant, noise=noise, seed=seed, settle=settle, source=source,
+                    raw=dict(d), given=given | ({"robot"} if robot_file is not None else set()))
+    # what the robot rules out, checked once here: each run's controller and the plant built
+    # from their specs against the robot (lengths, "paper" on r != 1, the gear's step)
+    scen._check_runs(["controller"] if "controller" in d else None)
+    subtable = isinstance(d.get("plant"), Mapping) and plant.name in d["plant"]
+    scen._check_plant(f"plant.{plant.name}" if subtable else "plant")
     return scen
 
 
@@ -489,34 +570,17 @@ def _limit(d, key: str, n: int):
     return sch.number(v, key, error=_E)
 
 
-def _run(spec, path: str) -> dict:
-    if not isinstance(spec, Mapping):
-        raise _E(path, "a table", spec)
-    if "type" not in spec:
-        raise _E(f"{path}.type", "a controller type", message="missing key (idc, smc or gpc)")
-    kind = sch.choice(spec["type"], f"{path}.type", tuple(CONTROLLERS), error=_E)
-    CONTROLLERS[kind].Settings.from_dict(spec, path=path, error=_E, ignore=("type",))
-    return dict(spec)
-
-
-def _plant(p) -> dict:
-    sch.check_keys(p, (), ("type", "max_step", "mismatch", *PLANTS), path="plant", error=_E)
-    out = {"type": sch.choice(p.get("type", "rigid"), "plant.type", tuple(PLANTS), error=_E)}
-    if "max_step" in p:
-        out["max_step"] = sch.number(p["max_step"], "plant.max_step", positive=True, error=_E)
-    if "mismatch" in p:
-        sch.check_keys(p["mismatch"], (), ("mass_scale",), path="plant.mismatch", error=_E)
-        out["mismatch"] = {k: sch.number(v, f"plant.mismatch.{k}", positive=True, error=_E)
-                           for k, v in p["mismatch"].items()}
-    for name in PLANTS:  # the settings table of the plant type
-        if name in p:
-            if out["type"] != name:
-                raise _E(f"plant.{name}", f'plant.type = "{name}"',
-                         message=f'{name} parameters need plant.type = "{name}"')
-            if not isinstance(p[name], Mapping):
-                raise _E(f"plant.{name}", "a table", p[name])
-            out[name] = dict(p[name])
-    return out
+def _settle(value, reference) -> float:
+    """The rest before the path, s: a number in [0, MAX_SETTLE], nonzero only on a path that
+    starts at rest."""
+    settle = sch.number(value, "settle", nonnegative=True, error=_E)
+    if settle > MAX_SETTLE:
+        raise _E("settle", f"a rest <= {MAX_SETTLE:g} s", settle,
+                 message=f"{settle:g} s of rest exceed the limit of {MAX_SETTLE:g} s")
+    if settle and np.abs(reference.velocity[0]).max() > 1e-12:
+        raise _E("settle", "a path that starts at rest",
+                 message="a settling rest needs a path that starts at rest")
+    return settle
 
 
 def _noise(nz):

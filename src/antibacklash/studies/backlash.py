@@ -49,10 +49,9 @@ from __future__ import annotations
 
 import time
 import warnings
-from dataclasses import replace
 
 from ..errors import RunsInterrupted
-from ..plants.backlash import DEFAULT_PLAY_ARCMIN
+from ..plants import BacklashPlant
 from ..provenance import provenance
 from ..simulation import jsonable
 from .paper import run_state
@@ -95,14 +94,14 @@ def study_scenario(scenario, plays=None):
     -------
     (Scenario, list of float)
     """
-    changes = {}
-    if not (scenario.raw.get("controller") or scenario.raw.get("runs")):
-        changes["runs"] = [dict(r) for r in STUDY_RUNS]
-    if "settle" not in scenario.raw:
+    changes: dict = {}
+    if "runs" not in scenario.given:
+        changes["runs"] = STUDY_RUNS
+    if "settle" not in scenario.given:
         changes["settle"] = SETTLE
     if plays is None:
-        plays = [float(scenario.plant.get("backlash", {}).get("play_arcmin", DEFAULT_PLAY_ARCMIN))]
-    return replace(scenario, **changes), list(plays)
+        plays = [float(scenario.plant.replace(plant=BacklashPlant).settings.play_arcmin)]
+    return (scenario.replace(**changes) if changes else scenario), list(plays)
 
 
 def run_label(m: dict) -> str:
@@ -137,9 +136,8 @@ def at_play(scenario, play: float):
     -------
     Scenario
     """
-    base = dict(scenario.plant.get("backlash", {}))
-    return replace(scenario, plant={**scenario.plant, "type": "backlash",
-                                    "backlash": {**base, "play_arcmin": float(play)}})
+    return scenario.replace(plant=scenario.plant.replace(plant=BacklashPlant,
+                                                         play_arcmin=float(play)))
 
 
 def run_study(scenario, plays, *, log=None, progress=None) -> list[tuple[float, object]]:
@@ -219,6 +217,7 @@ def study_summary(scenario, results) -> dict:
         m["plant_parameters"] = res.info.get("plant_parameters")
         runs.append(m)
     described = scenario.describe()
-    described["plant"] = {**scenario.plant, "type": "backlash"}  # the plant the study ran
+    # the plant the study ran (at each of its plays)
+    described["plant"] = scenario.plant.replace(plant=BacklashPlant).to_dict()
     return jsonable({"robot": scenario.robot.to_dict(), "scenario": described, "runs": runs,
                      "provenance": provenance()})

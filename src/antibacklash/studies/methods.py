@@ -46,7 +46,6 @@ from __future__ import annotations
 import itertools
 import time
 import warnings
-from dataclasses import replace
 from typing import Any
 
 import numpy as np
@@ -55,6 +54,8 @@ from ..allocation import distribute, feed_forward
 from ..allocation.rule import boxes
 from ..control import IDC, default_rl
 from ..errors import RunsInterrupted
+from ..plants import BacklashPlant
+from ..scenario import RunSpec
 from ..simulation import jsonable
 from .backlash import _SMC, DEFAULT_PLAYS, SETTLE, UNLOAD_RATE
 from .stopping import stop_signals
@@ -127,9 +128,8 @@ def compare_methods(scenario, plays=DEFAULT_PLAYS, margins=DEFAULT_MARGINS, *,
     controllers = list(CONTROLLERS) if controllers is None else list(controllers)
     methods = list(METHODS) if methods is None else list(methods)
     sensings = list(SENSINGS) if sensings is None else list(sensings)
-    if "settle" not in scenario.raw:
-        scenario = replace(scenario, settle=SETTLE)
-    base = dict(scenario.plant.get("backlash", {}))
+    if "settle" not in scenario.given:
+        scenario = scenario.replace(settle=SETTLE)
     cases = list(itertools.product(controllers, sensings, plays, methods, margins))
     rows: list[dict] = []
     done: dict = {}
@@ -139,13 +139,14 @@ def compare_methods(scenario, plays=DEFAULT_PLAYS, margins=DEFAULT_MARGINS, *,
             if key in done:
                 rows.append({**done[key], "margin_nm": margin})
                 continue
-            at = replace(scenario, rl=default_rl(scenario.robot, margin),
-                         plant={**scenario.plant, "type": "backlash",
-                                "backlash": {**base, "play_arcmin": play, **SENSINGS[sensing]}})
+            plant = scenario.plant.replace(plant=BacklashPlant, play_arcmin=play,
+                                           **SENSINGS[sensing])
+            at = scenario.replace(rl=default_rl(scenario.robot, margin), plant=plant)
+            run = RunSpec.from_dict(CONTROLLERS[ctrl]).replace(**METHODS[method])
             t0 = time.perf_counter()
             with warnings.catch_warnings():
                 warnings.simplefilter("ignore", RuntimeWarning)
-                res = at.simulate({**CONTROLLERS[ctrl], **METHODS[method]}, should_stop=stop)
+                res = at.simulate(run, should_stop=stop)
             r = done[key] = row(res, ctrl, method, sensing, play, margin)
             rows.append(r)
             if log is not None:

@@ -254,10 +254,10 @@ def gpc_penalty_study(scenario, penalties=GPC_PENALTIES, weights=GPC_WEIGHTS, *,
     list of dict
         One row per tuning and method: ``lam``, ``q``, ``antibacklash`` and the metrics.
     """
-    specs = {s.get("antibacklash", "none"): s for s in scenario.runs if s["type"] == "gpc"}
+    specs = {s.settings.antibacklash: s for s in scenario.runs if s.controller is GPC}
     if "none" not in specs or "qp" not in specs:
         return []
-    base = GPC.Settings.from_dict(specs["none"], ignore=("type",))
+    base = specs["none"].settings
     settings = [{"lam": lam, "q": list(base.q)} for lam in penalties]
     settings += [{"lam": base.lam, "q": list(q)} for q in weights
                  if not np.allclose(q, base.q)]
@@ -266,7 +266,7 @@ def gpc_penalty_study(scenario, penalties=GPC_PENALTIES, weights=GPC_WEIGHTS, *,
         for ab in ("none", "qp"):
             with warnings.catch_warnings():
                 warnings.simplefilter("ignore", RuntimeWarning)
-                m = scenario.simulate({**specs[ab], **tuning}).metrics()
+                m = scenario.simulate(specs[ab].replace(**tuning)).metrics()
             rows.append({**tuning, "antibacklash": ab, **m})
         if log is not None:
             none, qp = rows[-2], rows[-1]
