@@ -10,7 +10,6 @@ scenario table by :meth:`Settings.from_dict` with the table's key path in every 
 from __future__ import annotations
 
 import dataclasses
-import functools
 import math
 import tomllib
 from collections.abc import Callable, Mapping, Sequence
@@ -210,10 +209,14 @@ class Settings:
         return hash((type(self), _frozen(self.to_dict())))
 
 
-@functools.cache
+_DEFAULTS: dict[type, dict[str, Any]] = {}
+
+
 def _defaults(cls: type[Settings]) -> dict[str, Any]:
-    """The checked defaults of a settings class, as in :meth:`Settings.to_dict`."""
-    return cls().to_dict()
+    """The checked defaults of a settings class, as in :meth:`Settings.to_dict` (made once)."""
+    if cls not in _DEFAULTS:
+        _DEFAULTS[cls] = cls().to_dict()
+    return _DEFAULTS[cls]
 
 
 def _frozen(v):

@@ -94,7 +94,7 @@ def study_scenario(scenario, plays=None):
     -------
     (Scenario, list of float)
     """
-    changes: dict = {}
+    changes = {}
     if "runs" not in scenario.given:
         changes["runs"] = STUDY_RUNS
     if "settle" not in scenario.given:
