@@ -37,6 +37,13 @@ Schema (every table optional; the defaults are the paper's experiment)::
     seed = 0
 
 Every error is a :class:`~antibacklash.errors.ScenarioError` naming the file and the key path.
+
+The document is validated once, into a frozen :class:`Scenario` whose runs are
+:class:`~antibacklash.scenario.specs.RunSpec` (a controller class and its settings) and whose
+plant is a :class:`~antibacklash.scenario.specs.PlantSpec` (a plant class, its settings and the
+mismatch); :meth:`Scenario.replace` and the specs' ``replace`` vary them, checked again, and
+:meth:`Scenario.to_toml` writes them back (the document itself only for the path, law and
+duration).
 """
 
 from __future__ import annotations
