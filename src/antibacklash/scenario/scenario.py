@@ -174,8 +174,8 @@ class Scenario:
         Parameters
         ----------
         **changes
-            Fields of :data:`_GIVEN_BY` (``runs``, ``plant``, ``settle``, ``rl``, ``noise``,
-            ...); vary a run or the plant through its spec, e.g.
+            Any of ``robot``, ``rl``, ``lb``, ``ub``, ``runs``, ``plant``, ``noise``, ``seed``,
+            ``settle``; vary a run or the plant through its spec, e.g.
             ``scenario.replace(plant=scenario.plant.replace(play_arcmin=5.0))``.
 
         Returns
