@@ -3,8 +3,8 @@ folder to :func:`antibacklash.reporting.run_backlash_study`); re-exported here."
 
 import warnings
 
-from .reporting.outputs import study_markdown, write_study
-from .studies.backlash import (
+from .reporting.backlash_writer import study_markdown, write_study
+from .studies.backlash_study import (
                                DEFAULT_PLAYS,
                                SETTLE,
                                STUDY_RUNS,

@@ -4,8 +4,8 @@ folder to :func:`antibacklash.reporting.run_experiment`); re-exported here."""
 import warnings
 
 from .errors import RunsInterrupted
-from .reporting.outputs import FIGURE_OF, run_experiment, summary_markdown
-from .reporting.outputs import write_experiment as write_outputs
+from .reporting.experiment_writer import FIGURE_OF, run_experiment, summary_markdown
+from .reporting.experiment_writer import write_experiment as write_outputs
 from .studies.paper import claims, pick, run_all, summary
 
 warnings.warn("antibacklash.experiment is deprecated; import from antibacklash.studies.paper and "

@@ -195,8 +195,9 @@ def _cmd_path(args) -> int:
 
 # ----------------------------------------------------------------------------------------- run
 def _cmd_run(args) -> int:
-    from ..reporting import run_experiment
+    from ..reporting import write_experiment_folder, write_then_reraise
     from ..scenario import load_scenario
+    from ..studies.paper import experiment
 
     scenario = load_scenario(args.scenario, robot_file=args.robot)
     output_folder(args.out)
@@ -204,7 +205,8 @@ def _cmd_run(args) -> int:
     what = "the paper's experiment" if args.scenario is None else args.scenario
     logger.info(
         f"running {what}: {len(scenario.runs)} runs, {len(scenario.reference.t)} samples each")
-    doc = run_experiment(scenario, args.out, formats=args.format)
+    study = experiment(scenario)
+    doc = write_then_reraise(study, write_experiment_folder, args.out, formats=args.format)
     out = Path(args.out)
     print((out / "summary.md").read_text())
     print(f"wrote {out}/summary.json, summary.md, scenario.toml, runs/ and figures")
@@ -275,16 +277,16 @@ def _runs_code(doc: dict, scenario) -> int:
 
 
 def _cmd_plan(args) -> int:
-    from ..reporting.outputs import write_plan
+    from ..reporting import write_plan_folder
     from ..scenario import load_scenario
-    from ..studies.plan import plan
+    from ..studies.plan import plan, plan_outputs
 
     scenario = load_scenario(args.scenario, robot_file=args.robot)
     output_folder(args.out)
     scenario.check_reachable()
     result = plan(scenario, reserve=args.reserve,
                   log=logger.info)
-    doc = write_plan(scenario, result, args.out, formats=args.format)
+    doc = write_plan_folder(plan_outputs(scenario, result), args.out, formats=args.format)
     if "antibacklash_time_ratio" in doc:
         print(f"time-optimal with the sign requirement / limits only: "
               f"{doc['antibacklash_time_ratio']:.3f}")
@@ -317,16 +319,17 @@ def margins(text: str) -> list[float]:
 
 
 def _cmd_backlash(args) -> int:
-    from ..reporting import run_backlash_study
+    from ..reporting import write_study_folder, write_then_reraise
     from ..scenario import load_scenario
-    from ..studies.backlash import DEFAULT_PLAYS
+    from ..studies.backlash_study import DEFAULT_PLAYS, backlash_study
 
     scenario = load_scenario(args.scenario, robot_file=args.robot)
     output_folder(args.out)
     chosen = list(DEFAULT_PLAYS) if args.play == "default" else args.play
     if args.compare_methods:
         return _compare_methods(scenario, args, chosen)
-    doc = run_backlash_study(scenario, args.out, chosen, formats=args.format)
+    study = backlash_study(scenario, chosen)
+    doc = write_then_reraise(study, write_study_folder, args.out, formats=args.format)
     print((Path(args.out) / "summary.md").read_text())
     print(f"wrote {args.out}/summary.json, summary.md, scenario.toml, runs/ and figures")
     return _runs_code(doc, scenario)
@@ -334,13 +337,14 @@ def _cmd_backlash(args) -> int:
 
 def _compare_methods(scenario, args, chosen) -> int:
     """``backlash --compare-methods``: the distribution methods side by side."""
-    from ..reporting.methods import run_method_comparison
-    from ..studies.backlash import DEFAULT_PLAYS
-    from ..studies.methods import DEFAULT_MARGINS
+    from ..reporting import write_comparison, write_then_reraise
+    from ..studies.backlash_study import DEFAULT_PLAYS
+    from ..studies.methods import DEFAULT_MARGINS, method_comparison
 
     margins = list(DEFAULT_MARGINS) if args.margin is None else args.margin
-    doc = run_method_comparison(scenario, args.out, list(DEFAULT_PLAYS) if chosen is None
-                                else chosen, margins)
+    study = method_comparison(scenario, list(DEFAULT_PLAYS) if chosen is None else chosen,
+                              margins)
+    doc = write_then_reraise(study, write_comparison, args.out)
     print((Path(args.out) / "summary.md").read_text().split("\n## Every run")[0])
     print(f"wrote {args.out}/summary.json, summary.md and figures")
     return EXIT_PARTIAL if any(r["partial"] for r in doc["runs"]) else EXIT_OK

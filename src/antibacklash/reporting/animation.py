@@ -1,6 +1,7 @@
 """An animation of the robot following its path, each drive coloured by the sign of its torque.
 
-:func:`animate` simulates one run of a scenario and writes the animation; :func:`animate_result`
+:func:`animate` simulates one run of a scenario
+(:func:`~antibacklash.studies.single_run.single_run`) and writes the animation; :func:`animate_result`
 draws any :class:`~antibacklash.simulation.Result`. Left: the robot (link 1 and the driven joint
 of each leg red while its torque is positive, blue while negative, grey within ``zero_band`` of
 zero; link 2 and the platform neutral), the reference path of E (dashed) and the path travelled so
@@ -26,6 +27,7 @@ from matplotlib.lines import Line2D
 from matplotlib.patches import Polygon
 
 from ..errors import AnimationError
+from ..studies.single_run import single_run
 
 logger = logging.getLogger(__name__)
 
@@ -34,35 +36,6 @@ POSITIVE, NEGATIVE, NEAR_ZERO = "#d62728", "#1f77b4", "#9a9a9a"
 #: Default half-width of the "near zero" band, N m.
 ZERO_BAND = 0.1
 SUFFIXES = (".gif", ".mp4")
-
-
-def choose_run(scenario, run: int | None = None) -> int:
-    """The index of the run to animate: ``run``, else the first run with antibacklash, else 0.
-
-    Parameters
-    ----------
-    scenario : Scenario
-    run : int, optional
-
-    Returns
-    -------
-    int
-
-    Raises
-    ------
-    AnimationError
-        An index outside the scenario's runs.
-    """
-    n = len(scenario.runs)
-    if run is not None:
-        if isinstance(run, bool) or not isinstance(run, int) or not 0 <= run < n:
-            raise AnimationError(f"run: expected a run index 0..{n - 1} of the scenario, "
-                                 f"got {run!r}")
-        return run
-    for i, spec in enumerate(scenario.runs):
-        if spec.get("antibacklash", "none") != "none":
-            return i
-    return 0
 
 
 def _writer(out: Path, fps: float):
@@ -300,19 +273,9 @@ def animate(scenario, out, *, run: int | None = None, fps: float = 25.0, dpi: in
         The file, the simulated run and its index.
     """
     log = logger.info if log is None else log
-
     out = Path(out)
     _writer(out, fps)  # fail on the file type before simulating
-    k = choose_run(scenario, run)
-    spec = scenario.runs[k]
-    scenario.check_reachable()
-    log(f"simulating run {k} ({spec['type'].upper()}, antibacklash "
-            f"{spec.get('antibacklash', 'none')}): {len(scenario.reference.t)} samples")
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", RuntimeWarning)
-        res = scenario.simulate(spec)
-    if res.partial:
-        log(f"note: the run stopped early ({res.message}); animating what was simulated")
+    res, k = single_run(scenario, run, log=log)
     path = animate_result(scenario.plant_robot(), res, out, reference=scenario.reference,
                           fps=fps, dpi=dpi, zero_band=zero_band)
     return path, res, k

@@ -7,15 +7,15 @@ given one, and otherwise into a new :class:`matplotlib.figure.Figure` held by no
 (the backend is never changed); it returns the Figure and saves it only when given ``path``
 (the suffix picks the format). Labels are math text with units; legends sit outside the axes.
 The paper's figure numbers belong to the command line's file names and captions
-(:data:`antibacklash.reporting.outputs.FIGURE_OF`), not to the figures.
+(:data:`antibacklash.reporting.experiment_writer.FIGURE_OF`), not to the figures. Every number
+drawn comes from the runs or from the studies (:mod:`antibacklash.studies`); nothing here
+computes one.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from ..control import GPC
-from ..plants.backlash import ARCMIN
 from ..simulation.plot import (
     TIME_LABEL,
     axes_of,
@@ -25,7 +25,10 @@ from ..simulation.plot import (
     run_label,
     save,
 )
-from ..studies.backlash import run_label as study_label
+from ..studies.backlash_study import half_play
+from ..studies.backlash_study import run_label as study_label
+from ..studies.methods import margin_curves
+from ..studies.paper import default_penalty
 
 __all__ = ["deflection_figure", "energy_figure", "error_vs_play_figure", "figure_legend",
            "penalty_figure", "phase_plane_figure", "planned_torques_figure", "run_label",
@@ -203,7 +206,7 @@ def deflection_figure(pairs, path=None, *, fig=None):
     fig, axes = _panels(fig, n, (10, 2.0 * n + 1.2))
     colors = ["tab:blue", "tab:red", "tab:green", "tab:purple"]
     for j, (play, res) in enumerate(pairs):
-        alpha = 0.5 * play * ARCMIN
+        alpha = half_play(play)
         d = res.plant_log["deflection"]
         t = res.t[: len(d)]
         cross = res.plant_log.get("crossings")
@@ -284,7 +287,7 @@ def penalty_figure(doc: dict, path=None, *, ax=None):
         if m["antibacklash"] == "optimal" and m["controller"] in ("idc", "smc"):
             ax.axhline(m["max_error_xy_mm"], lw=1, ls=":", color="k" if m["controller"] == "idc"
                        else "tab:green", label=f"{m['controller'].upper()} optimal")
-    default = GPC.Settings.describe_keys()["lam"][1]
+    default = default_penalty()
     ax.axvline(default, color="0.6", lw=0.8, label=f"default $\\lambda$ = {default:.0e}")
     ax.set_xscale("log")
     ax.set_yscale("log")
@@ -296,20 +299,17 @@ def penalty_figure(doc: dict, path=None, *, ax=None):
     return _done(fig, path)
 
 
-def phase_plane_figure(path_, curves: dict, laws: dict, period: float, out=None, *, ax=None):
+def phase_plane_figure(curves: dict, profiles: dict, out=None, *, ax=None):
     """Path speed ``s'`` over the path length ``s``: the maximum velocity curves and the profile
     of each law.
 
     Parameters
     ----------
-    path_ : Path
-        The geometric path.
     curves : dict
         Label -> (s, s'_max) arrays, m and m/s.
-    laws : dict
-        Name -> TimeLaw, each sampled at ``period``.
-    period : float
-        Sampling period, s.
+    profiles : dict
+        Law name -> (s, s', duration) of its samples, m, m/s and s
+        (:attr:`antibacklash.studies.plan.PlanStudy.profiles`).
     out : path-like, optional
         Save the figure there.
     ax : matplotlib.axes.Axes, optional
@@ -322,9 +322,8 @@ def phase_plane_figure(path_, curves: dict, laws: dict, period: float, out=None,
     ax, fig = axes_of(ax, (11, 5.5))
     for label, (s, v) in curves.items():
         ax.plot(s, v, lw=2.2, alpha=0.45, label=f"max speed, {label}")
-    for name, law in laws.items():
-        ref = path_.sample(law, period)
-        ax.plot(ref.s, ref.s_dot, lw=1.1, label=f"{name} ({ref.t[-1]:.3f} s)")
+    for name, (s, v, duration) in profiles.items():
+        ax.plot(s, v, lw=1.1, label=f"{name} ({duration:.3f} s)")
     ax.set_xlabel("path length $s$ [m]")
     ax.set_ylabel(r"path speed $\dot s$ [m/s]")
     ax.grid(alpha=0.3)
@@ -397,14 +396,12 @@ def method_comparison_figure(rows, path=None, *, fig=None, ax=None, sensing: str
     else:
         ax = np.asarray(ax).reshape(2, -1)
         fig = ax.flat[0].figure
+    curves = margin_curves(rows, sensing)
     for j, ctrl in enumerate(controllers):
         for method in methods:
-            sel = [r for r in rows if r["controller"] == ctrl and r["method"] == method]
-            margins = sorted({r["margin_nm"] for r in sel})
-            cross = [sum(r["gap_crossings"] for r in sel if r["margin_nm"] == m) for m in margins]
-            err = [max(r["max_error_xy_mm"] for r in sel if r["margin_nm"] == m) for m in margins]
-            part = [any(r["partial"] for r in sel if r["margin_nm"] == m) for m in margins]
-            for i, values in enumerate((cross, err)):
+            c = curves[(ctrl, method)]
+            margins, part = c["margins"], c["partial"]
+            for i, values in enumerate((c["crossings"], c["max_error_xy_mm"])):
                 line, = ax[i, j].plot(margins, values, "-", label=method)
                 for m, v, p in zip(margins, values, part):
                     ax[i, j].plot([m], [v], "o", color=line.get_color(),

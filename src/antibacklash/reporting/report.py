@@ -266,9 +266,9 @@ def _runs_section(doc: dict) -> str:
     parts = [_table(cols, runs, row_class=lambda m: "partial" if m.get("partial") else "",
                     headers=True)]
     try:
-        from ..studies.paper import claims
+        from ..studies.paper import recorded_claims
 
-        groups = claims(doc)
+        groups = recorded_claims(doc)
     except Exception:  # noqa: BLE001  (a folder of another study: no claims to show)
         groups = {}
     for group, title in (("paper", "The paper's claims, measured"),

@@ -1,93 +1,22 @@
 """Workspace of a robot: reachability, transmission and null-space sign pattern (psi fixed).
 
-Used by ``antibacklash robot show``. The antibacklash ability of a once-redundant robot rests on
-the null-space vector n of J_a^T (B n = 0): an internal torque u = y2 n moves nothing, and it can
-make every drive keep its required sign only where the sign pattern of n stays the same.
+Used by ``antibacklash robot show``: :func:`describe_robot` and :func:`workspace_figure` show
+what :mod:`antibacklash.studies.workspace` computes
+(:func:`~antibacklash.studies.workspace.workspace_map`,
+:func:`~antibacklash.studies.workspace.robot_properties`). The antibacklash ability of a
+once-redundant robot rests on the null-space vector n of J_a^T (B n = 0): an internal torque
+u = y2 n moves nothing, and it can make every drive keep its required sign only where the sign
+pattern of n stays the same.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 import numpy as np
 
-from ..errors import UnreachablePoseError
 from ..robot import HOME, Robot
+from ..studies.workspace import WorkspaceMap, robot_properties, workspace_map
 
-
-@dataclass(frozen=True)
-class WorkspaceMap:
-    """Grid samples of the workspace at orientation ``psi``.
-
-    ``x``, ``y`` (m) grid axes; ``transmission`` (ny, nx): worst leg |sin(theta - phi)|, NaN where
-    unreachable; ``same_pattern`` (ny, nx): 1 where the null-space sign pattern equals that of the
-    home pose (up to the overall sign), 0 where it differs, NaN where unreachable or undefined.
-    """
-
-    x: np.ndarray
-    y: np.ndarray
-    psi: float
-    transmission: np.ndarray
-    same_pattern: np.ndarray
-    home_pattern: np.ndarray | None
-
-
-def workspace_map(robot: Robot, psi: float = 0.0, extent: float | None = None,
-                  resolution: int = 161) -> WorkspaceMap:
-    """Sample reachability, worst transmission and null-space sign pattern on a square grid.
-
-    ``extent`` (m) is the half width of the grid around the origin; by default the reach of the
-    longest leg plus the base spread.
-
-    Parameters
-    ----------
-    robot : Robot
-    psi : float
-        Platform orientation, rad.
-    extent : float, optional
-        Half width of the grid, m.
-    resolution : int
-        Grid points per axis.
-
-    Returns
-    -------
-    WorkspaceMap
-    """
-    if extent is None:
-        extent = _reach_extent(robot, psi)
-    xs = np.linspace(-extent, extent, resolution)
-    ys = np.linspace(-extent, extent, resolution)
-    trans = np.full((resolution, resolution), np.nan)
-    same = np.full((resolution, resolution), np.nan)
-    home = robot.null_sign_pattern(HOME)
-    for j, yv in enumerate(ys):
-        for i, xv in enumerate(xs):
-            pose = (xv, yv, psi)
-            try:
-                t = robot.transmission(pose)
-            except UnreachablePoseError:
-                continue
-            trans[j, i] = t.min()
-            if home is not None and t.min() > 1e-6:
-                pat = robot.null_sign_pattern(pose)
-                assert pat is not None  # home is not None: redundancy 1
-                same[j, i] = float(np.array_equal(pat, home) or np.array_equal(pat, -home))
-    return WorkspaceMap(xs, ys, psi, trans, same, home)
-
-
-def _reach_extent(robot: Robot, psi: float) -> float:
-    """Half width of a square around the origin that holds the reachable region (coarse scan)."""
-    far = float(np.max(np.hypot(*robot.base.T)) + np.max(robot.l1 + robot.l2))
-    grid = np.linspace(-far, far, 81)
-    reach = 0.0
-    for xv in grid:
-        for yv in grid:
-            try:
-                robot.leg_state((xv, yv, psi))
-            except UnreachablePoseError:
-                continue
-            reach = max(reach, abs(xv), abs(yv))
-    return 1.15 * reach + 2 * (grid[1] - grid[0])
+__all__ = ["WorkspaceMap", "describe_robot", "workspace_figure", "workspace_map"]
 
 
 def describe_robot(robot: Robot) -> str:
@@ -111,31 +40,25 @@ def describe_robot(robot: Robot) -> str:
                      f"[{robot.anchor[i, 0]:+.4f}, {robot.anchor[i, 1]:+.4f}]  "
                      f"{robot.l1[i]:.3f}/{robot.l2[i]:.3f}  {robot.m1[i]:.2f}/{robot.m2[i]:.2f}   "
                      f"{robot.rotor_inertia[i]:.4g}          {int(robot.elbow[i]):+d}")
-    t = robot.transmission(HOME)
+    props = robot_properties(robot)
     lines.append("home pose (0, 0, 0): transmission |sin(theta - phi)| per leg = "
-                 + ", ".join(f"{v:.3f}" for v in t))
-    if robot.redundancy >= 1:
-        ns = robot.null_space(HOME)
+                 + ", ".join(f"{v:.3f}" for v in props.transmission))
+    if props.null_space is not None:
         lines.append("null space of J_a^T at home (columns): "
-                     + "; ".join("[" + ", ".join(f"{v:+.3f}" for v in col) + "]" for col in ns.T))
-    pattern = robot.null_sign_pattern(HOME)
+                     + "; ".join("[" + ", ".join(f"{v:+.3f}" for v in col) + "]"
+                                 for col in props.null_space.T))
+    pattern = props.pattern
     if pattern is not None:
         lines.append("null-space sign pattern at home: +-[" + ", ".join(f"{int(v):+d}" for v in pattern)
                      + "] (a matching rl keeps every drive's sign by internal preload)")
-    if robot.redundancy >= 1:
-        from ..control import default_rl
-        from ..errors import ConfigError
-
-        try:
-            rl = default_rl(robot)
-            lines.append("default rl (best sign pattern at rest at home, 1 N m): ["
-                         + ", ".join(f"{v:+g}" for v in rl) + "] N m; for a path: "
-                         "`antibacklash signs SCENARIO.toml`")
-        except ConfigError as exc:
-            lines.append(f"default rl: none ({exc})")
-    m_r = robot.mass_matrix(HOME)
+    if props.default_rl is not None:
+        lines.append("default rl (best sign pattern at rest at home, 1 N m): ["
+                     + ", ".join(f"{v:+g}" for v in props.default_rl) + "] N m; for a path: "
+                     "`antibacklash signs SCENARIO.toml`")
+    elif props.default_rl_error is not None:
+        lines.append(f"default rl: none ({props.default_rl_error})")
     lines.append("reduced mass matrix M_r at home: diag = ["
-                 + ", ".join(f"{v:.4g}" for v in np.diag(m_r)) + "] (kg, kg, kg m^2)")
+                 + ", ".join(f"{v:.4g}" for v in props.mass_diag) + "] (kg, kg, kg m^2)")
     return "\n".join(lines)
 
 

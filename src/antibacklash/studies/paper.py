@@ -3,14 +3,18 @@
 :func:`run_all` simulates each run of a scenario (a Ctrl-C keeps what finished),
 :func:`gpc_penalty_study` runs GPC over its torque penalty, :func:`summary` is the
 ``summary.json`` document and :func:`claims` the claims measured on the runs, the paper's and
-ours apart.
-:func:`antibacklash.reporting.run_experiment` runs this and writes the figures and summaries.
+ours apart. :func:`experiment` does all of it and returns an :class:`Experiment`, which
+:func:`antibacklash.reporting.write_experiment` writes (figures and summaries);
+:func:`antibacklash.reporting.run_experiment` is the two in one call.
 """
 
 from __future__ import annotations
 
+import logging
 import time
 import warnings
+from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
@@ -19,7 +23,9 @@ from ..errors import RunsInterrupted
 from ..provenance import provenance
 from ..simulation import jsonable
 from .progress import bar
-from .stopping import stop_signals
+from .stopping import StudyResult, stop_signals
+
+logger = logging.getLogger(__name__)
 
 #: Methods expected to miss their requirement (the paper's Steps 1-5 as written): reported, and
 #: not a failed run.
@@ -449,6 +455,28 @@ def claims(doc: dict) -> dict[str, list[tuple[bool, str]]]:
     return {"paper": paper, "ours": ours}
 
 
+def recorded_claims(doc: dict) -> dict[str, list[tuple[bool, str]]]:
+    """The claims of a summary document as (holds, statement) pairs: those it records
+    (``doc["claims"]``, as :func:`summary` wrote them), else measured on its runs
+    (:func:`claims`, for a document of an earlier version).
+
+    Parameters
+    ----------
+    doc : dict
+        The ``summary.json`` document.
+
+    Returns
+    -------
+    dict
+        ``{"paper": [(holds, text), ...], "ours": [...]}``.
+    """
+    recorded = doc.get("claims")
+    if isinstance(recorded, dict):
+        return {group: [(bool(c["holds"]), str(c["claim"])) for c in checks]
+                for group, checks in recorded.items()}
+    return claims(doc)
+
+
 def penalty_pairs(rows: list[dict]) -> dict[tuple, dict[str, float]]:
     """The GPC study's max tracking errors by tuning: ``(lam, q) -> {"none": mm, "qp": mm}``.
 
@@ -504,3 +532,84 @@ def pick(results, controller: str | None = None, constrained: bool | None = None
             continue
         return r
     return None
+
+
+def default_penalty() -> float:
+    """GPC's default torque penalty ``lambda``, m^2/(N m)^2 (marked in the penalty figure).
+
+    Returns
+    -------
+    float
+    """
+    return float(GPC.Settings.describe_keys()["lam"][1])
+
+
+@dataclass
+class Experiment(StudyResult):
+    """The experiment of a scenario: every run, the GPC penalty study and the ``summary.json``
+    document (:func:`summary`: metrics, torque agreement, the paper's steps, the claims).
+
+    ``penalty`` is None when the penalty study did not run (an interrupted experiment).
+    """
+
+    scenario: Any
+    runs: list
+    penalty: list[dict] | None = None
+    summary: dict = field(default_factory=dict)
+
+    @property
+    def finished(self) -> list:
+        """The Results done."""
+        return self.runs
+
+    def claims(self) -> dict[str, list[tuple[bool, str]]]:
+        """The claims measured on the summary (:func:`claims`)."""
+        return claims(self.summary)
+
+    def torque_pair(self):
+        """The runs of the torque figure (the paper's Fig. 5): IDC (else any controller) without
+        and with antibacklash; None where either is missing.
+
+        Returns
+        -------
+        (Result, Result) or None
+        """
+        free = pick(self.runs, "idc", False) or pick(self.runs, None, False)
+        held = pick(self.runs, "idc", True) or pick(self.runs, None, True)
+        return None if free is None or held is None else (free, held)
+
+    def of_controller(self, controller: str) -> list:
+        """The runs of one controller type (``idc``, ``smc``, ``gpc``), in order."""
+        return [r for r in self.runs if r.info.get("controller") == controller]
+
+
+def experiment(scenario, *, log=None, progress=None) -> Experiment:
+    """Simulate every run (:func:`run_all`), then the GPC penalty study
+    (:func:`gpc_penalty_study`), and summarise (:func:`summary`). A Ctrl-C or SIGTERM during the
+    runs, or a Ctrl-C during the penalty study, ends it: the result holds the runs finished so
+    far, ``interrupted`` set (and no penalty rows).
+
+    Parameters
+    ----------
+    scenario : Scenario
+    log : callable, optional
+        ``log(text)`` for the progress lines (default: this module's logger, level INFO).
+    progress : bool, optional
+        A progress bar over the runs (default: only on a terminal).
+
+    Returns
+    -------
+    Experiment
+    """
+    log = logger.info if log is None else log
+    try:
+        results = run_all(scenario, log=log, progress=progress)
+    except RunsInterrupted as stop:
+        done = list(stop.results)
+        return Experiment(scenario, done, None, summary(scenario, done) if done else {},
+                          interrupted=True, signum=stop.signum)
+    try:
+        penalty = gpc_penalty_study(scenario, log=log)
+    except KeyboardInterrupt:  # the runs are complete; only the penalty study is lost
+        return Experiment(scenario, results, None, summary(scenario, results), interrupted=True)
+    return Experiment(scenario, results, penalty, summary(scenario, results, penalty))

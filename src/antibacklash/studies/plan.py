@@ -4,17 +4,24 @@
 ``"scenario"`` (its own law), ``"scaled"`` (that law sped up by its ``max_scale``),
 ``"jerk-limited"`` (the fastest feasible ``smooth`` law), ``"time-optimal"`` (signs and limits)
 and ``"time-optimal-box"`` (limits only, no sign requirement: the price of antibacklash in time
-is the ratio of the two).
+is the ratio of the two). :func:`plan_outputs` adds what the plan's folder shows
+(:class:`PlanStudy`: the ``plan.json`` document, the planned scenarios, the maximum velocity
+curves, each law's phase-plane profile and the feed-forward torques along the time-optimal law),
+which :func:`antibacklash.reporting.write_plan` writes.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
+from ..allocation import distribute
 from ..errors import ConfigError
-from ..timing import check_law, fastest_law, fastest_smooth_law
+from ..provenance import provenance
+from ..timing import check_law, drive_boxes, fastest_law, fastest_smooth_law, max_speed
+from ..timing.along import path_dynamics
 from ..timing.check import LawCheck
 from ..trajectory import Smooth, TimeLaw, Trapezoidal, smooth
 
@@ -96,3 +103,116 @@ def plan(scenario, *, reserve: float = 0.05, grid: int | None = None, log=None) 
     check("time-optimal-box", fastest_law(path, robot, free, lb, ub, reserve=reserve, grid=grid),
           free)
     return out
+
+
+#: The planned scenario files: law name -> file name.
+PLANNED_FILES = (("time-optimal", "planned.toml"), ("jerk-limited", "planned-smooth.toml"))
+
+
+@dataclass
+class PlannedTorques:
+    """The feed-forward torques along a planned law: ``u`` (N m, one row per sample at times
+    ``t``, s) distributed with ``"optimal"``; the drive boxes ``lo``, ``hi`` of the requirement
+    and the limits, and the limits ``lb``, ``ub`` (N m, per drive)."""
+
+    t: np.ndarray
+    u: np.ndarray
+    lo: np.ndarray
+    hi: np.ndarray
+    lb: np.ndarray
+    ub: np.ndarray
+
+
+@dataclass
+class PlanStudy:
+    """A plan with what its folder shows.
+
+    ``plan`` the :class:`Plan`; ``document`` plan.json; ``planned`` file name -> the scenario
+    (a TOML table) with a planned law; ``curves`` label -> (s, s'_max) of the maximum velocity
+    curves (m, m/s); ``profiles`` law name -> (s, s', duration) of its samples (m, m/s, s);
+    ``torques`` the :class:`PlannedTorques` along the time-optimal law (None without one).
+    """
+
+    scenario: Any
+    plan: Plan
+    document: dict
+    planned: dict[str, dict] = field(default_factory=dict)
+    curves: dict[str, tuple[np.ndarray, np.ndarray]] = field(default_factory=dict)
+    profiles: dict[str, tuple[np.ndarray, np.ndarray, float]] = field(default_factory=dict)
+    torques: PlannedTorques | None = None
+
+
+def planned_torques(scenario, law) -> PlannedTorques:
+    """The feed-forward torques along ``law`` on the scenario's path: at each sample the path
+    dynamics ``B u = b`` (:func:`~antibacklash.timing.along.path_dynamics`, ``b`` its force at
+    ``s''``, ``s'``) distributed with ``"optimal"`` under the scenario's requirement and limits.
+
+    Parameters
+    ----------
+    scenario : Scenario
+    law : TimeLaw
+
+    Returns
+    -------
+    PlannedTorques
+    """
+    path_, period, robot = scenario.reference.path, float(scenario.reference.period), scenario.robot
+    planned = path_.sample(law, period)
+    dyn = path_dynamics(robot, path_, planned.s)
+    b = dyn.force(planned.s_ddot, planned.s_dot)
+    lo, hi = drive_boxes(robot.n, scenario.rl, scenario.lb, scenario.ub)
+    u = np.array([distribute(dyn.B[k], b[k], scenario.rl, "optimal", scenario.lb,
+                             scenario.ub).u for k in range(len(planned.t))])
+    lb = np.broadcast_to(np.asarray(scenario.lb, float), (robot.n,))
+    ub = np.broadcast_to(np.asarray(scenario.ub, float), (robot.n,))
+    return PlannedTorques(planned.t, u, lo, hi, lb, ub)
+
+
+def plan_outputs(scenario, result: Plan, *, phase_points: int = 300) -> PlanStudy:
+    """What the folder of a plan shows (:class:`PlanStudy`).
+
+    plan.json holds the reserve, the limits and requirement, each law's check
+    (:meth:`Plan.entries`), ``antibacklash_time_ratio`` (time-optimal with the sign requirement
+    over limits only) and the provenance. The maximum velocity curves are sampled at
+    ``phase_points`` points of the path, with the signs and limits and with the limits only.
+
+    Parameters
+    ----------
+    scenario : Scenario
+    result : Plan
+        From :func:`plan`.
+    phase_points : int
+        Points of the maximum velocity curves.
+
+    Returns
+    -------
+    PlanStudy
+    """
+    ref = scenario.reference
+    path_, period = ref.path, float(ref.period)
+    described = scenario.describe()
+    doc = {"reserve": result.reserve, "lb": described["lb"], "ub": described["ub"],
+           "rl": described["rl"], "laws": result.entries()}
+    best, box = result.checks.get("time-optimal"), result.checks.get("time-optimal-box")
+    if best is not None and box is not None and box.duration > 0:
+        doc["antibacklash_time_ratio"] = best.duration / box.duration
+    doc["provenance"] = provenance()
+    planned = {}
+    for name, file in PLANNED_FILES:
+        if name in result.laws:
+            raw = {k: v for k, v in scenario.raw.items() if k not in ("law", "robot", "duration")}
+            raw["robot"] = scenario.robot.to_dict()
+            raw["law"] = result.laws[name].to_dict()
+            planned[file] = raw
+    s = np.linspace(0.0, path_.length, phase_points)
+    curves = {"signs and limits": (s, max_speed(path_, scenario.robot, scenario.rl, scenario.lb,
+                                                scenario.ub, s)),
+              "limits only": (s, max_speed(path_, scenario.robot, np.zeros(scenario.robot.n),
+                                           scenario.lb, scenario.ub, s))}
+    profiles = {}
+    for name, law in result.laws.items():
+        sampled = path_.sample(law, period)
+        profiles[name] = (sampled.s, sampled.s_dot, float(sampled.t[-1]))
+    torques = (planned_torques(scenario, result.laws["time-optimal"])
+               if "time-optimal" in result.laws else None)
+    return PlanStudy(scenario, result, doc, planned, curves, profiles, torques)

@@ -3,7 +3,7 @@ figure is :func:`antibacklash.reporting.sweep_figure`)."""
 
 import warnings
 
-from ..reporting.sweep import sweep_figure
+from ..reporting.sweep_writer import sweep_figure
 from ..studies.sweep import *  # noqa: F403
 from ..studies.sweep import __all__ as _names
 

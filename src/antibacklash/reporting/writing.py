@@ -1,0 +1,141 @@
+"""What every writer of a study's folder shares (docs/design.md, section 10).
+
+A writer takes a study's result (:class:`~antibacklash.studies.stopping.StudyResult`) and writes
+its folder in one order: the summaries first (:func:`open_folder`), then the time series and the
+figures (:func:`writing_figures`, which keeps the summaries and says so in the manifest when a
+Ctrl-C comes while they are written). :func:`write_then_reraise` is the one place where an
+interrupted study is written (what finished, marked) and its interruption re-raised.
+"""
+
+from __future__ import annotations
+
+import json
+import logging
+from collections.abc import Callable, Iterator, Sequence
+from contextlib import contextmanager
+from typing import Any
+
+from ..errors import RunsInterrupted
+from . import figures
+from .folder import OutputFolder
+
+logger = logging.getLogger(__name__)
+
+#: The file types of the figures (``--format``).
+FORMATS = ("png", "pdf", "svg")
+SCENARIO_NAME = "scenario.toml"
+
+
+def write_figure(folder: OutputFolder, fig, stem: str, formats: Sequence[str] | None) -> None:
+    """Save ``fig`` as ``stem.<format>`` for each format, recorded in the folder's manifest.
+
+    Parameters
+    ----------
+    folder : OutputFolder
+    fig : matplotlib.figure.Figure
+    stem : str
+        The file name without its suffix.
+    formats : sequence of str
+        ``png``, ``pdf``, ``svg`` (default ``png``).
+    """
+    for kind in formats or ("png",):
+        logger.debug("wrote %s", figures.save(fig, folder.path(f"{stem}.{kind}")))
+
+
+def run_folder_name(k: int, result, prefix: str = "") -> str:
+    """The sub-folder of a run's time series, e.g. ``runs/03_idc_paper``.
+
+    Parameters
+    ----------
+    k : int
+        The run's number, from 1.
+    result : Result
+        Its controller and method name the folder.
+    prefix : str
+        Before the number (the backlash study's ``play5_``).
+
+    Returns
+    -------
+    str
+    """
+    tag = str(result.info.get("antibacklash", "none")).replace("-", "_")
+    extra = "_unload" if result.info.get("unload_rate") else ""
+    return f"runs/{prefix}{k:02d}_{result.info.get('controller', 'run')}_{tag}{extra}"
+
+
+def open_folder(out, command: str, doc: dict, text: str) -> OutputFolder:
+    """Open the output folder of ``command`` and write its summaries first: ``summary.json``
+    (``doc``) and ``summary.md`` (``text``).
+
+    Parameters
+    ----------
+    out : path-like
+    command : str
+        Recorded in the manifest.
+    doc : dict
+        The summary document (plain types).
+    text : str
+        The Markdown summary.
+
+    Returns
+    -------
+    OutputFolder
+    """
+    folder = OutputFolder(out, command)
+    folder.path("summary.json").write_text(json.dumps(doc, indent=2))
+    folder.path("summary.md").write_text(text)
+    return folder
+
+
+@contextmanager
+def writing_figures(folder: OutputFolder, interrupted: bool, runs: list) -> Iterator[None]:
+    """The block that writes the time series and figures of a folder whose summaries are
+    written; the manifest is closed after it: complete unless the study was ``interrupted``. A
+    Ctrl-C inside the block closes it incomplete ("interrupted while the figures were written")
+    and raises :class:`~antibacklash.errors.RunsInterrupted` with ``runs``.
+
+    Parameters
+    ----------
+    folder : OutputFolder
+    interrupted : bool
+        Whether the study stopped before every run finished.
+    runs : list
+        The runs the interruption holds.
+    """
+    try:
+        yield
+    except KeyboardInterrupt:
+        folder.close(complete=False, note="interrupted while the figures were written")
+        raise RunsInterrupted(runs) from None
+    folder.close(complete=not interrupted,
+                 note="interrupted: the runs finished so far" if interrupted else "")
+
+
+def write_then_reraise(study, write: Callable[..., Any], *args, **kwargs):
+    """Write a study's result with ``write(study, *args, **kwargs)`` and return what it returns;
+    a study that was interrupted is written when any run finished (marked interrupted by the
+    writer), and its interruption (:meth:`~antibacklash.studies.stopping.StudyResult.interruption`)
+    is raised after.
+
+    Parameters
+    ----------
+    study : StudyResult
+    write : callable
+        The writer of that study.
+
+    Returns
+    -------
+    object
+        What ``write`` returns (the summary document).
+
+    Raises
+    ------
+    RunsInterrupted
+        When the study was interrupted, once what finished is written.
+    """
+    if study.interrupted and not study.finished:
+        raise study.interruption()
+    doc = write(study, *args, **kwargs)
+    if study.interrupted:
+        raise study.interruption()
+    return doc
