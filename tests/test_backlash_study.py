@@ -8,7 +8,7 @@ import pytest
 from antibacklash.cli import main
 from antibacklash.cli.main import plays as parse_plays
 from antibacklash.scenario import scenario_from_dict
-from antibacklash.studies.backlash import STUDY_RUNS, run_study
+from antibacklash.studies.backlash_study import STUDY_RUNS, run_study
 
 PLAYS = (1.0, 20.0)
 

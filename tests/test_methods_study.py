@@ -1,4 +1,4 @@
-"""The method comparison on the backlash plant (studies/methods.py, reporting/methods.py)."""
+"""The method comparison on the backlash plant (studies/methods.py, reporting/methods_writer.py)."""
 
 from __future__ import annotations
 
@@ -13,9 +13,15 @@ import pytest
 from antibacklash.allocation.rule import boxes
 from antibacklash.control import default_rl
 from antibacklash.reporting.figures import method_comparison_figure, sensing_figure
-from antibacklash.reporting.methods import checks, run_method_comparison
+from antibacklash.reporting.methods_writer import run_method_comparison
 from antibacklash.scenario import load_scenario
-from antibacklash.studies.methods import compare_methods, feedforward, increments, smoothest_d2u
+from antibacklash.studies.methods import (
+    checks,
+    compare_methods,
+    feedforward,
+    increments,
+    smoothest_d2u,
+)
 
 
 @pytest.fixture(scope="module")
@@ -120,3 +126,23 @@ def test_the_studys_smc_keeps_every_flank_with_a_margin_below_1_nm(short, method
         assert r["min_margin_nm"] >= -1e-9
         assert r["energy_u2"] <= 1.1 * ref[(r["play_arcmin"], r["margin_nm"])]["energy_u2"]
         assert r["max_error_xy_mm"] < 0.01  # IDC: 0.015 mm
+
+
+def test_the_margin_curves_sum_the_crossings_and_take_the_largest_error_over_the_plays():
+    """The comparison figure draws what margin_curves computes: per margin, the crossings summed
+    over the plays and the largest error over them; a margin with one partial run is partial."""
+    from antibacklash.studies.methods import margin_curves
+
+    def r(play, margin, crossings, error, partial=False, sensing="platform"):
+        return {"controller": "IDC", "method": "optimal", "sensing": sensing,
+                "play_arcmin": play, "margin_nm": margin, "gap_crossings": crossings,
+                "max_error_xy_mm": error, "partial": partial}
+
+    rows = [r(1.0, 1.0, 2, 0.1), r(5.0, 1.0, 3, 0.4, True), r(1.0, 0.5, 0, 0.2),
+            r(5.0, 0.5, 1, 0.05), r(1.0, 0.5, 7, 9.0, sensing="motor")]
+    c = margin_curves(rows)[("IDC", "optimal")]
+    assert c["margins"] == [0.5, 1.0]
+    assert c["crossings"] == [1, 5]
+    assert c["max_error_xy_mm"] == [0.2, 0.4]
+    assert c["partial"] == [False, True]
+    assert margin_curves(rows, "motor")[("IDC", "optimal")]["crossings"] == [7]
