@@ -95,9 +95,12 @@ API_MODULES = ["antibacklash", "antibacklash.provenance", "antibacklash.errors"]
     f"antibacklash.{m}" for m in (
         "robot", "trajectory", "allocation", "control", "plants", "timing", "simulation",
         "scenario", "studies", "reporting", "cli", "reporting.figures", "simulation.plot",
-        "reporting.workspace", "reporting.animation", "reporting.report", "reporting.outputs",
-        "reporting.folder", "studies.paper", "studies.backlash", "studies.plan", "studies.sweep",
-        "studies.progress")]
+        "reporting.workspace", "reporting.animation", "reporting.report",
+        "reporting.experiment_writer", "reporting.backlash_writer", "reporting.methods_writer",
+        "reporting.plan_writer", "reporting.sweep_writer", "reporting.writing",
+        "reporting.folder", "studies.paper", "studies.backlash_study", "studies.methods",
+        "studies.plan", "studies.sweep", "studies.sweep.values", "studies.workspace",
+        "studies.single_run", "studies.stopping", "studies.progress")]
 
 
 def _sections(doc: str | None) -> set[str]:

@@ -27,9 +27,12 @@ from matplotlib.lines import Line2D
 from matplotlib.patches import Polygon
 
 from ..errors import AnimationError
-from ..studies.single_run import single_run
+from ..studies.single_run import choose_run, single_run
 
 logger = logging.getLogger(__name__)
+
+__all__ = ["NEAR_ZERO", "NEGATIVE", "POSITIVE", "SUFFIXES", "ZERO_BAND", "animate",
+           "animate_result", "animate_saved", "choose_run", "frame_indices", "sign_colors"]
 
 #: Torque sign colours: positive, negative, within the zero band.
 POSITIVE, NEGATIVE, NEAR_ZERO = "#d62728", "#1f77b4", "#9a9a9a"

@@ -25,7 +25,17 @@ def _fmt(v, spec: str = ".3g") -> str:
 
 
 def methods_markdown(doc: dict) -> str:
-    """summary.md of the comparison: the checks first, then the feed-forward and run tables."""
+    """summary.md of the comparison: the checks first, then the feed-forward and run tables.
+
+    Parameters
+    ----------
+    doc : dict
+        The comparison's ``summary.json`` document.
+
+    Returns
+    -------
+    str
+    """
     rows, ff, ck = doc["runs"], doc["feedforward"], doc["checks"]
     lines = ["# antibacklash: distribution methods on the backlash plant", "",
              f"Plays {doc['plays']} arcmin, margins {doc['margins']} N m; "
@@ -135,7 +145,26 @@ def write_method_comparison(scenario, rows, ff, out, plays, margins, *,
                             interrupted: bool = False, bounds: dict | None = None) -> dict:
     """Write summary.json, summary.md and the figures of the rows of a comparison; returns the
     summary document (``bounds``: margin -> :func:`~antibacklash.studies.methods.smoothest_d2u`'s
-    bound). The form of :func:`write_comparison` with the parts of the study."""
+    bound). The form of :func:`write_comparison` with the parts of the study.
+
+    Parameters
+    ----------
+    scenario : Scenario
+    rows, ff : list of dict
+        The rows of :func:`~antibacklash.studies.methods.compare_methods` and
+        :func:`~antibacklash.studies.methods.feedforward`.
+    out : path-like
+        The output folder.
+    plays, margins : sequence of float
+        arcmin, N m.
+    interrupted : bool
+    bounds : dict, optional
+
+    Returns
+    -------
+    dict
+        The summary document.
+    """
     bounds = dict(bounds or {})
     study = MethodComparison(scenario, rows, ff, list(plays), list(margins), bounds,
                              comparison_summary(scenario, rows, ff, plays, margins, bounds),
@@ -149,6 +178,22 @@ def run_method_comparison(scenario, out, plays, margins=DEFAULT_MARGINS, *, log=
     (:func:`~antibacklash.studies.methods.method_comparison`; ``select``: ``controllers``,
     ``methods``, ``sensings``), written to ``out`` (:func:`write_comparison`); returns the
     summary. A Ctrl-C or SIGTERM writes the rows finished so far, marked interrupted, and
-    re-raises :class:`~antibacklash.errors.RunsInterrupted`."""
+    re-raises :class:`~antibacklash.errors.RunsInterrupted`.
+
+    Parameters
+    ----------
+    scenario : Scenario
+    out : path-like
+        The output folder.
+    plays, margins : sequence of float
+        arcmin, N m.
+    log : callable, optional
+        ``log(text)``.
+
+    Returns
+    -------
+    dict
+        The summary document.
+    """
     study = method_comparison(scenario, plays, margins, log=log, **select)
     return write_then_reraise(study, write_comparison, out)

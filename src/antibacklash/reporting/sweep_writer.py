@@ -90,7 +90,22 @@ def key_label(key: str) -> str:
 
 def metric_values(columns: list[str], rows: list[dict], name: str):
     """The values of metric ``name`` per row (float or None,
-    :func:`antibacklash.studies.sweep.values.metric_values`) and its axis label; None if absent."""
+    :func:`antibacklash.studies.sweep.values.metric_values`) and its axis label.
+
+    Parameters
+    ----------
+    columns : list of str
+        The columns of ``results.csv``.
+    rows : list of dict
+        Its rows.
+    name : str
+        A metric.
+
+    Returns
+    -------
+    (list, str) or None
+        None when the metric is not in the results.
+    """
     got = study_values(columns, rows, name)
     if got is None:
         return None

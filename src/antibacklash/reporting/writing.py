@@ -101,6 +101,10 @@ def writing_figures(folder: OutputFolder, interrupted: bool, runs: list) -> Iter
         Whether the study stopped before every run finished.
     runs : list
         The runs the interruption holds.
+
+    Yields
+    ------
+    None
     """
     try:
         yield

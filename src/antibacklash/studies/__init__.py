@@ -1,9 +1,18 @@
 """Studies: many simulations and what they show (docs/design.md, section 10).
 
 * :mod:`.paper`: the paper's experiment (every controller without and with antibacklash) and its
-  claims, measured;
-* :mod:`.backlash`: the same controllers on the gear-backlash plant, over the play;
-* :mod:`.sweep`: parameter sweeps on Dask, with an atomic ``results.csv`` and ``--resume``.
+  claims, measured (:func:`~.paper.experiment` -> :class:`~.paper.Experiment`);
+* :mod:`.backlash_study`: the same controllers on the gear-backlash plant, over the play
+  (:func:`~.backlash_study.backlash_study` -> :class:`~.backlash_study.BacklashStudy`);
+* :mod:`.methods`: the distribution methods side by side on that plant
+  (:func:`~.methods.method_comparison` -> :class:`~.methods.MethodComparison`);
+* :mod:`.plan`: the fastest backlash-free law (:func:`~.plan.plan`, :func:`~.plan.plan_outputs`
+  -> :class:`~.plan.PlanStudy`);
+* :mod:`.sweep`: parameter sweeps on Dask, with an atomic ``results.csv`` and ``--resume``
+  (:func:`~.sweep.run_sweep` -> :class:`~.sweep.SweepOutcome`);
+* :mod:`.workspace` and :mod:`.single_run`: what ``robot show`` and ``animate`` show.
 
-Studies compute and record; :mod:`antibacklash.reporting` draws and writes what a person reads.
+Studies compute and record: each returns its result (runs, summary document, checks or claims,
+``interrupted``, :class:`~.stopping.StudyResult`), and every number a summary, check or figure
+holds is computed here or below. :mod:`antibacklash.reporting` writes what a person reads.
 """

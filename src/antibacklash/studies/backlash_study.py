@@ -270,19 +270,47 @@ class BacklashStudy(StudyResult):
         return self.runs
 
     def played(self) -> list[float]:
-        """The plays that ran, in order (arcmin)."""
+        """The plays that ran, in order.
+
+        Returns
+        -------
+        list of float
+            arcmin.
+        """
         return list(dict.fromkeys(p for p, _ in self.runs))
 
     def scenario_at(self, play: float):
-        """The scenario that reproduces the runs at ``play`` (:func:`at_play`)."""
+        """The scenario that reproduces the runs at ``play`` (:func:`at_play`).
+
+        Parameters
+        ----------
+        play : float
+            Total gear play, arcmin.
+
+        Returns
+        -------
+        Scenario
+        """
         return at_play(self.scenario, play)
 
     def top_play(self) -> float:
-        """The largest play that ran, arcmin: the tracking and deflection figures show it."""
+        """The largest play that ran: the tracking and deflection figures show it.
+
+        Returns
+        -------
+        float
+            arcmin.
+        """
         return max(p for p, _ in self.runs)
 
     def tracking(self) -> dict[str, list]:
-        """The runs at the largest play by controller (``idc``, ``smc``, ``gpc`` present)."""
+        """The runs at the largest play by controller (those of :data:`TRACKED` present).
+
+        Returns
+        -------
+        dict
+            Controller type -> list of Result.
+        """
         top = self.top_play()
         at_top = [r for p, r in self.runs if p == top]
         out = {}
@@ -294,7 +322,13 @@ class BacklashStudy(StudyResult):
 
     def deflection_pairs(self) -> list[tuple[float, Any]]:
         """The first run without and the first with antibacklash at the largest play, those
-        whose plant logged the gear deflection: (play, Result) pairs."""
+        whose plant logged the gear deflection.
+
+        Returns
+        -------
+        list of (float, Result)
+            (play, run) pairs.
+        """
         top = self.top_play()
         at_top = [r for p, r in self.runs if p == top]
         free = next((r for r in at_top if r.info.get("antibacklash") == "none"), None)

@@ -114,7 +114,19 @@ SENSINGS: dict[str, dict[str, Any]] = {
 
 def increments(u: np.ndarray) -> tuple[float, float, float]:
     """``(max |delta u|, max |delta^2 u|, rms delta^2 u)`` over the samples and drives, N m per
-    period (the rms tells a chattering torque from one with a few steps of the time law)."""
+    period (the rms tells a chattering torque from one with a few steps of the time law):
+    ``delta u_k = u_{k+1} - u_k``, ``delta^2 u_k = u_{k+1} - 2 u_k + u_{k-1}``.
+
+    Parameters
+    ----------
+    u : numpy.ndarray, shape (K, n)
+        Torques per sample, N m.
+
+    Returns
+    -------
+    (float, float, float)
+        All 0 for fewer than 3 samples.
+    """
     if len(u) < 3:
         return 0.0, 0.0, 0.0
     d2 = np.diff(u, 2, axis=0)
@@ -123,7 +135,24 @@ def increments(u: np.ndarray) -> tuple[float, float, float]:
 
 
 def row(res, controller: str, method: str, sensing: str, play: float, margin: float) -> dict:
-    """The figures of one run (plain types)."""
+    """The row of one run (plain types): its labels, gap crossings (summed over the drives),
+    errors, energy, the increments of ``u`` and of ``u - u1`` (:func:`increments`), the least
+    margin, the infeasible steps and the median step time.
+
+    Parameters
+    ----------
+    res : Result
+    controller, method, sensing : str
+        Labels of :data:`STUDY_CONTROLLERS`, :data:`COMPARED_METHODS`, :data:`SENSINGS`.
+    play : float
+        arcmin.
+    margin : float
+        N m.
+
+    Returns
+    -------
+    dict
+    """
     m = res.metrics()
     du, d2u, rms2 = increments(res.u)
     _, nd2u, _ = increments(res.u - res.u_min_norm)
@@ -147,6 +176,28 @@ def compare_methods(scenario, plays=DEFAULT_PLAYS, margins=DEFAULT_MARGINS, *,
     not depend on the margin (the minimum-norm torque ignores ``rl``): each is simulated once and
     its row repeated per margin. A Ctrl-C or SIGTERM raises
     :class:`~antibacklash.errors.RunsInterrupted` with the rows so far.
+
+    Parameters
+    ----------
+    scenario : Scenario
+    plays : sequence of float
+        Total gear plays, arcmin.
+    margins : sequence of float
+        N m.
+    controllers, methods, sensings : sequence of str, optional
+        Labels (default all).
+    log : callable, optional
+        ``log(text)``: one line per run.
+
+    Returns
+    -------
+    list of dict
+        One :func:`row` per case, in the order controller, sensing, play, method, margin.
+
+    Raises
+    ------
+    RunsInterrupted
+        On Ctrl-C or SIGTERM, holding the rows so far.
     """
     controllers = list(STUDY_CONTROLLERS) if controllers is None else list(controllers)
     methods = list(COMPARED_METHODS) if methods is None else list(methods)
@@ -259,7 +310,21 @@ def feedforward(scenario, margins=DEFAULT_MARGINS, methods=None) -> list[dict]:
     """Each method on the reference's feed-forward ``B u = y_d'' + f`` along the path (no plant,
     no feedback), at each margin: drive energy, ``max |delta u|``, ``max |delta^2 u|``, the same
     of the null-space part ``u - u1`` (what the method chooses), the least slack of the sign
-    requirement (N m) and the median time of one ``distribute`` call (us)."""
+    requirement (N m) and the median time of one ``distribute`` call (us).
+
+    Parameters
+    ----------
+    scenario : Scenario
+    margins : sequence of float
+        N m.
+    methods : sequence of str, optional
+        Labels of :data:`COMPARED_METHODS` (default all).
+
+    Returns
+    -------
+    list of dict
+        One row per margin and method.
+    """
     robot, ref = scenario.robot, scenario.reference
     methods = list(COMPARED_METHODS) if methods is None else list(methods)
     problems = _feedforward_problems(scenario)
@@ -329,7 +394,21 @@ def _slope(points) -> float | None:
 
 def checks(rows: list[dict], ff: list[dict], bounds: dict | None = None) -> dict:
     """The measured answers to the study's questions (see the module text); plain types.
-    ``bounds``: margin (N m) -> the least ``max |delta^2 u|`` of any distribution (N m)."""
+
+    Parameters
+    ----------
+    rows : list of dict
+        The rows of :func:`compare_methods`.
+    ff : list of dict
+        The rows of :func:`feedforward`.
+    bounds : dict, optional
+        Margin (N m) -> the least ``max |delta^2 u|`` of any distribution (N m).
+
+    Returns
+    -------
+    dict
+        ``continuity``, ``feedforward``, ``sensing`` and ``slopes`` rows.
+    """
     bounds = bounds or {}
     out: dict = {"continuity": [], "sensing": []}
     for ctrl in dict.fromkeys(r["controller"] for r in rows):
@@ -461,13 +540,28 @@ class MethodComparison(StudyResult):
         return self.rows
 
     def sensings(self) -> list[str]:
-        """The sensings of the rows, in order."""
+        """The sensings of the rows, in order.
+
+        Returns
+        -------
+        list of str
+        """
         return list(dict.fromkeys(r["sensing"] for r in self.rows))
 
 
 def comparison_summary(scenario, rows, ff, plays, margins, bounds=None) -> dict:
     """summary.json of the comparison: the plays and margins, every row, the feed-forward rows,
     the bounds of :func:`smoothest_d2u` by margin, the :func:`checks` and the robot.
+
+    Parameters
+    ----------
+    scenario : Scenario
+    rows, ff : list of dict
+        The rows of :func:`compare_methods` and :func:`feedforward`.
+    plays, margins : sequence of float
+        arcmin, N m.
+    bounds : dict, optional
+        Margin -> the bound of :func:`smoothest_d2u`.
 
     Returns
     -------

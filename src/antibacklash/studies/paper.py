@@ -563,7 +563,13 @@ class Experiment(StudyResult):
         return self.runs
 
     def claims(self) -> dict[str, list[tuple[bool, str]]]:
-        """The claims measured on the summary (:func:`claims`)."""
+        """The claims measured on the summary (:func:`claims`).
+
+        Returns
+        -------
+        dict
+            ``{"paper": [(holds, text), ...], "ours": [...]}``.
+        """
         return claims(self.summary)
 
     def torque_pair(self):
@@ -579,7 +585,17 @@ class Experiment(StudyResult):
         return None if free is None or held is None else (free, held)
 
     def of_controller(self, controller: str) -> list:
-        """The runs of one controller type (``idc``, ``smc``, ``gpc``), in order."""
+        """The runs of one controller type, in order.
+
+        Parameters
+        ----------
+        controller : str
+            ``idc``, ``smc`` or ``gpc``.
+
+        Returns
+        -------
+        list of Result
+        """
         return [r for r in self.runs if r.info.get("controller") == controller]
 
 

@@ -25,6 +25,9 @@ from ..timing.along import path_dynamics
 from ..timing.check import LawCheck
 from ..trajectory import Smooth, TimeLaw, Trapezoidal, smooth
 
+__all__ = ["JERK_RAMP", "PLANNED_FILES", "SCALE_SAFETY", "Plan", "PlanStudy", "PlannedTorques",
+           "plan", "plan_outputs", "planned_torques"]
+
 #: A jerk-limited base law for a scenario whose law is not ``smooth``: its acceleration ramps in
 #: this many seconds (``j_max = a_max / JERK_RAMP``).
 JERK_RAMP = 0.02
