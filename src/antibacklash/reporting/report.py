@@ -319,6 +319,8 @@ def _scenario_section(sc: dict, folder: Path) -> str:
 
 # ---------------------------------------------------------------------------------- sweep
 def _sweep_sections(folder: Path, sweep_doc, results) -> list[tuple[str, str, str]]:
+    from ..studies.sweep.values import status_counts
+
     sections = []
     sw = (sweep_doc or {}).get("sweep", {})
     columns, rows = results if results else ([], [])
@@ -326,8 +328,8 @@ def _sweep_sections(folder: Path, sweep_doc, results) -> list[tuple[str, str, st
         over = {"sweep file": sw.get("source"), "base scenario": sw.get("scenario_source"),
                 "runs in the sweep": sw.get("points"), "rows in results.csv": len(rows),
                 "state": (sweep_doc or {}).get("state")}
-        for s in ("ok", "partial", "error"):
-            over[f"status {s}"] = sum(1 for r in rows if r.get("status") == s)
+        for s, count in status_counts(rows).items():
+            over[f"status {s}"] = count
         if sw.get("duplicates_dropped"):
             over["duplicate samples dropped"] = sw["duplicates_dropped"]
         over["noise seed"] = "derived per run" if sw.get("per_run_seed") else "the scenario's"

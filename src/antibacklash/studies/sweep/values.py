@@ -68,3 +68,21 @@ def cell_mean(values) -> float:
     float
     """
     return float(np.mean(values)) if len(values) else float("nan")
+
+
+def status_counts(rows: list[dict], statuses=("ok", "partial", "error")) -> dict[str, int]:
+    """How many rows of ``results.csv`` have each status (the HTML report's overview).
+
+    Parameters
+    ----------
+    rows : list of dict
+        The rows of ``results.csv``.
+    statuses : sequence of str
+        The statuses counted.
+
+    Returns
+    -------
+    dict
+        Status -> number of rows.
+    """
+    return {s: sum(1 for r in rows if r.get("status") == s) for s in statuses}
