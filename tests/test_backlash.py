@@ -19,7 +19,7 @@ from antibacklash.plants.backlash import (
     contact_rate,
 )
 from antibacklash.robot import HOME, Robot, default_parameters
-from antibacklash.robot import _kernels as kn
+from antibacklash.robot import kernels as kn
 
 PERIOD = 1e-3
 

@@ -80,7 +80,7 @@ def test_staged_copy_has_its_mutmut_table(tool, tmp_path, monkeypatch):
     assert 'only_mutate = ["src/antibacklash/allocation/rule.py"]' in text
     assert "@njit" not in (where / "src/antibacklash/allocation/rule.py").read_text()
     assert "@njit" not in (where / "src/antibacklash/allocation/_fast.py").read_text()
-    assert "@njit" in (where / "src/antibacklash/robot/_kernels.py").read_text()
+    assert "@njit" in (where / "src/antibacklash/robot/kernels.py").read_text()
     assert tool.environment(tool.TARGETS["rule"])["HYPOTHESIS_PROFILE"] == "mutation"
 
 

@@ -72,7 +72,7 @@ def test_the_gear_model_integrates_its_ode_in_contact_and_in_the_play(robot):
 
     from antibacklash.plants import _kernels as kn
     from antibacklash.plants.backlash import gear_inverse_inertia
-    from antibacklash.robot import _kernels as rk
+    from antibacklash.robot import kernels as rk
 
     plant = BacklashPlant(robot, play_arcmin=10.0, motor_friction=[0.0, 0.3, 0.0, 0.1])
     g = plant._gear

@@ -78,8 +78,8 @@ TARGETS: dict[str, Target] = {
     "plant-kernels": Target(("plants/_kernels.py",), ("tests/test_backlash.py",),
                             strip=("plants/_kernels.py",)),
     "trajectory": Target(("trajectory/laws.py", "trajectory/segments.py"), ("tests/test_trajectory.py",)),
-    "robot-kernels": Target(("robot/_kernels.py",), ("tests/test_robot.py",),
-                            strip=("robot/_kernels.py", "plants/_kernels.py")),
+    "robot-kernels": Target(("robot/kernels.py",), ("tests/test_robot.py",),
+                            strip=("robot/kernels.py", "plants/_kernels.py")),
 }
 
 #: mutmut's verdicts that count as killed.

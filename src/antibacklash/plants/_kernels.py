@@ -1,6 +1,6 @@
 """Compiled kernels of the gear-backlash plant (:class:`~antibacklash.plants.BacklashPlant`).
 
-The link side is the reduced robot model of :mod:`antibacklash.robot._kernels` (link-only
+The link side is the reduced robot model of :mod:`antibacklash.robot.kernels` (link-only
 inertia); these functions add the motor side, the contact law of each gear and the event-located
 RK4 step over one control period (docs/design.md, section 7).
 
@@ -21,7 +21,7 @@ import math
 import numpy as np
 from numba import njit
 
-from ..robot._kernels import jacobians, leg_kinematics, reduced_terms, solve3
+from ..robot.kernels import jacobians, leg_kinematics, reduced_terms, solve3
 
 GA, GK, GC, GJM, GFM, GDZ = range(6)
 NGCOL = 6

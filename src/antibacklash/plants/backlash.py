@@ -147,7 +147,7 @@ import numpy as np
 from .. import _schema as sch
 from ..errors import ArgumentError, ConfigError, PlantError, ScenarioError, UnreachablePoseError
 from ..robot import HOME, Robot
-from ..robot import _kernels as rk
+from ..robot import kernels as rk
 from . import _kernels as kn
 from .base import Plant, PlantSettings
 

@@ -8,7 +8,7 @@ import numpy as np
 
 from .. import _schema as sch
 from ..errors import UnreachablePoseError
-from ..robot import _kernels as kn
+from ..robot import kernels as kn
 from .base import Plant, PlantSettings
 
 

@@ -1,10 +1,14 @@
 """The n-RRR planar parallel robot: parameters, kinematics and dynamics (docs/design.md, section 3).
 
-:class:`Robot` (module :mod:`.model`) holds the parameters and evaluates the kinematics and both
-forms of the dynamics; :mod:`._kernels` holds the compiled per-leg loops of the reduced model that
-every controller and plant evaluates.
+* :mod:`.parameters`: the parameter schema, :func:`default_parameters`, TOML reading/writing and
+  validation;
+* :mod:`.model`: :class:`Robot`, the kinematics and the reduced model ``y'' = -f + B u``;
+* :mod:`.mixed`: the mixed (dependent-coordinate) DAE, the independent cross-check;
+* :mod:`.kernels`: the compiled per-leg loops of the reduced model that every controller and plant
+  evaluates (public: the plants build their own kernels on them).
 """
 
-from .model import HOME, LegState, Robot, default_parameters
+from .model import HOME, LegState, Robot
+from .parameters import default_parameters
 
 __all__ = ["HOME", "LegState", "Robot", "default_parameters"]

@@ -1,4 +1,8 @@
-"""The n-RRR planar parallel robot: parameters, kinematics and dynamics (docs/design.md, section 3).
+"""The n-RRR planar parallel robot: kinematics and the reduced dynamics (docs/design.md, section 3).
+
+:class:`Robot` is built from the parameters of :mod:`.parameters` (schema, defaults, TOML); its
+reduced model runs in the compiled kernels of :mod:`.kernels`, its mixed form lives in
+:mod:`.mixed` (the methods of the same names delegate there).
 
 Leg i joins the base point ``A_i`` to the platform anchor ``p_i`` (platform frame) by a driven
 revolute joint (angle ``phi_i``, absolute), link 1 (``l1``), a passive elbow, link 2 (``l2``,
@@ -13,28 +17,31 @@ Two forms of the dynamics are provided and cross-checked by the tests:
 * reduced to the platform pose ``y = [x, y, psi]`` (paper eq. (1)):
   ``y'' = -f(y, y') + B(y) u``, ``B = M_r^-1 J_a^T``, ``M_r = R^T M R``, ``R = ds/dy``.
 
-All computations are vectorised over the legs (NumPy); SI units (m, rad, kg, kg m^2, N m).
+The reduced model is compiled per leg (:mod:`.kernels`), the mixed form vectorised over the legs
+(NumPy); SI units (m, rad, kg, kg m^2, N m).
 """
 
 from __future__ import annotations
 
-import copy
 import math
 from dataclasses import dataclass
-from pathlib import Path
-from typing import Any
 
 import numpy as np
 
-from .. import _schema as sch
 from ..errors import ArgumentError, ConfigError, RobotConfigError, UnreachablePoseError
-from . import _kernels as kn
+from . import kernels as kn
+from . import mixed
+from .parameters import (
+    LEG_KEYS,
+    default_parameters,
+    leg_tables,
+    parameters_to_toml,
+    read_parameters,
+    scaled_parameters,
+    validate_parameters,
+)
 
 HOME = np.zeros(3)
-
-_LEG_KEYS = ("base", "anchor", "l1", "l2", "m1", "m2", "c1", "c2", "i1", "i2", "rotor_inertia",
-             "elbow")
-_POSITIVE = ("l1", "l2", "m1", "m2", "i1", "i2", "rotor_inertia")
 
 
 def _perp(v: np.ndarray) -> np.ndarray:
@@ -69,7 +76,7 @@ class Robot:
     ``platform_inertia``, ``gravity`` (2,), ``name``.
     """
 
-    # Per-leg parameter arrays, set in __init__ from _LEG_KEYS.
+    # Per-leg parameter arrays, set in __init__ from LEG_KEYS (module :mod:`.parameters`).
     base: np.ndarray
     anchor: np.ndarray
     l1: np.ndarray
@@ -85,7 +92,7 @@ class Robot:
 
     def __init__(self, params: dict, *, source: str | None = None):
         try:
-            p = _validate(params)
+            p = validate_parameters(params)
         except ConfigError as exc:
             raise (exc.with_source(source) if source else exc) from None
         self.name: str = p["name"]
@@ -94,7 +101,7 @@ class Robot:
         self.platform_inertia = float(p["platform"]["inertia"])
         legs = p["legs"]
         self.n = len(legs)
-        for key in _LEG_KEYS:
+        for key in LEG_KEYS:
             setattr(self, key, np.array([leg[key] for leg in legs], dtype=float))
         # Inertia of link 1 (+ rotor) about the drive axis, link 2 about its own centre of mass,
         # coupling coefficient h = m2 l1 c2 of the leg's kinetic energy (see mass_matrix).
@@ -102,7 +109,7 @@ class Robot:
         self._j2 = self.i2 + self.m2 * self.c2**2
         self._h = self.m2 * self.l1 * self.c2
         self._mp = np.array([self.platform_mass, self.platform_mass, self.platform_inertia])
-        # Packed parameters of the compiled kernels (column layout in _kernels).
+        # Packed parameters of the compiled kernels (column layout in :mod:`.kernels`).
         packed = np.empty((self.n, kn.NCOL))
         packed[:, [kn.BX, kn.BY]] = self.base
         packed[:, [kn.AX, kn.AY]] = self.anchor
@@ -214,7 +221,7 @@ class Robot:
         RobotConfigError
             A missing or invalid key, or a file that is not TOML.
         """
-        d = sch.read_toml(path, RobotConfigError)
+        d = read_parameters(path)
         return cls(d, source=str(path))
 
     def to_dict(self) -> dict:
@@ -225,14 +232,7 @@ class Robot:
         dict
             ``name``, ``gravity``, ``platform`` and ``legs``; :meth:`from_dict` rebuilds the robot.
         """
-        legs = []
-        for i in range(self.n):
-            leg: dict[str, Any] = {}
-            for key in _LEG_KEYS:
-                v = getattr(self, key)[i]
-                leg[key] = [float(x) for x in v] if np.ndim(v) else float(v)
-            leg["elbow"] = int(leg["elbow"])
-            legs.append(leg)
+        legs = leg_tables({key: getattr(self, key) for key in LEG_KEYS}, self.n)
         return {
             "name": self.name,
             "gravity": [float(g) for g in self.gravity],
@@ -253,12 +253,7 @@ class Robot:
         str
             The TOML document.
         """
-        import tomli_w
-
-        text = tomli_w.dumps(self.to_dict())
-        if path is not None:
-            Path(path).write_text(text)
-        return text
+        return parameters_to_toml(self.to_dict(), path)
 
     def replace(self, **scale) -> Robot:
         """A copy with parameters scaled, e.g. ``replace(platform_mass=1.2, m2=0.9)``.
@@ -276,17 +271,7 @@ class Robot:
         Robot
             The scaled copy.
         """
-        d = copy.deepcopy(self.to_dict())
-        for key, factor in scale.items():
-            if key == "platform_mass":
-                d["platform"]["mass"] *= factor
-            elif key == "platform_inertia":
-                d["platform"]["inertia"] *= factor
-            elif key in _POSITIVE or key in ("c1", "c2"):
-                for leg in d["legs"]:
-                    leg[key] *= factor
-            else:
-                raise TypeError(f"replace() got an unexpected parameter {key!r}")
+        d = scaled_parameters(self.to_dict(), **scale)
         return Robot(d)
 
     def __repr__(self) -> str:
@@ -367,8 +352,8 @@ class Robot:
     def packed(self, *, rotor_inertia: bool = True) -> tuple[np.ndarray, np.ndarray]:
         """``(legs, plat)``: the parameters in the layout of the compiled kernels.
 
-        ``legs`` (n, :data:`~antibacklash.robot._kernels.NCOL`) holds one row per leg (columns
-        named in :mod:`antibacklash.robot._kernels`), ``plat = [m, m, I, g_x, g_y]``. Read-only.
+        ``legs`` (n, :data:`~antibacklash.robot.kernels.NCOL`) holds one row per leg (columns
+        named in :mod:`antibacklash.robot.kernels`), ``plat = [m, m, I, g_x, g_y]``. Read-only.
         ``rotor_inertia=False`` gives the link side alone (``J1`` without the rotor inertia), as
         a plant that models the motor separately needs it.
 
@@ -559,209 +544,48 @@ class Robot:
         raise UnreachablePoseError(y, None, "forward kinematics did not converge")
 
     # ------------------------------------------------------------------------- mixed dynamics
+    # The mixed form (module :mod:`.mixed`): s = [phi, theta, x, y, psi], M s'' = g + Phi_s^T
+    # lambda + T u, Phi(s) = 0.
     def coordinates(self, pose) -> np.ndarray:
-        """Dependent coordinates s = [phi, theta, x, y, psi] at ``pose``, (2n + 3,).
-
-        Parameters
-        ----------
-        pose : array_like, shape (3,)
-            Platform pose (x, y, psi), m and rad.
-
-        Returns
-        -------
-        numpy.ndarray, shape (2n + 3,)
-            s = [phi, theta, x, y, psi].
-        """
-        phi, theta = self.inverse_kinematics(pose)
-        return np.concatenate((phi, theta, np.asarray(pose, dtype=float)))
+        """Dependent coordinates s = [phi, theta, x, y, psi] at ``pose``, (2n + 3,)
+        (:func:`.mixed.coordinates`)."""
+        return mixed.coordinates(self, pose)
 
     def split(self, s):
-        """(phi, theta, pose) views of a dependent-coordinate vector s.
-
-        Parameters
-        ----------
-        s : array_like, shape (2n + 3,)
-            Mixed coordinates [phi, theta, x, y, psi], rad and m.
-
-        Returns
-        -------
-        (numpy.ndarray, numpy.ndarray, numpy.ndarray)
-            phi (n,), theta (n,) and the pose (3,).
-        """
-        n = self.n
-        return s[:n], s[n:2 * n], s[2 * n:]
+        """(phi, theta, pose) views of a dependent-coordinate vector s (:func:`.mixed.split`)."""
+        return mixed.split(self, s)
 
     def mass_matrix_mixed(self, s) -> np.ndarray:
-        """M(s), (2n + 3) square, of the Lagrange equations of mixed type.
-
-        Leg kinetic energy: 1/2 J1 phi'^2 + 1/2 J2 theta'^2 + h cos(theta - phi) phi' theta' with
-        J1 = i1 + m1 c1^2 + rotor_inertia + m2 l1^2, J2 = i2 + m2 c2^2, h = m2 l1 c2; platform
-        1/2 m (x'^2 + y'^2) + 1/2 I psi'^2.
-
-        Parameters
-        ----------
-        s : array_like, shape (2n + 3,)
-            Mixed coordinates [phi, theta, x, y, psi], rad and m.
-
-        Returns
-        -------
-        numpy.ndarray, shape (2n + 3, 2n + 3)
-        """
-        n = self.n
-        phi, theta, _ = self.split(np.asarray(s, dtype=float))
-        m = np.zeros((2 * n + 3, 2 * n + 3))
-        idx = np.arange(n)
-        m[idx, idx] = self._j1
-        m[n + idx, n + idx] = self._j2
-        c = self._h * np.cos(theta - phi)
-        m[idx, n + idx] = c
-        m[n + idx, idx] = c
-        m[2 * n:, 2 * n:] = np.diag(self._mp)
-        return m
+        """M(s), (2n + 3) square, of the Lagrange equations of mixed type
+        (:func:`.mixed.mass_matrix_mixed`)."""
+        return mixed.mass_matrix_mixed(self, s)
 
     def forces_mixed(self, s, sd) -> np.ndarray:
-        """g(s, s'): centrifugal/Coriolis and gravity generalised forces, (2n + 3,).
-
-        g_phi = h sin(theta - phi) theta'^2 + (m1 c1 + m2 l1) perp(e1) . g,
-        g_theta = -h sin(theta - phi) phi'^2 + m2 c2 perp(e2) . g,  g_platform = [m g, 0].
-
-        Parameters
-        ----------
-        s : array_like, shape (2n + 3,)
-            Mixed coordinates [phi, theta, x, y, psi], rad and m.
-        sd : array_like, shape (2n + 3,)
-            Their time derivatives.
-
-        Returns
-        -------
-        numpy.ndarray, shape (2n + 3,)
-        """
-        n = self.n
-        phi, theta, _ = self.split(np.asarray(s, dtype=float))
-        phid, thetad, _ = self.split(np.asarray(sd, dtype=float))
-        hs = self._h * np.sin(theta - phi)
-        out = np.empty(2 * n + 3)
-        out[:n] = hs * thetad**2
-        out[n:2 * n] = -hs * phid**2
-        gx, gy = self.gravity
-        out[2 * n:] = (self.platform_mass * gx, self.platform_mass * gy, 0.0)
-        if gx or gy:
-            out[:n] += (self.m1 * self.c1 + self.m2 * self.l1) * (-np.sin(phi) * gx + np.cos(phi) * gy)
-            out[n:2 * n] += self.m2 * self.c2 * (-np.sin(theta) * gx + np.cos(theta) * gy)
-        return out
+        """g(s, s'): centrifugal/Coriolis and gravity generalised forces, (2n + 3,)
+        (:func:`.mixed.forces_mixed`)."""
+        return mixed.forces_mixed(self, s, sd)
 
     def constraints(self, s) -> np.ndarray:
-        """Phi(s), (2n,): leg i gives A_i + l1 e(phi_i) + l2 e(theta_i) - E - R(psi) p_i.
-
-        Parameters
-        ----------
-        s : array_like, shape (2n + 3,)
-            Mixed coordinates [phi, theta, x, y, psi], rad and m.
-
-        Returns
-        -------
-        numpy.ndarray, shape (2n,)
-            Phi(s), m (0 on the constraint manifold).
-        """
-        phi, theta, pose = self.split(np.asarray(s, dtype=float))
-        e1 = np.stack((np.cos(phi), np.sin(phi)), axis=-1)
-        e2 = np.stack((np.cos(theta), np.sin(theta)), axis=-1)
-        r = self.base + self.l1[:, None] * e1 + self.l2[:, None] * e2 - pose[:2] - self.anchors(pose)
-        return r.reshape(-1)
+        """Phi(s), (2n,): the loop closures (:func:`.mixed.constraints`)."""
+        return mixed.constraints(self, s)
 
     def constraint_jacobian(self, s) -> np.ndarray:
-        """Phi_s(s) = dPhi/ds, (2n, 2n + 3).
-
-        Parameters
-        ----------
-        s : array_like, shape (2n + 3,)
-            Mixed coordinates [phi, theta, x, y, psi], rad and m.
-
-        Returns
-        -------
-        numpy.ndarray, shape (2n, 2n + 3)
-            Phi_s.
-        """
-        n = self.n
-        phi, theta, pose = self.split(np.asarray(s, dtype=float))
-        jac = np.zeros((2 * n, 2 * n + 3))
-        rows = 2 * np.arange(n)
-        jac[rows, np.arange(n)] = -self.l1 * np.sin(phi)
-        jac[rows + 1, np.arange(n)] = self.l1 * np.cos(phi)
-        jac[rows, n + np.arange(n)] = -self.l2 * np.sin(theta)
-        jac[rows + 1, n + np.arange(n)] = self.l2 * np.cos(theta)
-        jac[rows, 2 * n] = -1.0
-        jac[rows + 1, 2 * n + 1] = -1.0
-        rp = self.anchors(pose)
-        jac[rows, 2 * n + 2] = rp[:, 1]
-        jac[rows + 1, 2 * n + 2] = -rp[:, 0]
-        return jac
+        """Phi_s(s) = dPhi/ds, (2n, 2n + 3) (:func:`.mixed.constraint_jacobian`)."""
+        return mixed.constraint_jacobian(self, s)
 
     def constraint_bias(self, s, sd) -> np.ndarray:
-        """(d/dt Phi_s) s', (2n,): the velocity-product terms of the constraint acceleration.
-
-        Leg i: -l1 e(phi) phi'^2 - l2 e(theta) theta'^2 + R(psi) p_i psi'^2.
-
-        Parameters
-        ----------
-        s : array_like, shape (2n + 3,)
-            Mixed coordinates [phi, theta, x, y, psi], rad and m.
-        sd : array_like, shape (2n + 3,)
-            Their time derivatives.
-
-        Returns
-        -------
-        numpy.ndarray, shape (2n,)
-        """
-        phi, theta, pose = self.split(np.asarray(s, dtype=float))
-        phid, thetad, posed = self.split(np.asarray(sd, dtype=float))
-        e1 = np.stack((np.cos(phi), np.sin(phi)), axis=-1)
-        e2 = np.stack((np.cos(theta), np.sin(theta)), axis=-1)
-        r = (-self.l1[:, None] * e1 * (phid**2)[:, None] - self.l2[:, None] * e2 * (thetad**2)[:, None]
-             + self.anchors(pose) * posed[2] ** 2)
-        return r.reshape(-1)
+        """(d/dt Phi_s) s', (2n,) (:func:`.mixed.constraint_bias`)."""
+        return mixed.constraint_bias(self, s, sd)
 
     @property
     def input_matrix(self) -> np.ndarray:
         """T = [I_n; 0], (2n + 3, n): the drive torques act on the phi coordinates."""
-        return np.vstack((np.eye(self.n), np.zeros((self.n + 3, self.n))))
+        return mixed.input_matrix(self)
 
     def mixed_acceleration(self, s, sd, u, *, baumgarte: tuple[float, float] = (0.0, 0.0)):
-        """Solve the index-1 form of the mixed equations for (s'', lambda).
-
-            [M      Phi_s^T] [ s''   ]   [ g + T u                                   ]
-            [Phi_s  0      ] [-lambda] = [ -(Phi_s)' s' - 2 a Phi_s s' - b^2 Phi     ]
-
-        with Baumgarte parameters ``(a, b)`` (1/s) stabilising the constraint drift.
-
-        Parameters
-        ----------
-        s : array_like, shape (2n + 3,)
-            Mixed coordinates [phi, theta, x, y, psi], rad and m.
-        sd : array_like, shape (2n + 3,)
-            Their time derivatives.
-        u : array_like, shape (n,)
-            Drive torques, N m.
-        baumgarte : (float, float)
-            Baumgarte gains (alpha, beta) of the constraint stabilisation.
-
-        Returns
-        -------
-        numpy.ndarray, shape (2n + 3,)
-            s''.
-        """
-        n = self.n
-        s = np.asarray(s, dtype=float)
-        sd = np.asarray(sd, dtype=float)
-        m = self.mass_matrix_mixed(s)
-        phi_s = self.constraint_jacobian(s)
-        rhs_q = self.forces_mixed(s, sd)
-        rhs_q[:n] += u
-        a, b = baumgarte
-        rhs_c = -self.constraint_bias(s, sd) - 2 * a * (phi_s @ sd) - b * b * self.constraints(s)
-        k = np.block([[m, phi_s.T], [phi_s, np.zeros((2 * n, 2 * n))]])
-        sol = np.linalg.solve(k, np.concatenate((rhs_q, rhs_c)))
-        return sol[:2 * n + 3], -sol[2 * n + 3:]
+        """(s'', lambda) of the index-1 mixed equations with Baumgarte gains ``(a, b)`` (1/s)
+        (:func:`.mixed.mixed_acceleration`)."""
+        return mixed.mixed_acceleration(self, s, sd, u, baumgarte=baumgarte)
 
     # ----------------------------------------------------------------------- reduced dynamics
     def _reduced(self, pose, velocity):
@@ -892,64 +716,3 @@ def _vec3(v, name: str) -> np.ndarray:
 
 def _pose(pose) -> np.ndarray:
     return _vec3(pose, "pose")
-
-
-# -------------------------------------------------------------------------- parameters / schema
-def default_parameters() -> dict:
-    """The parameter dictionary of :meth:`Robot.default` (docs/design.md, section 3).
-
-    Returns
-    -------
-    dict
-        The parameter dictionary of :meth:`Robot.default`.
-    """
-    corners = [(-0.5, -0.5), (0.5, -0.5), (0.5, 0.5), (-0.5, 0.5)]
-    legs = []
-    for bx, by in corners:
-        r = 0.1 / math.sqrt(2.0)
-        legs.append({
-            "base": [bx, by],
-            "anchor": [math.copysign(r, bx), math.copysign(r, by)],
-            "l1": 0.45, "l2": 0.45,
-            "m1": 2.0, "m2": 1.5,
-            "c1": 0.225, "c2": 0.225,
-            "i1": 2.0 * 0.45**2 / 12.0, "i2": 1.5 * 0.45**2 / 12.0,
-            "rotor_inertia": 0.01,
-            "elbow": 1,
-        })
-    return {"name": "4-RRR", "gravity": [0.0, 0.0],
-            "platform": {"mass": 5.0, "inertia": 0.05}, "legs": legs}
-
-
-def _validate(d) -> dict:
-    """Check a robot parameter dictionary; returns a normalised copy."""
-    err = RobotConfigError
-    sch.check_keys(d, ("legs", "platform"), ("name", "gravity"), error=err)
-    out = {"name": d.get("name", "robot")}
-    if not isinstance(out["name"], str):
-        raise err("name", "a string", out["name"])
-    out["gravity"] = sch.vector(d.get("gravity", [0.0, 0.0]), "gravity", 2, error=err)
-    sch.check_keys(d["platform"], ("mass", "inertia"), path="platform", error=err)
-    out["platform"] = {k: sch.number(d["platform"][k], f"platform.{k}", positive=True, error=err)
-                       for k in ("mass", "inertia")}
-    legs = d["legs"]
-    if isinstance(legs, (str, bytes, dict)) or not hasattr(legs, "__len__"):
-        raise err("legs", "a list of leg tables", legs)
-    if len(legs) < 3:
-        raise err("legs", "at least 3 legs (3 degrees of freedom)", f"{len(legs)} legs")
-    out["legs"] = []
-    for i, leg in enumerate(legs):
-        path = f"legs[{i}]"
-        sch.check_keys(leg, _LEG_KEYS, path=path, error=err)
-        v: dict[str, Any] = {k: sch.vector(leg[k], f"{path}.{k}", 2, error=err)
-                             for k in ("base", "anchor")}
-        for k in _POSITIVE:
-            v[k] = sch.number(leg[k], f"{path}.{k}", positive=True, error=err)
-        for k, length in (("c1", "l1"), ("c2", "l2")):
-            v[k] = sch.number(leg[k], f"{path}.{k}", nonnegative=True, error=err)
-            if v[k] > v[length]:
-                raise err(f"{path}.{k}", f"a centre of mass on the link (0 <= {k} <= {length})",
-                          leg[k])
-        v["elbow"] = sch.choice(leg["elbow"], f"{path}.elbow", (1, -1), error=err)
-        out["legs"].append(v)
-    return out

@@ -3,8 +3,10 @@
 The controllers evaluate the model every control period and the plants several times per period,
 so the per-leg loops are compiled with Numba (``cache=True``: compiled once per machine). The
 :class:`~antibacklash.robot.Robot` methods are thin wrappers around these functions; the mixed
-(dependent-coordinate) form in :mod:`antibacklash.robot` is written independently in NumPy and
-serves as the cross-check.
+(dependent-coordinate) form in :mod:`antibacklash.robot.mixed` is written independently in NumPy
+and serves as the cross-check. This module is public: the plants' compiled kernels
+(:mod:`antibacklash.plants`) are built on :func:`leg_kinematics`, :func:`jacobians`,
+:func:`reduced_terms` and :func:`solve3`, on the arrays of :meth:`Robot.packed`.
 
 Leg parameters are packed in one array ``legs`` (n, NCOL) with the columns below; platform and
 gravity in ``plat = [m, m, I, g_x, g_y]``.
