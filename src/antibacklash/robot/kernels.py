@@ -21,7 +21,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
+from numba import njit, types
 
 # Column layout of the packed leg array.
 BX, BY, AX, AY, L1, L2, ELBOW, J1, J2, H, G1, G2 = range(12)
@@ -198,6 +198,57 @@ def dynamics(pose, vel, legs, plat):
             rhs[a, i + 1] = ja[i, a]
     sol = solve3(m_r, rhs)
     return sol[:, 0].copy(), sol[:, 1:].copy(), bad
+
+
+#: Status of :func:`dynamics_packed` for a non-finite pose / velocity, or one of another length
+#: (a leg out of reach gives its index, >= 0; -1 is success).
+NONFINITE_POSE, NONFINITE_VELOCITY, POSE_LENGTH, VELOCITY_LENGTH = -2, -3, -4, -5
+
+_VECTOR = types.Array(types.float64, 1, "C")
+_VECTOR_RO = types.Array(types.float64, 1, "C", readonly=True)
+_LEGS_RO = types.Array(types.float64, 2, "C", readonly=True)
+_PACKED = types.Tuple((_VECTOR, types.int64))
+#: The only argument types :func:`dynamics_packed` takes (float64, C order; ``legs`` and
+#: ``plat`` as :meth:`Robot.packed` gives them): anything else is a ``TypeError`` of the
+#: dispatcher, so the type check of the inputs costs nothing.
+DYNAMICS_SIGNATURES = [_PACKED(_VECTOR, _VECTOR, _LEGS_RO, _VECTOR_RO),
+                       _PACKED(_VECTOR_RO, _VECTOR_RO, _LEGS_RO, _VECTOR_RO)]
+
+
+@njit(DYNAMICS_SIGNATURES, cache=True, error_model="numpy")
+def dynamics_packed(pose, vel, legs, plat):
+    """(out, status): ``B = M_r^-1 J_a^T`` and ``f = M_r^-1 h`` of y'' = -f + B u in one array.
+
+    ``out[:3 n]`` is B (3, n) row by row and ``out[3 n:]`` is f (3,): the numbers of
+    :func:`dynamics` in one allocation, without copies. The inputs are checked here, where it
+    costs nothing: ``status`` is -1 (success), the index of the first leg out of reach, or
+    :data:`POSE_LENGTH`, :data:`VELOCITY_LENGTH`, :data:`NONFINITE_POSE`,
+    :data:`NONFINITE_VELOCITY` (checked first; nothing computed).
+    """
+    n = legs.shape[0]
+    out = np.empty(3 * n + 3)
+    if len(pose) != 3:
+        return out, POSE_LENGTH
+    if len(vel) != 3:
+        return out, VELOCITY_LENGTH
+    for a in range(3):
+        if not math.isfinite(pose[a]):
+            return out, NONFINITE_POSE
+    for a in range(3):
+        if not math.isfinite(vel[a]):
+            return out, NONFINITE_VELOCITY
+    m_r, h, ja, bad = reduced_terms(pose, vel, legs, plat)
+    rhs = np.empty((3, n + 1))
+    for a in range(3):
+        rhs[a, 0] = h[a]
+        for i in range(n):
+            rhs[a, i + 1] = ja[i, a]
+    sol = solve3(m_r, rhs)
+    for a in range(3):
+        out[3 * n + a] = sol[a, 0]
+        for i in range(n):
+            out[a * n + i] = sol[a, i + 1]
+    return out, bad
 
 
 @njit(cache=True, error_model="numpy")

@@ -121,6 +121,8 @@ class Robot:
         self._legs = packed
         self._plat = np.concatenate((self._mp, self.gravity))
         self._plat.flags.writeable = False
+        # Layout of dynamics_packed's output: B (3, n) row by row, then f (3,).
+        self._b_size, self._b_shape = 3 * self.n, (3, self.n)
         try:
             self.inverse_kinematics(HOME)
         except UnreachablePoseError as exc:
@@ -619,7 +621,11 @@ class Robot:
     def dynamics(self, pose, velocity) -> tuple[np.ndarray, np.ndarray]:
         """(f, B) of the reduced model y'' = -f(y, y') + B(y) u (paper eq. (1)).
 
-        f = M_r^-1 h (3,), B = M_r^-1 J_a^T (3, n).
+        f = M_r^-1 h (3,), B = M_r^-1 J_a^T (3, n), from one compiled call
+        (:func:`~.kernels.dynamics_packed`). The inputs are checked where it costs nothing:
+        float arrays of shape (3,) go to the kernel as they are (anything else through
+        ``numpy.asarray``, its shape checked), and the kernel checks that they are finite.
+        The controllers call this every period, the timing study at every sample.
 
         Parameters
         ----------
@@ -632,12 +638,34 @@ class Robot:
         -------
         (numpy.ndarray, numpy.ndarray)
             ``f`` (3,) and ``B`` (3, n): y'' = -f + B u.
+
+        Raises
+        ------
+        ArgumentError
+            A pose or velocity of another shape, or not finite.
+        UnreachablePoseError
+            A leg that cannot reach its anchor at ``pose``.
         """
-        pose = _pose(pose)
-        f, b, bad = kn.dynamics(pose, _vec3(velocity, "velocity"), self._legs, self._plat)
-        if bad >= 0:
-            self._unreachable(pose, bad)
-        return f, b
+        try:
+            out, status = kn.dynamics_packed(pose, velocity, self._legs, self._plat)
+        except TypeError:  # not float64 arrays in C order: converted (and checked) here
+            pose, velocity = _pose(pose), _vec3(velocity, "velocity")
+            out, status = kn.dynamics_packed(np.ascontiguousarray(pose),
+                                             np.ascontiguousarray(velocity), self._legs,
+                                             self._plat)
+        if status != -1:
+            self._state_error(pose, velocity, status)
+        b = out[:self._b_size]
+        b.shape = self._b_shape
+        return out[self._b_size:], b
+
+    def _state_error(self, pose, velocity, status: int):
+        """Raise the error of a :func:`~.kernels.dynamics_packed` status (not -1)."""
+        if status in (kn.POSE_LENGTH, kn.NONFINITE_POSE):
+            _pose(pose)
+        if status in (kn.VELOCITY_LENGTH, kn.NONFINITE_VELOCITY):
+            _vec3(velocity, "velocity")
+        self._unreachable(pose, status)
 
     def acceleration(self, pose, velocity, u) -> np.ndarray:
         """Platform acceleration y'' = M_r^-1 (J_a^T u - h) for drive torques u (N m).
