@@ -24,7 +24,7 @@ import time
 import numpy as np
 
 from antibacklash.plants import RigidPlant
-from antibacklash.plants.backlash import BacklashPlant
+from antibacklash.plants.gear import BacklashPlant
 from antibacklash.robot import HOME, Robot
 from antibacklash.trajectory import default_reference
 

@@ -7,7 +7,7 @@ import pytest
 
 from antibacklash.errors import ConfigError, ScenarioError
 from antibacklash.plants import RigidPlant
-from antibacklash.plants.backlash import (
+from antibacklash.plants.gear import (
     ARCMIN,
     DEFAULT_DAMPING_RATIO,
     DEFAULT_PLAY_ARCMIN,
@@ -56,7 +56,7 @@ def test_defaults_are_the_documented_gear(robot):
     assert p.damping == pytest.approx(2 * zeta * np.sqrt(DEFAULT_STIFFNESS * robot.rotor_inertia))
     # the link side carries link inertia only: J1 - rotor_inertia
     legs, _ = robot.packed()
-    assert p._legs[:, kn.J1] == pytest.approx(legs[:, kn.J1] - robot.rotor_inertia)
+    assert p.derived.legs[:, kn.J1] == pytest.approx(legs[:, kn.J1] - robot.rotor_inertia)
     # automatic step: 20 steps per contact period, 6 sub-steps per 1 ms here
     rate = contact_rate(robot, p.stiffness, p.damping, p.motor_inertia)
     assert p.max_step == pytest.approx(2 * math.pi / (20 * rate))

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from antibacklash.errors import ConfigError
-from antibacklash.plants.backlash import ARCMIN, BacklashPlant
+from antibacklash.plants.gear import ARCMIN, BacklashPlant
 from antibacklash.robot import HOME
 
 U = np.array([-3.0, 2.0, -3.0, 4.0])
@@ -71,11 +71,11 @@ def test_the_gear_model_integrates_its_ode_in_contact_and_in_the_play(robot):
     from scipy.integrate import solve_ivp
 
     from antibacklash.plants import _kernels as kn
-    from antibacklash.plants.backlash import gear_inverse_inertia
+    from antibacklash.plants.gear import gear_inverse_inertia
     from antibacklash.robot import kernels as rk
 
     plant = BacklashPlant(robot, play_arcmin=10.0, motor_friction=[0.0, 0.3, 0.0, 0.1])
-    g = plant._gear
+    g = plant.derived.table
     a, k, c, jm, fm = g[:, kn.GA], g[:, kn.GK], g[:, kn.GC], g[:, kn.GJM], g[:, kn.GFM]
     w = gear_inverse_inertia(robot, jm, [0.02, -0.01, 0.1])
     m_r, _, ja, _ = rk.reduced_terms(np.array([0.02, -0.01, 0.1]), np.zeros(3),

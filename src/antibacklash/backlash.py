@@ -2,8 +2,8 @@
 
 import warnings
 
-from .plants.backlash import *  # noqa: F403
-from .plants.backlash import __all__  # noqa: F401
+from .plants.gear import *  # noqa: F403
+from .plants.gear import __all__  # noqa: F401
 
 warnings.warn("antibacklash.backlash is deprecated; import from antibacklash.plants",
               DeprecationWarning, stacklevel=2)

@@ -10,8 +10,8 @@ Every plant has the interface of :class:`Plant` (``reset``, ``step``, ``record``
 and a settings dataclass ``Plant.Settings``; :data:`PLANTS` is the one registry by scenario name.
 """
 
-from .backlash import BacklashPlant, BacklashSettings, backlash_metrics, contact_rate
 from .base import Plant, PlantSettings
+from .gear import BacklashPlant, BacklashSettings, backlash_metrics, contact_rate
 from .mixed import MixedPlant, MixedSettings
 from .rigid import RigidPlant, RigidSettings
 

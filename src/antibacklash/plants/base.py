@@ -90,8 +90,14 @@ class Plant(ABC):
             raise exc.within(path, error) from None
 
     # ------------------------------------------------------------------------------ the loop
-    #: Largest integration sub-step, s (set by each plant from its settings).
-    max_step: float = 5e-4
+    #: The step of a plant whose step follows a rule of its own (BacklashPlant's), s.
+    _max_step: float = 5e-4
+
+    @property
+    def max_step(self) -> float:
+        """Largest integration sub-step, s: the ``max_step`` setting where a plant has one (its
+        property), else the plant's own rule."""
+        return self._max_step
 
     def substeps(self, period: float) -> int:
         """Number of integration sub-steps of at most ``max_step`` per control period (at most

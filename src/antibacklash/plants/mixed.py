@@ -47,10 +47,18 @@ class MixedPlant(Plant):
 
     def __init__(self, robot, settings: MixedSettings | None = None, /, **params):
         super().__init__(robot, settings, **params)
-        self.max_step = self.settings.max_step
-        self.baumgarte = self.settings.baumgarte
         self.s: np.ndarray | None = None
         self.sd: np.ndarray | None = None
+
+    @property
+    def max_step(self) -> float:
+        """Largest RK4 sub-step, s (the ``max_step`` setting)."""
+        return self.settings.max_step
+
+    @property
+    def baumgarte(self) -> tuple:
+        """Baumgarte rates ``(a, b)``, 1/s (the ``baumgarte`` setting)."""
+        return self.settings.baumgarte
 
     def reset(self, pose, velocity=(0.0, 0.0, 0.0)) -> None:
         super().reset(pose, velocity)
@@ -58,7 +66,7 @@ class MixedPlant(Plant):
         self.sd = self.robot.velocity_map(self.pose) @ self.velocity
 
     def _rates(self, s, sd, u):
-        sdd, _ = self.robot.mixed_acceleration(s, sd, u, baumgarte=self.baumgarte)
+        sdd, _ = self.robot.mixed_acceleration(s, sd, u, baumgarte=self.settings.baumgarte)
         return sd, sdd
 
     def step(self, u, period: float):

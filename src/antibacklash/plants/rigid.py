@@ -34,8 +34,12 @@ class RigidPlant(Plant):
 
     def __init__(self, robot, settings: RigidSettings | None = None, /, **params):
         super().__init__(robot, settings, **params)
-        self.max_step = self.settings.max_step
         self._legs, self._plat = robot.packed()
+
+    @property
+    def max_step(self) -> float:
+        """Largest RK4 sub-step, s (the ``max_step`` setting)."""
+        return self.settings.max_step
 
     def step(self, u, period: float):
         u = self.torques(u)
