@@ -190,3 +190,74 @@ def test_bad_state_shapes_raise(robot):
         robot.dynamics([0, 0, 0], [0, 0])
     with pytest.raises(ValueError, match="u: expected 4 drive torques"):
         robot.acceleration([0, 0, 0], [0, 0, 0], [1, 2, 3])
+
+
+# ------------------------------------------------------------------ the seams of the robot
+def test_dynamics_checks_its_inputs_in_the_compiled_call(robot):
+    """The packed kernel gives the numbers of the plain kernel bit for bit; any array-like input
+    gives the same; a wrong length or a non-finite value is an ArgumentError naming it."""
+    from antibacklash.errors import ArgumentError
+    from antibacklash.robot import kernels as kn
+
+    pose, vel = np.array([0.05, -0.03, 0.02]), np.array([0.3, -0.2, 0.1])
+    f0, b0, _ = kn.dynamics(pose, vel, *robot.packed())
+    f, b = robot.dynamics(pose, vel)
+    np.testing.assert_array_equal(f, f0)
+    np.testing.assert_array_equal(b, b0)
+    assert b.shape == (3, 4) and b.flags.c_contiguous and not np.shares_memory(f, b)
+    strided = np.zeros(6)
+    strided[::2] = pose
+    frozen = pose.copy()
+    frozen.flags.writeable = False
+    for p, v in ((list(pose), tuple(vel)), (strided[::2], vel), (frozen, vel)):
+        f, b = robot.dynamics(p, v)
+        np.testing.assert_array_equal(f, f0)
+        np.testing.assert_array_equal(b, b0)
+    for bad, match in (([0.0, 0.0], "expected"), ([0.0, np.nan, 0.0], "finite"),
+                       (np.array([np.inf, 0.0, 0.0]), "finite"), (np.zeros((3, 1)), "expected"),
+                       (np.zeros(3, dtype=int), None)):
+        for name, args in (("pose", (bad, vel)), ("velocity", (pose, bad))):
+            if match is None:  # another dtype is converted, not refused
+                robot.dynamics(*args)
+                continue
+            with pytest.raises(ArgumentError, match=f"{name}: expected"):
+                robot.dynamics(*args)
+    with pytest.raises(UnreachablePoseError, match="leg 1"):
+        robot.dynamics(np.array([1.0, 1.0, 0.0]), vel)
+
+
+def test_parameters_module_reads_checks_and_scales(robot, tmp_path):
+    from antibacklash.robot import parameters as rp
+
+    d = rp.default_parameters()
+    assert set(d["legs"][0]) == set(rp.LEG_KEYS) == SCHEMA_LEG_KEYS
+    assert rp.validate_parameters(d) == robot.to_dict()
+    text = rp.parameters_to_toml(robot.to_dict(), tmp_path / "r.toml")
+    assert rp.read_parameters(tmp_path / "r.toml") == robot.to_dict()
+    assert "[[legs]]" in text
+    scaled = rp.scaled_parameters(d, m2=2.0, platform_mass=0.5)
+    assert scaled["legs"][3]["m2"] == 2.0 * d["legs"][3]["m2"] and d["legs"][3]["m2"] == 1.5
+    assert scaled["platform"]["mass"] == 2.5
+    with pytest.raises(TypeError, match="unexpected parameter 'elbow'"):
+        rp.scaled_parameters(d, elbow=2.0)
+    with pytest.raises(RobotConfigError, match="legs"):
+        rp.validate_parameters({**d, "legs": d["legs"][:2]})
+
+
+def test_the_mixed_module_is_what_the_robot_methods_give(robot5, rng):
+    from antibacklash.robot import mixed
+
+    pose, vel = random_states(robot5, 1, rng)[0]
+    s = mixed.coordinates(robot5, pose)
+    sd = robot5.velocity_map(pose) @ vel
+    u = np.linspace(-1.0, 1.0, 5)
+    np.testing.assert_array_equal(s, robot5.coordinates(pose))
+    np.testing.assert_array_equal(mixed.mass_matrix_mixed(robot5, s), robot5.mass_matrix_mixed(s))
+    np.testing.assert_array_equal(mixed.forces_mixed(robot5, s, sd), robot5.forces_mixed(s, sd))
+    np.testing.assert_array_equal(mixed.constraint_jacobian(robot5, s),
+                                  robot5.constraint_jacobian(s))
+    np.testing.assert_array_equal(mixed.input_matrix(robot5), robot5.input_matrix)
+    sdd, lam = mixed.mixed_acceleration(robot5, s, sd, u)
+    assert sdd.shape == (13,) and lam.shape == (10,)
+    np.testing.assert_allclose(sdd[10:], robot5.acceleration(pose, vel, u), rtol=1e-8, atol=1e-9)
+    assert np.abs(mixed.constraints(robot5, s)).max() < 1e-12

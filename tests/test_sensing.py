@@ -187,3 +187,89 @@ def test_with_motor_sensing_the_play_becomes_a_platform_error(robot):
         assert not res.partial, res.message
         errors.append(res.metrics()["max_error_xy_mm"])
     assert errors[1] > 2.0 * errors[0]
+
+
+# ------------------------------------------------------------------ the seams of the plant
+def test_each_compensation_is_one_class_chosen_from_the_table(robot):
+    """The settings offer exactly the table's names, and a plant holds the class of its setting
+    (no string branch in the plant)."""
+    from antibacklash.plants.sensing import COMPENSATIONS, Compensation, compensation
+
+    assert "one of 'none', 'flank', 'flank-twist', 'gear-model'" in str(
+        pytest.raises(ConfigError, BacklashPlant, robot, compensation="twist").value)
+    assert list(COMPENSATIONS) == ["none", "flank", "flank-twist", "gear-model"]
+    for name, cls in COMPENSATIONS.items():
+        assert issubclass(cls, Compensation) and cls.name == name
+        plant = BacklashPlant(robot, sensing="motor", compensation=name)
+        assert type(plant.encoders.compensation) is cls
+        assert plant.compensation == name == plant.settings.compensation
+        assert type(compensation(name, robot, plant.derived)) is cls
+
+
+def test_a_compensation_removes_its_offset_in_place(robot):
+    """Flank: alpha sign(u) of the torque applied last (nothing before a step); flank-twist:
+    also u / k; gear model: its deflections and rates; none: nothing."""
+    from antibacklash.plants.sensing import COMPENSATIONS
+
+    plant = BacklashPlant(robot, play_arcmin=10.0)
+    g = plant.derived
+    theta0, omega0 = np.linspace(0.1, 0.4, 4), np.linspace(-1.0, 1.0, 4)
+    results = {}
+    for name, cls in COMPENSATIONS.items():
+        comp = cls(robot, g)
+        theta, omega = theta0.copy(), omega0.copy()
+        comp.remove(theta, omega)
+        np.testing.assert_array_equal(theta, theta0)  # nothing applied yet: nothing removed
+        comp.before_step(U, 1e-3, 6, np.zeros(4), HOME.copy())
+        theta, omega = theta0.copy(), omega0.copy()
+        comp.remove(theta, omega)
+        results[name] = (theta0 - theta, omega0 - omega)
+        comp.reset()
+        theta = theta0.copy()
+        comp.remove(theta, omega0.copy())
+        np.testing.assert_array_equal(theta, theta0)  # reset: back to the start
+    np.testing.assert_array_equal(results["none"][0], 0.0)
+    np.testing.assert_allclose(results["flank"][0], g.alpha * np.sign(U), rtol=1e-12)
+    np.testing.assert_array_equal(results["flank"][1], 0.0)
+    np.testing.assert_allclose(results["flank-twist"][0], g.alpha * np.sign(U) + U / g.stiffness,
+                               rtol=1e-12)
+    d, dv = results["gear-model"]
+    assert (np.sign(d) == np.sign(U)).all() and (np.sign(dv) == np.sign(U)).all()
+
+
+def test_the_state_layout_names_the_slices_of_the_state(robot5):
+    """y, y', theta_m, theta_m', phi partition the 6 + 3n state; the plant's properties read
+    them, and after a reset the motors sit at the link angles."""
+    from antibacklash.plants.gear import StateLayout
+
+    lay = StateLayout.of(robot5.n)
+    idx = np.arange(lay.size)
+    parts = [idx[s] for s in (lay.pose, lay.velocity, lay.motor_angle, lay.motor_velocity,
+                              lay.link_angle)]
+    assert [len(p) for p in parts] == [3, 3, 5, 5, 5]
+    np.testing.assert_array_equal(np.concatenate(parts), idx)
+    plant = BacklashPlant(robot5)
+    pose = np.array([0.01, -0.02, 0.05])
+    plant.reset(pose, [0.1, 0.0, -0.2])
+    phi, _ = robot5.inverse_kinematics(pose)
+    np.testing.assert_allclose(plant.motor_angle, phi, atol=1e-15)
+    np.testing.assert_allclose(plant.motor_velocity,
+                               robot5.actuator_jacobian(pose) @ [0.1, 0.0, -0.2], atol=1e-15)
+
+
+def test_the_plant_reads_its_settings(robot):
+    """Per-drive quantities are derived once from the settings; the choices are the settings'
+    own; parameters() reports them."""
+    plant = BacklashPlant(robot, play_arcmin=[2.0, 3.0, 4.0, 5.0], damping=1.5,
+                          model="deadzone", sensing="motor", encoder_arcmin=0.5)
+    st, g = plant.settings, plant.derived
+    assert plant.model == st.model == "deadzone" and plant.sensing == st.sensing == "motor"
+    np.testing.assert_array_equal(plant.play, [2.0, 3.0, 4.0, 5.0])
+    np.testing.assert_allclose(plant.alpha, 0.5 * np.array([2.0, 3.0, 4.0, 5.0]) * ARCMIN)
+    np.testing.assert_array_equal(plant.damping, np.full(4, 1.5))
+    assert g.deadzone.all() and plant.encoder == pytest.approx(0.5 * ARCMIN)
+    params = plant.parameters()
+    assert params["play_arcmin"] == [2.0, 3.0, 4.0, 5.0] and params["model"] == "deadzone"
+    assert params["encoder_arcmin"] == 0.5 and params["max_step"] == plant.max_step
+    with pytest.raises(ConfigError, match="play_arcmin"):
+        BacklashPlant(robot, play_arcmin=[1.0, 2.0])

@@ -877,7 +877,23 @@ def backlash_metrics(t, contact, skip: float = METRICS_SKIP, *, crossings=None, 
 def backlash_plant_from_dict(robot: Robot, d: Mapping | None, *, path: str = "plant.backlash",
                              error=ScenarioError) -> BacklashPlant:
     """A :class:`BacklashPlant` from a table of :class:`BacklashSettings` keys (errors name
-    ``path.<key>``); the same as ``BacklashPlant.from_dict(robot, d, path=path, error=error)``."""
+    ``path.<key>``); the same as ``BacklashPlant.from_dict(robot, d, path=path, error=error)``.
+
+    Parameters
+    ----------
+    robot : Robot
+        The plant's robot.
+    d : mapping or None
+        The settings table.
+    path : str
+        Key path named in errors.
+    error : type
+        The error type raised for a bad key.
+
+    Returns
+    -------
+    BacklashPlant
+    """
     plant = BacklashPlant.from_dict(robot, d, path=path, error=error, ignore=())
     assert isinstance(plant, BacklashPlant)
     return plant

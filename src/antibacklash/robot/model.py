@@ -549,34 +549,118 @@ class Robot:
     # The mixed form (module :mod:`.mixed`): s = [phi, theta, x, y, psi], M s'' = g + Phi_s^T
     # lambda + T u, Phi(s) = 0.
     def coordinates(self, pose) -> np.ndarray:
-        """Dependent coordinates s = [phi, theta, x, y, psi] at ``pose``, (2n + 3,)
-        (:func:`.mixed.coordinates`)."""
+        """Dependent coordinates s = [phi, theta, x, y, psi] at ``pose``, (2n + 3,).
+
+        Parameters
+        ----------
+        pose : array_like, shape (3,)
+            Platform pose (x, y, psi), m and rad.
+
+        Returns
+        -------
+        numpy.ndarray, shape (2n + 3,)
+            s = [phi, theta, x, y, psi].
+        """
         return mixed.coordinates(self, pose)
 
     def split(self, s):
-        """(phi, theta, pose) views of a dependent-coordinate vector s (:func:`.mixed.split`)."""
+        """(phi, theta, pose) views of a dependent-coordinate vector s.
+
+        Parameters
+        ----------
+        s : array_like, shape (2n + 3,)
+            Mixed coordinates [phi, theta, x, y, psi], rad and m.
+
+        Returns
+        -------
+        (numpy.ndarray, numpy.ndarray, numpy.ndarray)
+            phi (n,), theta (n,) and the pose (3,).
+        """
         return mixed.split(self, s)
 
     def mass_matrix_mixed(self, s) -> np.ndarray:
-        """M(s), (2n + 3) square, of the Lagrange equations of mixed type
-        (:func:`.mixed.mass_matrix_mixed`)."""
+        """M(s), (2n + 3) square, of the Lagrange equations of mixed type.
+
+        Leg kinetic energy: 1/2 J1 phi'^2 + 1/2 J2 theta'^2 + h cos(theta - phi) phi' theta' with
+        J1 = i1 + m1 c1^2 + rotor_inertia + m2 l1^2, J2 = i2 + m2 c2^2, h = m2 l1 c2; platform
+        1/2 m (x'^2 + y'^2) + 1/2 I psi'^2.
+
+        Parameters
+        ----------
+        s : array_like, shape (2n + 3,)
+            Mixed coordinates [phi, theta, x, y, psi], rad and m.
+
+        Returns
+        -------
+        numpy.ndarray, shape (2n + 3, 2n + 3)
+        """
         return mixed.mass_matrix_mixed(self, s)
 
     def forces_mixed(self, s, sd) -> np.ndarray:
-        """g(s, s'): centrifugal/Coriolis and gravity generalised forces, (2n + 3,)
-        (:func:`.mixed.forces_mixed`)."""
+        """g(s, s'): centrifugal/Coriolis and gravity generalised forces, (2n + 3,).
+
+        g_phi = h sin(theta - phi) theta'^2 + (m1 c1 + m2 l1) perp(e1) . g,
+        g_theta = -h sin(theta - phi) phi'^2 + m2 c2 perp(e2) . g,  g_platform = [m g, 0].
+
+        Parameters
+        ----------
+        s : array_like, shape (2n + 3,)
+            Mixed coordinates [phi, theta, x, y, psi], rad and m.
+        sd : array_like, shape (2n + 3,)
+            Their time derivatives.
+
+        Returns
+        -------
+        numpy.ndarray, shape (2n + 3,)
+        """
         return mixed.forces_mixed(self, s, sd)
 
     def constraints(self, s) -> np.ndarray:
-        """Phi(s), (2n,): the loop closures (:func:`.mixed.constraints`)."""
+        """Phi(s), (2n,): leg i gives A_i + l1 e(phi_i) + l2 e(theta_i) - E - R(psi) p_i.
+
+        Parameters
+        ----------
+        s : array_like, shape (2n + 3,)
+            Mixed coordinates [phi, theta, x, y, psi], rad and m.
+
+        Returns
+        -------
+        numpy.ndarray, shape (2n,)
+            Phi(s), m (0 on the constraint manifold).
+        """
         return mixed.constraints(self, s)
 
     def constraint_jacobian(self, s) -> np.ndarray:
-        """Phi_s(s) = dPhi/ds, (2n, 2n + 3) (:func:`.mixed.constraint_jacobian`)."""
+        """Phi_s(s) = dPhi/ds, (2n, 2n + 3).
+
+        Parameters
+        ----------
+        s : array_like, shape (2n + 3,)
+            Mixed coordinates [phi, theta, x, y, psi], rad and m.
+
+        Returns
+        -------
+        numpy.ndarray, shape (2n, 2n + 3)
+            Phi_s.
+        """
         return mixed.constraint_jacobian(self, s)
 
     def constraint_bias(self, s, sd) -> np.ndarray:
-        """(d/dt Phi_s) s', (2n,) (:func:`.mixed.constraint_bias`)."""
+        """(d/dt Phi_s) s', (2n,): the velocity-product terms of the constraint acceleration.
+
+        Leg i: -l1 e(phi) phi'^2 - l2 e(theta) theta'^2 + R(psi) p_i psi'^2.
+
+        Parameters
+        ----------
+        s : array_like, shape (2n + 3,)
+            Mixed coordinates [phi, theta, x, y, psi], rad and m.
+        sd : array_like, shape (2n + 3,)
+            Their time derivatives.
+
+        Returns
+        -------
+        numpy.ndarray, shape (2n,)
+        """
         return mixed.constraint_bias(self, s, sd)
 
     @property
@@ -585,8 +669,29 @@ class Robot:
         return mixed.input_matrix(self)
 
     def mixed_acceleration(self, s, sd, u, *, baumgarte: tuple[float, float] = (0.0, 0.0)):
-        """(s'', lambda) of the index-1 mixed equations with Baumgarte gains ``(a, b)`` (1/s)
-        (:func:`.mixed.mixed_acceleration`)."""
+        """Solve the index-1 form of the mixed equations for (s'', lambda).
+
+            [M      Phi_s^T] [ s''   ]   [ g + T u                                   ]
+            [Phi_s  0      ] [-lambda] = [ -(Phi_s)' s' - 2 a Phi_s s' - b^2 Phi     ]
+
+        with Baumgarte parameters ``(a, b)`` (1/s) stabilising the constraint drift.
+
+        Parameters
+        ----------
+        s : array_like, shape (2n + 3,)
+            Mixed coordinates [phi, theta, x, y, psi], rad and m.
+        sd : array_like, shape (2n + 3,)
+            Their time derivatives.
+        u : array_like, shape (n,)
+            Drive torques, N m.
+        baumgarte : (float, float)
+            Baumgarte gains (alpha, beta) of the constraint stabilisation.
+
+        Returns
+        -------
+        (numpy.ndarray, numpy.ndarray)
+            s'' (2n + 3,) and the multipliers lambda (2n,).
+        """
         return mixed.mixed_acceleration(self, s, sd, u, baumgarte=baumgarte)
 
     # ----------------------------------------------------------------------- reduced dynamics
