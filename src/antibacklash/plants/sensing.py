@@ -71,16 +71,16 @@ SENSING = ("platform", "motor")
 class Compensation(ABC):
     """The motor-to-link offset that motor sensing removes (one subclass per ``compensation``).
 
+    The plant calls :meth:`reset` on its reset, :meth:`before_step` at the start of every
+    period with the torques it applies, and the encoders call :meth:`remove` on each
+    measurement.
+
     Parameters
     ----------
     robot : Robot
         The plant's robot.
     gears : DerivedGears
         The plant's per-drive gear quantities.
-
-    The plant calls :meth:`reset` on its reset, :meth:`before_step` at the start of every
-    period with the torques it applies, and the encoders call :meth:`remove` on each
-    measurement.
     """
 
     #: The ``compensation`` setting that selects this class.
