@@ -194,13 +194,16 @@ def test_bad_state_shapes_raise(robot):
 
 # ------------------------------------------------------------------ the seams of the robot
 def test_dynamics_checks_its_inputs_in_the_compiled_call(robot):
-    """The packed kernel gives the numbers of the plain kernel bit for bit; any array-like input
+    """f and B are the columns of M_r^-1 [h, J_a^T] (solve3) bit for bit; any array-like input
     gives the same; a wrong length or a non-finite value is an ArgumentError naming it."""
     from antibacklash.errors import ArgumentError
     from antibacklash.robot import kernels as kn
 
     pose, vel = np.array([0.05, -0.03, 0.02]), np.array([0.3, -0.2, 0.1])
-    f0, b0, _ = kn.dynamics(pose, vel, *robot.packed())
+    m_r, h, ja, bad = kn.reduced_terms(pose, vel, *robot.packed())
+    sol = kn.solve3(m_r, np.ascontiguousarray(np.column_stack((h, ja.T))))
+    f0, b0 = sol[:, 0], sol[:, 1:]
+    assert bad == -1
     f, b = robot.dynamics(pose, vel)
     np.testing.assert_array_equal(f, f0)
     np.testing.assert_array_equal(b, b0)

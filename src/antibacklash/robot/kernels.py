@@ -186,20 +186,6 @@ def solve3(m, rhs):
     return out
 
 
-@njit(cache=True, error_model="numpy")
-def dynamics(pose, vel, legs, plat):
-    """(f, B, bad_leg) of y'' = -f + B u: f = M_r^-1 h, B = M_r^-1 J_a^T."""
-    m_r, h, ja, bad = reduced_terms(pose, vel, legs, plat)
-    n = legs.shape[0]
-    rhs = np.empty((3, n + 1))
-    for a in range(3):
-        rhs[a, 0] = h[a]
-        for i in range(n):
-            rhs[a, i + 1] = ja[i, a]
-    sol = solve3(m_r, rhs)
-    return sol[:, 0].copy(), sol[:, 1:].copy(), bad
-
-
 #: Status of :func:`dynamics_packed` for a non-finite pose / velocity, or one of another length
 #: (a leg out of reach gives its index, >= 0; -1 is success).
 NONFINITE_POSE, NONFINITE_VELOCITY, POSE_LENGTH, VELOCITY_LENGTH = -2, -3, -4, -5
@@ -219,8 +205,8 @@ DYNAMICS_SIGNATURES = [_PACKED(_VECTOR, _VECTOR, _LEGS_RO, _VECTOR_RO),
 def dynamics_packed(pose, vel, legs, plat):
     """(out, status): ``B = M_r^-1 J_a^T`` and ``f = M_r^-1 h`` of y'' = -f + B u in one array.
 
-    ``out[:3 n]`` is B (3, n) row by row and ``out[3 n:]`` is f (3,): the numbers of
-    :func:`dynamics` in one allocation, without copies. The inputs are checked here, where it
+    ``out[:3 n]`` is B (3, n) row by row and ``out[3 n:]`` is f (3,), in one allocation: the
+    columns of ``M_r^-1 [h, J_a^T]`` by :func:`solve3`. The inputs are checked here, where it
     costs nothing: ``status`` is -1 (success), the index of the first leg out of reach, or
     :data:`POSE_LENGTH`, :data:`VELOCITY_LENGTH`, :data:`NONFINITE_POSE`,
     :data:`NONFINITE_VELOCITY` (checked first; nothing computed).
