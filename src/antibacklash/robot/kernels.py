@@ -194,16 +194,39 @@ _VECTOR = types.Array(types.float64, 1, "C")
 _VECTOR_RO = types.Array(types.float64, 1, "C", readonly=True)
 _LEGS_RO = types.Array(types.float64, 2, "C", readonly=True)
 _PACKED = types.Tuple((_VECTOR, types.int64))
-#: The only argument types :func:`dynamics_packed` takes (float64, C order; ``legs`` and
-#: ``plat`` as :meth:`Robot.packed` gives them): anything else is a ``TypeError`` of the
-#: dispatcher, so the type check of the inputs costs nothing.
-DYNAMICS_SIGNATURES = [_PACKED(_VECTOR, _VECTOR, _LEGS_RO, _VECTOR_RO),
-                       _PACKED(_VECTOR_RO, _VECTOR_RO, _LEGS_RO, _VECTOR_RO)]
+#: The only argument types :func:`dynamics_packed` takes (float64, C order; ``model`` as
+#: :func:`pack_model` gives it): anything else is a ``TypeError`` of the dispatcher, so the
+#: type check of the inputs costs nothing.
+DYNAMICS_SIGNATURES = [_PACKED(_VECTOR, _VECTOR, _LEGS_RO),
+                       _PACKED(_VECTOR_RO, _VECTOR_RO, _LEGS_RO)]
+
+
+def pack_model(legs: np.ndarray, plat: np.ndarray) -> np.ndarray:
+    """``legs`` (n, NCOL) and ``plat`` (5,) in one read-only (n + 1, NCOL) array, ``plat`` in the
+    last row (zeros after it): the one model argument of :func:`dynamics_packed` (one argument
+    less to pass per call).
+
+    Parameters
+    ----------
+    legs : numpy.ndarray, shape (n, NCOL)
+    plat : numpy.ndarray, shape (5,)
+
+    Returns
+    -------
+    numpy.ndarray, shape (n + 1, NCOL)
+    """
+    model = np.zeros((legs.shape[0] + 1, NCOL))
+    model[:-1] = legs
+    model[-1, :plat.shape[0]] = plat
+    model.flags.writeable = False
+    return model
 
 
 @njit(DYNAMICS_SIGNATURES, cache=True, error_model="numpy")
-def dynamics_packed(pose, vel, legs, plat):
+def dynamics_packed(pose, vel, model):
     """(out, status): ``B = M_r^-1 J_a^T`` and ``f = M_r^-1 h`` of y'' = -f + B u in one array.
+
+    ``model`` is :func:`pack_model` of ``legs`` and ``plat``.
 
     ``out[:3 n]`` is B (3, n) row by row and ``out[3 n:]`` is f (3,), in one allocation: the
     columns of ``M_r^-1 [h, J_a^T]`` by :func:`solve3`. The inputs are checked here, where it
@@ -211,7 +234,9 @@ def dynamics_packed(pose, vel, legs, plat):
     :data:`POSE_LENGTH`, :data:`VELOCITY_LENGTH`, :data:`NONFINITE_POSE`,
     :data:`NONFINITE_VELOCITY` (checked first; nothing computed).
     """
-    n = legs.shape[0]
+    n = model.shape[0] - 1
+    legs = model[:n]
+    plat = model[n]
     out = np.empty(3 * n + 3)
     if len(pose) != 3:
         return out, POSE_LENGTH

@@ -42,6 +42,7 @@ from .parameters import (
 )
 
 HOME = np.zeros(3)
+_dynamics_packed = kn.dynamics_packed  # bound once: Robot.dynamics runs every control period
 
 
 def _perp(v: np.ndarray) -> np.ndarray:
@@ -121,7 +122,8 @@ class Robot:
         self._legs = packed
         self._plat = np.concatenate((self._mp, self.gravity))
         self._plat.flags.writeable = False
-        # Layout of dynamics_packed's output: B (3, n) row by row, then f (3,).
+        # The model argument of dynamics_packed, and its output's layout: B (3, n), then f (3,).
+        self._model = kn.pack_model(self._legs, self._plat)
         self._b_size, self._b_shape = 3 * self.n, (3, self.n)
         try:
             self.inverse_kinematics(HOME)
@@ -752,12 +754,11 @@ class Robot:
             A leg that cannot reach its anchor at ``pose``.
         """
         try:
-            out, status = kn.dynamics_packed(pose, velocity, self._legs, self._plat)
+            out, status = _dynamics_packed(pose, velocity, self._model)
         except TypeError:  # not float64 arrays in C order: converted (and checked) here
             pose, velocity = _pose(pose), _vec3(velocity, "velocity")
-            out, status = kn.dynamics_packed(np.ascontiguousarray(pose),
-                                             np.ascontiguousarray(velocity), self._legs,
-                                             self._plat)
+            out, status = _dynamics_packed(np.ascontiguousarray(pose),
+                                           np.ascontiguousarray(velocity), self._model)
         if status != -1:
             self._state_error(pose, velocity, status)
         b = out[:self._b_size]
