@@ -73,13 +73,14 @@ TARGETS: dict[str, Target] = {
                           "allocation/patterns.py")),
     "distribution": Target(("allocation/distribution.py",),
                            ("tests/test_allocation.py", "tests/test_allocation_conformance.py")),
-    "plants": Target(("plants/base.py", "plants/rigid.py", "plants/mixed.py", "plants/backlash.py"),
-                     ("tests/test_plant.py", "tests/test_backlash.py")),
+    "plants": Target(("plants/base.py", "plants/rigid.py", "plants/mixed.py", "plants/gear.py",
+                      "plants/sensing.py"),
+                     ("tests/test_plant.py", "tests/test_backlash.py", "tests/test_sensing.py")),
     "plant-kernels": Target(("plants/_kernels.py",), ("tests/test_backlash.py",),
                             strip=("plants/_kernels.py",)),
     "trajectory": Target(("trajectory/laws.py", "trajectory/segments.py"), ("tests/test_trajectory.py",)),
-    "robot-kernels": Target(("robot/_kernels.py",), ("tests/test_robot.py",),
-                            strip=("robot/_kernels.py", "plants/_kernels.py")),
+    "robot-kernels": Target(("robot/kernels.py",), ("tests/test_robot.py",),
+                            strip=("robot/kernels.py", "plants/_kernels.py")),
 }
 
 #: mutmut's verdicts that count as killed.

@@ -3,8 +3,10 @@
 The controllers evaluate the model every control period and the plants several times per period,
 so the per-leg loops are compiled with Numba (``cache=True``: compiled once per machine). The
 :class:`~antibacklash.robot.Robot` methods are thin wrappers around these functions; the mixed
-(dependent-coordinate) form in :mod:`antibacklash.robot` is written independently in NumPy and
-serves as the cross-check.
+(dependent-coordinate) form in :mod:`antibacklash.robot.mixed` is written independently in NumPy
+and serves as the cross-check. This module is public: the plants' compiled kernels
+(:mod:`antibacklash.plants`) are built on :func:`leg_kinematics`, :func:`jacobians`,
+:func:`reduced_terms` and :func:`solve3`, on the arrays of :meth:`Robot.packed`.
 
 Leg parameters are packed in one array ``legs`` (n, NCOL) with the columns below; platform and
 gravity in ``plat = [m, m, I, g_x, g_y]``.
@@ -19,7 +21,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
+from numba import njit, types
 
 # Column layout of the packed leg array.
 BX, BY, AX, AY, L1, L2, ELBOW, J1, J2, H, G1, G2 = range(12)
@@ -184,18 +186,80 @@ def solve3(m, rhs):
     return out
 
 
-@njit(cache=True, error_model="numpy")
-def dynamics(pose, vel, legs, plat):
-    """(f, B, bad_leg) of y'' = -f + B u: f = M_r^-1 h, B = M_r^-1 J_a^T."""
+#: Status of :func:`dynamics_packed` for a non-finite pose / velocity, or one of another length
+#: (a leg out of reach gives its index, >= 0; -1 is success).
+NONFINITE_POSE, NONFINITE_VELOCITY, POSE_LENGTH, VELOCITY_LENGTH = -2, -3, -4, -5
+
+_VECTOR = types.Array(types.float64, 1, "C")
+_VECTOR_RO = types.Array(types.float64, 1, "C", readonly=True)
+_LEGS_RO = types.Array(types.float64, 2, "C", readonly=True)
+_PACKED = types.Tuple((_VECTOR, types.int64))
+#: The only argument types :func:`dynamics_packed` takes (float64, C order; ``model`` as
+#: :func:`pack_model` gives it): anything else is a ``TypeError`` of the dispatcher, so the
+#: type check of the inputs costs nothing.
+DYNAMICS_SIGNATURES = [_PACKED(_VECTOR, _VECTOR, _LEGS_RO),
+                       _PACKED(_VECTOR_RO, _VECTOR_RO, _LEGS_RO)]
+
+
+def pack_model(legs: np.ndarray, plat: np.ndarray) -> np.ndarray:
+    """``legs`` (n, NCOL) and ``plat`` (5,) in one read-only (n + 1, NCOL) array, ``plat`` in the
+    last row (zeros after it): the one model argument of :func:`dynamics_packed` (one argument
+    less to pass per call).
+
+    Parameters
+    ----------
+    legs : numpy.ndarray, shape (n, NCOL)
+    plat : numpy.ndarray, shape (5,)
+
+    Returns
+    -------
+    numpy.ndarray, shape (n + 1, NCOL)
+    """
+    model = np.zeros((legs.shape[0] + 1, NCOL))
+    model[:-1] = legs
+    model[-1, :plat.shape[0]] = plat
+    model.flags.writeable = False
+    return model
+
+
+@njit(DYNAMICS_SIGNATURES, cache=True, error_model="numpy")
+def dynamics_packed(pose, vel, model):
+    """(out, status): ``B = M_r^-1 J_a^T`` and ``f = M_r^-1 h`` of y'' = -f + B u in one array.
+
+    ``model`` is :func:`pack_model` of ``legs`` and ``plat``.
+
+    ``out[:3 n]`` is B (3, n) row by row and ``out[3 n:]`` is f (3,), in one allocation: the
+    columns of ``M_r^-1 [h, J_a^T]`` by :func:`solve3`. The inputs are checked here, where it
+    costs nothing: ``status`` is -1 (success), the index of the first leg out of reach, or
+    :data:`POSE_LENGTH`, :data:`VELOCITY_LENGTH`, :data:`NONFINITE_POSE`,
+    :data:`NONFINITE_VELOCITY` (checked first; nothing computed).
+    """
+    n = model.shape[0] - 1
+    legs = model[:n]
+    plat = model[n]
+    out = np.empty(3 * n + 3)
+    if len(pose) != 3:
+        return out, POSE_LENGTH
+    if len(vel) != 3:
+        return out, VELOCITY_LENGTH
+    for a in range(3):
+        if not math.isfinite(pose[a]):
+            return out, NONFINITE_POSE
+    for a in range(3):
+        if not math.isfinite(vel[a]):
+            return out, NONFINITE_VELOCITY
     m_r, h, ja, bad = reduced_terms(pose, vel, legs, plat)
-    n = legs.shape[0]
     rhs = np.empty((3, n + 1))
     for a in range(3):
         rhs[a, 0] = h[a]
         for i in range(n):
             rhs[a, i + 1] = ja[i, a]
     sol = solve3(m_r, rhs)
-    return sol[:, 0].copy(), sol[:, 1:].copy(), bad
+    for a in range(3):
+        out[3 * n + a] = sol[a, 0]
+        for i in range(n):
+            out[a * n + i] = sol[a, i + 1]
+    return out, bad
 
 
 @njit(cache=True, error_model="numpy")
