@@ -41,7 +41,7 @@ PLANT_METRICS: dict[str, tuple[str, str]] = {
     "contact_loss_fraction": ("", "per drive: fraction of the time with the teeth apart"),
 }
 """The backlash plant's figures of merit of a run
-(:func:`antibacklash.plants.backlash.backlash_metrics`): name -> (unit, meaning)."""
+(:func:`antibacklash.plants.gear.backlash_metrics`): name -> (unit, meaning)."""
 
 
 def sign_changes(u: np.ndarray) -> list[int]:

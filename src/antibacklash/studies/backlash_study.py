@@ -56,7 +56,7 @@ from typing import Any
 
 from ..errors import RunsInterrupted
 from ..plants import BacklashPlant
-from ..plants.backlash import ARCMIN
+from ..plants.sensing import ARCMIN
 from ..provenance import provenance
 from ..simulation import jsonable
 from .paper import run_state
