@@ -162,27 +162,40 @@ def reduced_terms(pose, vel, legs, plat):
     return m_r, h, ja, bad
 
 
-@njit(cache=True, error_model="numpy")
-def solve3(m, rhs):
-    """Solve M X = rhs for a symmetric positive definite 3 x 3 M (Cholesky), rhs (3, k)."""
+@njit(cache=True, inline="always", error_model="numpy")
+def cholesky3(m):
+    """The Cholesky factor L of a symmetric positive definite 3 x 3 M = L L^T, as its six entries
+    ``(l00, l10, l20, l11, l21, l22)``."""
     l00 = math.sqrt(m[0, 0])
     l10 = m[1, 0] / l00
     l20 = m[2, 0] / l00
     l11 = math.sqrt(m[1, 1] - l10 * l10)
     l21 = (m[2, 1] - l20 * l10) / l11
     l22 = math.sqrt(m[2, 2] - l20 * l20 - l21 * l21)
+    return l00, l10, l20, l11, l21, l22
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def cholesky3_solve(l00, l10, l20, l11, l21, l22, r0, r1, r2):
+    """``x`` of L L^T x = r for the factor of :func:`cholesky3` (forward, then back substitution)."""
+    z0 = r0 / l00
+    z1 = (r1 - l10 * z0) / l11
+    z2 = (r2 - l20 * z0 - l21 * z1) / l22
+    x2 = z2 / l22
+    x1 = (z1 - l21 * x2) / l11
+    x0 = (z0 - l10 * x1 - l20 * x2) / l00
+    return x0, x1, x2
+
+
+@njit(cache=True, error_model="numpy")
+def solve3(m, rhs):
+    """Solve M X = rhs for a symmetric positive definite 3 x 3 M (Cholesky), rhs (3, k)."""
+    l00, l10, l20, l11, l21, l22 = cholesky3(m)
     k = rhs.shape[1]
     out = np.empty((3, k))
     for j in range(k):
-        z0 = rhs[0, j] / l00
-        z1 = (rhs[1, j] - l10 * z0) / l11
-        z2 = (rhs[2, j] - l20 * z0 - l21 * z1) / l22
-        x2 = z2 / l22
-        x1 = (z1 - l21 * x2) / l11
-        x0 = (z0 - l10 * x1 - l20 * x2) / l00
-        out[0, j] = x0
-        out[1, j] = x1
-        out[2, j] = x2
+        out[0, j], out[1, j], out[2, j] = cholesky3_solve(l00, l10, l20, l11, l21, l22,
+                                                          rhs[0, j], rhs[1, j], rhs[2, j])
     return out
 
 
@@ -229,8 +242,9 @@ def dynamics_packed(pose, vel, model):
     ``model`` is :func:`pack_model` of ``legs`` and ``plat``.
 
     ``out[:3 n]`` is B (3, n) row by row and ``out[3 n:]`` is f (3,), in one allocation: the
-    columns of ``M_r^-1 [h, J_a^T]`` by :func:`solve3`. The inputs are checked here, where it
-    costs nothing: ``status`` is -1 (success), the index of the first leg out of reach, or
+    columns of ``M_r^-1 [h, J_a^T]``, solved with one Cholesky factor of ``M_r``
+    (:func:`cholesky3`) straight into ``out``. The inputs are checked here, where it costs
+    nothing: ``status`` is -1 (success), the index of the first leg out of reach, or
     :data:`POSE_LENGTH`, :data:`VELOCITY_LENGTH`, :data:`NONFINITE_POSE`,
     :data:`NONFINITE_VELOCITY` (checked first; nothing computed).
     """
@@ -249,16 +263,12 @@ def dynamics_packed(pose, vel, model):
         if not math.isfinite(vel[a]):
             return out, NONFINITE_VELOCITY
     m_r, h, ja, bad = reduced_terms(pose, vel, legs, plat)
-    rhs = np.empty((3, n + 1))
-    for a in range(3):
-        rhs[a, 0] = h[a]
-        for i in range(n):
-            rhs[a, i + 1] = ja[i, a]
-    sol = solve3(m_r, rhs)
-    for a in range(3):
-        out[3 * n + a] = sol[a, 0]
-        for i in range(n):
-            out[a * n + i] = sol[a, i + 1]
+    l00, l10, l20, l11, l21, l22 = cholesky3(m_r)
+    out[3 * n], out[3 * n + 1], out[3 * n + 2] = cholesky3_solve(l00, l10, l20, l11, l21, l22,
+                                                                 h[0], h[1], h[2])
+    for i in range(n):
+        out[i], out[n + i], out[2 * n + i] = cholesky3_solve(l00, l10, l20, l11, l21, l22,
+                                                             ja[i, 0], ja[i, 1], ja[i, 2])
     return out, bad
 
 
