@@ -17,7 +17,7 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from antibacklash.allocation import _fast, distribute, rule
+from antibacklash.allocation import DriveBounds, _fast, distribute, rule
 from antibacklash.allocation.distribution import METHODS, _absent, _general
 
 SETTINGS = settings(max_examples=200, deadline=None, suppress_health_check=[HealthCheck.too_slow])
@@ -55,10 +55,11 @@ def _arrays(rl, lb, ub):
 def test_fast_path_and_general_path_agree(problem, method):
     B, b, rl, lb, ub = problem
     rla, lba, uba = _arrays(rl, lb, ub)
-    ok = _fast.solve(B, b, rla, lba, uba, METHODS[method][0])[1]
+    ok = _fast.solve(B, b, rla, lba, uba, int(METHODS[method][0]))[1]
     assert ok  # well conditioned: the fast path applies
     fast = distribute(B, b, rl, method, lb, ub)
-    general = _general(B, b, rla, lba, uba, method, "least-violation", closed_form=False)
+    general = _general(B, b, DriveBounds(rla, lba, uba), method, "least-violation",
+                       closed_form=False)
     scale = 1.0 + float(np.abs(general.u).max())
     np.testing.assert_allclose(fast.u, general.u, rtol=0, atol=1e-9 * scale)
     np.testing.assert_allclose(fast.u1, general.u1, rtol=0, atol=1e-9 * scale)
@@ -103,9 +104,10 @@ def test_compiled_path_for_any_number_of_legs_agrees_with_the_decomposition(prob
         return
     lo, hi, _ = _absent(n)
     rla, lba, uba = rl, lo if lb is None else lb, hi if ub is None else ub
-    assert _fast.solve(B, b, rla, lba, uba, METHODS[method][0])[1]  # the compiled basis applies
+    assert _fast.solve(B, b, rla, lba, uba, int(METHODS[method][0]))[1]  # the compiled basis applies
     fast = distribute(B, b, rl, method, lb, ub)
-    general = _general(B, b, rla, lba, uba, method, "least-violation", closed_form=False)
+    general = _general(B, b, DriveBounds(rla, lba, uba), method, "least-violation",
+                       closed_form=False)
     scale = 1.0 + float(np.abs(general.u).max())
     np.testing.assert_allclose(fast.u1, general.u1, rtol=0, atol=1e-9 * scale)
     np.testing.assert_allclose(fast.N @ fast.N.T, general.N @ general.N.T, rtol=0, atol=1e-9)

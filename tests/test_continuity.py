@@ -15,7 +15,7 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from antibacklash.allocation import continuity, distribute
+from antibacklash.allocation import DriveBounds, continuity, distribute
 from antibacklash.allocation.distribution import _absent, _general
 from antibacklash.allocation.rule import boxes
 from antibacklash.errors import ArgumentError
@@ -137,8 +137,8 @@ def test_fast_path_and_general_path_agree(seed, method, unload):
     fast = distribute(B, b, rl, method, u_prev=u_prev, unload=unload)
     lb, ub, _ = _absent(4)
     options = {"u_prev": u_prev, "unload": unload, "smoothing": None, "barrier": None}
-    general = _general(B, b, rl, lb, ub, method, "least-violation", closed_form=False,
-                       options=options)
+    general = _general(B, b, DriveBounds(rl, lb, ub), method, "least-violation",
+                       closed_form=False, options=options)
     scale = 1.0 + float(np.abs(general.u).max())
     np.testing.assert_allclose(fast.u, general.u, atol=1e-8 * scale)
     assert fast.feasible == general.feasible

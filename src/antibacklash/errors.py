@@ -136,6 +136,31 @@ class ArgumentError(AntibacklashError, ValueError):
     """A library function got an argument of the wrong shape or value (the message names it)."""
 
 
+class BoundsError(ConfigError, ArgumentError):
+    """The drive bounds (``rl``, ``lb``, ``ub``) are malformed, or miss what a use needs.
+
+    Raised by :class:`~antibacklash.allocation.DriveBounds`, the one place that checks them: a
+    shape, a NaN, ``lb > ub``, a box that a use needs finite or non-empty. Its message names the
+    entry and the drive (from 1). A :class:`ConfigError` (key, expected, got; the command line's
+    usage exit code) and an :class:`ArgumentError` (what the library functions that take the
+    bounds raised before).
+    """
+
+    def as_setting(self) -> BoundsError:
+        """This error as a setting reports it: ``key: expected ..., got <the value>``.
+
+        The controllers' ``rl=``/``lb=``/``ub=`` keywords have always reported a malformed value
+        so; an error that names no value (``lb > ub``, an infinite limit) keeps its message.
+
+        Returns
+        -------
+        BoundsError
+        """
+        if self.got is None:
+            return self
+        return type(self)(self.key, self.expected, self.got, self.source)
+
+
 class InfeasibleAllocationError(AntibacklashError, ValueError):
     """No torque vector satisfies ``B u = b`` together with every sign/margin and limit."""
 

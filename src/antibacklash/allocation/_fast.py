@@ -20,6 +20,7 @@ import math
 import numpy as np
 from numba import njit
 
+from .codes import MethodCode
 from .rule import boxes_into, min_norm_y2, optimal_y2, paper_steps, tolerance, worst
 
 #: ``B`` counts as well conditioned for the closed form when ``||c|| > FAST_MIN_VOLUME ||B||_F^3``
@@ -27,8 +28,9 @@ from .rule import boxes_into, min_norm_y2, optimal_y2, paper_steps, tolerance, w
 #: triangular factor ``R`` of ``B^T`` (other n); both bound ``cond_2(B)`` by about
 #: ``1 / FAST_MIN_VOLUME``.
 FAST_MIN_VOLUME = 1e-6
-#: Method codes of :func:`solve`.
-MIN_NORM, PAPER, OPTIMAL, PAPER_LITERAL = 0, 1, 2, 3
+#: Method codes of :func:`solve` (:class:`~.codes.MethodCode`, as the ints the kernels take).
+MIN_NORM, PAPER, OPTIMAL, PAPER_LITERAL = (int(MethodCode.MIN_NORM), int(MethodCode.PAPER),
+                                           int(MethodCode.OPTIMAL), int(MethodCode.PAPER_LITERAL))
 
 
 @njit(cache=True)

@@ -54,6 +54,10 @@ import numpy as np
 from numba import njit
 
 from ._fast import HI, LO, NV, SIZE, U1, Y2, U, basis_3x4_into
+from .bounds import unload_boxes as unload_boxes  # the unload rule's boxes, under its old name
+from .bounds import unload_into
+from .codes import MethodCode
+from .qp import ABSENT, minimiser
 from .rule import ZERO_N, boxes_into, interval, least_violation, optimal_y2_qp, tolerance, worst
 
 #: Default weight ``w`` of ``|u - u_prev|^2`` in ``"rate-qp"`` (dimensionless): without a binding
@@ -66,35 +70,11 @@ DEFAULT_BARRIER = 0.5
 #: function of the present bounds alone, which on the backlash plant does not keep the gears on
 #: their flanks; the rate term does).
 DEFAULT_BARRIER_SMOOTHING = DEFAULT_SMOOTHING
-#: Codes of :func:`solve_3x4`.
-RATE_QP, BARRIER = 0, 1
+#: Codes of :func:`solve_3x4` (:class:`~.codes.MethodCode`, as the ints the kernels take).
+RATE_QP, BARRIER = int(MethodCode.RATE_QP), int(MethodCode.BARRIER)
 _NEWTON_ITER = 60
 #: Below this Newton decrement (N m^2) the several-drive barrier takes full Newton steps.
 NEWTON_FULL_STEP = 1e-6
-_DAQP_BIG = 1e30
-
-
-# ------------------------------------------------------------------------------ the boxes
-@njit(cache=True)
-def unload_boxes(rl, lo, hi, u_prev, unload, lo_out, hi_out):
-    """The boxes with the unload constraint ``s_i u_i >= s_i u_prev_i - unload`` for each drive
-    with a requirement (``rl_i != 0``), written into ``lo_out``/``hi_out``; returns whether it
-    tightened any box."""
-    changed = False
-    for i in range(rl.shape[0]):
-        lo_out[i] = lo[i]
-        hi_out[i] = hi[i]
-        if rl[i] > 0.0:
-            f = u_prev[i] - unload
-            if f > lo_out[i]:
-                lo_out[i] = f
-                changed = True
-        elif rl[i] < 0.0:
-            f = u_prev[i] + unload
-            if f < hi_out[i]:
-                hi_out[i] = f
-                changed = True
-    return changed
 
 
 # --------------------------------------------------------------------- one redundant drive
@@ -177,7 +157,7 @@ def continuity_y2(u1, nv, rl, lo, hi, u_prev, has_prev, unload, method, param, w
     where it was feasible)."""
     use = False
     if has_prev and unload >= 0.0:
-        if unload_boxes(rl, lo, hi, u_prev, unload, tlo, thi):
+        if unload_into(rl, lo, hi, u_prev, unload, np.empty(rl.shape[0]), tlo, thi):
             a, b, _ = interval(u1, nv, tlo, thi)
             use = a <= b
     if not use:
@@ -239,19 +219,13 @@ def _rows(u1: np.ndarray, N: np.ndarray, lo: np.ndarray, hi: np.ndarray):
 
 def _daqp_projection(A: np.ndarray, c: np.ndarray, target: np.ndarray, shrink: float = 0.0):
     """``min ||y2 - target||^2`` s.t. ``A y2 >= shrink - c`` (DAQP); None if infeasible."""
-    import daqp
-
     r = A.shape[1]
     m = A.shape[0]
     if m == 0:
         return target.copy()
     scale = max(1.0, float(np.abs(c).max()), float(np.abs(target).max(initial=0.0)))
-    x, _f, exitflag, _info = daqp.solve(np.eye(r), -target, np.ascontiguousarray(A),
-                                        np.full(m, _DAQP_BIG), shrink - c,
-                                        np.zeros(m, dtype=c_int), primal_tol=1e-12 * scale)
-    if exitflag > 0 and np.isfinite(x).all():
-        return np.asarray(x, dtype=float)
-    return None
+    return minimiser(np.eye(r), -target, np.ascontiguousarray(A), np.full(m, ABSENT), shrink - c,
+                     np.zeros(m, dtype=c_int), primal_tol=1e-12 * scale)
 
 
 def _barrier_newton(A: np.ndarray, c: np.ndarray, y: np.ndarray, mu: float, w: float,
@@ -293,7 +267,7 @@ def multi_y2(u1, N, rl, lo, hi, u_prev, unload, method: int, param: float,
     boxes = [(lo, hi)]
     if u_prev is not None and unload is not None:
         tlo, thi = np.empty_like(lo), np.empty_like(hi)
-        if unload_boxes(rl, lo, hi, u_prev, float(unload), tlo, thi):
+        if unload_into(rl, lo, hi, u_prev, float(unload), np.empty_like(rl), tlo, thi):
             boxes.insert(0, (tlo, thi))
     prev = np.zeros(r) if u_prev is None else N.T @ (u_prev - u1)
     if u_prev is None:

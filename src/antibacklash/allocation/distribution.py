@@ -9,9 +9,10 @@ orthonormal null-space basis (``B N = 0``), ``y2`` free. Each drive ``i`` may ca
   ``u_i <= rl_i`` for ``rl_i < 0``; ``rl_i = 0`` means no requirement;
 * hard torque limits ``lb_i <= u_i <= ub_i``.
 
-Together they form one box per drive (:func:`~.rule.boxes`); the *violation* of a torque vector
-is the worst amount (N m) by which it leaves these boxes. :func:`distribute` is a short
-dispatcher: it checks the input, takes ``u1`` and ``N`` from the compiled basis of a
+Together they are the drive bounds, one :class:`~.bounds.DriveBounds` with one box per drive; the
+*violation* of a torque vector is the worst amount (N m) by which it leaves these boxes.
+:func:`distribute` is a short dispatcher: it checks the input, takes ``u1`` and ``N`` from the
+compiled basis of a
 well-conditioned ``3 x n`` system (:mod:`._fast`, one compiled call) or from the complete
 orthogonal decomposition, and applies the method of :data:`METHODS`, each a function of the antibacklash
 rule (:mod:`.rule`).
@@ -28,6 +29,8 @@ import numpy as np
 
 from ..errors import ArgumentError, InfeasibleAllocationError
 from . import _fast, continuity, rule
+from .bounds import DriveBounds
+from .codes import MethodCode
 from .decomposition import complete_orthogonal_decomposition
 from .rule import FEASIBILITY_RTOL
 
@@ -35,7 +38,6 @@ __all__ = ["Allocation", "METHODS", "FEASIBILITY_RTOL", "distribute", "violation
 
 _ON_INFEASIBLE = ("least-violation", "raise")
 _FLOAT = np.dtype(float)
-_INF: dict = {}  # n -> (array of -inf, array of +inf, zeros): the absent limits and requirement
 _LAYOUT: dict = {}  # n -> _fast.layout(n)
 _SHAPE_3X4 = (3, 4)
 
@@ -78,6 +80,38 @@ class Allocation:
     method: str
     rank: int
     residual: float
+
+    @classmethod
+    def of(cls, u: np.ndarray, u1: np.ndarray, N: np.ndarray, y2: np.ndarray,
+           bounds: DriveBounds, method: str, rank: int, residual: float, *,
+           judged: tuple[bool, float, int] | None = None) -> Allocation:
+        """The allocation of the torque ``u`` on the basis ``u1``, ``N`` (``y2`` its null-space
+        coordinates), judged against ``bounds`` (:meth:`~.bounds.DriveBounds.judge`: feasible
+        within the tolerance, the violation 0.0 then): the one constructor of every allocation
+        that does not come from a compiled call, :func:`distribute`'s general path and GPC's
+        ``"qp"`` alike.
+
+        Parameters
+        ----------
+        u, u1 : numpy.ndarray, shape (n,)
+            N m.
+        N : numpy.ndarray, shape (n, n - rank)
+        y2 : numpy.ndarray, shape (n - rank,)
+        bounds : DriveBounds
+        method : str
+        rank : int
+        residual : float
+            ``||b - B u||``.
+        judged : (bool, float, int), optional
+            ``(feasible, violation, drive)`` where the caller has it already (the paper's
+            clipped Step 5: infeasible with the violation of ``U*``).
+
+        Returns
+        -------
+        Allocation
+        """
+        feasible, viol, _ = bounds.judge(u) if judged is None else judged
+        return cls(u, u1, N, y2, bool(feasible), float(viol), method, rank, float(residual))
 
     @classmethod
     def from_compiled(cls, out: np.ndarray, n: int, feasible: bool, violation: float,
@@ -156,12 +190,10 @@ def _layout(n: int) -> tuple[int, ...]:
 
 
 def _absent(n: int):
-    """Arrays for absent ``lb``, ``ub`` and ``rl`` (shared; never written: numba takes writeable
-    arrays faster than read-only ones)."""
-    got = _INF.get(n)
-    if got is None:
-        got = _INF[n] = (np.full(n, -math.inf), np.full(n, math.inf), np.zeros(n))
-    return got
+    """Arrays for absent ``lb``, ``ub`` and ``rl`` (those of :meth:`.DriveBounds.none`; never
+    written: Numba takes writeable arrays faster than read-only ones)."""
+    none = DriveBounds.none(n)
+    return none._lb, none._ub, none._rl
 
 
 # --------------------------------------------------------------------------------------------
@@ -183,54 +215,25 @@ def _finite(a: np.ndarray, name: str) -> np.ndarray:
     return a
 
 
-def _requirement(rl, n: int) -> np.ndarray:
-    if rl is None:
-        return _absent(n)[2]
-    a = rl if type(rl) is np.ndarray and rl.dtype == _FLOAT else _as_array(rl, "rl")
-    if a.shape != (n,):
-        raise ArgumentError(f"rl: expected shape ({n},) (one entry per drive), got shape "
-                            f"{a.shape}")
-    return np.ascontiguousarray(a)
-
-
-def _limit(x, n: int, name: str, which: int) -> np.ndarray:
-    """``lb`` (which 0) or ``ub`` (which 1) as n floats (infinite entries allowed)."""
-    if x is None:
-        return _absent(n)[which]
-    a = _as_array(x, name)
-    if a.ndim == 0:
-        a = np.full(n, float(a))
-    elif a.shape != (n,):
-        raise ArgumentError(f"{name}: expected a scalar or shape ({n},), got shape {a.shape}")
-    if np.isnan(a).any():
-        raise ArgumentError(f"{name}: contains NaN")
-    forbidden = math.inf if which == 0 else -math.inf
-    if (a == forbidden).any():
-        raise ArgumentError(f"{name}: must not be {forbidden} (a limit no torque can meet)")
-    return np.ascontiguousarray(a)
-
-
 def _limits(lb, ub, n: int) -> tuple[np.ndarray, np.ndarray]:
-    lba = _limit(lb, n, "lb", 0)
-    uba = _limit(ub, n, "ub", 1)
-    if lb is not None and ub is not None:
-        bad = np.flatnonzero(lba > uba)
-        if bad.size:
-            i = int(bad[0])
-            raise ArgumentError(f"lb, ub: lb[{i}] = {lba[i]!r} exceeds ub[{i}] = {uba[i]!r}")
-    return lba, uba
+    """``lb`` and ``ub`` checked (:class:`~.bounds.DriveBounds`), as arrays of n."""
+    bounds = DriveBounds.of(None, lb, ub, n)
+    return bounds._lb, bounds._ub
 
 
 def violation(u, rl=None, lb=None, ub=None) -> float:
     """Worst amount (N m) by which ``u`` misses a requirement ``rl`` or a limit ``lb``/``ub``.
 
-    ``max_i max(lo_i - u_i, u_i - hi_i, 0)`` over the boxes of :func:`~.rule.boxes`.
+    ``max_i max(lo_i - u_i, u_i - hi_i, 0)`` over the boxes of the drive bounds
+    (:meth:`.DriveBounds.violation`).
 
     Parameters
     ----------
     u : array_like, shape (n,)
         Drive torques (N m).
-    rl, lb, ub : array_like, optional
+    rl : array_like, shape (n,), or DriveBounds, optional
+        As in :func:`distribute` (a :class:`~.bounds.DriveBounds` without ``lb``/``ub``).
+    lb, ub : array_like, optional
         As in :func:`distribute`.
 
     Returns
@@ -241,9 +244,7 @@ def violation(u, rl=None, lb=None, ub=None) -> float:
     ua = _as_array(u, "u")
     if ua.ndim != 1:
         raise ArgumentError(f"u: expected a 1-D array, got shape {ua.shape}")
-    n = ua.shape[0]
-    lo, hi = rule.boxes_of(_requirement(rl, n), *_limits(lb, ub, n))
-    return float(rule.worst(np.ascontiguousarray(ua), lo, hi)[0])
+    return DriveBounds.of(rl, lb, ub, ua.shape[0]).violation(ua)
 
 
 # --------------------------------------------------------------------------------------------
@@ -265,6 +266,8 @@ class _Problem:
     b: np.ndarray
     rank: int
     Q1: np.ndarray | None
+    #: The drive bounds that ``rl``, ``lb``, ``ub``, ``lo`` and ``hi`` are the arrays of.
+    bounds: DriveBounds
     #: The keyword options of :func:`distribute` a method may read (``u_prev``, ``unload``,
     #: ``smoothing``, ``barrier``), None where not given.
     options: dict = field(default_factory=dict)
@@ -330,16 +333,21 @@ def _qp(p: _Problem):
     return y2, p.u1 + p.N @ y2, None
 
 
-#: The distribution methods by name: ``(code of the compiled 3 x n path or None, function)``.
-METHODS: dict[str, tuple[int | None, Callable]] = {
-    "min-norm": (_fast.MIN_NORM, _min_norm),
-    "paper": (_fast.PAPER, _paper),
-    "paper-literal": (_fast.PAPER_LITERAL, _paper_literal),
-    "optimal": (_fast.OPTIMAL, _optimal),
+#: The distribution methods by name: ``(code of the compiled path or None, function)``; the
+#: code (:class:`~.codes.MethodCode`) is that of :func:`._fast.solve` (3 x n) or of
+#: :func:`.continuity.solve_3x4` (3 x 4, ``"rate-qp"``, ``"barrier"``); ``"qp"`` has none.
+METHODS: dict[str, tuple[MethodCode | None, Callable]] = {
+    "min-norm": (MethodCode.MIN_NORM, _min_norm),
+    "paper": (MethodCode.PAPER, _paper),
+    "paper-literal": (MethodCode.PAPER_LITERAL, _paper_literal),
+    "optimal": (MethodCode.OPTIMAL, _optimal),
     "qp": (None, _qp),
-    "rate-qp": (None, continuity.rate_qp),
-    "barrier": (None, continuity.barrier),
+    "rate-qp": (MethodCode.RATE_QP, continuity.rate_qp),
+    "barrier": (MethodCode.BARRIER, continuity.barrier),
 }
+#: The code of :func:`._fast.solve` of each method as the int the kernel takes, -1 for none.
+_SOLVE = {name: (int(code) if code is not None and name not in continuity.FAST_3X4 else -1)
+          for name, (code, _) in METHODS.items()}
 
 
 # --------------------------------------------------------------------------------------------
@@ -347,8 +355,8 @@ METHODS: dict[str, tuple[int | None, Callable]] = {
 # --------------------------------------------------------------------------------------------
 
 def distribute(B, b, rl=None, method: str = "optimal", lb=None, ub=None,
-               on_infeasible: str = "least-violation", *, u_prev=None, unload=None,
-               smoothing=None, barrier=None) -> Allocation:
+               on_infeasible: str = "least-violation", *, bounds: DriveBounds | None = None,
+               u_prev=None, unload=None, smoothing=None, barrier=None) -> Allocation:
     r"""Distribute ``B u = b`` over the drives, keeping each drive's torque sign (antibacklash).
 
     Parameters
@@ -357,10 +365,13 @@ def distribute(B, b, rl=None, method: str = "optimal", lb=None, ub=None,
         Input matrix (``B(y)`` of ``y'' = -f + B u``, 3 x n for a planar robot).
     b : array_like, shape (m,)
         Right-hand side (``y_d'' + f`` for the feed-forward of inverse dynamics control).
-    rl : array_like, shape (n,), optional
+    rl : array_like, shape (n,), or DriveBounds, optional
         Requirement per drive, ``rl_i = s_i r_i`` (N m): sign ``s_i`` and margin ``r_i``; drive
         ``i`` is satisfied when ``s_i u_i >= r_i``. A zero entry places no requirement. The
-        paper's value is ``[-1, 1, -1, 1]``.
+        paper's value is ``[-1, 1, -1, 1]``. With ``lb``/``ub`` the thin form of ``bounds``:
+        ``DriveBounds(rl, lb, ub)`` is built for the call (a float array ``rl`` without limits
+        goes to the compiled kernel as it is, which checks it). A
+        :class:`~.bounds.DriveBounds` here is taken as ``bounds``.
     method : {"optimal", "paper", "paper-literal", "min-norm", "qp", "rate-qp", "barrier"}
         ``"min-norm"``: ``u = u1`` (the unconstrained reference; ``feasible`` tells whether it
         happens to meet ``rl``/``lb``/``ub``).
@@ -443,6 +454,10 @@ def distribute(B, b, rl=None, method: str = "optimal", lb=None, ub=None,
         What to do when the result misses a requirement or limit: return it with
         ``feasible=False`` (default) or raise
         :class:`~antibacklash.errors.InfeasibleAllocationError`.
+    bounds : DriveBounds, optional
+        The drive bounds (requirement, limits and their boxes), checked once when they were
+        made: the controllers' form, which checks nothing of them per call. Not with ``rl``,
+        ``lb``, ``ub``.
     u_prev : array_like, shape (n,), optional
         The previous torque (N m), read by ``"rate-qp"`` (its target) and ``"barrier"`` (the
         Newton start); the controllers pass the torque they applied last.
@@ -465,8 +480,9 @@ def distribute(B, b, rl=None, method: str = "optimal", lb=None, ub=None,
     Raises
     ------
     ArgumentError
-        A ``ValueError``: malformed input (shapes, NaN or infinite entries, ``lb > ub``, unknown
-        method), and ``method="paper"`` with more than one redundant drive.
+        A ``ValueError``: malformed input (shapes, NaN or infinite entries, unknown method),
+        and ``method="paper"`` with more than one redundant drive; malformed ``rl``, ``lb``,
+        ``ub`` (``lb > ub``) as its subclass :class:`~antibacklash.errors.BoundsError`.
     InfeasibleAllocationError
         With ``on_infeasible="raise"``, when the result misses a requirement or limit.
 
@@ -482,7 +498,7 @@ def distribute(B, b, rl=None, method: str = "optimal", lb=None, ub=None,
     or HiGHS where ``n - rank > 1``).
     """
     try:
-        code = METHODS[method][0]
+        code = _SOLVE[method]
     except (KeyError, TypeError):
         raise ArgumentError(f"method: expected one of {', '.join(map(repr, METHODS))}, got "
                             f"{method!r}") from None
@@ -498,24 +514,34 @@ def distribute(B, b, rl=None, method: str = "optimal", lb=None, ub=None,
     if ba.shape != (m,):
         raise ArgumentError(f"b: expected shape ({m},) to match B with {m} rows, got shape "
                             f"{ba.shape}")
-    if type(rl) is np.ndarray and rl.dtype is _FLOAT and rl.shape == (n,):
+    if bounds is None and type(rl) is DriveBounds:
+        bounds, rl = rl, None
+    if bounds is not None:  # the drive bounds, checked when they were made
+        if type(bounds) is not DriveBounds or rl is not None or lb is not None or ub is not None:
+            bounds = _given(bounds, rl, lb, ub)
+        if bounds.n != n:
+            raise ArgumentError(f"bounds: expected the bounds of {n} drives to match B with {n} "
+                                f"columns, got {bounds.n}")
+    elif lb is None and ub is None and type(rl) is np.ndarray and rl.dtype is _FLOAT and \
+            rl.shape == (n,):
+        pass  # the thin form's common case: the kernel checks rl (the general path builds them)
+    else:
+        bounds = DriveBounds.of(rl, lb, ub, n)
+    if bounds is None:
         rla = rl
+        lba, uba, _ = _absent(n)
     else:
-        rla = _requirement(rl, n)
-    if lb is None and ub is None:
-        lba, uba, _ = _INF.get(n) or _absent(n)
-    else:
-        lba, uba = _limits(lb, ub, n)
+        rla, lba, uba = bounds._rl, bounds._lb, bounds._ub
 
     if u_prev is None and unload is None and smoothing is None and barrier is None:
         options = _NO_OPTIONS
     else:
         options = _options(n, u_prev, unload, smoothing, barrier)
-    if code is not None:  # a method of the rule: the compiled 3 x n path
+    if code >= 0:  # a method of the rule: the compiled 3 x n path
         if m == 3 and n >= 3:
             out, ok, feasible, viol, at, residual = _fast.solve(Ba, ba, rla, lba, uba, code)
-            if ok:  # the compiled basis applied
-                if not feasible and n > 4 and code == _fast.OPTIMAL:  # the least violation
+            if ok:  # the compiled basis applied (rank 3, so n - 3 redundant drives)
+                if not feasible and n - m >= 2 and code == _fast.OPTIMAL:  # least violation
                     feasible, viol, at = _optimal_qp_into(out, n)
                 if not feasible and on_infeasible == "raise":
                     raise _infeasible(method, viol, at)
@@ -531,7 +557,20 @@ def distribute(B, b, rl=None, method: str = "optimal", lb=None, ub=None,
             if not feasible and on_infeasible == "raise":
                 raise _infeasible(method, viol, at)
             return Allocation.from_compiled(out, 4, feasible, viol, residual, method)
-    return _general(Ba, ba, rla, lba, uba, method, on_infeasible, options=options)
+    if bounds is None:
+        _finite(Ba, "B")
+        _finite(ba, "b")
+        bounds = DriveBounds(rla, n=n)
+    return _general(Ba, ba, bounds, method, on_infeasible, options=options)
+
+
+def _given(bounds, rl, lb, ub) -> DriveBounds:
+    """``bounds=`` checked: a :class:`~.bounds.DriveBounds`, without ``rl``/``lb``/``ub``."""
+    if not isinstance(bounds, DriveBounds):
+        raise ArgumentError(f"bounds: expected a DriveBounds, got {type(bounds).__name__}")
+    if rl is not None or lb is not None or ub is not None:
+        raise ArgumentError("bounds: give a DriveBounds or rl, lb, ub, not both")
+    return bounds
 
 
 _NO_OPTIONS: dict[str, Any] = {"u_prev": None, "unload": None, "smoothing": None, "barrier": None}
@@ -580,16 +619,15 @@ def _optimal_qp_into(out: np.ndarray, n: int) -> tuple[bool, float, int]:
     return feasible, (0.0 if feasible else viol), at
 
 
-def _general(Ba, ba, rla, lba, uba, method: str, on_infeasible: str, *,
+def _general(Ba, ba, bounds: DriveBounds, method: str, on_infeasible: str, *,
              closed_form: bool = True, options: dict | None = None) -> Allocation:
-    """The general path of :func:`distribute` (checked arrays): ``u1`` and ``N`` from the compiled
-    basis of a well-conditioned 3 x n ``B`` (``closed_form``) or the complete orthogonal
-    decomposition, then the method of :data:`METHODS`."""
+    """The general path of :func:`distribute` (checked arrays and bounds): ``u1`` and ``N`` from
+    the compiled basis of a well-conditioned 3 x n ``B`` (``closed_form``) or the complete
+    orthogonal decomposition, then the method of :data:`METHODS`."""
     m, n = Ba.shape
     solve = METHODS[method][1]
     _finite(Ba, "B")
     _finite(ba, "b")
-    _finite(rla, "rl")
     ok, u1, N = (_fast.basis(Ba, ba) if closed_form and m == 3 and n >= 3
                  else (False, None, None))
     if ok:
@@ -600,22 +638,19 @@ def _general(Ba, ba, rla, lba, uba, method: str, on_infeasible: str, *,
         u1, residual = cod.solve(ba)
         N, rank = cod.N, cod.rank
         Q1 = None if rank == m else cod.Q[:rank]
-    lo, hi = rule.boxes_of(rla, lba, uba)
-    problem = _Problem(u1=u1, N=N, rl=rla, lb=lba, ub=uba, lo=lo, hi=hi, B=Ba, b=ba, rank=rank,
-                       Q1=Q1, options=_NO_OPTIONS if options is None else options)
+    problem = _Problem(u1=u1, N=N, rl=bounds._rl, lb=bounds._lb, ub=bounds._ub, lo=bounds._lo,
+                       hi=bounds._hi, B=Ba, b=ba, rank=rank, Q1=Q1, bounds=bounds,
+                       options=_NO_OPTIONS if options is None else options)
     y2, u, clipped = solve(problem)
+    judged = None
     if clipped is not None:  # the paper's Step 5 cut U* back into the limits
-        viol, at = clipped
-        feasible = False
+        judged = (False, clipped[0], clipped[1])
         residual = float(np.linalg.norm(ba - Ba @ u))
     else:
-        viol, at = rule.worst(u, lo, hi)
-        feasible = viol <= rule.tolerance(u)
-        if feasible:
-            viol = 0.0
-    if not feasible and on_infeasible == "raise":
-        raise _infeasible(method, viol, at)
-    return Allocation(u, u1, N, y2, bool(feasible), float(viol), method, rank, float(residual))
+        judged = bounds.judge(u)
+    if not judged[0] and on_infeasible == "raise":
+        raise _infeasible(method, judged[1], judged[2])
+    return Allocation.of(u, u1, N, y2, bounds, method, rank, residual, judged=judged)
 
 
 def _infeasible(method: str, viol: float, at: int) -> InfeasibleAllocationError:

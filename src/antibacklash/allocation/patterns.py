@@ -204,11 +204,12 @@ def rank(Bs, bs, t, period: float, margin: float, lb, ub) -> list[SignPattern]:
     and ``ub`` arrays of n (infinite: no limit)."""
     n = Bs.shape[2]
     samples = Bs.shape[0]
+    redundant = n - Bs.shape[1] >= 1  # a null space to reach a pattern with (B has full rank)
     found = []
     for signs in itertools.product((-1.0, 1.0), repeat=n):
         pattern = np.array(signs)
         rl = margin * pattern
-        if n > 3 and not _reachable(Bs[0], pattern):
+        if redundant and not _reachable(Bs[0], pattern):
             got = _fast.solve(Bs[0], bs[0], rl, lb, ub, _fast.OPTIMAL)
             if not (got[1] and got[2]):
                 continue

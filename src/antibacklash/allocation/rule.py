@@ -29,6 +29,8 @@ from ctypes import c_int
 import numpy as np
 from numba import njit
 
+from .qp import ABSENT, minimiser
+
 #: A bound counts as met when it is missed by at most ``FEASIBILITY_RTOL * max(1, max|u_i|)``
 #: (N m): the rounding of ``u1 + N y2`` at a bound that ``y2`` was chosen to touch exactly.
 FEASIBILITY_RTOL = 1e-9
@@ -38,7 +40,6 @@ ZERO_N = 64.0 * float(np.finfo(float).eps)
 #: A paper candidate ``y2(i)`` passes Step 5 within ``Y_RTOL (1 + |y2(i)|)`` of the feasible
 #: interval (rounding of the interval's ends; far below FEASIBILITY_RTOL in torque).
 Y_RTOL = 1e-12
-_DAQP_BIG = 1e30
 
 
 # ------------------------------------------------------------------------------- the boxes
@@ -70,7 +71,9 @@ def boxes_of(rl, lb, ub):
 
 def boxes(rl, lb, ub, n: int) -> tuple[np.ndarray, np.ndarray]:
     """:func:`boxes_of` for optional arguments: ``rl``, ``lb``, ``ub`` None or n values (a scalar
-    limit applies to every drive).
+    limit applies to every drive), each checked as :class:`~.bounds.DriveBounds` checks it, but
+    not against each other (a limit beyond another gives an empty box). Checked bounds have
+    their boxes as ``DriveBounds(rl, lb, ub).boxes``.
 
     Parameters
     ----------
@@ -86,11 +89,9 @@ def boxes(rl, lb, ub, n: int) -> tuple[np.ndarray, np.ndarray]:
     (numpy.ndarray, numpy.ndarray)
         ``lo`` and ``hi``, each (n,), N m (infinite where unbounded).
     """
-    rla = np.zeros(n) if rl is None else np.asarray(rl, dtype=float)
-    lba = np.full(n, -np.inf) if lb is None else np.broadcast_to(np.asarray(lb, float), (n,))
-    uba = np.full(n, np.inf) if ub is None else np.broadcast_to(np.asarray(ub, float), (n,))
-    return boxes_of(np.ascontiguousarray(rla), np.ascontiguousarray(lba),
-                    np.ascontiguousarray(uba))
+    from .bounds import entries
+
+    return boxes_of(*entries(rl, lb, ub, n))
 
 
 @njit(cache=True)
@@ -310,24 +311,18 @@ def paper_steps(u1, nv, rl, lo, hi, lb, ub, u, literal=False):
 # --------------------------------------------------------------- several redundant drives
 def _daqp_min_norm(A: np.ndarray, up: np.ndarray, scale: float, low: np.ndarray | None = None):
     """``min ||y2||^2`` s.t. ``low <= A y2 <= up`` with DAQP; ``y2``, or None if infeasible."""
-    bu = np.where(np.isfinite(up), up, _DAQP_BIG)
-    bl = np.full(bu.shape[0], -_DAQP_BIG) if low is None else np.where(np.isfinite(low), low,
-                                                                       -_DAQP_BIG)
+    bu = np.where(np.isfinite(up), up, ABSENT)
+    bl = np.full(bu.shape[0], -ABSENT) if low is None else np.where(np.isfinite(low), low,
+                                                                    -ABSENT)
     return _daqp(np.ascontiguousarray(A), bu, bl, scale)
 
 
 def _daqp(A: np.ndarray, bu: np.ndarray, bl: np.ndarray, scale: float):
     """DAQP on ``min ||y2||^2`` s.t. ``bl <= A y2 <= bu`` (finite bounds); ``y2`` or None."""
-    import daqp
-
     r = A.shape[1]
     eye = _EYE.get(r)
-    x, _fval, exitflag, _info = daqp.solve(_eye(r) if eye is None else eye, np.zeros(r), A, bu, bl,
-                                           np.zeros(bu.shape[0], dtype=c_int),
-                                           primal_tol=1e-12 * scale)
-    if exitflag > 0 and np.isfinite(x).all():
-        return np.asarray(x, dtype=float)
-    return None
+    return minimiser(_eye(r) if eye is None else eye, np.zeros(r), A, bu, bl,
+                     np.zeros(bu.shape[0], dtype=c_int), primal_tol=1e-12 * scale)
 
 
 _EYE: dict = {}
@@ -367,8 +362,8 @@ def qp_rows(u1, N, lo, hi):
             continue
         for j in range(r):
             A[k, j] = N[i, j]
-        low[k] = lo[i] - u1[i] if lo[i] != -math.inf else -_DAQP_BIG
-        up[k] = hi[i] - u1[i] if hi[i] != math.inf else _DAQP_BIG
+        low[k] = lo[i] - u1[i] if lo[i] != -math.inf else -ABSENT
+        up[k] = hi[i] - u1[i] if hi[i] != math.inf else ABSENT
         if lo[i] != -math.inf and abs(low[k]) > scale:
             scale = abs(low[k])
         if hi[i] != math.inf and abs(up[k]) > scale:
@@ -425,11 +420,11 @@ def min_norm_y2(u1, N, lo, hi):
     dd = np.empty(2 * mrows)
     m = 0
     for k in range(mrows):
-        if low[k] > -_DAQP_BIG:
+        if low[k] > -ABSENT:
             cc[m, :] = C[k, :]
             dd[m] = low[k]
             m += 1
-        if up[k] < _DAQP_BIG:
+        if up[k] < ABSENT:
             cc[m, :] = -C[k, :]
             dd[m] = -up[k]
             m += 1
@@ -542,8 +537,8 @@ def optimal_y2_qp(u1: np.ndarray, N: np.ndarray, lo: np.ndarray, hi: np.ndarray)
     y2 = _daqp(Nr, up, low, scale)  # a second solver where the active-set method gave up
     if y2 is not None:
         return y2
-    flo = low > -_DAQP_BIG
-    fup = up < _DAQP_BIG
+    flo = low > -ABSENT
+    fup = up < ABSENT
 
     from scipy.optimize import linprog
 

@@ -15,9 +15,9 @@ from typing import Any, ClassVar
 import numpy as np
 
 from .. import _schema as sch
-from ..allocation import Allocation, boxes, distribute
+from ..allocation import Allocation, DriveBounds, distribute
 from ..allocation.patterns import rank as rank_patterns
-from ..errors import ConfigError
+from ..errors import BoundsError, ConfigError
 from ..robot import HOME, Robot
 
 
@@ -58,11 +58,9 @@ def default_rl(robot: Robot, margin: float = 1.0, lb=None, ub=None) -> np.ndarra
                                   "sign_patterns(robot, reference, margin)[0].rl is the pattern "
                                   "its torques keep longest)")
     f, b = robot.dynamics(HOME, np.zeros(3))
-    n = robot.n
-    low = np.full(n, -np.inf) if lb is None else limits(lb, n, "lb", -np.inf)
-    high = np.full(n, np.inf) if ub is None else limits(ub, n, "ub", np.inf)
+    limited = _setting_bounds(None, lb, ub, robot.n)
     ranked = rank_patterns(b[None], f[None], np.zeros(1), 1.0, margin if margin > 0 else 1.0,
-                           low, high)
+                           np.array(limited.lb), np.array(limited.ub))
     if not ranked or not ranked[0].feasible:
         raise ConfigError("rl", "explicit values",
                           message=f"no sign pattern with a margin of {margin:g} N m is feasible "
@@ -70,28 +68,51 @@ def default_rl(robot: Robot, margin: float = 1.0, lb=None, ub=None) -> np.ndarra
     return margin * ranked[0].pattern
 
 
-def check_rl(rl, n: int) -> np.ndarray:
-    """rl as a float array of n finite entries."""
+def _setting_bounds(rl, lb, ub, n: int) -> DriveBounds:
+    """``DriveBounds(rl, lb, ub, n=n)``, a malformed value reported as a setting
+    (``rl: expected 4 finite values (rl_i = s_i r_i, N m), got [1, 2]``)."""
     try:
-        a = np.asarray(rl, dtype=float)
-    except (TypeError, ValueError):
-        a = np.full(0, np.nan)
-    if a.shape != (n,) or not np.isfinite(a).all():
-        raise ConfigError("rl", f"{n} finite values (rl_i = s_i r_i, N m)", rl)
-    return a
+        return DriveBounds(rl, lb, ub, n=n)
+    except BoundsError as exc:
+        raise exc.as_setting() from None
+
+
+def check_rl(rl, n: int) -> np.ndarray:
+    """rl as a float array of n finite entries (a copy; :class:`DriveBounds` checks it).
+
+    Parameters
+    ----------
+    rl : array_like
+        N m.
+    n : int
+
+    Returns
+    -------
+    numpy.ndarray
+    """
+    return np.array(_setting_bounds(rl, None, None, n).rl)
 
 
 def limits(value, n: int, name: str, default: float) -> np.ndarray:
-    """A torque limit (scalar or n values) as an array of n entries, N m."""
+    """A torque limit (scalar or n values) as an array of n entries, N m (a copy;
+    :class:`DriveBounds` checks it; ``default`` where ``value`` is None).
+
+    Parameters
+    ----------
+    value : float, array_like or None
+    n : int
+    name : {"lb", "ub"}
+    default : float
+
+    Returns
+    -------
+    numpy.ndarray
+    """
     if value is None:
         return np.full(n, default)
-    try:
-        a = np.broadcast_to(np.asarray(value, dtype=float), (n,)).copy()
-    except (TypeError, ValueError):
-        a = np.full(n, np.nan)
-    if np.isnan(a).any():
-        raise ConfigError(name, f"a number or {n} numbers", value)
-    return a
+    bounds = _setting_bounds(None, value if name == "lb" else None,
+                             value if name == "ub" else None, n)
+    return np.array(bounds.lb if name == "lb" else bounds.ub)
 
 
 def gains(value, key: str) -> np.ndarray:
@@ -145,6 +166,26 @@ class ControllerSettings(sch.Settings):
                                       f", got {self.antibacklash!r}")
 
 
+class SettingField:
+    """A controller attribute that reads the settings field of its name (``self.settings.kp``
+    as ``self.kp``): no copy of a setting under a second name. Read-only: a controller with
+    other settings is a new controller (``type(c)(model, c.settings.replace(...))``)."""
+
+    name: str
+
+    def __set_name__(self, owner, name: str) -> None:
+        self.name = name
+
+    def __get__(self, obj, objtype=None) -> Any:
+        if obj is None:
+            return self
+        return getattr(obj.settings, self.name)
+
+    def __set__(self, obj, value) -> None:
+        raise AttributeError(f"{self.name} is a setting of {type(obj).__name__}; build a "
+                             f"controller with settings.replace({self.name}=...)")
+
+
 class Controller(ABC):
     """Base of IDC, SMC and GPC.
 
@@ -155,6 +196,9 @@ class Controller(ABC):
     settings : Controller.Settings, optional
         The controller's settings; or give them as keyword arguments (``**params``: the fields
         of ``Settings``, e.g. ``antibacklash="optimal"``, ``kp=1e4``), not both.
+    bounds : DriveBounds, optional
+        The drive bounds: requirement and limits (checked when they were made). Or give them as
+        ``rl``, ``lb``, ``ub``, not both.
     rl : array_like, optional
         Requirement per drive, rl_i = s_i r_i (N m). Default :func:`default_rl` (1 N m margin with
         the best sign pattern at rest at the home pose; on a robot without redundancy, no
@@ -171,10 +215,19 @@ class Controller(ABC):
     unload_rate : float, optional
         A settings field. Beyond the paper: the fastest rate (N m/s) at which a drive with a
         requirement may move its torque toward its bound. Each step then requires s_i u_i >= max(r_i,
-        s_i u_i(k-1) - unload_rate * delta), still one interval per drive for y2. A commanded
+        s_i u_i(k-1) - unload_rate * delta), still one interval per drive for y2
+        (:meth:`~antibacklash.allocation.DriveBounds.unloaded`). A commanded
         torque that drops by a step toward zero makes a compliant gear overshoot onto the other
         flank; limiting the drop (and raising the other drives through the null space instead)
         keeps the transmitted torque on its side. Default None: the paper's static requirement.
+
+    Attributes
+    ----------
+    settings : ControllerSettings
+        What the controller reads its settings from (also as attributes of the same names,
+        :class:`SettingField`: ``antibacklash``, ``unload_rate``, ...).
+    bounds : DriveBounds
+        The drive bounds (``rl``, ``lb``, ``ub``, ``lo``, ``hi`` read from them).
     """
 
     #: The controller's name in scenario files (``type``) and summaries.
@@ -184,8 +237,11 @@ class Controller(ABC):
     #: The antibacklash method names this controller accepts (``Settings.METHODS``).
     METHODS: ClassVar[tuple[str, ...]] = ()
 
-    def __init__(self, model: Robot, settings: ControllerSettings | None = None, /, *, rl=None,
-                 lb=None, ub=None, **params):
+    antibacklash = SettingField()
+    unload_rate = SettingField()
+
+    def __init__(self, model: Robot, settings: ControllerSettings | None = None, /, *,
+                 bounds: DriveBounds | None = None, rl=None, lb=None, ub=None, **params):
         settings = self.Settings.given(settings, params, type(self).__name__)
         if settings.antibacklash.startswith("paper") and model.redundancy != 1:
             raise ConfigError("antibacklash", "a method for this robot",
@@ -194,31 +250,85 @@ class Controller(ABC):
                                       "use 'optimal'")
         self.settings = settings
         self.model = model
-        self.antibacklash = settings.antibacklash
-        self.unload_rate = settings.unload_rate
-        if rl is not None:
-            self.rl = check_rl(rl, model.n)
-        elif model.redundancy == 0 and settings.antibacklash == "none":
-            self.rl = np.zeros(model.n)  # nothing to choose, nothing required
-        else:
-            self.rl = default_rl(model, 1.0, lb, ub)
-        self.lb = None if lb is None else limits(lb, model.n, "lb", -np.inf)
-        self.ub = None if ub is None else limits(ub, model.n, "ub", np.inf)
-        #: The torque box of each drive: requirement and limits together (N m).
-        self.lo, self.hi = boxes(self.rl, self.lb, self.ub, model.n)
+        #: The drive bounds: requirement and limits, and their boxes (N m).
+        self.bounds = self._bounds(model, settings, bounds, rl, lb, ub)
         self.reference = None
         self.period: float | None = None
         self._last_u: np.ndarray | None = None
         #: The distribution method of each step (set by the controller).
         self.method: str | None = None
 
+    @staticmethod
+    def _bounds(model: Robot, settings: ControllerSettings, bounds, rl, lb, ub) -> DriveBounds:
+        if bounds is not None:
+            if rl is not None or lb is not None or ub is not None:
+                raise ConfigError("bounds", "a DriveBounds or rl, lb, ub",
+                                  message="give a DriveBounds or rl, lb, ub, not both")
+            if not isinstance(bounds, DriveBounds):
+                raise ConfigError("bounds", "a DriveBounds", bounds)
+            if bounds.n != model.n:
+                raise ConfigError("bounds", f"the bounds of {model.n} drives",
+                                  message=f"expected the bounds of {model.n} drives, got "
+                                          f"{bounds.n}")
+            return bounds
+        if rl is None:
+            if model.redundancy == 0 and settings.antibacklash == "none":
+                return _setting_bounds(None, lb, ub, model.n)  # nothing to choose or require
+            rl = default_rl(model, 1.0, lb, ub)
+        return _setting_bounds(rl, lb, ub, model.n)
+
+    @property
+    def rl(self) -> np.ndarray:
+        """Requirement per drive rl_i = s_i r_i, N m (read-only, of :attr:`bounds`)."""
+        return self.bounds.rl
+
+    @property
+    def lb(self) -> np.ndarray | None:
+        """Lower torque limits, N m; None where no drive has one."""
+        return self.bounds.lb if np.isfinite(self.bounds.lb).any() else None
+
+    @property
+    def ub(self) -> np.ndarray | None:
+        """Upper torque limits, N m; None where no drive has one."""
+        return self.bounds.ub if np.isfinite(self.bounds.ub).any() else None
+
+    @property
+    def lo(self) -> np.ndarray:
+        """Lower end of each drive's torque box (requirement and limits together), N m."""
+        return self.bounds.lo
+
+    @property
+    def hi(self) -> np.ndarray:
+        """Upper end of each drive's torque box, N m."""
+        return self.bounds.hi
+
     #: Distribution methods that take the previous torque and the unload step themselves
     #: (``distribute(..., u_prev=, unload=)``: one problem, with its own fallback).
     STATEFUL: ClassVar[frozenset[str]] = frozenset({"rate-qp", "barrier"})
 
+    def step_bounds(self, method: str | None = None) -> DriveBounds:
+        """The drive bounds of this step: :attr:`bounds`, unloaded after the torque applied last
+        when ``unload_rate`` is set (:meth:`~antibacklash.allocation.DriveBounds.unloaded`; not
+        for a ``method`` of :attr:`STATEFUL`, which takes the unload step as a constraint).
+
+        Parameters
+        ----------
+        method : str, optional
+            The distribution method of this step.
+
+        Returns
+        -------
+        DriveBounds
+        """
+        st = self.settings
+        if (st.unload_rate is None or self._last_u is None or st.antibacklash == "none"
+                or method in self.STATEFUL):
+            return self.bounds
+        assert self.period is not None  # set by reset(), which also clears _last_u
+        return self.bounds.unloaded(self._last_u, st.unload_rate, self.period)
+
     def requirement(self, method: str | None = None) -> np.ndarray:
-        """The requirement of this step: ``rl``, tightened by ``unload_rate`` when set (not for
-        a ``method`` of :attr:`STATEFUL`, which takes the unload step as a constraint).
+        """The requirement of this step: the ``rl`` of :meth:`step_bounds`.
 
         Parameters
         ----------
@@ -230,13 +340,7 @@ class Controller(ABC):
         numpy.ndarray, shape (n,)
             N m.
         """
-        if (self.unload_rate is None or self._last_u is None or self.antibacklash == "none"
-                or method in self.STATEFUL):
-            return self.rl
-        assert self.period is not None  # set by reset(), which also clears _last_u
-        s = np.sign(self.rl)
-        floor = np.maximum(np.abs(self.rl), s * self._last_u - self.unload_rate * self.period)
-        return s * floor
+        return self.step_bounds(method).rl
 
     def state(self, method: str) -> dict:
         """The keyword options of ``distribute`` for ``method``: for :attr:`STATEFUL` methods
@@ -256,13 +360,14 @@ class Controller(ABC):
         if method not in self.STATEFUL:
             return {}
         st = self.settings
-        unload = None if self.unload_rate is None else self.unload_rate * float(self.period or 0.0)
+        rate = st.unload_rate
+        unload = None if rate is None else rate * float(self.period or 0.0)
         return {"u_prev": self._last_u, "unload": unload, "smoothing": st.smoothing,
                 "barrier": st.barrier}
 
     def allocate(self, B, b) -> Allocation:
-        """``B u = b`` distributed by :attr:`method` with this step's requirement
-        (:meth:`requirement`) and state (:meth:`state`), remembered as the torque applied
+        """``B u = b`` distributed by :attr:`method` with this step's bounds
+        (:meth:`step_bounds`) and state (:meth:`state`), remembered as the torque applied
         (:meth:`applied`).
 
         Parameters
@@ -276,7 +381,7 @@ class Controller(ABC):
         """
         m = self.method
         assert m is not None, "the controller sets its distribution method"
-        return self.applied(distribute(B, b, self.requirement(m), m, self.lb, self.ub,
+        return self.applied(distribute(B, b, method=m, bounds=self.step_bounds(m),
                                        **self.state(m)))
 
     def applied(self, alloc: Allocation) -> Allocation:
@@ -346,19 +451,17 @@ class Controller(ABC):
         """
 
     def describe(self) -> dict:
-        """Parameters for reports (plain types).
+        """Parameters for reports (plain types), from :attr:`settings`.
 
         Returns
         -------
         dict
             ``controller``, ``antibacklash``, ``rl`` and the settings that are set (an optional
-            one left at None, such as ``unload_rate``, is left out).
+            one left at None, such as ``unload_rate``, is left out), in the settings' order.
         """
-        out: dict[str, Any] = {"controller": self.name, "antibacklash": self.antibacklash,
+        settings = self.settings.to_dict()
+        out: dict[str, Any] = {"controller": self.name,
+                               "antibacklash": settings.pop("antibacklash"),
                                "rl": [float(v) for v in self.rl]}
-        if self.unload_rate is not None:
-            out["unload_rate"] = self.unload_rate
-        for key, value in self.settings.to_dict().items():
-            if key not in ("antibacklash", "unload_rate") and value is not None:
-                out[key] = value  # an optional setting left at None is not described
+        out.update((key, value) for key, value in settings.items() if value is not None)
         return out

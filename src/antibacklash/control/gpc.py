@@ -7,9 +7,10 @@ import dataclasses
 import numpy as np
 
 from .. import _schema as sch
-from ..allocation import FEASIBILITY_RTOL, Allocation, distribute, violation
+from ..allocation import Allocation, distribute
+from ..allocation import qp as daqp_qp
 from ..errors import ConfigError, InfeasibleAllocationError
-from .base import Controller, ControllerSettings
+from .base import Controller, ControllerSettings, SettingField
 
 
 def _horizon(value, key: str) -> int:
@@ -54,9 +55,6 @@ class GPCSettings(ControllerSettings):
             raise ConfigError("unload_rate", "no unload_rate with 'qp'", self.unload_rate,
                               message="has no effect with 'qp' (the paper's static box "
                                       "constraints on every move of the horizon); use 'preload'")
-
-
-_BIG = 1e30
 
 
 def horizon_matrix(horizon: int) -> np.ndarray:
@@ -130,34 +128,32 @@ class GPC(Controller):
     settings: GPCSettings
     METHODS = GPCSettings.METHODS
 
-    def __init__(self, model, settings: GPCSettings | None = None, /, *, rl=None, lb=None,
-                 ub=None, **params):
-        super().__init__(model, settings, rl=rl, lb=lb, ub=ub, **params)
-        self.horizon = self.settings.horizon
-        self.q = self.settings.q
-        self.lam = self.settings.lam
-        if self.antibacklash == "preload":
-            self.method = self.settings.distribution
-        self._t = horizon_matrix(self.horizon)
+    horizon = SettingField()
+    q = SettingField()
+    lam = SettingField()
+
+    def __init__(self, model, settings: GPCSettings | None = None, /, *, bounds=None, rl=None,
+                 lb=None, ub=None, **params):
+        super().__init__(model, settings, bounds=bounds, rl=rl, lb=lb, ub=ub, **params)
+        st = self.settings
+        if st.antibacklash == "preload":
+            self.method = st.distribution
+        self._t = horizon_matrix(st.horizon)
         self._ttt = self._t.T @ self._t
         self._d, self._v = np.linalg.eigh(self._ttt)
-        self._steps = np.arange(1, self.horizon + 1, dtype=float)[:, None]
-        lo, hi = self.lo, self.hi
-        empty = np.flatnonzero(lo > hi)
-        if self.antibacklash == "qp" and empty.size:
-            i = int(empty[0])
-            raise ConfigError("rl, lb, ub", "a non-empty torque box per drive",
-                              message=f"drive {i + 1} must lie in [{lo[i]:g}, {hi[i]:g}] N m, "
-                                      "an empty box for the qp method")
+        self._steps = np.arange(1, st.horizon + 1, dtype=float)[:, None]
+        if st.antibacklash == "qp":
+            self.bounds.check_boxes(purpose=" for the qp method")
         # DAQP takes large finite numbers for absent bounds.
-        self._box = (np.tile(np.maximum(lo, -_BIG), self.horizon),
-                     np.tile(np.minimum(hi, _BIG), self.horizon))
+        lo, hi = self.bounds.boxes
+        self._box = (np.tile(np.maximum(lo, -daqp_qp.ABSENT), st.horizon),
+                     np.tile(np.minimum(hi, daqp_qp.ABSENT), st.horizon))
         self._sense = None
 
     def reset(self, reference) -> None:
         super().reset(reference)
         self._sense = None
-        idx = np.arange(self.horizon)
+        idx = np.arange(self.settings.horizon)
         self._future = lambda k: reference.pose[np.minimum(k + 1 + idx, len(reference.t) - 1)]
 
     def _problem(self, k, pose, velocity):
@@ -168,7 +164,7 @@ class GPC(Controller):
         f, b = self.model.dynamics(pose, velocity)
         free = pose + self._steps * d * velocity - 0.5 * (self._steps * d) ** 2 * f  # F, (N, 3)
         r = (free - self._future(k)) / (d * d)                                    # (F - w) / delta^2
-        bq = b.T * self.q                                                         # B^T Q, (n, 3)
+        bq = b.T * self.settings.q                                                # B^T Q, (n, 3)
         return b, bq @ b, bq @ r.T @ self._t
 
     def _unconstrained_first(self, s, gm) -> np.ndarray:
@@ -179,39 +175,34 @@ class GPC(Controller):
         """
         sigma, w = np.linalg.eigh(s)
         assert self.period is not None, "reset() binds a reference before step()"
-        rho = self.lam / self.period**4
+        rho = self.settings.lam / self.period**4
         core = (w.T @ gm @ self._v) / (np.outer(sigma, self._d) + rho)
         return -(w @ (core @ self._v[0]))
 
     def step(self, k, pose, velocity) -> Allocation:
+        st = self.settings
         b, s, gm = self._problem(k, pose, velocity)
         n = self.model.n
         u_free = self._unconstrained_first(s, gm)
-        if self.antibacklash == "preload":
+        if st.antibacklash == "preload":
             return self.allocate(b, b @ u_free)
-        base = distribute(b, b @ u_free, self.rl, "min-norm", self.lb, self.ub)
-        if self.antibacklash == "none":
+        base = distribute(b, b @ u_free, method="min-norm", bounds=self.bounds)
+        if st.antibacklash == "none":
             return base
-        m = n * self.horizon
+        m = n * st.horizon
         assert self.period is not None, "reset() binds a reference before step()"
         h = (self._ttt[:, None, :, None] * s[None, :, None, :]).reshape(m, m)
-        h.flat[:: m + 1] += self.lam / self.period**4
+        h.flat[:: m + 1] += st.lam / self.period**4
         u = self._solve_qp(h, gm.T.reshape(-1))[:n]
-        viol = violation(u, self.rl, self.lb, self.ub)
-        feasible = viol <= FEASIBILITY_RTOL * max(1.0, float(np.abs(u).max()))
-        return Allocation(u=u, u1=base.u1, N=base.N, y2=base.N.T @ (u - base.u1),
-                          feasible=bool(feasible), violation=0.0 if feasible else viol,
-                          method="qp", rank=base.rank, residual=float(np.linalg.norm(b @ (u - u_free))))
+        return Allocation.of(u, base.u1, base.N, base.N.T @ (u - base.u1), self.bounds, "qp",
+                             base.rank, float(np.linalg.norm(b @ (u - u_free))))
 
     def _solve_qp(self, h, g):
-        import daqp
-
         lo, hi = self._box
         m = lo.size
         sense = np.zeros(m, dtype=np.int32) if self._sense is None else self._sense
-        x, _, exitflag, info = daqp.solve(h, g, np.zeros((0, m)), hi, lo, sense)
+        x, exitflag = daqp_qp.solve(h, g, np.zeros((0, m)), hi, lo, sense)
         if exitflag < 1:
             raise InfeasibleAllocationError(f"GPC qp: DAQP found no solution (exit flag {exitflag})")
-        x = np.asarray(x)
         self._sense = shifted_active_set(x, lo, hi, self.model.n)
         return x

@@ -8,7 +8,7 @@ import numpy as np
 
 from .. import _schema as sch
 from ..allocation import Allocation
-from .base import Controller, ControllerSettings, gains
+from .base import Controller, ControllerSettings, SettingField, gains
 
 #: Antibacklash names of IDC/SMC and the distribution method behind each.
 DISTRIBUTION = {"none": "min-norm", "paper": "paper", "paper-literal": "paper-literal",
@@ -43,7 +43,7 @@ class IDC(Controller):
         The controller's model.
     settings : IDCSettings, optional
         Or its fields as keyword arguments (below).
-    rl, lb, ub
+    bounds, rl, lb, ub
         See :class:`~antibacklash.control.base.Controller`.
 
     Other Parameters
@@ -63,15 +63,17 @@ class IDC(Controller):
     settings: IDCSettings
     METHODS = IDCSettings.METHODS
 
-    def __init__(self, model, settings: IDCSettings | None = None, /, *, rl=None, lb=None,
-                 ub=None, **params):
-        super().__init__(model, settings, rl=rl, lb=lb, ub=ub, **params)
-        self.kp = self.settings.kp
-        self.kd = self.settings.kd
-        self.method = DISTRIBUTION[self.antibacklash]
+    kp = SettingField()
+    kd = SettingField()
+
+    def __init__(self, model, settings: IDCSettings | None = None, /, *, bounds=None, rl=None,
+                 lb=None, ub=None, **params):
+        super().__init__(model, settings, bounds=bounds, rl=rl, lb=lb, ub=ub, **params)
+        self.method = DISTRIBUTION[self.settings.antibacklash]
 
     def step(self, k, pose, velocity) -> Allocation:
+        st = self.settings
         y_d, v_d, a_d = self.desired(k)
         f, b = self.model.dynamics(pose, velocity)
-        q = a_d + self.kd * (v_d - velocity) + self.kp * (y_d - pose)
+        q = a_d + st.kd * (v_d - velocity) + st.kp * (y_d - pose)
         return self.allocate(b, q + f)

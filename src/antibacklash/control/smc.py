@@ -8,7 +8,7 @@ import numpy as np
 
 from .. import _schema as sch
 from ..allocation import Allocation
-from .base import Controller, ControllerSettings, gains
+from .base import Controller, ControllerSettings, SettingField, gains
 from .idc import DISTRIBUTION
 
 
@@ -71,41 +71,47 @@ class SMC(Controller):
     settings: SMCSettings
     METHODS = SMCSettings.METHODS
 
-    def __init__(self, model, settings: SMCSettings | None = None, /, *, rl=None, lb=None,
-                 ub=None, **params):
-        super().__init__(model, settings, rl=rl, lb=lb, ub=ub, **params)
-        st = self.settings
-        self.lam, self.p, self.k, self.phi, self.psi_filter = (st.lam, st.p, st.k, st.phi,
-                                                               st.psi_filter)
-        self.method = DISTRIBUTION[self.antibacklash]
+    lam = SettingField()
+    p = SettingField()
+    k = SettingField()
+    phi = SettingField()
+    psi_filter = SettingField()
+
+    def __init__(self, model, settings: SMCSettings | None = None, /, *, bounds=None, rl=None,
+                 lb=None, ub=None, **params):
+        super().__init__(model, settings, bounds=bounds, rl=rl, lb=lb, ub=ub, **params)
+        self.method = DISTRIBUTION[self.settings.antibacklash]
 
     def reset(self, reference) -> None:
         super().reset(reference)
+        st = self.settings
         d = self.period
         assert d is not None  # set by Controller.reset
-        self._decay = np.exp(-self.p * d)                  # exp(-P delta)
-        self._cbx = 0.5 * d * d * self.lam + d               # C B_X = diag(cbx) B
+        self._decay = np.exp(-st.p * d)                    # exp(-P delta)
+        self._cbx = 0.5 * d * d * st.lam + d                 # C B_X = diag(cbx) B
         # (A(k-1), B_X(k-1) u(k-1)) as (pose part, velocity part) pairs
         self._prev: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray] | None = None
         self._psi = (np.zeros(3), np.zeros(3))  # filtered perturbation estimate (pose, velocity)
-        self._alpha = d / (self.psi_filter + d)
+        self._alpha = d / (st.psi_filter + d)
 
     def _switch(self, s):
-        if self.phi > 0:
-            return np.maximum(-1.0, np.minimum(1.0, s / self.phi))  # sat(s / phi)
+        phi = self.settings.phi
+        if phi > 0:
+            return np.maximum(-1.0, np.minimum(1.0, s / phi))  # sat(s / phi)
         return np.sign(s)
 
     def step(self, k, pose, velocity) -> Allocation:
         d = self.period
         assert d is not None, "reset() binds a reference before step()"
+        st = self.settings
         f, b = self.model.dynamics(pose, velocity)
         # A(X(k)) in its pose and velocity halves
         a_y = pose + d * velocity - 0.5 * d * d * f
         a_v = velocity - d * f
         y_d, v_d, _ = self.desired(k)
         y_d1, v_d1, _ = self.desired(k + 1)
-        s = self.lam * (pose - y_d) + (velocity - v_d)
-        s_next = self._decay * s - self.k * self._switch(s)
+        s = st.lam * (pose - y_d) + (velocity - v_d)
+        s_next = self._decay * s - st.k * self._switch(s)
         # C [A(k) + Psi(k) - X_d(k+1)], Psi(k) = Psi(k-1) = X(k) - A(k-1) - B_X(k-1) u(k-1)
         t_y = a_y - y_d1
         t_v = a_v - v_d1
@@ -119,7 +125,7 @@ class SMC(Controller):
             self._psi = (psi_y, psi_v)
             t_y = t_y + psi_y
             t_v = t_v + psi_v
-        alloc = self.allocate(self._cbx[:, None] * b, s_next - (self.lam * t_y + t_v))
+        alloc = self.allocate(self._cbx[:, None] * b, s_next - (st.lam * t_y + t_v))
         bu = b @ alloc.u
         self._prev = (a_y, a_v, 0.5 * d * d * bu, d * bu)
         return alloc

@@ -48,9 +48,9 @@ from pathlib import Path
 import numpy as np
 
 from .. import _schema as sch
-from ..allocation import sign_patterns
+from ..allocation import DriveBounds, sign_patterns
 from ..control import CONTROLLERS
-from ..errors import ConfigError, ScenarioError, UnreachablePoseError
+from ..errors import BoundsError, ConfigError, ScenarioError, UnreachablePoseError
 from ..plants import PLANTS
 from ..robot import Robot
 from ..simulation import simulate
@@ -393,14 +393,10 @@ def _build(d, source, base_dir: Path, robot_file) -> Scenario:
         raise _E("rl_margin", "either rl or rl_margin", message="give either rl or rl_margin, not both")
     lb = _limit(d, "lb", robot.n)
     ub = _limit(d, "ub", robot.n)
-    if lb is not None and ub is not None:
-        low = np.broadcast_to(np.asarray(lb, float), (robot.n,))
-        high = np.broadcast_to(np.asarray(ub, float), (robot.n,))
-        bad = np.flatnonzero(low > high)
-        if bad.size:
-            i = int(bad[0])
-            raise _E("ub", "limits with lb <= ub",
-                     message=f"drive {i + 1}: lb = {low[i]:g} N m exceeds ub = {high[i]:g} N m")
+    try:  # the drive bounds check lb <= ub (the requirement, once known, by the controllers)
+        DriveBounds(None, lb, ub, n=robot.n)
+    except BoundsError as exc:
+        raise exc.within("", _E) from None
     if "rl" in d:
         rl = np.array(sch.vector(d["rl"], "rl", robot.n, error=_E))
     else:

@@ -19,7 +19,8 @@ from dataclasses import asdict, dataclass
 
 import numpy as np
 
-from ..allocation import distribute
+from ..allocation import DriveBounds, distribute
+from ..errors import ArgumentError
 from .along import path_dynamics
 from .forces import drive_boxes, zonotope
 
@@ -71,8 +72,8 @@ class _Along:
                          for k, (F, h, w) in enumerate(self.facets)])
 
 
-def check_law(path, law, robot, rl, lb, ub, period: float = 1e-3, *, reserve: float = 0.0,
-              scale_max: float = 100.0) -> LawCheck:
+def check_law(path, law, robot, rl, lb=None, ub=None, period: float = 1e-3, *,
+              reserve: float = 0.0, scale_max: float = 100.0) -> LawCheck:
     """Check a time law along a path against the sign requirement and the torque limits.
 
     Parameters
@@ -80,8 +81,9 @@ def check_law(path, law, robot, rl, lb, ub, period: float = 1e-3, *, reserve: fl
     path : antibacklash.trajectory.Path
     law : antibacklash.trajectory.TimeLaw
     robot : Robot
-    rl : (n,) array
-        Sign requirement ``rl_i = s_i r_i`` (N m).
+    rl : (n,) array or DriveBounds
+        Sign requirement ``rl_i = s_i r_i`` (N m); or the drive bounds (then without ``lb``,
+        ``ub``: ``check_law(path, law, robot, bounds, period=...)``).
     lb, ub : float or (n,)
         Finite torque limits (N m).
     period : float
@@ -99,8 +101,8 @@ def check_law(path, law, robot, rl, lb, ub, period: float = 1e-3, *, reserve: fl
         misses its box most in the ``"optimal"`` distribution and by how much; the peak ``|u|``
         per drive of that distribution along the law.
     """
-    rl = np.asarray(rl, dtype=float)
-    lo, hi = drive_boxes(robot.n, rl, lb, ub, reserve)
+    lo, hi = drive_boxes(DriveBounds.of(rl, lb, ub, robot.n), reserve=reserve)
+    within = DriveBounds(None, lo, hi)  # the (shrunk) boxes as limits
     ref = path.sample(law, period)
     along = _Along(robot, path, ref.s, ref.s_dot, ref.s_ddot, lo, hi)
     slack = along.slack(1.0)
@@ -109,7 +111,7 @@ def check_law(path, law, robot, rl, lb, ub, period: float = 1e-3, *, reserve: fl
     peak = np.zeros(robot.n)
     first = drive = missing = None
     for k in range(len(ref.t)):
-        alloc = distribute(along.dyn.B[k], b[k], None, "optimal", lo, hi)
+        alloc = distribute(along.dyn.B[k], b[k], method="optimal", bounds=within)
         peak = np.maximum(peak, np.abs(alloc.u))
         if first is None and slack[k] < -SLACK_TOL:
             over = np.maximum(lo - alloc.u, alloc.u - hi)
@@ -140,7 +142,7 @@ def _max_scale(along: _Along, scale_max: float, iterations: int = 50) -> float:
     return lo
 
 
-def max_speed(path, robot, rl, lb, ub, s, *, reserve: float = 0.0) -> np.ndarray:
+def max_speed(path, robot, rl, lb=None, ub=None, s=None, *, reserve: float = 0.0) -> np.ndarray:
     """The maximum velocity curve: at each path length ``s`` (m) the largest path speed ``s'``
     (m/s) with which some ``s''`` keeps the platform force in the zonotope of the drive boxes
     (a two-variable linear program per point, HiGHS); 0 where not even rest is feasible.
@@ -149,12 +151,12 @@ def max_speed(path, robot, rl, lb, ub, s, *, reserve: float = 0.0) -> np.ndarray
     ----------
     path : Path
     robot : Robot
-    rl : array_like
-        N m.
+    rl : array_like or DriveBounds
+        N m; or the drive bounds (then without ``lb``, ``ub``, and ``s=`` by keyword).
     lb, ub : float or array_like
         Torque limits, N m.
     s : array_like
-        Path lengths, m.
+        Path lengths, m (required).
     reserve : float
         Fraction of every drive box kept free.
 
@@ -165,7 +167,9 @@ def max_speed(path, robot, rl, lb, ub, s, *, reserve: float = 0.0) -> np.ndarray
     """
     from scipy.optimize import linprog
 
-    lo, hi = drive_boxes(robot.n, np.asarray(rl, float), lb, ub, reserve)
+    if s is None:
+        raise ArgumentError("s: expected the path lengths (m) to evaluate the curve at")
+    lo, hi = drive_boxes(DriveBounds.of(rl, lb, ub, robot.n), reserve=reserve)
     dyn = path_dynamics(robot, path, s)
     out = np.zeros(len(dyn.s))
     for k in range(len(dyn.s)):

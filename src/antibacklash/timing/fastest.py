@@ -20,6 +20,7 @@ import time
 
 import numpy as np
 
+from ..allocation import DriveBounds
 from ..errors import ArgumentError, InfeasibleAllocationError
 from ..trajectory import Smooth, Tabulated, smooth
 from .along import path_dynamics
@@ -123,7 +124,7 @@ def _first_infeasible(dyn, facets):
     return None
 
 
-def fastest_law(path, robot, rl, lb, ub, *, v_max: float | None = None, reserve: float = 0.0,
+def fastest_law(path, robot, rl, lb=None, ub=None, *, v_max: float | None = None, reserve: float = 0.0,
                 grid: int | None = None, timings: dict | None = None) -> Tabulated:
     """The time-optimal backlash-free law along ``path`` within the torque limits.
 
@@ -132,8 +133,9 @@ def fastest_law(path, robot, rl, lb, ub, *, v_max: float | None = None, reserve:
     path : antibacklash.trajectory.Path
     robot : Robot
         Any n-RRR robot.
-    rl : (n,) array
-        Sign requirement ``rl_i = s_i r_i`` (N m); zeros: the limits alone.
+    rl : (n,) array or DriveBounds
+        Sign requirement ``rl_i = s_i r_i`` (N m); zeros: the limits alone. Or the drive
+        bounds (then without ``lb``, ``ub``).
     lb, ub : float or (n,)
         Finite torque limits (N m).
     v_max : float, optional
@@ -157,7 +159,7 @@ def fastest_law(path, robot, rl, lb, ub, *, v_max: float | None = None, reserve:
     Tabulated
         The time-optimal law.
     """
-    lo, hi = drive_boxes(robot.n, np.asarray(rl, dtype=float), lb, ub, reserve)
+    lo, hi = drive_boxes(DriveBounds.of(rl, lb, ub, robot.n), reserve=reserve)
     if v_max is not None and not v_max > 0:
         raise ArgumentError(f"v_max: expected a speed > 0 m/s, got {v_max!r}")
     points = DEFAULT_GRID if grid is None else int(grid)
@@ -174,7 +176,7 @@ def fastest_law(path, robot, rl, lb, ub, *, v_max: float | None = None, reserve:
     return Tabulated(sections)
 
 
-def fastest_smooth_law(path, robot, rl, lb, ub, base: Smooth | None = None, *,
+def fastest_smooth_law(path, robot, rl, lb=None, ub=None, base: Smooth | None = None, *,
                        reserve: float = 0.0, period: float = 1e-3) -> Smooth:
     """The fastest jerk-limited law of the ``smooth`` type within the limits: ``base`` (default
     ``smooth(0.5, 5, 250)``) time-scaled by the largest feasible factor ``k``, i.e. limits
@@ -184,8 +186,8 @@ def fastest_smooth_law(path, robot, rl, lb, ub, base: Smooth | None = None, *,
     ----------
     path : Path
     robot : Robot
-    rl : array_like
-        N m.
+    rl : array_like or DriveBounds
+        N m; or the drive bounds (then without ``lb``, ``ub``).
     lb, ub : float or array_like
         Torque limits, N m.
     base : Smooth, optional
@@ -201,7 +203,8 @@ def fastest_smooth_law(path, robot, rl, lb, ub, base: Smooth | None = None, *,
     from .check import check_law
 
     base = smooth(0.5, 5.0, 250.0) if base is None else base
-    k = check_law(path, base, robot, rl, lb, ub, period, reserve=reserve).max_scale
+    bounds = DriveBounds.of(rl, lb, ub, robot.n)
+    k = check_law(path, base, robot, bounds, period=period, reserve=reserve).max_scale
     if k <= 0.0:
         raise InfeasibleAllocationError("fastest_smooth_law: no backlash-free motion within the "
                                         "limits, even at rest")

@@ -1,8 +1,8 @@
 r"""The platform forces a sign-keeping distribution can produce: a zonotope (docs/design.md, 12).
 
 With every drive in its box ``lo_i <= u_i <= hi_i`` (the sign requirement ``rl`` and the limits
-``lb``, ``ub`` together, :func:`antibacklash.allocation.boxes`), the forces ``b = B u`` form the
-image of the box under ``B`` (3 x n): the zonotope
+``lb``, ``ub`` together, the boxes of :class:`antibacklash.allocation.DriveBounds`), the forces
+``b = B u`` form the image of the box under ``B`` (3 x n): the zonotope
 
 .. math:: Z = \{ c + \sum_i g_i t_i : |t_i| \le 1 \},\qquad c = B (lo + hi) / 2,\quad
           g_i = B_i (hi_i - lo_i) / 2 .
@@ -21,28 +21,30 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..allocation import boxes
+from ..allocation import DriveBounds
 from ..errors import ArgumentError
 
 #: Normals shorter than this (relative to the product of the generators' norms) are parallel.
 PARALLEL_RTOL = 1e-12
 
 
-def drive_boxes(n: int, rl, lb, ub, reserve: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
+def drive_boxes(n, rl=None, lb=None, ub=None, reserve: float = 0.0) -> tuple[np.ndarray,
+                                                                              np.ndarray]:
     """The finite box of each drive (N m): sign requirement and limits, shrunk by ``reserve``.
 
     ``reserve`` (a fraction in [0, 1)) moves both ends of every box toward its centre by
     ``reserve`` times half its width: headroom for the feedback of a controller. Raises
-    :class:`~antibacklash.errors.ArgumentError` for an infinite or empty box (naming the drive,
-    from 1).
+    :class:`~antibacklash.errors.BoundsError` (an ``ArgumentError``) for an infinite or empty
+    box (naming the drive, from 1; :meth:`~antibacklash.allocation.DriveBounds.check_boxes`).
 
     Parameters
     ----------
-    n : int
-        Number of drives.
-    rl : array_like
+    n : int or DriveBounds
+        Number of drives (with ``rl``, ``lb``, ``ub``), or the drive bounds themselves
+        (``drive_boxes(bounds, reserve=0.05)``).
+    rl : array_like, optional
         N m.
-    lb, ub : float or array_like
+    lb, ub : float or array_like, optional
         Torque limits, N m.
     reserve : float
         Fraction of each box kept free.
@@ -54,14 +56,10 @@ def drive_boxes(n: int, rl, lb, ub, reserve: float = 0.0) -> tuple[np.ndarray, n
     """
     if not 0.0 <= reserve < 1.0:
         raise ArgumentError(f"reserve: expected a fraction in [0, 1), got {reserve!r}")
-    lo, hi = boxes(rl, lb, ub, n)
-    for i in range(n):
-        if not (np.isfinite(lo[i]) and np.isfinite(hi[i])):
-            raise ArgumentError(f"lb, ub: drive {i + 1} needs finite torque limits (its box is "
-                                f"[{lo[i]:g}, {hi[i]:g}] N m)")
-        if lo[i] > hi[i]:
-            raise ArgumentError(f"rl, lb, ub: drive {i + 1} must lie in [{lo[i]:g}, {hi[i]:g}] "
-                                "N m, an empty box")
+    bounds = (DriveBounds.of(n, lb, ub) if isinstance(n, DriveBounds) and rl is None
+              else DriveBounds.of(rl, lb, ub, n))
+    bounds.check_boxes(finite=True)
+    lo, hi = bounds.boxes
     half = 0.5 * (hi - lo)
     return lo + reserve * half, hi - reserve * half
 
@@ -132,7 +130,7 @@ def _degenerate(G: np.ndarray, c: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return np.array(rows), np.array(rhs)
 
 
-def feasible_forces(robot, pose, rl, lb, ub, *, reserve: float = 0.0):
+def feasible_forces(robot, pose, rl, lb=None, ub=None, *, reserve: float = 0.0):
     """``(F, g)``: the exact H-representation ``F b <= g`` of the platform forces ``b = B u``
     (``y'' + f``, the right-hand side of paper eq. (1)) that some distribution with every drive
     in its box can produce at ``pose``.
@@ -143,8 +141,9 @@ def feasible_forces(robot, pose, rl, lb, ub, *, reserve: float = 0.0):
         Any n-RRR robot, n >= 3.
     pose : (3,)
         Platform pose (m, m, rad).
-    rl : (n,)
-        Sign requirement ``rl_i = s_i r_i`` (N m); zeros for none.
+    rl : (n,) or DriveBounds
+        Sign requirement ``rl_i = s_i r_i`` (N m); zeros for none. Or the drive bounds
+        (then without ``lb``, ``ub``).
     lb, ub : float or (n,)
         Finite torque limits (N m).
     reserve : float
@@ -156,5 +155,5 @@ def feasible_forces(robot, pose, rl, lb, ub, *, reserve: float = 0.0):
         ``F`` and ``g``.
     """
     _, B = robot.dynamics(pose, np.zeros(3))
-    lo, hi = drive_boxes(robot.n, rl, lb, ub, reserve)
+    lo, hi = drive_boxes(DriveBounds.of(rl, lb, ub, robot.n), reserve=reserve)
     return zonotope(B, lo, hi)
