@@ -372,3 +372,50 @@ def test_gpc_none_measures_feasibility_against_rl(robot, short_reference):
     a = g.step(k, pose, vel)
     want = distribute(robot.dynamics(pose, vel)[1], robot.dynamics(pose, vel)[1] @ a.u, RL, "min-norm")
     assert not a.feasible and a.violation == pytest.approx(want.violation, rel=1e-9) and a.violation > 0
+
+
+# ------------------------------------------------------------------ drive bounds, settings
+def test_bounds_or_rl_lb_ub_give_the_same_controller(robot, short_reference):
+    """bounds= is the controllers' form of rl/lb/ub: the same torques, step by step, and the
+    same description."""
+    from antibacklash.allocation import DriveBounds
+    from antibacklash.errors import ConfigError
+
+    bounds = DriveBounds(RL, -60.0, 60.0)
+    for cls, kw in ((IDC, {"antibacklash": "optimal", "unload_rate": 2000.0}),
+                    (SMC, {"antibacklash": "paper"}), (GPC, {"antibacklash": "qp"}),
+                    (GPC, {"antibacklash": "preload", "distribution": "rate-qp",
+                           "unload_rate": 2000.0})):
+        a, b = cls(robot, bounds=bounds, **kw), cls(robot, rl=RL, lb=-60.0, ub=60.0, **kw)
+        assert a.bounds is bounds and b.bounds == bounds and a.describe() == b.describe()
+        for c in (a, b):
+            c.reset(short_reference)
+        for k in range(0, 40, 3):
+            pose, vel = short_reference.pose[k] + 1e-5, short_reference.velocity[k]
+            ua, ub_ = a.step(k, pose, vel), b.step(k, pose, vel)
+            assert np.array_equal(ua.u, ub_.u) and ua.feasible == ub_.feasible
+    with pytest.raises(ConfigError, match="^bounds: give a DriveBounds or rl, lb, ub, not both"):
+        IDC(robot, bounds=bounds, rl=RL)
+    with pytest.raises(ConfigError, match="^bounds: expected the bounds of 4 drives, got 5"):
+        IDC(robot, bounds=DriveBounds(np.ones(5)))
+
+
+def test_settings_are_read_from_the_settings_not_copied(robot):
+    c = SMC(robot, lam=50.0, phi=0.0)
+    assert c.lam is c.settings.lam and c.phi == c.settings.phi == 0.0
+    with pytest.raises(AttributeError, match="settings.replace"):
+        c.lam = np.ones(3)
+    for ctrl in (c, IDC(robot), GPC(robot, horizon=3)):
+        own = set(vars(ctrl))
+        assert not own & set(ctrl.settings.keys()), own & set(ctrl.settings.keys())
+
+
+def test_gpc_qp_judges_its_torque_against_the_bounds(robot, short_reference):
+    """GPC "qp" builds its allocation through Allocation.of: feasible within the bounds'
+    tolerance, the violation that of the bounds."""
+    g = GPC(robot, antibacklash="qp", rl=RL, lb=-60.0, ub=60.0)
+    g.reset(short_reference)
+    a = g.step(0, short_reference.pose[0], short_reference.velocity[0])
+    feasible, viol, _ = g.bounds.judge(a.u)
+    assert (a.feasible, a.violation) == (feasible, viol) and a.method == "qp"
+    np.testing.assert_allclose(a.N.T @ (a.u - a.u1), a.y2, atol=1e-12)  # null-space coordinates

@@ -169,3 +169,26 @@ def test_degenerate_generators_still_give_the_exact_set():
     for _ in range(300):
         b = rng.uniform(-4, 4, 3)
         assert bool(np.all(F3 @ b <= h3 + 1e-9)) == _lp_feasible(B3, b, lo3, hi3), b
+
+
+def test_the_timing_functions_take_drive_bounds(robot):
+    """A DriveBounds where rl, lb, ub were: the same zonotope, check and curve."""
+    from antibacklash.allocation import DriveBounds
+    from antibacklash.timing import drive_boxes, max_speed
+
+    bounds = DriveBounds(RL, -40.0, 40.0)
+    pose = np.array([0.01, -0.02, 0.05])
+    for a, b in zip(feasible_forces(robot, pose, bounds, reserve=0.1),
+                    feasible_forces(robot, pose, RL, -40.0, 40.0, reserve=0.1)):
+        assert np.array_equal(a, b)
+    for a, b in zip(drive_boxes(bounds, reserve=0.1), drive_boxes(4, RL, -40.0, 40.0, 0.1)):
+        assert np.array_equal(a, b)
+    law = trapezoidal(0.5, 5.0)
+    path = Path.stadium()
+    assert check_law(path, law, robot, bounds, period=4e-3) == check_law(
+        path, law, robot, RL, -40.0, 40.0, 4e-3)
+    s = np.linspace(0.0, path.length, 7)
+    assert np.array_equal(max_speed(path, robot, bounds, s=s),
+                          max_speed(path, robot, RL, -40.0, 40.0, s))
+    with pytest.raises(ArgumentError, match="not both"):
+        feasible_forces(robot, pose, bounds, -40.0)

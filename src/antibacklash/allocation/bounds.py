@@ -98,7 +98,7 @@ def _requirement(rl, n: int | None) -> np.ndarray:
     bad = np.flatnonzero(~np.isfinite(a))
     if bad.size:
         i = int(bad[0])
-        what = "NaN" if math.isnan(a[i]) else f"{a[i]!r}"
+        what = "NaN" if math.isnan(a[i]) else f"{float(a[i])!r}"
         raise BoundsError("rl", _expected_rl(a.shape[0]), rl,
                           message=f"drive {i + 1} is {what}; expected a finite rl_i = s_i r_i "
                                   "(N m)")
