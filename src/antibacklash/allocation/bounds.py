@@ -19,8 +19,9 @@ and what follows from them:
   :func:`unload_into`, which the continuous distributions of :mod:`.continuity` call too).
 
 Every error is a :class:`~antibacklash.errors.BoundsError` naming the entry and the drive (from
-1). The arrays are read-only float64; the compiled kernels take private writeable copies
-(Numba dispatches writeable arrays faster), so neither copies them per call.
+1). The arrays are read-only float64 (the instance's own copies); the compiled kernels take
+them through private writeable references (Numba dispatches writeable arrays faster), so
+nothing is copied per call.
 """
 
 from __future__ import annotations
@@ -31,13 +32,13 @@ import numpy as np
 from numba import njit
 
 from ..errors import BoundsError
-from .rule import boxes_of, slack, tolerance, worst
+from .rule import boxes_into, slack, tolerance, worst
 
 __all__ = ["DriveBounds", "unload_boxes", "unload_into"]
 
 _FLOAT = np.dtype(float)
 _new = object.__new__
-_set = object.__setattr__
+_empty = np.empty
 
 
 # ------------------------------------------------------------------------ the unload rule
@@ -79,13 +80,45 @@ def unload_boxes(rl, lo, hi, u_prev, unload, lo_out, hi_out):
 
 
 # ------------------------------------------------------------------------------ the checks
+#: What :func:`_scan` found wrong (with the drive): nothing, or the first of these in this order.
+_OK, _RL, _LB_NAN, _LB_INF, _UB_NAN, _UB_INF, _CROSSED = 0, 1, 2, 3, 4, 5, 6
+
+
+@njit(cache=True)
+def _scan(rl, lb, ub, cross):
+    """``(what, drive)``: the first malformed entry (``rl`` not finite, then ``lb`` NaN, ``lb``
+    +inf, ``ub`` NaN, ``ub`` -inf, each over all drives), then, with ``cross``, the first drive
+    with ``lb > ub``; ``(_OK, -1)`` when none."""
+    n = rl.shape[0]
+    for i in range(n):
+        if not math.isfinite(rl[i]):
+            return _RL, i
+    for i in range(n):
+        if math.isnan(lb[i]):
+            return _LB_NAN, i
+    for i in range(n):
+        if lb[i] == math.inf:
+            return _LB_INF, i
+    for i in range(n):
+        if math.isnan(ub[i]):
+            return _UB_NAN, i
+    for i in range(n):
+        if ub[i] == -math.inf:
+            return _UB_INF, i
+    if cross:
+        for i in range(n):
+            if lb[i] > ub[i]:
+                return _CROSSED, i
+    return _OK, -1
+
+
 def _expected_rl(n: int | None) -> str:
     return (f"{n} finite values (rl_i = s_i r_i, N m)" if n is not None
             else "finite values (rl_i = s_i r_i, N m), one per drive")
 
 
 def _requirement(rl, n: int | None) -> np.ndarray:
-    """``rl`` as a new float array of n finite entries."""
+    """``rl`` as a new float array of n entries (their values checked by :func:`_scan`)."""
     try:
         a = np.array(rl, dtype=float)
     except (TypeError, ValueError):
@@ -95,43 +128,54 @@ def _requirement(rl, n: int | None) -> np.ndarray:
         raise BoundsError("rl", _expected_rl(n), rl,
                           message=f"expected shape {want} (one entry per drive), got shape "
                                   f"{a.shape}")
-    bad = np.flatnonzero(~np.isfinite(a))
-    if bad.size:
-        i = int(bad[0])
-        what = "NaN" if math.isnan(a[i]) else f"{float(a[i])!r}"
-        raise BoundsError("rl", _expected_rl(a.shape[0]), rl,
-                          message=f"drive {i + 1} is {what}; expected a finite rl_i = s_i r_i "
-                                  "(N m)")
     return a
 
 
-def _limit(value, n: int, name: str) -> np.ndarray:
-    """``lb`` or ``ub`` (a scalar for every drive, or n values) as a new float array of n,
-    infinite entries allowed on the side that means no limit."""
-    expected = f"a number or {n} numbers"
+def _limit(value, n: int, name: str, default: float) -> np.ndarray:
+    """``lb`` or ``ub`` (None, a scalar for every drive, or n values) as a new float array of n
+    (its values checked by :func:`_scan`)."""
+    if value is None:
+        return _filled(n, default)
+    if type(value) is float:
+        return _filled(n, value)
     try:
         a = np.array(value, dtype=float)
     except (TypeError, ValueError):
-        raise BoundsError(name, expected, value) from None
+        raise BoundsError(name, f"a number or {n} numbers", value) from None
     if a.ndim == 0:
-        a = np.full(n, float(a))
-    elif a.shape != (n,):
-        raise BoundsError(name, expected, value,
+        return _filled(n, float(a))
+    if a.shape != (n,):
+        raise BoundsError(name, f"a number or {n} numbers", value,
                           message=f"expected a scalar or shape ({n},), got shape {a.shape}")
-    bad = np.flatnonzero(np.isnan(a))
-    if bad.size:
-        none = "-inf" if name == "lb" else "inf"
-        raise BoundsError(name, expected, value,
-                          message=f"drive {int(bad[0]) + 1} is NaN; expected a limit (N m, "
-                                  f"{none} for none)")
-    forbidden = math.inf if name == "lb" else -math.inf
-    bad = np.flatnonzero(a == forbidden)
-    if bad.size:
+    return a
+
+
+def _filled(n: int, value: float) -> np.ndarray:
+    a = _empty(n)
+    a.fill(value)  # (np.full costs several times more on arrays this small)
+    return a
+
+
+def _raise(what: int, i: int, rl, lb, ub, rla, lba, uba) -> None:
+    """The :class:`~antibacklash.errors.BoundsError` of what :func:`_scan` found at drive i."""
+    n = rla.shape[0]
+    if what == _RL:
+        v = float(rla[i])
+        raise BoundsError("rl", _expected_rl(n), rl,
+                          message=f"drive {i + 1} is {'NaN' if math.isnan(v) else repr(v)}; "
+                                  "expected a finite rl_i = s_i r_i (N m)")
+    if what in (_LB_NAN, _UB_NAN):
+        name, value, none = ("lb", lb, "-inf") if what == _LB_NAN else ("ub", ub, "inf")
+        raise BoundsError(name, f"a number or {n} numbers", value,
+                          message=f"drive {i + 1} is NaN; expected a limit (N m, {none} for "
+                                  "none)")
+    if what in (_LB_INF, _UB_INF):
+        name, forbidden = ("lb", math.inf) if what == _LB_INF else ("ub", -math.inf)
         raise BoundsError(name, f"a limit < {forbidden}" if name == "lb" else
                           f"a limit > {forbidden}",
-                          message=f"drive {int(bad[0]) + 1} is {forbidden}, a limit no torque "
-                                  "can meet")
-    return a
+                          message=f"drive {i + 1} is {forbidden}, a limit no torque can meet")
+    raise BoundsError("ub", "limits with lb <= ub",
+                      message=f"drive {i + 1}: lb = {lba[i]:g} N m exceeds ub = {uba[i]:g} N m")
 
 
 def _drives(rl, lb, ub, n) -> int:
@@ -140,6 +184,8 @@ def _drives(rl, lb, ub, n) -> int:
         if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 1:
             raise BoundsError("n", "a number of drives >= 1", n)
         return int(n)
+    if type(rl) is np.ndarray and rl.ndim == 1 and rl.shape[0] >= 1:
+        return rl.shape[0]
     for name, value in (("rl", rl), ("lb", lb), ("ub", ub)):
         if value is None:
             continue
@@ -154,6 +200,17 @@ def _drives(rl, lb, ub, n) -> int:
     raise BoundsError("n", "the number of drives",
                       message="give n, rl or an array limit: scalar limits alone do not say how "
                               "many drives there are")
+
+
+def _checked(rl, lb, ub, n, cross: bool) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    n = _drives(rl, lb, ub, n)
+    rla = _filled(n, 0.0) if rl is None else _requirement(rl, n)
+    lba = _limit(lb, n, "lb", -math.inf)
+    uba = _limit(ub, n, "ub", math.inf)
+    what, i = _scan(rla, lba, uba, cross)
+    if what != _OK:
+        _raise(what, i, rl, lb, ub, rla, lba, uba)
+    return rla, lba, uba
 
 
 def entries(rl, lb, ub, n: int | None = None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -181,11 +238,7 @@ def entries(rl, lb, ub, n: int | None = None) -> tuple[np.ndarray, np.ndarray, n
     BoundsError
         A malformed entry (naming it and the drive, from 1).
     """
-    n = _drives(rl, lb, ub, n)
-    rla = np.zeros(n) if rl is None else _requirement(rl, n)
-    lba = np.full(n, -math.inf) if lb is None else _limit(lb, n, "lb")
-    uba = np.full(n, math.inf) if ub is None else _limit(ub, n, "ub")
-    return rla, lba, uba
+    return _checked(rl, lb, ub, n, False)
 
 
 def _readonly(a: np.ndarray) -> np.ndarray:
@@ -232,9 +285,9 @@ class DriveBounds:
     ([-inf, 1.0, -inf, 1.0], [-1.0, 30.0, -1.0, 30.0])
     """
 
-    __slots__ = ("n", "_rl", "_lb", "_ub", "_lo", "_hi", "_views")
+    __slots__ = ("_n", "_rl", "_lb", "_ub", "_lo", "_hi", "_views")
 
-    n: int
+    _n: int
     _rl: np.ndarray
     _lb: np.ndarray
     _ub: np.ndarray
@@ -243,14 +296,9 @@ class DriveBounds:
     _views: tuple[np.ndarray, ...] | None
 
     def __init__(self, rl=None, lb=None, ub=None, *, n: int | None = None):
-        rla, lba, uba = entries(rl, lb, ub, n)
-        bad = np.flatnonzero(lba > uba)
-        if bad.size:
-            i = int(bad[0])
-            raise BoundsError("ub", "limits with lb <= ub",
-                              message=f"drive {i + 1}: lb = {lba[i]:g} N m exceeds ub = "
-                                      f"{uba[i]:g} N m")
-        lo, hi = boxes_of(rla, lba, uba)
+        rla, lba, uba = _checked(rl, lb, ub, n, True)
+        lo, hi = _empty(rla.shape[0]), _empty(rla.shape[0])
+        boxes_into(rla, lba, uba, lo, hi)
         _fill(self, rla, lba, uba, lo, hi)
 
     # -------------------------------------------------------------- construction helpers
@@ -320,12 +368,17 @@ class DriveBounds:
 
     # --------------------------------------------------------------------- the values
     def _view(self) -> tuple[np.ndarray, ...]:
-        views = self._views
-        if views is None:
-            views = tuple(_readonly(a) for a in (self._rl, self._lb, self._ub, self._lo,
-                                                 self._hi))
-            _set(self, "_views", views)
-        return views
+        try:
+            return self._views
+        except AttributeError:  # made on first read
+            views = self._views = tuple(_readonly(a) for a in (self._rl, self._lb, self._ub,
+                                                               self._lo, self._hi))
+            return views
+
+    @property
+    def n(self) -> int:
+        """Number of drives."""
+        return self._n
 
     @property
     def rl(self) -> np.ndarray:
@@ -451,8 +504,7 @@ class DriveBounds:
         return bool(feasible), (0.0 if feasible else float(v)), int(at)
 
     def _torque(self, u) -> np.ndarray:
-        if type(u) is np.ndarray and u.dtype is _FLOAT and u.shape == (self.n,) and \
-                u.flags.c_contiguous:
+        if type(u) is np.ndarray and u.dtype is _FLOAT and u.shape == (self._n,):
             return u
         a = np.ascontiguousarray(u, dtype=float)
         if a.shape != (self.n,):
@@ -481,12 +533,18 @@ class DriveBounds:
             Its ``rl`` the tightened requirement, its boxes the tightened boxes (not checked
             again: they follow from checked bounds).
         """
-        n = self.n
-        rl, lo, hi = np.empty(n), np.empty(n), np.empty(n)
+        n = self._n
+        rl, lo, hi = _empty(n), _empty(n), _empty(n)  # (a compiled call returning new arrays
+        # costs several microseconds more than one that fills them)
         unload_into(self._rl, self._lo, self._hi, self._torque(u_prev), rate * period, rl, lo,
                     hi)
         out = _new(DriveBounds)
-        _fill(out, rl, self._lb, self._ub, lo, hi)
+        out._n = self._n
+        out._rl = rl
+        out._lb = self._lb
+        out._ub = self._ub
+        out._lo = lo
+        out._hi = hi
         return out
 
     def unload_boxes(self, u_prev, rate: float, period: float) -> tuple[np.ndarray, np.ndarray]:
@@ -535,9 +593,6 @@ class DriveBounds:
                                           f"N m, an empty box{purpose}")
 
     # ------------------------------------------------------------------- value object
-    def __setattr__(self, name, value):
-        raise AttributeError(f"DriveBounds is immutable: use replace() (tried to set {name!r})")
-
     def __eq__(self, other) -> bool:
         if not isinstance(other, DriveBounds):
             return NotImplemented
@@ -558,13 +613,12 @@ class DriveBounds:
 
 
 def _fill(b: DriveBounds, rl, lb, ub, lo, hi) -> None:
-    _set(b, "n", rl.shape[0])
-    _set(b, "_rl", rl)
-    _set(b, "_lb", lb)
-    _set(b, "_ub", ub)
-    _set(b, "_lo", lo)
-    _set(b, "_hi", hi)
-    _set(b, "_views", None)
+    b._n = rl.shape[0]
+    b._rl = rl
+    b._lb = lb
+    b._ub = ub
+    b._lo = lo
+    b._hi = hi
 
 
 def _rebuild(rl, lb, ub, lo, hi) -> DriveBounds:

@@ -519,9 +519,9 @@ def distribute(B, b, rl=None, method: str = "optimal", lb=None, ub=None,
     if bounds is not None:  # the drive bounds, checked when they were made
         if type(bounds) is not DriveBounds or rl is not None or lb is not None or ub is not None:
             bounds = _given(bounds, rl, lb, ub)
-        if bounds.n != n:
+        if bounds._n != n:
             raise ArgumentError(f"bounds: expected the bounds of {n} drives to match B with {n} "
-                                f"columns, got {bounds.n}")
+                                f"columns, got {bounds._n}")
     elif lb is None and ub is None and type(rl) is np.ndarray and rl.dtype is _FLOAT and \
             rl.shape == (n,):
         pass  # the thin form's common case: the kernel checks rl (the general path builds them)
