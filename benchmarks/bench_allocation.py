@@ -8,7 +8,10 @@ trajectory module, well-conditioned random 3 x 4 problems are used instead (a no
 For each problem the cost of one call is the best of a few repeats of a short loop (robust to a
 busy machine); the table shows the median over the problems, in microseconds, and its ratio to
 ``distribute(method="optimal")``. ``"rate-qp"`` and ``"barrier"`` are timed with the previous
-torque (that of ``"optimal"`` one sample before) and an unload step of 1 N m. The solvers through qpsolvers get the same quadratic program:
+torque (that of ``"optimal"`` one sample before) and an unload step of 1 N m. The ``bounds=``
+rows take the drive bounds as one :class:`~antibacklash.allocation.DriveBounds`, made once (the
+controllers' form); the others pass ``rl`` as an array (its thin form). The solvers through
+qpsolvers get the same quadratic program:
 ``min ||u||^2`` s.t. ``B u = b`` and ``s_i u_i >= r_i``.
 
 Run: ``python benchmarks/bench_allocation.py [--samples 200] [--number 20] [--repeat 5]``.
@@ -25,6 +28,11 @@ import timeit
 import numpy as np
 
 from antibacklash.allocation import distribute
+
+try:
+    from antibacklash.allocation import DriveBounds
+except ImportError:  # before the drive bounds were one value
+    DriveBounds = None
 
 RL = np.array([-1.0, 1.0, -1.0, 1.0])
 #: The methods that keep a drive off its bound (allocation/continuity.py), timed with u_prev.
@@ -101,6 +109,12 @@ def main(argv=None) -> int:
     for method in ("min-norm", "paper", "optimal", "qp"):
         cases[f"distribute {method}"] = (
             lambda B, b, method=method: (lambda: distribute(B, b, RL, method=method)))
+    if DriveBounds is not None:  # the controllers' form: the bounds made once
+        bounds = DriveBounds(RL)
+        for method in ("optimal", "paper"):
+            cases[f"distribute {method} bounds="] = (
+                lambda B, b, method=method: (lambda: distribute(B, b, method=method,
+                                                                bounds=bounds)))
     # The continuous methods take the previous torque: that of "optimal" at the sample before
     # (as a controller passes the torque it applied last), with the study's unload step of 1 N m.
     previous = {id(B): distribute(*problems[max(k - 1, 0)], RL).u
@@ -144,9 +158,9 @@ def main(argv=None) -> int:
     print(f"torque distribution, {what}; rl = {RL.tolist()} N m")
     print(f"python {platform.python_version()}, numpy {np.__version__}, "
           f"{platform.machine()} {platform.processor() or ''}".rstrip())
-    print(f"{'case':<22} {'median us':>10} {'x optimal':>10} {'max|du| N m':>12}")
+    print(f"{'case':<28} {'median us':>10} {'x optimal':>10} {'max|du| N m':>12}")
     for name in cases:
-        print(f"{name:<22} {medians[name]:>10.2f} {medians[name] / base:>10.2f} "
+        print(f"{name:<28} {medians[name]:>10.2f} {medians[name] / base:>10.2f} "
               f"{deviation[name]:>12.2e}")
     print("feasible (rl met) samples: "
           + ", ".join(f"{m} {k}/{len(problems)}" for m, k in feasible.items()))

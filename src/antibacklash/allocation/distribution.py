@@ -192,8 +192,14 @@ def _layout(n: int) -> tuple[int, ...]:
 def _absent(n: int):
     """Arrays for absent ``lb``, ``ub`` and ``rl`` (those of :meth:`.DriveBounds.none`; never
     written: Numba takes writeable arrays faster than read-only ones)."""
-    none = DriveBounds.none(n)
-    return none._lb, none._ub, none._rl
+    got = _ABSENT.get(n)
+    if got is None:
+        none = DriveBounds.none(n)
+        got = _ABSENT[n] = (none._lb, none._ub, none._rl)
+    return got
+
+
+_ABSENT: dict = {}  # n -> (lb, ub, rl) of DriveBounds.none(n)
 
 
 # --------------------------------------------------------------------------------------------
@@ -529,7 +535,7 @@ def distribute(B, b, rl=None, method: str = "optimal", lb=None, ub=None,
         bounds = DriveBounds.of(rl, lb, ub, n)
     if bounds is None:
         rla = rl
-        lba, uba, _ = _absent(n)
+        lba, uba, _ = _ABSENT.get(n) or _absent(n)
     else:
         rla, lba, uba = bounds._rl, bounds._lb, bounds._ub
 
