@@ -293,7 +293,7 @@ class DriveBounds:
     _ub: np.ndarray
     _lo: np.ndarray
     _hi: np.ndarray
-    _views: tuple[np.ndarray, ...] | None
+    _views: tuple[np.ndarray, ...]
 
     def __init__(self, rl=None, lb=None, ub=None, *, n: int | None = None):
         rla, lba, uba = _checked(rl, lb, ub, n, True)
