@@ -566,8 +566,24 @@ def distribute(B, b, rl=None, method: str = "optimal", lb=None, ub=None,
     if bounds is None:
         _finite(Ba, "B")
         _finite(ba, "b")
-        bounds = DriveBounds(rla, n=n)
+        bounds = _requirement_only(rla, n)
     return _general(Ba, ba, bounds, method, on_infeasible, options=options)
+
+
+def _requirement_only(rl: np.ndarray, n: int) -> DriveBounds:
+    """``DriveBounds(rl)`` for the thin form's float array ``rl`` without limits, made once per
+    value (the bounds are immutable, so the calls of the general path share them)."""
+    key = rl.tobytes()
+    got = _THIN.get(key)
+    if got is None:
+        got = DriveBounds(rl, n=n)  # checks rl (names a non-finite entry)
+        if len(_THIN) >= 64:
+            _THIN.clear()
+        _THIN[key] = got
+    return got
+
+
+_THIN: dict[bytes, DriveBounds] = {}
 
 
 def _given(bounds, rl, lb, ub) -> DriveBounds:
