@@ -381,8 +381,10 @@ class Controller(ABC):
         """
         m = self.method
         assert m is not None, "the controller sets its distribution method"
-        return self.applied(distribute(B, b, method=m, bounds=self.step_bounds(m),
-                                       **self.state(m)))
+        # the static bounds without an unload rate (step_bounds' first case, without its call);
+        # a DriveBounds in the place of rl is distribute's bounds
+        bounds = self.bounds if self.settings.unload_rate is None else self.step_bounds(m)
+        return self.applied(distribute(B, b, bounds, m, **self.state(m)))
 
     def applied(self, alloc: Allocation) -> Allocation:
         """Remember the torque of this step (for ``unload_rate``) and pass the allocation on.
