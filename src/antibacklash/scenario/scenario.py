@@ -49,6 +49,7 @@ duration).
 from __future__ import annotations
 
 import dataclasses
+import functools
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -236,7 +237,13 @@ class Scenario:
         -------
         Controller
         """
-        return self.run(spec).build(self.robot, rl=self.rl, lb=self.lb, ub=self.ub)
+        return self.run(spec).build(self.robot, bounds=self.bounds)
+
+    @functools.cached_property
+    def bounds(self) -> DriveBounds:
+        """The drive bounds of every run: the requirement :attr:`rl` and the limits :attr:`lb`,
+        :attr:`ub` as one checked :class:`~antibacklash.allocation.DriveBounds`."""
+        return DriveBounds(self.rl, self.lb, self.ub, n=self.robot.n)
 
     def simulate(self, spec, **options):
         """Simulate one run on a fresh plant (RuntimeWarnings of partial runs are left to the

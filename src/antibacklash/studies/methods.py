@@ -70,7 +70,6 @@ from typing import Any
 import numpy as np
 
 from ..allocation import distribute, feed_forward
-from ..allocation.rule import boxes
 from ..control import IDC, default_rl
 from ..errors import RunsInterrupted
 from ..plants import BacklashPlant
@@ -283,7 +282,7 @@ def smoothest_d2u(scenario, margin: float, *, null_space: bool = False
     problems = _feedforward_problems(scenario)
     robot = scenario.robot
     n, kk = robot.n, len(problems)
-    lo, hi = boxes(default_rl(robot, margin), scenario.lb, scenario.ub, n)
+    lo, hi = scenario.bounds.replace(rl=default_rl(robot, margin)).boxes
     nv = n * kk + 1  # u_0 .. u_{K-1}, then t
     a_eq = sparse.block_diag([B for B, _ in problems] + [sparse.csr_matrix((0, 1))], "csr")
     b_eq = np.concatenate([b for _, b in problems])

@@ -80,12 +80,12 @@ def plan(scenario, *, reserve: float = 0.05, grid: int | None = None, log=None) 
                           message="planning needs finite torque limits: give lb and ub (N m)")
     ref = scenario.reference
     path, law, period = ref.path, ref.law, float(ref.period)
-    robot, rl, lb, ub = scenario.robot, np.asarray(scenario.rl, float), scenario.lb, scenario.ub
+    robot, bounds = scenario.robot, scenario.bounds
     out = Plan(reserve=reserve)
 
-    def check(name, candidate, requirement=rl):
+    def check(name, candidate, checked=bounds):
         out.laws[name] = candidate
-        out.checks[name] = check_law(path, candidate, robot, requirement, lb, ub, period)
+        out.checks[name] = check_law(path, candidate, robot, checked, period=period)
         if log is not None:
             c = out.checks[name]
             log(f"{name:17s} {c.duration:7.3f} s  feasible {c.feasible!s:5s}  min slack "
@@ -99,12 +99,11 @@ def plan(scenario, *, reserve: float = 0.05, grid: int | None = None, log=None) 
     base = law if isinstance(law, Smooth) else (
         smooth(law.v_max, law.a_max, law.a_max / JERK_RAMP) if isinstance(law, Trapezoidal)
         else smooth(0.5, 5.0, 5.0 / JERK_RAMP))
-    check("jerk-limited", fastest_smooth_law(path, robot, rl, lb, ub, base, reserve=reserve,
+    check("jerk-limited", fastest_smooth_law(path, robot, bounds, base=base, reserve=reserve,
                                              period=period))
-    check("time-optimal", fastest_law(path, robot, rl, lb, ub, reserve=reserve, grid=grid))
-    free = np.zeros_like(rl)  # the limits alone: checked without the sign requirement
-    check("time-optimal-box", fastest_law(path, robot, free, lb, ub, reserve=reserve, grid=grid),
-          free)
+    check("time-optimal", fastest_law(path, robot, bounds, reserve=reserve, grid=grid))
+    free = bounds.replace(rl=None)  # the limits alone: checked without the sign requirement
+    check("time-optimal-box", fastest_law(path, robot, free, reserve=reserve, grid=grid), free)
     return out
 
 
@@ -163,12 +162,11 @@ def planned_torques(scenario, law) -> PlannedTorques:
     planned = path_.sample(law, period)
     dyn = path_dynamics(robot, path_, planned.s)
     b = dyn.force(planned.s_ddot, planned.s_dot)
-    lo, hi = drive_boxes(robot.n, scenario.rl, scenario.lb, scenario.ub)
-    u = np.array([distribute(dyn.B[k], b[k], scenario.rl, "optimal", scenario.lb,
-                             scenario.ub).u for k in range(len(planned.t))])
-    lb = np.broadcast_to(np.asarray(scenario.lb, float), (robot.n,))
-    ub = np.broadcast_to(np.asarray(scenario.ub, float), (robot.n,))
-    return PlannedTorques(planned.t, u, lo, hi, lb, ub)
+    bounds = scenario.bounds
+    lo, hi = drive_boxes(robot.n, bounds)
+    u = np.array([distribute(dyn.B[k], b[k], method="optimal", bounds=bounds).u
+                  for k in range(len(planned.t))])
+    return PlannedTorques(planned.t, u, lo, hi, bounds.lb, bounds.ub)
 
 
 def plan_outputs(scenario, result: Plan, *, phase_points: int = 300) -> PlanStudy:
@@ -208,10 +206,9 @@ def plan_outputs(scenario, result: Plan, *, phase_points: int = 300) -> PlanStud
             raw["law"] = result.laws[name].to_dict()
             planned[file] = raw
     s = np.linspace(0.0, path_.length, phase_points)
-    curves = {"signs and limits": (s, max_speed(path_, scenario.robot, scenario.rl, scenario.lb,
-                                                scenario.ub, s)),
-              "limits only": (s, max_speed(path_, scenario.robot, np.zeros(scenario.robot.n),
-                                           scenario.lb, scenario.ub, s))}
+    bounds = scenario.bounds
+    curves = {"signs and limits": (s, max_speed(path_, scenario.robot, bounds, s=s)),
+              "limits only": (s, max_speed(path_, scenario.robot, bounds.replace(rl=None), s=s))}
     profiles = {}
     for name, law in result.laws.items():
         sampled = path_.sample(law, period)
