@@ -48,6 +48,29 @@ def test_the_layer_contract_holds():
     assert f"{contracts} kept, 0 broken" in res.stdout
 
 
+def test_every_private_module_is_guarded_by_a_contract():
+    """A module named ``_x`` is its package's own: a forbidden contract keeps every other
+    top-level package of antibacklash from importing it."""
+    import tomllib
+
+    contracts = tomllib.loads((ROOT / "pyproject.toml").read_text())["tool"]["importlinter"]
+    forbidden = {m: set(c["source_modules"]) for c in contracts["contracts"]
+                 if c["type"] == "forbidden" for m in c["forbidden_modules"]}
+    tops = {p.stem if p.is_file() else p.name for p in SRC.iterdir()
+            if (p.is_dir() and (p / "__init__.py").exists())
+            or (p.suffix == ".py" and not p.name.startswith("_"))}
+    private = sorted(p for p in SRC.rglob("_*.py") if not p.name.startswith("__"))
+    assert private, "no private module found: the test looks in the wrong place"
+    for path in private:
+        rel = path.relative_to(SRC.parent).with_suffix("")
+        module = ".".join(rel.parts)
+        owner = rel.parts[1]
+        assert module in forbidden, f"{module} has no forbidden contract in pyproject.toml"
+        others = {f"antibacklash.{t}" for t in tops if t != owner}
+        missing = others - forbidden[module]
+        assert not missing, f"{module}: the contract does not cover {sorted(missing)}"
+
+
 def test_ruff_is_clean_on_src():
     res = subprocess.run([_tool("ruff"), "check", "src"], cwd=ROOT, capture_output=True, text=True)
     assert res.returncode == 0, res.stdout + res.stderr

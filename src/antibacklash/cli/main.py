@@ -124,7 +124,7 @@ def _cmd_signs(args) -> int:
     """``antibacklash signs``: every admissible sign pattern along the scenario's path, ranked."""
     import json
 
-    from .. import _schema as sch
+    from .. import schema as sch
     from ..allocation import sign_patterns
     from ..errors import ScenarioError
     from ..scenario import robot_from_scenario, scenario_from_dict

@@ -14,7 +14,7 @@ from typing import Any, ClassVar
 
 import numpy as np
 
-from .. import _schema as sch
+from .. import schema as sch
 from ..allocation import Allocation, DriveBounds, distribute
 from ..allocation.patterns import rank as rank_patterns
 from ..errors import BoundsError, ConfigError

@@ -6,7 +6,7 @@ import dataclasses
 
 import numpy as np
 
-from .. import _schema as sch
+from .. import schema as sch
 from ..allocation import Allocation, distribute
 from ..allocation import qp as daqp_qp
 from ..errors import ConfigError, InfeasibleAllocationError

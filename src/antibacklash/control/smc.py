@@ -6,7 +6,7 @@ import dataclasses
 
 import numpy as np
 
-from .. import _schema as sch
+from .. import schema as sch
 from ..allocation import Allocation
 from .base import Controller, ControllerSettings, SettingField, gains
 from .idc import DISTRIBUTION

@@ -24,7 +24,7 @@ from typing import ClassVar
 
 import numpy as np
 
-from .. import _schema as sch
+from .. import schema as sch
 from ..errors import ArgumentError, ConfigError
 from ..robot import Robot
 

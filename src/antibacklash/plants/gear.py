@@ -124,7 +124,7 @@ from collections.abc import Mapping
 
 import numpy as np
 
-from .. import _schema as sch
+from .. import schema as sch
 from ..errors import ArgumentError, ConfigError, PlantError, ScenarioError, UnreachablePoseError
 from ..robot import HOME, Robot
 from ..robot import kernels as rk

@@ -11,7 +11,7 @@ from typing import cast
 
 import numpy as np
 
-from .. import _schema as sch
+from .. import schema as sch
 from ..errors import ConfigError, UnreachablePoseError
 from .base import Plant, PlantSettings
 

@@ -6,7 +6,7 @@ import dataclasses
 
 import numpy as np
 
-from .. import _schema as sch
+from .. import schema as sch
 from ..errors import UnreachablePoseError
 from ..robot import kernels as kn
 from .base import Plant, PlantSettings

@@ -15,7 +15,7 @@ from typing import Any
 
 import numpy as np
 
-from .. import _schema as sch
+from .. import schema as sch
 from ..errors import RobotConfigError
 
 __all__ = ["LEG_KEYS", "POSITIVE_KEYS", "default_parameters", "leg_tables", "parameters_to_toml",

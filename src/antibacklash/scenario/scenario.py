@@ -56,7 +56,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .. import _schema as sch
+from .. import schema as sch
 from ..allocation import DriveBounds, sign_patterns
 from ..errors import ArgumentError, BoundsError, ConfigError, ScenarioError, UnreachablePoseError
 from ..plants import PLANTS

@@ -3,7 +3,7 @@
 A run is a controller class with its settings (:class:`RunSpec`), the plant a plant class with its
 settings and the model mismatch (:class:`PlantSpec`, :class:`Mismatch`). Both are frozen: a study
 varies a run or the plant with ``spec.replace(field=value)``, which checks the new value with the
-settings field's own check (:meth:`antibacklash._schema.Settings.replace`), and builds a fresh
+settings field's own check (:meth:`antibacklash.schema.Settings.replace`), and builds a fresh
 controller or plant per run with ``spec.build(...)``. Their scenario tables (``[[runs]]``,
 ``[plant]``) are derived from the settings (:meth:`RunSpec.to_dict`, :meth:`PlantSpec.to_dict`:
 the fields that differ from the defaults), so a written ``scenario.toml`` describes the specs
@@ -19,7 +19,7 @@ import dataclasses
 from collections.abc import Iterator, Mapping
 from typing import Any
 
-from .. import _schema as sch
+from .. import schema as sch
 from ..control import CONTROLLERS
 from ..control.base import Controller, ControllerSettings
 from ..errors import ArgumentError, ConfigError, ScenarioError
@@ -121,7 +121,7 @@ class RunSpec(_TableView):
 
     def replace(self, **changes) -> RunSpec:
         """This run with some settings changed, each checked by its field's check
-        (:meth:`~antibacklash._schema.Settings.replace`: a bad value or unknown field is a
+        (:meth:`~antibacklash.schema.Settings.replace`: a bad value or unknown field is a
         :class:`~antibacklash.errors.ConfigError` naming the field).
 
         Parameters
@@ -153,7 +153,7 @@ class RunSpec(_TableView):
 
     def to_dict(self) -> dict[str, Any]:
         """The run's scenario table: ``type``, ``antibacklash`` and every other setting that
-        differs from its default (:meth:`~antibacklash._schema.Settings.changed`);
+        differs from its default (:meth:`~antibacklash.schema.Settings.changed`);
         :meth:`from_dict` turns it back into an equal spec.
 
         Returns
@@ -287,7 +287,7 @@ class PlantSpec(_TableView):
         ``plant``: another class takes the settings fields the two classes share that differ
         from the old class's defaults (e.g. a given ``max_step``), its defaults for the rest;
         the same class keeps the settings. ``**changes``: fields of the (new) settings, each
-        checked by its field's check (:meth:`~antibacklash._schema.Settings.replace`).
+        checked by its field's check (:meth:`~antibacklash.schema.Settings.replace`).
 
         Parameters
         ----------

@@ -38,8 +38,8 @@ import math
 from collections.abc import Mapping
 from typing import Any
 
-from .. import _schema as sch
-from .._schema import read_toml  # noqa: F401  (the scenario and path readers' TOML reader)
+from .. import schema as sch
+from ..schema import read_toml  # noqa: F401  (the scenario and path readers' TOML reader)
 from ..errors import ConfigError, PathConfigError
 from .laws import Tabulated, TimeLaw, smooth, trapezoidal
 from .orientation import KINDS, Orientation

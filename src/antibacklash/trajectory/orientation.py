@@ -19,7 +19,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .. import _schema as sch
+from .. import schema as sch
 from ..errors import PathConfigError
 
 __all__ = ["Orientation", "KINDS"]

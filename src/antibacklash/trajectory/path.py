@@ -28,7 +28,7 @@ from typing import cast
 
 import numpy as np
 
-from .. import _schema as sch
+from .. import schema as sch
 from ..errors import PathConfigError
 from .laws import Profile, TimeLaw, trapezoidal
 from .orientation import Orientation

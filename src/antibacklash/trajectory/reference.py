@@ -14,7 +14,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from .. import _schema as sch
+from .. import schema as sch
 from ..errors import ArgumentError, PathConfigError, UnreachablePoseError
 
 if TYPE_CHECKING:

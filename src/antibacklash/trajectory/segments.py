@@ -23,7 +23,7 @@ from abc import ABC, abstractmethod
 
 import numpy as np
 
-from .. import _schema as sch
+from .. import schema as sch
 from ..errors import PathConfigError
 
 __all__ = ["Segment", "Line", "Arc"]

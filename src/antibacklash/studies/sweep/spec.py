@@ -22,7 +22,7 @@ from typing import Any
 
 import numpy as np
 
-from ... import _schema as sch
+from ... import schema as sch
 from ...errors import ConfigError, ScenarioError
 
 _E = ScenarioError
