@@ -1,4 +1,8 @@
+import functools
 import os
+import shutil
+import subprocess
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -9,10 +13,11 @@ from hypothesis import settings
 settings.register_profile("ci", derandomize=True, print_blob=True)
 settings.register_profile("dev", derandomize=False, print_blob=True)
 # tools/mutation.py: no deadline (mutated code runs through trampolines, kernels without Numba)
-# and fewer examples, so that one pass over a module takes minutes.
+# and few examples, so that one pass over a module takes minutes. A test that sets its own
+# max_examples caps it at this profile's through property_examples.examples (the profile alone
+# does not reach a count the test sets itself).
 settings.register_profile("mutation", derandomize=True, deadline=None, max_examples=25)
 settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "ci"))
-_MUTATION_EXAMPLES = 25 if os.environ.get("HYPOTHESIS_PROFILE") == "mutation" else None
 
 from antibacklash.errors import UnreachablePoseError
 from antibacklash.robot import Robot, default_parameters
@@ -57,13 +62,26 @@ def rng():
     return np.random.default_rng(20261213)
 
 
-def pytest_collection_modifyitems(items):
-    """Under the "mutation" profile, cap every property test at its examples (a test's own
-    settings would otherwise keep its max_examples)."""
-    if _MUTATION_EXAMPLES is None:
-        return
+ROOT = Path(__file__).resolve().parents[1]
+
+
+@functools.cache
+def _not_a_git_checkout() -> str:
+    """Why the project is not a git checkout here (an unpacked sdist, no git), or ""."""
+    if shutil.which("git") is None:
+        return "git is not installed"
+    res = subprocess.run(["git", "rev-parse", "--show-toplevel"], cwd=ROOT, capture_output=True,
+                         text=True)
+    if res.returncode != 0 or Path(res.stdout.strip()).resolve() != ROOT:
+        return f"{ROOT} is not a git checkout (an unpacked sdist?)"
+    return ""
+
+
+@pytest.hookimpl(tryfirst=True)  # before `-m` deselects by the marks
+def pytest_collection_modifyitems(config, items):
+    """A docs or tooling test counts as slow; a git test is skipped outside a git checkout."""
     for item in items:
-        test = getattr(item, "obj", None)
-        own = getattr(test, "_hypothesis_internal_use_settings", None)
-        if own is not None and own.max_examples > _MUTATION_EXAMPLES:
-            test._hypothesis_internal_use_settings = settings(own, max_examples=_MUTATION_EXAMPLES)
+        if item.get_closest_marker("docs") or item.get_closest_marker("tooling"):
+            item.add_marker(pytest.mark.slow)
+        if item.get_closest_marker("git") and _not_a_git_checkout():
+            item.add_marker(pytest.mark.skip(reason=f"needs a git checkout: {_not_a_git_checkout()}"))

@@ -14,6 +14,7 @@ import numpy as np
 import pytest
 from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
+from property_examples import examples
 
 from antibacklash.allocation import (
     FEASIBILITY_RTOL,
@@ -26,8 +27,8 @@ from antibacklash.allocation import (
 from antibacklash.errors import InfeasibleAllocationError
 
 PAPER_RL = np.array([-1.0, 1.0, -1.0, 1.0])
-FAST = settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.too_slow])
-SLOW = settings(max_examples=80, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+FAST = settings(max_examples=examples(150), deadline=None, suppress_health_check=[HealthCheck.too_slow])
+SLOW = settings(max_examples=examples(80), deadline=None, suppress_health_check=[HealthCheck.too_slow])
 
 
 # ------------------------------------------------------------------------------------------
@@ -255,6 +256,7 @@ def test_decomposition_bad_input():
 # distribute: properties of every method
 # ------------------------------------------------------------------------------------------
 
+@pytest.mark.slow
 @FAST
 @given(problems())
 def test_every_method_solves_the_equation_and_reports_honestly(p):
@@ -458,6 +460,7 @@ def test_closed_form_3x4_path_agrees_with_the_decomposition(p):
                                atol=max(1e-12, 1e-15 * np.linalg.cond(p.B)))
 
 
+@pytest.mark.slow
 @FAST
 @given(problems(), st.sampled_from(["box", "sign"]))
 def test_infeasible_requirements_are_flagged_never_nan(p, how):
@@ -506,6 +509,7 @@ def test_allocation_is_frozen_and_complete():
         a.no_such_field  # noqa: B018
 
 
+@pytest.mark.slow
 def test_no_requirement_gives_min_norm():
     rng = np.random.default_rng(1)
     B = rng.normal(size=(3, 5))

@@ -46,6 +46,7 @@ def test_sign_colors():
     assert sign_colors([2.0, -0.5, 0.05, -0.05], 0.1) == [POSITIVE, NEGATIVE] + ["#9a9a9a"] * 2
 
 
+@pytest.mark.slow
 def test_choose_run():
     sc = scenario_from_dict({"runs": [{"type": "idc", "antibacklash": "none"},
                                       {"type": "smc", "antibacklash": "optimal"}]})
@@ -59,6 +60,7 @@ def _rgb(hex_color):
     return np.array([int(hex_color[i:i + 2], 16) for i in (1, 3, 5)])
 
 
+@pytest.mark.slow
 def test_cli_animate_gif(scenario_file, tmp_path, capsys):
     out = tmp_path / "robot.gif"
     assert main(["animate", str(scenario_file), "--out", str(out)]) == 0

@@ -125,6 +125,7 @@ def test_from_dict_errors_name_the_key(robot, table, key):
 
 
 # ------------------------------------------------------------------------ transmitted torque
+@pytest.mark.slow
 def test_teeth_apart_transmit_nothing(robot):
     """Gears in their play: motors coast under u alone, the links move as if unpowered."""
     d = default_parameters()
@@ -234,6 +235,7 @@ def test_rigid_limit_open_loop(robot):
     assert np.abs(y_rigid - y_rigid[0]).max() > 1e-3  # the robot really moved
 
 
+@pytest.mark.slow
 def test_rigid_limit_closed_loop(robot):
     """Tracking on the backlash plant approaches the rigid plant's as play -> 0, k -> infinity."""
     pytest.importorskip("antibacklash.control")
@@ -242,11 +244,11 @@ def test_rigid_limit_closed_loop(robot):
     from antibacklash.trajectory import Path, trapezoidal
 
     ref = Path.stadium(half_length=0.02, radius=0.02).sample(trapezoidal(0.3, 3.0), PERIOD)
-    base = simulate(robot, ref, IDC(robot), plant=RigidPlant(robot))
+    base = simulate(RigidPlant(robot), IDC(robot), ref)
     gaps = []
     for play, k in ((0.5, 2e5), (0.05, 2e6)):
-        res = simulate(robot, ref, IDC(robot),
-                       plant=BacklashPlant(robot, play_arcmin=play, stiffness=k, damping_ratio=0.3))
+        res = simulate(BacklashPlant(robot, play_arcmin=play, stiffness=k, damping_ratio=0.3),
+                       IDC(robot), ref)
         gaps.append(np.abs(res.error - base.error).max())
     assert gaps[1] < gaps[0] / 5
     assert gaps[1] < 0.05 * np.abs(base.error).max() + 1e-7
@@ -320,7 +322,7 @@ def test_simulator_records_the_plant_log(robot):
 
     ref = Path.stadium(half_length=0.02, radius=0.02).sample(trapezoidal(0.3, 3.0), PERIOD)
     plant = BacklashPlant(robot, play_arcmin=5.0)
-    res = simulate(robot, ref, IDC(robot), plant=plant)
+    res = simulate(plant, IDC(robot), ref)
     n = len(res.t)
     for key in ("deflection", "backlash", "torque", "contact", "crossings", "apart"):
         assert res.plant_log[key].shape == (n, 4), key

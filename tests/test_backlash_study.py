@@ -31,6 +31,7 @@ HOLDING = [("idc", "optimal", True), ("smc", "optimal", True), ("gpc", "preload"
 FREE = [("idc", "none", False), ("smc", "none", False), ("gpc", "none", False)]
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("play", PLAYS)
 @pytest.mark.parametrize("run", HOLDING)
 def test_antibacklash_keeps_every_gear_on_one_flank(study, play, run):
@@ -42,6 +43,7 @@ def test_antibacklash_keeps_every_gear_on_one_flank(study, play, run):
     assert m["gap_crossings"] == [0, 0, 0, 0]
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("play", PLAYS)
 @pytest.mark.parametrize("run", FREE)
 def test_without_antibacklash_gears_cross_where_torques_change_sign(study, play, run):
@@ -51,6 +53,7 @@ def test_without_antibacklash_gears_cross_where_torques_change_sign(study, play,
             assert m["gap_crossings"][i] >= 1
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("ctl", ["idc", "smc"])
 def test_error_with_antibacklash_is_no_larger_and_independent_of_play(study, ctl):
     held = {p: study[(p, ctl, "optimal", True)][0]["max_error_xy_mm"] for p in PLAYS}
@@ -61,6 +64,7 @@ def test_error_with_antibacklash_is_no_larger_and_independent_of_play(study, ctl
     assert free[20.0] > 1.5 * free[1.0]
 
 
+@pytest.mark.slow
 def test_static_requirement_alone_does_not_stop_the_crossings(study):
     """The paper's static sign requirement keeps the command's sign, not the gear's flank."""
     m, _ = study[(20.0, "idc", "optimal", False)]
@@ -76,6 +80,7 @@ def test_parse_plays():
         parse_plays("-1")
 
 
+@pytest.mark.slow
 def test_backlash_command_writes_summary_and_figures(tmp_path, capsys):
     scen = tmp_path / "s.toml"
     scen.write_text('duration = 0.15\n[[runs]]\ntype = "idc"\nantibacklash = "none"\n'

@@ -3,10 +3,13 @@
 import subprocess
 import sys
 
+import pytest
+
 from antibacklash.cli import main
 from antibacklash.robot import Robot
 
 
+@pytest.mark.slow
 def test_robot_show_prints_properties_and_writes_the_figure(tmp_path, capsys):
     assert main(["robot", "show", "--out", str(tmp_path)]) == 0
     out = capsys.readouterr().out
@@ -16,6 +19,7 @@ def test_robot_show_prints_properties_and_writes_the_figure(tmp_path, capsys):
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 
+@pytest.mark.slow
 def test_robot_show_reads_a_file(tmp_path, capsys):
     path = tmp_path / "robot.toml"
     Robot.default().to_toml(path)
@@ -23,6 +27,7 @@ def test_robot_show_reads_a_file(tmp_path, capsys):
     assert "robot '4-RRR'" in capsys.readouterr().out
 
 
+@pytest.mark.slow
 def test_bad_robot_file_is_one_line_exit_2(tmp_path):
     path = tmp_path / "robot.toml"
     path.write_text(Robot.default().to_toml().replace("l1 = 0.45", "l1 = -0.45", 1))

@@ -14,13 +14,14 @@ import numpy as np
 import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
+from property_examples import examples
 
 from antibacklash.allocation import DriveBounds, continuity, distribute
 from antibacklash.allocation.distribution import _absent, _general
 from antibacklash.allocation.rule import boxes
 from antibacklash.errors import ArgumentError
 
-SETTINGS = settings(max_examples=120, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+SETTINGS = settings(max_examples=examples(120), deadline=None, suppress_health_check=[HealthCheck.too_slow])
 RL = np.array([-1.0, 1.0, -1.0, 1.0])
 
 
@@ -225,6 +226,7 @@ def test_rate_qp_without_a_limiter_is_smoother_than_optimal_on_a_step(robot):
     np.testing.assert_allclose(distribute(B, b, rl).u, [1.0, -1.0, 0.0, 0.0], atol=1e-12)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("method", ["rate-qp", "barrier"])
 def test_a_twice_redundant_robot_keeps_its_signs(robot5, method):
     """The 5-RRR robot (r = 2): IDC on the last 0.2 s of the default path, the unload step as a

@@ -7,6 +7,7 @@ import qpsolvers
 from antibacklash.allocation import distribute
 from antibacklash.control import GPC, IDC, SMC, default_rl
 from antibacklash.control.gpc import horizon_matrix
+from antibacklash.plants import RigidPlant
 from antibacklash.simulation import simulate
 from antibacklash.trajectory import default_reference
 
@@ -27,7 +28,8 @@ def runs(robot_module, short_reference):
              (SMC, "paper"), (GPC, "none"), (GPC, "qp"), (GPC, "preload")]
     out = {}
     for cls, ab in specs:
-        res = simulate(robot_module, short_reference, cls(robot_module, antibacklash=ab, rl=RL))
+        res = simulate(RigidPlant(robot_module), cls(robot_module, antibacklash=ab, rl=RL),
+                       short_reference)
         assert not res.partial, res.message
         out[(cls.name, ab)] = res.metrics()
     return out
@@ -82,7 +84,7 @@ def test_gpc_preload_keeps_signs_and_tracking(runs):
 
 
 def test_idc_with_exact_model_tracks_the_default_path(robot):
-    res = simulate(robot, default_reference(), IDC(robot))
+    res = simulate(RigidPlant(robot), IDC(robot), default_reference())
     assert res.metrics()["max_error_xy_mm"] <= 0.05
 
 
@@ -160,7 +162,7 @@ def test_bad_parameters_have_clear_messages(robot):
 def test_unload_rate_limits_how_fast_a_drive_approaches_its_bound(robot):
     ref = default_reference().head(0.5)
     rate = 1000.0
-    res = simulate(robot, ref, IDC(robot, antibacklash="optimal", rl=RL, unload_rate=rate))
+    res = simulate(RigidPlant(robot), IDC(robot, antibacklash="optimal", rl=RL, unload_rate=rate), ref)
     s = np.sign(RL)
     held = s * res.u                                   # >= r_i on every drive
     floor = np.maximum(np.abs(RL), held[:-1] - rate * ref.period)

@@ -46,6 +46,7 @@ def test_there_are_two_notebooks():
     assert [p.stem for p in NOTEBOOKS] == ["sweep_study", "torque_distribution"]
 
 
+@pytest.mark.docs
 @pytest.mark.parametrize("notebook", NOTEBOOKS, ids=lambda p: p.stem)
 def test_notebook_runs_in_a_temporary_folder_and_writes_nothing_else(notebook, jupyter_home,
                                                                     tmp_path):
@@ -68,6 +69,7 @@ def test_notebook_runs_in_a_temporary_folder_and_writes_nothing_else(notebook, j
         assert "backend unchanged" in text and "u1_Nm" in str(nb.cells[-2].outputs)
 
 
+@pytest.mark.docs
 def test_site_builds_in_strict_mode(jupyter_home, tmp_path):
     pytest.importorskip("mkdocs")
     site = tmp_path / "site"

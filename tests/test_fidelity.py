@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
+from property_examples import examples
 
 from antibacklash.allocation import distribute, violation
 from antibacklash.control import GPC
@@ -46,7 +47,7 @@ def test_paper_literal_clips_to_the_limits_only():
     assert a.residual == pytest.approx(np.linalg.norm(B_CASE @ a.u - b)) and a.residual > 0
 
 
-@settings(max_examples=200, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=examples(200), deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(st.integers(0, 2**32 - 1))
 def test_repaired_paper_equals_optimal_on_every_feasible_problem(seed):
     """Structural: a candidate that meets every bound is the end of the feasible interval
@@ -105,6 +106,7 @@ def test_the_qp_claim_states_the_range_of_penalties_where_it_holds():
     assert not any("deficient-rank" in t for t in ours)  # the paper's claim, not ours
 
 
+@pytest.mark.slow
 def test_the_experiment_records_claims_in_two_groups_and_the_penalty_study(tmp_path):
     sc = scenario_from_dict({"duration": 0.1, "runs": [
         {"type": "idc", "antibacklash": "none"}, {"type": "idc", "antibacklash": "optimal"},

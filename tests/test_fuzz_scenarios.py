@@ -7,8 +7,10 @@ from __future__ import annotations
 import math
 import warnings
 
+import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
+from property_examples import examples
 
 from antibacklash.errors import ConfigError, UnreachablePoseError
 from antibacklash.scenario import scenario_from_dict
@@ -57,7 +59,8 @@ def _set(d: dict, path: tuple, value) -> dict:
 _DELETE = object()
 
 
-@settings(max_examples=300, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@pytest.mark.slow
+@settings(max_examples=examples(300), deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(st.lists(st.tuples(st.sampled_from(KEYS), st.one_of(NASTY, st.just(_DELETE))),
                 min_size=1, max_size=3))
 def test_a_fuzzed_scenario_runs_or_names_its_key(mutations):

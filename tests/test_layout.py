@@ -40,6 +40,7 @@ def _tool(name: str) -> str:
 
 
 # ------------------------------------------------------------------------------- the tools
+@pytest.mark.tooling
 def test_the_layer_contract_holds():
     res = subprocess.run([_tool("lint-imports"), "--no-cache"], cwd=ROOT, capture_output=True,
                          text=True)
@@ -71,11 +72,13 @@ def test_every_private_module_is_guarded_by_a_contract():
         assert not missing, f"{module}: the contract does not cover {sorted(missing)}"
 
 
+@pytest.mark.tooling
 def test_ruff_is_clean_on_src():
     res = subprocess.run([_tool("ruff"), "check", "src"], cwd=ROOT, capture_output=True, text=True)
     assert res.returncode == 0, res.stdout + res.stderr
 
 
+@pytest.mark.tooling
 def test_mypy_is_clean_on_src():
     res = subprocess.run([_tool("mypy")], cwd=ROOT, capture_output=True, text=True)
     assert res.returncode == 0, res.stdout + res.stderr

@@ -40,6 +40,7 @@ def _lp_feasible(B, b, rl) -> bool:
     return res.status == 0
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("n", [4, 5])
 def test_sign_patterns_agree_with_an_independent_lp_sample_by_sample(n):
     robot = Robot.symmetric(n)
@@ -110,6 +111,7 @@ def _section3(margin=0.5):
     return scenario_from_dict(doc)
 
 
+@pytest.mark.slow
 def test_the_section_3_case_gpc_qp_keeps_every_sign_and_pays_in_tracking():
     scen = _section3()
     assert scen.robot.redundancy == 0
@@ -141,6 +143,7 @@ def test_the_signs_command_lists_the_paper_pattern_first(tmp_path, capsys):
     assert main(["signs", "--margin", "0", "--out", str(tmp_path)]) == 2
 
 
+@pytest.mark.slow
 def test_robot_show_numbers_the_legs_from_one(tmp_path, capsys):
     assert main(["robot", "show", str(EXAMPLES / "robots" / "5-RRR.toml"), "--out",
                  str(tmp_path)]) == 0

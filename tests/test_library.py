@@ -151,6 +151,7 @@ def test_figure_functions_return_a_figure_and_take_fig_or_ax(run_pair, tmp_path)
 
 
 # ------------------------------------------------------------------------ output folders
+@pytest.mark.slow
 def test_a_rerun_of_the_saved_scenario_reproduces_its_metrics(tmp_path):
     scen = tmp_path / "short.toml"
     scen.write_text(SHORT)
@@ -175,6 +176,7 @@ def test_a_rerun_of_the_saved_scenario_reproduces_its_metrics(tmp_path):
     assert isinstance(a["scenario"]["law"], dict) and isinstance(a["scenario"]["path"], dict)
 
 
+@pytest.mark.slow
 def test_a_rerun_reproduces_the_backlash_study_at_each_play(tmp_path):
     scen = tmp_path / "bl.toml"
     scen.write_text('duration = 0.08\nsettle = 0.02\n[[runs]]\ntype = "idc"\n'
@@ -192,6 +194,7 @@ def test_a_rerun_reproduces_the_backlash_study_at_each_play(tmp_path):
         assert _metrics(rerun) == _metrics(study), name
 
 
+@pytest.mark.slow
 def test_animate_draws_a_saved_run_without_simulating(tmp_path, monkeypatch):
     from antibacklash.scenario import Scenario
 
@@ -230,6 +233,7 @@ def test_sweep_json_and_report_carry_the_provenance(tmp_path):
     assert "Provenance" in text and doc["provenance"]["versions"]["numba"] in text
 
 
+@pytest.mark.slow
 def test_report_headers_are_readable_with_units_and_hold_no_reprs(tmp_path):
     from antibacklash.reporting.report import build_report
 
@@ -253,6 +257,7 @@ def test_version_comes_from_the_installed_metadata(capsys):
     assert proc.stdout.strip() == f"antibacklash {__version__}"
 
 
+@pytest.mark.slow
 def test_quiet_and_verbose_set_the_level_of_the_library_log(tmp_path, capsys):
     scen = tmp_path / "short.toml"
     scen.write_text(SHORT)
@@ -266,6 +271,7 @@ def test_quiet_and_verbose_set_the_level_of_the_library_log(tmp_path, capsys):
     assert not logging.getLogger("antibacklash").handlers  # the command's handler is gone
 
 
+@pytest.mark.slow
 def test_format_writes_each_figure_in_each_type(tmp_path):
     scen = tmp_path / "short.toml"
     scen.write_text(SHORT)

@@ -37,6 +37,7 @@ def test_increments_are_the_first_and_second_differences():
     assert rms == pytest.approx(np.sqrt(np.mean(np.diff(u, 2, axis=0) ** 2)))
 
 
+@pytest.mark.slow
 def test_rows_cover_the_grid_and_none_is_simulated_once_per_margin(short):
     rows = compare_methods(short, (3.0,), (0.5, 1.0), controllers=["IDC soft"],
                            methods=["none", "rate-qp"], sensings=["platform", "motor + flank"])
@@ -86,6 +87,7 @@ def test_no_method_is_smoother_than_the_linear_programs_bound(short):
         assert f["max_d2u_null_nm"] >= null_bound - 1e-6, f["method"]
 
 
+@pytest.mark.slow
 def test_the_command_writes_its_folder(tmp_path, short):
     """run_method_comparison writes summary.json, summary.md and the figures it lists."""
     out = tmp_path / "cmp"
@@ -99,6 +101,7 @@ def test_the_command_writes_its_folder(tmp_path, short):
     assert "## Continuity" in (out / "summary.md").read_text()
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("arg", ["-1", "x", "0"])
 def test_a_bad_margin_is_a_usage_error(arg, tmp_path):
     proc = subprocess.run([sys.executable, "-m", "antibacklash.cli", "backlash",
@@ -108,6 +111,7 @@ def test_a_bad_margin_is_a_usage_error(arg, tmp_path):
     assert "--margin" in proc.stderr and "Traceback" not in proc.stderr
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("method", ["rate-qp + unload rate", "barrier + unload rate", "rate-qp",
                                     "barrier"])
 def test_the_studys_smc_keeps_every_flank_with_a_margin_below_1_nm(short, method):

@@ -8,6 +8,7 @@ from pathlib import Path
 import pytest
 
 ROOT = Path(__file__).resolve().parent.parent
+pytestmark = pytest.mark.tooling
 
 
 @pytest.fixture(scope="module")
@@ -84,6 +85,7 @@ def test_staged_copy_has_its_mutmut_table(tool, tmp_path, monkeypatch):
     assert tool.environment(tool.TARGETS["rule"])["HYPOTHESIS_PROFILE"] == "mutation"
 
 
+@pytest.mark.git
 def test_staged_tests_of_an_earlier_revision(tool, tmp_path, monkeypatch):
     """--tests-from REV: that revision's tests, today's conftest.py (the hypothesis profile)."""
     monkeypatch.setattr(tool, "STAGE", tmp_path)

@@ -37,6 +37,7 @@ def one_line_error(capsys):
     return lines[0]
 
 
+@pytest.mark.slow
 def test_default_path_writes_figure_and_csv(tmp_path, capsys):
     out = tmp_path / "out"
     assert main(["path", "--out", str(out)]) == 0
@@ -52,6 +53,7 @@ def test_default_path_writes_figure_and_csv(tmp_path, capsys):
     np.testing.assert_allclose(ref.pose, expect.pose, atol=1e-12)
 
 
+@pytest.mark.slow
 def test_example_scenario_and_robot_file(tmp_path, capsys):
     robot = tmp_path / "robot.toml"
     Robot.default().to_toml(robot)
@@ -95,6 +97,7 @@ def test_missing_scenario_file(tmp_path, capsys):
     assert "nope.toml: no such file" in one_line_error(capsys)
 
 
+@pytest.mark.slow
 def test_unreachable_path_from_a_subprocess_has_no_traceback(tmp_path):
     scn = tmp_path / "far.toml"
     scn.write_text('[path]\ntype = "stadium"\ncenter = [0.45, 0.0]\n')

@@ -9,6 +9,7 @@ from antibacklash.plants import MixedPlant, RigidPlant
 from antibacklash.robot import Robot
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("plant_cls", [RigidPlant, MixedPlant])
 def test_free_motion_conserves_kinetic_energy(robot, plant_cls):
     """u = 0, no gravity: the kinetic energy is constant to 1e-6 relative over 1 s."""
@@ -42,6 +43,7 @@ def test_power_balance(robot):
         assert de == pytest.approx(work, rel=1e-4, abs=1e-9)
 
 
+@pytest.mark.slow
 def test_rigid_and_mixed_plants_agree_under_torques():
     robot = Robot.from_dict(five_leg_parameters())
     rng = np.random.default_rng(5)

@@ -22,6 +22,7 @@ def _cli(*args, **kw):
                           capture_output=True, text=True, **kw)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("command", ["run", "backlash", "plan", "path"])
 def test_a_folder_or_a_binary_file_as_scenario_is_one_line(tmp_path, command):
     binary = tmp_path / "b.toml"
@@ -86,6 +87,7 @@ def _interrupt(args, sig, marker, tmp_path):
     return proc.returncode, seen + err
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("sig, code", [(signal.SIGTERM, 143), (signal.SIGINT, 130)])
 def test_an_interrupted_run_writes_what_finished(tmp_path, sig, code):
     out = tmp_path / "o"
@@ -98,6 +100,7 @@ def test_an_interrupted_run_writes_what_finished(tmp_path, sig, code):
     assert (out / "summary.md").read_text().startswith("**PARTIAL: interrupted")
 
 
+@pytest.mark.slow
 def test_an_interrupted_backlash_study_writes_what_finished(tmp_path):
     out = tmp_path / "o"
     rc, err = _interrupt(["backlash", "--play", "1,2", "--out", out], signal.SIGINT, "[2/",
@@ -107,6 +110,7 @@ def test_an_interrupted_backlash_study_writes_what_finished(tmp_path):
     assert doc["interrupted"] is True and 2 <= len(doc["runs"]) < 18
 
 
+@pytest.mark.slow
 def test_an_output_folder_never_mixes_two_runs(tmp_path):
     scen = tmp_path / "s.toml"
     scen.write_text('duration = 0.05\n[[runs]]\ntype = "idc"\nantibacklash = "none"\n'
@@ -223,6 +227,7 @@ def test_the_path_command_validates_the_whole_scenario(tmp_path, capsys):
     assert "colour: unknown key" in err and "controller.kp: expected a gain" in err
 
 
+@pytest.mark.slow
 def test_a_run_that_misses_its_limits_says_so_and_exits_1(tmp_path, capsys):
     scen = tmp_path / "s.toml"
     scen.write_text('duration = 0.1\nlb = -0.5\nub = 0.5\nrl = [-1.0, 1.0, -1.0, 1.0]\n'
@@ -248,12 +253,14 @@ def test_a_default_requirement_no_pattern_can_keep_names_the_best_and_where_it_f
     assert not (tmp_path / "o").exists() or not any((tmp_path / "o").iterdir())
 
 
+@pytest.mark.slow
 def test_the_literal_steps_do_not_fail_the_experiment(tmp_path):
     scen = tmp_path / "s.toml"
     scen.write_text('duration = 0.1\n[[runs]]\ntype = "idc"\nantibacklash = "paper-literal"\n')
     assert main(["run", str(scen), "--out", str(tmp_path / "o")]) == 0
 
 
+@pytest.mark.slow
 def test_backlash_on_a_rigid_scenario_says_it_replaces_the_plant(tmp_path, capsys):
     scen = tmp_path / "s.toml"
     scen.write_text('duration = 0.05\n[plant]\ntype = "rigid"\n'
@@ -274,6 +281,7 @@ def test_qp_stays_on_the_solution_set_of_a_badly_conditioned_b():
                                    atol=1e-12 * max(1.0, np.abs(a.u).max()))
 
 
+@pytest.mark.slow
 def test_an_interrupted_sweep_records_its_state_and_exits_130(tmp_path):
     pytest.importorskip("distributed")
     sweep_file = tmp_path / "s.toml"
@@ -316,6 +324,7 @@ def test_an_unreachable_path_names_the_scenario_file(tmp_path, capsys):
     assert len(err.splitlines()) == 1 and f"{scen}: path: t = " in err and "leg " in err
 
 
+@pytest.mark.slow
 def test_a_ctrl_c_while_the_figures_are_written_keeps_the_summaries(tmp_path, monkeypatch):
     from antibacklash.errors import RunsInterrupted
     from antibacklash.reporting import figures, run_experiment
@@ -367,6 +376,7 @@ def test_reach_is_checked_on_the_geometry_before_the_sampling(tmp_path, capsys):
     assert "unreachable for leg" in err and f"{scen}: path: t = " in err
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("text", [
     '[path]\nsegments = [{type = "arc", center = [0.0, 0.0], radius = 1e-9, start_angle = 0.0, '
     'sweep = 6.283185307179586}]\n',

@@ -61,6 +61,7 @@ def run_folder(tmp_path_factory):
     return out
 
 
+@pytest.mark.slow
 def test_report_of_a_run_folder(run_folder):
     path = write_report(run_folder)
     assert path == run_folder / "report.html"
@@ -72,6 +73,7 @@ def test_report_of_a_run_folder(run_folder):
     assert "max_error_xy_mm" in text and "4-RRR" in text and "claims" in text
 
 
+@pytest.mark.slow
 def test_report_of_a_backlash_folder(run_folder, tmp_path):
     folder = tmp_path / "backlash"
     shutil.copytree(run_folder, folder)
@@ -88,6 +90,7 @@ def test_report_of_a_backlash_folder(run_folder, tmp_path):
     assert "gap crossings per drive" in text and "play [arcmin]" in text  # readable, with units
 
 
+@pytest.mark.slow
 def test_report_of_a_sweep_folder(tmp_path):
     distributed = pytest.importorskip("distributed")
     from antibacklash.reporting import write_sweep_figure

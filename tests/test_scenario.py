@@ -20,7 +20,7 @@ from antibacklash.scenario import (
     load_scenario,
     scenario_from_dict,
 )
-from antibacklash.studies.backlash import at_play, study_scenario
+from antibacklash.studies.backlash_study import at_play, study_scenario
 
 EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
 
@@ -70,6 +70,7 @@ def test_validation_names_the_key(d, key, fragment):
     assert fragment in msg
 
 
+@pytest.mark.slow
 def test_run_command_writes_all_outputs(tmp_path, capsys):
     scen = tmp_path / "short.toml"
     scen.write_text('duration = 0.25\n[[runs]]\ntype = "idc"\nantibacklash = "none"\n'
@@ -97,6 +98,7 @@ def test_run_command_writes_all_outputs(tmp_path, capsys):
     assert "[3/3]" in capsys.readouterr().err  # progress
 
 
+@pytest.mark.slow
 def test_bad_scenario_is_one_line_exit_2(tmp_path):
     scen = tmp_path / "bad.toml"
     scen.write_text('[controller]\ntype = "idc"\nkp = "high"\n')
@@ -116,6 +118,7 @@ def test_unreachable_scenario_path_is_one_line(tmp_path, capsys):
     assert "unreachable" in err and "leg" in err
 
 
+@pytest.mark.slow
 def test_interrupted_run_keeps_the_finished_runs(tmp_path):
     import signal
     import time

@@ -64,6 +64,7 @@ def test_flank_compensation_removes_the_play_when_the_gears_sit_on_their_flanks(
     assert errors[1] < 0.15 * errors[0] and errors[2] < 0.25 * errors[1]
 
 
+@pytest.mark.slow
 def test_the_gear_model_integrates_its_ode_in_contact_and_in_the_play(robot):
     """gear_model_period against an independent integration of d'' = (v - f_m d') / J_m -
     W tau(d, d') where every gear stays on its positive flank (the law is then linear), and
@@ -172,6 +173,7 @@ def test_bad_sensing_settings_name_the_key(robot, kw, key):
         BacklashPlant(robot, **kw)
 
 
+@pytest.mark.slow
 def test_with_motor_sensing_the_play_becomes_a_platform_error(robot):
     """No antibacklash, a soft IDC (stable with motor-side feedback): the true platform error
     grows with the play."""

@@ -8,7 +8,7 @@ import pytest
 
 from antibacklash.control import IDC, SMC
 from antibacklash.errors import ArgumentError
-from antibacklash.plants import MixedPlant
+from antibacklash.plants import MixedPlant, RigidPlant
 from antibacklash.simulation import simulate
 from antibacklash.trajectory import default_reference
 
@@ -19,7 +19,7 @@ def ref():
 
 
 def test_result_arrays_and_identity(robot, ref):
-    res = simulate(robot, ref, IDC(robot, antibacklash="optimal"))
+    res = simulate(RigidPlant(robot), IDC(robot, antibacklash="optimal"), ref)
     n = len(ref.t)
     assert res.u.shape == (n, 4) and res.pose.shape == (n, 3) and res.y2.shape == (n, 1)
     assert np.allclose(res.error, res.pose - ref.pose)
@@ -33,7 +33,7 @@ def test_result_arrays_and_identity(robot, ref):
 def test_diverging_run_is_partial_and_saved_as_such(robot, ref, tmp_path):
     bad_model = robot.replace(platform_mass=0.05)  # a grossly wrong model with high gains
     with pytest.warns(RuntimeWarning, match="partial"):
-        res = simulate(robot, ref, IDC(bad_model, kp=4e6, kd=4e3), divergence_limit=1e-3)
+        res = simulate(RigidPlant(robot), IDC(bad_model, kp=4e6, kd=4e3), ref, divergence_limit=1e-3)
     assert res.partial and "step" in res.message
     assert 0 < len(res) < len(ref.t)
     res.save(tmp_path)
@@ -45,10 +45,10 @@ def test_diverging_run_is_partial_and_saved_as_such(robot, ref, tmp_path):
 
 def test_noise_is_seeded(robot, ref):
     noise = {"pose": 2e-6, "velocity": 1e-4}
-    a = simulate(robot, ref, IDC(robot), noise=noise, seed=3)
-    b = simulate(robot, ref, IDC(robot), noise=noise, seed=3)
-    c = simulate(robot, ref, IDC(robot), noise=noise, seed=4)
-    clean = simulate(robot, ref, IDC(robot))
+    a = simulate(RigidPlant(robot), IDC(robot), ref, noise=noise, seed=3)
+    b = simulate(RigidPlant(robot), IDC(robot), ref, noise=noise, seed=3)
+    c = simulate(RigidPlant(robot), IDC(robot), ref, noise=noise, seed=4)
+    clean = simulate(RigidPlant(robot), IDC(robot), ref)
     assert np.array_equal(a.u, b.u)
     assert not np.array_equal(a.u, c.u)
     assert a.metrics()["max_error_xy_mm"] > clean.metrics()["max_error_xy_mm"]
@@ -56,21 +56,22 @@ def test_noise_is_seeded(robot, ref):
 
 def test_model_mismatch_degrades_but_antibacklash_still_holds(robot, ref):
     plant_robot = robot.replace(platform_mass=1.2, m2=1.1)
-    exact = simulate(robot, ref, SMC(robot, antibacklash="optimal")).metrics()
-    wrong = simulate(plant_robot, ref, SMC(robot, antibacklash="optimal")).metrics()
+    exact = simulate(RigidPlant(robot), SMC(robot, antibacklash="optimal"), ref).metrics()
+    wrong = simulate(RigidPlant(plant_robot), SMC(robot, antibacklash="optimal"), ref).metrics()
     assert wrong["max_error_xy_mm"] > exact["max_error_xy_mm"]
     assert wrong["min_margin_nm"] >= 0
 
 
+@pytest.mark.slow
 def test_rigid_and_mixed_plants_agree_in_closed_loop(robot):
     ref = default_reference().head(0.12)
-    a = simulate(robot, ref, IDC(robot, antibacklash="optimal"))
-    b = simulate(robot, ref, IDC(robot, antibacklash="optimal"), plant=MixedPlant(robot))
+    a = simulate(RigidPlant(robot), IDC(robot, antibacklash="optimal"), ref)
+    b = simulate(MixedPlant(robot), IDC(robot, antibacklash="optimal"), ref)
     assert np.abs(a.pose - b.pose).max() < 1e-9
 
 
 def test_save_writes_csv_npz_json(robot, ref, tmp_path):
-    res = simulate(robot, ref, IDC(robot))
+    res = simulate(RigidPlant(robot), IDC(robot), ref)
     res.save(tmp_path)
     header = (tmp_path / "result.csv").read_text().splitlines()[0]
     assert header.startswith("t_s,x_m,y_m,psi_rad") and "u3_Nm" in header
@@ -81,16 +82,16 @@ def test_save_writes_csv_npz_json(robot, ref, tmp_path):
 def test_unknown_noise_key(robot, ref):
     with pytest.raises(ArgumentError, match="noise"):
         with warnings.catch_warnings():
-            simulate(robot, ref, IDC(robot), noise={"angle": 1.0})
+            simulate(RigidPlant(robot), IDC(robot), ref, noise={"angle": 1.0})
 
 
 def test_settle_runs_at_rest_first_and_returns_the_reference_span(robot):
     ref = default_reference().head(0.1)
-    res = simulate(robot, ref, IDC(robot), settle=0.05)
+    res = simulate(RigidPlant(robot), IDC(robot), ref, settle=0.05)
     assert len(res) == len(ref.t) and res.t[0] == pytest.approx(ref.t[0])
     assert np.allclose(res.reference, ref.pose)
     with pytest.raises(ValueError, match="settle"):
-        simulate(robot, default_reference()[500:600], IDC(robot), settle=0.01)
+        simulate(RigidPlant(robot), IDC(robot), default_reference()[500:600], settle=0.01)
 
 
 def test_should_stop_ends_the_run_as_partial(robot, ref):
@@ -101,5 +102,5 @@ def test_should_stop_ends_the_run_as_partial(robot, ref):
         return len(calls) >= 2  # asked at samples 0 and 100: stop at 100
 
     with pytest.warns(RuntimeWarning, match="interrupted at step 100"):
-        res = simulate(robot, ref, IDC(robot), should_stop=stop)
+        res = simulate(RigidPlant(robot), IDC(robot), ref, should_stop=stop)
     assert res.partial and len(res) == 101 and np.isfinite(res.u).all()

@@ -8,11 +8,12 @@ import ast
 import importlib
 import json
 import signal
+import sys
 from pathlib import Path
 
 import pytest
 
-from antibacklash.errors import RunsInterrupted
+from antibacklash.errors import AntibacklashDeprecationWarning, RunsInterrupted
 from antibacklash.reporting import write_experiment_folder, write_then_reraise
 from antibacklash.scenario import scenario_from_dict
 from antibacklash.studies.paper import Experiment, experiment, summary
@@ -74,7 +75,7 @@ def test_a_complete_study_is_written_and_nothing_raised(study, tmp_path):
 @pytest.mark.parametrize("old, new, names", [
     ("antibacklash.studies.backlash", "antibacklash.studies.backlash_study",
      ["run_study", "study_scenario", "study_summary", "at_play", "run_label", "STUDY_RUNS",
-      "DEFAULT_PLAYS", "SETTLE", "UNLOAD_RATE", "_SMC"]),
+      "DEFAULT_PLAYS", "SETTLE", "UNLOAD_RATE"]),
     ("antibacklash.reporting.outputs", "antibacklash.reporting.experiment_writer",
      ["run_experiment", "write_experiment", "summary_markdown", "FIGURE_OF"]),
     ("antibacklash.reporting.outputs", "antibacklash.reporting.backlash_writer",
@@ -83,23 +84,28 @@ def test_a_complete_study_is_written_and_nothing_raised(study, tmp_path):
     ("antibacklash.reporting.methods", "antibacklash.reporting.methods_writer",
      ["run_method_comparison", "write_method_comparison", "methods_markdown"]),
     ("antibacklash.reporting.methods", "antibacklash.studies.methods",
-     ["checks", "NEW_METHODS", "REFERENCE", "_slope", "_least_margin"]),
+     ["checks", "NEW_METHODS", "REFERENCE"]),
     ("antibacklash.reporting.sweep", "antibacklash.reporting.sweep_writer",
      ["sweep_figure", "write_sweep_figure", "metric_values", "key_label", "FIGURE_NAME"]),
 ])
 def test_the_old_module_paths_hold_the_moved_names(old, new, names):
-    before, after = importlib.import_module(old), importlib.import_module(new)
+    sys.modules.pop(old, None)
+    with pytest.warns(AntibacklashDeprecationWarning, match="removed in antibacklash"):
+        before = importlib.import_module(old)
+    after = importlib.import_module(new)
     for name in names:
         assert getattr(before, name) is getattr(after, name), name
-    first = Path(before.__file__).read_text().splitlines()[0]
-    assert first == "# shim: moves into the deprecation table"
+    assert not (SRC.parent / Path(*old.split("."))).with_suffix(".py").exists(), \
+        f"{old}: the deprecation table serves it; no file is left at the old path"
 
 
 def test_the_comparisons_vocabularies_keep_their_old_names():
     from antibacklash.studies import methods
 
-    assert methods.METHODS is methods.COMPARED_METHODS
-    assert methods.CONTROLLERS is methods.STUDY_CONTROLLERS
+    with pytest.warns(AntibacklashDeprecationWarning, match="COMPARED_METHODS"):
+        assert methods.METHODS is methods.COMPARED_METHODS
+    with pytest.warns(AntibacklashDeprecationWarning, match="STUDY_CONTROLLERS"):
+        assert methods.CONTROLLERS is methods.STUDY_CONTROLLERS
     assert set(methods.COMPARED_METHODS) >= {"none", "optimal", "optimal + unload rate"}
 
 

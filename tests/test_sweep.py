@@ -182,6 +182,7 @@ def four(client2, tmp_path_factory):
     return out, outcome
 
 
+@pytest.mark.slow
 def test_four_runs_on_two_workers(four):
     out, outcome = four
     rows = _rows(out)
@@ -195,6 +196,7 @@ def test_four_runs_on_two_workers(four):
     assert (out / "sweep.json").exists() and (out / "sweep.png").exists()
 
 
+@pytest.mark.slow
 def test_one_worker_gives_identical_metrics(four, tmp_path):
     out, _ = four
     cluster, client = _client1()
@@ -206,6 +208,7 @@ def test_one_worker_gives_identical_metrics(four, tmp_path):
     assert _metrics(_rows(tmp_path)) == _metrics(_rows(out))
 
 
+@pytest.mark.slow
 def test_failing_run_is_recorded(client2, tmp_path):
     doc = {"scenario": BASE, "grid": {"path.radius": [0.08, 0.6],
                                       "law.v_max": [0.5, -1.0]},
@@ -224,6 +227,7 @@ def test_failing_run_is_recorded(client2, tmp_path):
     assert again.ran == 0 and again.skipped == 4 and len(_rows(tmp_path)) == 4
 
 
+@pytest.mark.slow
 def test_resume_refuses_a_changed_base(client2, four, tmp_path):
     out, _ = four
     other = sweep_from_dict({**FOUR, "scenario": {**BASE, "duration": 0.05}})
@@ -231,6 +235,7 @@ def test_resume_refuses_a_changed_base(client2, four, tmp_path):
         run_sweep(other, out, client=client2, progress=False, resume=True)
 
 
+@pytest.mark.slow
 def test_interrupted_sweep_resumes_every_run_once(client2, tmp_path):
     sweep_file = tmp_path / "s.toml"
     sweep_file.write_text(
@@ -263,6 +268,7 @@ def test_interrupted_sweep_resumes_every_run_once(client2, tmp_path):
     assert len({r["run_id"] for r in rows}) == 6 and {r["status"] for r in rows} == {"ok"}
 
 
+@pytest.mark.slow
 def test_cli_sweep_on_a_running_scheduler(client2, tmp_path, capsys):
     sweep_file = tmp_path / "s.toml"
     sweep_file.write_text('[scenario]\nduration = 0.05\n[[scenario.runs]]\ntype = "idc"\n'
@@ -301,6 +307,7 @@ def _synthetic(keys_values, failed=()):
     return columns, rows, keys
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("grid", [
     {"a": [1.0, 2.0, 3.0], "b": [0.5, 1.0], "c": ["none", "optimal"]},   # heatmaps
     {"a": [1.0, 2.0, 3.0], "c": ["none", "optimal"]},                   # lines

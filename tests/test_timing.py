@@ -64,6 +64,7 @@ def test_feasible_forces_need_finite_limits(robot):
         feasible_forces(robot, np.zeros(3), RL, None, 40.0)
 
 
+@pytest.mark.slow
 def test_the_default_law_checks_feasible_and_can_run_faster(robot):
     c = check_law(Path.stadium(), trapezoidal(0.5, 5.0), robot, RL, -40.0, 40.0)
     assert c.feasible and c.min_slack_nm > 0 and c.max_scale > 1.0
@@ -77,6 +78,7 @@ def optimal(robot):
     return fastest_law(Path.stadium(), robot, RL, -40.0, 40.0, reserve=0.05)
 
 
+@pytest.mark.slow
 def test_fastest_law_is_faster_and_feasible_at_every_sample_by_an_independent_lp(robot, optimal):
     path = Path.stadium()
     assert isinstance(optimal, Tabulated)
@@ -104,6 +106,7 @@ def test_no_null_space_means_the_sign_requirement_is_infeasible():
         fastest_law(Path.stadium(), robot, np.array([-1.0, 1.0, -1.0]) * 5.0, -6.0, 6.0)
 
 
+@pytest.mark.slow
 def test_plan_writes_laws_and_runnable_scenarios(tmp_path):
     scen = tmp_path / "s.toml"
     scen.write_text("lb = -40.0\nub = 40.0\n")
@@ -136,6 +139,7 @@ def test_a_tabulated_law_belongs_to_its_path():
         Path.stadium().sample(law, 1e-3)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("legs", [5, 6])
 def test_fastest_law_for_more_redundant_robots(legs):
     robot = _robot(legs)

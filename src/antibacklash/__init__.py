@@ -7,10 +7,15 @@ kinematics, dynamics) -> :mod:`.trajectory` (paths, time laws, references) -> :m
 :mod:`.scenario` (files -> objects) -> :mod:`.studies` (the paper's experiment, the backlash
 study, sweeps) -> :mod:`.reporting` (figures, summaries, HTML report, animation) -> :mod:`.cli`.
 A package never imports one to its right. SI units throughout.
+
+Old names of earlier versions (``antibacklash.plant``, ``antibacklash.sweep``, ...) still work
+and warn: :mod:`.deprecations` holds their table, with the version that removes each.
 """
 
+from . import deprecations
 from .errors import (
     AnimationError,
+    AntibacklashDeprecationWarning,
     AntibacklashError,
     ArgumentError,
     BoundsError,
@@ -32,6 +37,7 @@ from .robot import Robot
 
 __all__ = [
     "AnimationError",
+    "AntibacklashDeprecationWarning",
     "AntibacklashError",
     "ArgumentError",
     "BoundsError",
@@ -50,3 +56,7 @@ __all__ = [
     "UnreachablePoseError",
     "__version__",
 ]
+
+# The old module paths and names of DEPRECATED (antibacklash/deprecations.py), with a warning.
+deprecations.install()
+__getattr__ = deprecations.module_getattr(__name__)

@@ -1,4 +1,4 @@
-"""Every exception type of the package.
+"""Every exception type of the package, and its deprecation warning.
 
 Every error a user can cause by bad input subclasses :class:`ValueError` (as python-control does),
 so ``except ValueError`` still works; failures of a computation subclass :class:`RuntimeError`.
@@ -219,3 +219,12 @@ class RunsInterrupted(KeyboardInterrupt):
         self.results = results
         #: The signal that stopped the study (SIGINT or SIGTERM), None if unknown.
         self.signum = signum
+
+
+class AntibacklashDeprecationWarning(DeprecationWarning):
+    """An old name or call form of the package was used (:mod:`antibacklash.deprecations`).
+
+    The message names the old name, the new one and the version that removes the old one. A
+    subclass of :class:`DeprecationWarning`, so that the usual filters apply; the test suite turns
+    it into an error (``filterwarnings`` in ``pyproject.toml``).
+    """

@@ -12,6 +12,7 @@ import warnings
 
 import numpy as np
 
+from ..deprecations import warn_deprecated
 from ..errors import (
     AntibacklashError,
     ArgumentError,
@@ -67,7 +68,8 @@ def simulate(plant, controller, reference, /, *args, noise: dict | None = None, 
     ``simulate(plant, controller, reference)``; the plant holds the physical robot, the controller
     its own model (so a controller built on ``robot.replace(...)`` simulates model mismatch).
     The earlier form ``simulate(robot, reference, controller, plant=None)`` still works (a rigid
-    plant of ``robot`` by default) and warns that it is deprecated.
+    plant of ``robot`` by default) and warns that it is deprecated (removed in 0.3,
+    :data:`antibacklash.deprecations.CALL_FORMS`).
 
     Parameters
     ----------
@@ -107,8 +109,7 @@ def simulate(plant, controller, reference, /, *args, noise: dict | None = None, 
         :class:`RuntimeWarning` says so too.
     """
     if isinstance(plant, Robot):  # the earlier form simulate(robot, reference, controller, plant)
-        warnings.warn("simulate(robot, reference, controller, plant) is deprecated; use "
-                      "simulate(plant, controller, reference)", DeprecationWarning, stacklevel=2)
+        warn_deprecated("simulate(robot, reference, controller, plant=None)")
         robot, reference, controller = plant, controller, reference
         if len(args) > 1 or set(legacy) - {"plant"} or (args and legacy):
             raise TypeError("simulate(robot, reference, controller, plant=None, ...): unexpected "

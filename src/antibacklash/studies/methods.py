@@ -71,6 +71,7 @@ import numpy as np
 
 from ..allocation import distribute, feed_forward
 from ..control import IDC, default_rl
+from ..deprecations import module_getattr
 from ..errors import RunsInterrupted
 from ..plants import BacklashPlant
 from ..scenario import RunSpec
@@ -99,10 +100,6 @@ STUDY_CONTROLLERS: dict[str, dict[str, Any]] = {
     "SMC": {"type": "smc", **_SMC},
     "IDC soft": {"type": "idc", "kp": 100.0, "kd": 10.0},
 }
-#: The earlier names of :data:`COMPARED_METHODS` and :data:`STUDY_CONTROLLERS` (they read as
-#: ``allocation.METHODS`` and ``control.CONTROLLERS``, which mean other things).
-METHODS = COMPARED_METHODS
-CONTROLLERS = STUDY_CONTROLLERS
 #: The sensings compared: label -> ``[plant.backlash]`` keys.
 SENSINGS: dict[str, dict[str, Any]] = {
     "platform": {"sensing": "platform"},
@@ -611,3 +608,8 @@ def method_comparison(scenario, plays=DEFAULT_PLAYS, margins=DEFAULT_MARGINS, *,
     doc = comparison_summary(scenario, rows, ff, plays, margins, bounds) if rows else {}
     return MethodComparison(scenario, rows, ff, list(plays), list(margins), bounds, doc,
                             interrupted=interrupted, signum=signum)
+
+
+# The earlier names METHODS and CONTROLLERS (they read as allocation.METHODS and
+# control.CONTROLLERS, which mean other things) are served by the deprecation table.
+__getattr__ = module_getattr(__name__)

@@ -39,8 +39,8 @@ from collections.abc import Mapping
 from typing import Any
 
 from .. import schema as sch
-from ..schema import read_toml  # noqa: F401  (the scenario and path readers' TOML reader)
 from ..errors import ConfigError, PathConfigError
+from ..schema import read_toml  # noqa: F401  (the scenario and path readers' TOML reader)
 from .laws import Tabulated, TimeLaw, smooth, trapezoidal
 from .orientation import KINDS, Orientation
 from .path import DEFAULT_A_MAX, DEFAULT_PERIOD, DEFAULT_V_MAX, Path
