@@ -18,11 +18,34 @@ from typing import Any, ClassVar, TypeVar
 
 from .errors import ArgumentError, ConfigError, ScenarioError
 
+__all__ = ["Check", "Settings", "check_keys", "choice", "join", "nonnegative", "number", "one_of",
+           "optional", "per_drive", "positive", "read_toml", "setting", "vector"]
+
 S = TypeVar("S", bound="Settings")
 
 
 def check_keys(d, required, optional=(), *, path: str = "", error=ConfigError) -> None:
-    """Check that mapping ``d`` has every key of ``required`` and nothing outside ``required | optional``."""
+    """Check that mapping ``d`` has every key of ``required`` and nothing outside ``required | optional``.
+
+    Parameters
+    ----------
+    d : Mapping
+        The table to check.
+    required : iterable of str
+        Keys that must be present.
+    optional : iterable of str, optional
+        Further keys that may be present.
+    path : str, optional
+        Dotted key path of ``d``, prefixed to the key in every message (default: the root).
+    error : type, optional
+        The :class:`~antibacklash.errors.ConfigError` subclass to raise (default ConfigError).
+
+    Raises
+    ------
+    ConfigError
+        As ``error``: ``d`` not a mapping (at ``path``, ``<root>`` when empty), an unknown key
+        (naming the allowed ones) or a missing key, at the key's path.
+    """
     if not isinstance(d, Mapping):
         raise error(path or "<root>", "a table", type(d).__name__)
     allowed = set(required) | set(optional)
@@ -36,7 +59,19 @@ def check_keys(d, required, optional=(), *, path: str = "", error=ConfigError) -
 
 
 def join(path: str, key) -> str:
-    """Extend a dotted key path by a key (str) or an index (int)."""
+    """Extend a dotted key path by a key (str) or an index (int).
+
+    Parameters
+    ----------
+    path : str
+        The key path so far; empty for the root.
+    key : str or int
+        A key (``path.key``, or ``key`` alone at the root) or an index (``path[key]``).
+
+    Returns
+    -------
+    str
+    """
     if isinstance(key, int):
         return f"{path}[{key}]"
     return f"{path}.{key}" if path else str(key)
@@ -44,7 +79,28 @@ def join(path: str, key) -> str:
 
 def number(value, path: str, *, positive: bool = False, nonnegative: bool = False,
            error=ConfigError) -> float:
-    """A finite float, optionally > 0 or >= 0."""
+    """A finite float, optionally > 0 or >= 0.
+
+    Parameters
+    ----------
+    value : object
+        The value to check: an int or a float (a bool is not a number here).
+    path : str
+        Its dotted key path, for the message.
+    positive, nonnegative : bool, optional
+        Require ``value > 0`` or ``value >= 0`` (default False).
+    error : type, optional
+        The :class:`~antibacklash.errors.ConfigError` subclass to raise (default ConfigError).
+
+    Returns
+    -------
+    float
+
+    Raises
+    ------
+    ConfigError
+        As ``error``, at ``path``: not a number, not finite, or outside the required range.
+    """
     if isinstance(value, bool) or not isinstance(value, (int, float)):
         raise error(path, "a number", value)
     v = float(value)
@@ -58,7 +114,29 @@ def number(value, path: str, *, positive: bool = False, nonnegative: bool = Fals
 
 
 def vector(value, path: str, length: int | None = None, *, error=ConfigError) -> list[float]:
-    """A list of finite floats, optionally of a given length."""
+    """A list of finite floats, optionally of a given length.
+
+    Parameters
+    ----------
+    value : object
+        The value to check: a sequence of numbers (not a string).
+    path : str
+        Its dotted key path; an entry is reported as ``path[i]``.
+    length : int, optional
+        The number of entries required (default: any).
+    error : type, optional
+        The :class:`~antibacklash.errors.ConfigError` subclass to raise (default ConfigError).
+
+    Returns
+    -------
+    list of float
+
+    Raises
+    ------
+    ConfigError
+        As ``error``: not a sequence or of the wrong length (at ``path``), or an entry that is
+        not a finite number (at ``path[i]``).
+    """
     if isinstance(value, (str, bytes)) or not isinstance(value, Sequence):
         raise error(path, f"a list of {length or ''} numbers".replace("  ", " "), value)
     if length is not None and len(value) != length:
@@ -67,7 +145,29 @@ def vector(value, path: str, length: int | None = None, *, error=ConfigError) ->
 
 
 def choice(value, path: str, options, *, error=ConfigError):
-    """One of a fixed set of values."""
+    """One of a fixed set of values.
+
+    Parameters
+    ----------
+    value : object
+        The value to check.
+    path : str
+        Its dotted key path, for the message.
+    options : iterable
+        The allowed values; a bool matches only a bool (``True`` is not ``1``).
+    error : type, optional
+        The :class:`~antibacklash.errors.ConfigError` subclass to raise (default ConfigError).
+
+    Returns
+    -------
+    object
+        ``value`` itself.
+
+    Raises
+    ------
+    ConfigError
+        As ``error``, at ``path``, listing the options, when ``value`` is none of them.
+    """
     is_bool = isinstance(value, bool)
     if not any(value == o and is_bool == isinstance(o, bool) for o in options):
         raise error(path, "one of " + ", ".join(repr(o) for o in options), value)
@@ -75,7 +175,26 @@ def choice(value, path: str, options, *, error=ConfigError):
 
 
 def read_toml(file, error: type[ConfigError] = ScenarioError) -> dict:
-    """Read a TOML file; a syntax error becomes a one-line ``error`` naming the file."""
+    """Read a TOML file; a syntax error becomes a one-line ``error`` naming the file.
+
+    Parameters
+    ----------
+    file : str or os.PathLike
+        The TOML file.
+    error : type, optional
+        The :class:`~antibacklash.errors.ConfigError` subclass to raise (default ScenarioError).
+
+    Returns
+    -------
+    dict
+        The parsed document.
+
+    Raises
+    ------
+    ConfigError
+        As ``error``, at key ``<file>`` with the file as source: not valid TOML, not UTF-8 text, a
+        folder, or not readable. A missing file raises :class:`FileNotFoundError`.
+    """
     file = Path(file)
     try:
         with file.open("rb") as fh:
@@ -100,7 +219,22 @@ Check = Callable[[Any, str], Any]
 
 
 def setting(default: Any, check: Check | None = None, doc: str = "") -> Any:
-    """A settings field: its default, its check and its meaning (with units), declared once."""
+    """A settings field: its default, its check and its meaning (with units), declared once.
+
+    Parameters
+    ----------
+    default : object
+        The field's default (put through ``check`` too, at construction).
+    check : Check, optional
+        ``check(value, key)``, returning the normalised value or raising ConfigError (default: none).
+    doc : str, optional
+        The field's meaning, with its SI unit, as :meth:`Settings.describe_keys` reports it.
+
+    Returns
+    -------
+    dataclasses.Field
+        With ``check`` and ``doc`` in its metadata.
+    """
     return dataclasses.field(default=default, metadata={"check": check, "doc": doc})
 
 
@@ -129,7 +263,29 @@ class Settings:
     @classmethod
     def given(cls: type[S], settings: Settings | None, params: Mapping, owner: str) -> S:
         """``settings`` (an instance of this class), or one made from the keyword ``params`` of
-        ``owner``'s constructor; not both."""
+        ``owner``'s constructor; not both.
+
+        Parameters
+        ----------
+        settings : Settings or None
+            An instance of this class, or None to make one from ``params``.
+        params : Mapping
+            Field name -> value, the keyword parameters given to ``owner``.
+        owner : str
+            The constructor's name, for the message.
+
+        Returns
+        -------
+        Settings
+            Of this class: ``settings`` itself, or ``cls(**params)``.
+
+        Raises
+        ------
+        ArgumentError
+            Both ``settings`` and ``params`` given, or ``settings`` not of this class.
+        ConfigError
+            A bad value in ``params``.
+        """
         if settings is None:
             return cls(**params)
         if params:
@@ -141,18 +297,52 @@ class Settings:
 
     @classmethod
     def keys(cls) -> tuple[str, ...]:
-        """The field names: the keys a scenario table may hold."""
+        """The field names: the keys a scenario table may hold.
+
+        Returns
+        -------
+        tuple of str
+            In declaration order.
+        """
         return tuple(f.name for f in dataclasses.fields(cls))
 
     @classmethod
     def describe_keys(cls) -> dict[str, tuple[str, Any]]:
-        """key -> (meaning, default) of every field, for documentation and messages."""
+        """key -> (meaning, default) of every field, for documentation and messages.
+
+        Returns
+        -------
+        dict
+            Field name -> (the ``doc`` of :func:`setting`, the default as declared, unchecked).
+        """
         return {f.name: (f.metadata.get("doc", ""), f.default) for f in dataclasses.fields(cls)}
 
     @classmethod
     def from_dict(cls: type[S], table: Mapping | None, *, path: str = "",
                   error: type[ConfigError] = ConfigError, ignore: Sequence[str] = ()) -> S:
-        """Settings from a table; unknown keys and bad values raise ``error`` under ``path``."""
+        """Settings from a table; unknown keys and bad values raise ``error`` under ``path``.
+
+        Parameters
+        ----------
+        table : Mapping or None
+            Field name -> value; a missing field takes its default (None: all defaults).
+        path : str, optional
+            Dotted key path of the table, prefixed to the key in every message (``runs[1]``).
+        error : type, optional
+            The :class:`~antibacklash.errors.ConfigError` subclass to raise (default ConfigError).
+        ignore : sequence of str, optional
+            Further keys the table may hold, which are not passed to the settings.
+
+        Returns
+        -------
+        Settings
+            Of this class.
+
+        Raises
+        ------
+        ConfigError
+            As ``error``: ``table`` not a mapping, an unknown key, or a bad value, at its key path.
+        """
         table = {} if table is None else table
         check_keys(table, (), cls.keys() + tuple(ignore), path=path, error=error)
         try:
@@ -180,7 +370,13 @@ class Settings:
         return dataclasses.replace(self, **changes)
 
     def to_dict(self) -> dict[str, Any]:
-        """The fields as plain Python values (lists for arrays)."""
+        """The fields as plain Python values (lists for arrays).
+
+        Returns
+        -------
+        dict
+            Field name -> value, the checked values (``tolist()`` of any that has it).
+        """
         out = {}
         for f in dataclasses.fields(self):
             v = getattr(self, f.name)
@@ -230,24 +426,80 @@ def _frozen(v):
 
 # ------------------------------------------------------------------------- field checks
 def positive(value, key: str) -> float:
-    """A finite number > 0."""
+    """A finite number > 0.
+
+    Parameters
+    ----------
+    value : object
+        The value to check.
+    key : str
+        Its key, for the message.
+
+    Returns
+    -------
+    float
+
+    Raises
+    ------
+    ConfigError
+        Not a finite number > 0.
+    """
     return number(value, key, positive=True)
 
 
 def nonnegative(value, key: str) -> float:
-    """A finite number >= 0."""
+    """A finite number >= 0.
+
+    Parameters
+    ----------
+    value : object
+        The value to check.
+    key : str
+        Its key, for the message.
+
+    Returns
+    -------
+    float
+
+    Raises
+    ------
+    ConfigError
+        Not a finite number >= 0.
+    """
     return number(value, key, nonnegative=True)
 
 
 def optional(check: Check) -> Check:
-    """``check``, or None allowed."""
+    """``check``, or None allowed.
+
+    Parameters
+    ----------
+    check : Check
+        The check of a value that is not None.
+
+    Returns
+    -------
+    Check
+        Returns None for None, else ``check(value, key)``.
+    """
     def opt(value, key):
         return None if value is None else check(value, key)
     return opt
 
 
 def one_of(*options) -> Check:
-    """One of a fixed set of values."""
+    """One of a fixed set of values.
+
+    Parameters
+    ----------
+    *options
+        The allowed values (a bool matches only a bool, as in :func:`choice`).
+
+    Returns
+    -------
+    Check
+        Returns the value itself; raises ConfigError, listing the options, for any other.
+    """
     def pick(value, key):
         return choice(value, key, options)
     return pick
@@ -255,7 +507,19 @@ def one_of(*options) -> Check:
 
 def per_drive(*, positive: bool = False, nonnegative: bool = False) -> Check:
     """A number (every drive) or a list of numbers (one per drive; the length is checked where
-    the robot is known), each optionally > 0 or >= 0. Returns a float or a tuple of floats."""
+    the robot is known), each optionally > 0 or >= 0.
+
+    Parameters
+    ----------
+    positive, nonnegative : bool, optional
+        Require each number to be > 0 or >= 0 (default False).
+
+    Returns
+    -------
+    Check
+        Returns a float, or a tuple of floats for a list, tuple or array; raises ConfigError
+        for anything else (an entry reported as ``key[i]``).
+    """
     def check(value, key):
         if hasattr(value, "tolist"):
             value = value.tolist()
