@@ -13,7 +13,7 @@ from ..studies.paper import fmt
 from . import figures
 from .writing import (
     SCENARIO_NAME,
-    open_folder,
+    open_study_folder,
     run_folder_name,
     write_figure,
     write_then_reraise,
@@ -86,14 +86,9 @@ def write_study_folder(study: BacklashStudy, out, *, formats=("png",)) -> dict:
         The summary document.
     """
     scenario, results = study.scenario, study.runs
-    doc = dict(study.summary)
     names = [run_folder_name(k, r, f"play{p:g}_") for k, (p, r) in enumerate(results, 1)]
-    doc["results"] = names
-    text = study_markdown(doc)
-    if study.interrupted:
-        doc["interrupted"] = True
-        text = f"**PARTIAL: interrupted after {len(results)} runs.**\n\n" + text
-    folder = open_folder(out, "backlash", doc, text)
+    folder, doc = open_study_folder(out, "backlash", study, study_markdown, f"{len(results)} runs",
+                                    results=names)
     for j, play in enumerate(study.played()):  # one scenario per play: `antibacklash run` reproduces it
         name = SCENARIO_NAME if j == 0 else f"scenario_play{play:g}.toml"
         study.scenario_at(play).to_toml(folder.path(name))

@@ -26,7 +26,7 @@ from .trajectory import plot_reference
 from .writing import (
     FORMATS,
     SCENARIO_NAME,
-    open_folder,
+    open_study_folder,
     run_folder_name,
     write_figure,
     write_then_reraise,
@@ -159,17 +159,11 @@ def write_experiment_folder(study: Experiment, out, *, formats=("png",)) -> dict
         The summary document.
     """
     scenario, results = study.scenario, study.runs
-    doc = dict(study.summary)
     names = [run_folder_name(k, r) for k, r in enumerate(results, 1)]
-    doc["results"] = names
-    plots = _experiment_figures(study, doc)
-    doc["figures"] = [f"{stem}.{kind}" for stem in plots for kind in formats or ("png",)]
-    text = summary_markdown(doc)
-    if study.interrupted:
-        doc["interrupted"] = True
-        text = (f"**PARTIAL: interrupted after {len(results)} of {len(scenario.runs)} runs.**\n\n"
-                + text)
-    folder = open_folder(out, "run", doc, text)
+    plots = _experiment_figures(study, study.summary)  # the penalty figure reads its rows and runs
+    folder, doc = open_study_folder(
+        out, "run", study, summary_markdown, f"{len(results)} of {len(scenario.runs)} runs",
+        results=names, figures=[f"{stem}.{kind}" for stem in plots for kind in formats or ("png",)])
     scenario.to_toml(folder.path(SCENARIO_NAME))
     with writing_figures(folder, study.interrupted, results):
         for name, res in zip(names, results):

@@ -17,7 +17,7 @@ from ..studies.methods import (
     method_comparison,
 )
 from . import figures
-from .writing import open_folder, write_then_reraise, writing_figures
+from .writing import open_study_folder, write_then_reraise, writing_figures
 
 
 def _fmt(v, spec: str = ".3g") -> str:
@@ -126,12 +126,8 @@ def write_comparison(study: MethodComparison, out) -> dict:
     -------
     dict
     """
-    doc = dict(study.summary)
-    text = methods_markdown(doc)
-    if study.interrupted:
-        doc["interrupted"] = True
-        text = f"**PARTIAL: interrupted after {len(study.rows)} rows.**\n\n" + text
-    folder = open_folder(out, "backlash --compare-methods", doc, text)
+    folder, doc = open_study_folder(out, "backlash --compare-methods", study, methods_markdown,
+                                    f"{len(study.rows)} rows")
     with writing_figures(folder, study.interrupted, study.rows):
         for sensing in study.sensings():
             name = "methods_" + sensing.replace(" + ", "_").replace(" ", "_") + ".png"

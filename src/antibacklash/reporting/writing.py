@@ -1,10 +1,11 @@
 """What every writer of a study's folder shares (docs/design.md, section 10).
 
 A writer takes a study's result (:class:`~antibacklash.studies.stopping.StudyResult`) and writes
-its folder in one order: the summaries first (:func:`open_folder`), then the time series and the
-figures (:func:`writing_figures`, which keeps the summaries and says so in the manifest when a
-Ctrl-C comes while they are written). :func:`write_then_reraise` is the one place where an
-interrupted study is written (what finished, marked) and its interruption re-raised.
+its folder in one order: the summaries first (:func:`open_study_folder`, marked when the study
+was interrupted), then the time series and the figures (:func:`writing_figures`, which keeps the
+summaries and says so in the manifest when a Ctrl-C comes while they are written).
+:func:`write_then_reraise` is the one place where an interrupted study is written (what finished,
+marked) and its interruption re-raised.
 """
 
 from __future__ import annotations
@@ -85,6 +86,41 @@ def open_folder(out, command: str, doc: dict, text: str) -> OutputFolder:
     folder.path("summary.json").write_text(json.dumps(doc, indent=2))
     folder.path("summary.md").write_text(text)
     return folder
+
+
+def open_study_folder(out, command: str, study, markdown: Callable[[dict], str], done: str,
+                      **extra) -> tuple[OutputFolder, dict]:
+    """Open the folder of a study's result and write its summaries (:func:`open_folder`): the
+    study's summary document with the keys ``extra`` added (the run folders, the figure files),
+    and ``markdown`` of it; a study that was interrupted is marked ``interrupted`` in the
+    document and "PARTIAL: interrupted after ``done``" at the head of the Markdown.
+
+    Parameters
+    ----------
+    out : path-like
+    command : str
+        Recorded in the manifest.
+    study : StudyResult
+        Its ``summary`` and ``interrupted``.
+    markdown : callable
+        ``markdown(doc)``: the summary.md text of the document.
+    done : str
+        What finished, for the PARTIAL line (``"3 of 12 runs"``).
+    **extra
+        More keys of the document, in this order, before the Markdown is made.
+
+    Returns
+    -------
+    (OutputFolder, dict)
+        The folder and the summary document.
+    """
+    doc = dict(study.summary)
+    doc.update(extra)
+    text = markdown(doc)
+    if study.interrupted:
+        doc["interrupted"] = True
+        text = f"**PARTIAL: interrupted after {done}.**\n\n" + text
+    return open_folder(out, command, doc, text), doc
 
 
 @contextmanager
