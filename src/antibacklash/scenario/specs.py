@@ -48,6 +48,26 @@ class _TableView(Mapping):
         return len(self.to_dict())
 
 
+def _check_class(spec: Any, field: str, base: type) -> None:
+    """Check that ``spec.<field>`` is a subclass of ``base`` and ``spec.settings`` of its
+    ``Settings`` (None: set to its defaults), for a spec's ``__post_init__``.
+
+    Raises
+    ------
+    ArgumentError
+        Another class, or settings of another class.
+    """
+    cls = getattr(spec, field)
+    if not (isinstance(cls, type) and issubclass(cls, base)):
+        raise ArgumentError(f"{field}: expected a {base.__name__} class, got {cls!r}")
+    settings_class: type = getattr(cls, "Settings")  # noqa: B009 (every Controller and Plant has one)
+    if spec.settings is None:
+        object.__setattr__(spec, "settings", settings_class())
+    elif type(spec.settings) is not settings_class:
+        raise ArgumentError(f"settings: expected {settings_class.__name__} for "
+                            f"{cls.__name__}, got {type(spec.settings).__name__}")
+
+
 # ----------------------------------------------------------------------------------- one run
 @dataclasses.dataclass(frozen=True, eq=False)
 class RunSpec(_TableView):
@@ -73,13 +93,7 @@ class RunSpec(_TableView):
     settings: ControllerSettings = None  # type: ignore[assignment]  # None: the defaults
 
     def __post_init__(self) -> None:
-        if not (isinstance(self.controller, type) and issubclass(self.controller, Controller)):
-            raise ArgumentError(f"controller: expected a Controller class, got {self.controller!r}")
-        if self.settings is None:
-            object.__setattr__(self, "settings", self.controller.Settings())
-        elif type(self.settings) is not self.controller.Settings:
-            raise ArgumentError(f"settings: expected {self.controller.Settings.__name__} for "
-                                f"{self.controller.__name__}, got {type(self.settings).__name__}")
+        _check_class(self, "controller", Controller)
 
     @classmethod
     def from_dict(cls, table: Mapping, *, path: str = "", error: type[ConfigError] = ScenarioError
@@ -223,13 +237,7 @@ class PlantSpec(_TableView):
     mismatch: Mismatch = dataclasses.field(default_factory=Mismatch)
 
     def __post_init__(self) -> None:
-        if not (isinstance(self.plant, type) and issubclass(self.plant, Plant)):
-            raise ArgumentError(f"plant: expected a Plant class, got {self.plant!r}")
-        if self.settings is None:
-            object.__setattr__(self, "settings", self.plant.Settings())
-        elif type(self.settings) is not self.plant.Settings:
-            raise ArgumentError(f"settings: expected {self.plant.Settings.__name__} for "
-                                f"{self.plant.__name__}, got {type(self.settings).__name__}")
+        _check_class(self, "plant", Plant)
         if not isinstance(self.mismatch, Mismatch):
             raise ArgumentError(f"mismatch: expected Mismatch, got {type(self.mismatch).__name__}")
 
