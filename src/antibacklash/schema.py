@@ -94,6 +94,32 @@ def read_toml(file, error: type[ConfigError] = ScenarioError) -> dict:
                     message="cannot be read (permission denied)") from None
 
 
+def write_toml(d: Mapping, path=None, *, head: str = "") -> str:
+    """``d`` (plain types) as TOML text after the comment lines ``head``; also written to
+    ``path`` when given.
+
+    Parameters
+    ----------
+    d : mapping
+        Plain types (str, numbers, lists, tables).
+    path : path-like, optional
+        The file to write.
+    head : str
+        Text before the document (``#`` comment lines, each ending in a newline).
+
+    Returns
+    -------
+    str
+        The TOML document.
+    """
+    import tomli_w
+
+    text = head + tomli_w.dumps(d)
+    if path is not None:
+        Path(path).write_text(text)
+    return text
+
+
 # ---------------------------------------------------------------------------------- settings
 #: A field check: ``check(value, key)`` returns the normalised value or raises ConfigError.
 Check = Callable[[Any, str], Any]

@@ -10,7 +10,6 @@ from __future__ import annotations
 
 import copy
 import math
-from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -153,26 +152,9 @@ def leg_tables(arrays: dict[str, np.ndarray], n: int) -> list[dict]:
 
 
 def parameters_to_toml(d: dict, path=None) -> str:
-    """A parameter dictionary as TOML text; also written to ``path`` when given.
-
-    Parameters
-    ----------
-    d : dict
-        Plain types (:meth:`Robot.to_dict`).
-    path : path-like, optional
-        The file to write.
-
-    Returns
-    -------
-    str
-        The TOML document.
-    """
-    import tomli_w
-
-    text = tomli_w.dumps(d)
-    if path is not None:
-        Path(path).write_text(text)
-    return text
+    """A parameter dictionary (plain types, :meth:`Robot.to_dict`) as TOML text, also written to
+    ``path`` when given (:func:`antibacklash.schema.write_toml`; :meth:`Robot.to_toml`)."""
+    return sch.write_toml(d, path)
 
 
 def scaled_parameters(d: dict, **scale) -> dict:

@@ -387,14 +387,9 @@ class Scenario:
         str
             The TOML document.
         """
-        import tomli_w
-
         head = ("# The scenario of this output, complete: `antibacklash run` on this file "
                 "reproduces its runs.\n")
-        text = head + tomli_w.dumps(self.to_dict())
-        if path is not None:
-            Path(path).write_text(text)
-        return text
+        return sch.write_toml(self.to_dict(), path, head=head)
 
 
 def _toml_ready(v):
