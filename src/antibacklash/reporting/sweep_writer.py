@@ -89,17 +89,12 @@ def key_label(key: str) -> str:
 
 
 def metric_values(columns: list[str], rows: list[dict], name: str):
-    """The values of metric ``name`` per row (float or None,
-    :func:`antibacklash.studies.sweep.values.metric_values`) and its axis label.
+    """The values of metric ``name`` per row (float or None) and its axis label.
 
     Parameters
     ----------
-    columns : list of str
-        The columns of ``results.csv``.
-    rows : list of dict
-        Its rows.
-    name : str
-        A metric.
+    columns, rows, name
+        As :func:`antibacklash.studies.sweep.values.metric_values`, which gives the values.
 
     Returns
     -------
