@@ -294,28 +294,29 @@ def _cmd_plan(args) -> int:
     return EXIT_OK
 
 
-def plays(text: str) -> list[float]:
-    """``--play 1,5,10``: total gear plays, arcmin (argparse type; a bad list is a usage error)."""
+def _number_list(text: str, listed: str, expected: str, strict: bool) -> list[float]:
+    """The finite numbers of a comma-separated option, each > 0 (``strict``) or >= 0; else an
+    ``argparse.ArgumentTypeError`` "expected a comma-separated list of ``listed``" or
+    "expected ``expected``"."""
     try:
         values = [float(v) for v in text.split(",") if v.strip()]
     except ValueError:
         raise argparse.ArgumentTypeError(
-            f"expected a comma-separated list of arcmin values, got {text!r}") from None
-    if not values or any(not (v == v and v >= 0 and v != float("inf")) for v in values):
-        raise argparse.ArgumentTypeError(f"expected values >= 0 arcmin, got {text!r}")
+            f"expected a comma-separated list of {listed}, got {text!r}") from None
+    if not values or any(not (v == v and (v > 0 if strict else v >= 0) and v != float("inf"))
+                         for v in values):
+        raise argparse.ArgumentTypeError(f"expected {expected}, got {text!r}")
     return values
+
+
+def plays(text: str) -> list[float]:
+    """``--play 1,5,10``: total gear plays, arcmin (argparse type; a bad list is a usage error)."""
+    return _number_list(text, "arcmin values", "values >= 0 arcmin", strict=False)
 
 
 def margins(text: str) -> list[float]:
     """``--margin 0.5,1``: torque margins, N m (argparse type; a bad list is a usage error)."""
-    try:
-        values = [float(v) for v in text.split(",") if v.strip()]
-    except ValueError:
-        raise argparse.ArgumentTypeError(
-            f"expected a comma-separated list of margins in N m, got {text!r}") from None
-    if not values or any(not (v == v and v > 0 and v != float("inf")) for v in values):
-        raise argparse.ArgumentTypeError(f"expected margins > 0 N m, got {text!r}")
-    return values
+    return _number_list(text, "margins in N m", "margins > 0 N m", strict=True)
 
 
 def _cmd_backlash(args) -> int:
