@@ -201,10 +201,10 @@ def plan_outputs(scenario, result: Plan, *, phase_points: int = 300) -> PlanStud
     planned = {}
     for name, file in PLANNED_FILES:
         if name in result.laws:
-            raw = {k: v for k, v in scenario.raw.items() if k not in ("law", "robot", "duration")}
-            raw["robot"] = scenario.robot.to_dict()
-            raw["law"] = result.laws[name].to_dict()
-            planned[file] = raw
+            document = scenario.to_dict()  # what the scenario runs, from its specs
+            document.pop("duration", None)  # the whole path, at the planned law
+            document["law"] = result.laws[name].to_dict()
+            planned[file] = document
     s = np.linspace(0.0, path_.length, phase_points)
     bounds = scenario.bounds
     curves = {"signs and limits": (s, max_speed(path_, scenario.robot, bounds, s=s)),
