@@ -206,12 +206,11 @@ NONFINITE_POSE, NONFINITE_VELOCITY, POSE_LENGTH, VELOCITY_LENGTH = -2, -3, -4, -
 _VECTOR = types.Array(types.float64, 1, "C")
 _VECTOR_RO = types.Array(types.float64, 1, "C", readonly=True)
 _LEGS_RO = types.Array(types.float64, 2, "C", readonly=True)
-_PACKED = types.Tuple((_VECTOR, types.int64))
 #: The only argument types :func:`dynamics_packed` takes (float64, C order; ``model`` as
-#: :func:`pack_model` gives it): anything else is a ``TypeError`` of the dispatcher, so the
-#: type check of the inputs costs nothing.
-DYNAMICS_SIGNATURES = [_PACKED(_VECTOR, _VECTOR, _LEGS_RO),
-                       _PACKED(_VECTOR_RO, _VECTOR_RO, _LEGS_RO)]
+#: :func:`pack_model` gives it; ``out`` writeable): anything else is a ``TypeError`` of the
+#: dispatcher, so the type check of the inputs costs nothing.
+DYNAMICS_SIGNATURES = [types.int64(_VECTOR, _VECTOR, _LEGS_RO, _VECTOR),
+                       types.int64(_VECTOR_RO, _VECTOR_RO, _LEGS_RO, _VECTOR)]
 
 
 def pack_model(legs: np.ndarray, plat: np.ndarray) -> np.ndarray:
@@ -236,32 +235,32 @@ def pack_model(legs: np.ndarray, plat: np.ndarray) -> np.ndarray:
 
 
 @njit(DYNAMICS_SIGNATURES, cache=True, error_model="numpy")
-def dynamics_packed(pose, vel, model):
-    """(out, status): ``B = M_r^-1 J_a^T`` and ``f = M_r^-1 h`` of y'' = -f + B u in one array.
+def dynamics_packed(pose, vel, model, out):
+    """``status``; ``B = M_r^-1 J_a^T`` and ``f = M_r^-1 h`` of y'' = -f + B u written into ``out``.
 
-    ``model`` is :func:`pack_model` of ``legs`` and ``plat``.
+    ``model`` is :func:`pack_model` of ``legs`` and ``plat``; ``out`` has 3 n + 3 entries (the
+    caller allocates it: handing a new array out of compiled code costs more than the whole
+    computation).
 
-    ``out[:3 n]`` is B (3, n) row by row and ``out[3 n:]`` is f (3,), in one allocation: the
-    columns of ``M_r^-1 [h, J_a^T]``, solved with one Cholesky factor of ``M_r``
-    (:func:`cholesky3`) straight into ``out``. The inputs are checked here, where it costs
-    nothing: ``status`` is -1 (success), the index of the first leg out of reach, or
-    :data:`POSE_LENGTH`, :data:`VELOCITY_LENGTH`, :data:`NONFINITE_POSE`,
-    :data:`NONFINITE_VELOCITY` (checked first; nothing computed).
+    ``out[:3 n]`` is B (3, n) row by row and ``out[3 n:]`` is f (3,): the columns of
+    ``M_r^-1 [h, J_a^T]``, solved with one Cholesky factor of ``M_r`` (:func:`cholesky3`). The
+    inputs are checked here, where it costs nothing: ``status`` is -1 (success), the index of
+    the first leg out of reach, or :data:`POSE_LENGTH`, :data:`VELOCITY_LENGTH`,
+    :data:`NONFINITE_POSE`, :data:`NONFINITE_VELOCITY` (checked first; ``out`` untouched).
     """
     n = model.shape[0] - 1
     legs = model[:n]
     plat = model[n]
-    out = np.empty(3 * n + 3)
     if len(pose) != 3:
-        return out, POSE_LENGTH
+        return POSE_LENGTH
     if len(vel) != 3:
-        return out, VELOCITY_LENGTH
+        return VELOCITY_LENGTH
     for a in range(3):
         if not math.isfinite(pose[a]):
-            return out, NONFINITE_POSE
+            return NONFINITE_POSE
     for a in range(3):
         if not math.isfinite(vel[a]):
-            return out, NONFINITE_VELOCITY
+            return NONFINITE_VELOCITY
     m_r, h, ja, bad = reduced_terms(pose, vel, legs, plat)
     l00, l10, l20, l11, l21, l22 = cholesky3(m_r)
     out[3 * n], out[3 * n + 1], out[3 * n + 2] = cholesky3_solve(l00, l10, l20, l11, l21, l22,
@@ -269,7 +268,7 @@ def dynamics_packed(pose, vel, model):
     for i in range(n):
         out[i], out[n + i], out[2 * n + i] = cholesky3_solve(l00, l10, l20, l11, l21, l22,
                                                              ja[i, 0], ja[i, 1], ja[i, 2])
-    return out, bad
+    return bad
 
 
 @njit(cache=True, error_model="numpy")

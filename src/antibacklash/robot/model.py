@@ -43,6 +43,7 @@ from .parameters import (
 
 HOME = np.zeros(3)
 _dynamics_packed = kn.dynamics_packed  # bound once: Robot.dynamics runs every control period
+_empty = np.empty
 
 
 def _perp(v: np.ndarray) -> np.ndarray:
@@ -124,7 +125,7 @@ class Robot:
         self._plat.flags.writeable = False
         # The model argument of dynamics_packed, and its output's layout: B (3, n), then f (3,).
         self._model = kn.pack_model(self._legs, self._plat)
-        self._b_size, self._b_shape = 3 * self.n, (3, self.n)
+        self._b_size, self._b_shape, self._out_size = 3 * self.n, (3, self.n), 3 * self.n + 3
         try:
             self.inverse_kinematics(HOME)
         except UnreachablePoseError as exc:
@@ -729,9 +730,10 @@ class Robot:
         """(f, B) of the reduced model y'' = -f(y, y') + B(y) u (paper eq. (1)).
 
         f = M_r^-1 h (3,), B = M_r^-1 J_a^T (3, n), from one compiled call
-        (:func:`~.kernels.dynamics_packed`). The inputs are checked where it costs nothing:
-        float arrays of shape (3,) go to the kernel as they are (anything else through
-        ``numpy.asarray``, its shape checked), and the kernel checks that they are finite.
+        (:func:`~.kernels.dynamics_packed`) into one new array (B and f are views of it). The
+        inputs are checked where it costs nothing: float arrays of shape (3,) go to the kernel
+        as they are (anything else through ``numpy.asarray``, its shape checked), and the
+        kernel checks that they are finite.
         The controllers call this every period, the timing study at every sample.
 
         Parameters
@@ -753,12 +755,13 @@ class Robot:
         UnreachablePoseError
             A leg that cannot reach its anchor at ``pose``.
         """
+        out = _empty(self._out_size)
         try:
-            out, status = _dynamics_packed(pose, velocity, self._model)
+            status = _dynamics_packed(pose, velocity, self._model, out)
         except TypeError:  # not float64 arrays in C order: converted (and checked) here
             pose, velocity = _pose(pose), _vec3(velocity, "velocity")
-            out, status = _dynamics_packed(np.ascontiguousarray(pose),
-                                           np.ascontiguousarray(velocity), self._model)
+            status = _dynamics_packed(np.ascontiguousarray(pose), np.ascontiguousarray(velocity),
+                                      self._model, out)
         if status != -1:
             self._state_error(pose, velocity, status)
         b = out[:self._b_size]
