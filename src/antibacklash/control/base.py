@@ -328,7 +328,12 @@ class Controller(ABC):
         return self.bounds.unloaded(self._last_u, st.unload_rate, self.period)
 
     def requirement(self, method: str | None = None) -> np.ndarray:
-        """The requirement of this step: the ``rl`` of :meth:`step_bounds` (``method`` as there).
+        """The requirement of this step: the ``rl`` of :meth:`step_bounds`.
+
+        Parameters
+        ----------
+        method : str, optional
+            The distribution method of this step.
 
         Returns
         -------
