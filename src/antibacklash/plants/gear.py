@@ -589,7 +589,13 @@ class BacklashPlant(Plant):
         Every gear starts in the middle of its play (``delta = b = 0``, teeth apart, no flank
         touched), except gears without play, which are springs and start on the +1 flank label.
         With the automatic step, the step rule is re-evaluated at ``pose`` (the smaller applies).
-        The parameters are those of :meth:`Plant.reset <antibacklash.plants.Plant.reset>`.
+
+        Parameters
+        ----------
+        pose : array_like, shape (3,)
+            m and rad.
+        velocity : array_like, shape (3,)
+            m/s and rad/s.
         """
         super().reset(pose, velocity)
         g, lay = self.derived, self.layout
@@ -787,8 +793,14 @@ class BacklashPlant(Plant):
         """:func:`backlash_metrics` of a run's ``plant_log`` (rows of :meth:`record`); ``t`` is
         the time since :meth:`reset`, so the start-up time left out (``METRICS_SKIP``, the gears
         taking up their play from the centre) falls inside a settling rest when there is one,
-        and every crossing along the path counts. The parameters are those of
-        :meth:`Plant.metrics <antibacklash.plants.Plant.metrics>`.
+        and every crossing along the path counts.
+
+        Parameters
+        ----------
+        log : mapping
+            The rows of :meth:`record`, stacked per key.
+        t : array_like
+            Times of the rows since :meth:`reset`, s.
 
         Returns
         -------

@@ -186,8 +186,20 @@ class GearModelCompensation(Compensation):
     def before_step(self, u, period, substeps, motor_velocity, sensed) -> None:
         """One period of the model (``W`` at the pose measured last), driven by ``u`` less the
         motor friction on the link-side velocity (the motor velocities less the deflection
-        rates), RK4 at ``2 substeps``. The parameters are those of
-        :meth:`Compensation.before_step`.
+        rates), RK4 at ``2 substeps``.
+
+        Parameters
+        ----------
+        u : numpy.ndarray, shape (n,)
+            Drive torques, N m.
+        period : float
+            s.
+        substeps : int
+            The plant's integration sub-steps in the period.
+        motor_velocity : numpy.ndarray, shape (n,)
+            Motor velocities at the start of the period, rad/s.
+        sensed : numpy.ndarray, shape (3,)
+            The pose measured last (m, m, rad), where ``W`` is evaluated.
         """
         n, g = self.robot.n, self.gears
         w, bad = kn.inverse_inertia(sensed, g.legs, g.plat, g.motor_inertia)
