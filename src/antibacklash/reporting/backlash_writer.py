@@ -118,9 +118,16 @@ def write_study(scenario, results, out, *, interrupted: bool = False, formats=("
         The study's scenario (:func:`~antibacklash.studies.backlash_study.study_scenario`).
     results : sequence of (float, Result)
         (play, run) pairs.
-    out, formats
-        As :func:`write_study_folder`, whose summary document is returned.
+    out : path-like
+        The output folder.
     interrupted : bool
+    formats : sequence of str
+        File types of the figures (``png``, ``pdf``, ``svg``).
+
+    Returns
+    -------
+    dict
+        The summary document.
     """
     results = list(results)
     study = BacklashStudy(scenario, results, list(dict.fromkeys(p for p, _ in results)),

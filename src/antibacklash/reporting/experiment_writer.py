@@ -185,10 +185,17 @@ def write_experiment(scenario, results, out, *, interrupted: bool = False,
     ----------
     scenario : Scenario
     results : sequence of Result
-    out, formats
-        As :func:`write_experiment_folder`, whose summary document is returned.
+    out : path-like
+        The output folder.
     interrupted : bool
     penalty : list of dict, optional
+    formats : sequence of str
+        File types of the figures (``png``, ``pdf``, ``svg``).
+
+    Returns
+    -------
+    dict
+        The summary document.
     """
     results = list(results)
     study = Experiment(scenario, results, penalty, summary(scenario, results, penalty),
