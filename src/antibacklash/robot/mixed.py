@@ -9,7 +9,7 @@ with the loop closure of leg i ``Phi_i(s) = A_i + l1 e(phi_i) + l2 e(theta_i) - 
 Written in NumPy independently of the compiled reduced model (:mod:`antibacklash.robot.kernels`),
 it is the cross-check of that model and the equations of :class:`~antibacklash.plants.MixedPlant`.
 Each function takes the :class:`~antibacklash.robot.Robot` first; the robot's methods of the same
-names (``mass_matrix_mixed``, ``constraints``, ...) call them, and describe their parameters.
+names (``mass_matrix_mixed``, ``constraints``, ...) call them.
 """
 
 from __future__ import annotations
@@ -28,8 +28,16 @@ __all__ = ["constraint_bias", "constraint_jacobian", "constraints", "coordinates
 def coordinates(robot: Robot, pose) -> np.ndarray:
     """Dependent coordinates s = [phi, theta, x, y, psi] at ``pose``, (2n + 3,).
 
-    Parameters and returns as
-    :meth:`Robot.coordinates <antibacklash.robot.Robot.coordinates>`, which calls this.
+    Parameters
+    ----------
+    robot : Robot
+    pose : array_like, shape (3,)
+        Platform pose (x, y, psi), m and rad.
+
+    Returns
+    -------
+    numpy.ndarray, shape (2n + 3,)
+        s = [phi, theta, x, y, psi].
     """
     phi, theta = robot.inverse_kinematics(pose)
     return np.concatenate((phi, theta, np.asarray(pose, dtype=float)))
@@ -38,8 +46,16 @@ def coordinates(robot: Robot, pose) -> np.ndarray:
 def split(robot: Robot, s):
     """(phi, theta, pose) views of a dependent-coordinate vector s.
 
-    Parameters and returns as
-    :meth:`Robot.split <antibacklash.robot.Robot.split>`, which calls this.
+    Parameters
+    ----------
+    robot : Robot
+    s : array_like, shape (2n + 3,)
+        Mixed coordinates [phi, theta, x, y, psi], rad and m.
+
+    Returns
+    -------
+    (numpy.ndarray, numpy.ndarray, numpy.ndarray)
+        phi (n,), theta (n,) and the pose (3,).
     """
     n = robot.n
     return s[:n], s[n:2 * n], s[2 * n:]
@@ -52,8 +68,15 @@ def mass_matrix_mixed(robot: Robot, s) -> np.ndarray:
     J1 = i1 + m1 c1^2 + rotor_inertia + m2 l1^2, J2 = i2 + m2 c2^2, h = m2 l1 c2; platform
     1/2 m (x'^2 + y'^2) + 1/2 I psi'^2.
 
-    Parameters and returns as
-    :meth:`Robot.mass_matrix_mixed <antibacklash.robot.Robot.mass_matrix_mixed>`, which calls this.
+    Parameters
+    ----------
+    robot : Robot
+    s : array_like, shape (2n + 3,)
+        Mixed coordinates [phi, theta, x, y, psi], rad and m.
+
+    Returns
+    -------
+    numpy.ndarray, shape (2n + 3, 2n + 3)
     """
     n = robot.n
     phi, theta, _ = split(robot, np.asarray(s, dtype=float))
@@ -74,8 +97,17 @@ def forces_mixed(robot: Robot, s, sd) -> np.ndarray:
     g_phi = h sin(theta - phi) theta'^2 + (m1 c1 + m2 l1) perp(e1) . g,
     g_theta = -h sin(theta - phi) phi'^2 + m2 c2 perp(e2) . g,  g_platform = [m g, 0].
 
-    Parameters and returns as
-    :meth:`Robot.forces_mixed <antibacklash.robot.Robot.forces_mixed>`, which calls this.
+    Parameters
+    ----------
+    robot : Robot
+    s : array_like, shape (2n + 3,)
+        Mixed coordinates [phi, theta, x, y, psi], rad and m.
+    sd : array_like, shape (2n + 3,)
+        Their time derivatives.
+
+    Returns
+    -------
+    numpy.ndarray, shape (2n + 3,)
     """
     n = robot.n
     phi, theta, _ = split(robot, np.asarray(s, dtype=float))
@@ -96,8 +128,16 @@ def forces_mixed(robot: Robot, s, sd) -> np.ndarray:
 def constraints(robot: Robot, s) -> np.ndarray:
     """Phi(s), (2n,): leg i gives A_i + l1 e(phi_i) + l2 e(theta_i) - E - R(psi) p_i.
 
-    Parameters and returns as
-    :meth:`Robot.constraints <antibacklash.robot.Robot.constraints>`, which calls this.
+    Parameters
+    ----------
+    robot : Robot
+    s : array_like, shape (2n + 3,)
+        Mixed coordinates [phi, theta, x, y, psi], rad and m.
+
+    Returns
+    -------
+    numpy.ndarray, shape (2n,)
+        Phi(s), m (0 on the constraint manifold).
     """
     phi, theta, pose = split(robot, np.asarray(s, dtype=float))
     e1 = np.stack((np.cos(phi), np.sin(phi)), axis=-1)
@@ -110,8 +150,16 @@ def constraints(robot: Robot, s) -> np.ndarray:
 def constraint_jacobian(robot: Robot, s) -> np.ndarray:
     """Phi_s(s) = dPhi/ds, (2n, 2n + 3).
 
-    Parameters and returns as
-    :meth:`Robot.constraint_jacobian <antibacklash.robot.Robot.constraint_jacobian>`, which calls this.
+    Parameters
+    ----------
+    robot : Robot
+    s : array_like, shape (2n + 3,)
+        Mixed coordinates [phi, theta, x, y, psi], rad and m.
+
+    Returns
+    -------
+    numpy.ndarray, shape (2n, 2n + 3)
+        Phi_s.
     """
     n = robot.n
     phi, theta, pose = split(robot, np.asarray(s, dtype=float))
@@ -134,8 +182,17 @@ def constraint_bias(robot: Robot, s, sd) -> np.ndarray:
 
     Leg i: -l1 e(phi) phi'^2 - l2 e(theta) theta'^2 + R(psi) p_i psi'^2.
 
-    Parameters and returns as
-    :meth:`Robot.constraint_bias <antibacklash.robot.Robot.constraint_bias>`, which calls this.
+    Parameters
+    ----------
+    robot : Robot
+    s : array_like, shape (2n + 3,)
+        Mixed coordinates [phi, theta, x, y, psi], rad and m.
+    sd : array_like, shape (2n + 3,)
+        Their time derivatives.
+
+    Returns
+    -------
+    numpy.ndarray, shape (2n,)
     """
     phi, theta, pose = split(robot, np.asarray(s, dtype=float))
     phid, thetad, posed = split(robot, np.asarray(sd, dtype=float))
@@ -150,8 +207,13 @@ def constraint_bias(robot: Robot, s, sd) -> np.ndarray:
 def input_matrix(robot: Robot) -> np.ndarray:
     """T = [I_n; 0], (2n + 3, n): the drive torques act on the phi coordinates.
 
-    Parameters and returns as
-    :attr:`Robot.input_matrix <antibacklash.robot.Robot.input_matrix>`, which calls this.
+    Parameters
+    ----------
+    robot : Robot
+
+    Returns
+    -------
+    numpy.ndarray, shape (2n + 3, n)
     """
     return np.vstack((np.eye(robot.n), np.zeros((robot.n + 3, robot.n))))
 
@@ -165,8 +227,22 @@ def mixed_acceleration(robot: Robot, s, sd, u, *,
 
     with Baumgarte parameters ``(a, b)`` (1/s) stabilising the constraint drift.
 
-    Parameters and returns as
-    :meth:`Robot.mixed_acceleration <antibacklash.robot.Robot.mixed_acceleration>`, which calls this.
+    Parameters
+    ----------
+    robot : Robot
+    s : array_like, shape (2n + 3,)
+        Mixed coordinates [phi, theta, x, y, psi], rad and m.
+    sd : array_like, shape (2n + 3,)
+        Their time derivatives.
+    u : array_like, shape (n,)
+        Drive torques, N m.
+    baumgarte : (float, float)
+        Baumgarte gains (alpha, beta) of the constraint stabilisation.
+
+    Returns
+    -------
+    (numpy.ndarray, numpy.ndarray)
+        s'' (2n + 3,) and the multipliers lambda (2n,).
     """
     n = robot.n
     s = np.asarray(s, dtype=float)

@@ -106,9 +106,22 @@ def validate_parameters(d) -> dict:
 
 
 def read_parameters(path) -> dict:
-    """The parameter dictionary of the robot TOML file ``path``, unchecked (:meth:`Robot.from_toml`
-    reads through this and validates); a file that cannot be read or is not TOML raises
-    :class:`~antibacklash.errors.RobotConfigError` naming it."""
+    """The parameter dictionary of a robot TOML file (unchecked; errors name the file).
+
+    Parameters
+    ----------
+    path : path-like
+        A robot TOML file.
+
+    Returns
+    -------
+    dict
+
+    Raises
+    ------
+    RobotConfigError
+        A file that cannot be read or is not TOML.
+    """
     return sch.read_toml(path, RobotConfigError)
 
 
