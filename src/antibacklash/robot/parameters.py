@@ -153,7 +153,20 @@ def leg_tables(arrays: dict[str, np.ndarray], n: int) -> list[dict]:
 
 def parameters_to_toml(d: dict, path=None) -> str:
     """A parameter dictionary (plain types, :meth:`Robot.to_dict`) as TOML text, also written to
-    ``path`` when given (:func:`antibacklash.schema.write_toml`; :meth:`Robot.to_toml`)."""
+    ``path`` when given (:func:`antibacklash.schema.write_toml`; :meth:`Robot.to_toml`).
+
+    Parameters
+    ----------
+    d : dict
+        Robot parameters with the keys of :meth:`Robot.to_dict` (SI units).
+    path : path-like, optional
+        The file to write.
+
+    Returns
+    -------
+    str
+        The TOML document.
+    """
     return sch.write_toml(d, path)
 
 
