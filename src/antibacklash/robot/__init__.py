@@ -1,5 +1,7 @@
 """The n-RRR planar parallel robot: parameters, kinematics and dynamics (docs/design.md, section 3).
 
+* :mod:`.interface`: :class:`ParallelRobot`, the interface every robot meets, with
+  :class:`Coordinate`, :class:`Drive` and :data:`TASKS`;
 * :mod:`.parameters`: the parameter schema, :func:`default_parameters`, TOML reading/writing and
   validation;
 * :mod:`.model`: :class:`Robot`, the kinematics and the reduced model ``y'' = -f + B u``;
@@ -8,7 +10,9 @@
   evaluates (public: the plants build their own kernels on them).
 """
 
+from .interface import TASKS, Coordinate, Drive, ParallelRobot
 from .model import HOME, LegState, Robot
 from .parameters import default_parameters
 
-__all__ = ["HOME", "LegState", "Robot", "default_parameters"]
+__all__ = ["HOME", "TASKS", "Coordinate", "Drive", "LegState", "ParallelRobot", "Robot",
+           "default_parameters"]

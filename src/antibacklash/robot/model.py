@@ -23,6 +23,7 @@ The reduced model is compiled per leg (:mod:`.kernels`), the mixed form vectoris
 
 from __future__ import annotations
 
+import copy
 import math
 from dataclasses import dataclass
 
@@ -31,6 +32,7 @@ import numpy as np
 from ..errors import ArgumentError, ConfigError, RobotConfigError, UnreachablePoseError
 from . import kernels as kn
 from . import mixed
+from .interface import TASKS, Coordinate, Drive
 from .parameters import (
     LEG_KEYS,
     default_parameters,
@@ -71,11 +73,14 @@ class Robot:
     """An n-RRR planar parallel robot (n >= 3 legs, redundancy r = n - 3).
 
     Build one with :meth:`default`, :meth:`from_dict` or :meth:`from_toml`; the parameter schema is
-    docs/design.md, section 3 and :meth:`to_dict` returns exactly its keys.
+    docs/design.md, section 3 and :meth:`to_dict` returns exactly its keys. It meets
+    :class:`~antibacklash.robot.ParallelRobot`: task ``TASKS["planar"]`` (x, y, psi; m = 3),
+    n revolute drives ``drive1..drive<n>``, and the compiled form :meth:`packed`.
 
     Attributes (arrays over the legs): ``base`` (n, 2), ``anchor`` (n, 2), ``l1``, ``l2``, ``m1``,
     ``m2``, ``c1``, ``c2``, ``i1``, ``i2``, ``rotor_inertia``, ``elbow``; ``platform_mass``,
-    ``platform_inertia``, ``gravity`` (2,), ``name``.
+    ``platform_inertia``, ``gravity`` (2,), ``name``; of the interface ``task``, ``drives``,
+    ``home`` (the pose (0, 0, 0)), ``drive_inertia`` (= ``rotor_inertia``), ``source``.
     """
 
     # Per-leg parameter arrays, set in __init__ from LEG_KEYS (module :mod:`.parameters`).
@@ -92,12 +97,16 @@ class Robot:
     rotor_inertia: np.ndarray
     elbow: np.ndarray
 
+    #: The task coordinates (x, y, psi): the n-RRR moves in the plane.
+    task: tuple[Coordinate, ...] = TASKS["planar"]
+
     def __init__(self, params: dict, *, source: str | None = None):
         try:
             p = validate_parameters(params)
         except ConfigError as exc:
             raise (exc.with_source(source) if source else exc) from None
         self.name: str = p["name"]
+        self.source = source
         self.gravity = np.array(p["gravity"], dtype=float)
         self.platform_mass = float(p["platform"]["mass"])
         self.platform_inertia = float(p["platform"]["inertia"])
@@ -105,6 +114,13 @@ class Robot:
         self.n = len(legs)
         for key in LEG_KEYS:
             setattr(self, key, np.array([leg[key] for leg in legs], dtype=float))
+        self.drives: tuple[Drive, ...] = tuple(Drive(f"drive{i + 1}", "revolute")
+                                               for i in range(self.n))
+        self._link_side: Robot | None = None
+        #: The home pose (0, 0, 0), m and rad (read-only); the drive-side inertia, kg m^2.
+        self.home = HOME.copy()
+        self.home.flags.writeable = False
+        self.drive_inertia: np.ndarray = self.rotor_inertia
         # Inertia of link 1 (+ rotor) about the drive axis, link 2 about its own centre of mass,
         # coupling coefficient h = m2 l1 c2 of the leg's kinetic energy (see mass_matrix).
         self._j1 = self.i1 + self.m1 * self.c1**2 + self.rotor_inertia + self.m2 * self.l1**2
@@ -286,6 +302,100 @@ class Robot:
     def redundancy(self) -> int:
         """Degree of redundancy r = n - 3."""
         return self.n - 3
+
+    # ---------------------------------------------------------------- the robot interface
+    @property
+    def m(self) -> int:
+        """Task dimension: 3 (x, y, psi)."""
+        return 3
+
+    def drive_positions(self, pose) -> np.ndarray:
+        """Drive angles phi (rad) at ``pose``: the first half of :meth:`inverse_kinematics`.
+
+        Parameters
+        ----------
+        pose : array_like, shape (3,)
+            Platform pose (x, y, psi), m and rad.
+
+        Returns
+        -------
+        numpy.ndarray, shape (n,)
+            phi, rad.
+
+        Raises
+        ------
+        UnreachablePoseError
+            Naming the first leg that cannot reach its anchor.
+        """
+        return self.leg_state(pose).phi
+
+    def check_reach(self, pose) -> None:
+        """Check that every leg reaches its anchor at ``pose``.
+
+        Parameters
+        ----------
+        pose : array_like, shape (3,)
+            Platform pose (x, y, psi), m and rad.
+
+        Raises
+        ------
+        UnreachablePoseError
+            Naming the first leg that cannot reach its anchor.
+        """
+        self.leg_state(pose)
+
+    def link_side(self) -> Robot:
+        """The same robot with zero rotor inertia (the link side a backlash plant drives).
+
+        Returns
+        -------
+        Robot
+            A copy with ``rotor_inertia`` 0 on every leg (itself when it is 0 already).
+        """
+        if not np.any(self.rotor_inertia):
+            return self
+        if self._link_side is None:  # a copy with the kernels' J1 less the rotor inertia
+            side = copy.copy(self)
+            side.rotor_inertia = np.zeros(self.n)
+            side.drive_inertia = side.rotor_inertia
+            side._j1 = self._j1 - self.rotor_inertia
+            side._legs = self.packed(rotor_inertia=False)[0]
+            side._model = kn.pack_model(side._legs, self._plat)
+            side._link_side = side
+            self._link_side = side
+        return self._link_side
+
+    def describe(self) -> dict:
+        """A JSON-able summary of the robot.
+
+        Returns
+        -------
+        dict
+            ``type`` ("n-RRR"), ``name``, ``m``, ``n``, ``redundancy``, ``task`` (coordinate
+            names), ``units``, ``drives`` (names), ``drive_kinds``, ``source`` (file or None).
+        """
+        return {"type": "n-RRR", "name": self.name, "m": self.m, "n": self.n,
+                "redundancy": self.redundancy, "task": [c.name for c in self.task],
+                "units": [c.unit for c in self.task], "drives": [d.name for d in self.drives],
+                "drive_kinds": [d.kind for d in self.drives], "source": self.source}
+
+    def segments(self, pose) -> list[np.ndarray]:
+        """Polylines that draw the robot at ``pose``: each leg A-C-P, then the platform P_1..P_n.
+
+        Parameters
+        ----------
+        pose : array_like, shape (3,)
+            Platform pose (x, y, psi), m and rad.
+
+        Returns
+        -------
+        list of numpy.ndarray
+            n arrays (3, 2) (base joint, elbow, anchor) and one (n + 1, 2) closed platform
+            outline, m.
+        """
+        base, elbow, anchor = self.joint_positions(pose)
+        legs = [np.stack((base[i], elbow[i], anchor[i])) for i in range(self.n)]
+        return [*legs, np.vstack((anchor, anchor[:1]))]
 
     # ------------------------------------------------------------------------------ kinematics
     def anchors(self, pose) -> np.ndarray:
