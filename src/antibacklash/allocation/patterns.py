@@ -85,25 +85,27 @@ class SignPattern:
 
 
 def feed_forward(robot, reference) -> tuple[np.ndarray, np.ndarray]:
-    """``(B, b)`` at every sample: ``B_k = B(y_d)`` (K, 3, n) and ``b_k = y_d'' + f(y_d, y_d')``
-    (K, 3), the feed-forward ``B_k u = b_k`` of the reference (paper eq. (1)).
+    """``(B, b)`` at every sample: ``B_k = B(y_d)`` (K, m, n) and ``b_k = y_d'' + f(y_d, y_d')``
+    (K, m), the feed-forward ``B_k u = b_k`` of the reference (paper eq. (1)), in the robot's
+    task coordinates (:meth:`~antibacklash.trajectory.Reference.for_task`).
 
     Parameters
     ----------
-    robot : Robot
-        The robot (n drives).
+    robot : ParallelRobot
+        The robot (n drives, m task coordinates).
     reference : Reference
         The sampled path.
 
     Returns
     -------
     tuple of numpy.ndarray
-        ``B`` (K, 3, n), 1/(kg m) etc. as in :meth:`~antibacklash.Robot.dynamics`, and ``b``
-        (K, 3), m/s^2 and rad/s^2.
+        ``B`` (K, m, n), 1/(kg m) etc. as in :meth:`~antibacklash.Robot.dynamics`, and ``b``
+        (K, m), m/s^2 and rad/s^2.
     """
+    reference = reference.for_task(robot.task)
     k = len(reference.t)
-    Bs = np.empty((k, 3, robot.n))
-    bs = np.empty((k, 3))
+    Bs = np.empty((k, robot.m, robot.n))
+    bs = np.empty((k, robot.m))
     for i in range(k):
         f, B = robot.dynamics(reference.pose[i], reference.velocity[i])
         Bs[i] = B
@@ -150,8 +152,10 @@ def _along(Bs, bs, rl, lb, ub):
 def _reachable(B: np.ndarray, pattern: np.ndarray) -> bool:
     """Whether some null-space direction ``N y2`` has the signs of ``pattern`` (all strict) at
     ``B``: the requirement ``s_i u_i >= 1`` is feasible on ``B u = 0``."""
-    n = B.shape[1]
+    m, n = B.shape
     lb, ub = np.full(n, -math.inf), np.full(n, math.inf)
+    if m != 3:  # the compiled basis is that of a 3 x n B
+        return bool(distribute(B, np.zeros(m), pattern.astype(float), "optimal", lb, ub).feasible)
     out, ok, feasible, *_ = _fast.solve(B, np.zeros(3), pattern.astype(float), lb, ub,
                                         _fast.OPTIMAL)
     return bool(ok and feasible)
@@ -168,10 +172,11 @@ def sign_patterns(robot, reference, margin: float = 1.0, lb=None, ub=None) -> li
 
     Parameters
     ----------
-    robot : Robot
+    robot : ParallelRobot
         The robot (n drives).
     reference : Reference
-        The sampled path (poses, velocities, accelerations).
+        The sampled path (poses, velocities, accelerations), in the robot's task coordinates
+        (a planar path for an (x, y) robot: its x and y).
     margin : float
         Margin ``r > 0`` of every requirement (N m).
     lb, ub : float or array_like, optional
@@ -204,16 +209,22 @@ def rank(Bs, bs, t, period: float, margin: float, lb, ub) -> list[SignPattern]:
     and ``ub`` arrays of n (infinite: no limit)."""
     n = Bs.shape[2]
     samples = Bs.shape[0]
+    compiled = Bs.shape[1] == 3  # the compiled kernels take a 3 x n B
     redundant = n - Bs.shape[1] >= 1  # a null space to reach a pattern with (B has full rank)
     found = []
     for signs in itertools.product((-1.0, 1.0), repeat=n):
         pattern = np.array(signs)
         rl = margin * pattern
         if redundant and not _reachable(Bs[0], pattern):
-            got = _fast.solve(Bs[0], bs[0], rl, lb, ub, _fast.OPTIMAL)
-            if not (got[1] and got[2]):
+            if compiled:
+                got = _fast.solve(Bs[0], bs[0], rl, lb, ub, _fast.OPTIMAL)
+                meets = got[1] and got[2]
+            else:
+                meets = distribute(Bs[0], bs[0], rl, "optimal", lb, ub).feasible
+            if not meets:
                 continue
-        count, first, drive, least, e, e1, ok = _along(Bs, bs, rl, lb, ub)
+        count, first, drive, least, e, e1, ok = (_along(Bs, bs, rl, lb, ub) if compiled
+                                                 else (0, -1, -1, 0.0, 0.0, 0.0, False))
         if not ok:
             count, first, drive, least, e, e1 = _along_general(Bs, bs, rl, lb, ub)
         feasible = count == samples

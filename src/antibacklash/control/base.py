@@ -18,7 +18,7 @@ from .. import schema as sch
 from ..allocation import Allocation, DriveBounds, distribute
 from ..allocation.patterns import rank as rank_patterns
 from ..errors import BoundsError, ConfigError
-from ..robot import HOME, Robot
+from ..robot import Robot
 
 
 def default_rl(robot: Robot, margin: float = 1.0, lb=None, ub=None) -> np.ndarray:
@@ -57,7 +57,7 @@ def default_rl(robot: Robot, margin: float = 1.0, lb=None, ub=None) -> np.ndarra
                                   "choose the drive signs; give rl explicitly (for a path, "
                                   "sign_patterns(robot, reference, margin)[0].rl is the pattern "
                                   "its torques keep longest)")
-    f, b = robot.dynamics(HOME, np.zeros(3))
+    f, b = robot.dynamics(robot.home, np.zeros(robot.m))
     limited = _setting_bounds(None, lb, ub, robot.n)
     ranked = rank_patterns(b[None], f[None], np.zeros(1), 1.0, margin if margin > 0 else 1.0,
                            np.array(limited.lb), np.array(limited.ub))
@@ -116,14 +116,102 @@ def limits(value, n: int, name: str, default: float) -> np.ndarray:
 
 
 def gains(value, key: str) -> np.ndarray:
-    """A gain >= 0 for every axis, or three of them (x, y, psi), as a (3,) array."""
-    try:
-        a = np.broadcast_to(np.asarray(value, dtype=float), (3,)).copy()
-    except (TypeError, ValueError):
+    """A gain >= 0 for every task coordinate (as three values, x, y, psi, for the planar task),
+    or one per coordinate (2 to 6 of them).
+
+    Parameters
+    ----------
+    value : float or array_like
+        The gain(s).
+    key : str
+        The setting's name, for errors.
+
+    Returns
+    -------
+    numpy.ndarray
+        (3,) for a single number, else the values given; :func:`per_coordinate` fits them to a
+        robot's task.
+    """
+    a = np.asarray(value, dtype=float) if _numeric(value) else np.full(3, np.nan)
+    if a.ndim == 0 or a.shape == (1,):
+        a = np.full(3, float(a.reshape(-1)[0]))
+    elif a.ndim != 1 or not 2 <= a.size <= 6:
         a = np.full(3, np.nan)
+    else:
+        a = a.copy()
     if not (np.isfinite(a).all() and (a >= 0).all()):
-        raise ConfigError(key, "a gain >= 0 or three of them (x, y, psi)", value)
+        raise ConfigError(key, "a gain >= 0 or one per task coordinate (x, y, psi)", value)
     return a
+
+
+def _numeric(value) -> bool:
+    try:
+        np.asarray(value, dtype=float)
+    except (TypeError, ValueError):
+        return False
+    return True
+
+
+#: The weight of a task coordinate by its kind when no weight is given (GPC's ``q``): 1 for a
+#: position (1/m^2), 0.01 for an angle (1/rad^2: 1 mrad weighs like 0.1 mm).
+KIND_WEIGHTS = {"position": 1.0, "angle": 0.01}
+
+
+def kind_weights(task) -> np.ndarray:
+    """The default weight of each task coordinate by its kind (:data:`KIND_WEIGHTS`).
+
+    Parameters
+    ----------
+    task : sequence of Coordinate
+        The robot's task coordinates.
+
+    Returns
+    -------
+    numpy.ndarray, shape (m,)
+        ``[1, 1, 0.01]`` for the planar task (x, y, psi).
+    """
+    return np.array([KIND_WEIGHTS[c.kind] for c in task])
+
+
+def per_coordinate(value: np.ndarray, task, key: str, default=None) -> np.ndarray:
+    """A per-coordinate setting fitted to a robot's task: ``m`` values as they are, equal values
+    (a single number) repeated m times, and the planar default ``default(TASKS["planar"])``
+    replaced by ``default(task)``.
+
+    Parameters
+    ----------
+    value : numpy.ndarray
+        The checked setting (:func:`gains`).
+    task : sequence of Coordinate
+        The robot's task coordinates (m of them).
+    key : str
+        The setting's name, for errors.
+    default : callable, optional
+        Task -> default values (:func:`kind_weights`).
+
+    Returns
+    -------
+    numpy.ndarray, shape (m,)
+
+    Raises
+    ------
+    ConfigError
+        Values of another count than m (and not all equal), naming the coordinates.
+    """
+    m = len(task)
+    a = np.asarray(value, dtype=float)
+    if a.shape == (m,):
+        return a
+    if a.size and np.all(a == a.reshape(-1)[0]):
+        return np.full(m, float(a.reshape(-1)[0]))
+    if default is not None:
+        from ..robot import TASKS
+
+        if np.array_equal(a, default(TASKS["planar"])):
+            return default(task)
+    names = ", ".join(c.name for c in task)
+    got = [int(v) if float(v).is_integer() else float(v) for v in a.reshape(-1)]
+    raise ConfigError(key, f"one value or {m} of them, one per task coordinate ({names})", got)
 
 
 def _rate(value, key: str) -> float | None:

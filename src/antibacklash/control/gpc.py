@@ -10,7 +10,7 @@ from .. import schema as sch
 from ..allocation import Allocation, distribute
 from ..allocation import qp as daqp_qp
 from ..errors import ConfigError, InfeasibleAllocationError
-from .base import Controller, ControllerSettings, SettingField
+from .base import Controller, ControllerSettings, SettingField, gains, kind_weights, per_coordinate
 
 
 def _horizon(value, key: str) -> int:
@@ -21,11 +21,12 @@ def _horizon(value, key: str) -> int:
 
 def _weights(value, key: str) -> np.ndarray:
     try:
-        q = np.broadcast_to(np.asarray(value, dtype=float), (3,)).copy()
-    except (TypeError, ValueError):
+        q = gains(value, key)
+    except ConfigError:
         q = np.full(3, np.nan)
     if not (np.isfinite(q).all() and (q >= 0).all() and q.any()):
-        raise ConfigError(key, "three weights >= 0, not all zero", value)
+        raise ConfigError(key, "weights >= 0, not all zero (one, or one per task coordinate)",
+                          value)
     return q
 
 
@@ -111,9 +112,10 @@ class GPC(Controller):
     ----------------
     horizon : int
         Prediction horizon N (steps, default 10).
-    q : float or (3,) array
-        Output weights Q = diag(q) for (x, y, psi), 1/m^2 and 1/rad^2 relative (default
-        [1, 1, 0.01]: 1 mrad weighs like 0.1 mm).
+    q : float or (m,) array
+        Output weights Q = diag(q) per task coordinate, 1/m^2 and 1/rad^2 relative (default
+        from the coordinate kinds: 1 per position, 0.01 per angle, so [1, 1, 0.01] for
+        (x, y, psi): 1 mrad weighs like 0.1 mm).
     lam : float
         Torque penalty lambda, m^2 / (N m)^2. The default 3e-12 makes the unconstrained GPC track
         the default path about as closely as the default IDC (bandwidth of the same order); much
@@ -136,6 +138,9 @@ class GPC(Controller):
                  lb=None, ub=None, **params):
         super().__init__(model, settings, bounds=bounds, rl=rl, lb=lb, ub=ub, **params)
         st = self.settings
+        #: The output weights, one per task coordinate (the default from the coordinate kinds:
+        #: 1 per position, 0.01 per angle).
+        self.weights = per_coordinate(st.q, model.task, "q", default=kind_weights)
         if st.antibacklash == "preload":
             self.method = st.distribution
         self._t = horizon_matrix(st.horizon)
@@ -162,9 +167,9 @@ class GPC(Controller):
         d = self.period
         assert d is not None, "reset() binds a reference before step()"
         f, b = self.model.dynamics(pose, velocity)
-        free = pose + self._steps * d * velocity - 0.5 * (self._steps * d) ** 2 * f  # F, (N, 3)
+        free = pose + self._steps * d * velocity - 0.5 * (self._steps * d) ** 2 * f  # F, (N, m)
         r = (free - self._future(k)) / (d * d)                                    # (F - w) / delta^2
-        bq = b.T * self.settings.q                                                # B^T Q, (n, 3)
+        bq = b.T * self.weights                                                   # B^T Q, (n, m)
         return b, bq @ b, bq @ r.T @ self._t
 
     def _unconstrained_first(self, s, gm) -> np.ndarray:

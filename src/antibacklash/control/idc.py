@@ -8,7 +8,7 @@ import numpy as np
 
 from .. import schema as sch
 from ..allocation import Allocation
-from .base import Controller, ControllerSettings, SettingField, gains
+from .base import Controller, ControllerSettings, SettingField, gains, per_coordinate
 
 #: Antibacklash names of IDC/SMC and the distribution method behind each.
 DISTRIBUTION = {"none": "min-norm", "paper": "paper", "paper-literal": "paper-literal",
@@ -48,10 +48,12 @@ class IDC(Controller):
 
     Other Parameters
     ----------------
-    kp : float or (3,) array
-        Position gains K_P, 1/s^2 (default 1e4: 100 rad/s natural frequency).
-    kd : float or (3,) array
-        Velocity gains K_D, 1/s (default 200: critical damping with the default K_P).
+    kp : float or (m,) array
+        Position gains K_P per task coordinate, 1/s^2 (default 1e4: 100 rad/s natural
+        frequency).
+    kd : float or (m,) array
+        Velocity gains K_D per task coordinate, 1/s (default 200: critical damping with the
+        default K_P).
     antibacklash : str
         See :class:`~antibacklash.control.base.Controller`.
     unload_rate : float, optional
@@ -70,10 +72,14 @@ class IDC(Controller):
                  lb=None, ub=None, **params):
         super().__init__(model, settings, bounds=bounds, rl=rl, lb=lb, ub=ub, **params)
         self.method = DISTRIBUTION[self.settings.antibacklash]
+        task = model.task
+        #: K_P and K_D, one per task coordinate.
+        self.gains = (per_coordinate(self.settings.kp, task, "kp"),
+                      per_coordinate(self.settings.kd, task, "kd"))
 
     def step(self, k, pose, velocity) -> Allocation:
-        st = self.settings
+        kp, kd = self.gains
         y_d, v_d, a_d = self.desired(k)
         f, b = self.model.dynamics(pose, velocity)
-        q = a_d + st.kd * (v_d - velocity) + st.kp * (y_d - pose)
+        q = a_d + kd * (v_d - velocity) + kp * (y_d - pose)
         return self.allocate(b, q + f)

@@ -8,7 +8,7 @@ import numpy as np
 
 from .. import schema as sch
 from ..allocation import Allocation
-from .base import Controller, ControllerSettings, SettingField, gains
+from .base import Controller, ControllerSettings, SettingField, gains, per_coordinate
 from .idc import DISTRIBUTION
 
 
@@ -51,11 +51,11 @@ class SMC(Controller):
 
     Other Parameters
     ----------------
-    lam : float or (3,) array
-        Lambda of the sliding surface, 1/s (default 100).
-    p : float or (3,) array
+    lam : float or (m,) array
+        Lambda of the sliding surface per task coordinate, 1/s (default 100).
+    p : float or (m,) array
         Reaching rate P, 1/s (default 200).
-    k : float or (3,) array
+    k : float or (m,) array
         Switching gain K, m/s (rad/s for psi) per step (default 1e-6).
     phi : float
         Boundary-layer width, m/s (default 1e-5); 0 gives the pure sign of eq. (6).
@@ -81,17 +81,23 @@ class SMC(Controller):
                  lb=None, ub=None, **params):
         super().__init__(model, settings, bounds=bounds, rl=rl, lb=lb, ub=ub, **params)
         self.method = DISTRIBUTION[self.settings.antibacklash]
+        st, task = self.settings, model.task
+        #: Lambda, P and K, one per task coordinate.
+        self.gains = (per_coordinate(st.lam, task, "lam"), per_coordinate(st.p, task, "p"),
+                      per_coordinate(st.k, task, "k"))
 
     def reset(self, reference) -> None:
         super().reset(reference)
         st = self.settings
+        lam, p, _ = self.gains
         d = self.period
         assert d is not None  # set by Controller.reset
-        self._decay = np.exp(-st.p * d)                    # exp(-P delta)
-        self._cbx = 0.5 * d * d * st.lam + d                 # C B_X = diag(cbx) B
+        self._decay = np.exp(-p * d)                       # exp(-P delta)
+        self._cbx = 0.5 * d * d * lam + d                    # C B_X = diag(cbx) B
         # (A(k-1), B_X(k-1) u(k-1)) as (pose part, velocity part) pairs
         self._prev: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray] | None = None
-        self._psi = (np.zeros(3), np.zeros(3))  # filtered perturbation estimate (pose, velocity)
+        m = self.model.m
+        self._psi = (np.zeros(m), np.zeros(m))  # filtered perturbation estimate (pose, velocity)
         self._alpha = d / (st.psi_filter + d)
 
     def _switch(self, s):
@@ -103,15 +109,15 @@ class SMC(Controller):
     def step(self, k, pose, velocity) -> Allocation:
         d = self.period
         assert d is not None, "reset() binds a reference before step()"
-        st = self.settings
+        lam, _, gain_k = self.gains
         f, b = self.model.dynamics(pose, velocity)
         # A(X(k)) in its pose and velocity halves
         a_y = pose + d * velocity - 0.5 * d * d * f
         a_v = velocity - d * f
         y_d, v_d, _ = self.desired(k)
         y_d1, v_d1, _ = self.desired(k + 1)
-        s = st.lam * (pose - y_d) + (velocity - v_d)
-        s_next = self._decay * s - st.k * self._switch(s)
+        s = lam * (pose - y_d) + (velocity - v_d)
+        s_next = self._decay * s - gain_k * self._switch(s)
         # C [A(k) + Psi(k) - X_d(k+1)], Psi(k) = Psi(k-1) = X(k) - A(k-1) - B_X(k-1) u(k-1)
         t_y = a_y - y_d1
         t_v = a_v - v_d1
@@ -125,7 +131,7 @@ class SMC(Controller):
             self._psi = (psi_y, psi_v)
             t_y = t_y + psi_y
             t_v = t_v + psi_v
-        alloc = self.allocate(self._cbx[:, None] * b, s_next - (st.lam * t_y + t_v))
+        alloc = self.allocate(self._cbx[:, None] * b, s_next - (lam * t_y + t_v))
         bu = b @ alloc.u
         self._prev = (a_y, a_v, 0.5 * d * d * bu, d * bu)
         return alloc

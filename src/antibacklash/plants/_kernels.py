@@ -21,6 +21,7 @@ import math
 import numpy as np
 from numba import njit
 
+from ..errors import UnreachablePoseError
 from ..robot.kernels import jacobians, leg_kinematics, reduced_terms, solve3
 
 GA, GK, GC, GJM, GFM, GDZ = range(6)
@@ -172,6 +173,7 @@ def bl_dense_g(t, h, x0, f0, x1, f1, i, q, mode_i, gear, s0_i):
     derivative; the free twist s = s0 exp(-k t h / c) is exact.
     """
     n = gear.shape[0]
+    o = x0.shape[0] - 3 * n  # 2 m: the pose and velocity (6 for the planar task)
     t2 = t * t
     t3 = t2 * t
     h00 = 2.0 * t3 - 3.0 * t2 + 1.0
@@ -182,9 +184,9 @@ def bl_dense_g(t, h, x0, f0, x1, f1, i, q, mode_i, gear, s0_i):
     d10 = 3.0 * t2 - 4.0 * t + 1.0
     d01 = -6.0 * t2 + 6.0 * t
     d11 = 3.0 * t2 - 2.0 * t
-    a = 6 + i
-    w = 6 + n + i
-    p = 6 + 2 * n + i
+    a = o + i
+    w = o + n + i
+    p = o + 2 * n + i
     th = h00 * x0[a] + h10 * h * f0[a] + h01 * x1[a] + h11 * h * f1[a]
     ph = h00 * x0[p] + h10 * h * f0[p] + h01 * x1[p] + h11 * h * f1[p]
     om = h00 * x0[w] + h10 * h * f0[w] + h01 * x1[w] + h11 * h * f1[w]
@@ -294,8 +296,8 @@ def bl_period(x, s, mode, last, u, period, substeps, gear, legs, plat, max_event
     changes, RK4 steps): status -1 on success, a leg index >= 0 if the motion left the
     workspace, -2 if the mode logic made no progress.
     """
-    n = legs.shape[0]
-    m = 6 + 3 * n
+    n = gear.shape[0]
+    m = x.shape[0]
     x1 = np.empty(m)
     f0 = np.empty(m)
     f1 = np.empty(m)
@@ -497,3 +499,75 @@ def gear_model_period(d, dv, v, w, gear, period, steps):
         for i in range(n):
             d[i] += h * dv[i] + h * h / 6.0 * (k1[i] + k2[i] + k3[i])
             dv[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
+
+
+# ------------------------------------------------- the same period for any robot (NumPy)
+# A robot without a compiled form (``robot.packed() is None``) runs the very code of
+# bl_period, bl_trial and bl_rk4 as Python functions (their ``py_func``), with the two
+# robot-specific pieces, bl_deriv and bl_relative, replaced by the NumPy forms below on the
+# robot's interface; ``legs`` is then the link-side robot and ``plat`` unused. The state is
+# x = [y (m), y' (m), theta_m (n), theta_m' (n), q_a (n)], q_a the drive positions.
+
+def generic_relative(x, robot, delta, ddelta):
+    """:func:`bl_relative` of any robot: delta = theta_m - q_a(y), delta' = theta_m' - J_a y'
+    (in place; the integrated drive positions reset to ``robot.drive_positions``); bad leg."""
+    n, m = delta.shape[0], x.shape[0] - 3 * delta.shape[0]
+    d = m // 2
+    try:
+        q = robot.drive_positions(x[0:d])
+        ja = robot.actuator_jacobian(x[0:d])
+    except UnreachablePoseError as exc:
+        return exc.leg if exc.leg is not None else 0
+    x[m + 2 * n:m + 3 * n] = q
+    delta[:] = x[m:m + n] - q
+    ddelta[:] = x[m + n:m + 2 * n] - ja @ x[d:m]
+    return -1
+
+
+def gear_torques(mode, gear, d, dd):
+    """:func:`bl_torque` of every gear at once (NumPy, the same arithmetic), N m or N (n,)."""
+    k, c, a, dz = gear[:, GK], gear[:, GC], gear[:, GA], gear[:, GDZ]
+    tp = k * (d - a) + c * dd
+    tn = k * (d + a) + c * dd
+    tp = np.where((dz == 0.0) & (tp < 0.0), 0.0, tp)
+    tn = np.where((dz == 0.0) & (tn > 0.0), 0.0, tn)
+    return np.where(mode > 0, tp, np.where(mode < 0, tn, 0.0))
+
+
+def generic_deriv(x, mode, u, gear, robot, plat, dx):
+    """:func:`bl_deriv` of any robot (NumPy): link side y'' = B tau - f of the link-side robot,
+    motor side J_m theta_m'' = u - tau - f_m theta_m' (in place); bad leg."""
+    n = gear.shape[0]
+    m = x.shape[0] - 3 * n
+    d = m // 2
+    pose, vel = x[0:d], x[d:m]
+    try:
+        f, b = robot.dynamics(pose, vel)
+        ja = robot.actuator_jacobian(pose)
+    except UnreachablePoseError as exc:
+        dx[:] = 0.0
+        return exc.leg if exc.leg is not None else 0
+    om = x[m + n:m + 2 * n]
+    qd = ja @ vel
+    tau = gear_torques(mode, gear, x[m:m + n] - x[m + 2 * n:m + 3 * n], om - qd)
+    dx[m + 2 * n:m + 3 * n] = qd
+    dx[m:m + n] = om
+    dx[m + n:m + 2 * n] = (u - tau - gear[:, GFM] * om) / gear[:, GJM]
+    dx[0:d] = vel
+    dx[d:m] = b @ tau - f
+    return -1
+
+
+def _python(kernel, **replace):
+    """The Python code of a compiled kernel with some of the functions it calls replaced."""
+    import types
+
+    return types.FunctionType(kernel.py_func.__code__, {**globals(), **replace},
+                              kernel.__name__ + "_generic")
+
+
+generic_rk4 = _python(bl_rk4, bl_deriv=generic_deriv)
+generic_trial = _python(bl_trial, bl_rk4=generic_rk4, bl_relative=generic_relative)
+#: :func:`bl_period` for any robot: ``legs`` is the link-side robot, ``plat`` None.
+generic_period = _python(bl_period, bl_trial=generic_trial, bl_relative=generic_relative,
+                         bl_deriv=generic_deriv)

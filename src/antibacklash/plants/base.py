@@ -26,7 +26,7 @@ import numpy as np
 
 from .. import schema as sch
 from ..errors import ArgumentError, ConfigError
-from ..robot import Robot
+from ..robot import ParallelRobot
 
 #: The most integration sub-steps a plant takes per control period.
 MAX_SUBSTEPS = 10_000
@@ -43,8 +43,9 @@ class Plant(ABC):
 
     Parameters
     ----------
-    robot : Robot
-        The physical robot (may differ from the controller's model).
+    robot : ParallelRobot
+        The physical robot (may differ from the controller's model): any robot of the
+        interface :class:`~antibacklash.robot.ParallelRobot`.
     settings : Plant.Settings, optional
         The plant's settings; or give them as keyword arguments (``**params``), not both.
     """
@@ -54,15 +55,15 @@ class Plant(ABC):
     #: The settings dataclass of this plant.
     Settings: ClassVar[type[PlantSettings]] = PlantSettings
 
-    def __init__(self, robot: Robot, settings: PlantSettings | None = None, /, **params):
+    def __init__(self, robot: ParallelRobot, settings: PlantSettings | None = None, /, **params):
         settings = self.Settings.given(settings, params, type(self).__name__)
         self.settings = settings
         self.robot = robot
-        self.pose = np.zeros(3)
-        self.velocity = np.zeros(3)
+        self.pose = np.zeros(robot.m)
+        self.velocity = np.zeros(robot.m)
 
     @classmethod
-    def from_dict(cls, robot: Robot, table: Mapping | None, *, path: str = "plant",
+    def from_dict(cls, robot: ParallelRobot, table: Mapping | None, *, path: str = "plant",
                   error: type[ConfigError] = ConfigError, ignore=("type",)) -> Plant:
         """The plant of a scenario table (``[plant]`` without ``type``); errors name ``path.key``.
 
@@ -121,19 +122,20 @@ class Plant(ABC):
                                       f"{MAX_SUBSTEPS} integration steps per {period:g} s period")
         return max(1, math.ceil(ratio - 1e-9))
 
-    def reset(self, pose, velocity=(0.0, 0.0, 0.0)) -> None:
+    def reset(self, pose, velocity=None) -> None:
         """Place the robot at ``pose`` (m, m, rad) with platform velocity ``velocity``.
 
         Parameters
         ----------
-        pose : array_like, shape (3,)
+        pose : array_like, shape (m,)
             m and rad.
-        velocity : array_like, shape (3,)
-            m/s and rad/s.
+        velocity : array_like, shape (m,), optional
+            m/s and rad/s (default at rest).
         """
-        self.robot.inverse_kinematics(pose)  # raises UnreachablePoseError naming the leg
+        self.robot.check_reach(pose)  # raises UnreachablePoseError naming the leg
         self.pose = np.array(pose, dtype=float)
-        self.velocity = np.array(velocity, dtype=float)
+        self.velocity = (np.zeros(self.robot.m) if velocity is None
+                         else np.array(velocity, dtype=float))
 
     @abstractmethod
     def step(self, u, period: float) -> tuple[np.ndarray, np.ndarray]:

@@ -126,8 +126,7 @@ import numpy as np
 
 from .. import schema as sch
 from ..errors import ArgumentError, ConfigError, PlantError, ScenarioError, UnreachablePoseError
-from ..robot import HOME, Robot
-from ..robot import kernels as rk
+from ..robot import ParallelRobot, Robot
 from . import _kernels as kn
 from .base import Plant, PlantSettings
 from .sensing import ARCMIN, COMPENSATIONS, SENSING, MotorEncoders, compensation
@@ -234,7 +233,7 @@ def _per_drive(value, n: int, key: str) -> np.ndarray:
     return np.full(n, float(value))
 
 
-def contact_rate(robot: Robot, stiffness, damping, motor_inertia, pose=HOME,
+def contact_rate(robot: ParallelRobot, stiffness, damping, motor_inertia, pose=None,
                  motor_friction=0.0) -> float:
     r"""Bound ``Omega`` (rad/s) on the eigenvalues of the gears' contact modes at ``pose``.
 
@@ -250,8 +249,8 @@ def contact_rate(robot: Robot, stiffness, damping, motor_inertia, pose=HOME,
     robot : Robot
     stiffness, damping, motor_inertia : float or array_like
         Gear stiffness (N m/rad), damping (N m s/rad) and motor inertia (kg m^2) per drive.
-    pose : array_like, shape (3,)
-        Where the link-side inertia is evaluated.
+    pose : array_like, shape (m,), optional
+        Where the link-side inertia is evaluated (default the robot's home pose).
     motor_friction : float or array_like
         Viscous motor friction, N m s/rad.
 
@@ -272,7 +271,29 @@ def contact_rate(robot: Robot, stiffness, damping, motor_inertia, pose=HOME,
     return 0.5 * gamma + math.sqrt(0.25 * gamma * gamma + omega2)
 
 
-def gear_inverse_inertia(robot: Robot, motor_inertia, pose=HOME) -> np.ndarray:
+def link_inverse_inertia(link: ParallelRobot, pose, motor_inertia) -> np.ndarray:
+    """``W = diag(1 / J_m) + J_a B`` of a link-side robot at ``pose``, ``B = M_r^-1 J_a^T``
+    from its dynamics at rest: :func:`gear_inverse_inertia` for any robot (NumPy).
+
+    Parameters
+    ----------
+    link : ParallelRobot
+        The link side (``robot.link_side()``).
+    pose : array_like, shape (m,)
+        m and rad.
+    motor_inertia : array_like, shape (n,)
+        ``J_m``, kg m^2 (kg for a prismatic drive).
+
+    Returns
+    -------
+    numpy.ndarray, shape (n, n)
+    """
+    pose = np.asarray(pose, dtype=float)
+    _, b = link.dynamics(pose, np.zeros(link.m))
+    return link.actuator_jacobian(pose) @ b + np.diag(1.0 / np.asarray(motor_inertia, float))
+
+
+def gear_inverse_inertia(robot: ParallelRobot, motor_inertia, pose=None) -> np.ndarray:
     """``W = diag(1 / J_m) + J_a M_r^{-1} J_a^T`` at ``pose`` (link-side ``M_r``): the inverse
     inertia the gears see, 1/(kg m^2) (n, n).
 
@@ -281,16 +302,19 @@ def gear_inverse_inertia(robot: Robot, motor_inertia, pose=HOME) -> np.ndarray:
     robot : Robot
     motor_inertia : array_like, shape (n,)
         ``J_m``, kg m^2.
-    pose : array_like, shape (3,)
-        m and rad.
+    pose : array_like, shape (m,), optional
+        m and rad (default the robot's home pose).
 
     Returns
     -------
     numpy.ndarray, shape (n, n)
     """
-    pose = np.asarray(pose, dtype=float)
+    pose = np.asarray(robot.home if pose is None else pose, dtype=float)
     jm = np.ascontiguousarray(np.broadcast_to(np.asarray(motor_inertia, float), (robot.n,)))
-    w, bad = kn.inverse_inertia(pose, *robot.packed(rotor_inertia=False), jm)
+    packed = robot.packed(rotor_inertia=False)
+    if packed is None:
+        return link_inverse_inertia(robot.link_side(), pose, jm)
+    w, bad = kn.inverse_inertia(pose, *packed, jm)
     if bad >= 0:
         raise robot.unreachable_error(pose, bad)
     return w
@@ -299,19 +323,19 @@ def gear_inverse_inertia(robot: Robot, motor_inertia, pose=HOME) -> np.ndarray:
 # ------------------------------------------------------------------------------------ state
 @dataclasses.dataclass(frozen=True)
 class StateLayout:
-    """The slices of the plant's state vector ``x = [y, y', theta_m, theta_m', phi]`` (6 + 3n),
+    """The slices of the plant's state vector ``x = [y, y', theta_m, theta_m', phi]`` (2m + 3n),
     the layout of the compiled kernels (:func:`~antibacklash.plants._kernels.bl_period`).
 
     Attributes
     ----------
     pose, velocity : slice
-        ``y = [x, y, psi]`` (m, rad) and ``y'`` (m/s, rad/s).
+        ``y`` (m coordinates, ``[x, y, psi]`` for the planar task; m, rad) and ``y'``.
     motor_angle, motor_velocity : slice
         ``theta_m`` (rad) and ``theta_m'`` (rad/s) per drive, reflected to the gear output.
     link_angle : slice
         ``phi`` (rad), the drive-side link angles, integrated along with ``phi' = J_a y'``.
     size : int
-        ``6 + 3 n``.
+        ``2 m + 3 n``.
     """
 
     pose: slice
@@ -322,20 +346,23 @@ class StateLayout:
     size: int
 
     @classmethod
-    def of(cls, n: int) -> StateLayout:
-        """The layout for ``n`` drives.
+    def of(cls, n: int, m: int = 3) -> StateLayout:
+        """The layout for ``n`` drives and ``m`` task coordinates.
 
         Parameters
         ----------
         n : int
             Number of drives.
+        m : int
+            Number of task coordinates (3 for the planar task).
 
         Returns
         -------
         StateLayout
         """
-        return cls(slice(0, 3), slice(3, 6), slice(6, 6 + n), slice(6 + n, 6 + 2 * n),
-                   slice(6 + 2 * n, 6 + 3 * n), 6 + 3 * n)
+        o = 2 * m
+        return cls(slice(0, m), slice(m, o), slice(o, o + n), slice(o + n, o + 2 * n),
+                   slice(o + 2 * n, o + 3 * n), o + 3 * n)
 
 
 @dataclasses.dataclass(frozen=True, eq=False)
@@ -357,8 +384,11 @@ class DerivedGears:
         Drives on the dead-zone law (``model = "deadzone"``, or ``c = 0`` or ``alpha = 0``).
     table : numpy.ndarray, shape (n, NGCOL)
         The same in the column layout of the plants' kernels.
-    legs, plat : numpy.ndarray
-        The robot's link side in the kernels' layout (``robot.packed(rotor_inertia=False)``).
+    legs, plat : numpy.ndarray or None
+        The robot's link side in the kernels' layout (``robot.packed(rotor_inertia=False)``);
+        None for a robot without a compiled form.
+    link : ParallelRobot
+        The robot's link side (``robot.link_side()``), which the generic path integrates.
     """
 
     play: np.ndarray
@@ -369,11 +399,17 @@ class DerivedGears:
     motor_friction: np.ndarray
     deadzone: np.ndarray
     table: np.ndarray
-    legs: np.ndarray
-    plat: np.ndarray
+    legs: np.ndarray | None
+    plat: np.ndarray | None
+    link: ParallelRobot | None = None
+
+    @property
+    def compiled(self) -> bool:
+        """Whether the compiled kernels integrate the robot (it has a packed form)."""
+        return self.legs is not None
 
     @classmethod
-    def of(cls, robot: Robot, st: BacklashSettings) -> DerivedGears:
+    def of(cls, robot: ParallelRobot, st: BacklashSettings) -> DerivedGears:
         """The quantities of settings ``st`` on ``robot`` (per-drive lists checked for length n).
 
         Parameters
@@ -393,8 +429,13 @@ class DerivedGears:
         n = robot.n
         play_arcmin = _per_drive(st.play_arcmin, n, "play_arcmin")
         k = _per_drive(st.stiffness, n, "stiffness")
-        jm = (robot.rotor_inertia.copy() if st.motor_inertia is None else
+        jm = (np.array(robot.drive_inertia, dtype=float) if st.motor_inertia is None else
               _per_drive(st.motor_inertia, n, "motor_inertia"))
+        if not (jm > 0).all():
+            raise ConfigError("motor_inertia", "a motor inertia > 0 per drive",
+                              message=f"{robot.name} has no drive-side inertia on drive "
+                                      f"{int(np.argmin(jm > 0)) + 1}; give motor_inertia (kg m^2,"
+                                      " or kg for a prismatic drive)")
         fm = _per_drive(st.motor_friction, n, "motor_friction")
         if st.damping is None:
             ratio = DEFAULT_DAMPING_RATIO if st.damping_ratio is None else st.damping_ratio
@@ -402,13 +443,14 @@ class DerivedGears:
         else:
             c = _per_drive(st.damping, n, "damping")
         alpha = 0.5 * play_arcmin * ARCMIN
-        legs, plat = robot.packed(rotor_inertia=False)
+        packed = robot.packed(rotor_inertia=False)
+        legs, plat = packed if packed is not None else (None, None)
         table = np.empty((n, kn.NGCOL))
         table[:, kn.GA], table[:, kn.GK], table[:, kn.GC] = alpha, k, c
         table[:, kn.GJM], table[:, kn.GFM] = jm, fm
         dz = (st.model == "deadzone") | (c == 0.0) | (alpha == 0.0)
         table[:, kn.GDZ] = dz.astype(float)
-        return cls(play_arcmin, alpha, k, c, jm, fm, dz, table, legs, plat)
+        return cls(play_arcmin, alpha, k, c, jm, fm, dz, table, legs, plat, robot.link_side())
 
 
 # ------------------------------------------------------------------------------------ plant
@@ -459,10 +501,12 @@ class BacklashPlant(Plant):
         st = self.settings
         n = robot.n
         g = self.derived = DerivedGears.of(robot, st)
-        self.layout = StateLayout.of(n)
+        self.layout = StateLayout.of(n, robot.m)
+        self._period_kernel = kn.bl_period if g.compiled else kn.generic_period
+        self._relative = kn.bl_relative if g.compiled else kn.generic_relative
 
         self.contact_rate_home = contact_rate(robot, g.stiffness, g.damping, g.motor_inertia,
-                                              HOME, g.motor_friction)
+                                              robot.home, g.motor_friction)
         rule = self.step_rule(self.contact_rate_home)
         if st.max_step is None:
             step = rule
@@ -492,7 +536,7 @@ class BacklashPlant(Plant):
         self._tau = np.zeros(n)
         self.events = 0
         self.rk4_steps = 0
-        self.reset(HOME)
+        self.reset(robot.home)
 
     # ------------------------------------------------------------------------------ settings
     @property
@@ -583,7 +627,7 @@ class BacklashPlant(Plant):
                 f"N m s/rad, max_step={self.max_step:.3g} s)")
 
     # ---------------------------------------------------------------------------------- state
-    def reset(self, pose, velocity=(0.0, 0.0, 0.0)) -> None:
+    def reset(self, pose, velocity=None) -> None:
         """Robot at ``pose``/``velocity``; motors at the link angles/velocities; gears centred.
 
         Every gear starts in the middle of its play (``delta = b = 0``, teeth apart, no flank
@@ -592,10 +636,10 @@ class BacklashPlant(Plant):
 
         Parameters
         ----------
-        pose : array_like, shape (3,)
+        pose : array_like, shape (m,)
             m and rad.
-        velocity : array_like, shape (3,)
-            m/s and rad/s.
+        velocity : array_like, shape (m,), optional
+            m/s and rad/s (default at rest).
         """
         super().reset(pose, velocity)
         g, lay = self.derived, self.layout
@@ -604,7 +648,7 @@ class BacklashPlant(Plant):
                        contact_rate(self.robot, g.stiffness, g.damping, g.motor_inertia,
                                     self.pose, g.motor_friction))
             self._max_step = self.step_rule(rate)
-        phi, _ = self.robot.inverse_kinematics(self.pose)
+        phi = self.robot.drive_positions(self.pose)
         phid = self.robot.actuator_jacobian(self.pose) @ self.velocity
         self._x[lay.pose], self._x[lay.velocity] = self.pose, self.velocity
         self._x[lay.motor_angle], self._x[lay.motor_velocity] = phi, phid
@@ -677,7 +721,9 @@ class BacklashPlant(Plant):
         self._outputs()
 
     def _update_relative(self) -> None:
-        bad = kn.bl_relative(self._x, self.derived.legs, self._delta, self._ddelta)
+        g = self.derived
+        bad = self._relative(self._x, g.legs if g.compiled else g.link, self._delta,
+                             self._ddelta)
         if bad >= 0:
             raise self.robot.unreachable_error(self._x[self.layout.pose], bad)
 
@@ -725,7 +771,8 @@ class BacklashPlant(Plant):
         float
         """
         g = self.derived
-        m_r, _, _, bad = rk.reduced_terms(self.pose, np.zeros(3), g.legs, g.plat)
+        assert g.link is not None  # set by DerivedGears.of
+        m_r = g.link.mass_matrix(self.pose)
         v = self.velocity
         twist = self._delta - self._b
         return float(0.5 * v @ m_r @ v + 0.5 * np.sum(g.motor_inertia * self.motor_velocity**2)
@@ -753,10 +800,10 @@ class BacklashPlant(Plant):
         self.encoders.compensation.before_step(u, float(period), k, self._x[lay.motor_velocity],
                                                self.encoders.sensed)
         x_before = self._x.copy()
-        status, events, steps = kn.bl_period(
-            self._x, self._s, self._mode, self._last, u, float(period), k, g.table, g.legs,
-            g.plat, MAX_EVENTS_PER_PERIOD, self._crossings, self._apart, self._delta,
-            self._ddelta, self._b, self._tau)
+        status, events, steps = self._period_kernel(
+            self._x, self._s, self._mode, self._last, u, float(period), k, g.table,
+            g.legs if g.compiled else g.link, g.plat, MAX_EVENTS_PER_PERIOD, self._crossings,
+            self._apart, self._delta, self._ddelta, self._b, self._tau)
         self.events += events
         self.rk4_steps += steps
         if status == -2:

@@ -202,9 +202,13 @@ class GearModelCompensation(Compensation):
             The pose measured last (m, m, rad), where ``W`` is evaluated.
         """
         n, g = self.robot.n, self.gears
-        w, bad = kn.inverse_inertia(sensed, g.legs, g.plat, g.motor_inertia)
-        if bad >= 0:
-            raise self.robot.unreachable_error(sensed, bad)
+        if g.legs is not None:
+            w, bad = kn.inverse_inertia(sensed, g.legs, g.plat, g.motor_inertia)
+            if bad >= 0:
+                raise self.robot.unreachable_error(sensed, bad)
+        else:  # W = diag(1 / J_m) + J_a M_r^-1 J_a^T of the link side, from its (f, B)
+            _, b = g.link.dynamics(sensed, np.zeros(len(sensed)))
+            w = g.link.actuator_jacobian(sensed) @ b + np.diag(1.0 / g.motor_inertia)
         v = u - g.motor_friction * (motor_velocity - self.state[n:])
         kn.gear_model_period(self.state[:n], self.state[n:], v, w, g.table, float(period),
                              2 * substeps)
@@ -260,7 +264,7 @@ class MotorEncoders:
         self.robot = robot
         self.resolution = resolution
         self.compensation = compensation
-        self.sensed = np.zeros(3)
+        self.sensed = np.array(robot.home, dtype=float)
 
     def reset(self, pose: np.ndarray) -> None:
         """Start at ``pose`` (the plant's reset pose; its compensation reset too).

@@ -28,12 +28,15 @@ from .result import Result
 DIVERGENCE_LIMIT = 0.05
 
 
-def _noise_scale(noise, key) -> np.ndarray:
+def _noise_scale(noise, key, m: int = 3) -> np.ndarray:
     value = (noise or {}).get(key, 0.0)
-    a = np.broadcast_to(np.asarray(value, dtype=float), (3,)).copy()
+    try:
+        a = np.broadcast_to(np.asarray(value, dtype=float), (m,)).copy()
+    except ValueError:
+        a = np.full(m, np.nan)
     if not (np.isfinite(a).all() and (a >= 0).all()):
-        raise ArgumentError(f"noise.{key}: expected a standard deviation >= 0 (or three), got "
-                            f"{value!r}")
+        raise ArgumentError(f"noise.{key}: expected a standard deviation >= 0 (or {m}, one per "
+                            f"task coordinate), got {value!r}")
     return a
 
 
@@ -50,8 +53,8 @@ def _with_rest(reference, m: int):
     p = reference.period
     return replace(reference, t=np.concatenate((reference.t[0] - p * np.arange(m, 0, -1), reference.t)),
                    pose=hold(reference.pose, reference.pose[0]),
-                   velocity=hold(reference.velocity, np.zeros(3)),
-                   acceleration=hold(reference.acceleration, np.zeros(3)),
+                   velocity=hold(reference.velocity, np.zeros(reference.pose.shape[1])),
+                   acceleration=hold(reference.acceleration, np.zeros(reference.pose.shape[1])),
                    s=hold(reference.s, reference.s[0]), s_dot=hold(reference.s_dot, 0.0),
                    s_ddot=hold(reference.s_ddot, 0.0))
 
@@ -81,8 +84,8 @@ def simulate(plant, controller, reference, /, *args, noise: dict | None = None, 
         Desired pose, velocity and acceleration at the constant period ``reference.period``.
     noise : dict, optional
         Sensor noise standard deviations ``{"pose": m/rad, "velocity": m/s, rad/s}`` (scalars or
-        three values), drawn from ``numpy.random.default_rng(seed)``.
-    initial_velocity : (3,), optional
+        one per task coordinate), drawn from ``numpy.random.default_rng(seed)``.
+    initial_velocity : (m,), optional
         Start velocity (default: the reference's, normally at rest). The start pose is the
         reference's first pose.
     progress : callable, optional
@@ -126,20 +129,22 @@ def simulate(plant, controller, reference, /, *args, noise: dict | None = None, 
         raise ArgumentError(f"on_failure: expected one of {', '.join(map(repr, ON_FAILURE))}, "
                             f"got {on_failure!r}")
     robot = plant.robot
+    reference = reference.for_task(robot.task)  # planar paths in the robot's task coordinates
+    dim = robot.m
     if not (np.isfinite(settle) and settle >= 0):
         raise ArgumentError(f"settle: expected a time >= 0 s, got {settle!r}")
     m = int(round(settle / reference.period))
     if m:
         reference = _with_rest(reference, m)
-    sigma_p, sigma_v = _noise_scale(noise, "pose"), _noise_scale(noise, "velocity")
+    sigma_p, sigma_v = _noise_scale(noise, "pose", dim), _noise_scale(noise, "velocity", dim)
     unknown = set(noise or {}) - {"pose", "velocity"}
     if unknown:
         raise ArgumentError(f"noise: unexpected keys {sorted(unknown)} (allowed: pose, velocity)")
     rng = np.random.default_rng(seed)
     total = len(reference.t)
     n = robot.n
-    r = n - 3
-    out = {k: np.full((total, 3), np.nan) for k in ("pose", "velocity")}
+    r = n - dim
+    out = {k: np.full((total, dim), np.nan) for k in ("pose", "velocity")}
     u_log = np.zeros((total, n))
     u1_log = np.zeros((total, n))
     y2_log = np.zeros((total, r))
@@ -167,8 +172,8 @@ def simulate(plant, controller, reference, /, *args, noise: dict | None = None, 
         except AntibacklashError as exc:  # e.g. forward kinematics of the motor angles failed
             done, message = k, f"sensing failed at step {k} (t = {reference.t[k]:.4f} s): {exc}"
             break
-        meas_p = sensed_p + sigma_p * rng.standard_normal(3) if sigma_p.any() else sensed_p
-        meas_v = sensed_v + sigma_v * rng.standard_normal(3) if sigma_v.any() else sensed_v
+        meas_p = sensed_p + sigma_p * rng.standard_normal(dim) if sigma_p.any() else sensed_p
+        meas_v = sensed_v + sigma_v * rng.standard_normal(dim) if sigma_v.any() else sensed_v
         t0 = time.perf_counter()
         try:
             alloc = controller.step(k, meas_p, meas_v)
@@ -215,6 +220,7 @@ def simulate(plant, controller, reference, /, *args, noise: dict | None = None, 
                     drive_velocity=dvel[sl], step_time=step_time[sl], rl=controller.rl.copy(),
                     period=float(reference.period),
                     plant_log=logs, partial=partial, message=message, info=info,
+                    task=tuple(robot.task), drives=tuple(robot.drives),
                     plant_metrics=plant.metrics(logs, reference.t[sl] - reference.t[0]))
     if partial and on_failure == "raise" and not stopped:
         raise SimulationDivergedError(message, partial=result)

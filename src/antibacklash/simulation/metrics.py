@@ -12,6 +12,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..allocation import boxes, rule
+from ..robot import TASKS
 
 METRICS: dict[str, tuple[str, str]] = {
     "controller": ("", "control law: idc, smc or gpc"),
@@ -22,7 +23,8 @@ METRICS: dict[str, tuple[str, str]] = {
     "steps": ("", "control periods simulated"),
     "max_error_xy_mm": ("mm", "max over time of the position error |e_xy| = |(x, y) - (x_d, y_d)|"),
     "rms_error_xy_mm": ("mm", "root mean square of |e_xy| over time"),
-    "max_error_psi_mrad": ("mrad", "max over time of |psi - psi_d|"),
+    "max_error_psi_mrad": ("mrad", "max over time of |psi - psi_d| (of the angle coordinates "
+                           "for another task; 0 without one)"),
     "energy_u2": ("N^2 m^2 s", "drive energy measure, integral of u . u dt"),
     "energy_mech": ("J", "mechanical work through the drives, integral of |u . phi'| dt"),
     "sign_changes": ("", "per drive: sign changes of the torque u_i (exact zeros skipped)"),
@@ -32,9 +34,19 @@ METRICS: dict[str, tuple[str, str]] = {
     "peak_torque_nm": ("N m", "per drive: max over time of |u_i|"),
     "step_time_us_median": ("us", "median compute time of one control step"),
 }
-"""The figures of merit of a run (:func:`run_metrics`): name -> (unit, meaning). Per-drive values
+"""The figures of merit of a run (:func:`run_metrics`): name -> (unit, meaning). A robot whose
+task is not the planar (x, y, psi) adds those of :data:`TASK_METRICS`. Per-drive values
 are lists in drive order (drive 1 first). A plant adds its own (``Plant.metrics``, e.g. the
 backlash plant's ``gap_crossings``), listed in :data:`PLANT_METRICS`."""
+
+TASK_METRICS: dict[str, tuple[str, str]] = {
+    "max_error_position_mm": ("mm", "max over time of the norm of the error of the position "
+                              "coordinates"),
+    "rms_error_position_mm": ("mm", "root mean square over time of that norm"),
+    "max_error_angle_mrad": ("mrad", "max over time and angle coordinates of |e| (0 without one)"),
+}
+"""The generic tracking errors of a run on a robot whose task is not the planar (x, y, psi),
+over the position and the angle coordinates of its task (``robot.task``)."""
 
 PLANT_METRICS: dict[str, tuple[str, str]] = {
     "gap_crossings": ("", "per drive: flank-to-flank crossings of the gear play"),
@@ -109,9 +121,15 @@ def run_metrics(result) -> dict:
     """
     e = result.error
     dt = result.period
-    exy = np.hypot(e[:, 0], e[:, 1]) if len(e) else np.zeros(1)
+    task = getattr(result, "task", TASKS["planar"])
+    names = [c.name for c in task]
+    xy = [names.index("x"), names.index("y")] if "x" in names and "y" in names else \
+        [j for j, c in enumerate(task) if c.kind == "position"][:2]
+    angles = [j for j, c in enumerate(task) if c.kind == "angle"]
+    exy = np.hypot(e[:, xy[0]], e[:, xy[1]]) if len(e) else np.zeros(1)
+    angle = np.abs(e[:, angles]).max() if len(e) and angles else 0.0
     u = result.u
-    return {
+    out = {
         "controller": result.info.get("controller"),
         "antibacklash": result.info.get("antibacklash"),
         "plant": result.info.get("plant"),
@@ -120,7 +138,7 @@ def run_metrics(result) -> dict:
         "steps": len(result.t),
         "max_error_xy_mm": float(exy.max() * 1e3),
         "rms_error_xy_mm": float(np.sqrt(np.mean(exy**2)) * 1e3),
-        "max_error_psi_mrad": float(np.abs(e[:, 2]).max() * 1e3) if len(e) else 0.0,
+        "max_error_psi_mrad": float(angle * 1e3),
         "energy_u2": float(np.sum(u * u) * dt),
         "energy_mech": float(np.sum(np.abs(np.einsum("ij,ij->i", u, result.drive_velocity))) * dt),
         "sign_changes": sign_changes(u),
@@ -129,3 +147,32 @@ def run_metrics(result) -> dict:
         "peak_torque_nm": [float(v) for v in np.abs(u).max(axis=0)] if len(u) else [],
         "step_time_us_median": float(np.median(result.step_time) * 1e6) if len(u) else 0.0,
     }
+    if tuple(task) != TASKS["planar"]:
+        out.update(task_errors(e, task))
+    return out
+
+
+def task_errors(error: np.ndarray, task) -> dict:
+    """The generic tracking errors of :data:`TASK_METRICS` over the coordinates of ``task``.
+
+    Parameters
+    ----------
+    error : numpy.ndarray, shape (N, m)
+        Pose error over time, m and rad.
+    task : sequence of Coordinate
+        The task coordinates of its columns.
+
+    Returns
+    -------
+    dict
+        ``max_error_position_mm``, ``rms_error_position_mm`` (norm over the position
+        coordinates, mm) and ``max_error_angle_mrad`` (max |e| over the angles, mrad).
+    """
+    pos = [j for j, c in enumerate(task) if c.kind == "position"]
+    ang = [j for j, c in enumerate(task) if c.kind == "angle"]
+    e = np.asarray(error, dtype=float)
+    ep = np.linalg.norm(e[:, pos], axis=1) if len(e) and pos else np.zeros(1)
+    return {"max_error_position_mm": float(ep.max() * 1e3),
+            "rms_error_position_mm": float(np.sqrt(np.mean(ep**2)) * 1e3),
+            "max_error_angle_mrad": float(np.abs(e[:, ang]).max() * 1e3) if len(e) and ang
+            else 0.0}

@@ -9,6 +9,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import ResultFileError
+from ..robot import TASKS, Coordinate, Drive
 from .metrics import run_metrics
 
 
@@ -23,7 +24,9 @@ class Result:
     (N,) s, the controller's compute time; ``plant_log`` per-step arrays recorded by the plant;
     ``partial`` is True when the run stopped early (``message`` says why); ``rl`` and ``info``
     describe the run;
-    ``plant_metrics`` the plant's own figures of the run (:meth:`Plant.metrics`).
+    ``plant_metrics`` the plant's own figures of the run (:meth:`Plant.metrics`); ``task`` the
+    robot's task coordinates (the m columns of ``pose``; default x, y, psi) and ``drives`` its
+    drives (None: n revolute drives).
     """
 
     t: np.ndarray
@@ -44,10 +47,12 @@ class Result:
     message: str = ""
     info: dict = field(default_factory=dict)
     plant_metrics: dict = field(default_factory=dict)
+    task: tuple[Coordinate, ...] = TASKS["planar"]
+    drives: tuple[Drive, ...] | None = None
 
     @property
     def error(self) -> np.ndarray:
-        """Tracking error pose - reference, (N, 3), m and rad."""
+        """Tracking error pose - reference, (N, m), m and rad."""
         return self.pose - self.reference
 
     def __len__(self) -> int:
@@ -80,18 +85,23 @@ class Result:
             coordinates ``y2_{j}_Nm``; ``feasible`` (1/0), ``violation_Nm``, ``step_time_us``.
         """
         cols: list[tuple[str, np.ndarray, str]] = [("t_s", self.t, "s")]
-        for prefix, arr, units in (("", self.pose, ("m", "m", "rad")),
-                                   ("dot", self.velocity, ("m_s", "m_s", "rad_s")),
-                                   ("ref", self.reference, ("m", "m", "rad")),
-                                   ("err", self.error, ("m", "m", "rad"))):
-            for j, (axis, unit) in enumerate(zip(("x", "y", "psi"), units)):
+        units = tuple(c.unit for c in self.task)
+        for prefix, arr, suffix in (("", self.pose, ""), ("dot", self.velocity, "_s"),
+                                    ("ref", self.reference, ""), ("err", self.error, "")):
+            for j, (axis, unit) in enumerate(zip((c.name for c in self.task), units)):
                 name = {"": axis, "dot": f"{axis}_dot", "ref": f"{axis}_ref",
                         "err": f"err_{axis}"}[prefix]
-                cols.append((f"{name}_{unit}", arr[:, j], unit.replace("_", "/")))
+                cols.append((f"{name}_{unit}{suffix}", arr[:, j],
+                             (unit + suffix).replace("_", "/")))
         n = self.u.shape[1]
-        cols += [(f"u{i + 1}_Nm", self.u[:, i], "N m") for i in range(n)]
-        cols += [(f"u_min_norm{i + 1}_Nm", self.u_min_norm[:, i], "N m") for i in range(n)]
-        cols += [(f"phi_dot{i + 1}_rad_s", self.drive_velocity[:, i], "rad/s") for i in range(n)]
+        kinds = ["revolute"] * n if self.drives is None else [d.kind for d in self.drives]
+        eff = ["Nm" if k == "revolute" else "N" for k in kinds]
+        vel = ["rad_s" if k == "revolute" else "m_s" for k in kinds]
+        cols += [(f"u{i + 1}_{eff[i]}", self.u[:, i], _unit(eff[i])) for i in range(n)]
+        cols += [(f"u_min_norm{i + 1}_{eff[i]}", self.u_min_norm[:, i], _unit(eff[i]))
+                 for i in range(n)]
+        cols += [(f"phi_dot{i + 1}_{vel[i]}", self.drive_velocity[:, i], vel[i].replace("_", "/"))
+                 for i in range(n)]
         cols += [(f"y2_{j + 1}_Nm", self.y2[:, j], "N m") for j in range(self.y2.shape[1])]
         cols += [("feasible", self.feasible.astype(float), ""),
                  ("violation_Nm", self.violation, "N m"),
@@ -162,8 +172,12 @@ class Result:
         meta = {"partial": self.partial, "message": self.message, "info": self.info,
                 "metrics": self.metrics(), "plant_metrics": self.plant_metrics,
                 "provenance": provenance()}
+        if self.task != TASKS["planar"]:
+            meta["task"] = [[c.name, c.kind] for c in self.task]
+        if self.drives is not None and any(d.kind != "revolute" for d in self.drives):
+            meta["drives"] = [[d.name, d.kind] for d in self.drives]
         if robot is not None:
-            meta["robot"] = robot.to_dict()
+            meta["robot"] = robot.to_dict() if hasattr(robot, "to_dict") else robot.describe()
         (d / "result.json").write_text(json.dumps(jsonable(meta), indent=2))
         return d
 
@@ -210,7 +224,12 @@ class Result:
         else:  # written before the period was stored
             period = float(t[1] - t[0]) if len(t) > 1 else float("nan")
         plant_log = {k[len("plant_"):]: v for k, v in arrays.items() if k.startswith("plant_")}
-        return cls(**{k: arrays[k] for k in ARRAYS}, period=period, plant_log=plant_log,
+        extra: dict = {}
+        if meta.get("task"):
+            extra["task"] = tuple(Coordinate(name, kind) for name, kind in meta["task"])
+        if meta.get("drives"):
+            extra["drives"] = tuple(Drive(name, kind) for name, kind in meta["drives"])
+        return cls(**{k: arrays[k] for k in ARRAYS}, **extra, period=period, plant_log=plant_log,
                    partial=bool(arrays.get("partial", meta.get("partial", False))),
                    message=str(meta.get("message", "")), info=dict(meta.get("info") or {}),
                    plant_metrics=dict(meta.get("plant_metrics") or {}))
@@ -239,6 +258,10 @@ class Result:
         from .plot import plot
 
         return plot(self, kind, ax, path=path, **options)
+
+
+def _unit(name: str) -> str:
+    return "N m" if name == "Nm" else name
 
 
 #: The arrays of a :class:`Result` (``result.npz`` keys, besides ``plant_*``, ``period``).

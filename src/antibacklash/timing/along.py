@@ -16,12 +16,15 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..errors import PathConfigError
+
 
 @dataclass(frozen=True)
 class PathDynamics:
     """Coefficients of ``b = a s'' + c2 s'^2 + c0`` at the path lengths ``s`` (m), and ``B``.
 
-    ``a``, ``c2``, ``c0`` have shape (N, 3); ``B`` (N, 3, n); ``pose`` (N, 3).
+    ``a``, ``c2``, ``c0`` have shape (N, m); ``B`` (N, m, n); ``pose`` (N, m), in the robot's
+    task coordinates (m = 3 for the planar x, y, psi; 2 for x, y)
     """
 
     s: np.ndarray
@@ -32,22 +35,39 @@ class PathDynamics:
     B: np.ndarray
 
     def force(self, sdd, sd) -> np.ndarray:
-        """``b`` at every point for path accelerations ``s''`` and speeds ``s'`` (N, 3)."""
+        """``b`` at every point for path accelerations ``s''`` and speeds ``s'`` (N, m)."""
         sdd = np.asarray(sdd, dtype=float)[:, None]
         sd = np.asarray(sd, dtype=float)[:, None]
         return self.a * sdd + self.c2 * sd**2 + self.c0
 
 
 def path_dynamics(robot, path, s, lo_segment=None, hi_segment=None) -> PathDynamics:
-    """:class:`PathDynamics` of ``robot`` along ``path`` at path lengths ``s`` (m)."""
+    """:class:`PathDynamics` of ``robot`` along ``path`` at path lengths ``s`` (m).
+
+    The paths are planar (x, y, psi); a robot whose task is (x, y) takes their x and y, for a
+    path that keeps psi = 0 (:class:`~antibacklash.errors.PathConfigError` otherwise).
+    """
     s = np.asarray(s, dtype=float)
     pose, d1, d2 = path.geometry(s, lo_segment, hi_segment)
+    names = tuple(c.name for c in robot.task)
+    if names != ("x", "y", "psi"):
+        if names != ("x", "y"):
+            raise PathConfigError("path", "a robot whose task is planar (x, y, psi) or x, y",
+                                  message=f"the paths are planar (x, y, psi); a robot with the "
+                                          f"task ({', '.join(names)}) cannot follow them")
+        if np.abs(pose[:, 2]).max(initial=0.0) > 0 or np.abs(d1[:, 2]).max(initial=0.0) > 0:
+            raise PathConfigError("path.psi", "a zero orientation schedule for a robot with the "
+                                  "task (x, y)",
+                                  message="the robot moves only x and y, but the path turns the "
+                                          "platform; set psi = 0")
+        pose, d1, d2 = pose[:, :2], d1[:, :2], d2[:, :2]
     N = s.size
-    a = np.empty((N, 3))
-    c2 = np.empty((N, 3))
-    c0 = np.empty((N, 3))
-    B = np.empty((N, 3, robot.n))
-    zero = np.zeros(3)
+    dim = robot.m
+    a = np.empty((N, dim))
+    c2 = np.empty((N, dim))
+    c0 = np.empty((N, dim))
+    B = np.empty((N, dim, robot.n))
+    zero = np.zeros(dim)
     for k in range(N):
         f0, Bk = robot.dynamics(pose[k], zero)
         f1, _ = robot.dynamics(pose[k], d1[k])

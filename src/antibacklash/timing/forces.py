@@ -2,7 +2,7 @@ r"""The platform forces a sign-keeping distribution can produce: a zonotope (doc
 
 With every drive in its box ``lo_i <= u_i <= hi_i`` (the sign requirement ``rl`` and the limits
 ``lb``, ``ub`` together, the boxes of :class:`antibacklash.allocation.DriveBounds`), the forces
-``b = B u`` form the image of the box under ``B`` (3 x n): the zonotope
+``b = B u`` form the image of the box under ``B`` (m x n; 3 x n for the planar task): the zonotope
 
 .. math:: Z = \{ c + \sum_i g_i t_i : |t_i| \le 1 \},\qquad c = B (lo + hi) / 2,\quad
           g_i = B_i (hi_i - lo_i) / 2 .
@@ -65,11 +65,14 @@ def drive_boxes(n, rl=None, lb=None, ub=None, reserve: float = 0.0) -> tuple[np.
 
 
 def zonotope(B: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """``(F, h)`` with ``{B u : lo <= u <= hi} = {b : F b <= h}`` for a 3 x n ``B``.
+    """``(F, h)`` with ``{B u : lo <= u <= hi} = {b : F b <= h}`` for an m x n ``B``.
+
+    For m = 3 the facets of the module text (pairs of generators); for any other m (2 to 6)
+    those of :func:`_zonotope_any`: every facet normal is orthogonal to m - 1 generators.
 
     Parameters
     ----------
-    B : numpy.ndarray, shape (3, n)
+    B : numpy.ndarray, shape (m, n)
     lo, hi : numpy.ndarray, shape (n,)
         The drive box, N m.
 
@@ -80,7 +83,9 @@ def zonotope(B: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> tuple[np.ndarray,
     """
     B = np.asarray(B, dtype=float)
     c = B @ (0.5 * (lo + hi))
-    G = B * (0.5 * (hi - lo))          # generators as columns, (3, n)
+    G = B * (0.5 * (hi - lo))          # generators as columns, (m, n)
+    if G.shape[0] != 3:
+        return _zonotope_any(G, c)
     n = G.shape[1]
     scale = np.linalg.norm(G, axis=0)
     u, sv, _ = np.linalg.svd(G)
@@ -119,7 +124,7 @@ def _degenerate(G: np.ndarray, c: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     u, s, _ = np.linalg.svd(G)
     rank = int(np.sum(s > PARALLEL_RTOL * max(1.0, float(s.max(initial=0.0)))))
     rows, rhs = [], []
-    for k in range(rank, 3):  # directions the zonotope does not extend in: equalities
+    for k in range(rank, G.shape[0]):  # directions the zonotope does not extend in: equalities
         rows += [u[:, k], -u[:, k]]
         rhs += [float(u[:, k] @ c), -float(u[:, k] @ c)]
     for k in range(rank):     # and its extent along the others
@@ -130,6 +135,46 @@ def _degenerate(G: np.ndarray, c: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return np.array(rows), np.array(rhs)
 
 
+def _zonotope_any(G: np.ndarray, c: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """``(F, h)`` of the zonotope ``c + G [-1, 1]^n`` in m dimensions (any m >= 1).
+
+    In the span of the generators (rank k, orthonormal basis U from the SVD) every facet of
+    the zonotope is spanned by k - 1 generators: for each (k - 1)-subset of the columns of
+    ``U^T G`` whose normal (the generalised cross product, cofactors of the k x (k - 1)
+    matrix) is not zero, the two facets ``+-n . b <= +-n . c + sum_i |n . g_i|``; parallel
+    normals merged. The directions outside the span are equalities (two inequalities each).
+    """
+    import itertools
+
+    m, n = G.shape
+    u, sv, _ = np.linalg.svd(G)
+    k = int(np.sum(sv > PARALLEL_RTOL * max(1.0, float(sv.max(initial=0.0)))))
+    if k < 2:
+        return _degenerate(G, c)
+    basis = u[:, :k]
+    Gr = basis.T @ G                                   # generators in the span, (k, n)
+    scale = np.linalg.norm(Gr, axis=0)
+    normals = []
+    for subset in itertools.combinations(range(n), k - 1):
+        A = Gr[:, subset]
+        v = np.array([(-1) ** j * np.linalg.det(np.delete(A, j, axis=0)) for j in range(k)])
+        size = float(np.linalg.norm(v))
+        if size > PARALLEL_RTOL * float(np.prod(scale[list(subset)])) and size > 0.0:
+            normals.append(basis @ (v / size))
+    N = np.array(normals).reshape(-1, m)
+    keep: list[int] = []
+    for i in range(len(N)):
+        if all(abs(abs(float(N[i] @ N[j])) - 1.0) > 1e-12 for j in keep):
+            keep.append(i)
+    N = N[keep]
+    rows = [N, -N]
+    for j in range(k, m):  # directions the zonotope does not extend in
+        rows += [u[:, j][None], -u[:, j][None]]
+    F = np.vstack(rows)
+    h = F @ c + np.abs(F @ G).sum(axis=1)
+    return F, h
+
+
 def feasible_forces(robot, pose, rl, lb=None, ub=None, *, reserve: float = 0.0):
     """``(F, g)``: the exact H-representation ``F b <= g`` of the platform forces ``b = B u``
     (``y'' + f``, the right-hand side of paper eq. (1)) that some distribution with every drive
@@ -137,10 +182,10 @@ def feasible_forces(robot, pose, rl, lb=None, ub=None, *, reserve: float = 0.0):
 
     Parameters
     ----------
-    robot : Robot
-        Any n-RRR robot, n >= 3.
-    pose : (3,)
-        Platform pose (m, m, rad).
+    robot : ParallelRobot
+        Any robot of the interface (m task coordinates, n >= m drives).
+    pose : (m,)
+        Platform pose (m, rad).
     rl : (n,) or DriveBounds
         Sign requirement ``rl_i = s_i r_i`` (N m); zeros for none. Or the drive bounds
         (then without ``lb``, ``ub``).
@@ -154,6 +199,6 @@ def feasible_forces(robot, pose, rl, lb=None, ub=None, *, reserve: float = 0.0):
     (numpy.ndarray, numpy.ndarray)
         ``F`` and ``g``.
     """
-    _, B = robot.dynamics(pose, np.zeros(3))
+    _, B = robot.dynamics(pose, np.zeros(robot.m))
     lo, hi = drive_boxes(DriveBounds.of(rl, lb, ub, robot.n), reserve=reserve)
     return zonotope(B, lo, hi)

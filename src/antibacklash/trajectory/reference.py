@@ -116,9 +116,11 @@ class Reference:
 
     def __post_init__(self):
         n = len(self.t)
+        pose = np.asarray(self.pose)
+        m = pose.shape[1] if pose.ndim == 2 and 2 <= pose.shape[1] <= 6 else 3
         for name in _ARRAYS:
             a = np.asarray(getattr(self, name), dtype=float)
-            want = (n, 3) if name in ("pose", "velocity", "acceleration") else (n,)
+            want = (n, m) if name in ("pose", "velocity", "acceleration") else (n,)
             if a.shape != want:
                 raise ArgumentError(f"Reference.{name}: expected shape {want}, got {a.shape}")
             object.__setattr__(self, name, a)
@@ -155,6 +157,47 @@ class Reference:
             return self
         count = int(math.floor(duration / self.period + 1e-9)) + 1
         return self[:count]
+
+    def for_task(self, task) -> Reference:
+        """This reference in the task coordinates of a robot (``robot.task``).
+
+        The paths are planar, ``[x, y, psi]``: a robot whose task is ``"planar"`` (x, y, psi)
+        takes the reference as it is; one whose task is ``"planar-xy"`` (x, y) takes its x and y
+        columns, and only when the orientation schedule is zero throughout.
+
+        Parameters
+        ----------
+        task : sequence of Coordinate
+            The robot's task coordinates.
+
+        Returns
+        -------
+        Reference
+            ``self`` for the planar task, else a reference with m columns.
+
+        Raises
+        ------
+        PathConfigError
+            A task the planar paths do not describe, or a non-zero psi schedule for x, y.
+        """
+        names = tuple(c.name for c in task)
+        if names == ("x", "y", "psi") or self.pose.shape[1] == len(names) != 3:
+            return self
+        if names != ("x", "y"):
+            raise PathConfigError("path", "a robot whose task is planar (x, y, psi) or x, y",
+                                  message=f"the paths are planar (x, y, psi); a robot with the "
+                                          f"task ({', '.join(names)}) cannot follow them")
+        if self.pose.shape[1] != 3:
+            raise PathConfigError("path", "a planar reference (x, y, psi)", self.pose.shape)
+        worst = float(np.abs(self.pose[:, 2]).max(initial=0.0))
+        if worst > 0.0 or np.abs(self.velocity[:, 2]).max(initial=0.0) > 0.0:
+            raise PathConfigError("path.psi", "a zero orientation schedule for a robot with the "
+                                  "task (x, y)",
+                                  message=f"the robot moves only x and y, but the path turns the "
+                                          f"platform (|psi| up to {worst:.4g} rad); set psi = 0")
+        cols = slice(0, 2)
+        return replace(self, pose=self.pose[:, cols], velocity=self.velocity[:, cols],
+                       acceleration=self.acceleration[:, cols])
 
     @property
     def duration(self) -> float:

@@ -1,0 +1,159 @@
+"""An analytic robot of the robot interface, for the tests of the generic (NumPy) paths.
+
+:class:`PointMassRobot`: a point mass (platform, task x, y; m = 2) pushed and pulled by n
+massless prismatic legs from base anchors ``A_i``. Leg i's drive is its length
+``L_i = |p - A_i|`` (m) and its effort a force ``u_i`` (N) along ``e_i = (p - A_i) / L_i``.
+With a drive-side (rotor) mass ``D_i`` (kg) moving with each leg length, the kinetic energy is
+``1/2 M |p'|^2 + 1/2 L'^T D L'`` with ``L' = J_a p'`` (``J_a`` rows ``e_i^T``), so
+
+    M_r = M I + J_a^T D J_a,    M_r p'' + J_a^T D (J_a' p') - M g = J_a^T u,
+    (J_a' p')_i = (|p'|^2 - (e_i . p')^2) / L_i,
+
+and ``B = M_r^-1 J_a^T``, ``f = M_r^-1 (J_a^T D J_a' p' - M g)``. Without drive mass
+``B = [e_1 .. e_n] / M`` and ``f = -g``.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from antibacklash.errors import ArgumentError, UnreachablePoseError
+from antibacklash.robot import TASKS, Drive
+
+
+class PointMassRobot:
+    """A point mass in the plane on n prismatic legs (see the module text)."""
+
+    task = TASKS["planar-xy"]
+
+    def __init__(self, anchors, mass: float = 2.0, drive_inertia=0.0, gravity=(0.0, 0.0),
+                 name: str = "point mass", min_length: float = 0.05):
+        self.anchors = np.asarray(anchors, dtype=float)
+        self.mass = float(mass)
+        self.drive_inertia = np.broadcast_to(np.asarray(drive_inertia, float),
+                                             (len(self.anchors),)).copy()
+        self.gravity = np.asarray(gravity, dtype=float)
+        self.name = name
+        self.min_length = min_length
+        self.drives = tuple(Drive(f"leg{i + 1}", "prismatic") for i in range(len(self.anchors)))
+        self.home = np.zeros(2)
+
+    @classmethod
+    def regular(cls, n: int, radius: float = 1.0, **kwargs) -> PointMassRobot:
+        a = -0.5 * math.pi + 2 * math.pi * np.arange(n) / n + 0.3
+        return cls(radius * np.column_stack((np.cos(a), np.sin(a))), **kwargs)
+
+    m = property(lambda self: 2)
+    n = property(lambda self: len(self.anchors))
+    redundancy = property(lambda self: self.n - 2)
+
+    # ------------------------------------------------------------------ kinematics
+    def _legs(self, pose):
+        p = np.asarray(pose, dtype=float)
+        if p.shape != (2,) or not np.isfinite(p).all():
+            raise ArgumentError(f"pose: expected 2 finite values (x, y), got {p}")
+        d = p - self.anchors
+        length = np.hypot(d[:, 0], d[:, 1])
+        short = np.flatnonzero(length < self.min_length)
+        if short.size:
+            raise UnreachablePoseError([*p, 0.0], int(short[0]),
+                                       f"leg shorter than {self.min_length} m")
+        return length, d / length[:, None]
+
+    def check_reach(self, pose) -> None:
+        self._legs(pose)
+
+    def drive_positions(self, pose) -> np.ndarray:
+        return self._legs(pose)[0]
+
+    def actuator_jacobian(self, pose) -> np.ndarray:
+        return self._legs(pose)[1]
+
+    def drive_velocity(self, pose, velocity) -> np.ndarray:
+        return self.actuator_jacobian(pose) @ np.asarray(velocity, float)
+
+    def forward_kinematics(self, drives, guess=None) -> np.ndarray:
+        q = np.asarray(drives, dtype=float)
+        y = np.array(self.home if guess is None else guess, dtype=float)
+        for _ in range(50):
+            length, e = self._legs(y)
+            dy = np.linalg.lstsq(e, q - length, rcond=None)[0]
+            y = y + dy
+            if np.linalg.norm(dy) < 1e-13:
+                return y
+        raise UnreachablePoseError([*y, 0.0], None, "forward kinematics did not converge")
+
+    def null_space(self, pose) -> np.ndarray:
+        ja = self.actuator_jacobian(pose)
+        if self.n == 3:  # cofactors: smooth in the pose, so its signs mean something
+            cof = np.array([(-1) ** j * np.linalg.det(np.delete(ja, j, axis=0))
+                            for j in range(3)])
+            return (cof / np.linalg.norm(cof))[:, None]
+        _, _, vt = np.linalg.svd(ja.T)
+        return vt[2:].T.copy()
+
+    def null_sign_pattern(self, pose, tol: float = 1e-9):
+        if self.redundancy != 1:
+            return None
+        v = self.null_space(pose)[:, 0]
+        return np.where(np.abs(v) > tol, np.sign(v), 0.0)
+
+    # ------------------------------------------------------------------ dynamics
+    def mass_matrix(self, pose) -> np.ndarray:
+        e = self.actuator_jacobian(pose)
+        return self.mass * np.eye(2) + e.T @ (self.drive_inertia[:, None] * e)
+
+    def dynamics(self, pose, velocity):
+        length, e = self._legs(pose)
+        v = np.asarray(velocity, dtype=float)
+        mr = self.mass * np.eye(2) + e.T @ (self.drive_inertia[:, None] * e)
+        jd = (v @ v - (e @ v) ** 2) / length
+        h = e.T @ (self.drive_inertia * jd) - self.mass * self.gravity
+        solve = np.linalg.solve(mr, np.column_stack((e.T, h)))
+        return solve[:, -1], solve[:, :-1]
+
+    def acceleration(self, pose, velocity, u) -> np.ndarray:
+        f, b = self.dynamics(pose, velocity)
+        return b @ np.asarray(u, dtype=float) - f
+
+    def kinetic_energy(self, pose, velocity) -> float:
+        v = np.asarray(velocity, dtype=float)
+        return 0.5 * float(v @ self.mass_matrix(pose) @ v)
+
+    def link_side(self) -> PointMassRobot:
+        if not self.drive_inertia.any():
+            return self
+        return PointMassRobot(self.anchors, self.mass, 0.0, self.gravity, self.name,
+                              self.min_length)
+
+    # ------------------------------------------------------------------ description
+    def describe(self) -> dict:
+        return {"type": "point-mass", "name": self.name, "m": 2, "n": self.n,
+                "task": [c.name for c in self.task], "drive_kinds": ["prismatic"] * self.n,
+                "source": None}
+
+    def segments(self, pose) -> list[np.ndarray]:
+        p = np.asarray(pose, dtype=float)
+        return [np.stack((a, p)) for a in self.anchors]
+
+    def packed(self, *, rotor_inertia: bool = True):
+        return None
+
+
+class Unpacked:
+    """A robot seen only through the interface: every member of ``robot`` except its compiled
+    form (``packed()`` is None), so the plants take their generic NumPy paths."""
+
+    def __init__(self, robot):
+        self._robot = robot
+
+    def __getattr__(self, name):
+        return getattr(self._robot, name)
+
+    def packed(self, *, rotor_inertia: bool = True):
+        return None
+
+    def link_side(self):
+        return Unpacked(self._robot.link_side())
