@@ -314,10 +314,29 @@ def gear_inverse_inertia(robot: ParallelRobot, motor_inertia, pose=None) -> np.n
     packed = robot.packed(rotor_inertia=False)
     if packed is None:
         return link_inverse_inertia(robot.link_side(), pose, jm)
-    w, bad = kn.inverse_inertia(pose, *packed, jm)
+    legs, plat = packed
+    w, bad = kn.inverse_inertia(pose, legs, plat, jm)
     if bad >= 0:
-        raise robot.unreachable_error(pose, bad)
+        raise reach_error(robot, pose, bad)
     return w
+
+
+def reach_error(robot: ParallelRobot, pose, leg: int) -> UnreachablePoseError:
+    """The error of a pose where leg ``leg`` (0-based) does not reach: the robot's own
+    (``unreachable_error`` of the n-RRR) where it has one.
+
+    Parameters
+    ----------
+    robot : ParallelRobot
+    pose : array_like, shape (m,)
+    leg : int
+
+    Returns
+    -------
+    UnreachablePoseError
+    """
+    own = getattr(robot, "unreachable_error", None)
+    return own(pose, leg) if own is not None else UnreachablePoseError(pose, leg)
 
 
 # ------------------------------------------------------------------------------------ state
@@ -725,7 +744,7 @@ class BacklashPlant(Plant):
         bad = self._relative(self._x, g.legs if g.compiled else g.link, self._delta,
                              self._ddelta)
         if bad >= 0:
-            raise self.robot.unreachable_error(self._x[self.layout.pose], bad)
+            raise reach_error(self.robot, self._x[self.layout.pose], bad)
 
     @property
     def contact(self) -> np.ndarray:

@@ -13,6 +13,7 @@ import numpy as np
 
 from .. import schema as sch
 from ..errors import ConfigError, UnreachablePoseError
+from ..robot import Robot
 from .base import Plant, PlantSettings
 
 
@@ -44,8 +45,14 @@ class MixedPlant(Plant):
     name = "mixed"
     Settings = MixedSettings
     settings: MixedSettings
+    robot: Robot
 
     def __init__(self, robot, settings: MixedSettings | None = None, /, **params):
+        if not isinstance(robot, Robot):
+            raise ConfigError("plant", "a robot with a mixed form",
+                              message=f"the mixed plant integrates the n-RRR's mixed form; "
+                                      f"{getattr(robot, 'name', 'this robot')} has none (use "
+                                      f"the rigid or the backlash plant)")
         super().__init__(robot, settings, **params)
         self.s: np.ndarray | None = None
         self.sd: np.ndarray | None = None

@@ -40,7 +40,10 @@ class RigidPlant(Plant):
         super().__init__(robot, settings, **params)
         packed = robot.packed()
         self._packed = packed is not None
-        self._legs, self._plat = packed if packed is not None else (None, None)
+        self._legs: np.ndarray | None = None
+        self._plat: np.ndarray | None = None
+        if packed is not None:
+            self._legs, self._plat = packed
 
     @property
     def max_step(self) -> float:

@@ -207,6 +207,7 @@ class GearModelCompensation(Compensation):
             if bad >= 0:
                 raise self.robot.unreachable_error(sensed, bad)
         else:  # W = diag(1 / J_m) + J_a M_r^-1 J_a^T of the link side, from its (f, B)
+            assert g.link is not None  # set by DerivedGears.of
             _, b = g.link.dynamics(sensed, np.zeros(len(sensed)))
             w = g.link.actuator_jacobian(sensed) @ b + np.diag(1.0 / g.motor_inertia)
         v = u - g.motor_friction * (motor_velocity - self.state[n:])

@@ -106,7 +106,9 @@ def torques_figure(unconstrained, constrained, path=None, *, fig=None):
                 label=f"with antibacklash ({run_label(constrained)})")
         if rl[i]:
             ax.axhline(rl[i], color="tab:red", lw=0.8, ls="--", label=r"requirement $u_i = r_i$")
-        ax.set_ylabel(f"$u_{{{i + 1}}}$ [N m]")
+        drives = getattr(constrained, "drives", None)
+        unit = "N" if drives is not None and drives[i].kind == "prismatic" else "N m"
+        ax.set_ylabel(f"$u_{{{i + 1}}}$ [{unit}]")
         ax.grid(alpha=0.3)
     axes[-1].set_xlabel(TIME_LABEL)
     figure_legend(fig, axes)

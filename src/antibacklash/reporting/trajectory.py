@@ -27,7 +27,20 @@ _PATH = "#d62728"
 
 
 def draw_robot(ax, robot, pose, *, label: bool = True) -> None:
-    """Draw the robot at ``pose`` into ``ax``: bases, links, elbows, platform, E (base frame, m)."""
+    """Draw the robot at ``pose`` into ``ax``: bases, links, elbows, platform, E (base frame, m).
+
+    A robot other than the n-RRR (no ``joint_positions``) is drawn by the polylines of its
+    ``segments(pose)`` (their x, y), its pose ``pose[:2]`` marked as E.
+    """
+    if not hasattr(robot, "joint_positions"):
+        pose = np.asarray(pose, dtype=float)
+        for j, seg in enumerate(robot.segments(pose)):
+            seg = np.asarray(seg, dtype=float)
+            ax.plot(seg[:, 0], seg[:, 1], "-o", color=_LINK1, lw=2.0, ms=4, zorder=3,
+                    label=f"{robot.name}" if label and j == 0 else None)
+        ax.plot(*pose[:2], "+", color="k", ms=10, mew=1.5, zorder=9,
+                label="E at start" if label else None)
+        return
     base, elbow, anchor = robot.joint_positions(np.asarray(pose, dtype=float))
     for i in range(robot.n):
         ax.plot(*np.stack((base[i], elbow[i])).T, color=_LINK1, lw=3.0, solid_capstyle="round",

@@ -10,9 +10,9 @@
   evaluates (public: the plants build their own kernels on them).
 """
 
-from .interface import TASKS, Coordinate, Drive, ParallelRobot
+from .interface import TASKS, Coordinate, Drive, ParallelRobot, robot_document
 from .model import HOME, LegState, Robot
 from .parameters import default_parameters
 
 __all__ = ["HOME", "TASKS", "Coordinate", "Drive", "LegState", "ParallelRobot", "Robot",
-           "default_parameters"]
+           "default_parameters", "robot_document"]

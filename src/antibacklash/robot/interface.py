@@ -22,7 +22,8 @@ from typing import Protocol, runtime_checkable
 
 import numpy as np
 
-__all__ = ["TASKS", "Coordinate", "Drive", "ParallelRobot", "angle_mask", "position_mask"]
+__all__ = ["TASKS", "Coordinate", "Drive", "ParallelRobot", "angle_mask", "position_mask",
+           "robot_document"]
 
 _COORDINATE_KINDS = {"position": "m", "angle": "rad"}
 _DRIVE_KINDS = {"revolute": ("rad", "N m"), "prismatic": ("m", "N")}
@@ -128,6 +129,23 @@ def angle_mask(task) -> np.ndarray:
         True where the coordinate is an angle (rad).
     """
     return np.array([c.kind == "angle" for c in task], dtype=bool)
+
+
+def robot_document(robot) -> dict:
+    """The robot as summaries write it: its parameters (``to_dict()``, the native n-RRR's
+    schema) where it has them, else its :meth:`ParallelRobot.describe`.
+
+    Parameters
+    ----------
+    robot : ParallelRobot
+
+    Returns
+    -------
+    dict
+        JSON-able.
+    """
+    to_dict = getattr(robot, "to_dict", None)
+    return to_dict() if callable(to_dict) else robot.describe()
 
 
 @runtime_checkable

@@ -128,9 +128,9 @@ def simulate(plant, controller, reference, /, *args, noise: dict | None = None, 
     if on_failure not in ON_FAILURE:
         raise ArgumentError(f"on_failure: expected one of {', '.join(map(repr, ON_FAILURE))}, "
                             f"got {on_failure!r}")
-    robot = plant.robot
-    reference = reference.for_task(robot.task)  # planar paths in the robot's task coordinates
-    dim = robot.m
+    model = plant.robot
+    reference = reference.for_task(model.task)  # planar paths in the robot's task coordinates
+    dim = model.m
     if not (np.isfinite(settle) and settle >= 0):
         raise ArgumentError(f"settle: expected a time >= 0 s, got {settle!r}")
     m = int(round(settle / reference.period))
@@ -142,7 +142,7 @@ def simulate(plant, controller, reference, /, *args, noise: dict | None = None, 
         raise ArgumentError(f"noise: unexpected keys {sorted(unknown)} (allowed: pose, velocity)")
     rng = np.random.default_rng(seed)
     total = len(reference.t)
-    n = robot.n
+    n = model.n
     r = n - dim
     out = {k: np.full((total, dim), np.nan) for k in ("pose", "velocity")}
     u_log = np.zeros((total, n))
@@ -220,7 +220,7 @@ def simulate(plant, controller, reference, /, *args, noise: dict | None = None, 
                     drive_velocity=dvel[sl], step_time=step_time[sl], rl=controller.rl.copy(),
                     period=float(reference.period),
                     plant_log=logs, partial=partial, message=message, info=info,
-                    task=tuple(robot.task), drives=tuple(robot.drives),
+                    task=tuple(model.task), drives=tuple(model.drives),
                     plant_metrics=plant.metrics(logs, reference.t[sl] - reference.t[0]))
     if partial and on_failure == "raise" and not stopped:
         raise SimulationDivergedError(message, partial=result)

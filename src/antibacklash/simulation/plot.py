@@ -145,7 +145,10 @@ def plot_torques(result, ax=None, *, drives=None, bounds: bool = True, label: st
             ax.axhline(rl, color=line.get_color(), lw=0.8, ls="--")
     ax.axhline(0.0, color="0.4", lw=0.6)
     ax.set_xlabel(TIME_LABEL)
-    ax.set_ylabel("drive torque $u_i$ [N m]")
+    kinds = {d.kind for d in getattr(result, "drives", None) or ()}
+    ax.set_ylabel("drive torque $u_i$ [N m]" if kinds <= {"revolute"} else
+                  "drive force $u_i$ [N]" if kinds == {"prismatic"} else
+                  "drive effort $u_i$ [N m or N]")
     ax.grid(alpha=0.3)
     if legend:
         legend_outside(ax)
@@ -175,8 +178,14 @@ def plot_tracking(result, ax=None, *, label: str | None = None, path=None, legen
     matplotlib.figure.Figure
     """
     e = result.error
-    return _error_line(result, np.hypot(e[:, 0], e[:, 1]) * 1e3,
-                       "position error $|e_{xy}|$ [mm]", ax, label, path, legend, style)
+    names = [c.name for c in getattr(result, "task", ())] or ["x", "y", "psi"]
+    if names[:2] == ["x", "y"] and all(c.kind != "position" for c in result.task[2:]):
+        return _error_line(result, np.hypot(e[:, 0], e[:, 1]) * 1e3,
+                           "position error $|e_{xy}|$ [mm]", ax, label, path, legend, style)
+    pos = [j for j, c in enumerate(result.task) if c.kind == "position"]  # another task
+    return _error_line(result, np.linalg.norm(e[:, pos], axis=1) * 1e3,
+                       f"position error $|e|$ ({', '.join(names[j] for j in pos)}) [mm]", ax,
+                       label, path, legend, style)
 
 
 def plot_orientation(result, ax=None, *, label: str | None = None, path=None,
@@ -201,7 +210,17 @@ def plot_orientation(result, ax=None, *, label: str | None = None, path=None,
     -------
     matplotlib.figure.Figure
     """
-    return _error_line(result, result.error[:, 2] * 1e3, r"orientation error $e_\psi$ [mrad]", ax,
+    task = getattr(result, "task", None)
+    names = [c.name for c in task] if task else ["x", "y", "psi"]
+    if "psi" in names:
+        j = names.index("psi")
+        return _error_line(result, result.error[:, j] * 1e3, r"orientation error $e_\psi$ [mrad]",
+                           ax, label, path, legend, style)
+    angles = [j for j, c in enumerate(task or ()) if c.kind == "angle"]  # another task
+    values = (np.abs(result.error[:, angles]).max(axis=1) if angles
+              else np.zeros(len(result.t)))
+    what = ", ".join(names[j] for j in angles) if angles else "no angle coordinate"
+    return _error_line(result, values * 1e3, f"orientation error max $|e|$ ({what}) [mrad]", ax,
                        label, path, legend, style)
 
 

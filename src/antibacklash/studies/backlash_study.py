@@ -58,6 +58,7 @@ from ..errors import RunsInterrupted
 from ..plants import BacklashPlant
 from ..plants.sensing import ARCMIN
 from ..provenance import provenance
+from ..robot.interface import robot_document
 from ..simulation import jsonable
 from .paper import run_state
 from .progress import bar
@@ -226,7 +227,7 @@ def study_summary(scenario, results) -> dict:
     described = scenario.describe()
     # the plant the study ran (at each of its plays)
     described["plant"] = scenario.plant.replace(plant=BacklashPlant).to_dict()
-    return jsonable({"robot": scenario.robot.to_dict(), "scenario": described, "runs": runs,
+    return jsonable({"robot": robot_document(scenario.robot), "scenario": described, "runs": runs,
                      "provenance": provenance()})
 
 

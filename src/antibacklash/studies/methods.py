@@ -74,6 +74,7 @@ from ..control import IDC, default_rl
 from ..deprecations import module_getattr
 from ..errors import RunsInterrupted
 from ..plants import BacklashPlant
+from ..robot.interface import robot_document
 from ..scenario import RunSpec
 from ..simulation import jsonable
 from .backlash_study import _SMC, DEFAULT_PLAYS, SETTLE, UNLOAD_RATE
@@ -567,7 +568,7 @@ def comparison_summary(scenario, rows, ff, plays, margins, bounds=None) -> dict:
     """
     return {"plays": list(plays), "margins": list(margins), "runs": rows, "feedforward": ff,
             "d2u_lower_bound_nm": {str(m): b for m, b in (bounds or {}).items()},
-            "checks": checks(rows, ff, bounds), "robot": scenario.robot.to_dict()}
+            "checks": checks(rows, ff, bounds), "robot": robot_document(scenario.robot)}
 
 
 def method_comparison(scenario, plays=DEFAULT_PLAYS, margins=DEFAULT_MARGINS, *, log=None,

@@ -21,6 +21,7 @@ import numpy as np
 from ..control import GPC
 from ..errors import RunsInterrupted
 from ..provenance import provenance
+from ..robot.interface import robot_document
 from ..simulation import jsonable
 from .progress import bar
 from .stopping import StudyResult, stop_signals
@@ -298,7 +299,7 @@ def summary(scenario, results, penalty: list[dict] | None = None) -> dict:
     dict
         Plain types, ready for JSON.
     """
-    doc = {"robot": scenario.robot.to_dict(), "scenario": scenario.describe(),
+    doc = {"robot": robot_document(scenario.robot), "scenario": scenario.describe(),
            "runs": [r.metrics() for r in results], "torque_agreement": torque_agreement(results),
            "paper_steps": steps_readings(results), "gpc_penalty": penalty or [],
            "provenance": provenance()}
