@@ -460,8 +460,8 @@ class Controller(ABC):
 
         Parameters
         ----------
-        B : numpy.ndarray, shape (3, n)
-        b : numpy.ndarray, shape (3,)
+        B : numpy.ndarray, shape (m, n)
+        b : numpy.ndarray, shape (m,)
 
         Returns
         -------
@@ -514,7 +514,7 @@ class Controller(ABC):
         Returns
         -------
         (numpy.ndarray, numpy.ndarray, numpy.ndarray)
-            Desired pose, velocity and acceleration, each (3,).
+            Desired pose, velocity and acceleration, each (m,).
         """
         pose, vel, acc, last = self._ref
         if k > last:
@@ -529,9 +529,9 @@ class Controller(ABC):
         ----------
         k : int
             Sample index.
-        pose : numpy.ndarray, shape (3,)
+        pose : numpy.ndarray, shape (m,)
             Measured pose, m and rad.
-        velocity : numpy.ndarray, shape (3,)
+        velocity : numpy.ndarray, shape (m,)
             Measured velocity, m/s and rad/s.
 
         Returns

@@ -521,8 +521,6 @@ class BacklashPlant(Plant):
         n = robot.n
         g = self.derived = DerivedGears.of(robot, st)
         self.layout = StateLayout.of(n, robot.m)
-        self._period_kernel = kn.bl_period if g.compiled else kn.generic_period
-        self._relative = kn.bl_relative if g.compiled else kn.generic_relative
 
         self.contact_rate_home = contact_rate(robot, g.stiffness, g.damping, g.motor_inertia,
                                               robot.home, g.motor_friction)
@@ -741,8 +739,8 @@ class BacklashPlant(Plant):
 
     def _update_relative(self) -> None:
         g = self.derived
-        bad = self._relative(self._x, g.legs if g.compiled else g.link, self._delta,
-                             self._ddelta)
+        relative = kn.bl_relative if g.compiled else kn.generic_relative
+        bad = relative(self._x, g.legs if g.compiled else g.link, self._delta, self._ddelta)
         if bad >= 0:
             raise reach_error(self.robot, self._x[self.layout.pose], bad)
 
@@ -819,7 +817,8 @@ class BacklashPlant(Plant):
         self.encoders.compensation.before_step(u, float(period), k, self._x[lay.motor_velocity],
                                                self.encoders.sensed)
         x_before = self._x.copy()
-        status, events, steps = self._period_kernel(
+        period_kernel = kn.bl_period if g.compiled else kn.generic_period
+        status, events, steps = period_kernel(
             self._x, self._s, self._mode, self._last, u, float(period), k, g.table,
             g.legs if g.compiled else g.link, g.plat, MAX_EVENTS_PER_PERIOD, self._crossings,
             self._apart, self._delta, self._ddelta, self._b, self._tau)

@@ -107,7 +107,7 @@ class Compensation(ABC):
             The plant's integration sub-steps in the period.
         motor_velocity : numpy.ndarray, shape (n,)
             Motor velocities at the start of the period, rad/s.
-        sensed : numpy.ndarray, shape (3,)
+        sensed : numpy.ndarray, shape (m,)
             The pose measured last (m, m, rad).
         """
 
@@ -198,7 +198,7 @@ class GearModelCompensation(Compensation):
             The plant's integration sub-steps in the period.
         motor_velocity : numpy.ndarray, shape (n,)
             Motor velocities at the start of the period, rad/s.
-        sensed : numpy.ndarray, shape (3,)
+        sensed : numpy.ndarray, shape (m,)
             The pose measured last (m, m, rad), where ``W`` is evaluated.
         """
         n, g = self.robot.n, self.gears
@@ -257,7 +257,7 @@ class MotorEncoders:
 
     Attributes
     ----------
-    sensed : numpy.ndarray, shape (3,)
+    sensed : numpy.ndarray, shape (m,)
         The pose measured last (the start of the next forward kinematics), m and rad.
     """
 
@@ -272,7 +272,7 @@ class MotorEncoders:
 
         Parameters
         ----------
-        pose : numpy.ndarray, shape (3,)
+        pose : numpy.ndarray, shape (m,)
             m and rad.
         """
         self.sensed = pose.copy()
