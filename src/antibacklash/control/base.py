@@ -496,8 +496,12 @@ class Controller(ABC):
         Parameters
         ----------
         reference : Reference
-            The path to follow.
+            The path to follow (a planar path is taken in the model's task coordinates,
+            :meth:`~antibacklash.trajectory.Reference.for_task`).
         """
+        for_task = getattr(reference, "for_task", None)
+        if for_task is not None:
+            reference = for_task(self.model.task)
         self.reference = reference
         self.period = float(reference.period)
         self._ref = (reference.pose, reference.velocity, reference.acceleration, len(reference.t) - 1)

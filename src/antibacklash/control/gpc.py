@@ -157,6 +157,7 @@ class GPC(Controller):
 
     def reset(self, reference) -> None:
         super().reset(reference)
+        reference = self.reference  # in the model's task coordinates
         self._sense = None
         idx = np.arange(self.settings.horizon)
         self._future = lambda k: reference.pose[np.minimum(k + 1 + idx, len(reference.t) - 1)]
