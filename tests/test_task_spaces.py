@@ -203,3 +203,23 @@ def test_a_robot_of_another_task_cannot_follow_a_planar_path(reference):
         simulate(RigidPlant(robot), IDC(robot, rl=-np.ones(3)), turning)
     assert reference.for_task(TASKS["planar"]) is reference
     assert Coordinate("z", "position").unit == "m"
+
+
+def test_figures_draw_a_robot_of_another_task(robot, reference):
+    from matplotlib.figure import Figure
+
+    from antibacklash.reporting.figures import torques_figure, tracking_figure
+    from antibacklash.reporting.trajectory import draw_robot
+
+    short = reference[:30]
+    runs = [simulate(RigidPlant(robot), IDC(robot, antibacklash=ab, rl=-np.ones(3)), short)
+            for ab in ("none", "optimal")]
+    fig = tracking_figure(runs)
+    labels = [ax.get_ylabel() for ax in fig.axes]
+    assert "position error $|e_{xy}|$ [mm]" in labels
+    assert any("no angle coordinate" in label for label in labels)
+    fig = torques_figure(*runs)
+    assert "$u_{1}$ [N]" in [ax.get_ylabel() for ax in fig.axes]
+    ax = Figure().add_subplot()
+    draw_robot(ax, robot, robot.home)
+    assert len(ax.lines) == robot.n + 1

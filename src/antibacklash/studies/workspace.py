@@ -104,7 +104,9 @@ class RobotProperties:
     J_a^T (None without redundancy); ``pattern`` its sign pattern (r = 1, else None);
     ``default_rl`` the best sign pattern at rest at home with 1 N m (N m; None with the reason in
     ``default_rl_error``, or without redundancy); ``mass_diag`` the diagonal of the reduced mass
-    matrix M_r (kg, kg, kg m^2).
+    matrix M_r (kg, kg, kg m^2 for the n-RRR). For a robot other than the n-RRR (any
+    :class:`~antibacklash.robot.ParallelRobot`) the properties are at its home pose and the
+    transmission is NaN.
     """
 
     transmission: np.ndarray
@@ -120,15 +122,18 @@ def robot_properties(robot: Robot) -> RobotProperties:
 
     Parameters
     ----------
-    robot : Robot
+    robot : Robot or ParallelRobot
 
     Returns
     -------
     RobotProperties
     """
-    transmission = robot.transmission(HOME)
-    null_space = robot.null_space(HOME) if robot.redundancy >= 1 else None
-    pattern = robot.null_sign_pattern(HOME)
+    home = robot.home
+    # the leg transmission is the n-RRR's; another robot of the interface reads NaN
+    transmission = (robot.transmission(home) if hasattr(robot, "transmission")
+                    else np.full(robot.n, np.nan))
+    null_space = robot.null_space(home) if robot.redundancy >= 1 else None
+    pattern = robot.null_sign_pattern(home)
     rl, error = None, None
     if robot.redundancy >= 1:
         try:
@@ -136,4 +141,4 @@ def robot_properties(robot: Robot) -> RobotProperties:
         except ConfigError as exc:
             error = str(exc)
     return RobotProperties(transmission, null_space, pattern, rl, error,
-                           np.diag(robot.mass_matrix(HOME)))
+                           np.diag(robot.mass_matrix(home)))
