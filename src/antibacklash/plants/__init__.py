@@ -11,7 +11,8 @@ and a settings dataclass ``Plant.Settings``; :data:`PLANTS` is the one registry 
 """
 
 from .base import Plant, PlantSettings
-from .gear import BacklashPlant, BacklashSettings, backlash_metrics, contact_rate
+from .gear import (BacklashPlant, BacklashSettings, backlash_metrics, contact_rate, play_key,
+                   play_unit)
 from .mixed import MixedPlant, MixedSettings
 from .rigid import RigidPlant, RigidSettings
 
@@ -19,4 +20,5 @@ from .rigid import RigidPlant, RigidSettings
 PLANTS: dict[str, type[Plant]] = {cls.name: cls for cls in (RigidPlant, MixedPlant, BacklashPlant)}
 
 __all__ = ["BacklashPlant", "BacklashSettings", "MixedPlant", "MixedSettings", "PLANTS", "Plant",
-           "PlantSettings", "RigidPlant", "RigidSettings", "backlash_metrics", "contact_rate"]
+           "PlantSettings", "RigidPlant", "RigidSettings", "backlash_metrics", "contact_rate",
+           "play_key", "play_unit"]

@@ -137,7 +137,9 @@ __all__ = [
     "BacklashSettings",
     "DEFAULT_DAMPING_RATIO",
     "DerivedGears",
+    "DEFAULT_GEAR_FREQUENCY",
     "DEFAULT_PLAY_ARCMIN",
+    "DEFAULT_PLAY_UM",
     "DEFAULT_STIFFNESS",
     "METRICS_SKIP",
     "MIN_STEPS_PER_CONTACT_PERIOD",
@@ -145,16 +147,29 @@ __all__ = [
     "PLANT_PARAMETERS",
     "STEPS_PER_CONTACT_PERIOD",
     "StateLayout",
+    "UM",
     "backlash_metrics",
     "backlash_plant_from_dict",
     "contact_rate",
     "gear_inverse_inertia",
+    "play_key",
+    "play_unit",
 ]
 
 #: Default total play 2 alpha, arcmin (standard-grade precision planetary gear).
 DEFAULT_PLAY_ARCMIN = 3.0
 #: Default torsional contact stiffness at the gear output, N m/rad (5.8 N m/arcmin).
 DEFAULT_STIFFNESS = 2.0e4
+#: Default total play 2 alpha of a prismatic drive, um (a ground ball screw or linear axis
+#: without preload).
+DEFAULT_PLAY_UM = 10.0
+#: One micrometre in m.
+UM = 1e-6
+#: The revolute default's gear frequency, rad/s: ``sqrt(DEFAULT_STIFFNESS / J_m)`` of the motor
+#: against a locked link for the default robot's ``J_m = 0.01`` kg m^2 (225 Hz; 1.41 rad per
+#: 1 ms control period). A prismatic drive's default stiffness is ``J_m`` times its square.
+DEFAULT_GEAR_FREQUENCY = math.sqrt(DEFAULT_STIFFNESS / 0.01)
+_GEAR_FREQUENCY_SQUARED = DEFAULT_STIFFNESS / 0.01  # 1/s^2, exactly
 #: Default damping as a fraction of critical for the motor against a locked link.
 DEFAULT_DAMPING_RATIO = 0.1
 #: Backlash laws accepted by ``model``.
@@ -179,23 +194,30 @@ class BacklashSettings(PlantSettings):
     of = "backlash plant"
     play_arcmin: float | tuple = sch.setting(
         DEFAULT_PLAY_ARCMIN, sch.per_drive(nonnegative=True),
-        "total play 2 alpha at the gear output, arcmin (>= 0; per drive)")
-    stiffness: float | tuple = sch.setting(
-        DEFAULT_STIFFNESS, sch.per_drive(positive=True),
-        "torsional contact stiffness, N m/rad (> 0; per drive)")
+        "total play 2 alpha at the gear output of a revolute drive, arcmin (>= 0; per drive)")
+    play_um: float | tuple = sch.setting(
+        DEFAULT_PLAY_UM, sch.per_drive(nonnegative=True),
+        "total play 2 alpha of a prismatic drive, um (>= 0; per drive)")
+    stiffness: float | tuple | None = sch.setting(
+        None, sch.optional(sch.per_drive(positive=True)),
+        f"contact stiffness, N m/rad for a revolute drive, N/m for a prismatic one (> 0; per "
+        f"drive); default {DEFAULT_STIFFNESS:g} N m/rad (revolute), J_m times "
+        f"DEFAULT_GEAR_FREQUENCY^2 = {_GEAR_FREQUENCY_SQUARED:g} 1/s^2 (prismatic)")
     damping: float | tuple | None = sch.setting(
         None, sch.optional(sch.per_drive(nonnegative=True)),
-        "contact damping, N m s/rad (>= 0; per drive); excludes damping_ratio")
+        "contact damping, N m s/rad (revolute) or N s/m (prismatic) (>= 0; per drive); "
+        "excludes damping_ratio")
     damping_ratio: float | tuple | None = sch.setting(
         None, sch.optional(sch.per_drive(nonnegative=True)),
         f"contact damping as a fraction of critical, c = 2 zeta sqrt(k J_m) (>= 0; per drive; "
         f"default {DEFAULT_DAMPING_RATIO}); excludes damping")
     motor_inertia: float | tuple | None = sch.setting(
         None, sch.optional(sch.per_drive(positive=True)),
-        "motor inertia reflected to the output, kg m^2 (> 0; per drive); default the robot's "
-        "rotor_inertia")
+        "motor inertia reflected to the output, kg m^2 (revolute) or kg (prismatic) (> 0; per "
+        "drive); default the robot's drive-side inertia (rotor_inertia)")
     motor_friction: float | tuple = sch.setting(
-        0.0, sch.per_drive(nonnegative=True), "motor viscous friction, N m s/rad (>= 0; per drive)")
+        0.0, sch.per_drive(nonnegative=True),
+        "motor viscous friction, N m s/rad (revolute) or N s/m (prismatic) (>= 0; per drive)")
     model: str = sch.setting("physical", sch.one_of(*MODELS),
                              "backlash law: 'physical' (Nordin et al. 1997) or 'deadzone'")
     max_step: float | None = sch.setting(None, sch.optional(sch.positive),
@@ -207,6 +229,9 @@ class BacklashSettings(PlantSettings):
         None, sch.optional(sch.positive),
         "motor encoder resolution at the gear output, arcmin (> 0; 'motor' sensing); "
         "default exact")
+    encoder_um: float | None = sch.setting(
+        None, sch.optional(sch.positive),
+        "motor encoder resolution of a prismatic drive, um (> 0; 'motor' sensing); default exact")
     compensation: str = sch.setting(
         "none", sch.one_of(*COMPENSATIONS),
         "motor-to-link offset removed before the forward kinematics ('motor' sensing): 'none', "
@@ -221,6 +246,61 @@ class BacklashSettings(PlantSettings):
 
 #: Keys of the ``[plant]`` table of a backlash plant: key -> (meaning, default).
 PLANT_PARAMETERS = BacklashSettings.describe_keys()
+
+
+def _resolution(st: BacklashSettings, prismatic) -> float | np.ndarray | None:
+    """The encoders' resolution: rad for all-revolute drives (``encoder_arcmin``; None exact),
+    else per drive, rad or m (``encoder_um`` for a prismatic drive; 0 exact)."""
+    rotary = None if st.encoder_arcmin is None else st.encoder_arcmin * ARCMIN
+    if not np.any(prismatic):
+        return rotary
+    linear = None if st.encoder_um is None else st.encoder_um * UM
+    if rotary is None and linear is None:
+        return None
+    return np.where(prismatic, linear or 0.0, rotary or 0.0)
+
+
+def play_unit(robot: ParallelRobot) -> str:
+    """The unit of a play sweep on ``robot``'s drives: "arcmin" (revolute) or "um" (prismatic).
+
+    Parameters
+    ----------
+    robot : ParallelRobot
+
+    Returns
+    -------
+    str
+
+    Raises
+    ------
+    ConfigError
+        A robot with revolute and prismatic drives (give ``play_arcmin`` and ``play_um`` in its
+        plant table instead of one sweep).
+    """
+    kinds = {d.kind for d in robot.drives}
+    if kinds <= {"revolute"}:
+        return "arcmin"
+    if kinds == {"prismatic"}:
+        return "um"
+    raise ConfigError("play", "one drive kind", sorted(kinds),
+                      message=f"{robot.name} has revolute and prismatic drives: a play sweep "
+                              "takes one kind; set play_arcmin and play_um in the plant table")
+
+
+def play_key(robot: ParallelRobot) -> str:
+    """The backlash setting a play sweep on ``robot`` sets: ``play_arcmin`` (revolute drives,
+    total play ``2 alpha`` in arcmin) or ``play_um`` (prismatic drives, um); see
+    :func:`play_unit`.
+
+    Parameters
+    ----------
+    robot : ParallelRobot
+
+    Returns
+    -------
+    str
+    """
+    return f"play_{play_unit(robot)}"
 
 
 def _per_drive(value, n: int, key: str) -> np.ndarray:
@@ -391,14 +471,17 @@ class DerivedGears:
     Attributes
     ----------
     play : numpy.ndarray, shape (n,)
-        Total play ``2 alpha``, arcmin.
+        Total play ``2 alpha`` in the drive's play unit: arcmin (revolute, ``play_arcmin``) or
+        um (prismatic, ``play_um``).
     alpha : numpy.ndarray, shape (n,)
-        Half play, rad.
+        Half play, rad (revolute) or m (prismatic).
     stiffness, damping : numpy.ndarray, shape (n,)
-        ``k`` (N m/rad) and ``c`` (N m s/rad; from ``damping_ratio``, ``c = 2 zeta sqrt(k J_m)``,
-        when ``damping`` is not given).
+        ``k`` (N m/rad or N/m; default ``DEFAULT_STIFFNESS`` for a revolute drive,
+        ``J_m DEFAULT_GEAR_FREQUENCY^2`` for a prismatic one) and ``c`` (N m s/rad or N s/m;
+        from ``damping_ratio``, ``c = 2 zeta sqrt(k J_m)``, when ``damping`` is not given).
     motor_inertia, motor_friction : numpy.ndarray, shape (n,)
-        ``J_m`` (kg m^2; default the robot's ``rotor_inertia``) and ``f_m`` (N m s/rad).
+        ``J_m`` (kg m^2 or kg; default the robot's ``drive_inertia``) and ``f_m`` (N m s/rad or
+        N s/m).
     deadzone : numpy.ndarray of bool, shape (n,)
         Drives on the dead-zone law (``model = "deadzone"``, or ``c = 0`` or ``alpha = 0``).
     table : numpy.ndarray, shape (n, NGCOL)
@@ -408,6 +491,8 @@ class DerivedGears:
         None for a robot without a compiled form.
     link : ParallelRobot
         The robot's link side (``robot.link_side()``), which the generic path integrates.
+    prismatic : numpy.ndarray of bool, shape (n,)
+        The prismatic drives (their quantities in m, N/m, N s/m and kg).
     """
 
     play: np.ndarray
@@ -421,6 +506,13 @@ class DerivedGears:
     legs: np.ndarray | None
     plat: np.ndarray | None
     link: ParallelRobot | None = None
+    prismatic: np.ndarray | None = None
+
+    @property
+    def play_units(self) -> list[str]:
+        """The play's unit per drive: "arcmin" (revolute) or "um" (prismatic)."""
+        assert self.prismatic is not None  # set by DerivedGears.of
+        return ["um" if p else "arcmin" for p in self.prismatic]
 
     @property
     def compiled(self) -> bool:
@@ -446,8 +538,9 @@ class DerivedGears:
             A per-drive list of another length than n, naming the key.
         """
         n = robot.n
-        play_arcmin = _per_drive(st.play_arcmin, n, "play_arcmin")
-        k = _per_drive(st.stiffness, n, "stiffness")
+        prismatic = np.array([d.kind == "prismatic" for d in robot.drives], dtype=bool)
+        play = np.where(prismatic, _per_drive(st.play_um, n, "play_um"),
+                        _per_drive(st.play_arcmin, n, "play_arcmin"))
         jm = (np.array(robot.drive_inertia, dtype=float) if st.motor_inertia is None else
               _per_drive(st.motor_inertia, n, "motor_inertia"))
         if not (jm > 0).all():
@@ -455,13 +548,17 @@ class DerivedGears:
                               message=f"{robot.name} has no drive-side inertia on drive "
                                       f"{int(np.argmin(jm > 0)) + 1}; give motor_inertia (kg m^2,"
                                       " or kg for a prismatic drive)")
+        if st.stiffness is None:
+            k = np.where(prismatic, jm * _GEAR_FREQUENCY_SQUARED, DEFAULT_STIFFNESS)
+        else:
+            k = _per_drive(st.stiffness, n, "stiffness")
         fm = _per_drive(st.motor_friction, n, "motor_friction")
         if st.damping is None:
             ratio = DEFAULT_DAMPING_RATIO if st.damping_ratio is None else st.damping_ratio
             c = 2.0 * _per_drive(ratio, n, "damping_ratio") * np.sqrt(k * jm)
         else:
             c = _per_drive(st.damping, n, "damping")
-        alpha = 0.5 * play_arcmin * ARCMIN
+        alpha = 0.5 * play * np.where(prismatic, UM, ARCMIN)
         packed = robot.packed(rotor_inertia=False)
         legs, plat = packed if packed is not None else (None, None)
         table = np.empty((n, kn.NGCOL))
@@ -469,7 +566,8 @@ class DerivedGears:
         table[:, kn.GJM], table[:, kn.GFM] = jm, fm
         dz = (st.model == "deadzone") | (c == 0.0) | (alpha == 0.0)
         table[:, kn.GDZ] = dz.astype(float)
-        return cls(play_arcmin, alpha, k, c, jm, fm, dz, table, legs, plat, robot.link_side())
+        return cls(play, alpha, k, c, jm, fm, dz, table, legs, plat, robot.link_side(),
+                   prismatic)
 
 
 # ------------------------------------------------------------------------------------ plant
@@ -538,7 +636,7 @@ class BacklashPlant(Plant):
                                    f"max_step <= 2 pi / ({MIN_STEPS_PER_CONTACT_PERIOD} Omega) = "
                                    f"{limit:.4g} s (automatic: {rule:.4g} s)"))
         self._max_step = step  # the setting, or the step rule (re-evaluated at each reset)
-        resolution = None if st.encoder_arcmin is None else st.encoder_arcmin * ARCMIN
+        resolution = _resolution(st, g.prismatic)
         self.encoders = MotorEncoders(robot, resolution, compensation(st.compensation, robot, g))
         self._x = np.zeros(self.layout.size)
         self._s = np.zeros(n)
@@ -558,32 +656,33 @@ class BacklashPlant(Plant):
     # ------------------------------------------------------------------------------ settings
     @property
     def play(self) -> np.ndarray:
-        """Total play ``2 alpha`` per drive, arcmin (n,)."""
+        """Total play ``2 alpha`` per drive, arcmin (revolute) or um (prismatic) (n,)."""
         return self.derived.play
 
     @property
     def alpha(self) -> np.ndarray:
-        """Half play per drive, rad (n,)."""
+        """Half play per drive, rad (revolute) or m (prismatic) (n,)."""
         return self.derived.alpha
 
     @property
     def stiffness(self) -> np.ndarray:
-        """Contact stiffness ``k`` per drive, N m/rad (n,)."""
+        """Contact stiffness ``k`` per drive, N m/rad (revolute) or N/m (prismatic) (n,)."""
         return self.derived.stiffness
 
     @property
     def damping(self) -> np.ndarray:
-        """Contact damping ``c`` per drive, N m s/rad (n,)."""
+        """Contact damping ``c`` per drive, N m s/rad (revolute) or N s/m (prismatic) (n,)."""
         return self.derived.damping
 
     @property
     def motor_inertia(self) -> np.ndarray:
-        """Motor inertia ``J_m`` per drive, reflected to the output, kg m^2 (n,)."""
+        """Motor inertia ``J_m`` per drive, reflected to the output, kg m^2 (revolute) or kg
+        (prismatic) (n,)."""
         return self.derived.motor_inertia
 
     @property
     def motor_friction(self) -> np.ndarray:
-        """Motor viscous friction ``f_m`` per drive, N m s/rad (n,)."""
+        """Motor viscous friction ``f_m`` per drive, N m s/rad or N s/m (n,)."""
         return self.derived.motor_friction
 
     @property
@@ -602,8 +701,9 @@ class BacklashPlant(Plant):
         return self.settings.compensation
 
     @property
-    def encoder(self) -> float | None:
-        """Encoder resolution at the gear output, rad (None: exact)."""
+    def encoder(self) -> float | np.ndarray | None:
+        """Encoder resolution at the gear output, rad (None: exact); per drive (rad or m, 0
+        exact) for a robot with prismatic drives."""
         return self.encoders.resolution
 
     @staticmethod
@@ -630,18 +730,33 @@ class BacklashPlant(Plant):
         dict
         """
         g, st = self.derived, self.settings
-        return {"type": self.name, "model": st.model,
-                "play_arcmin": g.play.tolist(), "stiffness": g.stiffness.tolist(),
-                "damping": g.damping.tolist(), "motor_inertia": g.motor_inertia.tolist(),
-                "motor_friction": g.motor_friction.tolist(), "max_step": self.max_step,
-                "sensing": st.sensing, "encoder_arcmin": st.encoder_arcmin,
-                "compensation": st.compensation}
+        assert g.prismatic is not None
+        if not g.prismatic.any():
+            play = {"play_arcmin": g.play.tolist()}
+        else:  # per kind present, n entries (None for a drive of the other kind)
+            play = {f"play_{unit}": [v if u == unit else None
+                                     for v, u in zip(g.play.tolist(), g.play_units)]
+                    for unit in dict.fromkeys(g.play_units)}
+            play["drive_kinds"] = [d.kind for d in self.robot.drives]
+        out = {"type": self.name, "model": st.model,
+               **play, "stiffness": g.stiffness.tolist(),
+               "damping": g.damping.tolist(), "motor_inertia": g.motor_inertia.tolist(),
+               "motor_friction": g.motor_friction.tolist(), "max_step": self.max_step,
+               "sensing": st.sensing, "encoder_arcmin": st.encoder_arcmin,
+               "compensation": st.compensation}
+        if g.prismatic.any():
+            out["encoder_um"] = st.encoder_um
+        return out
 
     def __repr__(self) -> str:
         g = self.derived
-        return (f"BacklashPlant(model={self.settings.model!r}, play={_short(g.play)} arcmin, "
-                f"stiffness={_short(g.stiffness)} N m/rad, damping={_short(g.damping)} "
-                f"N m s/rad, max_step={self.max_step:.3g} s)")
+        units = {"arcmin": ("arcmin", "N m/rad", "N m s/rad"), "um": ("um", "N/m", "N s/m")}
+        kinds = list(dict.fromkeys(g.play_units))
+        play, k, c = (units[kinds[0]] if len(kinds) == 1 else
+                      ("arcmin|um", "N m/rad|N/m", "N m s/rad|N s/m"))
+        return (f"BacklashPlant(model={self.settings.model!r}, play={_short(g.play)} {play}, "
+                f"stiffness={_short(g.stiffness)} {k}, damping={_short(g.damping)} "
+                f"{c}, max_step={self.max_step:.3g} s)")
 
     # ---------------------------------------------------------------------------------- state
     def reset(self, pose, velocity=None) -> None:

@@ -250,8 +250,9 @@ class MotorEncoders:
     ----------
     robot : Robot
         The plant's robot.
-    resolution : float or None
-        Encoder resolution at the gear output, rad (None: exact).
+    resolution : float, numpy.ndarray or None
+        Encoder resolution at the gear output, rad (None: exact); or per drive, rad or m
+        (0: exact).
     compensation : Compensation
         The offset removed before the forward kinematics.
 
@@ -261,7 +262,8 @@ class MotorEncoders:
         The pose measured last (the start of the next forward kinematics), m and rad.
     """
 
-    def __init__(self, robot: Robot, resolution: float | None, compensation: Compensation):
+    def __init__(self, robot: Robot, resolution: float | np.ndarray | None,
+                 compensation: Compensation):
         self.robot = robot
         self.resolution = resolution
         self.compensation = compensation
@@ -295,8 +297,11 @@ class MotorEncoders:
             Pose ``[x, y, psi]`` (m, m, rad) and velocity (m/s, m/s, rad/s).
         """
         theta = theta.copy()
-        if self.resolution is not None:
-            theta = np.round(theta / self.resolution) * self.resolution
+        q = self.resolution
+        if isinstance(q, np.ndarray):
+            theta = np.where(q > 0, np.round(theta / np.where(q > 0, q, 1.0)) * q, theta)
+        elif q is not None:
+            theta = np.round(theta / q) * q
         omega = omega.copy()
         self.compensation.remove(theta, omega)
         pose = self.robot.forward_kinematics(theta, guess=self.sensed)

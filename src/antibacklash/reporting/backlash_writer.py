@@ -8,7 +8,14 @@ and the runs' time series; :func:`run_backlash_study` runs the study and writes 
 
 from __future__ import annotations
 
-from ..studies.backlash_study import BacklashStudy, backlash_study, run_label, study_summary
+from ..studies.backlash_study import (
+    BacklashStudy,
+    backlash_study,
+    play_of,
+    play_text,
+    run_label,
+    study_summary,
+)
 from ..studies.paper import fmt
 from . import figures
 from .writing import (
@@ -36,28 +43,31 @@ def study_markdown(doc: dict) -> str:
     str
     """
     sc = doc["scenario"]
+    unit = play_of(doc["runs"][0])[1] if doc["runs"] else "arcmin"
+    symbol = "'" if unit == "arcmin" else unit
     lines = ["# antibacklash: backlash study", "",
              f"Robot `{doc['robot']['name']}`, backlash plant, {sc['samples']} samples at "
              f"{sc['period'] * 1e3:g} ms, rl = {sc['rl']} N m. Gap crossings and contact loss "
              "count from the start of the path (the first 50 ms after the plant's reset, while "
              "the gears take up their play, lie in the settling rest).", "",
-             "| play ['] | run | max e_xy [mm] | max e_psi [mrad] | energy u.u | gap crossings | "
+             f"| play [{symbol}] | run | max e_xy [mm] | max e_psi [mrad] | energy u.u | gap crossings | "
              "contact loss | sign changes (command) | min margin [N m] |",
              "|---|---|---|---|---|---|---|---|---|"]
     for m in doc["runs"]:
         flag = " (partial)" if m.get("partial") else ""
-        lines.append(f"| {m['play_arcmin']:g} | {run_label(m)}{flag} | {m['max_error_xy_mm']:.4f} | "
+        lines.append(f"| {play_of(m)[0]:g} | {run_label(m)}{flag} | {m['max_error_xy_mm']:.4f} | "
                      f"{m['max_error_psi_mrad']:.4f} | {m['energy_u2']:.0f} | {m['gap_crossings']} | "
                      f"{[round(v, 3) for v in m['contact_loss_fraction']]} | {m['sign_changes']} | "
                      f"{fmt(m['min_margin_nm'], '.3f')} |")
     lines += ["", "## Maximum tracking error against play", ""]
-    plays = sorted({m["play_arcmin"] for m in doc["runs"]})
+    plays = sorted({play_of(m)[0] for m in doc["runs"]})
     if len(plays) > 1:
         lo, hi = plays[0], plays[-1]
-        lines.append(f"| run | e({lo:g}') [mm] | e({hi:g}') [mm] | ratio |")
+        lines.append(f"| run | e({play_text(lo, unit)}) [mm] | e({play_text(hi, unit)}) [mm] | "
+                     "ratio |")
         lines.append("|---|---|---|---|")
         for label in dict.fromkeys(run_label(m) for m in doc["runs"]):
-            by = {m["play_arcmin"]: m for m in doc["runs"] if run_label(m) == label}
+            by = {play_of(m)[0]: m for m in doc["runs"] if run_label(m) == label}
             if lo in by and hi in by:
                 a, b = by[lo]["max_error_xy_mm"], by[hi]["max_error_xy_mm"]
                 lines.append(f"| {label} | {a:.4f} | {b:.4f} | {b / a:.2f} |")
@@ -96,8 +106,9 @@ def write_study_folder(study: BacklashStudy, out, *, formats=("png",)) -> dict:
         for name, (_, res) in zip(names, results):
             folder.save_result(name, res, scenario.plant_robot())
         top = study.top_play()
+        unit = play_of(doc["runs"][0])[1] if doc.get("runs") else "arcmin"
         for ctl, runs in study.tracking().items():
-            title = f"{ctl.upper()} on the backlash plant, play {top:g} arcmin"
+            title = f"{ctl.upper()} on the backlash plant, play {top:g} {unit}"
             write_figure(folder, figures.tracking_figure(runs, title=title), f"tracking_{ctl}",
                          formats)
         pairs = study.deflection_pairs()

@@ -25,7 +25,7 @@ from ..simulation.plot import (
     run_label,
     save,
 )
-from ..studies.backlash_study import half_play
+from ..studies.backlash_study import half_play, play_of
 from ..studies.backlash_study import run_label as study_label
 from ..studies.methods import margin_curves
 from ..studies.paper import default_penalty
@@ -194,7 +194,8 @@ def deflection_figure(pairs, path=None, *, fig=None):
     Parameters
     ----------
     pairs : sequence of (float, Result)
-        Play (arcmin) and a run on the backlash plant (its ``plant_log`` holds ``deflection``).
+        Play (arcmin; um for a robot with prismatic drives, whose deflections are drawn in um)
+        and a run on the backlash plant (its ``plant_log`` holds ``deflection``).
     path : path-like, optional
         Save the figure there.
     fig : matplotlib.figure.Figure, optional
@@ -207,24 +208,30 @@ def deflection_figure(pairs, path=None, *, fig=None):
     n = pairs[0][1].u.shape[1]
     fig, axes = _panels(fig, n, (10, 2.0 * n + 1.2))
     colors = ["tab:blue", "tab:red", "tab:green", "tab:purple"]
+    drives = pairs[0][1].drives
+    linear = [False] * n if drives is None else [d.kind == "prismatic" for d in drives]
+    play_unit = "um" if all(linear) else "arcmin"
     for j, (play, res) in enumerate(pairs):
-        alpha = half_play(play)
+        alpha = half_play(play, play_unit)
         d = res.plant_log["deflection"]
         t = res.t[: len(d)]
         cross = res.plant_log.get("crossings")
         for i, ax in enumerate(axes):
+            scale = 1e6 if linear[i] else 1e3  # um or mrad
             if j == 0:
-                ax.axhspan(-alpha * 1e3, alpha * 1e3, color="0.88", label=r"play $\pm\alpha$")
-            ax.plot(t, d[:, i] * 1e3, color=colors[j % 4], lw=0.9, label=run_label(res))
+                ax.axhspan(-alpha * scale, alpha * scale, color="0.88",
+                           label=r"play $\pm\alpha$")
+            ax.plot(t, d[:, i] * scale, color=colors[j % 4], lw=0.9, label=run_label(res))
             if cross is not None:
                 k = np.flatnonzero(cross[: len(t), i] > 0)
-                ax.plot(t[k], d[k, i] * 1e3, "x", color=colors[j % 4], ms=4,
+                ax.plot(t[k], d[k, i] * scale, "x", color=colors[j % 4], ms=4,
                         label=f"crossings, {run_label(res)}")
-            ax.set_ylabel(f"$\\delta_{{{i + 1}}}$ [mrad]")
+            ax.set_ylabel(f"$\\delta_{{{i + 1}}}$ [{'um' if linear[i] else 'mrad'}]")
             ax.grid(alpha=0.3)
     axes[-1].set_xlabel(TIME_LABEL)
     figure_legend(fig, axes, ncol=3)
-    fig.suptitle(f"Gear deflection (motor minus link angle) at play {pairs[0][0]:g} arcmin")
+    what = "motor minus drive position" if play_unit == "um" else "motor minus link angle"
+    fig.suptitle(f"Gear deflection ({what}) at play {pairs[0][0]:g} {play_unit}")
     return _done(fig, path)
 
 
@@ -245,14 +252,15 @@ def error_vs_play_figure(doc: dict, path=None, *, ax=None):
     matplotlib.figure.Figure
     """
     ax, fig = axes_of(ax, (9, 5))
+    unit = play_of(doc["runs"][0])[1] if doc["runs"] else "arcmin"
     for label in dict.fromkeys(study_label(m) for m in doc["runs"]):
         ms = sorted((m for m in doc["runs"] if study_label(m) == label),
-                    key=lambda m: m["play_arcmin"])
+                    key=lambda m: play_of(m)[0])
         ls = "--" if ms[0]["antibacklash"] == "none" else "-"
-        ax.plot([m["play_arcmin"] for m in ms], [m["max_error_xy_mm"] for m in ms], ls,
+        ax.plot([play_of(m)[0] for m in ms], [m["max_error_xy_mm"] for m in ms], ls,
                 marker="o", label=label)
     ax.set_yscale("log")
-    ax.set_xlabel(r"total gear play $2\alpha$ [arcmin]")
+    ax.set_xlabel(rf"total gear play $2\alpha$ [{unit}]")
     ax.set_ylabel(r"max tracking error $|e_{xy}|$ over the run [mm]")
     ax.grid(alpha=0.3, which="both")
     legend_outside(ax)

@@ -55,7 +55,8 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from ..errors import RunsInterrupted
-from ..plants import BacklashPlant
+from ..plants import BacklashPlant, play_key, play_unit
+from ..plants.gear import UM
 from ..plants.sensing import ARCMIN
 from ..provenance import provenance
 from ..robot.interface import robot_document
@@ -108,8 +109,45 @@ def study_scenario(scenario, plays=None):
     if "settle" not in scenario.given:
         changes["settle"] = SETTLE
     if plays is None:
-        plays = [float(scenario.plant.replace(plant=BacklashPlant).settings.play_arcmin)]
+        settings = scenario.plant.replace(plant=BacklashPlant).settings
+        plays = [float(getattr(settings, play_key(scenario.robot)))]
     return (scenario.replace(**changes) if changes else scenario), list(plays)
+
+
+def play_of(m: dict) -> tuple[float, str]:
+    """A study record's total gear play and its unit: ``play_arcmin`` (revolute drives) or
+    ``play_um`` (prismatic drives, um).
+
+    Parameters
+    ----------
+    m : dict
+        A run's record of the study (:func:`study_summary`) or of the methods comparison.
+
+    Returns
+    -------
+    (float, str)
+        The play and ``"arcmin"`` or ``"um"``.
+    """
+    if "play_um" in m:
+        return m["play_um"], "um"
+    return m["play_arcmin"], "arcmin"
+
+
+def play_text(play: float, unit: str) -> str:
+    """A play for tables and log lines: ``3'`` (arcmin) or ``10 um``.
+
+    Parameters
+    ----------
+    play : float
+        Total gear play in ``unit``.
+    unit : str
+        ``"arcmin"`` or ``"um"``.
+
+    Returns
+    -------
+    str
+    """
+    return f"{play:g}'" if unit == "arcmin" else f"{play:g} um"
 
 
 def run_label(m: dict) -> str:
@@ -131,21 +169,22 @@ def run_label(m: dict) -> str:
 
 
 def at_play(scenario, play: float):
-    """The scenario on the backlash plant with the total gear play ``play`` (arcmin); the other
-    gear parameters from its ``[plant.backlash]`` table.
+    """The scenario on the backlash plant with the total gear play ``play`` (arcmin for revolute
+    drives, ``play_arcmin``; um for prismatic ones, ``play_um``: :func:`~antibacklash.plants.
+    play_key`); the other gear parameters from its ``[plant.backlash]`` table.
 
     Parameters
     ----------
     scenario : Scenario
     play : float
-        Total gear play, arcmin.
+        Total gear play, arcmin or um.
 
     Returns
     -------
     Scenario
     """
-    return scenario.replace(plant=scenario.plant.replace(plant=BacklashPlant,
-                                                         play_arcmin=float(play)))
+    return scenario.replace(plant=scenario.plant.replace(
+        plant=BacklashPlant, **{play_key(scenario.robot): float(play)}))
 
 
 def run_study(scenario, plays, *, log=None, progress=None) -> list[tuple[float, object]]:
@@ -200,7 +239,8 @@ def _log_run(log, done, total, play, res, seconds, limits: bool) -> None:
     if log is not None:
         m = res.metrics()
         state = run_state(res, limits)
-        log(f"[{done}/{total}] play {play:g}' {run_label(m):28s} {seconds:5.1f} s"
+        unit = "um" if "play_um" in res.info.get("plant_parameters", {}) else "arcmin"
+        log(f"[{done}/{total}] play {play_text(play, unit)} {run_label(m):28s} {seconds:5.1f} s"
             f"  max |e_xy| {m['max_error_xy_mm']:.4f} mm  crossings {m['gap_crossings']}  {state}")
 
 
@@ -218,9 +258,10 @@ def study_summary(scenario, results) -> dict:
     dict
     """
     runs = []
+    key = play_key(scenario.robot)
     for play, res in results:
         m = res.metrics()
-        m["play_arcmin"] = play
+        m[key] = play
         m["unload_rate"] = res.info.get("unload_rate")
         m["plant_parameters"] = res.info.get("plant_parameters")
         runs.append(m)
@@ -231,21 +272,23 @@ def study_summary(scenario, results) -> dict:
                      "provenance": provenance()})
 
 
-def half_play(play: float) -> float:
-    """The half play ``alpha = play / 2`` of a gear, rad, from its total play in arcmin (the band
-    ``+-alpha`` of the deflection figure).
+def half_play(play: float, unit: str = "arcmin") -> float:
+    """The half play ``alpha = play / 2`` of a gear, rad (m for a prismatic drive), from its
+    total play in arcmin (um) (the band ``+-alpha`` of the deflection figure).
 
     Parameters
     ----------
     play : float
-        Total gear play ``2 alpha``, arcmin.
+        Total gear play ``2 alpha``, arcmin or um.
+    unit : str
+        ``"arcmin"`` (revolute) or ``"um"`` (prismatic).
 
     Returns
     -------
     float
-        ``alpha``, rad.
+        ``alpha``, rad or m.
     """
-    return 0.5 * play * ARCMIN
+    return 0.5 * play * (UM if unit == "um" else ARCMIN)
 
 
 #: The controllers whose runs the study's tracking figures show, in order.
@@ -365,7 +408,7 @@ def backlash_study(scenario, plays=None, *, log=None, progress=None) -> Backlash
     scenario, plays = study_scenario(scenario, plays)
     scenario.check_reachable()
     log(f"backlash study: {len(scenario.runs)} runs x {len(plays)} plays "
-        f"({', '.join(f'{p:g}' for p in plays)} arcmin)")
+        f"({', '.join(f'{p:g}' for p in plays)} {play_unit(scenario.robot)})")
     interrupted, signum = False, None
     try:
         results = run_study(scenario, plays, log=log, progress=progress)
