@@ -223,3 +223,41 @@ def test_figures_draw_a_robot_of_another_task(robot, reference):
     ax = Figure().add_subplot()
     draw_robot(ax, robot, robot.home)
     assert len(ax.lines) == robot.n + 1
+
+
+def test_prismatic_drives_take_their_own_units_and_defaults(robot):
+    from antibacklash.plants.gear import DEFAULT_GEAR_FREQUENCY, DEFAULT_STIFFNESS, UM
+
+    plant = BacklashPlant(robot, play_um=4.0)
+    # the gear mode of the motor against a locked link at the revolute default's frequency
+    assert plant.stiffness == pytest.approx(0.05 * DEFAULT_GEAR_FREQUENCY ** 2)
+    assert np.sqrt(plant.stiffness / plant.motor_inertia) == pytest.approx(
+        np.sqrt(DEFAULT_STIFFNESS / Robot.default().rotor_inertia)[:3])
+    assert plant.alpha.tolist() == pytest.approx([2.0 * UM] * 3)
+    assert plant.damping == pytest.approx(2 * 0.1 * np.sqrt(plant.stiffness * 0.05))
+    params = plant.parameters()
+    assert params["play_um"] == [4.0] * 3 and "play_arcmin" not in params
+    assert "um" in repr(plant) and "N/m" in repr(plant)
+    native = BacklashPlant(Robot.default()).parameters()
+    assert "play_um" not in native and native["stiffness"] == [DEFAULT_STIFFNESS] * 4
+
+
+@pytest.fixture(scope="module")
+def short_line():
+    """A 20 mm line from rest to rest (0.13 s)."""
+    return Path([Line((0.0, -0.08), (0.02, -0.08))]).sample(trapezoidal(0.5, 5.0), 1e-3)
+
+
+def test_antibacklash_holds_prismatic_gears_and_motor_sensing_stays_stable(robot, short_line):
+    rl = -2.0 * np.ones(3)
+    held = simulate(BacklashPlant(robot, play_um=5.0),
+                    IDC(robot, antibacklash="optimal", rl=rl, unload_rate=1000.0), short_line,
+                    settle=0.05)
+    m = held.metrics()
+    assert not held.partial and m["gap_crossings"] == [0, 0, 0] and m["sign_changes"] == [0] * 3
+    assert m["max_error_position_mm"] < 0.05
+    sensed = simulate(BacklashPlant(robot, play_um=5.0, sensing="motor",
+                                    compensation="gear-model"),
+                      IDC(robot, antibacklash="optimal", rl=rl), short_line, settle=0.05)
+    assert not sensed.partial
+    assert sensed.metrics()["max_error_position_mm"] < 2 * m["max_error_position_mm"] + 0.005
