@@ -32,7 +32,8 @@ from ..studies.single_run import choose_run, single_run
 logger = logging.getLogger(__name__)
 
 __all__ = ["NEAR_ZERO", "NEGATIVE", "POSITIVE", "SUFFIXES", "ZERO_BAND", "animate",
-           "animate_result", "animate_saved", "choose_run", "frame_indices", "sign_colors"]
+           "animate_result", "animate_saved", "choose_run", "frame_indices", "leg_frames",
+           "sign_colors"]
 
 #: Torque sign colours: positive, negative, within the zero band.
 POSITIVE, NEGATIVE, NEAR_ZERO = "#d62728", "#1f77b4", "#9a9a9a"
@@ -111,8 +112,10 @@ def animate_result(robot, result, out, *, reference=None, fps: float = 25.0, dpi
 
     Parameters
     ----------
-    robot : Robot
-        Drawn at the run's poses (``robot.joint_positions``).
+    robot : ParallelRobot
+        Drawn at the run's poses (``robot.joint_positions`` of the n-RRR; any other robot by
+        the first n polylines of its ``segments(pose)``, one per drive from its base to the
+        platform: :func:`leg_frames`).
     result : Result
         The run (:func:`antibacklash.simulation.simulate`).
     out : path-like
@@ -153,7 +156,9 @@ def animate_result(robot, result, out, *, reference=None, fps: float = 25.0, dpi
     grid = fig.add_gridspec(n, 2, width_ratios=(1.2, 1.0), left=0.08, right=0.98, top=0.93,
                             bottom=0.17, wspace=0.22, hspace=0.12)
     ax = fig.add_subplot(grid[:, 0])
-    frames = [robot.joint_positions(result.pose[k]) for k in idx]
+    frames = [leg_frames(robot, result.pose[k]) for k in idx]
+    units = [d.effort_unit for d in robot.drives]
+    band_unit = units[0] if len(set(units)) == 1 else "N m or N"
     base = frames[0][0]
     everything = np.vstack([base, ref_pose[:, :2], *(f[1] for f in frames)])
     lo, hi = everything.min(axis=0), everything.max(axis=0)
@@ -185,7 +190,8 @@ def animate_result(robot, result, out, *, reference=None, fps: float = 25.0, dpi
                                   ha="center", va="center", fontsize=7, family="monospace"))
     ax.legend(handles=[Line2D([], [], color=POSITIVE, lw=4, label="$u_i > 0$"),
                        Line2D([], [], color=NEGATIVE, lw=4, label="$u_i < 0$"),
-                       Line2D([], [], color=NEAR_ZERO, lw=4, label=f"$|u_i| \\leq$ {zero_band:g} N m"),
+                       Line2D([], [], color=NEAR_ZERO, lw=4,
+                              label=f"$|u_i| \\leq$ {zero_band:g} {band_unit}"),
                        Line2D([], [], color="#e377c2", ls="--", label="reference path")],
               loc="upper center", bbox_to_anchor=(0.5, -0.11), fontsize=7, ncol=4,
               frameon=False)
@@ -209,7 +215,7 @@ def animate_result(robot, result, out, *, reference=None, fps: float = 25.0, dpi
             tax.axhline(result.rl[i], color="0.4", lw=0.7, ls=":")
         cursors.append(tax.axvline(result.t[0], color="k", lw=0.8))
         dots.append(tax.plot([], [], "o", ms=5, zorder=5)[0])
-        tax.set_ylabel(f"$u_{{{i + 1}}}$ [N m]", fontsize=8)
+        tax.set_ylabel(f"$u_{{{i + 1}}}$ [{units[i]}]", fontsize=8)
         tax.tick_params(labelsize=7)
         if i < n - 1:
             tax.tick_params(labelbottom=False)
@@ -248,6 +254,42 @@ def animate_result(robot, result, out, *, reference=None, fps: float = 25.0, dpi
                 clock.set_text(f"t = {result.t[k]:6.3f} s")
                 writer.grab_frame()
     return out
+
+
+def leg_frames(robot, pose) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The points the animation draws at ``pose``: per drive its base, its middle joint and its
+    platform end, each (n, 2) in m.
+
+    The n-RRR gives ``joint_positions`` (A_i, C_i, P_i); any other robot the first n polylines
+    of ``segments(pose)`` (one per drive, base to platform: their first point, their middle
+    point, a two-point leg's midpoint, and their last point; x and y).
+
+    Parameters
+    ----------
+    robot : ParallelRobot
+    pose : array_like, shape (m,)
+        m and rad.
+
+    Returns
+    -------
+    tuple of numpy.ndarray
+        ``(base, middle, end)``.
+
+    Raises
+    ------
+    AnimationError
+        A robot whose ``segments`` give fewer polylines than drives.
+    """
+    if hasattr(robot, "joint_positions"):
+        return robot.joint_positions(pose)
+    segments = [np.asarray(seg, dtype=float)[:, :2] for seg in robot.segments(pose)]
+    if len(segments) < robot.n:
+        raise AnimationError(f"robot {robot.name!r}: segments(pose) gives {len(segments)} "
+                             f"polylines for {robot.n} drives; the animation draws one per drive")
+    legs = segments[: robot.n]
+    middle = [0.5 * (seg[0] + seg[-1]) if len(seg) < 3 else seg[len(seg) // 2] for seg in legs]
+    return (np.array([seg[0] for seg in legs]), np.array(middle),
+            np.array([seg[-1] for seg in legs]))
 
 
 def animate(scenario, out, *, run: int | None = None, fps: float = 25.0, dpi: int = 80,
@@ -324,6 +366,9 @@ def animate_saved(folder, out, *, robot_file=None, fps: float = 25.0, dpi: int =
         meta = json.loads(meta_file.read_text()) if meta_file.exists() else {}
         if not meta.get("robot"):
             raise AnimationError(f"{folder}: no robot recorded with the run; give the robot file")
+        if "legs" not in meta["robot"]:
+            raise AnimationError(f"{folder}: the run's robot ({meta['robot'].get('type', '?')}) "
+                                 "is recorded by its description only; give the robot file")
         robot = Robot.from_dict(meta["robot"])
     if robot.n != result.u.shape[1]:
         raise AnimationError(f"{folder}: the run has {result.u.shape[1]} drives, the robot "

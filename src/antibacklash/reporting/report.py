@@ -43,8 +43,10 @@ CAPTIONS = {
 }
 
 #: Preferred column order of the run table (other metrics follow).
-RUN_COLUMNS = ("controller", "antibacklash", "plant", "partial", "play_arcmin",
-               "max_error_xy_mm", "rms_error_xy_mm", "max_error_psi_mrad", "energy_u2",
+RUN_COLUMNS = ("controller", "antibacklash", "plant", "partial", "play_arcmin", "play_um",
+               "max_error_xy_mm", "rms_error_xy_mm", "max_error_psi_mrad",
+               "max_error_position_mm", "rms_error_position_mm", "max_error_angle_mrad",
+               "energy_u2",
                "energy_mech", "sign_changes", "min_margin_nm", "infeasible_steps",
                "contact_loss_fraction", "gap_crossings", "peak_torque_nm", "duration_s",
                "step_time_us_median")
@@ -96,7 +98,8 @@ def _cls(text: bool) -> str:
 #: Column headers of the run tables: readable names with units (others: :func:`header`).
 HEADERS = {
     "controller": "controller", "antibacklash": "antibacklash", "plant": "plant",
-    "partial": "partial", "play_arcmin": "play [arcmin]", "unload_rate": "unload rate [N m/s]",
+    "partial": "partial", "play_arcmin": "play [arcmin]",
+    "play_um": "play [µm]", "unload_rate": "unload rate [N m/s]",
     "max_error_xy_mm": "max |e_xy| [mm]", "rms_error_xy_mm": "rms |e_xy| [mm]",
     "max_error_psi_mrad": "max |e_psi| [mrad]", "energy_u2": "energy u.u [N²m²s]",
     "energy_mech": "mechanical work [J]", "sign_changes": "sign changes per drive",
@@ -132,7 +135,7 @@ def header(key: str) -> str:
     if key in HEADERS:
         return HEADERS[key]
     units = {"mm": "mm", "mrad": "mrad", "nm": "N m", "s": "s", "us": "µs", "arcmin": "arcmin",
-             "m": "m", "rad": "rad", "j": "J"}
+             "um": "µm", "m": "m", "rad": "rad", "j": "J"}
     *words, last = key.split("_") if "_" in key else (key, "")
     if last.lower() in units and words:
         return f"{' '.join(words)} [{units[last.lower()]}]"
@@ -207,11 +210,15 @@ def _robot_section(robot_dict) -> str:
     if not robot_dict:
         return "<p>No robot description recorded.</p>"
     parts = []
-    try:
-        parts.append(_figure(_robot_png(robot_dict), "The robot at the home pose (E at the origin,"
-                             " psi = 0)", "robot"))
-    except Exception as exc:  # an unusual robot that cannot be drawn at home: the table remains
-        parts.append(f"<p>(no drawing: {_e(exc)})</p>")
+    if "legs" not in robot_dict:  # another robot of the interface: its describe(), no parameters
+        parts.append(f"<p>(no drawing: a {_e(robot_dict.get('type', 'robot'))} robot is recorded "
+                     "by its description; its own file draws it)</p>")
+    else:
+        try:
+            parts.append(_figure(_robot_png(robot_dict), "The robot at the home pose (E at the "
+                                 "origin, psi = 0)", "robot"))
+        except Exception as exc:  # an unusual robot that cannot be drawn at home
+            parts.append(f"<p>(no drawing: {_e(exc)})</p>")
     top = {k: v for k, v in robot_dict.items() if k not in ("legs", "platform")}
     for k, v in (robot_dict.get("platform") or {}).items():
         top[f"platform.{k}"] = v
@@ -394,7 +401,7 @@ def folder_kind(folder) -> str:
     if summary.exists():
         doc = _load_json(summary)
         runs = doc.get("runs") or []
-        if ("play_arcmin" in doc or any("gap_crossings" in m or "contact_loss_fraction" in m
+        if ("play_arcmin" in doc or "play_um" in doc or any("gap_crossings" in m or "contact_loss_fraction" in m
                                         for m in runs if isinstance(m, dict))):
             return "backlash"
         return "run"

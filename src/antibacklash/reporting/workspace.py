@@ -19,17 +19,47 @@ from ..studies.workspace import WorkspaceMap, robot_properties, workspace_map
 __all__ = ["WorkspaceMap", "describe_robot", "workspace_figure", "workspace_map"]
 
 
+def _mass_units(robot) -> str:
+    return ", ".join("kg m^2" if c.kind == "angle" else "kg" for c in robot.task)
+
+
+def _describe_other(robot) -> list[str]:
+    """The head of :func:`describe_robot` for a robot other than the n-RRR (its ``describe()``)."""
+    d = robot.describe()
+    task = ", ".join(f"{c.name} [{c.unit}]" for c in robot.task)
+    kinds = ", ".join(f"{dr.name} ({dr.kind}, {dr.effort_unit})" for dr in robot.drives)
+    lines = [f"robot {robot.name!r}: {d.get('type', type(robot).__name__)}, {robot.n} drives, "
+             f"task {task} (m = {robot.m}), degree of redundancy r = {robot.redundancy}",
+             f"drives: {kinds}",
+             "home pose (" + ", ".join(f"{v:g}" for v in robot.home) + "), gravity ["
+             + ", ".join(f"{v:g}" for v in robot.gravity) + "] m/s^2, drive-side inertia ["
+             + ", ".join(f"{v:.4g}" for v in robot.drive_inertia) + "]"]
+    if d.get("source"):
+        lines.append(f"source: {d['source']}")
+    return lines
+
+
 def describe_robot(robot: Robot) -> str:
     """A plain-text description: parameters and key properties at the home pose.
 
+    The n-RRR lists its legs; any other robot of the interface its ``describe()``, task and
+    drives, and the kinematic isotropy of its actuator Jacobian for the transmission
+    (:func:`~antibacklash.studies.workspace.transmission_measure`).
+
     Parameters
     ----------
-    robot : Robot
+    robot : Robot or ParallelRobot
 
     Returns
     -------
     str
     """
+    if not hasattr(robot, "joint_positions"):
+        return _describe(robot, _describe_other(robot), native=False)
+    return _describe(robot, _describe_native(robot), native=True)
+
+
+def _describe_native(robot) -> list[str]:
     lines = [f"robot {robot.name!r}: {robot.n} legs (n-RRR), 3 degrees of freedom, "
              f"degree of redundancy r = {robot.redundancy}",
              f"platform: mass {robot.platform_mass:g} kg, inertia {robot.platform_inertia:g} kg m^2, "
@@ -40,9 +70,17 @@ def describe_robot(robot: Robot) -> str:
                      f"[{robot.anchor[i, 0]:+.4f}, {robot.anchor[i, 1]:+.4f}]  "
                      f"{robot.l1[i]:.3f}/{robot.l2[i]:.3f}  {robot.m1[i]:.2f}/{robot.m2[i]:.2f}   "
                      f"{robot.rotor_inertia[i]:.4g}          {int(robot.elbow[i]):+d}")
+    return lines
+
+
+def _describe(robot, lines: list[str], *, native: bool) -> str:
     props = robot_properties(robot)
-    lines.append("home pose (0, 0, 0): transmission |sin(theta - phi)| per leg = "
-                 + ", ".join(f"{v:.3f}" for v in props.transmission))
+    if native:
+        lines.append("home pose (0, 0, 0): transmission |sin(theta - phi)| per leg = "
+                     + ", ".join(f"{v:.3f}" for v in props.transmission))
+    else:
+        lines.append("home pose: kinematic isotropy sigma_min/sigma_max of J_a = "
+                     f"{props.transmission[0]:.3f}")
     if props.null_space is not None:
         lines.append("null space of J_a^T at home (columns): "
                      + "; ".join("[" + ", ".join(f"{v:+.3f}" for v in col) + "]"
@@ -52,13 +90,15 @@ def describe_robot(robot: Robot) -> str:
         lines.append("null-space sign pattern at home: +-[" + ", ".join(f"{int(v):+d}" for v in pattern)
                      + "] (a matching rl keeps every drive's sign by internal preload)")
     if props.default_rl is not None:
-        lines.append("default rl (best sign pattern at rest at home, 1 N m): ["
-                     + ", ".join(f"{v:+g}" for v in props.default_rl) + "] N m; for a path: "
+        unit = "N m" if native else " or ".join(dict.fromkeys(d.effort_unit
+                                                                  for d in robot.drives))
+        lines.append(f"default rl (best sign pattern at rest at home, 1 {unit}): ["
+                     + ", ".join(f"{v:+g}" for v in props.default_rl) + f"] {unit}; for a path: "
                      "`antibacklash signs SCENARIO.toml`")
     elif props.default_rl_error is not None:
         lines.append(f"default rl: none ({props.default_rl_error})")
     lines.append("reduced mass matrix M_r at home: diag = ["
-                 + ", ".join(f"{v:.4g}" for v in props.mass_diag) + "] (kg, kg, kg m^2)")
+                 + ", ".join(f"{v:.4g}" for v in props.mass_diag) + f"] ({_mass_units(robot)})")
     return "\n".join(lines)
 
 
@@ -66,13 +106,14 @@ def workspace_figure(robot: Robot, path=None, psi: float = 0.0, resolution: int 
                      fig=None):
     """The workspace figure of a robot.
 
-    Left: the reachable region coloured by the worst leg transmission. Right: where the
-    null-space sign pattern equals the home pattern (r = 1). The robot is drawn at the home pose
-    in both.
+    Left: the reachable region coloured by the worst leg transmission (another robot: the
+    kinematic isotropy of its actuator Jacobian). Right: where the null-space sign pattern
+    equals the home pattern (r = 1). The robot is drawn at the home pose in both (another robot
+    by its ``segments``). A task without x and y has no such map (``ArgumentError``).
 
     Parameters
     ----------
-    robot : Robot
+    robot : Robot or ParallelRobot
     path : path-like, optional
         Save the figure there (the suffix picks the format).
     psi : float
@@ -95,10 +136,15 @@ def workspace_figure(robot: Robot, path=None, psi: float = 0.0, resolution: int 
         fig = Figure(figsize=(12, 5.6), layout="constrained")
     axes = fig.subplots(1, 2)
     ext = [wm.x[0], wm.x[-1], wm.y[0], wm.y[-1]]
+    native = hasattr(robot, "joint_positions")
+    has_psi = native or "psi" in [c.name for c in robot.task]
+    at = f" at $\\psi$ = {psi:g} rad" if has_psi else " in x, y"
     im = axes[0].imshow(wm.transmission, origin="lower", extent=ext, cmap="viridis", vmin=0, vmax=1)
     fig.colorbar(im, ax=axes[0],
-                 label=r"worst leg transmission $|\sin(\theta_i - \varphi_i)|$, least over the legs [-]")
-    axes[0].set_title(f"Reachable region, $\\psi$ = {psi:g} rad")
+                 label=(r"worst leg transmission $|\sin(\theta_i - \varphi_i)|$, least over the legs [-]"
+                        if native else
+                        r"kinematic isotropy $\sigma_{min}/\sigma_{max}$ of $J_a$ [-]"))
+    axes[0].set_title(f"Reachable region{at}".replace(" at ", ", ", 1))
     if wm.home_pattern is not None:
         cmap = ListedColormap(["#d62728", "#2ca02c"])
         axes[1].imshow(wm.same_pattern, origin="lower", extent=ext, cmap=cmap, vmin=0, vmax=1)
@@ -112,6 +158,19 @@ def workspace_figure(robot: Robot, path=None, psi: float = 0.0, resolution: int 
         axes[1].imshow(np.isfinite(wm.transmission), origin="lower", extent=ext, cmap="Greys",
                        vmin=0, vmax=2)
         axes[1].set_title(f"Null-space sign pattern: defined for r = 1 only (r = {robot.redundancy})")
+    for ax in axes:
+        ax.set_xlabel("$x$ [m]")
+        ax.set_ylabel("$y$ [m]")
+        ax.set_aspect("equal")
+    if not native:
+        for ax in axes:
+            for seg in robot.segments(robot.home):
+                seg = np.asarray(seg, dtype=float)
+                ax.plot(seg[:, 0], seg[:, 1], "-o", color="k", lw=1.5, ms=3)
+        fig.suptitle(f"{robot.name}: workspace{at} (robot drawn at the home pose)")
+        if path is not None:
+            fig.savefig(path, dpi=150)
+        return fig
     base, elbow, anchor = robot.joint_positions(HOME)
     for ax in axes:
         for i in range(robot.n):
@@ -120,9 +179,6 @@ def workspace_figure(robot: Robot, path=None, psi: float = 0.0, resolution: int 
             ax.annotate(f"$A_{{{i + 1}}}$", base[i], textcoords="offset points", xytext=(4, 4),
                         fontsize=8)
         ax.fill(*np.vstack((anchor, anchor[:1])).T, color="0.6", alpha=0.6, ec="k")
-        ax.set_xlabel("$x$ [m]")
-        ax.set_ylabel("$y$ [m]")
-        ax.set_aspect("equal")
     fig.suptitle(f"{robot.name}: workspace at $\\psi$ = {psi:g} rad (robot drawn at the home pose)")
     if path is not None:
         fig.savefig(path, dpi=150)

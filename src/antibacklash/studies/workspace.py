@@ -15,18 +15,86 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..control import default_rl
-from ..errors import ConfigError, UnreachablePoseError
+from ..errors import ArgumentError, ConfigError, UnreachablePoseError
 from ..robot import HOME, Robot
 
-__all__ = ["RobotProperties", "WorkspaceMap", "robot_properties", "workspace_map"]
+__all__ = ["RobotProperties", "WorkspaceMap", "plane_pose", "robot_properties",
+           "transmission_measure", "workspace_map"]
+
+
+def _native(robot) -> bool:
+    """Whether ``robot`` is the n-RRR (its leg transmission and reach are known in closed form)."""
+    return hasattr(robot, "transmission") and hasattr(robot, "leg_state")
+
+
+def plane_pose(robot, x: float, y: float, psi: float = 0.0) -> np.ndarray:
+    """The pose of ``robot`` with the platform at ``(x, y)`` (and orientation ``psi``, where the
+    task has a ``psi`` coordinate), every other coordinate at the home pose.
+
+    Parameters
+    ----------
+    robot : ParallelRobot
+    x, y : float
+        m.
+    psi : float
+        rad; must be 0 for a task without ``psi``.
+
+    Returns
+    -------
+    numpy.ndarray, shape (m,)
+
+    Raises
+    ------
+    ArgumentError
+        A task without x and y, or a ``psi`` the task cannot take.
+    """
+    names = [c.name for c in robot.task]
+    if "x" not in names or "y" not in names:
+        raise ArgumentError(f"robot {robot.name!r}: its task ({', '.join(names)}) has no x and y; "
+                            "the workspace map is over the platform's x and y")
+    pose = np.array(robot.home, dtype=float)
+    pose[names.index("x")], pose[names.index("y")] = x, y
+    if "psi" in names:
+        pose[names.index("psi")] = psi
+    elif psi != 0.0:
+        raise ArgumentError(f"psi: robot {robot.name!r} has no orientation psi (task "
+                            f"{', '.join(names)}); map it at psi = 0")
+    return pose
+
+
+def transmission_measure(robot, pose) -> np.ndarray:
+    """Per drive, how well the drive moves the platform at ``pose`` (0 at a singularity): the
+    n-RRR's leg transmission ``|sin(theta_i - phi_i)|``; for any other robot the kinematic
+    isotropy ``sigma_min(J_a) / sigma_max(J_a)`` of the actuator Jacobian (the same for every
+    drive).
+
+    Parameters
+    ----------
+    robot : ParallelRobot
+    pose : array_like, shape (m,)
+
+    Returns
+    -------
+    numpy.ndarray, shape (n,)
+
+    Raises
+    ------
+    UnreachablePoseError
+        Where the robot does not reach (``check_reach``).
+    """
+    if _native(robot):
+        return robot.transmission(pose)
+    robot.check_reach(pose)
+    sv = np.linalg.svd(robot.actuator_jacobian(pose), compute_uv=False)
+    return np.full(robot.n, sv[-1] / sv[0] if sv[0] > 0 else 0.0)
 
 
 @dataclass(frozen=True)
 class WorkspaceMap:
     """Grid samples of the workspace at orientation ``psi``.
 
-    ``x``, ``y`` (m) grid axes; ``transmission`` (ny, nx): worst leg |sin(theta - phi)|, NaN where
-    unreachable; ``same_pattern`` (ny, nx): 1 where the null-space sign pattern equals that of the
+    ``x``, ``y`` (m) grid axes; ``transmission`` (ny, nx): the worst of
+    :func:`transmission_measure` (the n-RRR's leg |sin(theta - phi)|), NaN where unreachable; ``same_pattern`` (ny, nx): 1 where the null-space sign pattern equals that of the
     home pose (up to the overall sign), 0 where it differs, NaN where unreachable or undefined.
     """
 
@@ -43,11 +111,13 @@ def workspace_map(robot: Robot, psi: float = 0.0, extent: float | None = None,
     """Sample reachability, worst transmission and null-space sign pattern on a square grid.
 
     ``extent`` (m) is the half width of the grid around the origin; by default the reach of the
-    longest leg plus the base spread.
+    longest leg plus the base spread (another robot: the reachable part of a square 1.5 times
+    the size of its drawing at home). A robot other than the n-RRR is mapped through the
+    interface (:func:`plane_pose`, ``check_reach``, :func:`transmission_measure`).
 
     Parameters
     ----------
-    robot : Robot
+    robot : Robot or ParallelRobot
     psi : float
         Platform orientation, rad.
     extent : float, optional
@@ -65,12 +135,13 @@ def workspace_map(robot: Robot, psi: float = 0.0, extent: float | None = None,
     ys = np.linspace(-extent, extent, resolution)
     trans = np.full((resolution, resolution), np.nan)
     same = np.full((resolution, resolution), np.nan)
-    home = robot.null_sign_pattern(HOME)
+    native = _native(robot)
+    home = robot.null_sign_pattern(HOME if native else robot.home)
     for j, yv in enumerate(ys):
         for i, xv in enumerate(xs):
-            pose = (xv, yv, psi)
+            pose = (xv, yv, psi) if native else plane_pose(robot, xv, yv, psi)
             try:
-                t = robot.transmission(pose)
+                t = transmission_measure(robot, pose)
             except UnreachablePoseError:
                 continue
             trans[j, i] = t.min()
@@ -83,13 +154,21 @@ def workspace_map(robot: Robot, psi: float = 0.0, extent: float | None = None,
 
 def _reach_extent(robot: Robot, psi: float) -> float:
     """Half width of a square around the origin that holds the reachable region (coarse scan)."""
-    far = float(np.max(np.hypot(*robot.base.T)) + np.max(robot.l1 + robot.l2))
+    native = _native(robot)
+    if native:
+        far = float(np.max(np.hypot(*robot.base.T)) + np.max(robot.l1 + robot.l2))
+    else:
+        points = np.vstack([np.asarray(seg, float)[:, :2] for seg in robot.segments(robot.home)])
+        far = 1.5 * float(np.max(np.abs(points)))
     grid = np.linspace(-far, far, 81)
     reach = 0.0
     for xv in grid:
         for yv in grid:
             try:
-                robot.leg_state((xv, yv, psi))
+                if native:
+                    robot.leg_state((xv, yv, psi))
+                else:
+                    robot.check_reach(plane_pose(robot, xv, yv, psi))
             except UnreachablePoseError:
                 continue
             reach = max(reach, abs(xv), abs(yv))
@@ -100,13 +179,13 @@ def _reach_extent(robot: Robot, psi: float) -> float:
 class RobotProperties:
     """A robot's key properties at the home pose.
 
-    ``transmission`` per leg |sin(theta - phi)|; ``null_space`` the columns of the null space of
+    ``transmission`` per leg |sin(theta - phi)| (:func:`transmission_measure`); ``null_space`` the columns of the null space of
     J_a^T (None without redundancy); ``pattern`` its sign pattern (r = 1, else None);
     ``default_rl`` the best sign pattern at rest at home with 1 N m (N m; None with the reason in
     ``default_rl_error``, or without redundancy); ``mass_diag`` the diagonal of the reduced mass
     matrix M_r (kg, kg, kg m^2 for the n-RRR). For a robot other than the n-RRR (any
     :class:`~antibacklash.robot.ParallelRobot`) the properties are at its home pose and the
-    transmission is NaN.
+    transmission is the kinematic isotropy of :func:`transmission_measure`.
     """
 
     transmission: np.ndarray
@@ -129,9 +208,7 @@ def robot_properties(robot: Robot) -> RobotProperties:
     RobotProperties
     """
     home = robot.home
-    # the leg transmission is the n-RRR's; another robot of the interface reads NaN
-    transmission = (robot.transmission(home) if hasattr(robot, "transmission")
-                    else np.full(robot.n, np.nan))
+    transmission = transmission_measure(robot, home)
     null_space = robot.null_space(home) if robot.redundancy >= 1 else None
     pattern = robot.null_sign_pattern(home)
     rl, error = None, None
