@@ -11,8 +11,7 @@ and a settings dataclass ``Plant.Settings``; :data:`PLANTS` is the one registry 
 """
 
 from .base import Plant, PlantSettings
-from .gear import (BacklashPlant, BacklashSettings, backlash_metrics, contact_rate, play_key,
-                   play_unit)
+from .gear import BacklashPlant, BacklashSettings, backlash_metrics, contact_rate, play_key, play_unit
 from .mixed import MixedPlant, MixedSettings
 from .rigid import RigidPlant, RigidSettings
 

@@ -401,8 +401,9 @@ def folder_kind(folder) -> str:
     if summary.exists():
         doc = _load_json(summary)
         runs = doc.get("runs") or []
-        if ("play_arcmin" in doc or "play_um" in doc or any("gap_crossings" in m or "contact_loss_fraction" in m
-                                        for m in runs if isinstance(m, dict))):
+        if ("play_arcmin" in doc or "play_um" in doc
+                or any("gap_crossings" in m or "contact_loss_fraction" in m
+                       for m in runs if isinstance(m, dict))):
             return "backlash"
         return "run"
     raise ReportError(f"{folder}: not an output folder of run, backlash or sweep (no "

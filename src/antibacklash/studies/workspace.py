@@ -94,8 +94,9 @@ class WorkspaceMap:
     """Grid samples of the workspace at orientation ``psi``.
 
     ``x``, ``y`` (m) grid axes; ``transmission`` (ny, nx): the worst of
-    :func:`transmission_measure` (the n-RRR's leg |sin(theta - phi)|), NaN where unreachable; ``same_pattern`` (ny, nx): 1 where the null-space sign pattern equals that of the
-    home pose (up to the overall sign), 0 where it differs, NaN where unreachable or undefined.
+    :func:`transmission_measure` (the n-RRR's leg |sin(theta - phi)|), NaN where unreachable;
+    ``same_pattern`` (ny, nx): 1 where the null-space sign pattern equals that of the home pose
+    (up to the overall sign), 0 where it differs, NaN where unreachable or undefined.
     """
 
     x: np.ndarray
@@ -179,9 +180,9 @@ def _reach_extent(robot: Robot, psi: float) -> float:
 class RobotProperties:
     """A robot's key properties at the home pose.
 
-    ``transmission`` per leg |sin(theta - phi)| (:func:`transmission_measure`); ``null_space`` the columns of the null space of
-    J_a^T (None without redundancy); ``pattern`` its sign pattern (r = 1, else None);
-    ``default_rl`` the best sign pattern at rest at home with 1 N m (N m; None with the reason in
+    ``transmission`` per leg |sin(theta - phi)| (:func:`transmission_measure`); ``null_space``
+    the columns of the null space of J_a^T (None without redundancy); ``pattern`` its sign
+    pattern (r = 1, else None); ``default_rl`` the best sign pattern at rest at home with 1 N m (N m; None with the reason in
     ``default_rl_error``, or without redundancy); ``mass_diag`` the diagonal of the reduced mass
     matrix M_r (kg, kg, kg m^2 for the n-RRR). For a robot other than the n-RRR (any
     :class:`~antibacklash.robot.ParallelRobot`) the properties are at its home pose and the
