@@ -185,8 +185,9 @@ class RobotProperties:
     pattern (r = 1, else None); ``default_rl`` the best sign pattern at rest at home with 1 N m
     (N m; None with the reason in ``default_rl_error``, or without redundancy); ``mass_diag``
     the diagonal of the reduced mass matrix M_r (kg, kg, kg m^2 for the n-RRR). For a robot
-    other than the n-RRR (any :class:`~antibacklash.robot.ParallelRobot`) the properties are at its home pose and the
-    transmission is the kinematic isotropy of :func:`transmission_measure`.
+    other than the n-RRR (any :class:`~antibacklash.robot.ParallelRobot`) the properties are
+    at its home pose and the transmission is the kinematic isotropy of
+    :func:`transmission_measure`.
     """
 
     transmission: np.ndarray
