@@ -468,10 +468,10 @@ def sensing_figure(rows, path=None, *, fig=None, ax=None, margin: float = 1.0, m
     for a, (ctrl, method) in zip(axes, panels):
         for sensing in sensings:
             sel = sorted((r for r in rows if r["controller"] == ctrl and r["method"] == method
-                          and r["sensing"] == sensing), key=lambda r: r["play_arcmin"])
+                          and r["sensing"] == sensing), key=lambda r: play_of(r)[0])
             if not sel:
                 continue
-            x = [r["play_arcmin"] for r in sel]
+            x = [play_of(r)[0] for r in sel]
             y = [r["max_error_xy_mm"] for r in sel]
             line, = a.plot(x, y, "-", label=sensing, color=colours[sensing])
             for xi, yi, r in zip(x, y, sel):
@@ -479,7 +479,7 @@ def sensing_figure(rows, path=None, *, fig=None, ax=None, margin: float = 1.0, m
                        mfc="none" if r["partial"] else line.get_color())
         a.set_title(f"{ctrl} {method}", fontsize=9)
         a.set_yscale("log")
-        a.set_xlabel("play [arcmin]")
+        a.set_xlabel(f"play [{play_of(rows[0])[1] if rows else 'arcmin'}]")
         a.set_ylabel("max |e_xy| [mm]")
         a.grid(True, which="both", alpha=0.3)
     for a in axes[len(panels):]:

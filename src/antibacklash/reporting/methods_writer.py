@@ -16,6 +16,7 @@ from ..studies.methods import (
     comparison_summary,
     method_comparison,
 )
+from ..studies.backlash_study import play_of
 from . import figures
 from .writing import open_study_folder, write_then_reraise, writing_figures
 
@@ -37,8 +38,10 @@ def methods_markdown(doc: dict) -> str:
     str
     """
     rows, ff, ck = doc["runs"], doc["feedforward"], doc["checks"]
+    unit = play_of(rows[0])[1] if rows else "arcmin"
+    symbol = "'" if unit == "arcmin" else unit
     lines = ["# antibacklash: distribution methods on the backlash plant", "",
-             f"Plays {doc['plays']} arcmin, margins {doc['margins']} N m; "
+             f"Plays {doc['plays']} {unit}, margins {doc['margins']} N m; "
              f"{len(rows)} rows. Errors are of the true platform pose.", "",
              "## Continuity (platform sensing, margins <= 1 N m, every play)", "",
              "| controller | method | 0 crossings | crossings | energy / optimal+unload (max) "
@@ -79,32 +82,32 @@ def methods_markdown(doc: dict) -> str:
                      + ("so 10x lower is not attainable on this path." if bound > tenth else
                         "so 10x lower is attainable in principle."))
     lines += ["", "## Sensing (margin 1 N m): growth of max |e_xy| with the play", "",
-              "Least-squares slope over the plays [mm per arcmin], and the largest ratio of the "
+              f"Least-squares slope over the plays [mm per {unit}], and the largest ratio of the "
               "error to that with platform sensing (same controller and method).", "",
               "| controller | sensing | method | slope | platform slope | max ratio |",
               "|---|---|---|---|---|---|"]
     for s in ck["slopes"]:
         lines.append(f"| {s['controller']} | {s['sensing']} | {s['method']} | "
-                     f"{_fmt(s['slope_mm_per_arcmin'], '.4f')} | "
-                     f"{_fmt(s['platform_slope_mm_per_arcmin'], '.4f')} | "
+                     f"{_fmt(s[f'slope_mm_per_{unit}'], '.4f')} | "
+                     f"{_fmt(s[f'platform_slope_mm_per_{unit}'], '.4f')} | "
                      f"{_fmt(s['ratio_to_platform_max'])} |")
     lines += ["", "Per play: max |e_xy| [mm] and its ratio to platform sensing.", "",
-              "| controller | sensing | method | play ['] | max e_xy | platform | ratio | "
+              f"| controller | sensing | method | play [{symbol}] | max e_xy | platform | ratio | "
               "partial |", "|---|---|---|---|---|---|---|---|"]
     for s in ck["sensing"]:
         lines.append(f"| {s['controller']} | {s['sensing']} | {s['method']} | "
-                     f"{s['play_arcmin']:g} | {s['max_error_xy_mm']:.4f} | "
+                     f"{play_of(s)[0]:g} | {s['max_error_xy_mm']:.4f} | "
                      f"{s['platform_max_error_xy_mm']:.4f} | {_fmt(s['ratio_to_platform'])} | "
                      f"{s['partial']} |")
     lines += ["", "## Every run", "",
-              "| controller | sensing | method | play ['] | margin [N m] | crossings | "
+              f"| controller | sensing | method | play [{symbol}] | margin [N m] | crossings | "
               "max e_xy [mm] | rms e_xy [mm] | energy u.u | max abs du | max abs d2u | "
               "rms d2u | max abs d2(u-u1) | step [us] | state |",
               "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         state = "PARTIAL: " + r["message"] if r["partial"] else "ok"
         lines.append(f"| {r['controller']} | {r['sensing']} | {r['method']} | "
-                     f"{r['play_arcmin']:g} | {r['margin_nm']:g} | {r['gap_crossings']} | "
+                     f"{play_of(r)[0]:g} | {r['margin_nm']:g} | {r['gap_crossings']} | "
                      f"{r['max_error_xy_mm']:.4f} | {r['rms_error_xy_mm']:.4f} | "
                      f"{r['energy_u2']:.1f} | {r['max_du_nm']:.3f} | {r['max_d2u_nm']:.3f} | "
                      f"{r['rms_d2u_nm']:.4f} | {_fmt(r.get('max_d2u_null_nm'), '.3f')} | "

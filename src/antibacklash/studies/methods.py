@@ -73,7 +73,7 @@ from ..allocation import distribute, feed_forward
 from ..control import IDC, default_rl
 from ..deprecations import module_getattr
 from ..errors import RunsInterrupted
-from ..plants import BacklashPlant
+from ..plants import BacklashPlant, play_key
 from ..robot.interface import robot_document
 from ..scenario import RunSpec
 from ..simulation import jsonable
@@ -133,7 +133,8 @@ def increments(u: np.ndarray) -> tuple[float, float, float]:
             float(np.sqrt(np.mean(d2 * d2))))
 
 
-def row(res, controller: str, method: str, sensing: str, play: float, margin: float) -> dict:
+def row(res, controller: str, method: str, sensing: str, play: float, margin: float, *,
+        key: str = "play_arcmin") -> dict:
     """The row of one run (plain types): its labels, gap crossings (summed over the drives),
     errors, energy, the increments of ``u`` and of ``u - u1`` (:func:`increments`), the least
     margin, the infeasible steps and the median step time.
@@ -144,9 +145,12 @@ def row(res, controller: str, method: str, sensing: str, play: float, margin: fl
     controller, method, sensing : str
         Labels of :data:`STUDY_CONTROLLERS`, :data:`COMPARED_METHODS`, :data:`SENSINGS`.
     play : float
-        arcmin.
+        arcmin (um for prismatic drives).
     margin : float
         N m.
+    key : str
+        The play's field: ``"play_arcmin"`` or ``"play_um"``
+        (:func:`~antibacklash.plants.play_key` of the robot).
 
     Returns
     -------
@@ -155,7 +159,7 @@ def row(res, controller: str, method: str, sensing: str, play: float, margin: fl
     m = res.metrics()
     du, d2u, rms2 = increments(res.u)
     _, nd2u, _ = increments(res.u - res.u_min_norm)
-    return {"controller": controller, "method": method, "sensing": sensing, "play_arcmin": play,
+    return {"controller": controller, "method": method, "sensing": sensing, key: play,
             "margin_nm": margin, "partial": m["partial"], "message": res.message,
             "gap_crossings": int(sum(m.get("gap_crossings", []))),
             "max_error_xy_mm": m["max_error_xy_mm"], "rms_error_xy_mm": m["rms_error_xy_mm"],
@@ -204,6 +208,8 @@ def compare_methods(scenario, plays=DEFAULT_PLAYS, margins=DEFAULT_MARGINS, *,
     if "settle" not in scenario.given:
         scenario = scenario.replace(settle=SETTLE)
     cases = list(itertools.product(controllers, sensings, plays, methods, margins))
+    pk = play_key(scenario.robot)
+    symbol = "'" if pk == "play_arcmin" else " um"
     rows: list[dict] = []
     done: dict = {}
     with stop_signals() as stop:
@@ -212,7 +218,7 @@ def compare_methods(scenario, plays=DEFAULT_PLAYS, margins=DEFAULT_MARGINS, *,
             if key in done:
                 rows.append({**done[key], "margin_nm": margin})
                 continue
-            plant = scenario.plant.replace(plant=BacklashPlant, play_arcmin=play,
+            plant = scenario.plant.replace(plant=BacklashPlant, **{pk: play},
                                            **SENSINGS[sensing])
             at = scenario.replace(rl=default_rl(scenario.robot, margin), plant=plant)
             run = RunSpec.from_dict(STUDY_CONTROLLERS[ctrl]).replace(**COMPARED_METHODS[method])
@@ -220,11 +226,11 @@ def compare_methods(scenario, plays=DEFAULT_PLAYS, margins=DEFAULT_MARGINS, *,
             with warnings.catch_warnings():
                 warnings.simplefilter("ignore", RuntimeWarning)
                 res = at.simulate(run, should_stop=stop)
-            r = done[key] = row(res, ctrl, method, sensing, play, margin)
+            r = done[key] = row(res, ctrl, method, sensing, play, margin, key=pk)
             rows.append(r)
             if log is not None:
                 state = f"PARTIAL: {res.message}" if res.partial else "ok"
-                log(f"[{i}/{len(cases)}] {ctrl:8s} {sensing:19s} play {play:g}' margin "
+                log(f"[{i}/{len(cases)}] {ctrl:8s} {sensing:19s} play {play:g}{symbol} margin "
                     f"{margin:g} {method:22s} {time.perf_counter() - t0:4.1f} s  crossings "
                     f"{r['gap_crossings']}  max |e_xy| {r['max_error_xy_mm']:.4f} mm  {state}")
             if stop():
@@ -381,7 +387,7 @@ def _least_margin(rows, ctrl: str, method: str):
 
 
 def _slope(points) -> float | None:
-    """Least-squares slope of (play, error) points, mm per arcmin."""
+    """Least-squares slope of (play, error) points, mm per arcmin (per um)."""
     if len(points) < 2:
         return None
     x = [p for p, _ in points]
@@ -406,9 +412,12 @@ def checks(rows: list[dict], ff: list[dict], bounds: dict | None = None) -> dict
     Returns
     -------
     dict
-        ``continuity``, ``feedforward``, ``sensing`` and ``slopes`` rows.
+        ``continuity``, ``feedforward``, ``sensing`` and ``slopes`` rows (the play as the rows
+        name it, ``play_arcmin`` or ``play_um``; the slopes per arcmin or per um).
     """
     bounds = bounds or {}
+    pk = "play_um" if rows and "play_um" in rows[0] else "play_arcmin"
+    unit = pk[len("play_"):]
     out: dict = {"continuity": [], "sensing": []}
     for ctrl in dict.fromkeys(r["controller"] for r in rows):
         for method in NEW_METHODS:
@@ -419,7 +428,7 @@ def checks(rows: list[dict], ff: list[dict], bounds: dict | None = None) -> dict
             ratios = []
             for r in mine:
                 ref = _at(rows, controller=ctrl, method=REFERENCE, sensing="platform",
-                          play_arcmin=r["play_arcmin"], margin_nm=r["margin_nm"])
+                          **{pk: r[pk]}, margin_nm=r["margin_nm"])
                 if ref and ref[0]["energy_u2"] > 0:
                     ratios.append(r["energy_u2"] / ref[0]["energy_u2"])
             out["continuity"].append({
@@ -450,19 +459,19 @@ def checks(rows: list[dict], ff: list[dict], bounds: dict | None = None) -> dict
             if sensing == "platform":
                 continue
             for method in dict.fromkeys(r["method"] for r in rows):
-                for play in dict.fromkeys(r["play_arcmin"] for r in rows):
+                for play in dict.fromkeys(r[pk] for r in rows):
                     margin = 1.0 if any(r["margin_nm"] == 1.0 for r in rows) else rows[0][
                         "margin_nm"]
                     m = _at(rows, controller=ctrl, sensing=sensing, method=method,
-                            play_arcmin=play, margin_nm=margin)
+                            **{pk: play}, margin_nm=margin)
                     p = _at(rows, controller=ctrl, sensing="platform", method=method,
-                            play_arcmin=play, margin_nm=margin)
+                            **{pk: play}, margin_nm=margin)
                     if not (m and p):
                         continue
                     m, p = m[0], p[0]
                     out["sensing"].append({
                         "controller": ctrl, "sensing": sensing, "method": method,
-                        "play_arcmin": play, "margin_nm": margin,
+                        pk: play, "margin_nm": margin,
                         "max_error_xy_mm": m["max_error_xy_mm"],
                         "platform_max_error_xy_mm": p["max_error_xy_mm"],
                         "ratio_to_platform": (m["max_error_xy_mm"] / p["max_error_xy_mm"]
@@ -473,10 +482,10 @@ def checks(rows: list[dict], ff: list[dict], bounds: dict | None = None) -> dict
     for s in out["sensing"]:
         slopes.setdefault((s["controller"], s["sensing"], s["method"]), []).append(s)
     out["slopes"] = [{"controller": c, "sensing": se, "method": me,
-                      "slope_mm_per_arcmin": _slope([(s["play_arcmin"], s["max_error_xy_mm"])
-                                                     for s in ss]),
-                      "platform_slope_mm_per_arcmin": _slope(
-                          [(s["play_arcmin"], s["platform_max_error_xy_mm"]) for s in ss]),
+                      f"slope_mm_per_{unit}": _slope([(s[pk], s["max_error_xy_mm"])
+                                                      for s in ss]),
+                      f"platform_slope_mm_per_{unit}": _slope(
+                          [(s[pk], s["platform_max_error_xy_mm"]) for s in ss]),
                       "ratio_to_platform_max": max((s["ratio_to_platform"] for s in ss
                                                     if s["ratio_to_platform"] is not None),
                                                    default=None)}
