@@ -10,13 +10,13 @@ study and writes it.
 
 from __future__ import annotations
 
+from ..studies.backlash_study import play_of
 from ..studies.methods import (
     DEFAULT_MARGINS,
     MethodComparison,
     comparison_summary,
     method_comparison,
 )
-from ..studies.backlash_study import play_of
 from . import figures
 from .writing import open_study_folder, write_then_reraise, writing_figures
 
