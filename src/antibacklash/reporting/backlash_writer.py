@@ -23,6 +23,7 @@ from .writing import (
     open_study_folder,
     run_folder_name,
     write_figure,
+    write_scenario,
     write_then_reraise,
     writing_figures,
 )
@@ -101,7 +102,7 @@ def write_study_folder(study: BacklashStudy, out, *, formats=("png",)) -> dict:
                                     results=names)
     for j, play in enumerate(study.played()):  # one scenario per play: `antibacklash run` reproduces it
         name = SCENARIO_NAME if j == 0 else f"scenario_play{play:g}.toml"
-        study.scenario_at(play).to_toml(folder.path(name))
+        write_scenario(folder, study.scenario_at(play), name)
     with writing_figures(folder, study.interrupted, [r for _, r in results]):
         for name, (_, res) in zip(names, results):
             folder.save_result(name, res, scenario.plant_robot())

@@ -25,10 +25,10 @@ from . import figures
 from .trajectory import plot_reference
 from .writing import (
     FORMATS,
-    SCENARIO_NAME,
     open_study_folder,
     run_folder_name,
     write_figure,
+    write_scenario,
     write_then_reraise,
     writing_figures,
 )
@@ -164,7 +164,7 @@ def write_experiment_folder(study: Experiment, out, *, formats=("png",)) -> dict
     folder, doc = open_study_folder(
         out, "run", study, summary_markdown, f"{len(results)} of {len(scenario.runs)} runs",
         results=names, figures=[f"{stem}.{kind}" for stem in plots for kind in formats or ("png",)])
-    scenario.to_toml(folder.path(SCENARIO_NAME))
+    write_scenario(folder, scenario)
     with writing_figures(folder, study.interrupted, results):
         for name, res in zip(names, results):
             folder.save_result(name, res, scenario.plant_robot())

@@ -14,7 +14,7 @@ import json
 from ..studies.plan import PlanStudy, plan_outputs
 from . import figures
 from .folder import OutputFolder
-from .writing import SCENARIO_NAME, write_figure
+from .writing import write_figure, write_scenario
 
 __all__ = ["write_plan", "write_plan_folder"]
 
@@ -42,7 +42,7 @@ def write_plan_folder(study: PlanStudy, out, *, formats=("png",)) -> dict:
     folder.path("plan.json").write_text(json.dumps(doc, indent=2))
     for file, raw in study.planned.items():
         folder.path(file).write_text(tomli_w.dumps(raw))
-    study.scenario.to_toml(folder.path(SCENARIO_NAME))
+    write_scenario(folder, study.scenario)
     write_figure(folder, figures.phase_plane_figure(study.curves, study.profiles), "phase_plane",
                  formats)
     if study.torques is not None:

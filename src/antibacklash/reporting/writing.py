@@ -27,6 +27,38 @@ FORMATS = ("png", "pdf", "svg")
 SCENARIO_NAME = "scenario.toml"
 
 
+def write_scenario(folder: OutputFolder, scenario, name: str = SCENARIO_NAME) -> bool:
+    """Write ``scenario`` as ``name`` into the folder (``antibacklash run`` on it reproduces the
+    runs), where its robot can be written as a robot table (``to_dict``); a robot built in
+    code (no robot file) has none: then nothing is written, the log says so and it returns
+    False.
+
+    Parameters
+    ----------
+    folder : OutputFolder
+    scenario : Scenario
+    name : str
+        The file name.
+
+    Returns
+    -------
+    bool
+        Whether the file was written.
+    """
+    from ..errors import ArgumentError
+
+    try:
+        if not callable(getattr(scenario.robot, "to_dict", None)):
+            raise ArgumentError("no to_dict")
+        scenario.to_dict()
+    except ArgumentError:
+        logger.info("no %s: robot %r has no robot table to write (built in code)", name,
+                    getattr(scenario.robot, "name", "?"))
+        return False
+    scenario.to_toml(folder.path(name))
+    return True
+
+
 def write_figure(folder: OutputFolder, fig, stem: str, formats: Sequence[str] | None) -> None:
     """Save ``fig`` as ``stem.<format>`` for each format, recorded in the folder's manifest.
 

@@ -219,7 +219,8 @@ class Reference:
 
         The transmission of leg ``i`` is ``|sin(theta_i - phi_i)|`` (0 at a leg singularity,
         where links 1 and 2 are aligned); see :func:`transmission_table`. All samples are checked
-        at once.
+        at once. A robot of the interface without ``transmission`` is checked by its
+        ``check_reach`` alone (transmission 1 where it reaches).
 
         Parameters
         ----------
@@ -261,9 +262,14 @@ class Reference:
         n = robot.n
         reachable = np.ones((len(self), n), dtype=bool)
         trans = np.zeros((len(self), n))
+        measure = getattr(robot, "transmission", None)
         for k, pose in enumerate(self.pose):
             try:
-                trans[k] = robot.transmission(pose)
+                if measure is not None:
+                    trans[k] = measure(pose[:robot.m])  # planar paths: x, y first
+                else:  # a robot of the interface without a transmission: its reach check
+                    robot.check_reach(pose[:robot.m])
+                    trans[k] = 1.0
             except UnreachablePoseError as exc:
                 reachable[k, exc.leg if exc.leg is not None else 0] = False
         return reachable, trans
