@@ -338,7 +338,9 @@ def animate_saved(folder, out, *, robot_file=None, fps: float = 25.0, dpi: int =
     out : path-like
         ``.gif`` or ``.mp4``.
     robot_file : path-like, optional
-        The robot's TOML file; default the robot recorded in ``result.json``.
+        The robot's file; default the robot recorded in ``result.json`` (an n-RRR's
+        parameters or a robot table; a robot recorded by its ``describe()`` only needs the
+        file).
     fps, dpi, zero_band
         As :func:`animate_result`.
 
@@ -359,17 +361,26 @@ def animate_saved(folder, out, *, robot_file=None, fps: float = 25.0, dpi: int =
     out = Path(out)
     _writer(out, fps)  # fail on the file type before reading
     result = Result.load(folder)
-    if robot_file is not None:
-        robot = Robot.from_toml(robot_file)
+    if robot_file is not None:  # a robot file of any kind where the package reads them
+        from .. import robot as robots
+
+        robot = getattr(robots, "load_robot", Robot.from_toml)(robot_file)
     else:
         meta_file = Path(folder) / "result.json"
         meta = json.loads(meta_file.read_text()) if meta_file.exists() else {}
         if not meta.get("robot"):
             raise AnimationError(f"{folder}: no robot recorded with the run; give the robot file")
-        if "legs" not in meta["robot"]:
-            raise AnimationError(f"{folder}: the run's robot ({meta['robot'].get('type', '?')}) "
-                                 "is recorded by its description only; give the robot file")
-        robot = Robot.from_dict(meta["robot"])
+        recorded = meta["robot"]
+        if "legs" in recorded:
+            robot = Robot.from_dict(recorded)
+        else:  # a robot table (type, file) where the package reads them, else a description
+            from .. import robot as robots
+
+            loader = getattr(robots, "load_robot", None)
+            if loader is None or "file" not in recorded:
+                raise AnimationError(f"{folder}: the run's robot ({recorded.get('type', '?')}) "
+                                     "is recorded by its description only; give the robot file")
+            robot = loader(dict(recorded))
     if robot.n != result.u.shape[1]:
         raise AnimationError(f"{folder}: the run has {result.u.shape[1]} drives, the robot "
                              f"{robot.n} legs")

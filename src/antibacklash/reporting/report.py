@@ -210,15 +210,17 @@ def _robot_section(robot_dict) -> str:
     if not robot_dict:
         return "<p>No robot description recorded.</p>"
     parts = []
-    if "legs" not in robot_dict:  # another robot of the interface: its describe(), no parameters
-        parts.append(f"<p>(no drawing: a {_e(robot_dict.get('type', 'robot'))} robot is recorded "
-                     "by its description; its own file draws it)</p>")
-    else:
-        try:
-            parts.append(_figure(_robot_png(robot_dict), "The robot at the home pose (E at the "
-                                 "origin, psi = 0)", "robot"))
-        except Exception as exc:  # an unusual robot that cannot be drawn at home
-            parts.append(f"<p>(no drawing: {_e(exc)})</p>")
+    try:
+        robot = _robot_of(robot_dict)
+        if robot is None:  # another robot of the interface, recorded by its describe()
+            parts.append(f"<p>(no drawing: a {_e(robot_dict.get('type', 'robot'))} robot is "
+                         "recorded by its description only)</p>")
+        else:
+            caption = ("The robot at the home pose (E at the origin, psi = 0)"
+                       if "legs" in robot_dict else "The robot at its home pose")
+            parts.append(_figure(_robot_png(robot, robot_dict), caption, "robot"))
+    except Exception as exc:  # an unusual robot that cannot be drawn at home: the table remains
+        parts.append(f"<p>(no drawing: {_e(exc)})</p>")
     top = {k: v for k, v in robot_dict.items() if k not in ("legs", "platform")}
     for k, v in (robot_dict.get("platform") or {}).items():
         top[f"platform.{k}"] = v
@@ -230,18 +232,33 @@ def _robot_section(robot_dict) -> str:
     return "".join(parts)
 
 
-def _robot_png(robot_dict) -> str:
+def _robot_of(robot_dict):
+    """The robot of a summary's robot document: the n-RRR from its parameters, a robot table
+    (``type`` and ``file``) through ``antibacklash.robot.load_robot`` where the package has it;
+    None for a description only (``describe()``) or a table that does not load."""
+    from .. import robot as robots
+
+    if "legs" in robot_dict:
+        return robots.Robot.from_dict(dict(robot_dict))
+    loader = getattr(robots, "load_robot", None)
+    if loader is None or "file" not in robot_dict:
+        return None
+    try:
+        return loader(dict(robot_dict))
+    except Exception:  # a robot file that moved or does not load: the table remains
+        return None
+
+
+def _robot_png(robot, robot_dict) -> str:
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
 
-    from ..robot import HOME, Robot
     from .trajectory import draw_robot
 
-    robot = Robot.from_dict(dict(robot_dict))
     fig = Figure(figsize=(5.0, 5.0), layout="constrained")
     FigureCanvasAgg(fig)
     ax = fig.add_subplot()
-    draw_robot(ax, robot, HOME)
+    draw_robot(ax, robot, robot.home)
     ax.set_aspect("equal", adjustable="datalim")
     ax.margins(0.1)
     ax.grid(alpha=0.3)
