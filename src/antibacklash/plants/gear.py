@@ -95,6 +95,12 @@ not a specific product:
 With these values (default robot) ``Omega = 1.57e3`` rad/s (250 Hz) at the home pose and the
 automatic step is 0.2 ms (6 sub-steps per 1 ms control period).
 
+Prismatic drives (a motor and a screw or rack with play on a linear axis) follow the same
+equations in m and N: ``play_um`` (total play, um, default ``DEFAULT_PLAY_UM = 10``),
+``stiffness`` in N/m (default ``J_m DEFAULT_GEAR_FREQUENCY^2``: the revolute default's gear
+frequency, 1414 rad/s or 1.41 rad per 1 ms control period, with the drive's own motor mass),
+``damping`` in N s/m, ``motor_inertia`` in kg, ``motor_friction`` in N s/m and ``encoder_um``.
+
 Sensing (``sensing``)
 ---------------------
 ``"platform"`` (default): the controller receives the platform pose and velocity; ``"motor"``:
@@ -582,7 +588,10 @@ class BacklashPlant(Plant):
         Or its fields as keyword arguments:
 
         ``play_arcmin`` (total play ``2 alpha`` at the gear output, arcmin, >= 0; read back as
-        ``alpha``, rad, half play, and ``play``, arcmin), ``stiffness`` (``k``, N m/rad, > 0),
+        ``alpha``, rad, half play, and ``play``, arcmin), ``play_um`` (the same for a prismatic
+        drive, um; every other quantity of a prismatic drive in m, N/m, N s/m, kg),
+        ``stiffness`` (``k``, N m/rad, > 0; default ``DEFAULT_STIFFNESS``, for a prismatic
+        drive ``J_m DEFAULT_GEAR_FREQUENCY^2`` N/m),
         ``damping`` (``c``, N m s/rad, >= 0; default ``damping_ratio`` of critical),
         ``damping_ratio`` (``c = 2 zeta sqrt(k J_m)``, default ``DEFAULT_DAMPING_RATIO``; not
         with ``damping``), ``motor_inertia`` (``J_m`` reflected to the output, kg m^2, > 0;
