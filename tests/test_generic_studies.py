@@ -43,7 +43,7 @@ def test_the_backlash_study_and_its_report_name_the_play_in_um(scenario, tmp_pat
     assert held["gap_crossings"] == [0, 0, 0] and sum(free["gap_crossings"]) > 0
     assert held["plant_parameters"]["play_um"] == [5.0] * 3
     md = (tmp_path / "bl" / "summary.md").read_text()
-    assert "| play [um] |" in md and "arcmin" not in md
+    assert "| play [um] |" in md and "arcmin" not in md and "N m" not in md
     assert {"deflection.png", "error_vs_play.png", "tracking_idc.png"} <= {
         p.name for p in (tmp_path / "bl").iterdir()}
     assert not (tmp_path / "bl" / "scenario.toml").exists()  # a robot built in code has no file
