@@ -398,8 +398,9 @@ def build_parser() -> argparse.ArgumentParser:
                            "out/backlash", _cmd_backlash)
     bl.add_argument("--play", nargs="?", const="default", type=_play_or_default,
                     metavar="ARCMIN,...",
-                    help="total gear plays to study, arcmin (alone: 1,5,10,20; default: the "
-                         "plant's play only, with --compare-methods 1,5,10,20)")
+                    help="total gear plays to study, arcmin (um for a robot with prismatic "
+                         "drives; alone: 1,5,10,20; default: the plant's play only, with "
+                         "--compare-methods 1,5,10,20)")
     conventions.add_format_option(bl)
     bl.add_argument("--compare-methods", action="store_true",
                     help="the distribution methods side by side (none, optimal, optimal + unload "
