@@ -11,8 +11,8 @@ from scipy.optimize import linprog
 from antibacklash.allocation import distribute, sign_patterns
 from antibacklash.control import GPC, IDC, SMC
 from antibacklash.errors import ConfigError, PathConfigError
-from antibacklash.plants import BacklashPlant, RigidPlant
-from antibacklash.robot import TASKS, Coordinate, ParallelRobot, Robot
+from antibacklash.plants import BacklashPlant, RigidPlant, play_key
+from antibacklash.robot import TASKS, Coordinate, Drive, ParallelRobot, Robot
 from antibacklash.simulation import simulate
 from antibacklash.timing import fastest_law, feasible_forces
 from antibacklash.timing.forces import _zonotope_any, zonotope
@@ -240,6 +240,21 @@ def test_prismatic_drives_take_their_own_units_and_defaults(robot):
     assert "um" in repr(plant) and "N/m" in repr(plant)
     native = BacklashPlant(Robot.default()).parameters()
     assert "play_um" not in native and native["stiffness"] == [DEFAULT_STIFFNESS] * 4
+    sensed = BacklashPlant(robot, sensing="motor", encoder_um=1.0, encoder_arcmin=2.0)
+    assert sensed.encoder.tolist() == [UM] * 3  # the arcmin resolution is for revolute drives
+    theta = robot.drive_positions(np.array([0.01, -0.02])) + np.array([0.4e-6, 1.6e-6, -2.4e-6])
+    pose, _ = sensed.encoders.measure(theta, np.zeros(3))
+    np.testing.assert_allclose(pose, robot.forward_kinematics(np.round(theta / UM) * UM,
+                                                              guess=robot.home), atol=1e-12)
+    assert play_key(robot) == "play_um" and play_key(Robot.default()) == "play_arcmin"
+    mixed = PointMassRobot.regular(3, drive_inertia=0.05)
+    mixed.drives = (Drive("r", "revolute"), *mixed.drives[1:])
+    with pytest.raises(ConfigError, match="revolute and prismatic drives"):
+        play_key(mixed)
+    both = BacklashPlant(mixed, play_arcmin=2.0, play_um=6.0, stiffness=[2e4, 1e5, 1e5])
+    assert both.parameters()["play_arcmin"] == [2.0, None, None]
+    assert both.parameters()["play_um"] == [None, 6.0, 6.0]
+    assert both.alpha.tolist() == pytest.approx([1.0 * np.pi / 10800, 3e-6, 3e-6])
 
 
 @pytest.fixture(scope="module")
