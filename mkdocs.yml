@@ -4,6 +4,7 @@ site_description: Redundantly actuated planar parallel robots, path control and 
 docs_dir: docs
 exclude_docs: |
   hooks.py
+  griffe_roles.py
 theme:
   name: material
   features:
@@ -57,6 +58,8 @@ plugins:
           paths: [src]
           options:
             docstring_style: numpy
+            # Sphinx roles, literal blocks and doctests of the docstrings, as mkdocstrings renders them
+            extensions: [docs/griffe_roles.py]
             show_source: false
             show_root_heading: true
             members_order: source
