@@ -3,9 +3,11 @@ folder, leaving every other file as it was and Matplotlib's backend as the kerne
 
 import ast
 import importlib
+import importlib.util
 import inspect
 import os
 import re
+import shutil
 import subprocess
 import sys
 import textwrap
@@ -191,3 +193,132 @@ def test_public_api_has_numpydoc_parameters_and_returns():
 def test_api_pages_render_the_checked_modules():
     pages = "".join(p.read_text() for p in (ROOT / "docs" / "api").glob("*.md"))
     assert set(API_MODULES) <= set(re.findall(r"^::: (antibacklash[\w.]*)", pages, re.M))
+
+
+# --------------------------------------------------------------------------- rendering, guide code
+def _load_docs_module(name: str):
+    """A module of docs/ (the site's hook and Griffe extension) by its file."""
+    spec = importlib.util.spec_from_file_location(f"_docs_{name}", ROOT / "docs" / f"{name}.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+#: A Sphinx role as MkDocs leaves it in the HTML when nothing converts it.
+RAW_ROLE = re.compile(r":(?:py:)?(?:func|meth|class|mod|data|attr|exc|obj|const|ref):")
+
+
+def test_sphinx_roles_become_cross_references():
+    pytest.importorskip("griffe")
+    roles = _load_docs_module("griffe_roles")
+    seen = []
+
+    def resolve(target):
+        seen.append(target)
+        return {"Result": "antibacklash.simulation.Result",
+                "antibacklash.simulation.Result.save": "antibacklash.simulation.Result.save"
+                }.get(target)
+
+    text = roles.convert_roles(
+        "See :class:`Result`, :meth:`~antibacklash.simulation.Result.save`, "
+        ":func:`the loop <antibacklash.simulation.simulate>`, :data:`!METRICS` and "
+        ":mod:`numpy.linalg`.", resolve)
+    assert not RAW_ROLE.search(text)
+    assert ('<autoref identifier="antibacklash.simulation.Result" optional><code>Result</code>'
+            '</autoref>') in text
+    assert 'identifier="antibacklash.simulation.Result.save" optional><code>save</code>' in text
+    assert "<code>the loop</code>" in text and "<code>METRICS</code>" in text
+    assert "<code>numpy.linalg</code>" in text  # unresolved: code without a link
+    assert "METRICS" not in seen  # `!` asks for no link
+
+
+def test_literal_blocks_math_and_doctests_become_fenced_code():
+    pytest.importorskip("griffe")
+    roles = _load_docs_module("griffe_roles")
+    text = roles.convert_blocks(textwrap.dedent("""\
+        Schema (TOML)::
+
+            [law]
+            v_max = 0.5
+
+        .. math:: u = u_1 + N y_2
+
+        >>> from antibacklash import Robot
+        >>> Robot.default().n
+        4
+
+        After."""))
+    assert "Schema (TOML):\n\n```toml\n[law]\nv_max = 0.5\n```" in text
+    assert "```tex\nu = u_1 + N y_2\n```" in text
+    assert "```pycon\n>>> from antibacklash import Robot\n>>> Robot.default().n\n4\n```" in text
+    assert text.endswith("After.") and "::" not in text
+
+
+#: The user guide: every page whose Python code the tests run.
+GUIDE = sorted((ROOT / "docs" / "guide").glob("*.md")) + [
+    ROOT / "docs" / name for name in ("index.md", "allocation_example.md", "sweeps.md")]
+FENCED = re.compile(r"^```(\w*)[^\n]*\n(.*?)^```\s*$", re.S | re.M)
+
+
+def _code_blocks(page: Path) -> list[tuple[str, str | None]]:
+    """(python code, the ``text`` block right after it, if any) of a page, README sections
+    included as the site includes them."""
+    hooks = _load_docs_module("hooks")
+    text = page.read_text()
+    readme = (ROOT / "README.md").read_text()
+    text = hooks.MARK.sub(lambda m: hooks.readme_section(readme, m.group(1)), text)
+    blocks = [(m.group(1), m.group(2), m.start(), m.end()) for m in FENCED.finditer(text)]
+    out = []
+    for i, (lang, body, _, end) in enumerate(blocks):
+        if lang != "python":
+            continue
+        after = None
+        if i + 1 < len(blocks) and blocks[i + 1][0] == "text" and \
+                not text[end:blocks[i + 1][2]].strip():
+            after = blocks[i + 1][1]
+        out.append((body, after))
+    return out
+
+
+@pytest.fixture(scope="module")
+def saved_runs(tmp_path_factory):
+    """``out/run/runs/01_idc_none`` and ``02_idc_optimal`` as ``antibacklash run`` saves them
+    (the first two runs of the default scenario), for the pages that reload them."""
+    from antibacklash.reporting.writing import run_folder_name
+    from antibacklash.scenario import load_scenario
+    root = tmp_path_factory.mktemp("runs")
+    scenario = load_scenario()
+    for k, spec in enumerate(scenario.runs[:2], start=1):
+        result = scenario.simulate(spec)
+        result.save(root / "out" / "run" / run_folder_name(k, result), robot=scenario.robot)
+    assert sorted(p.name for p in (root / "out" / "run" / "runs").iterdir()) == [
+        "01_idc_none", "02_idc_optimal"]
+    return root
+
+
+@pytest.mark.docs
+@pytest.mark.parametrize("page", GUIDE, ids=lambda p: p.stem)
+def test_guide_code_runs(page, saved_runs, tmp_path, monkeypatch, capsys):
+    """Every Python block of the page runs, in order, in a fresh folder (the examples beside it);
+    where a ``text`` block follows, it is the output the code prints."""
+    import matplotlib
+    import matplotlib.pyplot as plt
+    blocks = _code_blocks(page)
+    if not blocks:
+        pytest.skip(f"{page.name} has no Python code")
+    shutil.copytree(saved_runs / "out", tmp_path / "out")
+    (tmp_path / "examples").symlink_to(ROOT / "examples")
+    monkeypatch.chdir(tmp_path)
+    backend = matplotlib.get_backend()
+    namespace: dict = {"__name__": "__guide__"}
+    try:
+        for k, (code, expected) in enumerate(blocks, start=1):
+            capsys.readouterr()
+            exec(compile(code, f"{page.name}, block {k}", "exec"), namespace)
+            if expected is not None:
+                printed = capsys.readouterr().out
+                assert [s.rstrip() for s in printed.strip().splitlines()] == \
+                    [s.rstrip() for s in expected.strip().splitlines()], (page.name, k)
+    finally:
+        plt.close("all")
+    assert matplotlib.get_backend() == backend

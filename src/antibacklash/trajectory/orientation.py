@@ -128,7 +128,8 @@ class Orientation:
 
         Returns
         -------
-        psi (rad), psi_s (rad/m), psi_ss (rad/m^2), arrays shaped like ``u``.
+        psi, psi_s, psi_ss : ndarray
+            ``psi`` (rad), ``dpsi/ds`` (rad/m) and ``d2psi/ds2`` (rad/m^2), shaped like ``u``.
         """
         u = np.asarray(u, dtype=float)
         if self.kind == "constant":

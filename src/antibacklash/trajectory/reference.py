@@ -80,6 +80,9 @@ def out_of_reach(robot, pose, reachable_row, time: float | None = None) -> Unrea
 class Reference:
     """A sampled reference: ``N`` samples at a constant period.
 
+    Slicing (``ref[:n]``, ``ref[a:b]``) returns a Reference of those samples; :meth:`head` keeps
+    the first seconds.
+
     Attributes
     ----------
     t : (N,) ndarray
@@ -98,9 +101,6 @@ class Reference:
         The path sampled (None for a reference read from a file).
     law : TimeLaw or None
         The time law used.
-
-    Slicing (``ref[:n]``, ``ref[a:b]``) returns a Reference of those samples; :meth:`head` keeps
-    the first seconds.
     """
 
     t: np.ndarray

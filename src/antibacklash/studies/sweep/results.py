@@ -209,6 +209,11 @@ def write_text_atomic(path, text: str) -> Path:
 class ResultsFile:
     """The results table of a sweep, appended run by run.
 
+    Rows that cannot be a recorded run (wrong field count, garbage values, a repeat) are in
+    :attr:`rejected` as ``(line, text, reason)``: they do not count as finished, so a resumed
+    sweep runs them again, and the next rewrite of the file moves them to
+    ``results.rejected.csv`` (nothing is dropped silently).
+
     Parameters
     ----------
     path : path-like
@@ -227,11 +232,6 @@ class ResultsFile:
     SweepError
         ``resume`` of a file whose header is not this sweep's (a column lost, renamed or of
         other parameters: the file is never overwritten), a folder, a binary file.
-
-    Rows that cannot be a recorded run (wrong field count, garbage values, a repeat) are in
-    :attr:`rejected` as ``(line, text, reason)``: they do not count as finished, so a resumed
-    sweep runs them again, and the next rewrite of the file moves them to
-    ``results.rejected.csv`` (nothing is dropped silently).
     """
 
     def __init__(self, path, keys: list[str], *, resume: bool = False):
