@@ -15,6 +15,7 @@ nav:
   - User guide:
       - The paper's experiment: guide/experiment.md
       - Torque distribution: allocation_example.md
+      - Any n-RRR robot, sign patterns: guide/any_nrrr.md
       - The backlash study: guide/backlash.md
       - Gears that stay engaged, motor-side sensing: guide/continuity.md
       - Backlash-free motion within the limits: guide/planning.md
@@ -23,6 +24,7 @@ nav:
       - Results in Python: guide/results.md
       - Scenario files and the robot: guide/scenarios.md
       - When things go wrong: guide/errors.md
+      - The code, tests, speed: guide/development.md
   - Notebooks:
       - Torque distribution, a walk-through: notebooks/torque_distribution.ipynb
       - A study with a sweep: notebooks/sweep_study.ipynb
@@ -40,7 +42,7 @@ nav:
       - studies: api/studies.md
       - reporting: api/reporting.md
       - cli: api/cli.md
-# The guide's pages take their sections from README.md (docs/hooks.py).
+# A guide page may take a section from README.md (docs/hooks.py: a `<!-- readme: TITLE -->` line).
 hooks:
   - docs/hooks.py
 markdown_extensions:
