@@ -10,6 +10,7 @@ import pytest
 from antibacklash.cli import main
 from antibacklash.reporting import plot_reference
 from antibacklash.robot import Robot
+from antibacklash.scenario import load_scenario
 from antibacklash.trajectory import Reference, default_reference
 
 EXAMPLE = FilePath(__file__).resolve().parents[1] / "examples" / "path.toml"
@@ -107,12 +108,23 @@ def test_unreachable_path_from_a_subprocess_has_no_traceback(tmp_path):
     assert len(proc.stderr.strip().splitlines()) == 1 and "Traceback" not in proc.stderr
 
 
-def test_figure_is_labelled(robot):
-    fig = plot_reference(default_reference(), robot)
+@pytest.mark.parametrize("turning", [False, True], ids=["constant psi", "turning"])
+def test_figure_is_labelled(robot, turning):
+    if turning:
+        scenario = load_scenario(EXAMPLE)
+        ref, robot = scenario.reference, scenario.robot
+        assert np.ptp(ref.pose[:, 2]) > 0
+    else:
+        ref = default_reference()
+        assert not ref.pose[:, 2].any()
+    fig = plot_reference(ref, robot)
     axes = fig.get_axes()
-    assert len(axes) == 10  # the plane and 3 x 3 time plots
+    columns = 3 if turning else 2  # the orientation's column only where the platform turns
+    assert len(axes) == 1 + 3 * columns  # the plane and 3 rows of time plots
     for ax in axes:  # units on every axis; a legend where a panel has several curves
         assert "[" in ax.get_ylabel()
         assert (ax.get_legend() is not None) == (len(ax.get_lines()) > 1), ax.get_ylabel()
     assert axes[0].get_xlabel() == "$x$ [m]"
-    assert sum("time $t$ [s]" == ax.get_xlabel() for ax in axes) == 3
+    assert sum("time $t$ [s]" == ax.get_xlabel() for ax in axes) == columns
+    assert any("angle $\\psi$" in ax.get_ylabel() for ax in axes) == turning
+    assert ("orientation constant: $\\psi$ = 0 rad" in fig._suptitle.get_text()) != turning

@@ -134,15 +134,54 @@ def tracking_figure(results, path=None, title: str | None = None, *, fig=None):
     """
     fig, (ax1, ax2) = _panels(fig, 2, (10, 6))
     styles = ["-", "--", ":", "-."]
+    curves = [_error_curves(res) for res in results]
+    notes = []
     for j, res in enumerate(results):
-        ls = styles[j % len(styles)]
-        plot_tracking(res, ax1, legend=False, ls=ls)
-        plot_orientation(res, ax2, legend=False, ls=ls)
+        style = {"ls": styles[j % len(styles)], "color": f"C{j}"}
+        on = next((k for k in range(j) if _coincide(curves[k], curves[j])), None)
+        if on is not None:
+            # a run drawn exactly over an earlier one: a wide, pale band beneath it, and a note
+            style = {"ls": "-", "color": f"C{j}", "lw": 5.0, "alpha": 0.35, "zorder": 1}
+            notes.append(_coincidence_note(res, results[on], curves[on], curves[j]))
+        plot_tracking(res, ax1, legend=False, **style)
+        plot_orientation(res, ax2, legend=False, **style)
     ax1.set_xlabel("")
+    if notes:
+        ax1.set_title("\n".join(notes), fontsize=8, loc="left")
     figure_legend(fig, (ax1,))
     if title:
         fig.suptitle(title)
     return _done(fig, path)
+
+
+def _error_curves(res) -> tuple[np.ndarray, np.ndarray]:
+    """``|e_xy|`` (mm) and ``e_psi`` (mrad) of a run, as the tracking figure draws them."""
+    e = res.error
+    return np.hypot(e[:, 0], e[:, 1]) * 1e3, e[:, 2] * 1e3
+
+
+def _coincide(a, b, tol: float = 0.01) -> bool:
+    """Whether two runs' error curves differ by at most ``tol`` of their peak everywhere (a
+    line drawn on the other would hide it)."""
+    return all(len(x) == len(y) and np.max(np.abs(x - y)) <= tol * max(np.max(np.abs(x)),
+                                                                        np.max(np.abs(y)), 1e-300)
+               for x, y in zip(a, b))
+
+
+def _coincidence_note(res, base, base_curves, curves) -> str:
+    """The note for a run whose errors lie on those of ``base``: by how much they differ, and
+    why where the methods say it."""
+    diff = max(float(np.max(np.abs(x - y)) / max(np.max(np.abs(x)), 1e-300))
+               for x, y in zip(base_curves, curves))
+    pair = {base.info.get("antibacklash"), res.info.get("antibacklash")}
+    if "preload" in pair:
+        why = ": the preload is a null-space torque N y2, which moves no platform (B N = 0)"
+    elif pair == {"optimal", "paper"}:
+        why = ": the repaired Steps 1-5 choose the optimal torques"
+    else:
+        why = ""
+    within = "exactly" if diff == 0 else f"within {100 * diff:.2g} % of the peak"
+    return f"{run_label(res)} (wide pale line) lies on {run_label(base)}, {within}{why}"
 
 
 def energy_figure(results, path=None, *, fig=None):
@@ -180,7 +219,7 @@ def energy_figure(results, path=None, *, fig=None):
     fig.legend(handles=[Patch(color="tab:blue", label="without antibacklash"),
                         Patch(color="tab:red", label="with antibacklash")],
                loc="outside lower center", ncol=2, fontsize=8, frameon=False)
-    fig.suptitle("Drive energy per run")
+    fig.suptitle("Drive energy and mechanical work per run")
     return _done(fig, path)
 
 
@@ -243,19 +282,54 @@ def error_vs_play_figure(doc: dict, path=None, *, ax=None):
     matplotlib.figure.Figure
     """
     ax, fig = axes_of(ax, (9, 5))
-    for label in dict.fromkeys(study_label(m) for m in doc["runs"]):
+    labels = list(dict.fromkeys(study_label(m) for m in doc["runs"]))
+    plays = sorted({m["play_arcmin"] for m in doc["runs"]})
+    ylabel = r"max tracking error $|e_{xy}|$ over the run [mm]"
+    if len(plays) == 1:
+        # one play: a line per run would be a column of dots; one point per run instead
+        first = {lab: next(m for m in doc["runs"] if study_label(m) == lab) for lab in labels}
+        for i, lab in enumerate(labels):
+            m = first[lab]
+            ax.plot([i], [m["max_error_xy_mm"]], "o", ms=7, color=f"C{i}",
+                    mfc="none" if m["antibacklash"] == "none" else f"C{i}")
+        ax.set_xticks(range(len(labels)), labels, rotation=30, ha="right",
+                      rotation_mode="anchor", fontsize=8)
+        ax.set_xlim(-0.6, len(labels) - 0.4)
+        _error_scale(ax, [first[lab]["max_error_xy_mm"] for lab in labels])
+        ax.set_ylabel(ylabel)
+        ax.grid(alpha=0.3, which="both")
+        ax.set_title(f"Tracking error per run at gear play $2\\alpha$ = {plays[0]:g} arcmin "
+                     "(hollow: without antibacklash)")
+        return _done(fig, path)
+    for label in labels:
         ms = sorted((m for m in doc["runs"] if study_label(m) == label),
                     key=lambda m: m["play_arcmin"])
         ls = "--" if ms[0]["antibacklash"] == "none" else "-"
         ax.plot([m["play_arcmin"] for m in ms], [m["max_error_xy_mm"] for m in ms], ls,
                 marker="o", label=label)
-    ax.set_yscale("log")
+    _error_scale(ax, [m["max_error_xy_mm"] for m in doc["runs"]])
+    ax.set_xticks(plays)
     ax.set_xlabel(r"total gear play $2\alpha$ [arcmin]")
-    ax.set_ylabel(r"max tracking error $|e_{xy}|$ over the run [mm]")
+    ax.set_ylabel(ylabel)
     ax.grid(alpha=0.3, which="both")
     legend_outside(ax)
     ax.set_title("Tracking error against gear play (dashed: without antibacklash)")
     return _done(fig, path)
+
+
+def _error_scale(ax, values) -> None:
+    """A log axis for values over a decade or more; below that a linear one with plain tick
+    labels (a log axis over a small range labels every tick like 1.491x10^-2)."""
+    from matplotlib.ticker import ScalarFormatter
+
+    v = np.asarray([x for x in values if x > 0], dtype=float)
+    if v.size and v.max() >= 10.0 * v.min():
+        ax.set_yscale("log")
+        return
+    ax.set_yscale("linear")
+    fmt = ScalarFormatter(useOffset=False)
+    fmt.set_powerlimits((-4, 5))
+    ax.yaxis.set_major_formatter(fmt)
 
 
 def penalty_figure(doc: dict, path=None, *, ax=None):
@@ -468,7 +542,12 @@ def sensing_figure(rows, path=None, *, fig=None, ax=None, margin: float = 1.0, m
                 a.plot([xi], [yi], "o", color=line.get_color(),
                        mfc="none" if r["partial"] else line.get_color())
         a.set_title(f"{ctrl} {method}", fontsize=9)
-        a.set_yscale("log")
+        shown = [r for r in rows if r["controller"] == ctrl and r["method"] == method]
+        _error_scale(a, [r["max_error_xy_mm"] for r in shown])
+        plays = sorted({r["play_arcmin"] for r in shown})
+        a.set_xticks(plays)
+        if len(plays) == 1:  # one play: the point in the middle, not on an axis of +-0.05
+            a.set_xlim(plays[0] - 1.0, plays[0] + 1.0)
         a.set_xlabel("play [arcmin]")
         a.set_ylabel("max |e_xy| [mm]")
         a.grid(True, which="both", alpha=0.3)

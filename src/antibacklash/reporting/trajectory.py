@@ -83,7 +83,9 @@ def _plane(ax, reference, robot, path) -> None:
 
 
 def plot_reference(reference, robot, path=None, *, fig=None) -> Figure:
-    """The Fig. 3 analogue: path with the robot, and the kinematic characteristics versus time.
+    """The Fig. 3 analogue: path with the robot, and the kinematic characteristics versus time
+    (the orientation's column only where the platform turns; otherwise the title gives its
+    constant angle).
 
     Parameters
     ----------
@@ -101,14 +103,18 @@ def plot_reference(reference, robot, path=None, *, fig=None) -> Figure:
     matplotlib.figure.Figure
     """
     path = path if path is not None else reference.path
-    if fig is None:
-        fig = Figure(figsize=(17.0, 9.0), layout="constrained")
-        FigureCanvasAgg(fig)  # render with Agg, independent of the pyplot backend
-    gs = fig.add_gridspec(3, 4, width_ratios=(1.45, 1.0, 1.0, 1.0))
-    _plane(fig.add_subplot(gs[:, 0]), reference, robot, path)
-
     t = reference.t
     p, v, a = reference.pose, reference.velocity, reference.acceleration
+    # a platform that does not turn: its three flat orientation panels are left out (the title
+    # gives the constant angle)
+    turning = bool(np.ptp(p[:, 2]) > 0 or np.any(v[:, 2]) or np.any(a[:, 2]))
+    if fig is None:
+        fig = Figure(figsize=(17.0 if turning else 13.5, 9.0), layout="constrained")
+        FigureCanvasAgg(fig)  # render with Agg, independent of the pyplot backend
+    gs = fig.add_gridspec(3, 4 if turning else 3, width_ratios=(1.45,) + (1.0,) * (
+        3 if turning else 2))
+    _plane(fig.add_subplot(gs[:, 0]), reference, robot, path)
+
     cols = [
         ("platform point E", [
             ("position [m]", [(p[:, 0], "$x$"), (p[:, 1], "$y$")]),
@@ -126,6 +132,8 @@ def plot_reference(reference, robot, path=None, *, fig=None) -> Figure:
             ("tangential acceleration $\\ddot s$ [m/s$^2$]", [(reference.s_ddot, "$\\ddot s$")]),
         ]),
     ]
+    if not turning:
+        del cols[1]
     colors = ("tab:blue", "tab:orange")
     for c, (title, rows) in enumerate(cols, start=1):
         first = None
@@ -157,6 +165,8 @@ def plot_reference(reference, robot, path=None, *, fig=None) -> Figure:
         info += f", law: {spec.pop('type', 'law')} (" + ", ".join(
             f"{k} = {v:g}" if isinstance(v, (int, float)) else f"{k} = {v}"
             for k, v in spec.items()) + ")"
+    if not turning:
+        info += f", orientation constant: $\\psi$ = {p[0, 2]:g} rad"
     fig.suptitle("Desired trajectory with the kinematic characteristics\n" + info, fontsize=11)
     return fig
 

@@ -96,8 +96,9 @@ def workspace_figure(robot: Robot, path=None, psi: float = 0.0, resolution: int 
     axes = fig.subplots(1, 2)
     ext = [wm.x[0], wm.x[-1], wm.y[0], wm.y[-1]]
     im = axes[0].imshow(wm.transmission, origin="lower", extent=ext, cmap="viridis", vmin=0, vmax=1)
-    fig.colorbar(im, ax=axes[0],
-                 label=r"worst leg transmission $|\sin(\theta_i - \varphi_i)|$, least over the legs [-]")
+    # below its panel: beside it, the bar would crowd the other panel's y-label
+    fig.colorbar(im, ax=axes[0], location="bottom", shrink=0.8, aspect=30,
+                 label=r"transmission $|\sin(\theta_i - \varphi_i)|$ of the worst leg [-]")
     axes[0].set_title(f"Reachable region, $\\psi$ = {psi:g} rad")
     if wm.home_pattern is not None:
         cmap = ListedColormap(["#d62728", "#2ca02c"])
@@ -123,6 +124,13 @@ def workspace_figure(robot: Robot, path=None, psi: float = 0.0, resolution: int 
         ax.set_xlabel("$x$ [m]")
         ax.set_ylabel("$y$ [m]")
         ax.set_aspect("equal")
+    # every joint and the map inside the axes, with room for the base labels
+    pts = np.vstack((base, elbow, anchor, [[ext[0], ext[2]], [ext[1], ext[3]]]))
+    lo, hi = pts.min(axis=0), pts.max(axis=0)
+    pad = 0.06 * float(np.max(hi - lo))
+    for ax in axes:
+        ax.set_xlim(lo[0] - pad, hi[0] + pad)
+        ax.set_ylim(lo[1] - pad, hi[1] + pad)
     fig.suptitle(f"{robot.name}: workspace at $\\psi$ = {psi:g} rad (robot drawn at the home pose)")
     if path is not None:
         fig.savefig(path, dpi=150)
