@@ -91,6 +91,17 @@ def test_site_builds_in_strict_mode(jupyter_home, tmp_path):
     assert "u1_Nm" in rendered and "backend unchanged" in rendered  # executed when built
     assert "antibacklash.simulation.Result.to_dataframe" in (
         site / "api/simulation/index.html").read_text()
+    # The docstrings' Sphinx markup is converted (docs/griffe_roles.py): no raw role on any page,
+    # roles are links, literal blocks and doctests are code.
+    pages = {p: p.read_text() for p in site.rglob("*.html")}
+    raw = {str(p.relative_to(site)): RAW_ROLE.findall(t) for p, t in pages.items()
+           if RAW_ROLE.search(t)}
+    assert raw == {}
+    assert not any("<autoref" in t or "&lt;autoref" in t for t in pages.values())
+    trajectory = (site / "api/trajectory/index.html").read_text()
+    assert 'href="#antibacklash.trajectory.Reference"><code>Reference</code></a>' in trajectory
+    control = (site / "api/control/index.html").read_text()
+    assert control.count('<span class="gp">&gt;&gt;&gt; </span>') == 3  # the example, as code
 
 
 # --------------------------------------------------------------------------- docstrings
