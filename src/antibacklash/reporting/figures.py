@@ -14,6 +14,8 @@ computes one.
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 
 from ..simulation.plot import (
@@ -137,7 +139,7 @@ def tracking_figure(results, path=None, title: str | None = None, *, fig=None):
     curves = [_error_curves(res) for res in results]
     notes = []
     for j, res in enumerate(results):
-        style = {"ls": styles[j % len(styles)], "color": f"C{j}"}
+        style: dict[str, Any] = {"ls": styles[j % len(styles)], "color": f"C{j}"}
         on = next((k for k in range(j) if _coincide(curves[k], curves[j])), None)
         if on is not None:
             # a run drawn exactly over an earlier one: a wide, pale band beneath it, and a note
