@@ -70,7 +70,11 @@ def test_sensing_axes_are_linear_with_plain_labels_below_a_decade():
     labels = [t.get_text() for t in ax.get_yticklabels()]
     assert labels and not any("10^" in s or "times" in s for s in labels)
     wide = _rows({1.0: 0.004, 5.0: 0.2}) + _rows({1.0: 0.01, 5.0: 0.5}, "motor")
-    assert figures.sensing_figure(wide).axes[0].get_yscale() == "log"
+    ax = figures.sensing_figure(wide).axes[0]
+    assert ax.get_yscale() == "log"
+    ax.figure.draw_without_rendering()
+    labels = [t.get_text() for t in ax.get_yticklabels() + ax.get_yticklabels(minor=True)]
+    assert "0.01" in labels and "0.1" in labels and not any("10^" in s for s in labels)
     one = figures.sensing_figure(_rows({1.0: 0.0149}) + _rows({1.0: 0.0150}, "motor")).axes[0]
     assert list(one.get_xticks()) == [1.0] and one.get_xlim() == (0.0, 2.0)
 

@@ -320,13 +320,21 @@ def error_vs_play_figure(doc: dict, path=None, *, ax=None):
 
 
 def _error_scale(ax, values) -> None:
-    """A log axis for values over a decade or more; below that a linear one with plain tick
-    labels (a log axis over a small range labels every tick like 1.491x10^-2)."""
-    from matplotlib.ticker import ScalarFormatter
+    """A log axis for values over a decade or more; below that a linear one; plain tick labels
+    on both (a log axis over a small range labels every tick like 1.491x10^-2)."""
+    from matplotlib.ticker import LogFormatter, ScalarFormatter
+
+    class Plain(LogFormatter):
+        """The ticks a log axis labels, written 0.01, 0.2, 3 rather than 10^-2, 2x10^-1, ..."""
+
+        def __call__(self, x, pos=None):
+            return f"{x:g}" if super().__call__(x, pos) else ""
 
     v = np.asarray([x for x in values if x > 0], dtype=float)
     if v.size and v.max() >= 10.0 * v.min():
         ax.set_yscale("log")
+        ax.yaxis.set_major_formatter(Plain())
+        ax.yaxis.set_minor_formatter(Plain(labelOnlyBase=False))
         return
     ax.set_yscale("linear")
     fmt = ScalarFormatter(useOffset=False)
