@@ -1,5 +1,6 @@
-"""The documentation site builds without a warning, and its notebooks run: in a temporary
-folder, leaving every other file as it was and Matplotlib's backend as the kernel set it."""
+"""The documentation site builds without a warning and without a raw Sphinx role, its notebooks
+and the guide's Python blocks run: in a temporary folder, leaving every other file as it was and
+Matplotlib's backend as the kernel set it."""
 
 import ast
 import importlib
