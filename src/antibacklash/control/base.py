@@ -405,6 +405,9 @@ class Controller(ABC):
     def reset(self, reference) -> None:
         """Bind to a reference (arrays ``pose``, ``velocity``, ``acceleration``, ``period``).
 
+        The samples of its ``lookahead`` (a reference cut short) follow the last one for
+        :meth:`desired`, so a look-ahead past the cut reads the motion that goes on.
+
         Parameters
         ----------
         reference : Reference
@@ -412,11 +415,13 @@ class Controller(ABC):
         """
         self.reference = reference
         self.period = float(reference.period)
-        self._ref = (reference.pose, reference.velocity, reference.acceleration, len(reference.t) - 1)
+        whole = reference.extended() if hasattr(reference, "extended") else reference
+        self._ref = (whole.pose, whole.velocity, whole.acceleration, len(whole.t) - 1)
         self._last_u = None
 
     def desired(self, k: int):
-        """(y_d, y_d', y_d'') at sample k, held at the last sample beyond the end.
+        """(y_d, y_d', y_d'') at sample k, held at the last sample beyond the end (of the
+        reference's look-ahead, if it has one).
 
         Parameters
         ----------

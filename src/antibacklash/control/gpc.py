@@ -154,7 +154,8 @@ class GPC(Controller):
         super().reset(reference)
         self._sense = None
         idx = np.arange(self.settings.horizon)
-        self._future = lambda k: reference.pose[np.minimum(k + 1 + idx, len(reference.t) - 1)]
+        future = self._ref[0]  # the poses, followed by those of a cut reference's look-ahead
+        self._future = lambda k: future[np.minimum(k + 1 + idx, len(future) - 1)]
 
     def _problem(self, k, pose, velocity):
         """B, S = B^T Q B (n x n) and the gradient g = G^T Q (F - w) / delta^4 as an n x N matrix

@@ -8,7 +8,7 @@ run are documented in :data:`METRICS` (:mod:`.metrics`), the axes-level drawings
 
 from .loop import DIVERGENCE_LIMIT, ON_FAILURE, simulate
 from .metrics import METRICS, PLANT_METRICS, min_margin, run_metrics, sign_changes
-from .result import Result, jsonable
+from .result import NOT_COMPARED, Result, jsonable, same_data
 
-__all__ = ["DIVERGENCE_LIMIT", "METRICS", "ON_FAILURE", "PLANT_METRICS", "Result", "jsonable",
-           "min_margin", "run_metrics", "sign_changes", "simulate"]
+__all__ = ["DIVERGENCE_LIMIT", "METRICS", "NOT_COMPARED", "ON_FAILURE", "PLANT_METRICS", "Result",
+           "jsonable", "min_margin", "run_metrics", "same_data", "sign_changes", "simulate"]

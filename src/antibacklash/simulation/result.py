@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import json
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields, is_dataclass
 from pathlib import Path
 
 import numpy as np
@@ -52,6 +52,35 @@ class Result:
 
     def __len__(self) -> int:
         return len(self.t)
+
+    def __repr__(self) -> str:
+        info = self.info
+        label = " ".join(str(info[k]).upper() if k == "controller" else str(info[k])
+                         for k in ("controller", "antibacklash") if info.get(k) is not None)
+        n = self.u.shape[1] if self.u.ndim == 2 else 0
+        parts = [label or "run", f"{n}-drive robot", f"plant {info.get('plant', '?')}",
+                 f"{len(self)} steps", f"{len(self) * self.period:.6g} s"]
+        if len(self):
+            e = np.hypot(self.error[:, 0], self.error[:, 1]) * 1e3
+            parts += [f"max |e_xy| {np.nanmax(e):.3g} mm",
+                      f"peak |u| {np.abs(self.u).max():.3g} N m",
+                      f"infeasible {int(np.count_nonzero(~self.feasible.astype(bool)))}"]
+        if self.partial:
+            parts.append(f"PARTIAL: {self.message}")
+        return f"Result({', '.join(parts)})"
+
+    def __eq__(self, other) -> bool:
+        """The same data: every array (:func:`numpy.array_equal`, NaN equal to NaN), the period,
+        the plant log and metrics, the description and the partial mark. The compute time
+        (``step_time``, ``step_time_us_median``) is the machine's, not the run's, and is not
+        compared, so two runs of one scenario are equal."""
+        if not isinstance(other, Result):
+            return NotImplemented
+        return all(same_data(getattr(self, k), getattr(other, k))
+                   for k in (*ARRAYS, "period", "plant_log", "partial", "message", "info",
+                             "plant_metrics") if k not in NOT_COMPARED)
+
+    __hash__ = None  # type: ignore[assignment]  # mutable, compared by value
 
     def metrics(self) -> dict:
         """The figures of merit of the run.
@@ -244,6 +273,60 @@ class Result:
 #: The arrays of a :class:`Result` (``result.npz`` keys, besides ``plant_*``, ``period``).
 ARRAYS = ("t", "pose", "velocity", "reference", "u", "u_min_norm", "y2", "feasible", "violation",
           "drive_velocity", "step_time", "rl")
+
+
+#: What :func:`same_data` leaves out: the compute and wall times of a run (the machine's, not the
+#: run's) and the provenance (versions, date, command).
+NOT_COMPARED = frozenset({"step_time", "step_time_us_median", "solve_us_median", "wall_s",
+                          "cpu_s", "provenance"})
+
+
+def same_data(a, b) -> bool:
+    """Whether two values hold the same data: arrays by :func:`numpy.array_equal` (shape and
+    values, NaN equal to NaN), mappings by key (leaving out :data:`NOT_COMPARED`), sequences
+    item by item, objects with ``to_dict`` (robots, scenarios, paths) by it, dataclasses field
+    by field, anything else by ``==``.
+
+    Parameters
+    ----------
+    a, b : object
+        Results, studies, arrays, nested dicts and lists.
+
+    Returns
+    -------
+    bool
+    """
+    if a is b:
+        return True
+    if isinstance(a, np.ndarray) or isinstance(b, np.ndarray):
+        x, y = np.asarray(a), np.asarray(b)
+        if x.shape != y.shape:
+            return False
+        nan = x.dtype.kind in "fc" and y.dtype.kind in "fc"
+        try:
+            return bool(np.array_equal(x, y, equal_nan=nan))
+        except TypeError:
+            return False
+    if isinstance(a, dict) and isinstance(b, dict):
+        keys = set(a) - NOT_COMPARED
+        return keys == set(b) - NOT_COMPARED and all(same_data(a[k], b[k]) for k in keys)
+    if isinstance(a, (list, tuple)) and isinstance(b, (list, tuple)):
+        return (type(a) is type(b) and len(a) == len(b)
+                and all(same_data(x, y) for x, y in zip(a, b)))
+    number = (int, float, np.integer, np.floating)
+    if isinstance(a, number) and isinstance(b, number):
+        if isinstance(a, (bool, np.bool_)) != isinstance(b, (bool, np.bool_)):
+            return False
+        return bool(a == b or (np.isnan(a) and np.isnan(b)))
+    if isinstance(a, Result) or isinstance(b, Result):
+        return isinstance(a, Result) and isinstance(b, Result) and a == b
+    if type(a) is not type(b):
+        return False
+    if callable(getattr(a, "to_dict", None)):
+        return same_data(a.to_dict(), b.to_dict())
+    if is_dataclass(a) and not isinstance(a, type):
+        return all(same_data(getattr(a, f.name), getattr(b, f.name)) for f in fields(a))
+    return bool(a == b)
 
 
 def jsonable(obj):

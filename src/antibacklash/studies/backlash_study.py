@@ -251,7 +251,7 @@ def half_play(play: float) -> float:
 TRACKED = ("idc", "smc", "gpc")
 
 
-@dataclass
+@dataclass(eq=False, repr=False)  # StudyResult's: by data, short
 class BacklashStudy(StudyResult):
     """The backlash study of a scenario: its runs at each play and the ``summary.json`` document.
 

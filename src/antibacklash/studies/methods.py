@@ -518,7 +518,7 @@ def margin_curves(rows: list[dict], sensing: str = "platform") -> dict[tuple[str
     return out
 
 
-@dataclass
+@dataclass(eq=False, repr=False)  # StudyResult's: by data, short
 class MethodComparison(StudyResult):
     """The comparison of the distribution methods: the rows of :func:`compare_methods`, those of
     :func:`feedforward`, the least ``max |delta^2 u|`` of any distribution per margin

@@ -544,7 +544,7 @@ def default_penalty() -> float:
     return float(GPC.Settings.describe_keys()["lam"][1])
 
 
-@dataclass
+@dataclass(eq=False, repr=False)  # StudyResult's: by data, short
 class Experiment(StudyResult):
     """The experiment of a scenario: every run, the GPC penalty study and the ``summary.json``
     document (:func:`summary`: metrics, torque agreement, the paper's steps, the claims).

@@ -12,7 +12,7 @@ which :func:`antibacklash.reporting.write_plan` writes.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields
 from typing import Any
 
 import numpy as np
@@ -20,6 +20,8 @@ import numpy as np
 from ..allocation import distribute
 from ..errors import ConfigError
 from ..provenance import provenance
+from ..simulation.result import same_data
+from .stopping import study_repr
 from ..timing import check_law, drive_boxes, fastest_law, fastest_smooth_law, max_speed
 from ..timing.along import path_dynamics
 from ..timing.check import LawCheck
@@ -125,7 +127,7 @@ class PlannedTorques:
     ub: np.ndarray
 
 
-@dataclass
+@dataclass(eq=False, repr=False)  # by data, short (as the StudyResult classes)
 class PlanStudy:
     """A plan with what its folder shows.
 
@@ -142,6 +144,19 @@ class PlanStudy:
     curves: dict[str, tuple[np.ndarray, np.ndarray]] = field(default_factory=dict)
     profiles: dict[str, tuple[np.ndarray, np.ndarray, float]] = field(default_factory=dict)
     torques: PlannedTorques | None = None
+
+    def __eq__(self, other) -> bool:
+        """The same data, field by field (:func:`~antibacklash.simulation.result.same_data`)."""
+        if type(other) is not type(self):
+            return NotImplemented
+        return all(same_data(getattr(self, f.name), getattr(other, f.name))
+                   for f in fields(self))
+
+    __hash__ = None  # type: ignore[assignment]  # mutable, compared by value
+
+    def __repr__(self) -> str:
+        laws = ", ".join(f"{name} {c.duration:.4g} s" for name, c in self.plan.checks.items())
+        return f"{study_repr(self)[:-1]}, laws: {laws})" if laws else study_repr(self)
 
 
 def planned_torques(scenario, law) -> PlannedTorques:

@@ -17,10 +17,11 @@ import signal
 import threading
 from collections.abc import Iterator
 from contextlib import contextmanager
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 from typing import Any
 
 from ..errors import RunsInterrupted
+from ..simulation.result import same_data
 
 #: The signals that stop a study at its next safe point.
 SIGNALS = (signal.SIGINT, signal.SIGTERM)
@@ -78,6 +79,20 @@ class StudyResult:
         """What :class:`~antibacklash.errors.RunsInterrupted` holds for this study (its runs)."""
         raise NotImplementedError
 
+    def __eq__(self, other) -> bool:
+        """The same data, field by field (:func:`antibacklash.simulation.result.same_data`:
+        arrays by value, every run's :class:`~antibacklash.simulation.Result`, the scenario by
+        its file form, the compute times left out)."""
+        if type(other) is not type(self):
+            return NotImplemented
+        return all(same_data(getattr(self, f.name), getattr(other, f.name))
+                   for f in fields(self))
+
+    __hash__ = None  # type: ignore[assignment]  # mutable, compared by value
+
+    def __repr__(self) -> str:
+        return study_repr(self)
+
     def interruption(self) -> RunsInterrupted:
         """The exception that stopped the study, to re-raise once what finished is written.
 
@@ -86,3 +101,38 @@ class StudyResult:
         RunsInterrupted
         """
         return RunsInterrupted(self.finished, self.signum)
+
+
+def study_repr(study) -> str:
+    """A short description of a study result: its class, the scenario's source and robot, the
+    number of each list field (runs, rows, plays) and the interruption mark, never the arrays.
+
+    Parameters
+    ----------
+    study : dataclass instance
+        A :class:`StudyResult` or :class:`~antibacklash.studies.plan.PlanStudy`.
+
+    Returns
+    -------
+    str
+    """
+    parts = []
+    scenario = getattr(study, "scenario", None)
+    if scenario is not None:
+        robot = getattr(scenario, "robot", None)
+        source = getattr(scenario, "source", None)
+        parts.append(f"scenario {source or 'default'}")
+        if robot is not None:
+            parts.append(f"{getattr(robot, 'n', '?')}-drive robot")
+    for f in fields(study):
+        value = getattr(study, f.name)
+        if f.name in ("scenario", "interrupted", "signum"):
+            continue
+        if isinstance(value, list):
+            shown = (", ".join(f"{v:g}" for v in value) if value and len(value) <= 6
+                     and all(isinstance(v, (int, float)) for v in value) else None)
+            parts.append(f"{f.name} [{shown}]" if shown is not None else
+                         f"{len(value)} {f.name}")
+    if getattr(study, "interrupted", False):
+        parts.append("INTERRUPTED")
+    return f"{type(study).__name__}({', '.join(parts)})"

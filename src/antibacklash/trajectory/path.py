@@ -422,7 +422,8 @@ class Path:
 
         Samples ``k = 0 .. K`` with ``K = ceil(T / period)``, ``T`` the motion time, so the last
         sample is at rest at the end of the path; with ``duration`` (s) only the samples up to
-        it. Derivatives are exact (module notes). More than :data:`MAX_SAMPLES` samples is an
+        it, the later ones kept as the reference's ``lookahead`` (what the controllers'
+        look-ahead sees past the cut; docs/design.md section 5). Derivatives are exact (module notes). More than :data:`MAX_SAMPLES` samples is an
         error (before anything is allocated), naming the count.
 
         Parameters
@@ -431,7 +432,7 @@ class Path:
         period : float
             Sampling period, s.
         duration : float, optional
-            Only the samples up to this time, s.
+            Only the samples up to this time, s (the rest as the look-ahead).
 
         Returns
         -------
@@ -440,16 +441,19 @@ class Path:
         period = sch.number(period, "period", positive=True, error=PathConfigError)
         sched = self.schedule(law)
         count = max(int(math.ceil(sched.duration / period - 1e-9)), 1)
-        whole = True
+        cut = None
         if duration is not None:
             limit = int(math.floor(duration / period + 1e-9))
             if limit < count:
-                count, whole = max(limit, 0), False
-        if count + 1 > MAX_SAMPLES:
+                cut = max(limit, 0)
+                # the samples after the cut are the look-ahead (up to the sample limit)
+                count = min(count, max(cut, MAX_SAMPLES - 1))
+        if (count if cut is None else cut) + 1 > MAX_SAMPLES:
             raise PathConfigError("period", f"at most {MAX_SAMPLES} samples",
                                   message=f"{count + 1} samples of {period:g} s over "
                                           f"{sched.duration:.6g} s exceed the limit of "
                                           f"{MAX_SAMPLES} (a longer period, or a duration)")
+        whole = count == max(int(math.ceil(sched.duration / period - 1e-9)), 1)
         t = np.arange(count + 1) * period
         s, sd, sdd, _ = sched.evaluate(t)
         if whole:
@@ -462,8 +466,9 @@ class Path:
         pose, d1, d2 = self.geometry(s, lo, hi)
         velocity = d1 * sd[:, None]
         acceleration = d1 * sdd[:, None] + d2 * (sd**2)[:, None]
-        return Reference(t=t, pose=pose, velocity=velocity, acceleration=acceleration, s=s,
-                         s_dot=sd, s_ddot=sdd, period=period, path=self, law=law)
+        ref = Reference(t=t, pose=pose, velocity=velocity, acceleration=acceleration, s=s,
+                        s_dot=sd, s_ddot=sdd, period=period, path=self, law=law)
+        return ref if cut is None else ref[:cut + 1]
 
     # ------------------------------------------------------------------------ construction
     @classmethod

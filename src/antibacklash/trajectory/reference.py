@@ -98,9 +98,16 @@ class Reference:
         The path sampled (None for a reference read from a file).
     law : TimeLaw or None
         The time law used.
+    lookahead : Reference or None
+        The samples after a cut (:meth:`head`, a slice, ``Path.sample(duration=...)``): what the
+        controllers' look-ahead (SMC's next sample, GPC's prediction horizon) sees beyond the
+        last sample, so a run cut short follows the motion as the whole run does up to the cut
+        instead of a reference that stops dead there. They are neither simulated nor part of
+        :meth:`__len__`, :attr:`duration`, the metrics or :meth:`to_csv`. None at the end of the
+        motion. :meth:`extended` gives the samples followed by them.
 
-    Slicing (``ref[:n]``, ``ref[a:b]``) returns a Reference of those samples; :meth:`head` keeps
-    the first seconds.
+    Slicing (``ref[:n]``, ``ref[a:b]``) returns a Reference of those samples (the later ones as
+    its ``lookahead``); :meth:`head` keeps the first seconds.
     """
 
     t: np.ndarray
@@ -113,6 +120,7 @@ class Reference:
     period: float
     path: Path | None = field(default=None, repr=False)
     law: TimeLaw | None = field(default=None, repr=False)
+    lookahead: Reference | None = field(default=None, repr=False)
 
     def __post_init__(self):
         n = len(self.t)
@@ -123,6 +131,12 @@ class Reference:
                 raise ArgumentError(f"Reference.{name}: expected shape {want}, got {a.shape}")
             object.__setattr__(self, name, a)
         object.__setattr__(self, "period", float(self.period))
+        ahead = self.lookahead
+        if ahead is not None and (not isinstance(ahead, Reference) or ahead.lookahead is not None):
+            raise ArgumentError("Reference.lookahead: expected a Reference without a lookahead "
+                                "of its own (the samples after the last one)")
+        if ahead is not None and len(ahead) == 0:
+            object.__setattr__(self, "lookahead", None)
 
     # --------------------------------------------------------------------------- access
     def __len__(self) -> int:
@@ -136,10 +150,36 @@ class Reference:
         if step <= 0:
             raise ArgumentError("Reference slices need a positive step")
         arrays = {name: getattr(self, name)[index] for name in _ARRAYS}
-        return replace(self, **arrays, period=self.period * step)
+        rows = range(len(self))[index]
+        whole = self.extended()
+        after = rows[-1] + step if len(rows) else len(whole)
+        tail = {name: getattr(whole, name)[after::step] for name in _ARRAYS}
+        ahead = (Reference(**tail, period=self.period * step)
+                 if len(tail["t"]) and len(rows) else None)
+        return replace(self, **arrays, period=self.period * step, lookahead=ahead)
+
+    def extended(self) -> Reference:
+        """The samples followed by the :attr:`lookahead` (itself when there is none).
+
+        A controller binds to this (:meth:`Controller.reset
+        <antibacklash.control.Controller.reset>`), so that its look-ahead at the last samples
+        reads the motion that goes on after a cut.
+
+        Returns
+        -------
+        Reference
+            ``len(self) + len(self.lookahead)`` samples, without a lookahead.
+        """
+        ahead = self.lookahead
+        if ahead is None:
+            return self
+        arrays = {name: np.concatenate((getattr(self, name), getattr(ahead, name)))
+                  for name in _ARRAYS}
+        return replace(self, **arrays, lookahead=None)
 
     def head(self, duration: float) -> Reference:
-        """The samples with ``t - t_0 <= duration`` (s).
+        """The samples with ``t - t_0 <= duration`` (s); the later ones become the
+        :attr:`lookahead`, so the controllers' look-ahead sees the motion go on past the cut.
 
         Parameters
         ----------
