@@ -98,10 +98,23 @@ def output_file(path, suffixes: tuple[str, ...], flag: str = "--out") -> Path:
 
 
 def _load_robot(path: str | None):
+    """The robot of a robot file, or of a scenario file (its ``robot`` key or table, else the
+    built-in robot), said so on stderr."""
+    from .. import schema as sch
+    from ..errors import RobotConfigError
     from ..robot import Robot
+    from ..scenario import TOP_KEYS, robot_from_scenario
 
     if path is None:
         return Robot.default()
+    d = sch.read_toml(path, RobotConfigError)
+    robot_keys = {"name", "legs", "platform", "gravity"}
+    if set(d) & set(TOP_KEYS) and not set(d) & (robot_keys - {"name"}):
+        robot = robot_from_scenario(d, Path(path).parent)
+        where = (f"its robot file {d['robot']}" if isinstance(d.get("robot"), str) else
+                 "its [robot] table" if "robot" in d else "the built-in robot (it names none)")
+        print(f"{path} is a scenario file: showing {where}", file=sys.stderr)
+        return robot
     return Robot.from_toml(path)
 
 
@@ -200,6 +213,8 @@ def _cmd_run(args) -> int:
     from ..studies.paper import experiment
 
     scenario = load_scenario(args.scenario, robot_file=args.robot)
+    if args.out is None:
+        args.out = run_folder(args.scenario)
     output_folder(args.out)
     scenario.check_reachable()
     what = "the paper's experiment" if args.scenario is None else args.scenario
@@ -211,6 +226,23 @@ def _cmd_run(args) -> int:
     print((out / "summary.md").read_text())
     print(f"wrote {out}/summary.json, summary.md, scenario.toml, runs/ and figures")
     return _runs_code(doc, scenario)
+
+
+def run_folder(scenario: str | None) -> str:
+    """``run``'s default output folder: ``out/run`` for the paper's experiment, ``out/<stem>``
+    for a scenario file (``out/scenario_5rrr`` for ``examples/scenario_5rrr.toml``), so that two
+    scenarios do not share a folder.
+
+    Parameters
+    ----------
+    scenario : str or None
+        The scenario file given on the command line.
+
+    Returns
+    -------
+    str
+    """
+    return "out/run" if scenario is None else f"out/{Path(scenario).stem or 'run'}"
 
 
 # --------------------------------------------------------------------------------------- sweep
@@ -260,10 +292,14 @@ def _cmd_animate(args) -> int:
               f"{result.t[-1]:.3f} s)")
         return 1 if result.partial else 0
     scenario = load_scenario(args.scenario, robot_file=args.robot)
+    count = len(scenario.runs)
+    if args.run is not None and not 1 <= args.run <= count:
+        return _fail(f"--run {args.run}: expected a run number 1..{count} of the scenario "
+                     "(numbered from 1 as in the progress lines and the runs/ folders)")
     output_file(args.out, ())  # the file type is the animation's to check
-    path, result, k = animate(scenario, args.out, run=args.run, fps=args.fps,
-                              zero_band=args.zero_band)
-    print(f"wrote {path} (run {k}, t = {result.t[0]:.3f} .. {result.t[-1]:.3f} s)")
+    path, result, k = animate(scenario, args.out, run=None if args.run is None else args.run - 1,
+                              fps=args.fps, zero_band=args.zero_band)
+    print(f"wrote {path} (run {k + 1}, t = {result.t[0]:.3f} .. {result.t[-1]:.3f} s)")
     return 1 if result.partial else 0
 
 
@@ -351,7 +387,7 @@ def _compare_methods(scenario, args, chosen) -> int:
     return EXIT_PARTIAL if any(r["partial"] for r in doc["runs"]) else EXIT_OK
 
 
-def _scenario_command(sub, name: str, help: str, scenario_help: str, out: str, handler, *,
+def _scenario_command(sub, name: str, help: str, scenario_help: str, out: str | None, handler, *,
                       robot_help: str = "robot TOML file (overrides the scenario's robot)",
                       out_help: str = "output folder (default: %(default)s)"):
     """A subcommand that reads a scenario: ``NAME [SCENARIO] [--robot FILE] [--out PATH]``."""
@@ -375,12 +411,15 @@ def build_parser() -> argparse.ArgumentParser:
         description="Redundant planar parallel robots: models, path control and the antibacklash task.",
     )
     conventions.add_global_options(parser)
-    sub = parser.add_subparsers(dest="command", required=True)
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND")
+    parser.set_defaults(handler=_help_of(parser))
 
     robot = sub.add_parser("robot", help="robot models")
-    robot_sub = robot.add_subparsers(dest="robot_command", required=True)
+    robot_sub = robot.add_subparsers(dest="robot_command", metavar="SUBCOMMAND")
+    robot.set_defaults(handler=_help_of(robot))
     show = robot_sub.add_parser("show", help="print a robot's parameters and draw its workspace")
-    show.add_argument("robot", nargs="?", help="robot TOML file (default: the built-in 4-RRR robot)")
+    show.add_argument("robot", nargs="?", help="robot TOML file, or a scenario file (its robot); "
+                      "default: the built-in 4-RRR robot")
     show.add_argument("--out", default="out/robot", help="output folder (default: %(default)s)")
     conventions.add_format_option(show)
     show.set_defaults(handler=_cmd_robot_show)
@@ -390,8 +429,10 @@ def build_parser() -> argparse.ArgumentParser:
                              "out/path", _cmd_path,
                              robot_help="robot TOML file (default: the scenario's, or the built-in)")
     run = _scenario_command(sub, "run", "run a scenario (default: the paper's experiment)",
-                            "scenario TOML file (default: the paper's experiment)", "out/run",
-                            _cmd_run)
+                            "scenario TOML file (default: the paper's experiment)", None,
+                            _cmd_run, out_help="output folder (default: out/run for the paper's "
+                                               "experiment, out/<scenario stem> for a scenario "
+                                               "file)")
     conventions.add_format_option(run)
     bl = _scenario_command(sub, "backlash", "the backlash study: controllers on the gear-backlash "
                            "plant", "scenario TOML file (default: the paper's path)",
@@ -445,7 +486,8 @@ def build_parser() -> argparse.ArgumentParser:
                              "out/animation.gif", _cmd_animate,
                              out_help="animation file, .gif or .mp4 (default: %(default)s)")
     anim.add_argument("--run", type=int, metavar="K",
-                      help="index of the scenario's run to animate (default: the first with "
+                      help="number of the scenario's run to animate, from 1 as in the "
+                           "progress lines and runs/ folders (default: the first with "
                            "antibacklash)")
     anim.add_argument("--fps", type=float, default=25.0,
                       help="frames per second of real time (default: %(default)s)")
@@ -456,6 +498,18 @@ def build_parser() -> argparse.ArgumentParser:
                            "02_idc_optimal) instead of simulating a scenario")
     conventions.add_level_options_to_commands(parser)
     return parser
+
+
+def _help_of(parser: argparse.ArgumentParser):
+    """The handler of a command given without its subcommand: its help on stderr, exit 2."""
+    def handler(args) -> int:
+        choices = next((a.choices for a in parser._actions
+                        if isinstance(a, argparse._SubParsersAction)), {})
+        print(parser.format_help(), file=sys.stderr)
+        name = parser.prog.partition(" ")[2]
+        what = f"{name}: give a subcommand" if name else "give a command"
+        return _fail(f"{what} ({', '.join(choices)}); --help says more")
+    return handler
 
 
 def _play_or_default(text: str):

@@ -58,7 +58,7 @@ def summary_markdown(doc: dict) -> str:
     lines = ["# antibacklash: experiment summary", "",
              f"Robot `{doc['robot']['name']}` ({len(doc['robot']['legs'])} legs), "
              f"plant `{sc['plant']['type']}`, {sc['samples']} samples at {sc['period'] * 1e3:g} ms "
-             f"({sc['duration_s']:.3f} s), rl = {sc['rl']} N m.", "",
+             f"({sc['duration_s']:.3f} s simulated, samples x period), rl = {sc['rl']} N m.", "",
              "| controller | antibacklash | max e_xy [mm] | rms e_xy [mm] | max e_psi [mrad] | "
              "energy u.u [N²m²s] | energy mech [J] | sign changes | min margin [N m] | "
              "infeasible | peak torque [N m] | step [us] |",

@@ -94,10 +94,48 @@ class OutputFolder:
             Why not (or anything a reader should know).
         """
         doc = {"command": self.command, "complete": complete, "note": note, "files": self.files}
-        fd, tmp = tempfile.mkstemp(dir=self.out, prefix=".manifest-", suffix=".json")
-        with os.fdopen(fd, "w") as fh:
-            json.dump(doc, fh, indent=2)
-        os.replace(tmp, self.out / MANIFEST)
+        _write_manifest(self.out, doc)
+
+
+def _write_manifest(out: Path, doc: dict) -> None:
+    """Replace the manifest atomically, with the mode of every other output (0666 less the
+    umask, 0644 as a rule; a temporary file is 0600)."""
+    fd, tmp = tempfile.mkstemp(dir=out, prefix=".manifest-", suffix=".json")
+    with os.fdopen(fd, "w") as fh:
+        json.dump(doc, fh, indent=2)
+    umask = os.umask(0)
+    os.umask(umask)
+    os.chmod(tmp, 0o666 & ~umask)
+    os.replace(tmp, out / MANIFEST)
+
+
+def record(folder, name: str) -> bool:
+    """Add a file written later into a folder (the HTML report) to the folder's manifest, so
+    that the next run there removes it with the rest of this run's files.
+
+    Parameters
+    ----------
+    folder : path-like
+        An output folder with a manifest.
+    name : str
+        The file, relative to the folder.
+
+    Returns
+    -------
+    bool
+        False when the folder has no readable manifest (nothing recorded).
+    """
+    folder = Path(folder)
+    try:
+        doc = json.loads((folder / MANIFEST).read_text())
+    except (OSError, ValueError):
+        return False
+    if not isinstance(doc, dict) or not isinstance(doc.get("files"), list):
+        return False
+    if name not in doc["files"]:
+        doc["files"].append(name)
+        _write_manifest(folder, doc)
+    return True
 
 
 def listed(folder) -> list[str] | None:

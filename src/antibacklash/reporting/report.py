@@ -473,6 +473,7 @@ def build_report(folder) -> str:
 
 def write_report(folder, out=None) -> Path:
     """Write the report of ``folder`` to ``out`` (default ``folder/report.html``); returns it.
+    A report in the folder is added to the folder's manifest, so the next run there removes it.
 
     Parameters
     ----------
@@ -484,8 +485,13 @@ def write_report(folder, out=None) -> Path:
     -------
     pathlib.Path
     """
+    from .folder import record
+
     text = build_report(folder)
     out = Path(out) if out is not None else Path(folder) / REPORT_NAME
     out.parent.mkdir(parents=True, exist_ok=True)
     out.write_text(text, encoding="utf-8")
+    root = Path(folder).resolve()
+    if out.resolve().parent == root:  # in the folder: one of its run's files (the manifest)
+        record(root, out.name)
     return out

@@ -20,7 +20,7 @@ Schema (every table optional; the defaults are the paper's experiment)::
     kp = 1.0e4                      # any field of that controller's Settings (IDC.Settings, ...)
 
     [[runs]]                        # ... or several (same keys as [controller]); with neither,
-    type = "gpc"                    # the paper's eight runs
+    type = "gpc"                    # the paper's ten runs (PAPER_RUNS)
     antibacklash = "qp"
 
     [plant]
@@ -337,7 +337,8 @@ class Scenario:
         path = getattr(self.reference, "path", None)
         law = getattr(self.reference, "law", None)
         return {"source": self.source, "period": float(self.reference.period),
-                "duration_s": float(self.reference.t[-1] - self.reference.t[0]),
+                # simulated time, samples x period: the runs' duration_s (METRICS)
+                "duration_s": float(len(self.reference.t) * self.reference.period),
                 "samples": len(self.reference.t), "rl": self.rl.tolist(),
                 "lb": _plain(self.lb), "ub": _plain(self.ub), "plant": self.plant.to_dict(),
                 "noise": self.noise, "seed": self.seed, "settle": self.settle,

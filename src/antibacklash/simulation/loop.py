@@ -206,6 +206,10 @@ def simulate(plant, controller, reference, /, *args, noise: dict | None = None, 
     sl = slice(min(m, done), done)
     logs = {k: np.asarray(v[sl]) for k, v in plant_log.items()}
     info = controller.describe()
+    bounds = getattr(controller, "bounds", None)
+    # finite torque limits: with them a run without antibacklash has something to meet
+    info["limited"] = bool(bounds is not None and (np.isfinite(bounds.lb).any()
+                                                   or np.isfinite(bounds.ub).any()))
     info["plant"] = plant.name
     info["plant_parameters"] = plant.parameters()
     t = reference.t[sl] - reference.t[m] if m else reference.t[sl].copy()

@@ -94,6 +94,13 @@ def min_margin(u: np.ndarray, rl: np.ndarray) -> float | None:
     return round(margin, 9) + 0.0
 
 
+def _nothing_to_meet(info: dict) -> bool:
+    """A run without antibacklash and without finite torque limits has no requirement to miss:
+    its ``infeasible_steps`` does not apply (None, printed ``-``). A result saved before
+    ``limited`` was recorded keeps its count."""
+    return info.get("antibacklash") == "none" and info.get("limited") is False
+
+
 def run_metrics(result) -> dict:
     """All metrics of a run as plain Python types, the keys of :data:`METRICS`.
 
@@ -125,7 +132,8 @@ def run_metrics(result) -> dict:
         "energy_mech": float(np.sum(np.abs(np.einsum("ij,ij->i", u, result.drive_velocity))) * dt),
         "sign_changes": sign_changes(u),
         "min_margin_nm": min_margin(u, result.rl),
-        "infeasible_steps": int(np.count_nonzero(~result.feasible)),
+        "infeasible_steps": (None if _nothing_to_meet(result.info)
+                             else int(np.count_nonzero(~result.feasible))),
         "peak_torque_nm": [float(v) for v in np.abs(u).max(axis=0)] if len(u) else [],
         "step_time_us_median": float(np.median(result.step_time) * 1e6) if len(u) else 0.0,
     }

@@ -199,7 +199,8 @@ def _log_run(log, done, total, play, res, seconds, limits: bool) -> None:
     if log is not None:
         m = res.metrics()
         state = run_state(res, limits)
-        log(f"[{done}/{total}] play {play:g}' {run_label(m):28s} {seconds:5.1f} s"
+        label = run_label({**m, "unload_rate": res.info.get("unload_rate")})
+        log(f"[{done}/{total}] play {play:g}' {label:28s} {seconds:5.1f} s"
             f"  max |e_xy| {m['max_error_xy_mm']:.4f} mm  crossings {m['gap_crossings']}  {state}")
 
 

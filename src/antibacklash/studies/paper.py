@@ -50,7 +50,7 @@ def missed(m: dict, limits: bool) -> bool:
     """
     if m.get("antibacklash") == "none" and not limits:
         return False
-    return m.get("infeasible_steps", 0) > 0
+    return (m.get("infeasible_steps") or 0) > 0
 
 
 def failed(m: dict, limits: bool) -> bool:
@@ -132,7 +132,9 @@ def run_all(scenario, *, log=None, progress=None) -> list:
             if log is not None:
                 m = res.metrics()
                 state = run_state(res, scenario.lb is not None or scenario.ub is not None)
-                log(f"[{i}/{total}] {spec['type'].upper():3s} {res.info['antibacklash']:8s} "
+                label = f"{spec['type'].upper()} {res.info['antibacklash']}" + (
+                    " + unload rate" if res.info.get("unload_rate") else "")
+                log(f"[{i}/{total}] {label:28s} "
                     f"{time.perf_counter() - t0:5.1f} s  max |e_xy| {m['max_error_xy_mm']:.4f} mm  "
                     f"min margin {fmt(m['min_margin_nm'])} N m  {state}")
             if stop():
@@ -264,8 +266,8 @@ def gpc_penalty_study(scenario, penalties=GPC_PENALTIES, weights=GPC_WEIGHTS, *,
     if "none" not in specs or "qp" not in specs:
         return []
     base = specs["none"].settings
-    settings = [{"lam": lam, "q": list(base.q)} for lam in penalties]
-    settings += [{"lam": base.lam, "q": list(q)} for q in weights
+    settings = [{"lam": lam, "q": [float(v) for v in base.q]} for lam in penalties]
+    settings += [{"lam": base.lam, "q": [float(v) for v in q]} for q in weights
                  if not np.allclose(q, base.q)]
     rows = []
     for tuning in settings:
@@ -447,7 +449,7 @@ def claims(doc: dict) -> dict[str, list[tuple[bool, str]]]:
                          "confirmation"))
         else:
             steps = m.get("steps", "?")
-            ours.append((m["infeasible_steps"] > 0,
+            ours.append(((m["infeasible_steps"] or 0) > 0,
                          f"{name} (Steps 1-5 as written) misses the requirement at "
                          f"{m['infeasible_steps']} of {steps} steps (min margin "
                          f"{fmt(m['min_margin_nm'])} N m): Step 4's candidate nearest rl puts "

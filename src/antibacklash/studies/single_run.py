@@ -61,13 +61,14 @@ def single_run(scenario, run: int | None = None, *, log=None):
     Returns
     -------
     (Result, int)
-        The simulated run and its index.
+        The simulated run and its index (from 0; the log names the run by its number from 1,
+        as the command line, the progress lines and the ``runs/`` folders do).
     """
     log = logger.info if log is None else log
     k = choose_run(scenario, run)
     spec = scenario.runs[k]
     scenario.check_reachable()
-    log(f"simulating run {k} ({spec['type'].upper()}, antibacklash "
+    log(f"simulating run {k + 1} ({spec['type'].upper()}, antibacklash "
         f"{spec.get('antibacklash', 'none')}): {len(scenario.reference.t)} samples")
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", RuntimeWarning)
