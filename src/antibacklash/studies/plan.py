@@ -21,11 +21,11 @@ from ..allocation import distribute
 from ..errors import ConfigError
 from ..provenance import provenance
 from ..simulation.result import same_data
-from .stopping import study_repr
 from ..timing import check_law, drive_boxes, fastest_law, fastest_smooth_law, max_speed
 from ..timing.along import path_dynamics
 from ..timing.check import LawCheck
 from ..trajectory import Smooth, TimeLaw, Trapezoidal, smooth
+from .stopping import study_repr
 
 __all__ = ["JERK_RAMP", "PLANNED_FILES", "SCALE_SAFETY", "Plan", "PlanStudy", "PlannedTorques",
            "plan", "plan_outputs", "planned_torques"]
