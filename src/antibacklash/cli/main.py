@@ -317,7 +317,13 @@ def _cmd_plan(args) -> int:
     from ..scenario import load_scenario
     from ..studies.plan import plan, plan_outputs
 
-    scenario = load_scenario(args.scenario, robot_file=args.robot)
+    if args.lb is None and args.ub is None:
+        scenario = load_scenario(args.scenario, robot_file=args.robot)
+    else:  # the drive limits of the command line replace the scenario's
+        scenario = _with_limits(args)
+    if scenario.lb is None or scenario.ub is None:
+        return _fail(f"{args.scenario or 'the default scenario'}: planning needs finite torque "
+                     "limits: give lb and ub (N m) in the scenario, or --lb and --ub")
     output_folder(args.out)
     scenario.check_reachable()
     result = plan(scenario, reserve=args.reserve,
@@ -328,6 +334,54 @@ def _cmd_plan(args) -> int:
               f"{doc['antibacklash_time_ratio']:.3f}")
     print(f"wrote {args.out}/plan.json, planned.toml, planned-smooth.toml and figures")
     return EXIT_OK
+
+
+def _with_limits(args):
+    """The scenario of ``plan`` with ``--lb``/``--ub`` in place of its own ``lb``/``ub`` (checked
+    as the scenario's keys are, named ``--lb``/``--ub`` in an error)."""
+    from .. import schema as sch
+    from ..errors import ScenarioError
+    from ..scenario import scenario_from_dict
+
+    if args.scenario is None:
+        d, source, base = {}, None, Path.cwd()
+    else:
+        d, source, base = dict(sch.read_toml(args.scenario)), args.scenario, \
+            Path(args.scenario).parent
+    for key in ("lb", "ub"):
+        value = getattr(args, key)
+        if value is not None:
+            d[key] = value[0] if len(value) == 1 else value
+    try:
+        return scenario_from_dict(d, source=source, base_dir=base, robot_file=args.robot)
+    except ScenarioError as exc:
+        text = str(exc)
+        for key in ("lb", "ub"):
+            if getattr(args, key) is not None and f": {key}:" in f": {text}":
+                raise ArgumentError(f"--{key}: {text.split(f'{key}:', 1)[1].strip()}") from None
+        raise
+
+
+def torques(text: str) -> list[float]:
+    """``--lb -40`` or ``--ub 40,40,30,30``: drive torque limits, N m, one for every drive or
+    one per drive (argparse type; not a number is a usage error).
+
+    Parameters
+    ----------
+    text : str
+
+    Returns
+    -------
+    list of float
+    """
+    try:
+        values = [float(v) for v in text.split(",") if v.strip()]
+    except ValueError:
+        values = []
+    if not values:
+        raise argparse.ArgumentTypeError(f"expected a torque in N m, or one per drive "
+                                         f"separated by commas, got {text!r}")
+    return values
 
 
 def _number_list(text: str, listed: str, expected: str, strict: bool) -> list[float]:
@@ -460,6 +514,11 @@ def build_parser() -> argparse.ArgumentParser:
     pl = _scenario_command(sub, "plan", "the fastest backlash-free law within the torque limits "
                            "(plan.json, planned.toml)", "scenario TOML file with finite lb, ub",
                            "out/plan", _cmd_plan)
+    pl.add_argument("--lb", type=torques, metavar="NM[,...]",
+                    help="lower drive torque limits, N m: one for every drive or one per drive "
+                         "(replaces the scenario's lb; e.g. --lb -40 --ub 40)")
+    pl.add_argument("--ub", type=torques, metavar="NM[,...]",
+                    help="upper drive torque limits, N m (replaces the scenario's ub)")
     pl.add_argument("--reserve", type=float, default=0.05, metavar="R",
                     help="fraction of every drive box kept free for feedback (default: "
                          "%(default)s)")
