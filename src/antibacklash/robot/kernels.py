@@ -23,6 +23,10 @@ import math
 import numpy as np
 from numba import njit, types
 
+from ..kernel_cache import notice_if_cold
+
+notice_if_cold()  # one line before a cold cache compiles (dynamics_packed, below, at import)
+
 # Column layout of the packed leg array.
 BX, BY, AX, AY, L1, L2, ELBOW, J1, J2, H, G1, G2 = range(12)
 NCOL = 12
