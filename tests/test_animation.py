@@ -64,7 +64,8 @@ def _rgb(hex_color):
 def test_cli_animate_gif(scenario_file, tmp_path, capsys):
     out = tmp_path / "robot.gif"
     assert main(["animate", str(scenario_file), "--out", str(out)]) == 0
-    assert "run 1" in capsys.readouterr().out  # the first run with antibacklash
+    # the first run with antibacklash, numbered from 1 as in the progress lines and runs/ folders
+    assert "(run 2," in capsys.readouterr().out
     with Image.open(out) as im:
         assert im.n_frames == len(frame_indices(121, 0.001, 25.0)[0])
         assert im.info["duration"] == 40
