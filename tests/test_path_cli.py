@@ -45,8 +45,9 @@ def test_default_path_writes_figure_and_csv(tmp_path, capsys):
     assert (out / "fig3_trajectory.png").read_bytes()[:8] == PNG
     csv = out / "reference.csv"
     header = csv.read_text().splitlines()[0].split(",")
-    assert header[:4] == ["t [s]", "s [m]", "s_dot [m/s]", "s_ddot [m/s^2]"]
-    assert all("[" in h and h.endswith("]") for h in header)
+    # the unit as the name's suffix, as in result.csv
+    assert header[:4] == ["t_s", "s_m", "s_dot_m_s", "s_ddot_m_s2"]
+    assert header[-1] == "psi_ddot_rad_s2" and len(header) == 13
     ref = Reference.from_csv(csv)
     expect = default_reference()
     assert len(ref) == len(expect)

@@ -289,12 +289,17 @@ def test_csv_round_trip(tmp_path):
     ref = default_reference().head(0.3)
     file = ref.to_csv(tmp_path / "ref.csv")
     header = file.read_text().splitlines()[0]
-    assert header.startswith("t [s],s [m],s_dot [m/s]") and "psi_ddot [rad/s^2]" in header
-    back = Reference.from_csv(file)
-    assert len(back) == len(ref) and back.period == pytest.approx(ref.period)
-    for name in ("t", "pose", "velocity", "acceleration", "s", "s_dot", "s_ddot"):
-        np.testing.assert_allclose(getattr(back, name), getattr(ref, name), rtol=1e-11,
-                                   atol=1e-14)
+    assert header.startswith("t_s,s_m,s_dot_m_s,") and "psi_ddot_rad_s2" in header
+    old = tmp_path / "old.csv"  # the header written before the unit-suffix names still reads
+    old.write_text("\n".join(["t [s],s [m],s_dot [m/s],s_ddot [m/s^2],x [m],y [m],psi [rad],"
+                              "x_dot [m/s],y_dot [m/s],psi_dot [rad/s],x_ddot [m/s^2],"
+                              "y_ddot [m/s^2],psi_ddot [rad/s^2]",
+                              *file.read_text().splitlines()[1:]]))
+    for back in (Reference.from_csv(file), Reference.from_csv(old)):
+        assert len(back) == len(ref) and back.period == pytest.approx(ref.period)
+        for name in ("t", "pose", "velocity", "acceleration", "s", "s_dot", "s_ddot"):
+            np.testing.assert_allclose(getattr(back, name), getattr(ref, name), rtol=1e-11,
+                                       atol=1e-14)
 
 
 def test_default_reference_is_reachable(robot):

@@ -21,7 +21,7 @@ if TYPE_CHECKING:
     from .laws import TimeLaw
     from .path import Path
 
-__all__ = ["Reference", "CSV_COLUMNS", "transmission_table"]
+__all__ = ["CSV_COLUMNS", "CSV_HEADER", "Reference", "column_name", "transmission_table"]
 
 CSV_COLUMNS = (
     ("t", "s"), ("s", "m"), ("s_dot", "m/s"), ("s_ddot", "m/s^2"),
@@ -29,7 +29,33 @@ CSV_COLUMNS = (
     ("x_dot", "m/s"), ("y_dot", "m/s"), ("psi_dot", "rad/s"),
     ("x_ddot", "m/s^2"), ("y_ddot", "m/s^2"), ("psi_ddot", "rad/s^2"),
 )
-"""Columns of :meth:`Reference.to_csv`: (name, unit); the header reads ``name [unit]``."""
+"""Columns of :meth:`Reference.to_csv`: (name, unit). The header names each column with its unit
+as a suffix (:func:`column_name`: ``t_s``, ``x_dot_m_s``, ``psi_ddot_rad_s2``), the scheme of
+``Result.columns`` and ``result.csv``; a file with the earlier header ``t [s],s [m],...`` still
+reads."""
+
+
+def column_name(name: str, unit: str) -> str:
+    """A column's name with its unit as suffix: ``/`` becomes ``_``, a power is its digit
+    (``("x_ddot", "m/s^2")`` -> ``x_ddot_m_s2``), as in ``Result.columns``.
+
+    Parameters
+    ----------
+    name : str
+        The quantity.
+    unit : str
+        Its SI unit (``m``, ``m/s``, ``rad/s^2``).
+
+    Returns
+    -------
+    str
+    """
+    return f"{name}_{unit.replace('/', '_').replace('^', '')}"
+
+
+#: The header of :meth:`Reference.to_csv`, and the one written before the unit-suffix names.
+CSV_HEADER = ",".join(column_name(n, u) for n, u in CSV_COLUMNS)
+_OLD_HEADER = ",".join(f"{n} [{u}]" for n, u in CSV_COLUMNS)
 
 _ARRAYS = ("t", "pose", "velocity", "acceleration", "s", "s_dot", "s_ddot")
 
@@ -277,7 +303,7 @@ class Reference:
                                 self.velocity, self.acceleration))
 
     def to_csv(self, file) -> FilePath:
-        """Write the samples as CSV with a header row ``name [unit]`` (:data:`CSV_COLUMNS`).
+        """Write the samples as CSV with the header row :data:`CSV_HEADER` (``t_s,s_m,...``).
 
         Parameters
         ----------
@@ -288,13 +314,14 @@ class Reference:
         pathlib.Path
         """
         file = FilePath(file)
-        header = ",".join(f"{name} [{unit}]" for name, unit in CSV_COLUMNS)
+        header = CSV_HEADER
         np.savetxt(file, self.table(), delimiter=",", header=header, comments="", fmt="%.12g")
         return file
 
     @classmethod
     def from_csv(cls, file) -> Reference:
-        """Read a file written by :meth:`to_csv` (``path`` and ``law`` are None).
+        """Read a file written by :meth:`to_csv` (``path`` and ``law`` are None), also one with
+        the earlier header ``t [s],s [m],...``.
 
         Parameters
         ----------
@@ -307,9 +334,8 @@ class Reference:
         file = FilePath(file)
         with file.open() as fh:
             header = fh.readline().strip()
-        want = ",".join(f"{name} [{unit}]" for name, unit in CSV_COLUMNS)
-        if header != want:
-            raise PathConfigError("<header>", want, header, source=str(file))
+        if header not in (CSV_HEADER, _OLD_HEADER):
+            raise PathConfigError("<header>", CSV_HEADER, header, source=str(file))
         data = np.loadtxt(file, delimiter=",", skiprows=1, ndmin=2)
         t = data[:, 0]
         period = float(np.median(np.diff(t))) if len(t) > 1 else 0.0
