@@ -93,7 +93,8 @@ def test_site_builds_in_strict_mode(jupyter_home, tmp_path):
 
 # --------------------------------------------------------------------------- docstrings
 #: The modules of the API reference (docs/api): their public functions and classes are checked.
-API_MODULES = ["antibacklash", "antibacklash.provenance", "antibacklash.errors"] + [
+API_MODULES = ["antibacklash", "antibacklash.provenance", "antibacklash.kernel_cache",
+               "antibacklash.errors"] + [
     f"antibacklash.{m}" for m in (
         "robot", "trajectory", "allocation", "control", "plants", "timing", "simulation",
         "scenario", "studies", "reporting", "cli", "reporting.figures", "simulation.plot",

@@ -4,10 +4,10 @@ The robot's kernels (``robot/kernels.py``, ``@njit(cache=True)``) are compiled o
 installation, about 20 s, the first time the package is imported; afterwards Numba loads them
 from its cache (the index files ``<module>.<function>-<line>.py<XY>.nbi`` in ``__pycache__``
 beside the source, or under ``NUMBA_CACHE_DIR``, or Numba's per-user cache folder where the
-package's folder is not writable). :func:`notice_if_cold`, called by the package's
+package's folder is not writable). ``notice_if_cold``, called by the package's
 ``__init__`` before it imports the robot, prints one line to stderr when the cache is cold and
 the process is the ``antibacklash`` command line without ``-q``/``--quiet`` (a library user's
-process only logs it, at INFO). Like :mod:`antibacklash.provenance`, this module stands outside
+process only logs it, at INFO). Like ``antibacklash.provenance``, this module stands outside
 the layers and imports nothing of the package.
 """
 
@@ -86,7 +86,7 @@ def _is_command_line(argv: list[str]) -> bool:
 
 
 def notice_if_cold(argv: list[str] | None = None, stream=None) -> bool:
-    """Say, once, before the kernels compile that they compile (:data:`NOTICE`).
+    """Say, once, before the kernels compile that they compile (``NOTICE``).
 
     Parameters
     ----------

@@ -406,7 +406,7 @@ class Controller(ABC):
         """Bind to a reference (arrays ``pose``, ``velocity``, ``acceleration``, ``period``).
 
         The samples of its ``lookahead`` (a reference cut short) follow the last one for
-        :meth:`desired`, so a look-ahead past the cut reads the motion that goes on.
+        ``desired``, so a look-ahead past the cut reads the motion that goes on.
 
         Parameters
         ----------

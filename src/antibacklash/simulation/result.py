@@ -9,7 +9,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import ResultFileError
-from .metrics import run_metrics
+from .metrics import _nothing_to_meet, run_metrics
 
 
 @dataclass
@@ -64,13 +64,14 @@ class Result:
             e = np.hypot(self.error[:, 0], self.error[:, 1]) * 1e3
             parts += [f"max |e_xy| {np.nanmax(e):.3g} mm",
                       f"peak |u| {np.abs(self.u).max():.3g} N m",
-                      f"infeasible {int(np.count_nonzero(~self.feasible.astype(bool)))}"]
+                      "infeasible " + ("-" if _nothing_to_meet(info) else
+                                       str(int(np.count_nonzero(~self.feasible.astype(bool)))))]
         if self.partial:
             parts.append(f"PARTIAL: {self.message}")
         return f"Result({', '.join(parts)})"
 
     def __eq__(self, other) -> bool:
-        """The same data: every array (:func:`numpy.array_equal`, NaN equal to NaN), the period,
+        """The same data: every array (``numpy.array_equal``, NaN equal to NaN), the period,
         the plant log and metrics, the description and the partial mark. The compute time
         (``step_time``, ``step_time_us_median``) is the machine's, not the run's, and is not
         compared, so two runs of one scenario are equal."""
@@ -275,15 +276,15 @@ ARRAYS = ("t", "pose", "velocity", "reference", "u", "u_min_norm", "y2", "feasib
           "drive_velocity", "step_time", "rl")
 
 
-#: What :func:`same_data` leaves out: the compute and wall times of a run (the machine's, not the
+#: What ``same_data`` leaves out: the compute and wall times of a run (the machine's, not the
 #: run's) and the provenance (versions, date, command).
 NOT_COMPARED = frozenset({"step_time", "step_time_us_median", "solve_us_median", "wall_s",
                           "cpu_s", "provenance"})
 
 
 def same_data(a, b) -> bool:
-    """Whether two values hold the same data: arrays by :func:`numpy.array_equal` (shape and
-    values, NaN equal to NaN), mappings by key (leaving out :data:`NOT_COMPARED`), sequences
+    """Whether two values hold the same data: arrays by ``numpy.array_equal`` (shape and
+    values, NaN equal to NaN), mappings by key (leaving out ``NOT_COMPARED``), sequences
     item by item, objects with ``to_dict`` (robots, scenarios, paths) by it, dataclasses field
     by field, anything else by ``==``.
 

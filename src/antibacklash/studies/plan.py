@@ -146,7 +146,7 @@ class PlanStudy:
     torques: PlannedTorques | None = None
 
     def __eq__(self, other) -> bool:
-        """The same data, field by field (:func:`~antibacklash.simulation.result.same_data`)."""
+        """The same data, field by field (``same_data``)."""
         if type(other) is not type(self):
             return NotImplemented
         return all(same_data(getattr(self, f.name), getattr(other, f.name))

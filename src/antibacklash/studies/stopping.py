@@ -80,8 +80,8 @@ class StudyResult:
         raise NotImplementedError
 
     def __eq__(self, other) -> bool:
-        """The same data, field by field (:func:`antibacklash.simulation.result.same_data`:
-        arrays by value, every run's :class:`~antibacklash.simulation.Result`, the scenario by
+        """The same data, field by field (``antibacklash.simulation.result.same_data``:
+        arrays by value, every run's ``Result``, the scenario by
         its file form, the compute times left out)."""
         if type(other) is not type(self):
             return NotImplemented
@@ -110,7 +110,7 @@ def study_repr(study) -> str:
     Parameters
     ----------
     study : dataclass instance
-        A :class:`StudyResult` or :class:`~antibacklash.studies.plan.PlanStudy`.
+        A ``StudyResult`` or ``PlanStudy``.
 
     Returns
     -------

@@ -424,7 +424,7 @@ class Path:
         sample is at rest at the end of the path; with ``duration`` (s) only the samples up to
         it, the later ones kept as the reference's ``lookahead`` (what the controllers'
         look-ahead sees past the cut; docs/design.md section 5). Derivatives are exact (module
-        notes). More than :data:`MAX_SAMPLES` samples is an error (before anything is
+        notes). More than ``MAX_SAMPLES`` samples is an error (before anything is
         allocated), naming the count.
 
         Parameters

@@ -10,7 +10,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field, replace
 from pathlib import Path as FilePath
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -29,8 +29,8 @@ CSV_COLUMNS = (
     ("x_dot", "m/s"), ("y_dot", "m/s"), ("psi_dot", "rad/s"),
     ("x_ddot", "m/s^2"), ("y_ddot", "m/s^2"), ("psi_ddot", "rad/s^2"),
 )
-"""Columns of :meth:`Reference.to_csv`: (name, unit). The header names each column with its unit
-as a suffix (:func:`column_name`: ``t_s``, ``x_dot_m_s``, ``psi_ddot_rad_s2``), the scheme of
+"""Columns of ``Reference.to_csv``: (name, unit). The header names each column with its unit
+as a suffix (``column_name``: ``t_s``, ``x_dot_m_s``, ``psi_ddot_rad_s2``), the scheme of
 ``Result.columns`` and ``result.csv``; a file with the earlier header ``t [s],s [m],...`` still
 reads."""
 
@@ -53,7 +53,7 @@ def column_name(name: str, unit: str) -> str:
     return f"{name}_{unit.replace('/', '_').replace('^', '')}"
 
 
-#: The header of :meth:`Reference.to_csv`, and the one written before the unit-suffix names.
+#: The header of ``Reference.to_csv``, and the one written before the unit-suffix names.
 CSV_HEADER = ",".join(column_name(n, u) for n, u in CSV_COLUMNS)
 _OLD_HEADER = ",".join(f"{n} [{u}]" for n, u in CSV_COLUMNS)
 
@@ -125,15 +125,15 @@ class Reference:
     law : TimeLaw or None
         The time law used.
     lookahead : Reference or None
-        The samples after a cut (:meth:`head`, a slice, ``Path.sample(duration=...)``): what the
+        The samples after a cut (``head``, a slice, ``Path.sample(duration=...)``): what the
         controllers' look-ahead (SMC's next sample, GPC's prediction horizon) sees beyond the
         last sample, so a run cut short follows the motion as the whole run does up to the cut
         instead of a reference that stops dead there. They are neither simulated nor part of
-        :meth:`__len__`, :attr:`duration`, the metrics or :meth:`to_csv`. None at the end of the
-        motion. :meth:`extended` gives the samples followed by them.
+        ``__len__``, ``duration``, the metrics or ``to_csv``. None at the end of the
+        motion. ``extended`` gives the samples followed by them.
 
     Slicing (``ref[:n]``, ``ref[a:b]``) returns a Reference of those samples (the later ones as
-    its ``lookahead``); :meth:`head` keeps the first seconds.
+    its ``lookahead``); ``head`` keeps the first seconds.
     """
 
     t: np.ndarray
@@ -185,11 +185,10 @@ class Reference:
         return replace(self, **arrays, period=self.period * step, lookahead=ahead)
 
     def extended(self) -> Reference:
-        """The samples followed by the :attr:`lookahead` (itself when there is none).
+        """The samples followed by the ``lookahead`` (itself when there is none).
 
-        A controller binds to this (:meth:`Controller.reset
-        <antibacklash.control.Controller.reset>`), so that its look-ahead at the last samples
-        reads the motion that goes on after a cut.
+        A controller binds to this (``Controller.reset``), so that its look-ahead at the last
+        samples reads the motion that goes on after a cut.
 
         Returns
         -------
@@ -199,13 +198,13 @@ class Reference:
         ahead = self.lookahead
         if ahead is None:
             return self
-        arrays = {name: np.concatenate((getattr(self, name), getattr(ahead, name)))
-                  for name in _ARRAYS}
+        arrays: dict[str, Any] = {name: np.concatenate((getattr(self, name), getattr(ahead, name)))
+                                  for name in _ARRAYS}
         return replace(self, **arrays, lookahead=None)
 
     def head(self, duration: float) -> Reference:
         """The samples with ``t - t_0 <= duration`` (s); the later ones become the
-        :attr:`lookahead`, so the controllers' look-ahead sees the motion go on past the cut.
+        ``lookahead``, so the controllers' look-ahead sees the motion go on past the cut.
 
         Parameters
         ----------
@@ -303,7 +302,7 @@ class Reference:
                                 self.velocity, self.acceleration))
 
     def to_csv(self, file) -> FilePath:
-        """Write the samples as CSV with the header row :data:`CSV_HEADER` (``t_s,s_m,...``).
+        """Write the samples as CSV with the header row ``CSV_HEADER`` (``t_s,s_m,...``).
 
         Parameters
         ----------
@@ -320,7 +319,7 @@ class Reference:
 
     @classmethod
     def from_csv(cls, file) -> Reference:
-        """Read a file written by :meth:`to_csv` (``path`` and ``law`` are None), also one with
+        """Read a file written by ``to_csv`` (``path`` and ``law`` are None), also one with
         the earlier header ``t [s],s [m],...``.
 
         Parameters
