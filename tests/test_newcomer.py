@@ -112,3 +112,23 @@ def test_compile_notice_only_for_a_cold_cache_and_not_quiet(tmp_path, monkeypatc
     monkeypatch.setattr(kernel_cache, "cache_is_cold", lambda: False)
     stream = io.StringIO()
     assert not kernel_cache.notice_if_cold(["antibacklash"], stream) and not stream.getvalue()
+
+
+def test_backlash_progress_line_names_the_unload_rate():
+    from antibacklash.studies.backlash_study import _log_run
+
+    class Run:
+        partial, message = False, ""
+        info = {"controller": "idc", "antibacklash": "optimal", "unload_rate": 1000.0}
+
+        def metrics(self):
+            return {"controller": "idc", "antibacklash": "optimal", "max_error_xy_mm": 0.01,
+                    "gap_crossings": [0, 0, 0, 0], "infeasible_steps": 0, "steps": 10,
+                    "partial": False}
+
+    lines = []
+    _log_run(lines.append, 2, 9, 3.0, Run(), 0.5, False)
+    Run.info = {"controller": "idc", "antibacklash": "optimal"}
+    _log_run(lines.append, 3, 9, 3.0, Run(), 0.5, False)
+    assert "IDC optimal + unload rate" in lines[0] and "unload" not in lines[1]
+    assert lines[0].startswith("[2/9] ")
