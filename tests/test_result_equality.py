@@ -57,3 +57,19 @@ def test_same_data_on_nested_values():
     assert not same_data({"a": np.zeros(3)}, {"a": np.zeros(4)})
     assert not same_data([True], [1])
     assert not same_data({"a": 1}, {"b": 1})
+
+
+def test_plan_study_compares_and_prints_short():
+    from antibacklash.studies.plan import Plan, PlanStudy, PlannedTorques
+
+    t = np.linspace(0.0, 1.0, 5)
+    torques = PlannedTorques(t=t, u=np.ones((5, 4)), lo=-np.ones((5, 4)), hi=np.ones((5, 4)),
+                             lb=np.full(4, -40.0), ub=np.full(4, 40.0))
+    a = PlanStudy(scenario=None, plan=Plan(), document={"provenance": {"date": "x"}, "a": 1},
+                  torques=torques)
+    b = dataclasses.replace(a, document={"provenance": {"date": "y"}, "a": 1},
+                            torques=dataclasses.replace(torques, u=torques.u.copy()))
+    assert a == b  # the provenance aside
+    b.torques.u[2, 1] = 2.0
+    assert a != b
+    assert repr(a).startswith("PlanStudy(") and len(repr(a)) < 200
