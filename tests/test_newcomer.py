@@ -1,10 +1,13 @@
 """What a newcomer meets on the command line: output folders, one numbering, markers for what does
 not apply, the plan's limits, the compile notice, the bare ``robot`` command, file modes."""
 
+import hashlib
+import importlib.metadata
 import io
 import json
-import os
+import pickle
 import stat
+import sys
 
 import pytest
 
@@ -86,18 +89,31 @@ def test_plan_limits_from_the_command_line(capsys):
 
 
 def test_compile_notice_only_for_a_cold_cache_and_not_quiet(tmp_path, monkeypatch):
+    assert not kernel_cache.cache_is_cold()  # this checkout's kernels were loaded by now
     source = tmp_path / "kernels.py"
     source.write_text("")
+    monkeypatch.delenv("NUMBA_DISABLE_JIT", raising=False)
     monkeypatch.setenv("NUMBA_CACHE_DIR", str(tmp_path / "nowhere"))
     monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path / "nowhere"))
     assert kernel_cache.cache_is_cold(source, "dynamics_packed")
     cache = tmp_path / "__pycache__"
     cache.mkdir()
-    tag = f"py{os.sys.version_info.major}{os.sys.version_info.minor}"
+    tag = f"py{sys.version_info.major}{sys.version_info.minor}"
     index = cache / f"kernels.dynamics_packed-12.{tag}.nbi"
-    index.write_text("")
+
+    def write_index(version, source_text):  # as Numba writes it: version, (stamp, overloads)
+        with index.open("wb") as fh:
+            pickle.dump(version, fh)
+            fh.write(pickle.dumps((hashlib.sha256(source_text.encode()).digest(), {})))
+
+    numba_version = importlib.metadata.version("numba")
+    write_index(numba_version, "")
     assert not kernel_cache.cache_is_cold(source, "dynamics_packed")
-    os.utime(index, (0, 0))  # older than the source: Numba compiles again
+    source.write_text("x = 1\n")  # the source changed: Numba compiles again
+    assert kernel_cache.cache_is_cold(source, "dynamics_packed")
+    write_index(numba_version, "x = 1\n")
+    assert not kernel_cache.cache_is_cold(source, "dynamics_packed")
+    write_index("0.1.0", "x = 1\n")  # another Numba's cache
     assert kernel_cache.cache_is_cold(source, "dynamics_packed")
 
     monkeypatch.setattr(kernel_cache, "cache_is_cold", lambda: True)

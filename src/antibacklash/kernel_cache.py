@@ -4,7 +4,8 @@ The robot's kernels (``robot/kernels.py``, ``@njit(cache=True)``) are compiled o
 installation, about 20 s, the first time the package is imported; afterwards Numba loads them
 from its cache (the index files ``<module>.<function>-<line>.py<XY>.nbi`` in ``__pycache__``
 beside the source, or under ``NUMBA_CACHE_DIR``, or Numba's per-user cache folder where the
-package's folder is not writable). ``notice_if_cold``, called by the package's
+package's folder is not writable), each holding Numba's version and a stamp of the source (its
+SHA-256 since Numba 0.61) that must match for the cache to load. ``notice_if_cold``, called by the package's
 ``__init__`` before it imports the robot, prints one line to stderr when the cache is cold and
 the process is the ``antibacklash`` command line without ``-q``/``--quiet`` (a library user's
 process only logs it, at INFO). Like ``antibacklash.provenance``, this module stands outside
@@ -13,8 +14,11 @@ the layers and imports nothing of the package.
 
 from __future__ import annotations
 
+import hashlib
+import importlib.metadata
 import logging
 import os
+import pickle
 import sys
 from pathlib import Path
 
@@ -39,8 +43,31 @@ def _cache_folders(source: Path) -> list[Path]:
     return folders
 
 
+def _fresh(index: Path, source: Path) -> bool:
+    """Whether a Numba index file is of the installed Numba and of the source as it is: Numba
+    writes its version, then the pickled ``(stamp, overloads)``, the stamp a SHA-256 of the
+    source (Numba >= 0.61) or its ``(mtime, size)`` (earlier)."""
+    try:
+        with index.open("rb") as fh:
+            version = pickle.load(fh)
+            stamp, _ = pickle.loads(fh.read())
+    except FileNotFoundError:
+        return False
+    except Exception:  # a format this reading does not know: trust the file's presence
+        return True
+    try:
+        if version != importlib.metadata.version("numba"):
+            return False
+    except importlib.metadata.PackageNotFoundError:
+        return True
+    if isinstance(stamp, bytes):
+        return stamp == hashlib.sha256(source.read_bytes()).digest()
+    st = source.stat()
+    return tuple(stamp) == (st.st_mtime, st.st_size)
+
+
 def cache_is_cold(source: Path = KERNEL_FILE, name: str = KERNEL_NAME) -> bool:
-    """Whether Numba has no cache of kernel ``name`` of ``source`` newer than the source.
+    """Whether Numba has no cache of kernel ``name`` of ``source`` that it would load.
 
     Parameters
     ----------
@@ -52,21 +79,22 @@ def cache_is_cold(source: Path = KERNEL_FILE, name: str = KERNEL_NAME) -> bool:
     Returns
     -------
     bool
-        True when no index file ``<stem>.<name>-*.py<XY>.nbi`` of this Python version, at least
-        as new as the source, lies in one of Numba's cache folders (the compilation is ahead).
+        True when no index file ``<stem>.<name>-*.py<XY>.nbi`` of this Python version, written
+        by the installed Numba for the source as it is now, lies in one of Numba's cache
+        folders (the compilation is ahead); False under ``NUMBA_DISABLE_JIT``.
     """
+    if os.environ.get("NUMBA_DISABLE_JIT", "0") not in ("", "0"):
+        return False  # nothing is compiled
     tag = f"py{sys.version_info.major}{sys.version_info.minor}"
     pattern = f"{source.stem}.{name}-*.{tag}.nbi"
-    try:
-        stamp = source.stat().st_mtime
-    except OSError:
+    if not source.is_file():
         return False
     for folder in _cache_folders(source):
         if not folder.is_dir():
             continue
         hits = folder.glob(pattern) if folder.parent == source.parent else folder.rglob(pattern)
         try:
-            if any(p.stat().st_mtime >= stamp for p in hits):
+            if any(_fresh(p, source) for p in hits):
                 return False
         except OSError:
             continue
