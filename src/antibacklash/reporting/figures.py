@@ -159,9 +159,14 @@ def tracking_figure(results, path=None, title: str | None = None, *, fig=None):
 
 
 def _error_curves(res) -> tuple[np.ndarray, np.ndarray]:
-    """``|e_xy|`` (mm) and ``e_psi`` (mrad) of a run, as the tracking figure draws them."""
+    """The position error's norm (mm) and the angle errors (mrad) of a run, as the tracking
+    figure draws them (``|e_xy|`` and ``e_psi`` for the n-RRR)."""
     e = res.error
-    return np.hypot(e[:, 0], e[:, 1]) * 1e3, e[:, 2] * 1e3
+    task = getattr(res, "task", ())
+    if not task:
+        return np.hypot(e[:, 0], e[:, 1]) * 1e3, e[:, 2] * 1e3
+    pos = np.array([c.kind == "position" for c in task])
+    return np.linalg.norm(e[:, pos], axis=1) * 1e3, (e[:, ~pos] * 1e3).ravel()
 
 
 def _coincide(a, b, tol: float = 0.01) -> bool:
