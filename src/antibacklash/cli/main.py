@@ -279,19 +279,59 @@ def _runs_code(doc: dict, scenario) -> int:
 def _cmd_plan(args) -> int:
     from ..reporting import write_plan_folder
     from ..scenario import load_scenario
-    from ..studies.plan import plan, plan_outputs
+    from ..studies.plan import FAST_SMOOTH_FILE, SMOOTH, plan, plan_outputs
 
     scenario = load_scenario(args.scenario, robot_file=args.robot)
     output_folder(args.out)
     scenario.check_reachable()
-    result = plan(scenario, reserve=args.reserve,
-                  log=logger.info)
+    backlash = args.plant == "backlash" or scenario.plant.name == "backlash"
+    result = plan(scenario, reserve=args.reserve, log=logger.info, smooth_law=args.smooth,
+                  rate=args.rate, unload_rate=args.unload_rate, jerk=args.jerk,
+                  backlash=backlash, plays=args.play)
     doc = write_plan_folder(plan_outputs(scenario, result), args.out, formats=args.format)
     if "antibacklash_time_ratio" in doc:
         print(f"time-optimal with the sign requirement / limits only: "
               f"{doc['antibacklash_time_ratio']:.3f}")
-    print(f"wrote {args.out}/plan.json, planned.toml, planned-smooth.toml and figures")
+    smooth = next((e for e in doc["laws"] if e["name"] == SMOOTH), None)
+    if smooth is not None:
+        closed = "holds" if smooth["closed_loop"]["ok"] else "FAILS"
+        print(f"{SMOOTH}: {smooth['duration_s']:.3f} s at reserve {smooth['reserve']:g}, "
+              f"closed loop (IDC, SMC with antibacklash) {closed}; planned in "
+              f"{smooth['planning_s']:.1f} s ({smooth['solver_share']:.0%} in the solver)")
+        if "backlash" in smooth:
+            bl = smooth["backlash"]
+            print(f"  backlash plant at {', '.join(f'{p:g}' for p in bl['plays'])} arcmin: gears "
+                  f"{'stay engaged' if bl['engaged'] else 'CROSS their play'} with the "
+                  f"continuity method")
+        print(f"wrote {args.out}/plan.json, planned.toml, planned-smooth.toml, "
+              f"{FAST_SMOOTH_FILE} and figures")
+    else:
+        print(f"wrote {args.out}/plan.json, planned.toml, planned-smooth.toml and figures")
     return EXIT_OK
+
+
+def reserve(text: str):
+    """``--reserve 0.05`` or ``--reserve auto`` (argparse type; a bad value is a usage error)."""
+    if text.strip().lower() == "auto":
+        return "auto"
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a fraction in [0, 1) or 'auto', got "
+                                         f"{text!r}") from None
+    if not 0.0 <= value < 1.0:
+        raise argparse.ArgumentTypeError(f"expected a fraction in [0, 1) or 'auto', got {text!r}")
+    return value
+
+
+def _positive(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number > 0, got {text!r}") from None
+    if not (value > 0 and value != float("inf")):
+        raise argparse.ArgumentTypeError(f"expected a number > 0, got {text!r}")
+    return value
 
 
 def _number_list(text: str, listed: str, expected: str, strict: bool) -> list[float]:
@@ -419,9 +459,26 @@ def build_parser() -> argparse.ArgumentParser:
     pl = _scenario_command(sub, "plan", "the fastest backlash-free law within the torque limits "
                            "(plan.json, planned.toml)", "scenario TOML file with finite lb, ub",
                            "out/plan", _cmd_plan)
-    pl.add_argument("--reserve", type=float, default=0.05, metavar="R",
-                    help="fraction of every drive box kept free for feedback (default: "
-                         "%(default)s)")
+    pl.add_argument("--reserve", type=reserve, default=0.05, metavar="R",
+                    help="fraction of every drive box kept free for feedback, or 'auto': the "
+                         "smallest with which the closed-loop IDC and SMC runs with "
+                         "antibacklash keep signs and limits (for the smooth time-optimal law; "
+                         "default: %(default)s)")
+    pl.add_argument("--rate", type=_positive, metavar="NMS",
+                    help="torque-rate bound of the smooth time-optimal law, N m/s (default: "
+                         "every drive's box in 5 control periods)")
+    pl.add_argument("--unload-rate", type=_positive, metavar="NMS",
+                    help="bound on a drive's rate toward its sign bound, N m/s (default: the "
+                         "rate that keeps the gear engaged, at most the continuity method's)")
+    pl.add_argument("--jerk", type=_positive, metavar="MS3",
+                    help="path-jerk bound of the smooth time-optimal law, m/s^3 (default: none)")
+    pl.add_argument("--plant", choices=("backlash",),
+                    help="also check the smooth law on the backlash plant (gap crossings per "
+                         "drive); a scenario on a backlash plant is checked anyway")
+    pl.add_argument("--play", type=plays, metavar="ARCMIN,...",
+                    help="gear plays of the backlash check, arcmin (default: the plant's)")
+    pl.add_argument("--no-smooth", dest="smooth", action="store_false",
+                    help="skip the smooth time-optimal law and its checks")
     conventions.add_format_option(pl)
 
     sweep = sub.add_parser("sweep", help="run a parameter sweep on Dask (results.csv, figure)")

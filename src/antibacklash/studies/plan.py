@@ -18,21 +18,35 @@ from typing import Any
 import numpy as np
 
 from ..allocation import distribute
-from ..errors import ConfigError
+from ..errors import ArgumentError, ConfigError
 from ..provenance import provenance
 from ..timing import check_law, drive_boxes, fastest_law, fastest_smooth_law, max_speed
 from ..timing.along import path_dynamics
 from ..timing.check import LawCheck
+from ..timing.engagement import engaged_unload_rate
+from ..timing.smooth import SmoothReport, smooth_optimal_law, torque_rates
 from ..trajectory import Smooth, TimeLaw, Trapezoidal, smooth
 
-__all__ = ["JERK_RAMP", "PLANNED_FILES", "SCALE_SAFETY", "Plan", "PlanStudy", "PlannedTorques",
-           "plan", "plan_outputs", "planned_torques"]
+__all__ = ["FAST_SMOOTH_FILE", "JERK_RAMP", "PLANNED_FILES", "RATE_PERIODS", "RESERVE_MAX",
+           "RESERVE_TOL", "SCALE_SAFETY", "SMOOTH", "Plan", "PlanStudy", "PlannedTorques",
+           "backlash_check", "closed_loop_check", "plan", "plan_outputs", "planned_scenario",
+           "planned_document", "planned_torques", "reserve_search", "smooth_limits", "gear_of"]
 
 #: A jerk-limited base law for a scenario whose law is not ``smooth``: its acceleration ramps in
 #: this many seconds (``j_max = a_max / JERK_RAMP``).
 JERK_RAMP = 0.02
 #: The "scaled" law runs at this fraction of the scenario law's ``max_scale``.
 SCALE_SAFETY = 0.998
+#: The smooth time-optimal law's name in the plan.
+SMOOTH = "time-optimal-smooth"
+#: Its scenario file.
+FAST_SMOOTH_FILE = "planned-fast-smooth.toml"
+#: Default torque-rate bound of the smooth law: a drive crosses the whole range of its limits in
+#: no fewer than this many control periods (``rate_i = (ub_i - lb_i) / (RATE_PERIODS period)``).
+RATE_PERIODS = 5
+#: ``reserve = "auto"`` searches reserves in [0, RESERVE_MAX] to RESERVE_TOL.
+RESERVE_MAX = 0.5
+RESERVE_TOL = 0.01
 
 
 @dataclass
@@ -42,6 +56,8 @@ class Plan:
     laws: dict[str, TimeLaw] = field(default_factory=dict)
     checks: dict[str, LawCheck] = field(default_factory=dict)
     reserve: float = 0.0
+    #: law name -> more plan.json keys of that entry (the smooth law's rates, reserve, checks)
+    extra: dict[str, dict] = field(default_factory=dict)
 
     def entries(self) -> list[dict]:
         """plan.json's entries: name, duration, feasible, peak torque, min slack, max scale.
@@ -53,23 +69,43 @@ class Plan:
         return [{"name": name, "duration_s": c.duration, "feasible": c.feasible,
                  "peak_torque_nm": c.peak_torque_nm, "min_slack_nm": c.min_slack_nm,
                  "max_scale": c.max_scale, "first_infeasible_time": c.first_infeasible_time,
-                 "drive": c.drive, "missing_nm": c.missing_nm, "law": repr(self.laws[name])}
+                 "drive": c.drive, "missing_nm": c.missing_nm, "law": repr(self.laws[name]),
+                 **self.extra.get(name, {})}
                 for name, c in self.checks.items()]
 
 
-def plan(scenario, *, reserve: float = 0.05, grid: int | None = None, log=None) -> Plan:
-    """The five laws of the module docstring for ``scenario`` (which needs finite ``lb`` and
+def plan(scenario, *, reserve: float | str = 0.05, grid: int | None = None, log=None,
+         smooth_law: bool = True, rate: float | None = None, unload_rate: float | None = None,
+         jerk: float | None = None, smooth_grid: int | None = None, backlash: bool = False,
+         plays=None) -> Plan:
+    """The laws of the module docstring for ``scenario`` (which needs finite ``lb`` and
     ``ub``), each checked against the scenario's full limits; the planned laws keep ``reserve``
-    of every drive box free for feedback.
+    of every drive box free for feedback. With ``smooth_law``, also :data:`SMOOTH`, the smooth
+    time-optimal law (:func:`~antibacklash.timing.smooth_optimal_law` with
+    :func:`smooth_limits`), checked in closed loop (:func:`closed_loop_check`) and, with
+    ``backlash``, on the backlash plant (:func:`backlash_check`).
 
     Parameters
     ----------
     scenario : Scenario
-    reserve : float
-        Fraction of every drive box kept free for feedback.
+    reserve : float or "auto"
+        Fraction of every drive box kept free for feedback. ``"auto"``: the smooth law's
+        reserve is the smallest for which the closed-loop check passes (bisection to
+        :data:`RESERVE_TOL`, :func:`reserve_search`); the other laws keep 0.05.
     grid : int, optional
         Grid points of the path for toppra.
     log : callable, optional
+    smooth_law : bool
+        Plan the smooth time-optimal law too.
+    rate, unload_rate, jerk : float, optional
+        Its torque-rate bound (N m/s), unloading-rate bound (N m/s) and path-jerk bound
+        (m/s^3); defaults in :func:`smooth_limits`.
+    smooth_grid : int, optional
+        Grid points of the path for the smooth law.
+    backlash : bool
+        Check the smooth law on the backlash plant.
+    plays : sequence of float, optional
+        Gear plays of that check, arcmin (default the scenario's own).
 
     Returns
     -------
@@ -78,10 +114,15 @@ def plan(scenario, *, reserve: float = 0.05, grid: int | None = None, log=None) 
     if scenario.lb is None or scenario.ub is None:
         raise ConfigError("lb, ub", "finite torque limits",
                           message="planning needs finite torque limits: give lb and ub (N m)")
+    auto = isinstance(reserve, str)
+    if auto and reserve != "auto":
+        raise ArgumentError(f"reserve: expected a fraction in [0, 1) or 'auto', got {reserve!r}")
     ref = scenario.reference
     path, law, period = ref.path, ref.law, float(ref.period)
     robot, bounds = scenario.robot, scenario.bounds
-    out = Plan(reserve=reserve)
+    fixed = DEFAULT_RESERVE if auto else float(reserve)
+    out = Plan(reserve=fixed)
+    reserve = fixed
 
     def check(name, candidate, checked=bounds):
         out.laws[name] = candidate
@@ -104,7 +145,357 @@ def plan(scenario, *, reserve: float = 0.05, grid: int | None = None, log=None) 
     check("time-optimal", fastest_law(path, robot, bounds, reserve=reserve, grid=grid))
     free = bounds.replace(rl=None)  # the limits alone: checked without the sign requirement
     check("time-optimal-box", fastest_law(path, robot, free, reserve=reserve, grid=grid), free)
+    if smooth_law:
+        _plan_smooth(out, scenario, check, "auto" if auto else reserve, log,
+                     smooth_limits(scenario, rate=rate, unload_rate=unload_rate, jerk=jerk),
+                     smooth_grid, backlash, plays)
     return out
+
+
+def _plan_smooth(out: Plan, scenario, check, reserve, log, limits: dict, grid, backlash: bool,
+                 plays) -> None:
+    """The smooth time-optimal law into the plan: planned (at ``reserve``, or searched),
+    checked against the limits, in closed loop and (``backlash``) on the backlash plant."""
+    import time
+
+    ref = scenario.reference
+    path, period, robot = ref.path, float(ref.period), scenario.robot
+    reports: list[SmoothReport] = []
+
+    def make(r):
+        report = SmoothReport()
+        law = smooth_optimal_law(path, robot, scenario.bounds, reserve=r, grid=grid,
+                                 period=period, report=report, **limits)
+        reports.append(report)
+        return law
+
+    t0 = time.perf_counter()
+    if reserve == "auto":
+        used, law, closed, trials = reserve_search(scenario, make, log=log)
+    else:
+        used, law = float(reserve), make(float(reserve))
+        closed, trials = closed_loop_check(scenario, law), None
+    searched = time.perf_counter() - t0
+    check(SMOOTH, law)
+    _, peak_rate = torque_rates(path, law, robot, scenario.bounds, period)
+    last = reports[-1]
+    extra = {"reserve": used, "peak_torque_rate_nm_s": [float(v) for v in peak_rate],
+             "rate_max_nm_s": _listed(limits["rate_max"]),
+             "unload_rate_nm_s": _listed(limits["unload_rate"]), "jerk_max": limits["jerk_max"],
+             "planning_s": last.total_s, "solver_s": last.solver_s,
+             "solver_share": last.solver_share, "iterations": last.iterations,
+             "closed_loop": closed}
+    if trials is not None:
+        extra["reserve_search"] = {"trials": trials, "seconds": searched}
+    if backlash:
+        extra["backlash"] = backlash_check(scenario, law, plays, log=log)
+    out.extra[SMOOTH] = extra
+    if log is not None:
+        rate_text = ", ".join(f"{v:.0f}" for v in peak_rate)
+        log(f"{SMOOTH}: reserve {used:g}, planned in {last.total_s:.2f} s ({last.solver_share:.0%}"
+            f" in the solver), feed-forward peak rate [{rate_text}] N m/s, closed loop "
+            f"{'ok' if closed['ok'] else 'FAILS'}")
+
+
+def _listed(value):
+    return None if value is None else [float(v) for v in np.broadcast_to(value, np.shape(value))]
+
+
+#: The reserve of the laws other than the smooth one when that one's is searched.
+DEFAULT_RESERVE = 0.05
+
+
+def smooth_limits(scenario, *, rate: float | None = None, unload_rate: float | None = None,
+                  jerk: float | None = None) -> dict:
+    r"""The bounds of the smooth time-optimal law for ``scenario``.
+
+    * ``rate_max`` (N m/s per drive): ``rate``, else a drive crossing the whole range of its
+      limits in :data:`RATE_PERIODS` control periods, ``(ub_i - lb_i) / (RATE_PERIODS delta)``;
+    * ``unload_rate`` (N m/s per drive with a requirement): ``unload_rate``, else the smaller of
+      the rate that keeps the scenario's gear engaged, ``|rl_i| sqrt(k_i / J_m,i)``
+      (:func:`~antibacklash.timing.engagement.engaged_unload_rate`, with the stiffness and the
+      motor inertia of its backlash plant, ``[plant.backlash]`` or the defaults) and the unload
+      rate of the continuity method the controllers run (the ``unload_rate`` of the scenario's
+      runs, else the backlash study's, 1000 N m/s): the law leaves that method a feasible
+      distribution; none without a requirement;
+    * ``jerk_max`` (m/s^3): ``jerk``, else none.
+
+    Parameters
+    ----------
+    scenario : Scenario
+    rate, unload_rate, jerk : float, optional
+
+    Returns
+    -------
+    dict
+        ``rate_max``, ``unload_rate`` (arrays or None) and ``jerk_max`` (float or None), the
+        keyword arguments of ``smooth_optimal_law``.
+    """
+    bounds = scenario.bounds
+    period = float(scenario.reference.period)
+    rate_max = (np.asarray((bounds.ub - bounds.lb) / (RATE_PERIODS * period), float)
+                if rate is None else np.full(scenario.robot.n, float(rate)))
+    rl = np.asarray(scenario.rl, float)
+    unload = None
+    if unload_rate is not None:
+        unload = np.full(scenario.robot.n, float(unload_rate))
+    elif np.any(rl != 0):
+        k, jm = gear_of(scenario)
+        rule = engaged_unload_rate(k, jm, rl)
+        method = [float(spec.get("unload_rate")) for spec in scenario.runs
+                  if spec.get("unload_rate")] or [_study_unload_rate()]
+        unload = np.where(rl != 0, np.minimum(rule, min(method)), min(method))
+    return {"rate_max": rate_max, "unload_rate": unload,
+            "jerk_max": None if jerk is None else float(jerk)}
+
+
+def _study_unload_rate() -> float:
+    from .backlash_study import UNLOAD_RATE
+
+    return float(UNLOAD_RATE)
+
+
+def gear_of(scenario) -> tuple[np.ndarray, np.ndarray]:
+    """The gear stiffness (N m/rad) and motor inertia (kg m^2) per drive of the scenario's
+    backlash plant (its ``[plant.backlash]`` settings, else the defaults; the motor inertia
+    defaults to the robot's ``rotor_inertia``).
+
+    Parameters
+    ----------
+    scenario : Scenario
+
+    Returns
+    -------
+    (numpy.ndarray, numpy.ndarray)
+    """
+    from ..plants import BacklashPlant
+
+    settings = scenario.plant.replace(plant=BacklashPlant).settings
+    n = scenario.robot.n
+    k = np.broadcast_to(np.asarray(settings.stiffness, float), (n,)).copy()
+    jm = (np.asarray(scenario.robot.rotor_inertia, float) if settings.motor_inertia is None
+          else np.broadcast_to(np.asarray(settings.motor_inertia, float), (n,)).copy())
+    return k, np.broadcast_to(jm, (n,)).copy()
+
+
+def planned_document(scenario, law, *, keep_runs: bool = True) -> dict:
+    """The scenario (a TOML table) with ``law`` over the whole path, robot inline; without
+    ``keep_runs`` and runs the scenario did not give, without ``runs`` (so that ``run`` takes
+    the default runs and ``backlash`` the study's).
+
+    Parameters
+    ----------
+    scenario : Scenario
+    law : TimeLaw
+    keep_runs : bool
+
+    Returns
+    -------
+    dict
+    """
+    document = scenario.to_dict()  # what the scenario runs, from its specs
+    document.pop("duration", None)  # the whole path, at the planned law
+    document["law"] = law.to_dict()
+    if not keep_runs and "runs" not in scenario.given:
+        document.pop("runs", None)
+    return document
+
+
+def planned_scenario(scenario, law):
+    """The scenario with ``law`` (:func:`planned_document` without runs it did not give).
+
+    Parameters
+    ----------
+    scenario : Scenario
+    law : TimeLaw
+
+    Returns
+    -------
+    Scenario
+    """
+    from ..scenario import scenario_from_dict
+
+    return scenario_from_dict(planned_document(scenario, law, keep_runs=False),
+                              source=scenario.source)
+
+
+def _checked_runs(scenario) -> list:
+    """The runs a closed-loop check simulates: IDC and SMC with an antibacklash method (not
+    the paper's Steps as written, expected to miss)."""
+    from .paper import EXPECTED_TO_MISS
+
+    return [spec for spec in scenario.runs
+            if spec["type"] in ("idc", "smc") and spec.get("antibacklash", "none") != "none"
+            and spec.get("antibacklash") not in EXPECTED_TO_MISS
+            and spec.get("antibacklash") != "paper"]
+
+
+def closed_loop_check(scenario, law) -> dict:
+    """Simulate ``law`` in closed loop: the scenario's IDC and SMC runs with an antibacklash
+    method (``"paper"`` and ``"paper-literal"`` left out; the default runs when the scenario
+    gives none), on its plant. A run passes with 0 infeasible steps, 0 sign changes, every
+    ``|u_i|`` within the limits and not partial.
+
+    Parameters
+    ----------
+    scenario : Scenario
+    law : TimeLaw
+
+    Returns
+    -------
+    dict
+        ``ok`` and ``runs`` (per run: ``controller``, ``antibacklash``, ``infeasible_steps``,
+        ``sign_changes``, ``peak_torque_nm``, ``partial``, ``ok``).
+    """
+    import warnings
+
+    planned = planned_scenario(scenario, law)
+    limit = np.maximum(np.abs(np.asarray(planned.bounds.lb, float)),
+                       np.abs(np.asarray(planned.bounds.ub, float)))
+    runs = []
+    for spec in _checked_runs(planned):
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", RuntimeWarning)
+            m = planned.simulate(spec).metrics()
+        within = bool(np.all(np.asarray(m["peak_torque_nm"]) <= limit + 1e-9))
+        ok = (not m["partial"] and m["infeasible_steps"] == 0 and not any(m["sign_changes"])
+              and within)
+        runs.append({"controller": m["controller"], "antibacklash": m["antibacklash"],
+                     "infeasible_steps": m["infeasible_steps"],
+                     "sign_changes": m["sign_changes"], "peak_torque_nm": m["peak_torque_nm"],
+                     "partial": m["partial"], "ok": bool(ok)})
+    return {"ok": all(r["ok"] for r in runs), "runs": runs}
+
+
+def reserve_search(scenario, make, *, log=None, start: float = DEFAULT_RESERVE):
+    """The smallest reserve (to :data:`RESERVE_TOL`, up to :data:`RESERVE_MAX`) whose law
+    ``make(reserve)`` passes :func:`closed_loop_check`: from ``start``, halving down to a
+    failure or doubling up to a pass, then bisection (the check is taken to pass for every
+    larger reserve once it passes).
+
+    Parameters
+    ----------
+    scenario : Scenario
+    make : callable
+        ``make(reserve) -> TimeLaw``; may raise ``InfeasibleAllocationError`` (a failure).
+    log : callable, optional
+    start : float
+        The first reserve tried.
+
+    Returns
+    -------
+    (float, TimeLaw, dict, list of dict)
+        The reserve, its law, its closed-loop check and every trial (``reserve``, ``ok``,
+        ``duration_s``). When no reserve up to :data:`RESERVE_MAX` passes: the largest tried,
+        with its failing check.
+    """
+    from ..errors import InfeasibleAllocationError
+
+    trials: list[dict] = []
+    results: dict[float, tuple] = {}
+
+    def test(r):
+        r = round(float(r), 6)
+        if r not in results:
+            try:
+                law = make(r)
+                closed = closed_loop_check(scenario, law)
+                duration = float(scenario.reference.path.duration(law))
+            except InfeasibleAllocationError:
+                law, closed, duration = None, {"ok": False, "runs": []}, None
+            results[r] = (law, closed)
+            trials.append({"reserve": r, "ok": closed["ok"], "duration_s": duration})
+            if log is not None:
+                log(f"reserve {r:.4f}: closed loop {'ok' if closed['ok'] else 'fails'}"
+                    + ("" if duration is None else f" ({duration:.3f} s)"))
+        return results[r][1]["ok"]
+
+    lo, hi = None, None
+    r = start
+    if test(r):
+        hi = r
+        while hi > RESERVE_TOL:
+            r = hi / 2.0
+            if test(r):
+                hi = r
+            else:
+                lo = r
+                break
+        if lo is None:
+            lo = 0.0
+            if test(0.0):
+                hi = 0.0
+    else:
+        lo = r
+        while hi is None:
+            r = min(2.0 * lo, RESERVE_MAX)
+            if test(r):
+                hi = r
+            elif r >= RESERVE_MAX:
+                law, closed = results[round(r, 6)]
+                return r, law if law is not None else make(lo), closed, trials
+            else:
+                lo = r
+    while hi - lo > RESERVE_TOL:
+        mid = 0.5 * (lo + hi)
+        if test(mid):
+            hi = mid
+        else:
+            lo = mid
+    law, closed = results[round(hi, 6)]
+    return round(hi, 6), law, closed, trials
+
+
+def backlash_check(scenario, law, plays=None, *, log=None) -> dict:
+    """Simulate ``law`` on the backlash plant: the backlash study's runs (its runs unless the
+    scenario gives its own, :func:`~.backlash_study.study_scenario`) of IDC and SMC with an
+    antibacklash method, at each play (arcmin; default the scenario's own), and count the gap
+    crossings per drive. ``engaged``: every run with the continuity method (an
+    ``unload_rate``) crosses no gap at any play.
+
+    Parameters
+    ----------
+    scenario : Scenario
+    law : TimeLaw
+    plays : sequence of float, optional
+    log : callable, optional
+
+    Returns
+    -------
+    dict
+        ``plays``, ``engaged``, the engagement rule's unload rate per drive
+        (``engaged_unload_rate_nm_s``) and ``runs`` (per run and play: ``play_arcmin``,
+        ``run``, ``gap_crossings``, ``infeasible_steps``, ``partial``).
+    """
+    import warnings
+
+    from .backlash_study import at_play, run_label, study_scenario
+
+    studied, plays = study_scenario(planned_scenario(scenario, law), plays)
+    runs = [spec for spec in _checked_runs(studied)]
+    out = []
+    for play in plays:
+        at = at_play(studied, play)
+        for spec in runs:
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore", RuntimeWarning)
+                m = at.simulate(spec).metrics()
+            m["unload_rate"] = spec.get("unload_rate")
+            entry = {"play_arcmin": float(play), "run": run_label(m),
+                     "unload_rate": spec.get("unload_rate"),
+                     "gap_crossings": m["gap_crossings"],
+                     "infeasible_steps": m["infeasible_steps"], "partial": m["partial"]}
+            out.append(entry)
+            if log is not None:
+                log(f"backlash {play:g}': {entry['run']:28s} crossings {entry['gap_crossings']}"
+                    f"  infeasible {entry['infeasible_steps']}")
+    held = [e for e in out if e["unload_rate"]]
+    k, jm = gear_of(scenario)
+    rule = engaged_unload_rate(k, jm, scenario.rl)
+    return {"plays": [float(p) for p in plays],
+            "engaged": bool(held) and all(not any(e["gap_crossings"]) and not e["partial"]
+                                          for e in held),
+            "engaged_unload_rate_nm_s": [float(v) for v in rule], "runs": out}
 
 
 #: The planned scenario files: law name -> file name.
@@ -142,6 +533,8 @@ class PlanStudy:
     curves: dict[str, tuple[np.ndarray, np.ndarray]] = field(default_factory=dict)
     profiles: dict[str, tuple[np.ndarray, np.ndarray, float]] = field(default_factory=dict)
     torques: PlannedTorques | None = None
+    #: The feed-forward torques along the smooth time-optimal law (None without one).
+    smooth_torques: PlannedTorques | None = None
 
 
 def planned_torques(scenario, law) -> PlannedTorques:
@@ -201,10 +594,10 @@ def plan_outputs(scenario, result: Plan, *, phase_points: int = 300) -> PlanStud
     planned = {}
     for name, file in PLANNED_FILES:
         if name in result.laws:
-            document = scenario.to_dict()  # what the scenario runs, from its specs
-            document.pop("duration", None)  # the whole path, at the planned law
-            document["law"] = result.laws[name].to_dict()
-            planned[file] = document
+            planned[file] = planned_document(scenario, result.laws[name])
+    if SMOOTH in result.laws:  # runnable by run (default runs) and backlash (the study's)
+        planned[FAST_SMOOTH_FILE] = planned_document(scenario, result.laws[SMOOTH],
+                                                     keep_runs=False)
     s = np.linspace(0.0, path_.length, phase_points)
     bounds = scenario.bounds
     curves = {"signs and limits": (s, max_speed(path_, scenario.robot, bounds, s=s)),
@@ -215,4 +608,6 @@ def plan_outputs(scenario, result: Plan, *, phase_points: int = 300) -> PlanStud
         profiles[name] = (sampled.s, sampled.s_dot, float(sampled.t[-1]))
     torques = (planned_torques(scenario, result.laws["time-optimal"])
                if "time-optimal" in result.laws else None)
-    return PlanStudy(scenario, result, doc, planned, curves, profiles, torques)
+    smooth_torques = (planned_torques(scenario, result.laws[SMOOTH]) if SMOOTH in result.laws
+                      else None)
+    return PlanStudy(scenario, result, doc, planned, curves, profiles, torques, smooth_torques)

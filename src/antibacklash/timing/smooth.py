@@ -37,6 +37,7 @@ iterations, motion time per iteration and the seconds spent in the solver.
 from __future__ import annotations
 
 import time
+import warnings
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -45,12 +46,12 @@ from ..allocation import DriveBounds
 from ..errors import ArgumentError, InfeasibleAllocationError
 from ..trajectory import Tabulated
 from .along import path_dynamics
-from .forces import drive_boxes, zonotope
+from .forces import drive_boxes
 
 __all__ = ["DEFAULT_SMOOTH_GRID", "SmoothReport", "smooth_optimal_law", "torque_rates"]
 
 #: Grid points of the whole path for the smooth time-optimal law when none are given.
-DEFAULT_SMOOTH_GRID = 500
+DEFAULT_SMOOTH_GRID = 300
 #: Path speed of the first iterate, m/s (a slow constant-speed law).
 START_SPEED = 0.02
 #: Most constant-acceleration phases per grid interval of the tabulated law.
@@ -127,7 +128,7 @@ class _Section:
     """
 
     def __init__(self, robot, path, s0, s1, lo_seg, hi_seg, lo, hi, points, rate, jerk,
-                 period):
+                 period, unload=None, signs=None):
         import cvxpy as cp
         import scipy.sparse as sp
 
@@ -200,10 +201,18 @@ class _Section:
             du = u[1:] - u[:-1]
             lim = cp.reshape(tau, (R - 1, 1), order="F") @ np.reshape(rate, (1, n))
             cons += [du <= lim, -du <= lim]
+        if unload is not None:  # toward the bound: s_i (u_{r+1} - u_r) >= -rho_i tau
+            held = np.flatnonzero(signs != 0)
+            if held.size:
+                du = u[1:, held] - u[:-1, held]
+                lim = (cp.reshape(tau, (R - 1, 1), order="F")
+                       @ np.reshape(unload[held], (1, held.size)))
+                cons.append(cp.multiply(du, np.broadcast_to(signs[held], (R - 1, held.size)))
+                            >= -lim)
         if jerk is not None:
             D = (Ra[1:] - Ra[:-1]).tocsr()
             cons += [D @ a <= jerk * tau, -(D @ a) <= jerk * tau]
-        self.smooth = rate is not None or jerk is not None
+        self.smooth = rate is not None or jerk is not None or unload is not None
         objective = cp.Minimize(cp.sum(2.0 * cp.multiply(self.ds, cp.inv_pos(c[:-1] + c[1:]))))
         self.problem = cp.Problem(objective, cons)
 
@@ -226,7 +235,9 @@ class _Section:
             self.gr.value = gr
         t0 = time.perf_counter()
         try:
-            self.problem.solve(solver="CLARABEL")
+            with warnings.catch_warnings():  # "inaccurate": the law is checked afterwards
+                warnings.simplefilter("ignore", UserWarning)
+                self.problem.solve(solver="CLARABEL")
         except Exception:  # noqa: BLE001 - a failed subproblem is reported as infeasible
             return None
         finally:
@@ -280,7 +291,7 @@ class _Section:
 
 
 def smooth_optimal_law(path, robot, rl, lb=None, ub=None, *, rate_max=None,
-                       jerk_max: float | None = None, reserve: float = 0.0,
+                       unload_rate=None, jerk_max: float | None = None, reserve: float = 0.0,
                        grid: int | None = None, period: float = 1e-3, iterations: int = 30,
                        tol: float = 1e-4, report: SmoothReport | None = None) -> Tabulated:
     r"""The fastest backlash-free law along ``path`` within the torque limits with every drive
@@ -300,6 +311,11 @@ def smooth_optimal_law(path, robot, rl, lb=None, ub=None, *, rate_max=None,
     rate_max : float or (n,), optional
         Bound on ``|du_i/dt|`` of the distribution, N m/s (N/s for a prismatic drive); none
         when not given.
+    unload_rate : float or (n,), optional
+        Bound on the rate at which a drive with a sign requirement moves toward its bound
+        (toward zero torque), N m/s: ``s_i du_i/dt >= -rho_i`` (the unload rule of
+        ``DriveBounds.unloaded``; :func:`~.engagement.engaged_unload_rate` gives the rate
+        that keeps a compliant gear engaged). None: no such bound.
     jerk_max : float, optional
         Bound on the path jerk ``|s'''|``, m/s^3; none when not given.
     reserve : float
@@ -336,6 +352,12 @@ def smooth_optimal_law(path, robot, rl, lb=None, ub=None, *, rate_max=None,
         rate = np.broadcast_to(np.asarray(rate_max, dtype=float), (robot.n,)).copy()
         if not np.all(rate > 0) or not np.all(np.isfinite(rate)):
             raise ArgumentError(f"rate_max: expected torque rates > 0 N m/s, got {rate_max!r}")
+    unload = None
+    if unload_rate is not None:
+        unload = np.broadcast_to(np.asarray(unload_rate, dtype=float), (robot.n,)).copy()
+        if not np.all(unload > 0) or not np.all(np.isfinite(unload)):
+            raise ArgumentError(f"unload_rate: expected torque rates > 0 N m/s, got "
+                                f"{unload_rate!r}")
     if jerk_max is not None and not (jerk_max > 0 and np.isfinite(jerk_max)):
         raise ArgumentError(f"jerk_max: expected a path jerk > 0 m/s^3, got {jerk_max!r}")
     points = DEFAULT_SMOOTH_GRID if grid is None else int(grid)
@@ -350,7 +372,7 @@ def smooth_optimal_law(path, robot, rl, lb=None, ub=None, *, rate_max=None,
     for s0, s1, lo_seg, hi_seg in path.sections:
         share = max(int(round(points * (s1 - s0) / path.length)), 10)
         sections.append(_Section(robot, path, s0, s1, lo_seg, hi_seg, lo, hi, share, rate,
-                                 jerk_max, period))
+                                 jerk_max, period, unload, np.sign(bounds.rl)))
     timings["build"] += time.perf_counter() - t0
     current = []
     for sec in sections:  # the first iterate: the law without rate and jerk bounds, slowed down
