@@ -114,7 +114,16 @@ def test_plan_writes_laws_and_runnable_scenarios(tmp_path):
     assert main(["plan", str(scen), "--out", str(out)]) == 0
     doc = json.loads((out / "plan.json").read_text())
     by = {e["name"]: e for e in doc["laws"]}
-    assert set(by) == {"scenario", "scaled", "jerk-limited", "time-optimal", "time-optimal-box"}
+    assert set(by) == {"scenario", "scaled", "jerk-limited", "time-optimal", "time-optimal-box",
+                       "time-optimal-smooth"}
+    smooth = by["time-optimal-smooth"]
+    assert smooth["feasible"] and smooth["reserve"] == 0.05
+    assert by["time-optimal"]["duration_s"] < smooth["duration_s"] < by["jerk-limited"][
+        "duration_s"]
+    assert {r["antibacklash"] for r in smooth["closed_loop"]["runs"]} == {"optimal"}
+    fast = load_scenario(out / "planned-fast-smooth.toml")  # the default runs, the smooth law
+    assert fast.reference.t[-1] == pytest.approx(smooth["duration_s"], abs=2e-3)
+    assert len(fast.runs) == 10 and (out / "smooth_law.png").stat().st_size > 0
     assert by["time-optimal-box"]["duration_s"] <= by["time-optimal"]["duration_s"]
     assert by["time-optimal"]["duration_s"] < by["scenario"]["duration_s"]
     for name in ("scenario", "jerk-limited", "time-optimal", "time-optimal-box"):
@@ -126,6 +135,11 @@ def test_plan_writes_laws_and_runnable_scenarios(tmp_path):
         by["jerk-limited"]["duration_s"], abs=2e-3)
     for name in ("phase_plane.png", "planned_torques.png"):
         assert (out / name).stat().st_size > 0
+
+
+def test_plan_reserve_must_be_a_fraction_or_auto(tmp_path, capsys):
+    assert main(["plan", "--reserve", "often", "--out", str(tmp_path)]) == 2
+    assert "'auto'" in capsys.readouterr().err
 
 
 def test_plan_needs_finite_limits(tmp_path, capsys):

@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import json
 
+from ..errors import ArgumentError
 from ..studies.plan import SMOOTH, PlanStudy, plan_outputs
 from . import figures
 from .folder import OutputFolder
@@ -39,6 +40,8 @@ def laws_figure(study: PlanStudy):
     from matplotlib.figure import Figure
 
     sm = study.smooth_torques
+    if sm is None:
+        raise ArgumentError("laws_figure: the plan has no smooth time-optimal law")
     n = sm.u.shape[1]
     fig = Figure(figsize=(11, 2.2 * (n + 1) + 1.0), layout="constrained")
     axes = fig.subplots(n + 1, 1)

@@ -177,7 +177,7 @@ def _plan_smooth(out: Plan, scenario, check, reserve, log, limits: dict, grid, b
         closed, trials = closed_loop_check(scenario, law), None
     searched = time.perf_counter() - t0
     check(SMOOTH, law)
-    _, peak_rate = torque_rates(path, law, robot, scenario.bounds, period)
+    _, peak_rate = torque_rates(path, law, robot, scenario.bounds, period=period)
     last = reports[-1]
     extra = {"reserve": used, "peak_torque_rate_nm_s": [float(v) for v in peak_rate],
              "rate_max_nm_s": _listed(limits["rate_max"]),

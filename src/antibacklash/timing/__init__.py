@@ -13,8 +13,8 @@ fastest (docs/design.md, section 12).
 """
 
 from .check import LawCheck, check_law, max_speed
-from .fastest import DEFAULT_GRID, fastest_law, fastest_smooth_law
 from .engagement import engaged_unload_rate
+from .fastest import DEFAULT_GRID, fastest_law, fastest_smooth_law
 from .forces import drive_boxes, feasible_forces, zonotope
 from .smooth import SmoothReport, smooth_optimal_law, torque_rates
 

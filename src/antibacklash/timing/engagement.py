@@ -10,17 +10,25 @@ and legs against one rotor) the transmitted torque ``tau`` follows the command `
           \qquad \omega_0 = \sqrt{k / J_m},
 
 with the link locked (a finite link inertia only raises the frequency and lowers the
-amplitude). A command that ramps at ``rho`` toward zero and stops at its bound ``r`` leaves
-``tau`` swinging about ``r`` with amplitude at most ``rho / omega_0`` (undamped; the damping
-``zeta`` only shrinks it), so ``tau`` keeps the flank's sign when
+amplitude). A command that starts to ramp toward zero at ``rho`` lets ``tau`` lag above it and
+swing about it with amplitude ``rho / omega_0``; when the ramp stops at the bound ``r`` the stop
+starts a second swing of the same amplitude. After a ramp of duration ``t_1`` the two add to
 
-.. math:: \rho \le \omega_0\, r = r \sqrt{k / J_m}.
+.. math:: \tau - r = \frac{2 \rho}{\omega_0} \left|\sin\frac{\omega_0 t_1}{2}\right|
+          \sin(\omega_0 t + \varphi)
 
-A command moving away from zero (loading) lets ``tau`` lag behind it on the same side: it
-never takes the gear off its flank, at any rate. The play does not enter: the rule keeps the
-teeth from separating at all, so the gap is never crossed, whatever its width (the play only
-sets how long a crossing would take once the teeth separate). A step toward zero by ``d`` from
-a level ``u`` swings ``tau`` down to ``u - 2 d``: steps must stay below half the torque left.
+(undamped), at most ``2 rho / omega_0`` (a ramp of half a period), and damping only shrinks it.
+So ``tau`` keeps the flank's sign, for any ramp and any damping ``zeta >= 0``, when
+
+.. math:: \rho \le \frac{\omega_0\, r}{2} = \frac{r}{2} \sqrt{k / J_m}.
+
+(A ramp much longer than the decay time ``1 / (zeta omega_0)`` leaves only the second swing and
+would allow twice that.) A command moving away from zero (loading) lets ``tau`` lag behind it
+on the same side: starting from a steady flank it does not take the gear off, at any rate. The
+play does not enter: the rule keeps the teeth from separating at all, so no gap is crossed,
+whatever its width (the play only sets how long a crossing takes once the teeth separate). A
+step toward zero by ``d`` from a level ``u`` swings ``tau`` down to ``u - 2 d``: steps must stay
+below half the torque left.
 
 :func:`engaged_unload_rate` is that bound per drive; the plan's smooth time-optimal law
 (:func:`~.smooth.smooth_optimal_law`, ``unload_rate``) and the continuity method of the
@@ -38,7 +46,7 @@ __all__ = ["engaged_unload_rate"]
 
 def engaged_unload_rate(stiffness, motor_inertia, margin) -> np.ndarray:
     r"""The fastest unloading toward the bound that keeps a compliant gear on its flank:
-    ``rho = r sqrt(k / J_m)`` per drive (module text), N m/s.
+    ``rho = (r / 2) sqrt(k / J_m)`` per drive (module text), N m/s.
 
     Parameters
     ----------
@@ -60,4 +68,4 @@ def engaged_unload_rate(stiffness, motor_inertia, margin) -> np.ndarray:
         raise ArgumentError(f"engaged_unload_rate: expected stiffness > 0 N m/rad, motor "
                             f"inertia > 0 kg m^2 and finite margins, got {stiffness!r}, "
                             f"{motor_inertia!r}, {margin!r}")
-    return np.atleast_1d(r * np.sqrt(k / jm)).astype(float)
+    return np.atleast_1d(0.5 * r * np.sqrt(k / jm)).astype(float)

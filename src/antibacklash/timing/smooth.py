@@ -1,37 +1,48 @@
 r"""The smooth time-optimal backlash-free law: the fastest parameterisation of a path that keeps
-the sign requirement and the torque limits with a bound on the rate of every drive torque and on
-the path jerk (docs/design.md, section 12).
+the sign requirement and the torque limits with bounds on the rate of every drive torque, on
+the rate at which a drive unloads toward its sign bound, and on the path jerk (docs/design.md,
+section 12).
 
 Convex time-optimal path following in ``b = s'^2`` (Verscheure, Demeulenaere, Swevers,
 De Schutter and Diehl, IEEE TAC 54(10), 2009) on a grid ``s_0 < ... < s_N`` of each section
-between stops, rest to rest. The variables are ``b_k = s'^2`` at the grid points, the path
-acceleration ``a_k = s''`` on interval ``k`` (constant there, so ``b_{k+1} - b_k = 2 a_k ds_k``
-exactly and ``b`` is linear inside the interval) and one torque vector ``u_k`` per grid point:
+between stops, rest to rest, with every junction of segments (a jump of the curvature) on the
+grid. Variables: ``b_k = s'^2`` at the grid points, the mean path acceleration ``a_k`` of
+interval ``k`` (``b_{k+1} - b_k = 2 a_k ds_k``), and torque vectors ``u_r`` at rows ``r``.
 
-* **signs and limits, exact**: the platform force at both ends of every interval,
-  ``b = y_s a_k + (y_ss + f_2) b + f_0`` (:mod:`.along`), lies in the zonotope of the drive
-  boxes, ``F b <= h`` (:mod:`.forces`), as in TOPP-RA;
-* **a distribution**: ``B_k u_k = y_s abar_k + (y_ss + f_2) b_k + f_0`` with ``lo <= u_k <= hi``,
-  ``abar_k = (a_{k-1} + a_k) / 2`` (``a_{-1} = a_N = 0``: at rest before and after);
-* **torque rate**: ``|u_{k+1,i} - u_{k,i}| <= R_i dt_k``, ``dt_k = 2 ds_k / (sqrt b_k +
-  sqrt b_{k+1})`` the time of interval ``k``;
-* **path jerk**: ``|a_k - a_{k-1}| <= J (dt_{k-1} + dt_k) / 2``;
+* **a continuous acceleration**: ``s''`` is piecewise linear in ``s`` with knots at the grid
+  points, ``p_k = (a_{k-1} + a_k) / 2`` (``a_{-1} = a_N = 0``), and at the interval midpoints,
+  ``m_k = 2 a_k - (p_k + p_{k+1}) / 2`` (so that its mean over the interval is ``a_k`` and ``b``
+  at the grid points is exact; ``b`` at the midpoint ``b_k + ds_k (p_k + m_k) / 2``);
+* **signs and limits**: at every row (at rest before the motion, at every knot, twice at a
+  junction, one row per side, and at rest after it) ``B u_r = y_s s'' + (y_ss + f_2) s'^2 + f_0``
+  (:mod:`.along`) with ``lo <= u_r <= hi``, the drive boxes shrunk by the reserve;
+* **torque rate**: ``|u_{r+1,i} - u_{r,i}| <= R_i tau_r``, ``tau_r`` the time between the rows:
+  half an interval, ``dt_k / 2`` with ``dt_k = 2 ds_k / (sqrt b_k + sqrt b_{k+1})``, between
+  knots; one control period across a junction and from or to rest (the torque steps there
+  within a period);
+* **unloading**: ``s_i (u_{r+1,i} - u_{r,i}) >= -rho_i tau_r`` for the drives with a sign
+  requirement (``s_i`` its sign): how fast a drive may move toward its bound
+  (:mod:`.engagement`);
+* **path jerk**: ``|s''_{r+1} - s''_r| <= J tau_r``;
 * **objective**: the motion time ``sum_k 2 ds_k / (c_k + c_{k+1})`` with ``c_k <= sqrt b_k``
   (a second-order cone program).
 
-Without the rate and jerk rows the problem is convex. With them it is not: ``dt_k(b)`` is
-convex in ``b``, so ``|x| <= R dt_k(b)`` bounds ``|x|`` by a convex function (a reverse-convex
-constraint). Sequential convex programming (Debrouwere, Van Loock, Pipeleers, Dinh, Diehl,
-De Schutter and Swevers, Mechatronics 23, 2013; the convex-concave procedure) replaces
-``dt_k(b)`` by its tangent at the previous iterate ``b^j``, an under-estimator of a convex
-function: every subproblem's solution satisfies the true rate and jerk bounds, and ``b^j`` itself
-is feasible for the next subproblem, so the motion time never grows from one iterate to the
-next. The iteration stops when it falls by less than ``tol`` (relative). Each subproblem is the
+Without the rate, unloading and jerk rows the problem is convex. With them it is not:
+``dt_k(b)`` is convex in ``b``, so ``|x| <= R dt_k(b)`` bounds ``|x|`` by a convex function (a
+reverse-convex constraint). Sequential convex programming (Debrouwere, Van Loock, Pipeleers,
+Dinh, Diehl, De Schutter and Swevers, Mechatronics 23, 2013; the convex-concave procedure)
+replaces ``dt_k(b)`` by its tangent at the previous iterate ``b^j``, an under-estimator of a
+convex function: every subproblem's solution satisfies the true bounds, and ``b^j`` is
+feasible for the next subproblem, so the motion time never grows from one iterate to the next.
+The first iterate is the law without those rows, its ``b`` scaled by :data:`START_SCALE`; the
+iteration stops when the time falls by less than ``tol`` (relative). Each subproblem is the
 same cvxpy problem with new parameter values (one canonicalisation, solved by Clarabel).
 
-The result is a :class:`~antibacklash.trajectory.Tabulated` law (phases of constant ``s''``
-between grid points, as :func:`~.fastest.fastest_law` returns), with :class:`SmoothReport`:
-iterations, motion time per iteration and the seconds spent in the solver.
+The result is a :class:`~antibacklash.trajectory.Tabulated` law: per grid interval an even
+number of constant-acceleration phases of at most half a control period, at the piecewise
+linear ``s''``, so that a sampled controller sees a continuous acceleration.
+:class:`SmoothReport` holds the iterations, the motion time after each (s) and the seconds
+spent building the problem and in the solver.
 """
 
 from __future__ import annotations
@@ -293,7 +304,7 @@ class _Section:
 def smooth_optimal_law(path, robot, rl, lb=None, ub=None, *, rate_max=None,
                        unload_rate=None, jerk_max: float | None = None, reserve: float = 0.0,
                        grid: int | None = None, period: float = 1e-3, iterations: int = 30,
-                       tol: float = 1e-4, report: SmoothReport | None = None) -> Tabulated:
+                       tol: float = 1e-3, report: SmoothReport | None = None) -> Tabulated:
     r"""The fastest backlash-free law along ``path`` within the torque limits with every drive
     torque's rate bounded by ``rate_max`` and the path jerk by ``jerk_max`` (module text: the
     convex problem in ``b = s'^2`` of Verscheure et al. 2009, the rate and jerk bounds by
