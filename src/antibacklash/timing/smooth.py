@@ -34,7 +34,8 @@ Dinh, Diehl, De Schutter and Swevers, Mechatronics 23, 2013; the convex-concave 
 replaces ``dt_k(b)`` by its tangent at the previous iterate ``b^j``, an under-estimator of a
 convex function: every subproblem's solution satisfies the true bounds, and ``b^j`` is
 feasible for the next subproblem, so the motion time never grows from one iterate to the next.
-The first iterate is the law without those rows, its ``b`` scaled by :data:`START_SCALE`; the
+The first iterate is the law without those rows, its ``b`` scaled by :data:`START_SCALE` (by a
+quarter of that, then a slow constant speed, should its subproblem fail); the
 iteration stops when the time falls by less than ``tol`` (relative). Each subproblem is the
 same cvxpy problem with new parameter values (one canonicalisation, solved by Clarabel).
 
@@ -68,7 +69,7 @@ START_SPEED = 0.02
 #: Most constant-acceleration phases per grid interval of the tabulated law.
 MAX_PHASES = 400
 #: The first iterate: the law without rate and jerk bounds with ``b`` scaled by this factor.
-START_SCALE = 0.25
+START_SCALE = 0.6
 #: Floor of ``b`` (m^2/s^2) where the tangent of ``dt(b)`` is taken.
 B_FLOOR = 1e-8
 
@@ -235,9 +236,9 @@ class _Section:
 
     def solve(self, b_prev, timings) -> np.ndarray | None:
         """The subproblem with the tangents at ``b_prev`` (None: without rate and jerk bounds,
-        every gap given a time far beyond the motion's)."""
+        every interval given 1 s, far beyond the motion's intervals)."""
         if b_prev is None:
-            self.t0.value = np.full(self.ds.size, 1e6)
+            self.t0.value = np.full(self.ds.size, 1.0)
             self.gl.value = self.gr.value = np.zeros(self.ds.size)
         else:
             dt, gl, gr = _dt(b_prev, self.ds)
@@ -385,16 +386,20 @@ def smooth_optimal_law(path, robot, rl, lb=None, ub=None, *, rate_max=None,
         sections.append(_Section(robot, path, s0, s1, lo_seg, hi_seg, lo, hi, share, rate,
                                  jerk_max, period, unload, np.sign(bounds.rl)))
     timings["build"] += time.perf_counter() - t0
-    current = []
-    for sec in sections:  # the first iterate: the law without rate and jerk bounds, slowed down
-        b = sec.solve(None, timings)
-        current.append(sec.start() if b is None else START_SCALE * b)
+    free = [sec.solve(None, timings) for sec in sections]  # without the rate and jerk rows
+    current = [sec.start() if b is None else START_SCALE * b for sec, b in zip(sections, free)]
     total = sum(sec.duration(b) for sec, b in zip(sections, current))
     converged = False
     for it in range(iterations):
         new = []
         for k, (sec, b_prev) in enumerate(zip(sections, current)):
             b = sec.solve(b_prev, timings)
+            if b is None and it == 0 and free[k] is not None:  # slower first iterates
+                for retry in (0.25 * START_SCALE * free[k], sec.start()):
+                    current[k] = retry
+                    b = sec.solve(retry, timings)
+                    if b is not None:
+                        break
             if b is None:
                 if it == 0:
                     raise InfeasibleAllocationError(
