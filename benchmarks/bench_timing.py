@@ -59,7 +59,7 @@ def main() -> None:
                                 unload_rate=707.1, reserve=0.05, report=report)
     wall = time.perf_counter() - t0
     print(f"smooth_optimal_law, default robot and path: {wall:.2f} s (target <= 10 s), "
-          f"{report.iterations} convex subproblems, solver {report.solver_s:.2f} s "
+          f"{report.iterations + 1} convex subproblems, solver {report.solver_s:.2f} s "
           f"({report.solver_s / wall:.0%}), building {report.build_s:.2f} s; duration "
           f"{path.duration(smooth):.3f} s")
 
