@@ -4,7 +4,11 @@
 ``"scenario"`` (its own law), ``"scaled"`` (that law sped up by its ``max_scale``),
 ``"jerk-limited"`` (the fastest feasible ``smooth`` law), ``"time-optimal"`` (signs and limits)
 and ``"time-optimal-box"`` (limits only, no sign requirement: the price of antibacklash in time
-is the ratio of the two). :func:`plan_outputs` adds what the plan's folder shows
+is the ratio of the two); and :data:`SMOOTH`, ``"time-optimal-smooth"``, the fastest law with
+bounds on the drive torques' rates, their unloading rate and the path jerk
+(:func:`~antibacklash.timing.smooth_optimal_law`, bounds from :func:`smooth_limits`), checked in
+closed loop (:func:`closed_loop_check`; ``reserve="auto"``: :func:`reserve_search`) and on the
+backlash plant (:func:`backlash_check`). :func:`plan_outputs` adds what the plan's folder shows
 (:class:`PlanStudy`: the ``plan.json`` document, the planned scenarios, the maximum velocity
 curves, each law's phase-plane profile and the feed-forward torques along the time-optimal law),
 which :func:`antibacklash.reporting.write_plan` writes.
