@@ -166,7 +166,7 @@ def test_the_reserve_search_result_holds_in_closed_loop(tmp_path):
     )
 
     scen = tmp_path / "s.toml"
-    scen.write_text('lb = -40.0\nub = 40.0\n[path]\ntype = "stadium"\nhalf_length = 0.03\n'
+    scen.write_text('lb = -40.0\nub = 40.0\nrl = [-1.0, 1.0, -1.0, 1.0]\n[path]\ntype = "stadium"\nhalf_length = 0.03\n'
                     'radius = 0.03\n[[runs]]\ntype = "idc"\nantibacklash = "optimal"\n')
     scenario = load_scenario(scen)
     limits = smooth_limits(scenario)
