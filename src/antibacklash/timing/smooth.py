@@ -394,8 +394,10 @@ def smooth_optimal_law(path, robot, rl, lb=None, ub=None, *, rate_max=None,
         new = []
         for k, (sec, b_prev) in enumerate(zip(sections, current)):
             b = sec.solve(b_prev, timings)
-            if b is None and it == 0 and free[k] is not None:  # slower first iterates
-                for retry in (0.25 * START_SCALE * free[k], sec.start()):
+            unbounded = free[k]
+            if b is None and it == 0 and unbounded is not None:  # slower first iterates
+                retries: list[np.ndarray] = [0.25 * START_SCALE * unbounded, sec.start()]
+                for retry in retries:
                     current[k] = retry
                     b = sec.solve(retry, timings)
                     if b is not None:
