@@ -1,0 +1,1072 @@
+"""Any parallel robot from a kinematic tree with loop closures, by Pinocchio (docs/design.md, 12).
+
+A :class:`PinocchioRobot` is a URDF (or MJCF) tree, a list of loop closures (frame pairs joined
+by a point or a weld), the actuated joints, a platform frame and its task coordinates ``y``
+(:data:`~antibacklash.robot.interface.TASKS`). At a tree state ``(q, v)``, with the joint-space
+mass matrix ``M``, the bias ``h = C v + g``, the closure rows ``Jc`` (drift ``gc``) and the
+platform rows ``Jy`` (drift ``gy``):
+
+    [Jc; Jy] R = [0; I],   [Jc; Jy] a0 = -[gc; gy]   (v = R y',  q'' = R y'' + a0),
+    M_r = R^T M R,  J_a = S R,  f = M_r^-1 R^T (M a0 + h),  B = M_r^-1 J_a^T,
+
+so ``y'' = B u - f`` (u: drive efforts, N m or N). The independent closure rows are chosen once
+per mechanism (a rank-revealing QR of ``Jc^T`` at the reference configuration); every row and
+drift comes from one joint Jacobian and its time variation, vectorised over the closure frames.
+The tree state of a pose is found by Newton on the closure residuals with the pose fixed, from
+the previous solution (continuation keeps the assembly branch of the reference configuration).
+
+Pinocchio (``pip install antibacklash[pinocchio]``, the ``pin`` wheel) is imported when a robot
+is built, not with this module.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping, Sequence
+from typing import Any
+
+import numpy as np
+import scipy.linalg
+
+from ..errors import ArgumentError, RobotConfigError, UnreachablePoseError
+from .interface import TASKS, Coordinate, Drive
+
+__all__ = ["CLOSURE_KINDS", "Closure", "PinocchioRobot", "import_pinocchio"]
+
+#: Loop-closure kinds: a point (3 rows: the two frames' origins coincide) or a weld (6 rows: the
+#: frames coincide).
+CLOSURE_KINDS = ("point", "weld")
+_PIN_HINT = "the Pinocchio front end needs the 'pin' package: pip install 'antibacklash[pinocchio]'"
+
+
+def import_pinocchio():
+    """The ``pinocchio`` module, or a one-line error saying how to install it.
+
+    Returns
+    -------
+    module
+
+    Raises
+    ------
+    RobotConfigError
+        ``pin`` is not installed.
+    """
+    try:
+        import pinocchio
+    except ImportError:
+        raise RobotConfigError("type", "an installed 'pin' package", message=_PIN_HINT) from None
+    return pinocchio
+
+
+class Closure:
+    """One loop closure: frames ``a`` and ``b`` of the tree joined by a ``kind`` joint.
+
+    Parameters
+    ----------
+    a, b : str
+        Frame names (URDF links or joints).
+    kind : str
+        ``"point"`` (the frame origins coincide: a spherical or, in a plane, a revolute joint)
+        or ``"weld"`` (the frames coincide).
+    """
+
+    def __init__(self, a: str, b: str, kind: str = "point"):
+        if kind not in CLOSURE_KINDS:
+            raise ArgumentError(f"kind: expected one of {', '.join(CLOSURE_KINDS)}, got {kind!r}")
+        self.a, self.b, self.kind = str(a), str(b), kind
+
+    def __repr__(self) -> str:
+        return f"Closure({self.a!r}, {self.b!r}, {self.kind!r})"
+
+
+def _err(key: str, message: str, source: str | None) -> RobotConfigError:
+    return RobotConfigError(key, "", source=source, message=message)
+
+
+class PinocchioRobot:
+    """A parallel robot given as a Pinocchio tree plus loop closures (the ParallelRobot protocol).
+
+    Build one with :meth:`from_urdf`, :meth:`from_mjcf` or from a robot TOML file
+    (:func:`antibacklash.robot.load_robot`).
+
+    Parameters
+    ----------
+    model : pinocchio.Model
+        The kinematic tree.
+    actuated : sequence of str
+        The actuated joints (1-DoF revolute or prismatic), in drive order.
+    platform : str
+        The frame that carries the task coordinates.
+    task : str
+        A key of :data:`~antibacklash.robot.interface.TASKS`: ``"planar"`` (x, y, psi: the
+        platform moves in the x-y plane), ``"planar-xy"``, ``"translation"``, ``"spatial"``
+        (x, y, z and roll-pitch-yaw angles rx, ry, rz of the platform frame).
+    closures : sequence of Closure or (a, b) or (a, b, kind)
+        The loop closures.
+    gravity : array_like, optional
+        Gravity in the base frame, m/s^2: 2 values (x, y) for a planar task, else 3; default 0.
+    drive_inertia : float or array_like, optional
+        Drive-side (rotor) inertia reflected through the gear per actuated joint (kg m^2 for a
+        revolute drive, kg for a prismatic one), added to the joint's inertia (armature); 0.
+    reference : mapping or array_like, optional
+        The reference configuration (joint name to value, rad or m; others 0; or a full ``q``):
+        the assembly branch of every loop.
+    home : array_like, optional
+        The home pose (m values); default the pose of the reference configuration closed.
+    name : str, optional
+        Default the model's name.
+    source : str, optional
+        The file it came from, named in errors.
+    """
+
+    #: The robot table it was loaded from (:func:`~antibacklash.robot.load_robot`), or None.
+    table: dict | None = None
+
+    def __init__(self, model, *, actuated: Sequence[str], platform: str, task: str,
+                 closures: Sequence, gravity=None, drive_inertia=None, reference=None,
+                 home=None, name: str | None = None, source: str | None = None):
+        pin = import_pinocchio()
+        self._pin = pin
+        self.source = source
+        self.name = str(name or model.name or "robot")
+        self._model = model
+        self._data = model.createData()
+        self._build_args = dict(actuated=tuple(actuated), platform=platform, task=task,
+                                closures=tuple(closures), gravity=gravity,
+                                drive_inertia=drive_inertia, reference=reference, home=home,
+                                name=name, source=source)
+        if task not in TASKS:
+            raise _err("task", f"unknown task {task!r} (expected one of {', '.join(TASKS)})",
+                       source)
+        self.task: tuple[Coordinate, ...] = TASKS[task]
+        self.task_name = task
+        self._planar = task in ("planar", "planar-xy")
+        # ------------------------------------------------------------------ frames and joints
+        self._closures = [c if isinstance(c, Closure) else Closure(*c) for c in closures]
+        frames = [f.name for f in model.frames]
+        for i, c in enumerate(self._closures):
+            for f in (c.a, c.b):
+                if f not in frames:
+                    raise _err(f"closures[{i}].frames", f"frame {f!r} is not in the robot's tree",
+                               source)
+        if platform not in frames:
+            raise _err("platform", f"frame {platform!r} is not in the robot's tree", source)
+        self.platform = platform
+        names = list(model.names)
+        if not actuated:
+            raise _err("actuated", "no actuated joint given", source)
+        drives, act_v, act_q = [], [], []
+        for j, jn in enumerate(actuated):
+            if jn not in names:
+                raise _err(f"actuated[{j}]", f"joint {jn!r} is not in the robot's tree", source)
+            jid = names.index(jn)
+            joint = model.joints[jid]
+            short = joint.shortname()
+            if joint.nv != 1 or joint.nq != 1:
+                raise _err(f"actuated[{j}]", f"joint {jn!r} ({short}) is not a 1-DoF revolute "
+                           "or prismatic joint", source)
+            kind = "prismatic" if "JointModelP" in short else "revolute"
+            drives.append(Drive(jn, kind))
+            act_v.append(joint.idx_v)
+            act_q.append(joint.idx_q)
+        if len(set(actuated)) != len(actuated):
+            raise _err("actuated", "a joint is named twice", source)
+        self.drives: tuple[Drive, ...] = tuple(drives)
+        self._act_v = np.array(act_v, dtype=int)
+        self._act_q = np.array(act_q, dtype=int)
+        # ------------------------------------------------------------------- gravity, inertia
+        g = np.zeros(3) if gravity is None else np.asarray(gravity, dtype=float).ravel()
+        if self._planar:
+            if g.shape not in ((2,), (3,)) or (g.shape == (3,) and g[2] != 0.0):
+                raise _err("gravity", "a planar robot takes gravity = [gx, gy] (m/s^2)", source)
+        elif g.shape != (3,):
+            raise _err("gravity", "expected gravity = [gx, gy, gz] (m/s^2)", source)
+        if not np.all(np.isfinite(g)):
+            raise _err("gravity", "expected finite values", source)
+        g3 = np.zeros(3)
+        g3[:g.size] = g
+        model.gravity.linear = g3
+        self.gravity = g3[:2].copy() if self._planar else g3.copy()
+        n = len(drives)
+        di = np.zeros(n) if drive_inertia is None else np.asarray(drive_inertia, dtype=float)
+        if di.ndim == 0:
+            di = np.full(n, float(di))
+        if di.shape != (n,) or not np.all(np.isfinite(di)) or np.any(di < 0):
+            raise _err("drive_inertia", f"expected a number or {n} values >= 0 (kg m^2 or kg), "
+                       f"got {np.asarray(drive_inertia).tolist()}", source)
+        self.drive_inertia = di
+        armature = np.array(model.armature, dtype=float)
+        armature[self._act_v] += di
+        model.armature = armature
+        # ------------------------------------------------------- frames used, vectorised masks
+        self._setup_frames()
+        # --------------------------------------------------------- reference, rows, checks
+        m = len(self.task)
+        self._q_ref = self._reference_q(reference)
+        self._rows = np.arange(self._n_closure_rows)
+        self._asel = self._selection()
+        generic = 0
+        for seed in range(3):
+            qr = self._random_configuration(seed)
+            generic = max(generic, _rank(self._closure_jacobian(qr)))
+        q0 = self._close(self._q_ref)
+        if q0 is None:
+            raise _err("reference", "the loops cannot be closed from the reference "
+                       f"configuration ({self._worst_loop(self._q_ref)})", source)
+        jc = self._closure_jacobian(q0)
+        rank = _rank(jc)
+        if rank < generic:
+            raise _err("closures", f"the closure Jacobian loses rank at home (rank {rank} of "
+                       f"{generic}): a singular assembly", source)
+        # the independent closure rows, once: a rank-revealing QR of Jc^T
+        _, _, piv = scipy.linalg.qr(jc.T, pivoting=True, mode="economic")
+        self._rows = np.sort(piv[:rank])
+        self._asel = self._selection()
+        if not self._platform_constrained():
+            raise _err("platform", f"frame {platform!r} is not constrained by any closure "
+                       "(no closure frame on it or beyond it in the tree)", source)
+        dof = self._nv - rank
+        if dof != m:
+            raise _err("task", f"task {task!r} has {m} coordinates but the platform has {dof} "
+                       f"degree{'s' if dof != 1 else ''} of freedom", source)
+        self._q = q0.copy()
+        self._cache_key: bytes | None = None
+        self._link_side: PinocchioRobot | None = None
+        self._eval(q0)
+        self.home = self._e_pose.copy() if home is None else np.asarray(home, dtype=float)
+        if self.home.shape != (m,) or not np.all(np.isfinite(self.home)):
+            raise _err("home", f"expected {m} values ({', '.join(c.name for c in self.task)})",
+                       source)
+        if _rank(self._e_a) < self._nv:
+            raise _err("task", f"the platform's {task} coordinates do not determine the "
+                       "mechanism at the reference configuration (a singular assembly)", source)
+        try:
+            q0 = self._solve(self.home, q0)
+        except UnreachablePoseError as exc:
+            raise _err("home", f"the home pose is not reachable: {exc.reason}", source) from None
+        self._q_home = q0.copy()
+        ja = self.actuator_jacobian(self.home)
+        if _rank(ja) < m:
+            raise _err("actuated", "the drives do not move the platform in every task "
+                       f"direction at home (J_a rank {_rank(ja)} of {m})", source)
+
+    # ----------------------------------------------------------------------- construction
+    @classmethod
+    def from_urdf(cls, path, **kwargs) -> PinocchioRobot:
+        """Build from a URDF file (the tree; closures, drives and platform as keywords).
+
+        Parameters
+        ----------
+        path : path-like
+            The URDF file.
+        **kwargs
+            The keywords of :class:`PinocchioRobot` (``actuated``, ``platform``, ``task``,
+            ``closures``, ...).
+
+        Returns
+        -------
+        PinocchioRobot
+        """
+        pin = import_pinocchio()
+        source = kwargs.pop("source", str(path))
+        try:
+            model = pin.buildModelFromUrdf(str(path))
+        except (RuntimeError, ValueError, OSError) as exc:
+            raise _err("file", f"cannot read the URDF {str(path)!r}: "
+                       f"{str(exc).splitlines()[0] if str(exc) else type(exc).__name__}",
+                       source) from None
+        return cls(model, source=source, **kwargs)
+
+    @classmethod
+    def from_mjcf(cls, path, **kwargs) -> PinocchioRobot:
+        """Build from an MJCF file's tree (Pinocchio's reader keeps the first top-level body;
+        give the closures here, joined by frames of its bodies or sites).
+
+        Parameters
+        ----------
+        path : path-like
+            The MJCF file.
+        **kwargs
+            The keywords of :class:`PinocchioRobot`.
+
+        Returns
+        -------
+        PinocchioRobot
+        """
+        pin = import_pinocchio()
+        source = kwargs.pop("source", str(path))
+        try:
+            model = pin.buildModelFromMJCF(str(path))
+        except (RuntimeError, ValueError, OSError) as exc:
+            raise _err("file", f"cannot read the MJCF {str(path)!r}: "
+                       f"{str(exc).splitlines()[0] if str(exc) else type(exc).__name__}",
+                       source) from None
+        return cls(model, source=source, **kwargs)
+
+    def __repr__(self) -> str:
+        return (f"PinocchioRobot(name={self.name!r}, task={self.task_name!r}, drives={self.n}, "
+                f"redundancy={self.redundancy})")
+
+    # ------------------------------------------------------------------------- properties
+    @property
+    def m(self) -> int:
+        """Number of task coordinates."""
+        return len(self.task)
+
+    @property
+    def n(self) -> int:
+        """Number of drives."""
+        return len(self.drives)
+
+    @property
+    def redundancy(self) -> int:
+        """Degree of redundancy r = n - m."""
+        return self.n - self.m
+
+    @property
+    def model(self):
+        """The Pinocchio model (the tree, with the drive inertia as armature and the gravity)."""
+        return self._model
+
+    @property
+    def reference_configuration(self) -> np.ndarray:
+        """The tree configuration q at the home pose (the assembly branch), (nq,)."""
+        return self._q_home.copy()
+
+    def packed(self, *, rotor_inertia: bool = True):
+        """No compiled form: every user takes the generic path.
+
+        Parameters
+        ----------
+        rotor_inertia : bool
+            Unused.
+
+        Returns
+        -------
+        None
+        """
+        return None
+
+    def link_side(self) -> PinocchioRobot:
+        """The same robot without the drive-side inertia (the backlash plant models the motor).
+
+        Returns
+        -------
+        PinocchioRobot
+        """
+        if not np.any(self.drive_inertia):
+            return self
+        if self._link_side is None:
+            self._link_side = self._rebuilt(drive_inertia=None)
+        return self._link_side
+
+    def replace(self, **scale) -> PinocchioRobot:
+        """A copy with every mass and inertia scaled (a plant's mismatch).
+
+        The keys of :data:`antibacklash.scenario.specs.MASS_KEYS` (``platform_mass``, ``m1``,
+        ..., ``rotor_inertia``) are accepted with one common factor ``s``: every body's mass and
+        rotational inertia (``m -> s m``, ``I -> s I``, the centres of mass kept) and the drive
+        inertia are multiplied by ``s``.
+
+        Parameters
+        ----------
+        **scale : float
+            Factor per parameter name (all equal).
+
+        Returns
+        -------
+        PinocchioRobot
+
+        Raises
+        ------
+        ArgumentError
+            Different factors for different keys.
+        """
+        factors = {float(v) for v in scale.values()}
+        if not factors:
+            return self
+        if len(factors) > 1:
+            raise ArgumentError("PinocchioRobot.replace: a URDF robot scales every mass and "
+                                f"inertia by one factor, got {sorted(factors)}")
+        s = factors.pop()
+        pin = self._pin
+        model = self._model.copy()
+        for k in range(len(model.inertias)):
+            it = model.inertias[k]
+            model.inertias[k] = pin.Inertia(s * it.mass, it.lever.copy(), s * it.inertia)
+        base = np.array(model.armature, dtype=float)
+        base[self._act_v] -= self.drive_inertia
+        model.armature = base
+        args = dict(self._build_args)
+        args["drive_inertia"] = s * self.drive_inertia
+        args["reference"] = self._q_home.copy()
+        args["home"] = self.home.copy()
+        robot = PinocchioRobot(model, **args)
+        robot.table = self.table
+        return robot
+
+    def to_dict(self) -> dict:
+        """The robot table it was loaded from (``file`` an absolute path), for scenario files.
+
+        Returns
+        -------
+        dict
+
+        Raises
+        ------
+        ArgumentError
+            A robot built in code, not from a robot table.
+        """
+        if self.table is None:
+            raise ArgumentError(f"robot {self.name!r} was not loaded from a robot table; "
+                                "load it with antibacklash.robot.load_robot")
+        return dict(self.table)
+
+    def _rebuilt(self, **changes) -> PinocchioRobot:
+        model = self._model.copy()
+        base = np.array(model.armature, dtype=float)
+        base[self._act_v] -= self.drive_inertia
+        model.armature = base
+        args = {**self._build_args, "reference": self._q_home.copy(), "home": self.home.copy(),
+                **changes}
+        robot = PinocchioRobot(model, **args)
+        robot.table = self.table
+        return robot
+
+    # ---------------------------------------------------------------- kinematics (internal)
+    def _setup_frames(self) -> None:
+        """The frames the closures and the task use, and the constant operators over them.
+
+        Frame k (of K) has the support mask ``mask_k`` (the tree velocities that move it); with
+        ``G_k = [[I, -[p_k]x], [0, I]]`` (p_k its origin in the world) its point and angular
+        rows are ``stack_k = mask_k * (G_k J)``, J the world joint Jacobian (6, nv). Stacking
+        them (6K, nv), the closure and task rows are one constant selection ``A_sel``.
+        """
+        model = self._model
+        names = {self.platform, *[x for c in self._closures for x in (c.a, c.b)]}
+        fid = {f: model.getFrameId(f) for f in names}
+        order = sorted(fid, key=lambda f: fid[f])
+        self._fids = [fid[f] for f in order]
+        slot = {f: k for k, f in enumerate(order)}
+        nv, k = model.nv, len(order)
+        self._nv, self._k = nv, k
+        self._euclid = model.nq == nv
+        mask = np.zeros((k, nv))
+        for i, f in enumerate(order):
+            for s in model.supports[model.frames[fid[f]].parentJoint]:
+                if s > 0:
+                    jm = model.joints[s]
+                    mask[i, jm.idx_v:jm.idx_v + jm.nv] = 1.0
+        # rows 3i..3i+2: point rows of frame i; rows 3K + 3i..: its angular rows
+        self._mask6 = np.vstack((np.repeat(mask, 3, axis=0), np.repeat(mask, 3, axis=0)))
+        g6 = np.zeros((6 * k, 6))
+        for i in range(k):
+            g6[3 * i:3 * i + 3, :3] = np.eye(3)
+            g6[3 * k + 3 * i:3 * k + 3 * i + 3, 3:] = np.eye(3)
+        self._g6 = g6
+        # -[p]x = [[0, pz, -py], [-pz, 0, px], [py, -px, 0]]: entries (row, col, sign, p index)
+        gi, gj, gs, gp = [], [], [], []
+        for i in range(k):
+            for r, c, sg, comp in ((0, 4, 1, 2), (0, 5, -1, 1), (1, 3, -1, 2), (1, 5, 1, 0),
+                                   (2, 3, 1, 1), (2, 4, -1, 0)):
+                gi.append(3 * i + r)
+                gj.append(c)
+                gs.append(float(sg))
+                gp.append(3 * i + comp)
+        self._gi, self._gj = np.array(gi), np.array(gj)
+        self._gs, self._gp = np.array(gs), np.array(gp)
+        self._ia = np.array([slot[c.a] for c in self._closures], dtype=int)
+        self._ib = np.array([slot[c.b] for c in self._closures], dtype=int)
+        self._weld = np.array([c.kind == "weld" for c in self._closures], dtype=bool)
+        self._ip = slot[self.platform]
+        nc = len(self._closures)
+        self._n_closure_rows = 3 * nc + 3 * int(self._weld.sum())
+        # closure rows (all): point i: rows of a - rows of b; then the welds' angular rows
+        dfull = np.zeros((self._n_closure_rows, 6 * k))
+        for i in range(nc):
+            a, b = self._ia[i], self._ib[i]
+            for r in range(3):
+                dfull[3 * i + r, 3 * a + r] += 1.0
+                dfull[3 * i + r, 3 * b + r] -= 1.0
+        row = 3 * nc
+        for i in np.flatnonzero(self._weld):
+            a, b = self._ia[i], self._ib[i]
+            for r in range(3):
+                dfull[row + r, 3 * k + 3 * a + r] += 1.0
+                dfull[row + r, 3 * k + 3 * b + r] -= 1.0
+            row += 3
+        self._dfull = dfull
+        self._dpos = dfull[:3 * nc, :3 * k].copy()  # the point residuals from the positions
+        ip = self._ip
+        task_rows = {"planar": [3 * ip, 3 * ip + 1, 3 * k + 3 * ip + 2],
+                     "planar-xy": [3 * ip, 3 * ip + 1],
+                     "translation": [3 * ip, 3 * ip + 1, 3 * ip + 2],
+                     "spatial": [3 * ip, 3 * ip + 1, 3 * ip + 2, 3 * k + 3 * ip,
+                                 3 * k + 3 * ip + 1, 3 * k + 3 * ip + 2]}[self.task_name]
+        tsel = np.zeros((len(task_rows), 6 * k))
+        tsel[np.arange(len(task_rows)), task_rows] = 1.0
+        self._tsel = tsel
+        self._angle = np.array([c.kind == "angle" for c in self.task], dtype=bool)
+        sel = np.zeros((nv, self.n))
+        sel[self._act_v, np.arange(self.n)] = 1.0
+        self._sel = sel
+        self._e_q: np.ndarray | None = None
+
+    def _reference_q(self, reference) -> np.ndarray:
+        model = self._model
+        q = self._pin.neutral(model)
+        if reference is None:
+            return q
+        if isinstance(reference, Mapping):
+            names = list(model.names)
+            for jn, val in reference.items():
+                if jn not in names:
+                    raise _err(f"reference.{jn}", f"joint {jn!r} is not in the robot's tree",
+                               self.source)
+                jm = model.joints[names.index(jn)]
+                vals = np.atleast_1d(np.asarray(val, dtype=float))
+                if vals.size != jm.nq or not np.all(np.isfinite(vals)):
+                    raise _err(f"reference.{jn}", f"expected {jm.nq} finite value(s)",
+                               self.source)
+                q[jm.idx_q:jm.idx_q + jm.nq] = vals
+            return q
+        q = np.array(reference, dtype=float)
+        if q.shape != (model.nq,) or not np.all(np.isfinite(q)):
+            raise _err("reference", f"expected a table of joint values or {model.nq} values",
+                       self.source)
+        return q
+
+    def _selection(self) -> np.ndarray:
+        """A_sel (rows of [Jc; Jy] from the stacked frame rows), with the chosen closure rows."""
+        return np.vstack((self._dfull[self._rows], self._tsel))
+
+    def _random_configuration(self, seed: int) -> np.ndarray:
+        pin, model = self._pin, self._model
+        rng = np.random.default_rng(seed)
+        q = pin.neutral(model)
+        dq = rng.uniform(-np.pi, np.pi, model.nv)
+        return pin.integrate(model, q, dq)
+
+    def _eval(self, q) -> None:
+        """Kinematics at q: frame positions, the stacked rows, the pose and [Jc; Jy]."""
+        pin, model, data = self._pin, self._model, self._data
+        pin.computeJointJacobians(model, data, q)
+        upd = pin.updateFramePlacement
+        pos = np.array([upd(model, data, f).translation for f in self._fids])
+        rot = upd(model, data, self._fids[self._ip]).rotation
+        g6 = self._g6
+        g6[self._gi, self._gj] = self._gs * pos.ravel()[self._gp]
+        stack = self._mask6 * (g6 @ data.J)
+        pose = self._task_pose(pos[self._ip], rot)
+        a = self._asel @ stack
+        einv = None
+        if self.task_name == "spatial":
+            einv = np.linalg.inv(pin.rpy.computeRpyJacobian(pose[3:], pin.WORLD))
+            a[-3:] = einv @ a[-3:]
+        self._e_q, self._e_pos, self._e_stack, self._e_pose = q, pos, stack, pose
+        self._e_a, self._e_einv = a, einv
+        self._e_res = None
+
+    def _closure_residual(self) -> np.ndarray:
+        """All closure residuals at the evaluated q: p_a - p_b, and for welds the rotation
+        error R_b log3(R_b^T R_a) (rad, world)."""
+        res = self._dpos @ self._e_pos.ravel()
+        if self._weld.any():
+            pin, model, data = self._pin, self._model, self._data
+            extra = []
+            for i in np.flatnonzero(self._weld):
+                ra = pin.updateFramePlacement(model, data, self._fids[self._ia[i]]).rotation.copy()
+                rb = pin.updateFramePlacement(model, data, self._fids[self._ib[i]]).rotation
+                extra.append(rb @ pin.log3(rb.T @ ra))
+            res = np.concatenate((res, *extra))
+        return res
+
+    def _closure_jacobian(self, q) -> np.ndarray:
+        """All closure rows (before the row choice) at q."""
+        self._eval(q)
+        return self._dfull @ self._e_stack
+
+    def _task_pose(self, p, rot) -> np.ndarray:
+        t = self.task_name
+        if t == "planar":
+            return np.array([p[0], p[1], math.atan2(rot[1, 0], rot[0, 0])])
+        if t == "planar-xy":
+            return p[:2].copy()
+        if t == "translation":
+            return p.copy()
+        return np.concatenate((p, self._pin.rpy.matrixToRpy(rot)))
+
+    def _task_error(self, pose, target) -> np.ndarray:
+        e = pose - target
+        if self._angle.any():
+            e[self._angle] = (e[self._angle] + math.pi) % (2.0 * math.pi) - math.pi
+        return e
+
+    def _step(self, q, dq) -> np.ndarray:
+        return q + dq if self._euclid else self._pin.integrate(self._model, q, dq)
+
+    def _close(self, q, *, tol: float = 1e-13, max_iter: int = 60):
+        """Close the loops from q with the tree's joints free (least-norm Newton steps)."""
+        for _ in range(max_iter):
+            jc = self._closure_jacobian(q)
+            res = self._closure_residual()
+            if np.max(np.abs(res)) < tol:
+                return q
+            q = self._step(q, -np.linalg.lstsq(jc, res, rcond=None)[0])
+        return None
+
+    def _worst_loop(self, q) -> str:
+        self._eval(q)
+        gap = np.linalg.norm((self._dpos @ self._e_pos.ravel()).reshape(-1, 3), axis=1)
+        i = int(np.argmax(gap))
+        c = self._closures[i]
+        return f"closure loop {i + 1} ({c.a} - {c.b}) leaves a gap of {gap[i]:.3g} m"
+
+    def _platform_constrained(self) -> bool:
+        """Whether a closure frame sits on the platform's body or beyond it in the tree."""
+        model = self._model
+        jp = model.frames[self._fids[self._ip]].parentJoint
+        for c in self._closures:
+            for f in (c.a, c.b):
+                if jp in list(model.supports[model.frames[model.getFrameId(f)].parentJoint]):
+                    return True
+        return False
+
+    def _solve(self, pose, start=None, *, tol: float = 1e-13, max_iter: int = 25) -> np.ndarray:
+        """Tree configuration q at ``pose``: Newton on [closures; task(q) - pose] from
+        ``start`` (default the last solution, whose kinematics are kept: its step is the
+        predictor R dy); raises UnreachablePoseError naming the loop that does not close."""
+        q = self._q if start is None else start
+        for _ in range(max_iter):
+            if self._e_q is not q:
+                self._eval(q)
+            res = np.concatenate((self._closure_residual()[self._rows],
+                                  self._task_error(self._e_pose, pose)))
+            if not np.all(np.isfinite(res)):
+                break
+            if np.max(np.abs(res)) < tol:
+                self._q = q
+                return q
+            try:
+                dq = np.linalg.solve(self._e_a, res)
+            except np.linalg.LinAlgError:
+                break
+            if not np.all(np.isfinite(dq)) or np.max(np.abs(dq)) > 2.0:
+                break
+            q = self._step(q, -dq)
+        if start is None and hasattr(self, "_q_home"):
+            # no convergence from the last solution: from the home assembly, in steps
+            qc = self._continue_from_home(pose)
+            if qc is not None:
+                self._q = qc
+                return qc
+        raise self._unreachable(pose, q)
+
+    def _continue_from_home(self, pose):
+        q = self._q_home
+        err = self._task_error(np.array(pose, dtype=float), self.home)
+        steps = 10
+        for k in range(1, steps + 1):
+            try:
+                q = self._solve(self.home + err * (k / steps), q)
+            except UnreachablePoseError:
+                return None
+        return q
+
+    def _unreachable(self, pose, q) -> UnreachablePoseError:
+        try:
+            reason = self._worst_loop(q) + " (no assembly on the reference branch)"
+        except (ValueError, RuntimeError, np.linalg.LinAlgError):
+            reason = "the loops do not close (no assembly on the reference branch)"
+        self._e_q = None
+        return UnreachablePoseError(_pose3(pose), None, reason)
+
+    def _state(self, pose) -> np.ndarray:
+        """q at ``pose`` (its kinematics evaluated), cached for the last pose asked."""
+        p = _vector(pose, self.m, "pose")
+        key = p.tobytes()
+        if key == self._cache_key and self._e_q is self._q:
+            return self._q
+        q = self._solve(p)
+        self._cache_key = key
+        return q
+
+    # --------------------------------------------------------------- public kinematics
+    def tree_configuration(self, pose) -> np.ndarray:
+        """The tree configuration q at ``pose`` (the assembly branch kept by continuation).
+
+        Parameters
+        ----------
+        pose : array_like, shape (m,)
+            Task coordinates (m, rad).
+
+        Returns
+        -------
+        numpy.ndarray, shape (nq,)
+            rad and m.
+
+        Raises
+        ------
+        UnreachablePoseError
+            Naming the loop that does not close.
+        """
+        return self._state(pose).copy()
+
+    def drive_positions(self, pose) -> np.ndarray:
+        """Inverse kinematics of the drives: the actuated joints' positions at ``pose``.
+
+        Parameters
+        ----------
+        pose : array_like, shape (m,)
+            Task coordinates (m, rad).
+
+        Returns
+        -------
+        numpy.ndarray, shape (n,)
+            rad (revolute) or m (prismatic).
+
+        Raises
+        ------
+        UnreachablePoseError
+            Naming the loop that does not close.
+        """
+        return self._state(pose)[self._act_q].copy()
+
+    def check_reach(self, pose) -> None:
+        """Raise if ``pose`` cannot be reached (a loop that does not close, or a singular pose).
+
+        Parameters
+        ----------
+        pose : array_like, shape (m,)
+            Task coordinates (m, rad).
+
+        Raises
+        ------
+        UnreachablePoseError
+            Naming the closure loop (frames) or the singularity.
+        """
+        self._state(pose)
+        s = np.linalg.svd(self._e_a, compute_uv=False)
+        if s[-1] <= 1e-9 * s[0]:
+            raise UnreachablePoseError(_pose3(pose), None, "a parallel singularity (the closure "
+                                       "and task rows [Jc; Jy] lose rank)")
+
+    def _inverse(self) -> np.ndarray:
+        """[Jc; Jy]^-1 at the evaluated q (its last m columns are R = dq/dy)."""
+        return np.linalg.inv(self._e_a)
+
+    def actuator_jacobian(self, pose) -> np.ndarray:
+        """J_a = S R (n, m): drive velocities = J_a y'.
+
+        Parameters
+        ----------
+        pose : array_like, shape (m,)
+            Task coordinates (m, rad).
+
+        Returns
+        -------
+        numpy.ndarray, shape (n, m)
+        """
+        self._state(pose)
+        return self._inverse()[self._act_v, self._nv - self.m:]
+
+    def velocity_map(self, pose) -> np.ndarray:
+        """R = dq/dy (nv, m): the tree's joint velocities v = R y'.
+
+        Parameters
+        ----------
+        pose : array_like, shape (m,)
+            Task coordinates (m, rad).
+
+        Returns
+        -------
+        numpy.ndarray, shape (nv, m)
+        """
+        self._state(pose)
+        return self._inverse()[:, self._nv - self.m:]
+
+    def drive_velocity(self, pose, velocity) -> np.ndarray:
+        """Drive velocities J_a y' (rad/s or m/s).
+
+        Parameters
+        ----------
+        pose : array_like, shape (m,)
+            Task coordinates (m, rad).
+        velocity : array_like, shape (m,)
+            Their rates (m/s, rad/s).
+
+        Returns
+        -------
+        numpy.ndarray, shape (n,)
+        """
+        return self.actuator_jacobian(pose) @ _vector(velocity, self.m, "velocity")
+
+    def forward_kinematics(self, drives, guess=None, *, tol: float = 1e-12,
+                           max_iter: int = 50) -> np.ndarray:
+        """The pose from the drive positions: Gauss-Newton on [closures; S q - drives].
+
+        Parameters
+        ----------
+        drives : array_like, shape (n,)
+            Drive positions, rad or m.
+        guess : array_like, shape (m,), optional
+            A pose near the answer (default the last solution).
+        tol : float
+            Tolerance on the residuals.
+        max_iter : int
+            Iterations at most.
+
+        Returns
+        -------
+        numpy.ndarray, shape (m,)
+
+        Raises
+        ------
+        UnreachablePoseError
+            It does not converge.
+        """
+        d = _vector(drives, self.n, "drives")
+        q = self._state(guess) if guess is not None else self._q
+        nc = len(self._rows)
+        for _ in range(max_iter):
+            if self._e_q is not q:
+                self._eval(q)
+            res = np.concatenate((self._closure_residual()[self._rows], q[self._act_q] - d))
+            if np.max(np.abs(res)) < tol:
+                return self._e_pose.copy()
+            jac = np.vstack((self._e_a[:nc], self._sel.T))
+            q = self._step(q, -np.linalg.lstsq(jac, res, rcond=None)[0])
+        raise UnreachablePoseError(_pose3(self._e_pose), None,
+                                   "forward kinematics did not converge")
+
+    # ---------------------------------------------------------------------- dynamics
+    def _terms(self, pose, velocity):
+        """R (nv, m), a0 (nv,), M (nv, nv) and M a0 + h (nv,) at a state."""
+        pin, model, data = self._pin, self._model, self._data
+        q = self._state(pose)
+        yd = _vector(velocity, self.m, "velocity")
+        k3 = 3 * self._k
+        ainv = np.linalg.inv(self._e_a)
+        r = ainv[:, self._nv - self.m:]
+        v = r @ yd
+        pin.computeJointJacobiansTimeVariation(model, data, q, v)
+        # drift of the stacked rows: (G dJ) v masked, plus w x p' for the points
+        sv = self._e_stack @ v
+        drift = (self._mask6 * (self._g6 @ data.dJ)) @ v
+        w, pd = sv[k3:].reshape(-1, 3), sv[:k3].reshape(-1, 3)
+        drift[:k3] += (w[:, _I1] * pd[:, _I2] - w[:, _I2] * pd[:, _I1]).ravel()
+        g = self._asel @ drift
+        if self._e_einv is not None:  # rpy'' = E^-1 (alpha - E' rpy')
+            de = pin.rpy.computeRpyJacobianTimeDerivative(self._e_pose[3:], yd[3:], pin.WORLD)
+            g[-3:] = self._e_einv @ (g[-3:] - de @ yd[3:])
+        a0 = -(ainv @ g)
+        tau0 = pin.rnea(model, data, q, v, a0)      # M a0 + h (armature included)
+        mm = pin.crba(model, data, q)
+        return r, a0, mm, tau0
+
+    def dynamics(self, pose, velocity) -> tuple[np.ndarray, np.ndarray]:
+        """(f, B) of y'' = B u - f (drive-side inertia included).
+
+        ``M_r = R^T M R``, ``f = M_r^-1 R^T (M a0 + h)``, ``B = M_r^-1 (S R)^T`` with
+        ``[Jc; Jy] R = [0; I]`` and ``[Jc; Jy] a0 = -[gc; gy]`` (docs/design.md, section 12).
+
+        Parameters
+        ----------
+        pose : array_like, shape (m,)
+            Task coordinates (m, rad).
+        velocity : array_like, shape (m,)
+            Their rates (m/s, rad/s).
+
+        Returns
+        -------
+        (numpy.ndarray, numpy.ndarray)
+            ``f`` (m,) in m/s^2 and rad/s^2 and ``B`` (m, n).
+
+        Raises
+        ------
+        UnreachablePoseError
+            Naming the loop that does not close.
+        """
+        r, _, mm, tau0 = self._terms(pose, velocity)
+        m, n = self.m, self.n
+        w = np.empty((self._nv, m + n + 1))
+        w[:, :m] = mm @ r
+        w[:, m:m + n] = self._sel
+        w[:, m + n] = tau0
+        x = r.T @ w
+        sol = np.linalg.solve(x[:, :m], x[:, m:])
+        return sol[:, n], sol[:, :n]
+
+    def acceleration(self, pose, velocity, u) -> np.ndarray:
+        """y'' = B u - f for drive efforts u (N m or N).
+
+        Parameters
+        ----------
+        pose : array_like, shape (m,)
+            Task coordinates (m, rad).
+        velocity : array_like, shape (m,)
+            Their rates (m/s, rad/s).
+        u : array_like, shape (n,)
+            Drive efforts, N m (revolute) or N (prismatic).
+
+        Returns
+        -------
+        numpy.ndarray, shape (m,)
+        """
+        f, b = self.dynamics(pose, velocity)
+        return b @ _vector(u, self.n, "u") - f
+
+    def mass_matrix(self, pose) -> np.ndarray:
+        """Reduced mass matrix M_r = R^T M R (m, m), kg / kg m^2.
+
+        Parameters
+        ----------
+        pose : array_like, shape (m,)
+            Task coordinates (m, rad).
+
+        Returns
+        -------
+        numpy.ndarray, shape (m, m)
+        """
+        q = self._state(pose)
+        r = self._inverse()[:, self._nv - self.m:]
+        return r.T @ self._pin.crba(self._model, self._data, q) @ r
+
+    def kinetic_energy(self, pose, velocity) -> float:
+        """T = 1/2 y'^T M_r y' (J).
+
+        Parameters
+        ----------
+        pose : array_like, shape (m,)
+            Task coordinates (m, rad).
+        velocity : array_like, shape (m,)
+            Their rates (m/s, rad/s).
+
+        Returns
+        -------
+        float
+        """
+        v = _vector(velocity, self.m, "velocity")
+        return 0.5 * float(v @ self.mass_matrix(pose) @ v)
+
+    def null_space(self, pose) -> np.ndarray:
+        """Orthonormal basis N (n, r) of the null space of J_a^T (B N = 0); for r = 1 the
+        generalised cross product of J_a's columns (a smooth sign across the workspace).
+
+        Parameters
+        ----------
+        pose : array_like, shape (m,)
+            Task coordinates (m, rad).
+
+        Returns
+        -------
+        numpy.ndarray, shape (n, r)
+        """
+        ja = self.actuator_jacobian(pose)
+        if self.redundancy == 1:
+            cof = np.array([(-1) ** j * np.linalg.det(np.delete(ja, j, axis=0))
+                            for j in range(self.n)])
+            return (cof / np.linalg.norm(cof))[:, None]
+        _, _, vt = np.linalg.svd(ja.T)
+        return vt[self.m:].T.copy()
+
+    def null_sign_pattern(self, pose, tol: float = 1e-9) -> np.ndarray | None:
+        """Signs (+1/-1/0) of the null-space vector for r = 1 (None otherwise).
+
+        Parameters
+        ----------
+        pose : array_like, shape (m,)
+            Task coordinates (m, rad).
+        tol : float
+            Components below it count as zero.
+
+        Returns
+        -------
+        numpy.ndarray or None
+        """
+        if self.redundancy != 1:
+            return None
+        v = self.null_space(pose)[:, 0]
+        return np.where(np.abs(v) > tol, np.sign(v), 0.0)
+
+    # -------------------------------------------------------------------- description
+    def describe(self) -> dict[str, Any]:
+        """JSON-able summary: type, name, source file, m, n, task and drives.
+
+        Returns
+        -------
+        dict
+        """
+        return {"type": "urdf", "name": self.name, "source": self.source, "m": self.m,
+                "n": self.n, "redundancy": self.redundancy, "task": self.task_name,
+                "coordinates": [c.name for c in self.task],
+                "drives": [{"name": d.name, "kind": d.kind} for d in self.drives],
+                "platform": self.platform,
+                "closures": [{"frames": [c.a, c.b], "kind": c.kind} for c in self._closures],
+                "gravity": self.gravity.tolist(), "drive_inertia": self.drive_inertia.tolist(),
+                "home": self.home.tolist()}
+
+    def segments(self, pose) -> list[np.ndarray]:
+        """Polylines for drawing, m: one per chain of the tree (joint origins from the root to
+        each leaf), and one per closure (its two frames' origins).
+
+        Parameters
+        ----------
+        pose : array_like, shape (m,)
+            Task coordinates (m, rad).
+
+        Returns
+        -------
+        list of numpy.ndarray
+            (k, 2) for a planar task, else (k, 3).
+        """
+        q = self._state(pose)
+        pin, model, data = self._pin, self._model, self._data
+        pin.framesForwardKinematics(model, data, q)
+        dim = 2 if self._planar else 3
+        children = set(model.parents[1:])
+        lines = []
+        for j in range(1, model.njoints):
+            if j in children:
+                continue
+            chain = [s for s in model.supports[j]]
+            pts = [data.oMi[s].translation[:dim] for s in chain]
+            ends = [data.oMf[f].translation[:dim] for f in range(len(model.frames))
+                    if model.frames[f].parentJoint == j and
+                    model.frames[f].type == pin.FrameType.BODY]
+            if ends:
+                far = max(ends, key=lambda p: float(np.linalg.norm(p - pts[-1])))
+                pts.append(far)
+            lines.append(np.array(pts))
+        for c in self._closures:
+            a = data.oMf[model.getFrameId(c.a)].translation[:dim]
+            b = data.oMf[model.getFrameId(c.b)].translation[:dim]
+            lines.append(np.array([a, b]))
+        return lines
+
+
+_I1, _I2 = [1, 2, 0], [2, 0, 1]  # cross product a x b = a[I1] b[I2] - a[I2] b[I1]
+
+
+def _rank(a) -> int:
+    if a.size == 0:
+        return 0
+    s = np.linalg.svd(a, compute_uv=False)
+    return int(np.sum(s > 1e-9 * max(1.0, s[0])))
+
+
+def _vector(v, size: int, name: str) -> np.ndarray:
+    a = np.asarray(v, dtype=float)
+    if a.shape != (size,):
+        raise ArgumentError(f"{name}: expected {size} values, got shape {a.shape}")
+    if not np.all(np.isfinite(a)):
+        raise ArgumentError(f"{name}: expected finite values, got {a.tolist()}")
+    return a
+
+
+def _pose3(pose) -> tuple[float, float, float]:
+    """A pose for UnreachablePoseError's message (x, y, and psi or 0)."""
+    p = np.asarray(pose, dtype=float).ravel()
+    return (float(p[0]) if p.size > 0 else 0.0, float(p[1]) if p.size > 1 else 0.0,
+            float(p[2]) if p.size > 2 else 0.0)
+
