@@ -98,11 +98,11 @@ def output_file(path, suffixes: tuple[str, ...], flag: str = "--out") -> Path:
 
 
 def _load_robot(path: str | None):
-    from ..robot import Robot
+    from ..robot import Robot, load_robot
 
     if path is None:
         return Robot.default()
-    return Robot.from_toml(path)
+    return load_robot(path)
 
 
 # --------------------------------------------------------------------------------------- robot

@@ -2,6 +2,9 @@
 
 * :mod:`.interface`: :class:`ParallelRobot`, the interface every robot meets, with
   :class:`Coordinate`, :class:`Drive` and :data:`TASKS`;
+* :mod:`.loading`: :func:`load_robot`, the robot of any robot file (native n-RRR or URDF);
+* :mod:`.pinocchio`: :class:`PinocchioRobot`, any parallel robot from a URDF/MJCF tree with loop
+  closures (the optional ``pinocchio`` extra);
 * :mod:`.parameters`: the parameter schema, :func:`default_parameters`, TOML reading/writing and
   validation;
 * :mod:`.model`: :class:`Robot`, the kinematics and the reduced model ``y'' = -f + B u``;
@@ -11,8 +14,11 @@
 """
 
 from .interface import TASKS, Coordinate, Drive, ParallelRobot
+from .loading import load_robot
 from .model import HOME, LegState, Robot
 from .parameters import default_parameters
+from .pinocchio import PinocchioRobot
 
-__all__ = ["HOME", "TASKS", "Coordinate", "Drive", "LegState", "ParallelRobot", "Robot",
+__all__ = ["HOME", "TASKS", "Coordinate", "Drive", "LegState", "ParallelRobot", "PinocchioRobot",
+           "Robot", "load_robot",
            "default_parameters"]

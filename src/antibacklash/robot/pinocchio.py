@@ -26,7 +26,6 @@ from collections.abc import Mapping, Sequence
 from typing import Any
 
 import numpy as np
-import scipy.linalg
 
 from ..errors import ArgumentError, RobotConfigError, UnreachablePoseError
 from .interface import TASKS, Coordinate, Drive
@@ -219,6 +218,8 @@ class PinocchioRobot:
             raise _err("closures", f"the closure Jacobian loses rank at home (rank {rank} of "
                        f"{generic}): a singular assembly", source)
         # the independent closure rows, once: a rank-revealing QR of Jc^T
+        import scipy.linalg
+
         _, _, piv = scipy.linalg.qr(jc.T, pivoting=True, mode="economic")
         self._rows = np.sort(piv[:rank])
         self._asel = self._selection()

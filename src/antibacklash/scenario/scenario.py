@@ -60,7 +60,7 @@ from .. import schema as sch
 from ..allocation import DriveBounds, sign_patterns
 from ..errors import ArgumentError, BoundsError, ConfigError, ScenarioError, UnreachablePoseError
 from ..plants import PLANTS
-from ..robot import Robot
+from ..robot import Robot, load_robot
 from ..simulation import simulate
 from ..trajectory import Reference
 from ..trajectory.config import reference_from_scenario
@@ -532,6 +532,9 @@ def _build(d, source, base_dir: Path, robot_file) -> Scenario:
 def robot_from_scenario(d, base_dir: Path, robot_file=None) -> Robot:
     """The scenario's robot: ``robot_file`` if given, else its ``robot`` key, else the default.
 
+    A robot file or ``[robot]`` table of any kind (:func:`~antibacklash.robot.load_robot`: the
+    n-RRR schema, or ``type = "urdf"`` with its ``file`` relative to the scenario's folder).
+
     Parameters
     ----------
     d : mapping
@@ -545,7 +548,7 @@ def robot_from_scenario(d, base_dir: Path, robot_file=None) -> Robot:
     Robot
     """
     if robot_file is not None:
-        return Robot.from_toml(robot_file)
+        return load_robot(robot_file)
     value = d.get("robot")
     if value is None:
         return Robot.default()
@@ -557,10 +560,10 @@ def robot_from_scenario(d, base_dir: Path, robot_file=None) -> Robot:
             raise _E("robot", "an existing robot file", value, message=f"no such robot file {value!r}")
         if not file.is_file():
             raise _E("robot", "a robot file", value, message=f"{value!r} is not a file")
-        return Robot.from_toml(file)
+        return load_robot(file)
     if isinstance(value, Mapping):
         try:
-            return Robot.from_dict(dict(value))
+            return load_robot(dict(value), base_dir=base_dir)
         except ConfigError as exc:
             raise _E(f"robot.{exc.key}", exc.expected, exc.got, message=exc._message) from None
     raise _E("robot", "a robot file name or a [robot] table", value)
