@@ -229,7 +229,7 @@ def test_singular_assembly_is_refused(tmp_path):
     """A five-bar whose two legs are stretched along one line at home: the closure Jacobian
     loses rank there."""
     legs = []
-    for k, (bx, yaw) in enumerate(((-0.65, 0.0), (0.65, np.pi)), start=1):
+    for k, bx in enumerate((-0.65, 0.65), start=1):
         legs.append(f"""
   <joint name="drive{k}" type="revolute"><parent link="base"/><child link="a{k}"/>
     <origin xyz="{bx} 0 0" rpy="0 0 0"/><axis xyz="0 0 1"/>

@@ -490,8 +490,8 @@ class PinocchioRobot:
                 dfull[3 * i + r, 3 * a + r] += 1.0
                 dfull[3 * i + r, 3 * b + r] -= 1.0
         row = 3 * nc
-        for i in np.flatnonzero(self._weld):
-            a, b = self._ia[i], self._ib[i]
+        for iw in np.flatnonzero(self._weld):
+            a, b = int(self._ia[iw]), int(self._ib[iw])
             for r in range(3):
                 dfull[row + r, 3 * k + 3 * a + r] += 1.0
                 dfull[row + r, 3 * k + 3 * b + r] -= 1.0
@@ -687,7 +687,7 @@ class PinocchioRobot:
         p = _vector(pose, self.m, "pose")
         key = p.tobytes()
         if key == self._cache_key and self._e_q is self._q:
-            return self._q
+            return self._q  # type: ignore[return-value]
         q = self._solve(p)
         self._cache_key = key
         return q
