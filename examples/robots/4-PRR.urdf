@@ -1,5 +1,5 @@
 <?xml version="1.0"?>
-<!-- A 4-PRR robot: four linear axes (prismatic drives) in a pinwheel, each with a passive hinge, a 0.5 m link and a passive platform joint. Written by generate_urdf.py. -->
+<!-- A 4-PRR robot: four linear axes (prismatic drives) in a pinwheel, each with a passive hinge, a 0.7 m link and a passive platform joint. Written by generate_urdf.py. -->
 <robot name="4-PRR">
   <link name="base"/>
   <joint name="axis1" type="prismatic">
@@ -25,15 +25,15 @@
   </joint>
   <link name="link1">
     <inertial>
-      <origin xyz="0.25 0.0 0" rpy="0 0 0"/>
+      <origin xyz="0.35 0.0 0" rpy="0 0 0"/>
       <mass value="0.8"/>
-      <inertia ixx="0.016666666666666666" ixy="0" ixz="0" iyy="0.016666666666666666" iyz="0" izz="0.016666666666666666"/>
+      <inertia ixx="0.03266666666666666" ixy="0" ixz="0" iyy="0.03266666666666666" iyz="0" izz="0.03266666666666666"/>
     </inertial>
   </link>
   <joint name="platform_joint" type="revolute">
     <parent link="link1"/>
     <child link="anchor1"/>
-    <origin xyz="0.5 0.0 0" rpy="0 0 0.0"/>
+    <origin xyz="0.7 0.0 0" rpy="0 0 0.0"/>
     <axis xyz="0 0 1"/>
     <limit lower="-1e3" upper="1e3" effort="1e6" velocity="1e3"/>
   </joint>
@@ -73,15 +73,15 @@
   </joint>
   <link name="link2">
     <inertial>
-      <origin xyz="0.25 0.0 0" rpy="0 0 0"/>
+      <origin xyz="0.35 0.0 0" rpy="0 0 0"/>
       <mass value="0.8"/>
-      <inertia ixx="0.016666666666666666" ixy="0" ixz="0" iyy="0.016666666666666666" iyz="0" izz="0.016666666666666666"/>
+      <inertia ixx="0.03266666666666666" ixy="0" ixz="0" iyy="0.03266666666666666" iyz="0" izz="0.03266666666666666"/>
     </inertial>
   </link>
   <joint name="tip2_fixed" type="fixed">
     <parent link="link2"/>
     <child link="tip2"/>
-    <origin xyz="0.5 0.0 0" rpy="0 0 0.0"/>
+    <origin xyz="0.7 0.0 0" rpy="0 0 0.0"/>
   </joint>
   <link name="tip2"/>
   <joint name="anchor2_fixed" type="fixed">
@@ -113,15 +113,15 @@
   </joint>
   <link name="link3">
     <inertial>
-      <origin xyz="0.25 0.0 0" rpy="0 0 0"/>
+      <origin xyz="0.35 0.0 0" rpy="0 0 0"/>
       <mass value="0.8"/>
-      <inertia ixx="0.016666666666666666" ixy="0" ixz="0" iyy="0.016666666666666666" iyz="0" izz="0.016666666666666666"/>
+      <inertia ixx="0.03266666666666666" ixy="0" ixz="0" iyy="0.03266666666666666" iyz="0" izz="0.03266666666666666"/>
     </inertial>
   </link>
   <joint name="tip3_fixed" type="fixed">
     <parent link="link3"/>
     <child link="tip3"/>
-    <origin xyz="0.5 0.0 0" rpy="0 0 0.0"/>
+    <origin xyz="0.7 0.0 0" rpy="0 0 0.0"/>
   </joint>
   <link name="tip3"/>
   <joint name="anchor3_fixed" type="fixed">
@@ -153,15 +153,15 @@
   </joint>
   <link name="link4">
     <inertial>
-      <origin xyz="0.25 0.0 0" rpy="0 0 0"/>
+      <origin xyz="0.35 0.0 0" rpy="0 0 0"/>
       <mass value="0.8"/>
-      <inertia ixx="0.016666666666666666" ixy="0" ixz="0" iyy="0.016666666666666666" iyz="0" izz="0.016666666666666666"/>
+      <inertia ixx="0.03266666666666666" ixy="0" ixz="0" iyy="0.03266666666666666" iyz="0" izz="0.03266666666666666"/>
     </inertial>
   </link>
   <joint name="tip4_fixed" type="fixed">
     <parent link="link4"/>
     <child link="tip4"/>
-    <origin xyz="0.5 0.0 0" rpy="0 0 0.0"/>
+    <origin xyz="0.7 0.0 0" rpy="0 0 0.0"/>
   </joint>
   <link name="tip4"/>
   <joint name="anchor4_fixed" type="fixed">

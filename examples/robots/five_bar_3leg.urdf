@@ -5,7 +5,7 @@
   <joint name="drive1" type="revolute">
     <parent link="base"/>
     <child link="link1_1"/>
-    <origin xyz="-0.25 0.0 0" rpy="0 0 0.0"/>
+    <origin xyz="2.4492935982947065e-17 -0.4 0" rpy="0 0 0.0"/>
     <axis xyz="0 0 1"/>
     <limit lower="-1e3" upper="1e3" effort="1e6" velocity="1e3"/>
   </joint>
@@ -45,7 +45,7 @@
   <joint name="drive2" type="revolute">
     <parent link="base"/>
     <child link="link1_2"/>
-    <origin xyz="0.25 0.0 0" rpy="0 0 0.0"/>
+    <origin xyz="0.3464101615137755 0.19999999999999998 0" rpy="0 0 0.0"/>
     <axis xyz="0 0 1"/>
     <limit lower="-1e3" upper="1e3" effort="1e6" velocity="1e3"/>
   </joint>
@@ -79,7 +79,7 @@
   <joint name="drive3" type="revolute">
     <parent link="base"/>
     <child link="link1_3"/>
-    <origin xyz="0.0 -0.25 0" rpy="0 0 0.0"/>
+    <origin xyz="-0.3464101615137755 0.19999999999999998 0" rpy="0 0 0.0"/>
     <axis xyz="0 0 1"/>
     <limit lower="-1e3" upper="1e3" effort="1e6" velocity="1e3"/>
   </joint>

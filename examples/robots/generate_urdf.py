@@ -120,13 +120,14 @@ def rrr(name: str, file: str, comment: str, *, bracket: float = 0.0,
 
 
 def five_bar() -> dict:
-    """Three RR legs from three bases meeting at the end effector (home (0, 0.2) m)."""
+    """Three RR legs from bases at 120 degrees on a circle of 0.4 m meeting at the effector."""
     l1, l2 = 0.3, 0.35
     m1, m2 = 1.0, 0.8
-    home = (0.0, 0.2)
+    home = (0.0, 0.0)
     u = Urdf("five_bar_3leg")
-    bases = [(-0.25, 0.0), (0.25, 0.0), (0.0, -0.25)]
-    elbows = [-1, 1, 1]
+    bases = [(0.4 * math.cos(a), 0.4 * math.sin(a))
+             for a in (-math.pi / 2, math.pi / 6, 5 * math.pi / 6)]
+    elbows = [1, 1, 1]
     reference: dict[str, float] = {}
     for k, (bx, by) in enumerate(bases, start=1):
         u.joint(f"drive{k}", "revolute", "base", f"link1_{k}", (bx, by))
@@ -147,8 +148,8 @@ def five_bar() -> dict:
 
 
 def prr() -> dict:
-    """4-PRR: rail k along R(k 90 deg) x through R(k 90 deg) (0, -0.5) m, link 0.5 m."""
-    length, carriage, link_mass = 0.5, 1.0, 0.8
+    """4-PRR: rail k along R(k 90 deg) x through R(k 90 deg) (0, -0.5) m, link 0.7 m."""
+    length, carriage, link_mass = 0.7, 1.0, 0.8
     u = Urdf("4-PRR")
     anchor = (-0.07, -0.07)
     reference: dict[str, float] = {}
@@ -162,7 +163,7 @@ def prr() -> dict:
         u.joint(f"hinge{n}", "revolute", f"carriage{n}", f"link{n}")
         u.link(f"link{n}", link_mass, link_mass * length**2 / 12.0, (length / 2, 0.0))
         pa = (c * anchor[0] - s * anchor[1], s * anchor[0] + c * anchor[1])
-        # in the rail's frame the anchor is at (-0.07, 0.43): the carriage sits 0.255 m before it
+        # in the rail's frame the anchor is at (-0.07, 0.43): the carriage sits 0.552 m before it
         rise = 0.5 - 0.07
         run = math.sqrt(length**2 - rise**2)
         reference[f"axis{n}"] = anchor[0] - run
@@ -179,7 +180,7 @@ def prr() -> dict:
             u.joint(f"anchor{n}_fixed", "fixed", "platform", f"anchor{n}", pa)
             u.link(f"anchor{n}")
     u.write("4-PRR.urdf", "A 4-PRR robot: four linear axes (prismatic drives) in a pinwheel, "
-            "each with a passive hinge, a 0.5 m link and a passive platform joint. Written by "
+            "each with a passive hinge, a 0.7 m link and a passive platform joint. Written by "
             "generate_urdf.py.")
     return reference
 
@@ -219,7 +220,7 @@ if __name__ == "__main__":
                {"type": "urdf", "name": "five-bar + 1", "file": "five_bar_3leg.urdf",
                 "actuated": ["drive1", "drive2", "drive3"], "platform": "effector",
                 "task": "planar-xy", "gravity": [0.0, -9.81], "drive_inertia": 0.005,
-                "home": [0.0, 0.2],
+                "home": [0.0, 0.0],
                 "closures": [{"frames": ["tip2", "effector"], "kind": "point"},
                              {"frames": ["tip3", "effector"], "kind": "point"}],
                 "reference": ref})

@@ -26,6 +26,7 @@ from collections.abc import Mapping, Sequence
 from typing import Any
 
 import numpy as np
+from numba import njit
 
 from ..errors import ArgumentError, RobotConfigError, UnreachablePoseError
 from .interface import TASKS, Coordinate, Drive
@@ -221,7 +222,7 @@ class PinocchioRobot:
         import scipy.linalg
 
         _, _, piv = scipy.linalg.qr(jc.T, pivoting=True, mode="economic")
-        self._rows = np.sort(piv[:rank])
+        self._rows = np.sort(piv[:rank]).astype(np.int64)
         self._asel = self._selection()
         if not self._platform_constrained():
             raise _err("platform", f"frame {platform!r} is not constrained by any closure "
@@ -246,6 +247,8 @@ class PinocchioRobot:
         except UnreachablePoseError as exc:
             raise _err("home", f"the home pose is not reachable: {exc.reason}", source) from None
         self._q_home = q0.copy()
+        s = np.linalg.svd(self._e_a, compute_uv=False)
+        self._home_conditioning = float(s[-1] / s[0])
         ja = self.actuator_jacobian(self.home)
         if _rank(ja) < m:
             raise _err("actuated", "the drives do not move the platform in every task "
@@ -555,11 +558,9 @@ class PinocchioRobot:
         upd = pin.updateFramePlacement
         pos = np.array([upd(model, data, f).translation for f in self._fids])
         rot = upd(model, data, self._fids[self._ip]).rotation
-        g6 = self._g6
-        g6[self._gi, self._gj] = self._gs * pos.ravel()[self._gp]
-        stack = self._mask6 * (g6 @ data.J)
+        stack, a = _rows_kernel(data.J, pos, self._g6, self._gi, self._gj, self._gs, self._gp,
+                                self._mask6, self._asel)
         pose = self._task_pose(pos[self._ip], rot)
-        a = self._asel @ stack
         einv = None
         if self.task_name == "spatial":
             einv = np.linalg.inv(pin.rpy.computeRpyJacobian(pose[3:], pin.WORLD))
@@ -638,21 +639,23 @@ class PinocchioRobot:
         ``start`` (default the last solution, whose kinematics are kept: its step is the
         predictor R dy); raises UnreachablePoseError naming the loop that does not close."""
         q = self._q if start is None else start
+        target = np.asarray(pose, dtype=float)
+        welds = bool(self._weld.any())
         for _ in range(max_iter):
             if self._e_q is not q:
                 self._eval(q)
-            res = np.concatenate((self._closure_residual()[self._rows],
-                                  self._task_error(self._e_pose, pose)))
-            if not np.all(np.isfinite(res)):
-                break
-            if np.max(np.abs(res)) < tol:
-                self._q = q
-                return q
+            full = self._closure_residual() if welds else _EMPTY
             try:
-                dq = np.linalg.solve(self._e_a, res)
+                err, dq = _newton_kernel(self._e_a, self._e_pos, self._dpos, self._rows,
+                                         self._e_pose, target, self._angle, full, welds, tol)
             except np.linalg.LinAlgError:
                 break
-            if not np.all(np.isfinite(dq)) or np.max(np.abs(dq)) > 2.0:
+            if not math.isfinite(err):
+                break
+            if err < tol:
+                self._q = q
+                return q
+            if not np.all(np.abs(dq) <= 2.0):  # also NaN: no assembly near
                 break
             q = self._step(q, -dq)
         if start is None and hasattr(self, "_q_home"):
@@ -752,6 +755,32 @@ class PinocchioRobot:
             raise UnreachablePoseError(_pose3(pose), None, "a parallel singularity (the closure "
                                        "and task rows [Jc; Jy] lose rank)")
 
+    def transmission(self, pose) -> np.ndarray:
+        """Transmission per drive: the conditioning of [Jc; Jy] relative to home, in [0, 1].
+
+        ``t = (s_min / s_max)(pose) / (s_min / s_max)(home)`` (singular values of the closure
+        and task rows), clipped to 1: 1 at home, 0 at a singularity of the mechanism. The
+        same for every drive (the n-RRR's per-leg ``|sin(theta - phi)|`` has no analogue in a
+        general tree).
+
+        Parameters
+        ----------
+        pose : array_like, shape (m,)
+            Task coordinates (m, rad).
+
+        Returns
+        -------
+        numpy.ndarray, shape (n,)
+
+        Raises
+        ------
+        UnreachablePoseError
+            Naming the loop that does not close.
+        """
+        self._state(pose)
+        s = np.linalg.svd(self._e_a, compute_uv=False)
+        return np.full(self.n, min(1.0, float(s[-1] / s[0]) / self._home_conditioning))
+
     def _inverse(self) -> np.ndarray:
         """[Jc; Jy]^-1 at the evaluated q (its last m columns are R = dq/dy)."""
         return np.linalg.inv(self._e_a)
@@ -846,30 +875,27 @@ class PinocchioRobot:
         pin, model, data = self._pin, self._model, self._data
         q = self._state(pose)
         yd = _vector(velocity, self.m, "velocity")
-        k3 = 3 * self._k
-        ainv = np.linalg.inv(self._e_a)
-        r = ainv[:, self._nv - self.m:]
-        v = r @ yd
+        ainv, v = _velocity_kernel(self._e_a, yd, self.m)
         pin.computeJointJacobiansTimeVariation(model, data, q, v)
-        # drift of the stacked rows: (G dJ) v masked, plus w x p' for the points
-        sv = self._e_stack @ v
-        drift = (self._mask6 * (self._g6 @ data.dJ)) @ v
-        w, pd = sv[k3:].reshape(-1, 3), sv[:k3].reshape(-1, 3)
-        drift[:k3] += (w[:, _I1] * pd[:, _I2] - w[:, _I2] * pd[:, _I1]).ravel()
-        g = self._asel @ drift
-        if self._e_einv is not None:  # rpy'' = E^-1 (alpha - E' rpy')
+        spatial = self._e_einv is not None
+        if spatial:
             de = pin.rpy.computeRpyJacobianTimeDerivative(self._e_pose[3:], yd[3:], pin.WORLD)
-            g[-3:] = self._e_einv @ (g[-3:] - de @ yd[3:])
-        a0 = -(ainv @ g)
+            einv, corr = self._e_einv, de @ yd[3:]
+        else:
+            einv, corr = _EYE3, _ZERO3
+        a0 = _drift_kernel(data.dJ, self._g6, self._mask6, self._e_stack, v, self._asel, ainv,
+                           3 * self._k, einv, corr, spatial)
         tau0 = pin.rnea(model, data, q, v, a0)      # M a0 + h (armature included)
-        mm = pin.crba(model, data, q)
-        return r, a0, mm, tau0
+        mass = pin.crba(model, data, q)
+        return ainv[:, self._nv - self.m:], a0, mass, tau0
 
     def dynamics(self, pose, velocity) -> tuple[np.ndarray, np.ndarray]:
         """(f, B) of y'' = B u - f (drive-side inertia included).
 
         ``M_r = R^T M R``, ``f = M_r^-1 R^T (M a0 + h)``, ``B = M_r^-1 (S R)^T`` with
-        ``[Jc; Jy] R = [0; I]`` and ``[Jc; Jy] a0 = -[gc; gy]`` (docs/design.md, section 12).
+        ``[Jc; Jy] R = [0; I]`` and ``[Jc; Jy] a0 = -[gc; gy]`` (docs/design.md, section 12),
+        compiled (Numba) between Pinocchio's ``computeJointJacobiansTimeVariation``, ``rnea``
+        and ``crba``.
 
         Parameters
         ----------
@@ -888,15 +914,8 @@ class PinocchioRobot:
         UnreachablePoseError
             Naming the loop that does not close.
         """
-        r, _, mm, tau0 = self._terms(pose, velocity)
-        m, n = self.m, self.n
-        w = np.empty((self._nv, m + n + 1))
-        w[:, :m] = mm @ r
-        w[:, m:m + n] = self._sel
-        w[:, m + n] = tau0
-        x = r.T @ w
-        sol = np.linalg.solve(x[:, :m], x[:, m:])
-        return sol[:, n], sol[:, :n]
+        r, _, mass, tau0 = self._terms(pose, velocity)
+        return _reduced_kernel(r, mass, tau0, self._act_v, self.n)
 
     def acceleration(self, pose, velocity, u) -> np.ndarray:
         """y'' = B u - f for drive efforts u (N m or N).
@@ -1046,7 +1065,81 @@ class PinocchioRobot:
         return lines
 
 
+# ------------------------------------------------------------------ the compiled projection
+@njit(cache=True, error_model="numpy")
+def _rows_kernel(jac, pos, g6, gi, gj, gs, gp, mask6, asel):
+    """The stacked frame rows mask * (G J) (G_k = [[I, -[p_k]x], [0, I]]) and A_sel of them."""
+    flat = pos.ravel()
+    for t in range(gi.size):
+        g6[gi[t], gj[t]] = gs[t] * flat[gp[t]]
+    stack = mask6 * (g6 @ np.ascontiguousarray(jac))
+    return stack, asel @ stack
+
+
+@njit(cache=True, error_model="numpy")
+def _newton_kernel(a, pos, dpos, rows, pose, target, angle, full, welds, tol):
+    """One Newton step of [closures; task - target]: (max |residual|, the step)."""
+    res_c = full if welds else dpos @ pos.ravel()
+    nr = rows.size
+    m = target.size
+    res = np.empty(nr + m)
+    for i in range(nr):
+        res[i] = res_c[rows[i]]
+    for i in range(m):
+        e = pose[i] - target[i]
+        if angle[i]:
+            e = (e + np.pi) % (2.0 * np.pi) - np.pi
+        res[nr + i] = e
+    err = np.max(np.abs(res))
+    if err < tol or not np.isfinite(err):
+        return err, np.zeros(nr + m)
+    return err, np.linalg.solve(a, res)
+
+
+@njit(cache=True, error_model="numpy")
+def _velocity_kernel(a, yd, m):
+    """[Jc; Jy]^-1 and v = R y' (R: its last m columns)."""
+    ainv = np.linalg.inv(a)
+    nv = a.shape[0]
+    return ainv, np.ascontiguousarray(ainv[:, nv - m:]) @ yd
+
+
+@njit(cache=True, error_model="numpy")
+def _drift_kernel(djac, g6, mask6, stack, v, asel, ainv, k3, einv, corr, spatial):
+    """a0 = -[Jc; Jy]^-1 [gc; gy]: the rows' drift (G dJ) v masked, plus w x p' per point."""
+    drift = (mask6 * (g6 @ np.ascontiguousarray(djac))) @ v
+    sv = stack @ v
+    for i in range(k3 // 3):
+        w = sv[k3 + 3 * i:k3 + 3 * i + 3]
+        pd = sv[3 * i:3 * i + 3]
+        drift[3 * i] += w[1] * pd[2] - w[2] * pd[1]
+        drift[3 * i + 1] += w[2] * pd[0] - w[0] * pd[2]
+        drift[3 * i + 2] += w[0] * pd[1] - w[1] * pd[0]
+    g = asel @ drift
+    if spatial:  # rpy'' = E^-1 (alpha - E' rpy')
+        nv = g.size
+        g[nv - 3:] = einv @ (g[nv - 3:] - corr)
+    return -(ainv @ g)
+
+
+@njit(cache=True, error_model="numpy")
+def _reduced_kernel(r, mass, tau0, act, n):
+    """f = M_r^-1 R^T (M a0 + h) and B = M_r^-1 (S R)^T with M_r = R^T M R."""
+    m = r.shape[1]
+    rt = np.ascontiguousarray(r.T)
+    mr = rt @ (np.ascontiguousarray(mass) @ r)
+    rhs = np.empty((m, n + 1))
+    for j in range(n):
+        rhs[:, j] = r[act[j]]
+    rhs[:, n] = rt @ tau0
+    sol = np.linalg.solve(mr, rhs)
+    return sol[:, n].copy(), sol[:, :n].copy()
+
+
 _I1, _I2 = [1, 2, 0], [2, 0, 1]  # cross product a x b = a[I1] b[I2] - a[I2] b[I1]
+
+
+_EYE3, _ZERO3, _EMPTY = np.eye(3), np.zeros(3), np.zeros(0)
 
 
 def _rank(a) -> int:

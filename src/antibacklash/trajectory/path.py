@@ -29,7 +29,7 @@ from typing import cast
 import numpy as np
 
 from .. import schema as sch
-from ..errors import PathConfigError
+from ..errors import PathConfigError, UnreachablePoseError
 from .laws import Profile, TimeLaw, trapezoidal
 from .orientation import Orientation
 from .reference import Reference
@@ -362,6 +362,15 @@ class Path:
         count = max(int(math.ceil(self.length / step)), 1) + 1
         s = np.linspace(0.0, self.length, min(count, MAX_SAMPLES))
         pose = self.pose(s)
+        if not all(hasattr(robot, a) for a in ("base", "anchor", "l1", "l2")):
+            # any other robot: its own reach check, pose by pose (x, y first: planar paths)
+            for k, p in enumerate(pose):
+                try:
+                    robot.check_reach(p[:robot.m])
+                except UnreachablePoseError as exc:
+                    time = None if law is None else self._time_at(law, float(s[k]))
+                    raise UnreachablePoseError(p, exc.leg, exc.reason, time=time) from None
+            return
         reachable, _ = transmission_table(robot, pose)
         rows = np.flatnonzero(~reachable.all(axis=1))
         if rows.size == 0:

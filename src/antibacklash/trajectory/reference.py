@@ -263,7 +263,7 @@ class Reference:
         trans = np.zeros((len(self), n))
         for k, pose in enumerate(self.pose):
             try:
-                trans[k] = robot.transmission(pose)
+                trans[k] = robot.transmission(pose[:robot.m])  # planar paths: x, y first
             except UnreachablePoseError as exc:
                 reachable[k, exc.leg if exc.leg is not None else 0] = False
         return reachable, trans
