@@ -13,12 +13,11 @@
   evaluates (public: the plants build their own kernels on them).
 """
 
-from .interface import TASKS, Coordinate, Drive, ParallelRobot
+from .interface import TASKS, Coordinate, Drive, ParallelRobot, robot_document
 from .loading import load_robot
 from .model import HOME, LegState, Robot
 from .parameters import default_parameters
 from .pinocchio import PinocchioRobot
 
 __all__ = ["HOME", "TASKS", "Coordinate", "Drive", "LegState", "ParallelRobot", "PinocchioRobot",
-           "Robot", "load_robot",
-           "default_parameters"]
+           "Robot", "default_parameters", "load_robot", "robot_document"]
