@@ -42,6 +42,13 @@ FIGURE_OF = {"idc": ("fig6_idc", "IDC without and with the antibacklash conditio
              "gpc": ("fig8_gpc", "GPC without and with the antibacklash condition")}
 
 
+def _drive_count(robot: dict) -> str:
+    """"4 legs" for an n-RRR robot document, "4 drives" for another (its ``actuated`` list)."""
+    if "legs" in robot:
+        return f"{len(robot['legs'])} legs"
+    return f"{len(robot.get('actuated', robot.get('drives', [])))} drives"
+
+
 def summary_markdown(doc: dict) -> str:
     """summary.md: the run table a person reads first, and the paper's claims checked.
 
@@ -56,7 +63,7 @@ def summary_markdown(doc: dict) -> str:
     """
     sc = doc["scenario"]
     lines = ["# antibacklash: experiment summary", "",
-             f"Robot `{doc['robot']['name']}` ({len(doc['robot']['legs'])} legs), "
+             f"Robot `{doc['robot']['name']}` ({_drive_count(doc['robot'])}), "
              f"plant `{sc['plant']['type']}`, {sc['samples']} samples at {sc['period'] * 1e3:g} ms "
              f"({sc['duration_s']:.3f} s), rl = {sc['rl']} N m.", "",
              "| controller | antibacklash | max e_xy [mm] | rms e_xy [mm] | max e_psi [mrad] | "
