@@ -158,11 +158,14 @@ def _cmd_signs(args) -> int:
 def signs_table(robot, ranked, margin: float, limit: int | None = None) -> str:
     """The table of :func:`~antibacklash.allocation.sign_patterns` as Markdown text."""
     skipped = 2 ** robot.n - len(ranked)
+    units = {d.effort_unit for d in getattr(robot, "drives", ())} or {"N m"}
+    unit = units.pop() if len(units) == 1 else "N m or N"  # revolute: N m, prismatic: N
+    energy = {"N m": "N²m²s", "N": "N²s"}.get(unit, "N²m²s or N²s")
     lines = [f"sign patterns of {robot.name} (redundancy {robot.redundancy}) with a margin of "
-             f"{margin:g} N m, {len(ranked)} evaluated of {2 ** robot.n}"
+             f"{margin:g} {unit}, {len(ranked)} evaluated of {2 ** robot.n}"
              + (f" (the {skipped} others no null-space direction reaches)" if skipped else "")
              + ":", "",
-             "| # | pattern | feasible samples | min slack [N m] | energy u.u [N²m²s] | "
+             f"| # | pattern | feasible samples | min slack [{unit}] | energy u.u [{energy}] | "
              "x unconstrained | first infeasible |", "|---|---|---|---|---|---|---|"]
     shown = ranked if limit is None else ranked[:limit]
     for i, p in enumerate(shown, 1):
@@ -176,11 +179,12 @@ def signs_table(robot, ranked, margin: float, limit: int | None = None) -> str:
     feasible = [p for p in ranked if p.feasible]
     lines.append("")
     if feasible:
-        lines.append(f"best: rl = {[round(float(v), 6) for v in feasible[0].rl]} N m")
+        lines.append(f"best: rl = {[round(float(v), 6) for v in feasible[0].rl]} {unit}")
     elif robot.redundancy == 0 and ranked:
         lines.append("no pattern can be kept along the whole path by a distribution (no "
                      "redundancy); GPC 'qp' keeps the first, "
-                     f"rl = {[round(float(v), 6) for v in ranked[0].rl]} N m, by changing the motion")
+                     f"rl = {[round(float(v), 6) for v in ranked[0].rl]} {unit}, by changing the "
+                     "motion")
     else:
         lines.append("no pattern can be kept along the whole path")
     return "\n".join(lines)

@@ -34,7 +34,7 @@ def draw_robot(ax, robot, pose, *, label: bool = True) -> None:
     """
     if not hasattr(robot, "joint_positions"):
         pose = np.asarray(pose, dtype=float)
-        for j, seg in enumerate(robot.segments(pose)):
+        for j, seg in enumerate(robot.segments(pose[:robot.m])):  # planar paths: x, y first
             seg = np.asarray(seg, dtype=float)
             ax.plot(seg[:, 0], seg[:, 1], "-o", color=_LINK1, lw=2.0, ms=4, zorder=3,
                     label=f"{robot.name}" if label and j == 0 else None)
