@@ -21,6 +21,7 @@ nav:
       - Sweeps on several machines: sweeps.md
       - Results in Python: guide/results.md
       - Scenario files and the robot: guide/scenarios.md
+      - Any parallel robot from a URDF: guide/robots.md
       - When things go wrong: guide/errors.md
   - Notebooks:
       - Torque distribution, a walk-through: notebooks/torque_distribution.ipynb

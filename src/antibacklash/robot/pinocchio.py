@@ -1,4 +1,4 @@
-"""Any parallel robot from a kinematic tree with loop closures, by Pinocchio (docs/design.md, 12).
+"""Any parallel robot from a kinematic tree with loop closures (docs/design.md, section 3.2).
 
 A :class:`PinocchioRobot` is a URDF (or MJCF) tree, a list of loop closures (frame pairs joined
 by a point or a weld), the actuated joints, a platform frame and its task coordinates ``y``
@@ -893,7 +893,7 @@ class PinocchioRobot:
         """(f, B) of y'' = B u - f (drive-side inertia included).
 
         ``M_r = R^T M R``, ``f = M_r^-1 R^T (M a0 + h)``, ``B = M_r^-1 (S R)^T`` with
-        ``[Jc; Jy] R = [0; I]`` and ``[Jc; Jy] a0 = -[gc; gy]`` (docs/design.md, section 12),
+        ``[Jc; Jy] R = [0; I]`` and ``[Jc; Jy] a0 = -[gc; gy]`` (docs/design.md, section 3.2),
         compiled (Numba) between Pinocchio's ``computeJointJacobiansTimeVariation``, ``rnea``
         and ``crba``.
 
