@@ -261,3 +261,51 @@ def test_native_robot_files_still_load():
     assert load_robot(Robot.default().to_dict()).n == 4
     with pytest.raises(RobotConfigError, match="type"):
         load_robot({"type": "sdf"})
+
+
+@pytest.mark.slow
+def test_the_experiment_on_the_urdf_robot_matches_the_native_one():
+    """A short version of `antibacklash run examples/scenario_urdf.toml` against the paper's
+    experiment: the metrics of the closed loops (IDC, SMC, GPC with and without antibacklash,
+    noise and a 5 % heavier plant) agree to 1e-6 relative."""
+    from antibacklash.scenario import scenario_from_dict
+
+    table = {"duration": 0.04, "runs": [{"type": "idc", "antibacklash": "optimal"},
+                                        {"type": "smc", "antibacklash": "none"},
+                                        {"type": "gpc", "antibacklash": "preload"}],
+             "plant": {"mismatch": {"mass_scale": 1.05}},
+             "noise": {"pose": 1e-6, "velocity": 1e-4, "seed": 1}}
+    native = scenario_from_dict(table)
+    urdf = scenario_from_dict({**table, "robot": "robots/4-RRR-urdf.toml"},
+                              base_dir=ROBOTS.parent)
+    assert isinstance(urdf.robot, PinocchioRobot)
+    np.testing.assert_array_equal(urdf.rl, native.rl)
+    for spec_n, spec_u in zip(native.runs, urdf.runs):
+        a, b = native.simulate(spec_n).metrics(), urdf.simulate(spec_u).metrics()
+        for key, value in a.items():
+            if "time" in key or not isinstance(value, (int, float, list)) or \
+                    isinstance(value, bool):
+                continue
+            np.testing.assert_allclose(np.asarray(b[key], dtype=float),
+                                       np.asarray(value, dtype=float), rtol=1e-6, atol=1e-12,
+                                       err_msg=key)
+
+
+@pytest.mark.slow
+def test_cli_takes_a_urdf_robot_file(tmp_path, capsys):
+    from antibacklash.cli import main
+
+    assert main(["robot", "show", str(ROBOTS / "five_bar_3leg.toml"), "--out",
+                 str(tmp_path)]) == 0
+    out = capsys.readouterr().out
+    assert "five-bar + 1" in out and (tmp_path / "workspace.png").exists()
+    assert main(["signs", str(ROBOTS.parent / "scenario_4prr.toml"), "--out",
+                 str(tmp_path / "signs")]) == 0
+    out = capsys.readouterr().out
+    assert "min slack [N]" in out and "best: rl = [-5.0, 5.0, -5.0, 5.0] N" in out
+    bad = tmp_path / "bad.toml"
+    bad.write_text('type = "urdf"\nfile = "nowhere.urdf"\nactuated = ["a"]\nplatform = "p"\n'
+                   'task = "planar"\n')
+    assert main(["robot", "show", str(bad)]) != 0
+    err = capsys.readouterr().err
+    assert f"{bad}: file: no such URDF file 'nowhere.urdf'" in err and "Traceback" not in err

@@ -111,12 +111,65 @@ def _cmd_robot_show(args) -> int:
 
     robot = _load_robot(args.robot)
     out = output_folder(args.out)
-    print(describe_robot(robot))
-    fig = workspace_figure(robot)
+    if robot.packed() is None:  # a robot of another kind (a URDF): its interface alone
+        print(_describe_any(robot))
+        fig = _drawing(robot)
+    else:
+        print(describe_robot(robot))
+        fig = workspace_figure(robot)
     for fmt in args.format:
         fig.savefig(out / f"workspace.{fmt}", dpi=150)
         print(f"wrote {out / f'workspace.{fmt}'}")
     return 0
+
+
+def _describe_any(robot) -> str:
+    """``robot show`` for a robot other than the n-RRR: its description and the properties at
+    the home pose from the robot interface."""
+    import numpy as np
+
+    d = robot.describe()
+    task = ", ".join(f"{c.name} [{c.unit}]" for c in robot.task)
+    lines = [f"robot {robot.name!r} ({d.get('type', type(robot).__name__)}"
+             + (f", {d['source']}" if d.get("source") else "") + f"): task {task}; "
+             f"{robot.n} drives, degree of redundancy r = {robot.redundancy}",
+             "drives: " + ", ".join(f"{x.name} ({x.kind}, {x.effort_unit})"
+                                    for x in robot.drives),
+             "home pose: [" + ", ".join(f"{v:.6g}" for v in robot.home) + "]; drive positions "
+             "there: [" + ", ".join(f"{v:.6g}" for v in robot.drive_positions(robot.home)) + "]",
+             f"gravity {list(map(float, robot.gravity))} m/s^2, drive inertia "
+             f"{list(map(float, robot.drive_inertia))}"]
+    for key in ("platform", "closures"):
+        if key in d:
+            lines.append(f"{key}: {d[key]}")
+    if robot.redundancy:
+        ns = robot.null_space(robot.home)
+        lines.append("null space of J_a^T at home (columns): " + "; ".join(
+            "[" + ", ".join(f"{v:+.3f}" for v in col) + "]" for col in ns.T))
+    pattern = robot.null_sign_pattern(robot.home)
+    if pattern is not None:
+        lines.append("null-space sign pattern at home: +-[" + ", ".join(
+            f"{int(v):+d}" for v in pattern) + "]; for a path: `antibacklash signs SCENARIO.toml`")
+    lines.append("reduced mass matrix M_r at home: diag = [" + ", ".join(
+        f"{v:.4g}" for v in np.diag(robot.mass_matrix(robot.home))) + "]")
+    return "\n".join(lines)
+
+
+def _drawing(robot):
+    """The robot drawn at its home pose (its ``segments``)."""
+    from matplotlib.figure import Figure
+
+    from ..reporting.trajectory import draw_robot
+
+    fig = Figure(figsize=(5, 5))
+    ax = fig.add_subplot()
+    draw_robot(ax, robot, robot.home)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
+    ax.set_title(f"{robot.name} at home")
+    ax.legend(loc="best", fontsize=8)
+    return fig
 
 
 # --------------------------------------------------------------------------------------- signs
