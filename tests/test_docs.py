@@ -103,7 +103,8 @@ API_MODULES = ["antibacklash", "antibacklash.provenance", "antibacklash.errors"]
         "reporting.folder", "studies.paper", "studies.backlash_study", "studies.methods",
         "studies.plan", "studies.sweep", "studies.sweep.values", "studies.workspace",
         "studies.single_run", "studies.stopping", "studies.progress", "robot.parameters",
-        "robot.mixed", "plants.gear", "plants.sensing", "schema", "deprecations")]
+        "robot.mixed", "robot.pinocchio", "robot.loading", "plants.gear", "plants.sensing",
+        "schema", "deprecations")]
 
 
 def _sections(doc: str | None) -> set[str]:
