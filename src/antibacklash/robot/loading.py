@@ -68,6 +68,8 @@ def load_robot(path_or_dict, *, base_dir=None, source: str | None = None):
 
     Raises
     ------
+    FileNotFoundError
+        No such robot file.
     RobotConfigError
         One line naming the file and the element: a missing key, a closure frame or actuated
         joint not in the tree, an unconstrained platform, a singular assembly, a task that does
@@ -79,10 +81,7 @@ def load_robot(path_or_dict, *, base_dir=None, source: str | None = None):
     elif isinstance(path_or_dict, (str, os.PathLike)):
         file = Path(path_or_dict)
         source = source or str(file)
-        if not file.is_file():
-            raise _E("<file>", "a robot file", source=source,
-                     message="no such robot file" if not file.exists() else "not a file")
-        d = sch.read_toml(file, _E)
+        d = sch.read_toml(file, _E)  # a missing file: FileNotFoundError, as for any file
         base = Path(base_dir) if base_dir is not None else file.parent
     else:
         raise _E("<root>", "a robot file name or a robot table", type(path_or_dict).__name__,
