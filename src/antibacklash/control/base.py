@@ -460,8 +460,8 @@ class Controller(ABC):
 
         Parameters
         ----------
-        B : numpy.ndarray, shape (3, n)
-        b : numpy.ndarray, shape (3,)
+        B : numpy.ndarray, shape (m, n)
+        b : numpy.ndarray, shape (m,)
 
         Returns
         -------
@@ -496,8 +496,12 @@ class Controller(ABC):
         Parameters
         ----------
         reference : Reference
-            The path to follow.
+            The path to follow (a planar path is taken in the model's task coordinates,
+            :meth:`~antibacklash.trajectory.Reference.for_task`).
         """
+        for_task = getattr(reference, "for_task", None)
+        if for_task is not None:
+            reference = for_task(self.model.task)
         self.reference = reference
         self.period = float(reference.period)
         self._ref = (reference.pose, reference.velocity, reference.acceleration, len(reference.t) - 1)
@@ -514,7 +518,7 @@ class Controller(ABC):
         Returns
         -------
         (numpy.ndarray, numpy.ndarray, numpy.ndarray)
-            Desired pose, velocity and acceleration, each (3,).
+            Desired pose, velocity and acceleration, each (m,).
         """
         pose, vel, acc, last = self._ref
         if k > last:
@@ -529,9 +533,9 @@ class Controller(ABC):
         ----------
         k : int
             Sample index.
-        pose : numpy.ndarray, shape (3,)
+        pose : numpy.ndarray, shape (m,)
             Measured pose, m and rad.
-        velocity : numpy.ndarray, shape (3,)
+        velocity : numpy.ndarray, shape (m,)
             Measured velocity, m/s and rad/s.
 
         Returns
