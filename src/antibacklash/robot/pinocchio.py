@@ -482,6 +482,7 @@ class PinocchioRobot:
         self._ia = np.array([slot[c.a] for c in self._closures], dtype=int)
         self._ib = np.array([slot[c.b] for c in self._closures], dtype=int)
         self._weld = np.array([c.kind == "weld" for c in self._closures], dtype=bool)
+        self._has_weld = bool(self._weld.any())
         self._ip = slot[self.platform]
         nc = len(self._closures)
         self._n_closure_rows = 3 * nc + 3 * int(self._weld.sum())
@@ -573,7 +574,7 @@ class PinocchioRobot:
         """All closure residuals at the evaluated q: p_a - p_b, and for welds the rotation
         error R_b log3(R_b^T R_a) (rad, world)."""
         res = self._dpos @ self._e_pos.ravel()
-        if self._weld.any():
+        if self._has_weld:
             pin, model, data = self._pin, self._model, self._data
             extra = []
             for i in np.flatnonzero(self._weld):
@@ -639,15 +640,16 @@ class PinocchioRobot:
         ``start`` (default the last solution, whose kinematics are kept: its step is the
         predictor R dy); raises UnreachablePoseError naming the loop that does not close."""
         q = self._q if start is None else start
-        target = np.asarray(pose, dtype=float)
-        welds = bool(self._weld.any())
+        target = pose if type(pose) is np.ndarray else np.asarray(pose, dtype=float)
+        welds = self._has_weld
         for _ in range(max_iter):
             if self._e_q is not q:
                 self._eval(q)
             full = self._closure_residual() if welds else _EMPTY
             try:
-                err, dq = _newton_kernel(self._e_a, self._e_pos, self._dpos, self._rows,
-                                         self._e_pose, target, self._angle, full, welds, tol)
+                err, dq, dq_max = _newton_kernel(self._e_a, self._e_pos, self._dpos, self._rows,
+                                                 self._e_pose, target, self._angle, full, welds,
+                                                 tol)
             except np.linalg.LinAlgError:
                 break
             if not math.isfinite(err):
@@ -655,7 +657,7 @@ class PinocchioRobot:
             if err < tol:
                 self._q = q
                 return q
-            if not np.all(np.abs(dq) <= 2.0):  # also NaN: no assembly near
+            if not dq_max <= 2.0:  # also NaN: no assembly near
                 break
             q = self._step(q, -dq)
         if start is None and hasattr(self, "_q_home"):
@@ -914,8 +916,22 @@ class PinocchioRobot:
         UnreachablePoseError
             Naming the loop that does not close.
         """
-        r, _, mass, tau0 = self._terms(pose, velocity)
-        return _reduced_kernel(r, mass, tau0, self._act_v, self.n)
+        pin, model, data = self._pin, self._model, self._data
+        q = self._state(pose)
+        yd = _vector(velocity, self.m, "velocity")
+        ainv, v = _velocity_kernel(self._e_a, yd, self.m)
+        pin.computeJointJacobiansTimeVariation(model, data, q, v)
+        spatial = self._e_einv is not None
+        if spatial:
+            de = pin.rpy.computeRpyJacobianTimeDerivative(self._e_pose[3:], yd[3:], pin.WORLD)
+            einv, corr = self._e_einv, de @ yd[3:]
+        else:
+            einv, corr = _EYE3, _ZERO3
+        bias = pin.nonLinearEffects(model, data, q, v)   # h = C v + g
+        mass = pin.crba(model, data, q)                  # armature included
+        return _projection_kernel(data.dJ, self._g6, self._mask6, self._e_stack, v, self._asel,
+                                  ainv, 3 * self._k, einv, corr, spatial, mass, bias,
+                                  self._act_v, self.m)
 
     def acceleration(self, pose, velocity, u) -> np.ndarray:
         """y'' = B u - f for drive efforts u (N m or N).
@@ -1092,8 +1108,9 @@ def _newton_kernel(a, pos, dpos, rows, pose, target, angle, full, welds, tol):
         res[nr + i] = e
     err = np.max(np.abs(res))
     if err < tol or not np.isfinite(err):
-        return err, np.zeros(nr + m)
-    return err, np.linalg.solve(a, res)
+        return err, np.zeros(nr + m), 0.0
+    dq = np.linalg.solve(a, res)
+    return err, dq, np.max(np.abs(dq))
 
 
 @njit(cache=True, error_model="numpy")
@@ -1120,6 +1137,17 @@ def _drift_kernel(djac, g6, mask6, stack, v, asel, ainv, k3, einv, corr, spatial
         nv = g.size
         g[nv - 3:] = einv @ (g[nv - 3:] - corr)
     return -(ainv @ g)
+
+
+@njit(cache=True, error_model="numpy")
+def _projection_kernel(djac, g6, mask6, stack, v, asel, ainv, k3, einv, corr, spatial, mass,
+                       bias, act, m):
+    """(f, B): the drift a0 (:func:`_drift_kernel`), M a0 + h and the reduced form."""
+    a0 = _drift_kernel(djac, g6, mask6, stack, v, asel, ainv, k3, einv, corr, spatial)
+    nv = a0.size
+    r = np.ascontiguousarray(ainv[:, nv - m:])
+    tau0 = np.ascontiguousarray(mass) @ a0 + bias
+    return _reduced_kernel(r, mass, tau0, act, act.size)
 
 
 @njit(cache=True, error_model="numpy")
@@ -1150,6 +1178,9 @@ def _rank(a) -> int:
 
 
 def _vector(v, size: int, name: str) -> np.ndarray:
+    if type(v) is np.ndarray and v.dtype == np.float64 and v.shape == (size,) and \
+            math.isfinite(v.sum()):
+        return v  # the common case, checked cheaply (a sum of finite values is finite)
     a = np.asarray(v, dtype=float)
     if a.shape != (size,):
         raise ArgumentError(f"{name}: expected {size} values, got shape {a.shape}")
