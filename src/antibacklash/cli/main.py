@@ -102,20 +102,20 @@ def _load_robot(path: str | None):
     built-in robot), said so on stderr."""
     from .. import schema as sch
     from ..errors import RobotConfigError
-    from ..robot import Robot
+    from ..robot import Robot, load_robot
     from ..scenario import TOP_KEYS, robot_from_scenario
 
     if path is None:
         return Robot.default()
     d = sch.read_toml(path, RobotConfigError)
-    robot_keys = {"name", "legs", "platform", "gravity"}
+    robot_keys = {"name", "legs", "platform", "gravity", "type", "file"}
     if set(d) & set(TOP_KEYS) and not set(d) & (robot_keys - {"name"}):
         robot = robot_from_scenario(d, Path(path).parent)
         where = (f"its robot file {d['robot']}" if isinstance(d.get("robot"), str) else
                  "its [robot] table" if "robot" in d else "the built-in robot (it names none)")
         print(f"{path} is a scenario file: showing {where}", file=sys.stderr)
         return robot
-    return Robot.from_toml(path)
+    return load_robot(path)
 
 
 # --------------------------------------------------------------------------------------- robot
@@ -124,12 +124,65 @@ def _cmd_robot_show(args) -> int:
 
     robot = _load_robot(args.robot)
     out = output_folder(args.out)
-    print(describe_robot(robot))
-    fig = workspace_figure(robot)
+    if robot.packed() is None:  # a robot of another kind (a URDF): its interface alone
+        print(_describe_any(robot))
+        fig = _drawing(robot)
+    else:
+        print(describe_robot(robot))
+        fig = workspace_figure(robot)
     for fmt in args.format:
         fig.savefig(out / f"workspace.{fmt}", dpi=150)
         print(f"wrote {out / f'workspace.{fmt}'}")
     return 0
+
+
+def _describe_any(robot) -> str:
+    """``robot show`` for a robot other than the n-RRR: its description and the properties at
+    the home pose from the robot interface."""
+    import numpy as np
+
+    d = robot.describe()
+    task = ", ".join(f"{c.name} [{c.unit}]" for c in robot.task)
+    lines = [f"robot {robot.name!r} ({d.get('type', type(robot).__name__)}"
+             + (f", {d['source']}" if d.get("source") else "") + f"): task {task}; "
+             f"{robot.n} drives, degree of redundancy r = {robot.redundancy}",
+             "drives: " + ", ".join(f"{x.name} ({x.kind}, {x.effort_unit})"
+                                    for x in robot.drives),
+             "home pose: [" + ", ".join(f"{v:.6g}" for v in robot.home) + "]; drive positions "
+             "there: [" + ", ".join(f"{v:.6g}" for v in robot.drive_positions(robot.home)) + "]",
+             f"gravity {list(map(float, robot.gravity))} m/s^2, drive inertia "
+             f"{list(map(float, robot.drive_inertia))}"]
+    for key in ("platform", "closures"):
+        if key in d:
+            lines.append(f"{key}: {d[key]}")
+    if robot.redundancy:
+        ns = robot.null_space(robot.home)
+        lines.append("null space of J_a^T at home (columns): " + "; ".join(
+            "[" + ", ".join(f"{v:+.3f}" for v in col) + "]" for col in ns.T))
+    pattern = robot.null_sign_pattern(robot.home)
+    if pattern is not None:
+        lines.append("null-space sign pattern at home: +-[" + ", ".join(
+            f"{int(v):+d}" for v in pattern) + "]; for a path: `antibacklash signs SCENARIO.toml`")
+    lines.append("reduced mass matrix M_r at home: diag = [" + ", ".join(
+        f"{v:.4g}" for v in np.diag(robot.mass_matrix(robot.home))) + "]")
+    return "\n".join(lines)
+
+
+def _drawing(robot):
+    """The robot drawn at its home pose (its ``segments``)."""
+    from matplotlib.figure import Figure
+
+    from ..reporting.trajectory import draw_robot
+
+    fig = Figure(figsize=(5, 5))
+    ax = fig.add_subplot()
+    draw_robot(ax, robot, robot.home)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
+    ax.set_title(f"{robot.name} at home")
+    ax.legend(loc="best", fontsize=8)
+    return fig
 
 
 # --------------------------------------------------------------------------------------- signs
@@ -171,11 +224,14 @@ def _cmd_signs(args) -> int:
 def signs_table(robot, ranked, margin: float, limit: int | None = None) -> str:
     """The table of :func:`~antibacklash.allocation.sign_patterns` as Markdown text."""
     skipped = 2 ** robot.n - len(ranked)
+    units = {d.effort_unit for d in getattr(robot, "drives", ())} or {"N m"}
+    unit = units.pop() if len(units) == 1 else "N m or N"  # revolute: N m, prismatic: N
+    energy = {"N m": "N²m²s", "N": "N²s"}.get(unit, "N²m²s or N²s")
     lines = [f"sign patterns of {robot.name} (redundancy {robot.redundancy}) with a margin of "
-             f"{margin:g} N m, {len(ranked)} evaluated of {2 ** robot.n}"
+             f"{margin:g} {unit}, {len(ranked)} evaluated of {2 ** robot.n}"
              + (f" (the {skipped} others no null-space direction reaches)" if skipped else "")
              + ":", "",
-             "| # | pattern | feasible samples | min slack [N m] | energy u.u [N²m²s] | "
+             f"| # | pattern | feasible samples | min slack [{unit}] | energy u.u [{energy}] | "
              "x unconstrained | first infeasible |", "|---|---|---|---|---|---|---|"]
     shown = ranked if limit is None else ranked[:limit]
     for i, p in enumerate(shown, 1):
@@ -189,11 +245,12 @@ def signs_table(robot, ranked, margin: float, limit: int | None = None) -> str:
     feasible = [p for p in ranked if p.feasible]
     lines.append("")
     if feasible:
-        lines.append(f"best: rl = {[round(float(v), 6) for v in feasible[0].rl]} N m")
+        lines.append(f"best: rl = {[round(float(v), 6) for v in feasible[0].rl]} {unit}")
     elif robot.redundancy == 0 and ranked:
         lines.append("no pattern can be kept along the whole path by a distribution (no "
                      "redundancy); GPC 'qp' keeps the first, "
-                     f"rl = {[round(float(v), 6) for v in ranked[0].rl]} N m, by changing the motion")
+                     f"rl = {[round(float(v), 6) for v in ranked[0].rl]} {unit}, by changing the "
+                     "motion")
     else:
         lines.append("no pattern can be kept along the whole path")
     return "\n".join(lines)
