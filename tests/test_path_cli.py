@@ -10,6 +10,7 @@ import pytest
 from antibacklash.cli import main
 from antibacklash.reporting import plot_reference
 from antibacklash.robot import Robot
+from antibacklash.scenario import load_scenario
 from antibacklash.trajectory import Reference, default_reference
 
 EXAMPLE = FilePath(__file__).resolve().parents[1] / "examples" / "path.toml"
@@ -45,8 +46,9 @@ def test_default_path_writes_figure_and_csv(tmp_path, capsys):
     assert (out / "fig3_trajectory.png").read_bytes()[:8] == PNG
     csv = out / "reference.csv"
     header = csv.read_text().splitlines()[0].split(",")
-    assert header[:4] == ["t [s]", "s [m]", "s_dot [m/s]", "s_ddot [m/s^2]"]
-    assert all("[" in h and h.endswith("]") for h in header)
+    # the unit as the name's suffix, as in result.csv
+    assert header[:4] == ["t_s", "s_m", "s_dot_m_s", "s_ddot_m_s2"]
+    assert header[-1] == "psi_ddot_rad_s2" and len(header) == 13
     ref = Reference.from_csv(csv)
     expect = default_reference()
     assert len(ref) == len(expect)
@@ -107,12 +109,23 @@ def test_unreachable_path_from_a_subprocess_has_no_traceback(tmp_path):
     assert len(proc.stderr.strip().splitlines()) == 1 and "Traceback" not in proc.stderr
 
 
-def test_figure_is_labelled(robot):
-    fig = plot_reference(default_reference(), robot)
+@pytest.mark.parametrize("turning", [False, True], ids=["constant psi", "turning"])
+def test_figure_is_labelled(robot, turning):
+    if turning:
+        scenario = load_scenario(EXAMPLE)
+        ref, robot = scenario.reference, scenario.robot
+        assert np.ptp(ref.pose[:, 2]) > 0
+    else:
+        ref = default_reference()
+        assert not ref.pose[:, 2].any()
+    fig = plot_reference(ref, robot)
     axes = fig.get_axes()
-    assert len(axes) == 10  # the plane and 3 x 3 time plots
+    columns = 3 if turning else 2  # the orientation's column only where the platform turns
+    assert len(axes) == 1 + 3 * columns  # the plane and 3 rows of time plots
     for ax in axes:  # units on every axis; a legend where a panel has several curves
         assert "[" in ax.get_ylabel()
         assert (ax.get_legend() is not None) == (len(ax.get_lines()) > 1), ax.get_ylabel()
     assert axes[0].get_xlabel() == "$x$ [m]"
-    assert sum("time $t$ [s]" == ax.get_xlabel() for ax in axes) == 3
+    assert sum("time $t$ [s]" == ax.get_xlabel() for ax in axes) == columns
+    assert any("angle $\\psi$" in ax.get_ylabel() for ax in axes) == turning
+    assert ("orientation constant: $\\psi$ = 0 rad" in fig._suptitle.get_text()) != turning

@@ -98,11 +98,24 @@ def output_file(path, suffixes: tuple[str, ...], flag: str = "--out") -> Path:
 
 
 def _load_robot(path: str | None):
-    from ..robot import Robot
+    """The robot of a robot file, or of a scenario file (its ``robot`` key or table, else the
+    built-in robot), said so on stderr."""
+    from .. import schema as sch
+    from ..errors import RobotConfigError
+    from ..robot import Robot, load_robot
+    from ..scenario import TOP_KEYS, robot_from_scenario
 
     if path is None:
         return Robot.default()
-    return Robot.from_toml(path)
+    d = sch.read_toml(path, RobotConfigError)
+    robot_keys = {"name", "legs", "platform", "gravity", "type", "file"}
+    if set(d) & set(TOP_KEYS) and not set(d) & (robot_keys - {"name"}):
+        robot = robot_from_scenario(d, Path(path).parent)
+        where = (f"its robot file {d['robot']}" if isinstance(d.get("robot"), str) else
+                 "its [robot] table" if "robot" in d else "the built-in robot (it names none)")
+        print(f"{path} is a scenario file: showing {where}", file=sys.stderr)
+        return robot
+    return load_robot(path)
 
 
 # --------------------------------------------------------------------------------------- robot
@@ -111,12 +124,65 @@ def _cmd_robot_show(args) -> int:
 
     robot = _load_robot(args.robot)
     out = output_folder(args.out)
-    print(describe_robot(robot))
-    fig = workspace_figure(robot)
+    if robot.packed() is None:  # a robot of another kind (a URDF): its interface alone
+        print(_describe_any(robot))
+        fig = _drawing(robot)
+    else:
+        print(describe_robot(robot))
+        fig = workspace_figure(robot)
     for fmt in args.format:
         fig.savefig(out / f"workspace.{fmt}", dpi=150)
         print(f"wrote {out / f'workspace.{fmt}'}")
     return 0
+
+
+def _describe_any(robot) -> str:
+    """``robot show`` for a robot other than the n-RRR: its description and the properties at
+    the home pose from the robot interface."""
+    import numpy as np
+
+    d = robot.describe()
+    task = ", ".join(f"{c.name} [{c.unit}]" for c in robot.task)
+    lines = [f"robot {robot.name!r} ({d.get('type', type(robot).__name__)}"
+             + (f", {d['source']}" if d.get("source") else "") + f"): task {task}; "
+             f"{robot.n} drives, degree of redundancy r = {robot.redundancy}",
+             "drives: " + ", ".join(f"{x.name} ({x.kind}, {x.effort_unit})"
+                                    for x in robot.drives),
+             "home pose: [" + ", ".join(f"{v:.6g}" for v in robot.home) + "]; drive positions "
+             "there: [" + ", ".join(f"{v:.6g}" for v in robot.drive_positions(robot.home)) + "]",
+             f"gravity {list(map(float, robot.gravity))} m/s^2, drive inertia "
+             f"{list(map(float, robot.drive_inertia))}"]
+    for key in ("platform", "closures"):
+        if key in d:
+            lines.append(f"{key}: {d[key]}")
+    if robot.redundancy:
+        ns = robot.null_space(robot.home)
+        lines.append("null space of J_a^T at home (columns): " + "; ".join(
+            "[" + ", ".join(f"{v:+.3f}" for v in col) + "]" for col in ns.T))
+    pattern = robot.null_sign_pattern(robot.home)
+    if pattern is not None:
+        lines.append("null-space sign pattern at home: +-[" + ", ".join(
+            f"{int(v):+d}" for v in pattern) + "]; for a path: `antibacklash signs SCENARIO.toml`")
+    lines.append("reduced mass matrix M_r at home: diag = [" + ", ".join(
+        f"{v:.4g}" for v in np.diag(robot.mass_matrix(robot.home))) + "]")
+    return "\n".join(lines)
+
+
+def _drawing(robot):
+    """The robot drawn at its home pose (its ``segments``)."""
+    from matplotlib.figure import Figure
+
+    from ..reporting.trajectory import draw_robot
+
+    fig = Figure(figsize=(5, 5))
+    ax = fig.add_subplot()
+    draw_robot(ax, robot, robot.home)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
+    ax.set_title(f"{robot.name} at home")
+    ax.legend(loc="best", fontsize=8)
+    return fig
 
 
 # --------------------------------------------------------------------------------------- signs
@@ -158,11 +224,14 @@ def _cmd_signs(args) -> int:
 def signs_table(robot, ranked, margin: float, limit: int | None = None) -> str:
     """The table of :func:`~antibacklash.allocation.sign_patterns` as Markdown text."""
     skipped = 2 ** robot.n - len(ranked)
+    units = {d.effort_unit for d in getattr(robot, "drives", ())} or {"N m"}
+    unit = units.pop() if len(units) == 1 else "N m or N"  # revolute: N m, prismatic: N
+    energy = {"N m": "N²m²s", "N": "N²s"}.get(unit, "N²m²s or N²s")
     lines = [f"sign patterns of {robot.name} (redundancy {robot.redundancy}) with a margin of "
-             f"{margin:g} N m, {len(ranked)} evaluated of {2 ** robot.n}"
+             f"{margin:g} {unit}, {len(ranked)} evaluated of {2 ** robot.n}"
              + (f" (the {skipped} others no null-space direction reaches)" if skipped else "")
              + ":", "",
-             "| # | pattern | feasible samples | min slack [N m] | energy u.u [N²m²s] | "
+             f"| # | pattern | feasible samples | min slack [{unit}] | energy u.u [{energy}] | "
              "x unconstrained | first infeasible |", "|---|---|---|---|---|---|---|"]
     shown = ranked if limit is None else ranked[:limit]
     for i, p in enumerate(shown, 1):
@@ -176,11 +245,12 @@ def signs_table(robot, ranked, margin: float, limit: int | None = None) -> str:
     feasible = [p for p in ranked if p.feasible]
     lines.append("")
     if feasible:
-        lines.append(f"best: rl = {[round(float(v), 6) for v in feasible[0].rl]} N m")
+        lines.append(f"best: rl = {[round(float(v), 6) for v in feasible[0].rl]} {unit}")
     elif robot.redundancy == 0 and ranked:
         lines.append("no pattern can be kept along the whole path by a distribution (no "
                      "redundancy); GPC 'qp' keeps the first, "
-                     f"rl = {[round(float(v), 6) for v in ranked[0].rl]} N m, by changing the motion")
+                     f"rl = {[round(float(v), 6) for v in ranked[0].rl]} {unit}, by changing the "
+                     "motion")
     else:
         lines.append("no pattern can be kept along the whole path")
     return "\n".join(lines)
@@ -200,6 +270,8 @@ def _cmd_run(args) -> int:
     from ..studies.paper import experiment
 
     scenario = load_scenario(args.scenario, robot_file=args.robot)
+    if args.out is None:
+        args.out = run_folder(args.scenario)
     output_folder(args.out)
     scenario.check_reachable()
     what = "the paper's experiment" if args.scenario is None else args.scenario
@@ -211,6 +283,23 @@ def _cmd_run(args) -> int:
     print((out / "summary.md").read_text())
     print(f"wrote {out}/summary.json, summary.md, scenario.toml, runs/ and figures")
     return _runs_code(doc, scenario)
+
+
+def run_folder(scenario: str | None) -> str:
+    """``run``'s default output folder: ``out/run`` for the paper's experiment, ``out/<stem>``
+    for a scenario file (``out/scenario_5rrr`` for ``examples/scenario_5rrr.toml``), so that two
+    scenarios do not share a folder.
+
+    Parameters
+    ----------
+    scenario : str or None
+        The scenario file given on the command line.
+
+    Returns
+    -------
+    str
+    """
+    return "out/run" if scenario is None else f"out/{Path(scenario).stem or 'run'}"
 
 
 # --------------------------------------------------------------------------------------- sweep
@@ -260,10 +349,14 @@ def _cmd_animate(args) -> int:
               f"{result.t[-1]:.3f} s)")
         return 1 if result.partial else 0
     scenario = load_scenario(args.scenario, robot_file=args.robot)
+    count = len(scenario.runs)
+    if args.run is not None and not 1 <= args.run <= count:
+        return _fail(f"--run {args.run}: expected a run number 1..{count} of the scenario "
+                     "(numbered from 1 as in the progress lines and the runs/ folders)")
     output_file(args.out, ())  # the file type is the animation's to check
-    path, result, k = animate(scenario, args.out, run=args.run, fps=args.fps,
-                              zero_band=args.zero_band)
-    print(f"wrote {path} (run {k}, t = {result.t[0]:.3f} .. {result.t[-1]:.3f} s)")
+    path, result, k = animate(scenario, args.out, run=None if args.run is None else args.run - 1,
+                              fps=args.fps, zero_band=args.zero_band)
+    print(f"wrote {path} (run {k + 1}, t = {result.t[0]:.3f} .. {result.t[-1]:.3f} s)")
     return 1 if result.partial else 0
 
 
@@ -279,19 +372,113 @@ def _runs_code(doc: dict, scenario) -> int:
 def _cmd_plan(args) -> int:
     from ..reporting import write_plan_folder
     from ..scenario import load_scenario
-    from ..studies.plan import plan, plan_outputs
+    from ..studies.plan import FAST_SMOOTH_FILE, SMOOTH, plan, plan_outputs
 
-    scenario = load_scenario(args.scenario, robot_file=args.robot)
+    if args.lb is None and args.ub is None:
+        scenario = load_scenario(args.scenario, robot_file=args.robot)
+    else:  # the drive limits of the command line replace the scenario's
+        scenario = _with_limits(args)
+    if scenario.lb is None or scenario.ub is None:
+        return _fail(f"{args.scenario or 'the default scenario'}: planning needs finite torque "
+                     "limits: give lb and ub (N m) in the scenario, or --lb and --ub")
     output_folder(args.out)
     scenario.check_reachable()
-    result = plan(scenario, reserve=args.reserve,
-                  log=logger.info)
+    backlash = args.plant == "backlash" or scenario.plant.name == "backlash"
+    result = plan(scenario, reserve=args.reserve, log=logger.info, smooth_law=args.smooth,
+                  rate=args.rate, unload_rate=args.unload_rate, jerk=args.jerk,
+                  backlash=backlash, plays=args.play)
     doc = write_plan_folder(plan_outputs(scenario, result), args.out, formats=args.format)
     if "antibacklash_time_ratio" in doc:
         print(f"time-optimal with the sign requirement / limits only: "
               f"{doc['antibacklash_time_ratio']:.3f}")
-    print(f"wrote {args.out}/plan.json, planned.toml, planned-smooth.toml and figures")
+    smooth = next((e for e in doc["laws"] if e["name"] == SMOOTH), None)
+    if smooth is not None:
+        closed = "holds" if smooth["closed_loop"]["ok"] else "FAILS"
+        print(f"{SMOOTH}: {smooth['duration_s']:.3f} s at reserve {smooth['reserve']:g}, "
+              f"closed loop (IDC, SMC with antibacklash) {closed}; planned in "
+              f"{smooth['planning_s']:.1f} s ({smooth['solver_share']:.0%} in the solver)")
+        if "backlash" in smooth:
+            bl = smooth["backlash"]
+            print(f"  backlash plant at {', '.join(f'{p:g}' for p in bl['plays'])} arcmin: gears "
+                  f"{'stay engaged' if bl['engaged'] else 'CROSS their play'} with the "
+                  f"continuity method")
+        print(f"wrote {args.out}/plan.json, planned.toml, planned-smooth.toml, "
+              f"{FAST_SMOOTH_FILE} and figures")
+    else:
+        print(f"wrote {args.out}/plan.json, planned.toml, planned-smooth.toml and figures")
     return EXIT_OK
+
+
+def _with_limits(args):
+    """The scenario of ``plan`` with ``--lb``/``--ub`` in place of its own ``lb``/``ub`` (checked
+    as the scenario's keys are, named ``--lb``/``--ub`` in an error)."""
+    from .. import schema as sch
+    from ..errors import ScenarioError
+    from ..scenario import scenario_from_dict
+
+    if args.scenario is None:
+        d, source, base = {}, None, Path.cwd()
+    else:
+        d, source, base = dict(sch.read_toml(args.scenario)), args.scenario, \
+            Path(args.scenario).parent
+    for key in ("lb", "ub"):
+        value = getattr(args, key)
+        if value is not None:
+            d[key] = value[0] if len(value) == 1 else value
+    try:
+        return scenario_from_dict(d, source=source, base_dir=base, robot_file=args.robot)
+    except ScenarioError as exc:
+        text = str(exc)
+        for key in ("lb", "ub"):
+            if getattr(args, key) is not None and f": {key}:" in f": {text}":
+                raise ArgumentError(f"--{key}: {text.split(f'{key}:', 1)[1].strip()}") from None
+        raise
+
+
+def torques(text: str) -> list[float]:
+    """``--lb -40`` or ``--ub 40,40,30,30``: drive torque limits, N m, one for every drive or
+    one per drive (argparse type; not a number is a usage error).
+
+    Parameters
+    ----------
+    text : str
+
+    Returns
+    -------
+    list of float
+    """
+    try:
+        values = [float(v) for v in text.split(",") if v.strip()]
+    except ValueError:
+        values = []
+    if not values:
+        raise argparse.ArgumentTypeError(f"expected a torque in N m, or one per drive "
+                                         f"separated by commas, got {text!r}")
+    return values
+
+
+def reserve(text: str):
+    """``--reserve 0.05`` or ``--reserve auto`` (argparse type; a bad value is a usage error)."""
+    if text.strip().lower() == "auto":
+        return "auto"
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a fraction in [0, 1) or 'auto', got "
+                                         f"{text!r}") from None
+    if not 0.0 <= value < 1.0:
+        raise argparse.ArgumentTypeError(f"expected a fraction in [0, 1) or 'auto', got {text!r}")
+    return value
+
+
+def _positive(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number > 0, got {text!r}") from None
+    if not (value > 0 and value != float("inf")):
+        raise argparse.ArgumentTypeError(f"expected a number > 0, got {text!r}")
+    return value
 
 
 def _number_list(text: str, listed: str, expected: str, strict: bool) -> list[float]:
@@ -351,7 +538,7 @@ def _compare_methods(scenario, args, chosen) -> int:
     return EXIT_PARTIAL if any(r["partial"] for r in doc["runs"]) else EXIT_OK
 
 
-def _scenario_command(sub, name: str, help: str, scenario_help: str, out: str, handler, *,
+def _scenario_command(sub, name: str, help: str, scenario_help: str, out: str | None, handler, *,
                       robot_help: str = "robot TOML file (overrides the scenario's robot)",
                       out_help: str = "output folder (default: %(default)s)"):
     """A subcommand that reads a scenario: ``NAME [SCENARIO] [--robot FILE] [--out PATH]``."""
@@ -375,12 +562,15 @@ def build_parser() -> argparse.ArgumentParser:
         description="Redundant planar parallel robots: models, path control and the antibacklash task.",
     )
     conventions.add_global_options(parser)
-    sub = parser.add_subparsers(dest="command", required=True)
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND")
+    parser.set_defaults(handler=_help_of(parser))
 
     robot = sub.add_parser("robot", help="robot models")
-    robot_sub = robot.add_subparsers(dest="robot_command", required=True)
+    robot_sub = robot.add_subparsers(dest="robot_command", metavar="SUBCOMMAND")
+    robot.set_defaults(handler=_help_of(robot))
     show = robot_sub.add_parser("show", help="print a robot's parameters and draw its workspace")
-    show.add_argument("robot", nargs="?", help="robot TOML file (default: the built-in 4-RRR robot)")
+    show.add_argument("robot", nargs="?", help="robot TOML file, or a scenario file (its robot); "
+                      "default: the built-in 4-RRR robot")
     show.add_argument("--out", default="out/robot", help="output folder (default: %(default)s)")
     conventions.add_format_option(show)
     show.set_defaults(handler=_cmd_robot_show)
@@ -390,8 +580,10 @@ def build_parser() -> argparse.ArgumentParser:
                              "out/path", _cmd_path,
                              robot_help="robot TOML file (default: the scenario's, or the built-in)")
     run = _scenario_command(sub, "run", "run a scenario (default: the paper's experiment)",
-                            "scenario TOML file (default: the paper's experiment)", "out/run",
-                            _cmd_run)
+                            "scenario TOML file (default: the paper's experiment)", None,
+                            _cmd_run, out_help="output folder (default: out/run for the paper's "
+                                               "experiment, out/<scenario stem> for a scenario "
+                                               "file)")
     conventions.add_format_option(run)
     bl = _scenario_command(sub, "backlash", "the backlash study: controllers on the gear-backlash "
                            "plant", "scenario TOML file (default: the paper's path)",
@@ -420,9 +612,31 @@ def build_parser() -> argparse.ArgumentParser:
     pl = _scenario_command(sub, "plan", "the fastest backlash-free law within the torque limits "
                            "(plan.json, planned.toml)", "scenario TOML file with finite lb, ub",
                            "out/plan", _cmd_plan)
-    pl.add_argument("--reserve", type=float, default=0.05, metavar="R",
-                    help="fraction of every drive box kept free for feedback (default: "
-                         "%(default)s)")
+    pl.add_argument("--lb", type=torques, metavar="NM[,...]",
+                    help="lower drive torque limits, N m: one for every drive or one per drive "
+                         "(replaces the scenario's lb; e.g. --lb -40 --ub 40)")
+    pl.add_argument("--ub", type=torques, metavar="NM[,...]",
+                    help="upper drive torque limits, N m (replaces the scenario's ub)")
+    pl.add_argument("--reserve", type=reserve, default=0.05, metavar="R",
+                    help="fraction of every drive box kept free for feedback, or 'auto': the "
+                         "smallest with which the closed-loop IDC and SMC runs with "
+                         "antibacklash keep signs and limits (for the smooth time-optimal law; "
+                         "default: %(default)s)")
+    pl.add_argument("--rate", type=_positive, metavar="NMS",
+                    help="torque-rate bound of the smooth time-optimal law, N m/s (default: "
+                         "every drive's box in 5 control periods)")
+    pl.add_argument("--unload-rate", type=_positive, metavar="NMS",
+                    help="bound on a drive's rate toward its sign bound, N m/s (default: the "
+                         "rate that keeps the gear engaged, at most the continuity method's)")
+    pl.add_argument("--jerk", type=_positive, metavar="MS3",
+                    help="path-jerk bound of the smooth time-optimal law, m/s^3 (default: none)")
+    pl.add_argument("--plant", choices=("backlash",),
+                    help="also check the smooth law on the backlash plant (gap crossings per "
+                         "drive); a scenario on a backlash plant is checked anyway")
+    pl.add_argument("--play", type=plays, metavar="ARCMIN,...",
+                    help="gear plays of the backlash check, arcmin (default: the plant's)")
+    pl.add_argument("--no-smooth", dest="smooth", action="store_false",
+                    help="skip the smooth time-optimal law and its checks")
     conventions.add_format_option(pl)
 
     sweep = sub.add_parser("sweep", help="run a parameter sweep on Dask (results.csv, figure)")
@@ -446,7 +660,8 @@ def build_parser() -> argparse.ArgumentParser:
                              "out/animation.gif", _cmd_animate,
                              out_help="animation file, .gif or .mp4 (default: %(default)s)")
     anim.add_argument("--run", type=int, metavar="K",
-                      help="index of the scenario's run to animate (default: the first with "
+                      help="number of the scenario's run to animate, from 1 as in the "
+                           "progress lines and runs/ folders (default: the first with "
                            "antibacklash)")
     anim.add_argument("--fps", type=float, default=25.0,
                       help="frames per second of real time (default: %(default)s)")
@@ -457,6 +672,18 @@ def build_parser() -> argparse.ArgumentParser:
                            "02_idc_optimal) instead of simulating a scenario")
     conventions.add_level_options_to_commands(parser)
     return parser
+
+
+def _help_of(parser: argparse.ArgumentParser):
+    """The handler of a command given without its subcommand: its help on stderr, exit 2."""
+    def handler(args) -> int:
+        choices = next((a.choices for a in parser._actions
+                        if isinstance(a, argparse._SubParsersAction)), {})
+        print(parser.format_help(), file=sys.stderr)
+        name = parser.prog.partition(" ")[2]
+        what = f"{name}: give a subcommand" if name else "give a command"
+        return _fail(f"{what} ({', '.join(choices)}); --help says more")
+    return handler
 
 
 def _play_or_default(text: str):

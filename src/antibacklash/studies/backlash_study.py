@@ -240,7 +240,8 @@ def _log_run(log, done, total, play, res, seconds, limits: bool) -> None:
         m = res.metrics()
         state = run_state(res, limits)
         unit = "um" if "play_um" in res.info.get("plant_parameters", {}) else "arcmin"
-        log(f"[{done}/{total}] play {play_text(play, unit)} {run_label(m):28s} {seconds:5.1f} s"
+        label = run_label({**m, "unload_rate": res.info.get("unload_rate")})
+        log(f"[{done}/{total}] play {play_text(play, unit)} {label:28s} {seconds:5.1f} s"
             f"  max |e_xy| {m['max_error_xy_mm']:.4f} mm  crossings {m['gap_crossings']}  {state}")
 
 
@@ -295,7 +296,7 @@ def half_play(play: float, unit: str = "arcmin") -> float:
 TRACKED = ("idc", "smc", "gpc")
 
 
-@dataclass
+@dataclass(eq=False, repr=False)  # StudyResult's: by data, short
 class BacklashStudy(StudyResult):
     """The backlash study of a scenario: its runs at each play and the ``summary.json`` document.
 

@@ -10,7 +10,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field, replace
 from pathlib import Path as FilePath
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -21,7 +21,7 @@ if TYPE_CHECKING:
     from .laws import TimeLaw
     from .path import Path
 
-__all__ = ["Reference", "CSV_COLUMNS", "transmission_table"]
+__all__ = ["CSV_COLUMNS", "CSV_HEADER", "Reference", "column_name", "transmission_table"]
 
 CSV_COLUMNS = (
     ("t", "s"), ("s", "m"), ("s_dot", "m/s"), ("s_ddot", "m/s^2"),
@@ -29,7 +29,33 @@ CSV_COLUMNS = (
     ("x_dot", "m/s"), ("y_dot", "m/s"), ("psi_dot", "rad/s"),
     ("x_ddot", "m/s^2"), ("y_ddot", "m/s^2"), ("psi_ddot", "rad/s^2"),
 )
-"""Columns of :meth:`Reference.to_csv`: (name, unit); the header reads ``name [unit]``."""
+"""Columns of ``Reference.to_csv``: (name, unit). The header names each column with its unit
+as a suffix (``column_name``: ``t_s``, ``x_dot_m_s``, ``psi_ddot_rad_s2``), the scheme of
+``Result.columns`` and ``result.csv``; a file with the earlier header ``t [s],s [m],...`` still
+reads."""
+
+
+def column_name(name: str, unit: str) -> str:
+    """A column's name with its unit as suffix: ``/`` becomes ``_``, a power is its digit
+    (``("x_ddot", "m/s^2")`` -> ``x_ddot_m_s2``), as in ``Result.columns``.
+
+    Parameters
+    ----------
+    name : str
+        The quantity.
+    unit : str
+        Its SI unit (``m``, ``m/s``, ``rad/s^2``).
+
+    Returns
+    -------
+    str
+    """
+    return f"{name}_{unit.replace('/', '_').replace('^', '')}"
+
+
+#: The header of ``Reference.to_csv``, and the one written before the unit-suffix names.
+CSV_HEADER = ",".join(column_name(n, u) for n, u in CSV_COLUMNS)
+_OLD_HEADER = ",".join(f"{n} [{u}]" for n, u in CSV_COLUMNS)
 
 _ARRAYS = ("t", "pose", "velocity", "acceleration", "s", "s_dot", "s_ddot")
 
@@ -80,6 +106,9 @@ def out_of_reach(robot, pose, reachable_row, time: float | None = None) -> Unrea
 class Reference:
     """A sampled reference: ``N`` samples at a constant period.
 
+    Slicing (``ref[:n]``, ``ref[a:b]``) returns a Reference of those samples (the later ones as
+    its ``lookahead``); :meth:`head` keeps the first seconds.
+
     Attributes
     ----------
     t : (N,) ndarray
@@ -98,9 +127,14 @@ class Reference:
         The path sampled (None for a reference read from a file).
     law : TimeLaw or None
         The time law used.
+    lookahead : Reference or None
+        The samples after a cut (``head``, a slice, ``Path.sample(duration=...)``): what the
+        controllers' look-ahead (SMC's next sample, GPC's prediction horizon) sees beyond the
+        last sample, so a run cut short follows the motion as the whole run does up to the cut
+        instead of a reference that stops dead there. They are neither simulated nor part of
+        ``__len__``, ``duration``, the metrics or ``to_csv``. None at the end of the
+        motion. ``extended`` gives the samples followed by them.
 
-    Slicing (``ref[:n]``, ``ref[a:b]``) returns a Reference of those samples; :meth:`head` keeps
-    the first seconds.
     """
 
     t: np.ndarray
@@ -113,6 +147,7 @@ class Reference:
     period: float
     path: Path | None = field(default=None, repr=False)
     law: TimeLaw | None = field(default=None, repr=False)
+    lookahead: Reference | None = field(default=None, repr=False)
 
     def __post_init__(self):
         n = len(self.t)
@@ -125,6 +160,12 @@ class Reference:
                 raise ArgumentError(f"Reference.{name}: expected shape {want}, got {a.shape}")
             object.__setattr__(self, name, a)
         object.__setattr__(self, "period", float(self.period))
+        ahead = self.lookahead
+        if ahead is not None and (not isinstance(ahead, Reference) or ahead.lookahead is not None):
+            raise ArgumentError("Reference.lookahead: expected a Reference without a lookahead "
+                                "of its own (the samples after the last one)")
+        if ahead is not None and len(ahead) == 0:
+            object.__setattr__(self, "lookahead", None)
 
     # --------------------------------------------------------------------------- access
     def __len__(self) -> int:
@@ -138,10 +179,35 @@ class Reference:
         if step <= 0:
             raise ArgumentError("Reference slices need a positive step")
         arrays = {name: getattr(self, name)[index] for name in _ARRAYS}
-        return replace(self, **arrays, period=self.period * step)
+        rows = range(len(self))[index]
+        whole = self.extended()
+        after = rows[-1] + step if len(rows) else len(whole)
+        tail = {name: getattr(whole, name)[after::step] for name in _ARRAYS}
+        ahead = (Reference(**tail, period=self.period * step)
+                 if len(tail["t"]) and len(rows) else None)
+        return replace(self, **arrays, period=self.period * step, lookahead=ahead)
+
+    def extended(self) -> Reference:
+        """The samples followed by the ``lookahead`` (itself when there is none).
+
+        A controller binds to this (``Controller.reset``), so that its look-ahead at the last
+        samples reads the motion that goes on after a cut.
+
+        Returns
+        -------
+        Reference
+            ``len(self) + len(self.lookahead)`` samples, without a lookahead.
+        """
+        ahead = self.lookahead
+        if ahead is None:
+            return self
+        arrays: dict[str, Any] = {name: np.concatenate((getattr(self, name), getattr(ahead, name)))
+                                  for name in _ARRAYS}
+        return replace(self, **arrays, lookahead=None)
 
     def head(self, duration: float) -> Reference:
-        """The samples with ``t - t_0 <= duration`` (s).
+        """The samples with ``t - t_0 <= duration`` (s); the later ones become the
+        ``lookahead``, so the controllers' look-ahead sees the motion go on past the cut.
 
         Parameters
         ----------
@@ -196,8 +262,9 @@ class Reference:
                                   message=f"the robot moves only x and y, but the path turns the "
                                           f"platform (|psi| up to {worst:.4g} rad); set psi = 0")
         cols = slice(0, 2)
+        ahead = None if self.lookahead is None else self.lookahead.for_task(task)
         return replace(self, pose=self.pose[:, cols], velocity=self.velocity[:, cols],
-                       acceleration=self.acceleration[:, cols])
+                       acceleration=self.acceleration[:, cols], lookahead=ahead)
 
     @property
     def duration(self) -> float:
@@ -286,7 +353,7 @@ class Reference:
                                 self.velocity, self.acceleration))
 
     def to_csv(self, file) -> FilePath:
-        """Write the samples as CSV with a header row ``name [unit]`` (:data:`CSV_COLUMNS`).
+        """Write the samples as CSV with the header row ``CSV_HEADER`` (``t_s,s_m,...``).
 
         Parameters
         ----------
@@ -297,13 +364,14 @@ class Reference:
         pathlib.Path
         """
         file = FilePath(file)
-        header = ",".join(f"{name} [{unit}]" for name, unit in CSV_COLUMNS)
+        header = CSV_HEADER
         np.savetxt(file, self.table(), delimiter=",", header=header, comments="", fmt="%.12g")
         return file
 
     @classmethod
     def from_csv(cls, file) -> Reference:
-        """Read a file written by :meth:`to_csv` (``path`` and ``law`` are None).
+        """Read a file written by ``to_csv`` (``path`` and ``law`` are None), also one with
+        the earlier header ``t [s],s [m],...``.
 
         Parameters
         ----------
@@ -316,9 +384,8 @@ class Reference:
         file = FilePath(file)
         with file.open() as fh:
             header = fh.readline().strip()
-        want = ",".join(f"{name} [{unit}]" for name, unit in CSV_COLUMNS)
-        if header != want:
-            raise PathConfigError("<header>", want, header, source=str(file))
+        if header not in (CSV_HEADER, _OLD_HEADER):
+            raise PathConfigError("<header>", CSV_HEADER, header, source=str(file))
         data = np.loadtxt(file, delimiter=",", skiprows=1, ndmin=2)
         t = data[:, 0]
         period = float(np.median(np.diff(t))) if len(t) > 1 else 0.0
