@@ -65,8 +65,10 @@ def plane_pose(robot, x: float, y: float, psi: float = 0.0) -> np.ndarray:
 def transmission_measure(robot, pose) -> np.ndarray:
     """Per drive, how well the drive moves the platform at ``pose`` (0 at a singularity): the
     n-RRR's leg transmission ``|sin(theta_i - phi_i)|``; for any other robot the kinematic
-    isotropy ``sigma_min(J_a) / sigma_max(J_a)`` of the actuator Jacobian (the same for every
-    drive).
+    isotropy ``sigma_min(J_a S) / sigma_max(J_a S)`` of the actuator Jacobian (the same for
+    every drive), its angle columns scaled by ``S = 1 / L`` with the robot's characteristic
+    length ``L``, the mean distance of the legs' platform ends from the platform point at home
+    (positions unscaled).
 
     Parameters
     ----------
@@ -85,8 +87,25 @@ def transmission_measure(robot, pose) -> np.ndarray:
     if _native(robot):
         return robot.transmission(pose)
     robot.check_reach(pose)
-    sv = np.linalg.svd(robot.actuator_jacobian(pose), compute_uv=False)
+    ja = robot.actuator_jacobian(pose) * _column_scales(robot)
+    sv = np.linalg.svd(ja, compute_uv=False)
     return np.full(robot.n, sv[-1] / sv[0] if sv[0] > 0 else 0.0)
+
+
+def _column_scales(robot) -> np.ndarray:
+    """Per task coordinate, the scale that makes ``J_a``'s columns commensurate: 1 for a
+    position, ``1 / L`` for an angle, ``L`` (m) the robot's characteristic length, the mean
+    distance of the legs' platform ends (the last points of the first n ``segments`` at home)
+    from the platform point (1 m where that is 0)."""
+    scales = np.ones(robot.m)
+    angles = [i for i, c in enumerate(robot.task) if c.kind == "angle"]
+    if angles:
+        home = np.asarray(robot.home, dtype=float)
+        ends = np.array([np.asarray(seg, float)[-1, :2]
+                         for seg in robot.segments(home)[: robot.n]])
+        length = float(np.mean(np.hypot(*(ends - home[:2]).T))) if len(ends) else 0.0
+        scales[angles] = 1.0 / (length if length > 0 else 1.0)
+    return scales
 
 
 @dataclass(frozen=True)
