@@ -262,9 +262,10 @@ def _study_unload_rate() -> float:
 
 
 def gear_of(scenario) -> tuple[np.ndarray, np.ndarray]:
-    """The gear stiffness (N m/rad) and motor inertia (kg m^2) per drive of the scenario's
-    backlash plant (its ``[plant.backlash]`` settings, else the defaults; the motor inertia
-    defaults to the robot's ``rotor_inertia``).
+    """The gear stiffness (N m/rad; N/m for a prismatic drive) and motor inertia (kg m^2; kg)
+    per drive of the scenario's backlash plant (its ``[plant.backlash]`` settings, else the
+    defaults per drive kind; the motor inertia defaults to the robot's drive-side inertia,
+    ``rotor_inertia`` of the n-RRR): :class:`~antibacklash.plants.gear.DerivedGears`.
 
     Parameters
     ----------
@@ -275,13 +276,11 @@ def gear_of(scenario) -> tuple[np.ndarray, np.ndarray]:
     (numpy.ndarray, numpy.ndarray)
     """
     from ..plants import BacklashPlant
+    from ..plants.gear import DerivedGears
 
     settings = scenario.plant.replace(plant=BacklashPlant).settings
-    n = scenario.robot.n
-    k = np.broadcast_to(np.asarray(settings.stiffness, float), (n,)).copy()
-    jm = (np.asarray(scenario.robot.rotor_inertia, float) if settings.motor_inertia is None
-          else np.broadcast_to(np.asarray(settings.motor_inertia, float), (n,)).copy())
-    return k, np.broadcast_to(jm, (n,)).copy()
+    gears = DerivedGears.of(scenario.robot, settings)
+    return gears.stiffness.copy(), gears.motor_inertia.copy()
 
 
 def planned_document(scenario, law, *, keep_runs: bool = True) -> dict:
