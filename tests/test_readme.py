@@ -47,8 +47,7 @@ def test_every_command_of_the_cli_is_in_the_map(capsys):
 def test_every_guide_link_of_the_readme_exists():
     links = re.findall(r"\]\((docs/[^)#]+)", README)
     assert len(links) > 10
-    missing = [link for link in links if not (ROOT / link).exists()
-               and link != "docs/guide/robots.md"]  # the URDF page, written with the URDF robots
+    missing = [link for link in links if not (ROOT / link).exists()]
     assert missing == []
 
 
