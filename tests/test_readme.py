@@ -36,12 +36,17 @@ def test_quick_start_test_command_is_the_one_ci_runs():
     assert f"\n{test_command}\n" in ci
 
 
-def test_every_command_of_the_cli_is_in_the_map(capsys):
+def test_every_command_of_the_cli_is_in_the_map():
+    import argparse
+
+    from antibacklash.cli.main import build_parser
+
     table = _section("The commands")
-    assert main(["--help"]) == 0
-    help_text = capsys.readouterr().out
-    commands = re.search(r"\{([\w,]+)\}", help_text).group(1).split(",")
-    assert commands and all(f"`antibacklash {c}" in table for c in commands)
+    sub = next(a for a in build_parser()._actions if isinstance(a, argparse._SubParsersAction))
+    commands = list(sub.choices)
+    assert len(commands) >= 9
+    missing = [c for c in commands if f"`antibacklash {c}" not in table]
+    assert missing == []
 
 
 def test_every_guide_link_of_the_readme_exists():

@@ -559,7 +559,8 @@ def build_parser() -> argparse.ArgumentParser:
     """
     parser = argparse.ArgumentParser(
         prog="antibacklash",
-        description="Redundant planar parallel robots: models, path control and the antibacklash task.",
+        description="Redundantly actuated parallel robots: models, path control and the antibacklash "
+                    "task.",
     )
     conventions.add_global_options(parser)
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
