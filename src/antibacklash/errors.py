@@ -195,6 +195,42 @@ class SweepError(AntibacklashError, RuntimeError):
         super().__init__(message)
 
 
+class OutputError(AntibacklashError, RuntimeError):
+    """An output file cannot be written: the disk or the quota is full, the folder is read-only
+    or not ours (ENOSPC, EDQUOT, EROFS, EACCES, EPERM, ...).
+
+    Nothing half-written is left under the file's name (files are written under a temporary
+    name and renamed), and the files an earlier complete run left stay as they were.
+
+    Parameters
+    ----------
+    path : str
+        The file (or folder) that could not be written.
+    reason : str
+        The system's words for it (``No space left on device``).
+    errno : int, optional
+        The OS error number.
+    note : str
+        What was kept (``the 12 finished runs are kept``).
+    resumable : bool
+        A sweep whose finished rows are kept: run it again with ``resume=True``.
+    """
+
+    def __init__(self, path: str, reason: str, errno: int | None = None, note: str = "", *,
+                 resumable: bool = False):
+        self.path = path
+        self.reason = reason
+        self.errno = errno
+        self.note = note
+        self.resumable = resumable
+        tail = f"; {note}" if note else ""
+        super().__init__(f"{path}: cannot be written ({reason}){tail}")
+
+
+class FolderBusyError(AntibacklashError, RuntimeError):
+    """Another command is writing the output folder now (it holds the folder's lock)."""
+
+
 class ReportError(AntibacklashError, ValueError):
     """A folder holds nothing a report can be made of."""
 

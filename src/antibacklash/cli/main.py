@@ -18,17 +18,23 @@ from ..errors import (
     AntibacklashError,
     ArgumentError,
     ConfigError,
+    OutputError,
     PlantError,
     SimulationDivergedError,
     SweepError,
     UnreachablePoseError,
 )
+from ..files import RESOURCE_ERRNOS, lock_folder, reason, release_all, write_text
+from ..provenance import provenance
 from . import conventions
+
+DASHBOARD = "127.0.0.1:8787"  # --dashboard alone: loopback (studies.sweep.runner.DASHBOARD)
 
 logger = logging.getLogger("antibacklash")
 
 EXIT_OK = 0
-#: A run finished partial, a sweep has failed runs, or a computation failed.
+#: A run finished partial, a sweep has failed runs, a computation failed, or an output file could
+#: not be written (disk full, read-only: :class:`~antibacklash.errors.OutputError`).
 EXIT_PARTIAL = 1
 #: Bad input: a file, a key, an argument, a path out of reach.
 EXIT_USAGE = 2
@@ -42,6 +48,7 @@ EXIT_CODES: tuple[tuple[type[BaseException], int], ...] = (
     (UnreachablePoseError, EXIT_USAGE),
     (SimulationDivergedError, EXIT_PARTIAL),
     (PlantError, EXIT_PARTIAL),
+    (OutputError, EXIT_PARTIAL),
     (SweepError, EXIT_USAGE),
     (AntibacklashError, EXIT_USAGE),
 )
@@ -83,6 +90,7 @@ def output_folder(path, flag: str = "--out") -> Path:
         raise ArgumentError(f"{flag} {out}: cannot be made ({exc.strerror})") from None
     if not os.access(out, os.W_OK | os.X_OK):
         raise ArgumentError(f"{flag} {out}: not writable")
+    lock_folder(out, provenance()["command"])  # held until the command ends; a second refuses
     return out
 
 
@@ -108,13 +116,14 @@ def _load_robot(path: str | None):
 # --------------------------------------------------------------------------------------- robot
 def _cmd_robot_show(args) -> int:
     from ..reporting.workspace import describe_robot, workspace_figure
+    from ..simulation.plot import save
 
     robot = _load_robot(args.robot)
     out = output_folder(args.out)
     print(describe_robot(robot))
     fig = workspace_figure(robot)
     for fmt in args.format:
-        fig.savefig(out / f"workspace.{fmt}", dpi=150)
+        save(fig, out / f"workspace.{fmt}", dpi=150)
         print(f"wrote {out / f'workspace.{fmt}'}")
     return 0
 
@@ -148,7 +157,7 @@ def _cmd_signs(args) -> int:
     out = output_folder(args.out)
     ranked = sign_patterns(robot, scenario.reference, margin, scenario.lb, scenario.ub)
     print(signs_table(robot, ranked, margin, limit=args.top))
-    (out / "signs.json").write_text(json.dumps(
+    write_text(out / "signs.json", json.dumps(
         {"robot": robot.name, "margin_nm": margin, "samples": len(scenario.reference.t),
          "patterns": [p.describe() for p in ranked]}, indent=1))
     print(f"wrote {out / 'signs.json'}")
@@ -225,8 +234,16 @@ def _cmd_sweep(args) -> int:
     if args.workers is not None and args.scheduler:
         return _fail("--workers sizes the local cluster; with --scheduler the workers of that "
                      "cluster run the sweep")
+    if args.set_aside and not args.resume:
+        return _fail("--set-aside sets the recorded rows of another sweep apart on --resume; "
+                     "give it with --resume")
+    tls = {"tls_ca": args.tls_ca, "tls_cert": args.tls_cert, "tls_key": args.tls_key}
+    if args.dashboard is not None and args.scheduler:
+        return _fail("--dashboard serves the local cluster's dashboard; a scheduler serves its "
+                     "own")
     outcome = run_sweep(sweep, args.out, scheduler=args.scheduler, workers=args.workers,
-                        resume=args.resume)
+                        resume=args.resume, dashboard=args.dashboard, tls=tls,
+                        set_aside=args.set_aside)
     write_sweep_figure(outcome, sweep, log=logger.info)
     print(outcome.summary_line())
     figure = f", {outcome.figure.name}" if outcome.figure else ""
@@ -428,11 +445,29 @@ def build_parser() -> argparse.ArgumentParser:
     sweep.add_argument("sweep", help="sweep TOML file (base scenario + [grid] / [random])")
     sweep.add_argument("--out", default="out/sweep", help="output folder (default: %(default)s)")
     sweep.add_argument("--scheduler", metavar="ADDRESS",
-                       help="address of a running Dask scheduler (default: a local cluster)")
+                       help="address of a running Dask scheduler, tls://HOST:PORT (or tcp:// on "
+                            "a trusted network: it runs what any client sends; default: a local "
+                            "cluster on loopback)")
     sweep.add_argument("--workers", type=int, metavar="N",
                        help="worker processes of the local cluster (default: one per CPU core)")
     sweep.add_argument("--resume", action="store_true",
-                       help="continue the sweep in --out, skipping the runs already recorded")
+                       help="continue the sweep in --out, skipping the runs already recorded "
+                            "(refused when the recorded sweep differs)")
+    sweep.add_argument("--set-aside", action="store_true",
+                       help="with --resume: when the recorded sweep differs, move its rows to "
+                            "results.before-<time>.csv and start afresh")
+    sweep.add_argument("--dashboard", nargs="?", const=DASHBOARD, metavar="ADDRESS",
+                       help="serve the local cluster's Dask dashboard (alone: %(const)s, this "
+                            "machine only; default: no dashboard)")
+    sweep.add_argument("--tls-ca", metavar="FILE",
+                       help="a tls:// scheduler: the CA certificate that signed its certificate "
+                            "(default: distributed.comm.tls.ca-file of Dask's configuration)")
+    sweep.add_argument("--tls-cert", metavar="FILE",
+                       help="a tls:// scheduler: this client's certificate (default: "
+                            "distributed.comm.tls.client.cert)")
+    sweep.add_argument("--tls-key", metavar="FILE",
+                       help="a tls:// scheduler: this client's key (default: "
+                            "distributed.comm.tls.client.key)")
     sweep.set_defaults(handler=_cmd_sweep)
 
     report = sub.add_parser("report", help="write a self-contained HTML report of an output folder")
@@ -483,6 +518,9 @@ def main(argv: list[str] | None = None) -> int:
     try:
         with conventions.logging_to_stderr(args, argv):
             return int(args.handler(args) or 0)
+    except OutputError as exc:  # disk full, read-only: the file and the cause
+        hint = "; continue with --resume" if exc.resumable else ""
+        return _fail(f"{exc}{hint}", exit_code(exc))
     except SweepError as exc:  # the library says "resume"; the command line's flag is --resume
         hint = "; continue with --resume" if exc.resumable else ""
         return _fail(f"{exc}{hint}", EXIT_INTERRUPTED if exc.interrupted else exit_code(exc))
@@ -490,11 +528,18 @@ def main(argv: list[str] | None = None) -> int:
         return _fail(str(exc), exit_code(exc))
     except FileNotFoundError as exc:
         return _fail(f"{exc.filename}: no such file")
+    except OSError as exc:  # a write outside the folder writers: one line, never a traceback
+        if exc.errno not in RESOURCE_ERRNOS:
+            raise
+        return _fail(f"{exc.filename or 'an output file'}: cannot be written ({reason(exc)})",
+                     EXIT_PARTIAL)
     except KeyboardInterrupt as exc:  # RunsInterrupted too: the finished runs are written
         terminated = getattr(exc, "signum", None) == signal.SIGTERM
         print(f"antibacklash: {'terminated' if terminated else 'interrupted'}; what finished is "
               "written and marked", file=sys.stderr)
         return EXIT_TERMINATED if terminated else EXIT_INTERRUPTED
+    finally:
+        release_all()  # the output folders' locks (the process's end would release them too)
 
 
 if __name__ == "__main__":  # pragma: no cover

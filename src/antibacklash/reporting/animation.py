@@ -26,6 +26,7 @@ from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 from matplotlib.patches import Polygon
 
+from .. import files as _files
 from ..errors import AnimationError
 from ..studies.single_run import choose_run, single_run
 
@@ -223,9 +224,10 @@ def animate_result(robot, result, out, *, reference=None, fps: float = 25.0, dpi
     from ..studies.progress import bar
 
     with matplotlib.rc_context(rc), warnings.catch_warnings(), \
-            bar(len(idx), "frames", progress, unit="frame") as frames_bar:
+            bar(len(idx), "frames", progress, unit="frame") as frames_bar, \
+            _files.replacing(out) as tmp:  # whole or not at all: a full disk keeps no stub
         warnings.simplefilter("ignore", UserWarning)
-        with writer.saving(fig, str(out), dpi):
+        with writer.saving(fig, str(tmp), dpi):
             for k, (b, e, a) in zip(idx, frames):
                 frames_bar.update(1)
                 colors = sign_colors(u[k], zero_band)

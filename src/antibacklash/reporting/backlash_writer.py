@@ -13,6 +13,7 @@ from ..studies.paper import fmt
 from . import figures
 from .writing import (
     SCENARIO_NAME,
+    failing_cleanly,
     open_study_folder,
     run_folder_name,
     write_figure,
@@ -67,6 +68,7 @@ def study_markdown(doc: dict) -> str:
     return "\n".join(lines)
 
 
+@failing_cleanly
 def write_study_folder(study: BacklashStudy, out, *, formats=("png",)) -> dict:
     """Write a backlash study's summary.json, summary.md, scenarios, runs and figures
     (summaries first, listed in the folder's manifest); returns the summary document (the

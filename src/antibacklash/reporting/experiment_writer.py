@@ -26,6 +26,7 @@ from .trajectory import plot_reference
 from .writing import (
     FORMATS,
     SCENARIO_NAME,
+    failing_cleanly,
     open_study_folder,
     run_folder_name,
     write_figure,
@@ -136,6 +137,7 @@ def _experiment_figures(study: Experiment, doc: dict) -> dict[str, Callable[[], 
     return plots
 
 
+@failing_cleanly
 def write_experiment_folder(study: Experiment, out, *, formats=("png",)) -> dict:
     """Write an experiment's summary.json, summary.md, scenario.toml, runs and figures; returns
     the summary document (the study's, with the run folders, the figure files and, when the

@@ -422,7 +422,7 @@ def method_comparison_figure(rows, path=None, *, fig=None, ax=None, sensing: str
         if any(r["partial"] for r in rows):
             fig.suptitle("hollow markers: a run stopped early (partial)", fontsize=9)
     if path is not None:
-        fig.savefig(path, dpi=110)
+        save(fig, path, dpi=110)
     return fig
 
 
@@ -484,5 +484,5 @@ def sensing_figure(rows, path=None, *, fig=None, ax=None, margin: float = 1.0, m
         else:
             axes[0].legend(handles=handles, fontsize=7)
     if path is not None:
-        fig.savefig(path, dpi=110)
+        save(fig, path, dpi=110)
     return fig

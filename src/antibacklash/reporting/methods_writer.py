@@ -17,7 +17,7 @@ from ..studies.methods import (
     method_comparison,
 )
 from . import figures
-from .writing import open_study_folder, write_then_reraise, writing_figures
+from .writing import failing_cleanly, open_study_folder, write_then_reraise, writing_figures
 
 
 def _fmt(v, spec: str = ".3g") -> str:
@@ -112,6 +112,7 @@ def methods_markdown(doc: dict) -> str:
     return "\n".join(lines) + "\n"
 
 
+@failing_cleanly
 def write_comparison(study: MethodComparison, out) -> dict:
     """Write summary.json, summary.md and the figures of a comparison; returns the summary
     document (``interrupted`` set when the study was).

@@ -14,11 +14,12 @@ import json
 from ..studies.plan import PlanStudy, plan_outputs
 from . import figures
 from .folder import OutputFolder
-from .writing import SCENARIO_NAME, write_figure
+from .writing import SCENARIO_NAME, failing_cleanly, scenario_inputs, write_figure
 
 __all__ = ["write_plan", "write_plan_folder"]
 
 
+@failing_cleanly
 def write_plan_folder(study: PlanStudy, out, *, formats=("png",)) -> dict:
     """Write the folder of a plan; returns the plan document (``plan.json``).
 
@@ -37,7 +38,7 @@ def write_plan_folder(study: PlanStudy, out, *, formats=("png",)) -> dict:
     """
     import tomli_w
 
-    folder = OutputFolder(out, "plan")
+    folder = OutputFolder(out, "plan", scenario_inputs(study.scenario))
     doc = study.document
     folder.path("plan.json").write_text(json.dumps(doc, indent=2))
     for file, raw in study.planned.items():

@@ -14,10 +14,14 @@ import base64
 import html
 import io
 import json
+import logging
 import math
 from pathlib import Path
 
+from .. import files as _files
 from ..errors import ReportError
+
+logger = logging.getLogger(__name__)
 
 REPORT_NAME = "report.html"
 #: Rows of results.csv shown in the report (all rows stay in the CSV).
@@ -412,6 +416,44 @@ def _load_json(path: Path) -> dict:
     return doc
 
 
+def folder_problems(folder) -> list[str]:
+    """What a report of the folder should warn of: a run that did not complete (its manifest
+    says so), files that differ from the digests its manifest (or, for a sweep, ``sweep.json``)
+    recorded, or that are missing.
+
+    Parameters
+    ----------
+    folder : path-like
+
+    Returns
+    -------
+    list of str
+        One sentence each (empty: the folder is as it was written).
+    """
+    from .folder import changed_files, read_manifest
+
+    folder = Path(folder)
+    out = []
+    manifest = read_manifest(folder)
+    if manifest is not None and manifest.get("complete") is False:
+        note = manifest.get("note") or "no reason recorded"
+        out.append(f"{folder / 'manifest.json'}: the run did not complete ({note})")
+    changed = changed_files(folder)
+    if changed:
+        out.append(f"{folder}: files that no longer match the digests of manifest.json: "
+                   + ", ".join(changed))
+    sweep = folder / "sweep.json"
+    if sweep.is_file() and (folder / "results.csv").is_file():
+        try:
+            digest = json.loads(sweep.read_text()).get("results_sha256")
+        except (OSError, ValueError, AttributeError):
+            digest = None
+        if digest and _files.sha256(folder / "results.csv") != digest:
+            out.append(f"{folder / 'results.csv'}: changed since the sweep wrote it (its digest "
+                       "differs from the one in sweep.json)")
+    return out
+
+
 def build_report(folder) -> str:
     """The report of an output folder as one HTML document (a string).
 
@@ -453,6 +495,12 @@ def build_report(folder) -> str:
         provenance = (sweep_doc or {}).get("provenance")
     sections.insert(1 if sections else 0, ("figures", "Figures", _figures_section(folder)))
     sections.append(("robot", "Robot", _robot_section(robot)))
+    problems = folder_problems(folder)
+    if problems:
+        items = "".join(f"<li>{_e(p)}</li>" for p in problems)
+        sections.insert(0, ("integrity", "This folder is not as it was written",
+                            f"<p class='bad'>The report shows the files as they are now.</p>"
+                            f"<ul>{items}</ul>"))
     if provenance:
         sections.append(("provenance", "Provenance", _provenance_section(provenance)))
 
@@ -483,9 +531,19 @@ def write_report(folder, out=None) -> Path:
     Returns
     -------
     pathlib.Path
+
+    Raises
+    ------
+    OutputError
+        The file cannot be written (the disk is full, the folder read-only).
     """
     text = build_report(folder)
+    for problem in folder_problems(folder):
+        logger.warning("note: %s", problem)
     out = Path(out) if out is not None else Path(folder) / REPORT_NAME
-    out.parent.mkdir(parents=True, exist_ok=True)
-    out.write_text(text, encoding="utf-8")
+    try:
+        out.parent.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise _files.output_error(out.parent, exc) from None
+    _files.write_text(out, text)  # whole or not at all
     return out

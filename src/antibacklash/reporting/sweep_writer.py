@@ -31,6 +31,7 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.colors import LogNorm, Normalize
 from matplotlib.figure import Figure
 
+from ..simulation.plot import save
 from ..studies.sweep.values import cell_mean
 from ..studies.sweep.values import metric_values as study_values
 from .report import header
@@ -202,7 +203,7 @@ def sweep_figure(columns: list[str], rows: list[dict], keys: list[str], path=Non
     fig.suptitle(f"Sweep over {', '.join(varied) or 'one point'}: {n} of {len(rows)} results "
                  "finished")
     if path is not None:
-        fig.savefig(Path(path), dpi=150)
+        save(fig, Path(path), dpi=150)
     return fig
 
 

@@ -16,6 +16,8 @@ import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
+from ..simulation.plot import save
+
 __all__ = ["plot_reference", "draw_robot", "save_fig3", "FIG3_NAME"]
 
 FIG3_NAME = "fig3_trajectory.png"
@@ -182,5 +184,5 @@ def save_fig3(reference, robot, file, path=None, *, dpi: int = 120) -> FilePath:
     """
     file = FilePath(file)
     fig = plot_reference(reference, robot, path)
-    fig.savefig(file, dpi=dpi)
+    save(fig, file, dpi=dpi)
     return file

@@ -14,6 +14,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..robot import HOME, Robot
+from ..simulation.plot import save
 from ..studies.workspace import WorkspaceMap, robot_properties, workspace_map
 
 __all__ = ["WorkspaceMap", "describe_robot", "workspace_figure", "workspace_map"]
@@ -125,5 +126,5 @@ def workspace_figure(robot: Robot, path=None, psi: float = 0.0, resolution: int 
         ax.set_aspect("equal")
     fig.suptitle(f"{robot.name}: workspace at $\\psi$ = {psi:g} rad (robot drawn at the home pose)")
     if path is not None:
-        fig.savefig(path, dpi=150)
+        save(fig, path, dpi=150)
     return fig

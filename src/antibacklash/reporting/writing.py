@@ -5,20 +5,28 @@ its folder in one order: the summaries first (:func:`open_study_folder`, marked 
 was interrupted), then the time series and the figures (:func:`writing_figures`, which keeps the
 summaries and says so in the manifest when a Ctrl-C comes while they are written).
 :func:`write_then_reraise` is the one place where an interrupted study is written (what finished,
-marked) and its interruption re-raised.
+marked) and its interruption re-raised. :func:`failing_cleanly` wraps each folder writer: a file
+that cannot be written (disk full, read-only) ends the writer with one
+:class:`~antibacklash.errors.OutputError` naming it, and the folder keeps the files of its earlier
+run (:class:`~.folder.OutputFolder` writes into a staging folder first).
 """
 
 from __future__ import annotations
 
+import functools
 import json
 import logging
 from collections.abc import Callable, Iterator, Sequence
 from contextlib import contextmanager
-from typing import Any
+from typing import Any, TypeVar
 
-from ..errors import RunsInterrupted
+from .. import files as _files
+from ..errors import OutputError, RunsInterrupted
 from . import figures
+from . import folder as _folder
 from .folder import OutputFolder
+
+F = TypeVar("F", bound=Callable[..., Any])
 
 logger = logging.getLogger(__name__)
 
@@ -64,7 +72,67 @@ def run_folder_name(k: int, result, prefix: str = "") -> str:
     return f"runs/{prefix}{k:02d}_{result.info.get('controller', 'run')}_{tag}{extra}"
 
 
-def open_folder(out, command: str, doc: dict, text: str) -> OutputFolder:
+def failing_cleanly(write: F) -> F:
+    """Wrap a folder writer: an :class:`OSError` while it writes (ENOSPC, EDQUOT, EROFS, EACCES,
+    ...) aborts the folders it opened (their staged files are removed, the earlier run's files
+    stay) and becomes one :class:`~antibacklash.errors.OutputError` naming the file and the
+    cause; any other error aborts them too and passes.
+
+    Parameters
+    ----------
+    write : callable
+        The writer.
+
+    Returns
+    -------
+    callable
+        The wrapped writer.
+    """
+    @functools.wraps(write)
+    def wrapper(*args, **kwargs):
+        before = _folder.open_count()
+        try:
+            return write(*args, **kwargs)
+        except (OSError, OutputError) as exc:
+            error = _folder.error_of(exc, before)
+            _folder.aborting_on_error(before)
+            raise error from None
+        except BaseException:
+            _folder.aborting_on_error(before)
+            raise
+    return wrapper  # type: ignore[return-value]
+
+
+def scenario_inputs(scenario) -> dict:
+    """What made a folder, for its manifest: the scenario's file and the SHA-256 digests of that
+    file and of the complete scenario document (``scenario.toml``).
+
+    Parameters
+    ----------
+    scenario : Scenario or None
+
+    Returns
+    -------
+    dict
+    """
+    if scenario is None:
+        return {}
+    doc: dict = {"scenario": getattr(scenario, "source", None)}
+    source = doc["scenario"]
+    if source:
+        try:
+            doc["scenario_sha256"] = _files.sha256(source)
+        except OSError:
+            pass
+    try:
+        doc["document_sha256"] = _files.sha256_text(scenario.to_toml())
+    except Exception:  # a scenario that cannot be written is recorded without the digest
+        pass
+    return doc
+
+
+def open_folder(out, command: str, doc: dict, text: str,
+                inputs: dict | None = None) -> OutputFolder:
     """Open the output folder of ``command`` and write its summaries first: ``summary.json``
     (``doc``) and ``summary.md`` (``text``).
 
@@ -77,12 +145,14 @@ def open_folder(out, command: str, doc: dict, text: str) -> OutputFolder:
         The summary document (plain types).
     text : str
         The Markdown summary.
+    inputs : dict, optional
+        What made the folder (:func:`scenario_inputs`), recorded in its manifest.
 
     Returns
     -------
     OutputFolder
     """
-    folder = OutputFolder(out, command)
+    folder = OutputFolder(out, command, inputs)
     folder.path("summary.json").write_text(json.dumps(doc, indent=2))
     folder.path("summary.md").write_text(text)
     return folder
@@ -120,7 +190,8 @@ def open_study_folder(out, command: str, study, markdown: Callable[[dict], str],
     if study.interrupted:
         doc["interrupted"] = True
         text = f"**PARTIAL: interrupted after {done}.**\n\n" + text
-    return open_folder(out, command, doc, text), doc
+    inputs = scenario_inputs(getattr(study, "scenario", None))
+    return open_folder(out, command, doc, text, inputs), doc
 
 
 @contextmanager

@@ -14,6 +14,7 @@ from pathlib import Path
 
 import numpy as np
 
+from .. import files as _files
 from ..errors import ArgumentError
 
 __all__ = ["KINDS", "TIME_LABEL", "axes_of", "legend_outside", "plot", "plot_orientation",
@@ -68,7 +69,9 @@ def legend_outside(ax, **options):
 
 
 def save(fig, path, *, dpi: int = 150) -> Path:
-    """Save ``fig`` to ``path`` (the suffix picks the format: png, pdf, svg, ...).
+    """Save ``fig`` to ``path`` (the suffix picks the format: png, pdf, svg, ...), through a
+    temporary file (:func:`antibacklash.files.replacing`): an earlier file stays whole when the
+    disk is full.
 
     Parameters
     ----------
@@ -83,7 +86,8 @@ def save(fig, path, *, dpi: int = 150) -> Path:
         ``path``.
     """
     path = Path(path)
-    fig.savefig(path, dpi=dpi)
+    with _files.replacing(path, fsync=False) as tmp:  # whole or not at all (a full disk)
+        fig.savefig(tmp, dpi=dpi)
     return path
 
 

@@ -15,15 +15,16 @@ from __future__ import annotations
 
 import csv
 import io
+import itertools
 import json
 import os
 import re
-import tempfile
 import threading
 from collections.abc import Mapping
 from pathlib import Path
 
-from ...errors import SweepError
+from ... import files as _files
+from ...errors import OutputError, SweepError
 
 RESULTS_NAME = "results.csv"
 #: Columns every results file starts with (the swept keys follow).
@@ -90,64 +91,144 @@ _STATUSES = ("ok", "partial", "error")
 _RUN_ID = re.compile(r"[0-9A-Za-z_-]+$")
 
 
-def _text(path: Path) -> str:
-    """The file's text; a folder, a binary file or an unreadable one is a SweepError naming it."""
+def _records(path: Path):
+    """The CSV records of the file as a stream: ``(line number, byte offset, text, complete)``,
+    the header first. A record spans several lines when a quoted field holds a newline; the last
+    one is incomplete when the file does not end with one (a cut-off write). A folder, a binary
+    file or an unreadable one is a SweepError naming it."""
     if path.is_dir():
         raise SweepError(f"{path}: is a folder, not a results file")
     try:
-        return path.read_text(encoding="utf-8")
-    except UnicodeDecodeError:
-        raise SweepError(f"{path}: not a text file (a results.csv is UTF-8 CSV); the file is "
-                         "kept: move it away or choose another output folder") from None
+        fh = open(path, "rb")
     except OSError as exc:
         raise SweepError(f"{path}: cannot be read ({exc.strerror})") from None
+    with fh:
+        offset = start = 0
+        line = first = 0
+        buf = b""
+        quotes = 0
+        try:
+            for raw in fh:
+                line += 1
+                if not buf:
+                    start, first = offset, line
+                buf += raw
+                offset += len(raw)
+                quotes += raw.count(b'"')
+                if quotes % 2 == 0 and buf.endswith(b"\n"):
+                    yield first, start, buf.decode("utf-8"), True
+                    buf, quotes = b"", 0
+            if buf:
+                yield first, start, buf.decode("utf-8"), False
+        except UnicodeDecodeError:
+            raise SweepError(f"{path}: not a text file (a results.csv is UTF-8 CSV); the file "
+                             "is kept: move it away or choose another output folder") from None
+        except OSError as exc:
+            raise SweepError(f"{path}: cannot be read ({exc.strerror})") from None
+
+
+class _Scan:
+    """One pass over a results file, holding no row: its header, the run ids recorded, the
+    rejected lines, the status counts, whether the rows are in order, where the complete part
+    ends, and (``offsets``) the order key and place of every valid row."""
+
+    def __init__(self, path: Path, offsets: bool = False):
+        self.header: list[str] = []
+        self.ids: set[str] = set()
+        self.rejected: list[tuple[int, str, str]] = []
+        self.statuses: dict[str, int] = {}
+        self.lines = 0
+        self.valid = 0
+        self.incomplete = False
+        self.ordered = True
+        self.end = 0  # bytes of the complete records
+        self.places: list[tuple[int, int, int, int]] = []  # (index, scenario_run, offset, size)
+        seen: dict[tuple[str, str], int] = {}
+        last = (-1, -1)
+        for number, offset, text, complete in _records(path):
+            if not complete:
+                self.incomplete = True
+                break
+            self.end = offset + len(text.encode("utf-8"))
+            values = next(csv.reader([text]), [])
+            if not self.header and number == 1:
+                self.header = values
+                continue
+            self.lines += 1
+            row = self.row(values)
+            reason = None
+            if row is None:
+                reason = f"{len(values)} fields, the header has {len(self.header)}"
+            else:
+                reason = _invalid(row)
+                if reason is None:
+                    key = (row.get("run_id", ""), row.get("scenario_run", ""))
+                    if key in seen:
+                        reason = f"a repeat of line {seen[key]} (run_id {key[0]})"
+                    else:
+                        seen[key] = number
+            if reason is not None:
+                self.rejected.append((number, text.rstrip("\r\n"), reason))
+                continue
+            assert row is not None
+            self.valid += 1
+            self.ids.add(row["run_id"])
+            status = row.get("status", "")
+            self.statuses[status] = self.statuses.get(status, 0) + 1
+            order = (int(row.get("index") or 0), int(row.get("scenario_run") or 0))
+            self.ordered = self.ordered and order >= last
+            last = order
+            if offsets:
+                self.places.append((*order, offset, len(text.encode("utf-8"))))
+
+    def row(self, values: list[str]) -> _TextRow | None:
+        if len(values) != len(self.header):
+            return None
+        return _TextRow(zip(self.header, values))
+
+
+def _valid_rows(path: Path):
+    """The valid rows of the file (as text), a stream."""
+    scan_header: list[str] = []
+    seen: set[tuple[str, str]] = set()
+    for number, _, text, complete in _records(path):
+        if not complete:
+            return
+        values = next(csv.reader([text]), [])
+        if number == 1 and not scan_header:
+            scan_header = values
+            continue
+        if len(values) != len(scan_header):
+            continue
+        row = _TextRow(zip(scan_header, values))
+        if _invalid(row) is not None:
+            continue
+        key = (row.get("run_id", ""), row.get("scenario_run", ""))
+        if key in seen:
+            continue
+        seen.add(key)
+        yield row
 
 
 def _read_text(path: Path) -> tuple[list[str], list[_TextRow], bool]:
     """Header, the valid rows (as text) and whether the last line was incomplete."""
-    header, rows, incomplete, _, _ = _read_lines(path)
-    return header, rows, incomplete
+    scan = _Scan(path)
+    return scan.header, list(_valid_rows(path)), scan.incomplete
 
 
-def _read_lines(path: Path):
-    """Header, valid rows, incomplete last line, rejected ``(line number, text, reason)`` and
-    the number of data lines. A row is rejected when its field count differs from the
-    header's, its ``run_id``, ``index``, ``scenario_run`` or ``status`` is not one, or it repeats
-    an earlier row's ``(run_id, scenario_run)``: it never counts as a finished run."""
-    data = _text(path)
-    incomplete = bool(data) and not data.endswith("\n")
-    if incomplete:
-        data = data[: data.rfind("\n") + 1]
-    lines = data.splitlines()
-    reader = csv.reader(io.StringIO(data))
-    try:
-        header = next(reader)
-    except StopIteration:
-        return [], [], incomplete, [], 0
-    rows: list[_TextRow] = []
-    rejected: list[tuple[int, str, str]] = []
-    seen: dict[tuple[str, str], int] = {}
-    count = 0
-    for values in reader:
-        count += 1
-        number = reader.line_num
-        text = lines[number - 1] if number - 1 < len(lines) else ""
-        if len(values) != len(header):
-            rejected.append((number, text, f"{len(values)} fields, the header has {len(header)}"))
-            continue
-        row = _TextRow(zip(header, values))
-        reason = _invalid(row)
-        if reason is None:
-            key = (row.get("run_id", ""), row.get("scenario_run", ""))
-            if key in seen:
-                reason = f"a repeat of line {seen[key]} (run_id {key[0]})"
-            else:
-                seen[key] = number
-        if reason is not None:
-            rejected.append((number, text, reason))
-            continue
-        rows.append(row)
-    return header, rows, incomplete, rejected, count
+def count_statuses(path) -> dict[str, int]:
+    """How many valid rows of a results file have each status, read as a stream.
+
+    Parameters
+    ----------
+    path : path-like
+
+    Returns
+    -------
+    dict
+        ``status -> rows``.
+    """
+    return _Scan(Path(path)).statuses
 
 
 def _invalid(row: Mapping) -> str | None:
@@ -164,46 +245,33 @@ def _invalid(row: Mapping) -> str | None:
     return None
 
 
-def _umask() -> int:
-    mask = os.umask(0o022)
-    os.umask(mask)
-    return mask
-
-
 def _atomic_write(path: Path, text: str) -> None:
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        os.chmod(tmp, 0o666 & ~_umask())  # mkstemp's 0600 would otherwise replace the file's mode
-        with os.fdopen(fd, "w", encoding="utf-8", newline="") as fh:
-            fh.write(text)
-            fh.flush()
-            os.fsync(fh.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
-    _fsync_dir(path.parent)
+    _files.write_text(path, text)
 
 
 def _fsync_dir(folder: Path) -> None:
-    try:
-        fd = os.open(folder, os.O_RDONLY)
-    except OSError:
-        return
-    try:
-        os.fsync(fd)
-    except OSError:
-        pass
-    finally:
-        os.close(fd)
+    _files.fsync_dir(folder)
 
 
 def write_text_atomic(path, text: str) -> Path:
-    """Write a whole text file through a temporary file and ``os.replace``."""
-    path = Path(path)
-    _atomic_write(path, text)
-    return path
+    """Write a whole text file through a temporary file and ``os.replace``
+    (:func:`antibacklash.files.write_text`).
+
+    Parameters
+    ----------
+    path : path-like
+    text : str
+
+    Returns
+    -------
+    pathlib.Path
+
+    Raises
+    ------
+    OutputError
+        When it cannot be written (the earlier file stays as it was).
+    """
+    return _files.write_text(path, text)
 
 
 class ResultsFile:
@@ -241,12 +309,12 @@ class ResultsFile:
         start = [*ID_COLUMNS, *self.keys, *STATUS_COLUMNS]
         self.done: set[str] = set()
         self.rejected: list[tuple[int, str, str]] = []
-        header, rows, incomplete, rejected, lines = (
-            _read_lines(self.path) if self.path.exists() or self.path.is_dir()
-            else ([], [], False, [], 0))
-        if lines or incomplete:  # a file holding no data line has nothing to lose: afresh
+        scan = _Scan(self.path) if self.path.exists() or self.path.is_dir() else None
+        if scan is not None and (scan.lines or scan.incomplete):
+            # a file holding no data line has nothing to lose: afresh
             if not resume:
                 raise FileExistsError(self.path)
+            header = scan.header
             if header[: len(start)] != start:
                 end = header.index("status") if "status" in header else len(header)
                 found = header[len(ID_COLUMNS):end]
@@ -255,15 +323,18 @@ class ResultsFile:
                                  f"{', '.join(keys)}); the file is kept: move it away or choose "
                                  "another output folder")
             self.columns = header
-            self.done = {r["run_id"] for r in rows}
-            self.rows_recorded = len(rows)
-            self.rejected = rejected
-            if incomplete:
-                self._rewrite(rows)
+            self.done = scan.ids
+            self.rows_recorded = scan.valid
+            self.rejected = scan.rejected
+            if scan.incomplete:
+                self._rewrite(_valid_rows(self.path), scan)
         else:
             self.columns = start
             self.rows_recorded = 0
-            self.path.parent.mkdir(parents=True, exist_ok=True)
+            try:
+                self.path.parent.mkdir(parents=True, exist_ok=True)
+            except OSError as exc:
+                raise _files.output_error(self.path.parent, exc) from None
             _atomic_write(self.path, self._render([]))
 
     def _render(self, rows) -> str:
@@ -288,6 +359,12 @@ class ResultsFile:
         ----------
         rows : list of mapping
             One row per controller of the run.
+
+        Raises
+        ------
+        OutputError
+            The rows cannot be written (disk full, read-only): the file is cut back to the rows
+            it held before, so no part of a row is left.
         """
         if not rows:
             return
@@ -298,42 +375,80 @@ class ResultsFile:
                     if c not in self.columns and c not in new:
                         new.append(c)
             if new:
-                header, old, _ = _read_text(self.path)
                 self.columns = self.columns + new
-                self._rewrite([*old, *rows])
-            else:
-                data = self._body(rows).encode("utf-8")
-                fd = os.open(self.path, os.O_WRONLY | os.O_APPEND)
                 try:
-                    view = memoryview(data)
-                    while view:
-                        written = os.write(fd, view)
-                        view = view[written:]
-                    os.fsync(fd)
-                finally:
-                    os.close(fd)
+                    self._rewrite(itertools.chain(_valid_rows(self.path), rows))
+                except OutputError:
+                    self.columns = self.columns[: len(self.columns) - len(new)]
+                    raise
+            else:
+                self._append(self._body(rows).encode("utf-8"))
             self.rows_recorded += len(rows)
             self.done.update(str(r["run_id"]) for r in rows)
 
+    def _append(self, data: bytes) -> None:
+        """Append whole lines with one write and fsync; on an error cut the file back."""
+        try:
+            fd = os.open(self.path, os.O_WRONLY | os.O_APPEND)
+        except OSError as exc:
+            raise _files.output_error(self.path, exc) from None
+        try:
+            size = os.fstat(fd).st_size
+            view = memoryview(data)
+            while view:
+                written = os.write(fd, view)
+                view = view[written:]
+            os.fsync(fd)
+        except OSError as exc:
+            try:
+                os.ftruncate(fd, size)
+            except OSError:  # a cut-off line is dropped on resume
+                pass
+            raise _files.output_error(self.path, exc) from None
+        finally:
+            os.close(fd)
+
     def sort(self) -> None:
-        """Rewrite the file with its rows ordered by sweep index and scenario run."""
+        """Order the rows by sweep index and scenario run (rewriting the file only when they
+        are out of order or lines were rejected). Memory: the order key and place of each row,
+        not the rows."""
         with self._lock:
-            _, rows, _ = _read_text(self.path)
+            scan = _Scan(self.path, offsets=True)
+            if scan.ordered and not scan.rejected and not scan.incomplete:
+                return
+            places = sorted(scan.places)
 
-            def order(r):
-                return (int(r.get("index") or 0), int(r.get("scenario_run") or 0))
-            rows.sort(key=order)
-            self._rewrite(rows)
+            def ordered():
+                with open(self.path, "rb") as fh:
+                    for _, _, offset, size in places:
+                        fh.seek(offset)
+                        yield fh.read(size)
+            self._rewrite_bytes(ordered(), scan)
 
-    def _rewrite(self, rows) -> None:
-        """Rewrite the file with ``rows``; rejected lines go to ``results.rejected.csv``."""
-        _, _, _, rejected, _ = _read_lines(self.path)
-        if rejected:
-            keep = self.path.with_name(self.path.stem + ".rejected.csv")
-            old = keep.read_text(encoding="utf-8") if keep.exists() else ""
-            text = "".join(f"{line}\n" for _, line, _ in rejected if f"{line}\n" not in old)
-            _atomic_write(keep, old + text)
-        _atomic_write(self.path, self._render(rows))
+    def _move_rejected(self, scan: _Scan) -> None:
+        if not scan.rejected:
+            return
+        keep = self.path.with_name(self.path.stem + ".rejected.csv")
+        old = keep.read_text(encoding="utf-8") if keep.exists() else ""
+        text = "".join(f"{line}\n" for _, line, _ in scan.rejected if f"{line}\n" not in old)
+        _atomic_write(keep, old + text)
+
+    def _rewrite(self, rows, scan: _Scan | None = None) -> None:
+        """Rewrite the file with ``rows`` (a stream); rejected lines go to
+        ``results.rejected.csv``."""
+        def encoded():
+            for row in rows:
+                yield self._body([row]).encode("utf-8")
+        self._rewrite_bytes(encoded(), scan)
+
+    def _rewrite_bytes(self, lines, scan: _Scan | None = None) -> None:
+        self._move_rejected(scan if scan is not None else _Scan(self.path))
+        head = self._render([]).encode("utf-8")
+        with _files.replacing(self.path) as tmp:
+            with open(tmp, "wb") as fh:
+                fh.write(head)
+                for data in lines:
+                    fh.write(data)
 
 
 def read_results(path) -> tuple[list[str], list[dict]]:

@@ -23,14 +23,14 @@ from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
 
-from ...errors import AntibacklashError, SweepError
+from ... import files as _files
+from ...errors import AntibacklashError, OutputError, SweepError
 from .results import (
     ID_COLUMNS,
     RESULTS_NAME,
     STATUS_COLUMNS,
     ResultsFile,
     flatten_metrics,
-    read_results,
     write_text_atomic,
 )
 from .spec import Point, Sweep, point_scenario
@@ -232,8 +232,73 @@ def _clock(seconds: float) -> str:
 
 
 # ------------------------------------------------------------------------------- cluster
+#: Where ``--dashboard`` alone serves the local cluster's dashboard: loopback only.
+DASHBOARD = "127.0.0.1:8787"
+_LOOPBACK = ("127.0.0.1", "localhost", "[::1]", "::1")
+
+
+def security(tls_ca: str | None = None, tls_cert: str | None = None,
+             tls_key: str | None = None):
+    """The :class:`distributed.security.Security` of a ``tls://`` scheduler: the CA that signed
+    the scheduler's certificate, this client's certificate and key; what is not given comes from
+    Dask's configuration (``distributed.comm.tls.ca-file``, ``distributed.comm.tls.client.cert``,
+    ``distributed.comm.tls.client.key``). Encryption is required.
+
+    Parameters
+    ----------
+    tls_ca : str, optional
+        The CA certificate file (PEM).
+    tls_cert : str, optional
+        The client certificate file (PEM; may hold the key too).
+    tls_key : str, optional
+        The client key file (PEM).
+
+    Returns
+    -------
+    distributed.security.Security
+
+    Raises
+    ------
+    SweepError
+        A named file is missing, or no CA is given or configured.
+    """
+    import dask.config
+    from distributed.security import Security
+
+    for flag, file in (("tls_ca", tls_ca), ("tls_cert", tls_cert), ("tls_key", tls_key)):
+        if file is not None and not Path(file).is_file():
+            raise SweepError(f"{flag} {file}: no such file")
+    ca = tls_ca or dask.config.get("distributed.comm.tls.ca-file", None)
+    cert = tls_cert or dask.config.get("distributed.comm.tls.client.cert", None)
+    key = tls_key or dask.config.get("distributed.comm.tls.client.key", None)
+    if not ca:
+        raise SweepError("a tls:// scheduler needs the CA certificate that signed its "
+                         "certificate: --tls-ca FILE, or distributed.comm.tls.ca-file in Dask's "
+                         "configuration")
+    return Security(tls_ca_file=ca, tls_client_cert=cert, tls_client_key=key,
+                    require_encryption=True)
+
+
+def _scheduler_security(scheduler: str, tls: dict | None):
+    """The security of a scheduler address: TLS for ``tls://``; a note for a plain ``tcp://``
+    address beyond this machine (it executes whatever any client that reaches it sends)."""
+    tls = {k: v for k, v in (tls or {}).items() if v is not None}
+    if scheduler.startswith("tls://"):
+        return security(**tls)
+    if tls:
+        raise SweepError(f"--tls-ca, --tls-cert and --tls-key need a tls:// scheduler address, "
+                         f"got {scheduler!r}")
+    host = scheduler.split("://", 1)[-1].rsplit(":", 1)[0]
+    if host not in _LOOPBACK:
+        logger.warning("note: %s is a plain tcp:// scheduler: it runs whatever any client that "
+                       "reaches it sends, unencrypted; use tls:// beyond a trusted network "
+                       "(docs/sweeps.md)", scheduler)
+    return None
+
+
 @contextmanager
-def _connect(client, scheduler: str | None, workers: int | None):
+def _connect(client, scheduler: str | None, workers: int | None, dashboard: str | None = None,
+             tls: dict | None = None):
     if client is not None:
         yield client
         return
@@ -242,9 +307,10 @@ def _connect(client, scheduler: str | None, workers: int | None):
     from distributed import Client, LocalCluster
 
     if scheduler:
+        sec = _scheduler_security(scheduler, tls)
         try:
-            c = Client(scheduler, timeout="10s")
-        except (OSError, TimeoutError, ValueError) as exc:
+            c = Client(scheduler, timeout="10s", security=sec)
+        except (OSError, TimeoutError, ValueError, TypeError) as exc:
             raise SweepError(f"cannot connect to the Dask scheduler at {scheduler!r}: "
                              f"{_one_line(exc)}") from None
         try:
@@ -256,14 +322,19 @@ def _connect(client, scheduler: str | None, workers: int | None):
     try:
         # CRITICAL: a worker that outlives the scheduler at an interruption logs its failed
         # heartbeat with a traceback (an ERROR); the runs' own errors come back as rows
+        # everything on loopback: the scheduler, the workers and their nannies, and the
+        # dashboard only when asked for (--dashboard)
         cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
-                               dashboard_address=":0", silence_logs=logging.CRITICAL)
+                               host="127.0.0.1", dashboard_address=dashboard,
+                               worker_dashboard_address=None, silence_logs=logging.CRITICAL)
     except KeyboardInterrupt:
         raise SweepError("interrupted while the local Dask cluster started; no run was made",
                          resumable=True, interrupted=True) from None
     except Exception as exc:
         raise SweepError(f"could not start a local Dask cluster of {n} workers "
                          f"({_one_line(exc)})") from None
+    if dashboard is not None:
+        logger.info("dashboard: %s", cluster.dashboard_link)
     try:
         c = Client(cluster)
         try:
@@ -293,12 +364,34 @@ def _quiet_dask():
 
 
 # ---------------------------------------------------------------------------------- sweep
+#: The parts of ``sweep.json``'s sweep that decide which runs a folder holds (a resume refuses
+#: when one differs): its name there and its words in the message.
+_DECIDING = (("base_hash", "the base scenario"), ("per_run_seed", "per_run_seed"),
+             ("set", "[set]"), ("grid", "[grid]"), ("random", "[random]"), ("keys",
+             "the swept keys"))
+
+
+def _inputs(sweep: Sweep) -> dict:
+    """What made the folder: the sweep file's and base scenario file's digests."""
+    doc: dict = {"sweep_file": sweep.source}
+    for name, file in (("sweep_sha256", sweep.source),
+                       ("scenario_sha256", None if sweep.scenario_source in (None, "inline")
+                        else sweep.scenario_source)):
+        if file:
+            try:
+                doc[name] = _files.sha256(file)
+            except OSError:
+                pass
+    return doc
+
+
 def _write_json(out: Path, sweep: Sweep, state: dict) -> None:
     from ...provenance import provenance
     from ...scenario import robot_from_scenario
     from ...simulation import jsonable
 
-    doc = {"sweep": sweep.describe(), **state, "provenance": provenance()}
+    doc = {"sweep": sweep.describe(), **state, "inputs": _inputs(sweep),
+           "provenance": provenance()}
     try:
         doc["robot"] = robot_from_scenario(sweep.base, Path(sweep.base_dir)).to_dict()
     except Exception:
@@ -320,27 +413,105 @@ def _write_scenario(out: Path, sweep: Sweep, log) -> None:
     write_text_atomic(out / SCENARIO_NAME, base.to_toml())
 
 
-def _check_resume(out: Path, sweep: Sweep) -> None:
-    file = out / SWEEP_JSON
-    if not file.exists():
-        return
+def _plain(value):
+    """JSON's view of a value (tuples as lists), so that a document read back compares equal."""
+    from ...simulation import jsonable
+
+    return json.loads(json.dumps(jsonable(value), sort_keys=True))
+
+
+def _short(value) -> str:
+    text = json.dumps(value, sort_keys=True)
+    return text if len(text) <= 80 else text[:77] + "..."
+
+
+def resume_differences(out, sweep: Sweep) -> tuple[list[str], str | None]:
+    """What differs between the sweep recorded in ``out/sweep.json`` and ``sweep``.
+
+    Parameters
+    ----------
+    out : path-like
+        The sweep's folder.
+    sweep : Sweep
+
+    Returns
+    -------
+    (list of str, str or None)
+        The differences that change which runs the folder holds (``[grid] rl_margin: [0.5, 1.0]
+        recorded, [2.0, 3.0] now``), empty when none or without a readable ``sweep.json``; and
+        the package version that made the recorded runs when it is not this one (else None).
+    """
+    from ...provenance import __version__
+
+    file = Path(out) / SWEEP_JSON
     try:
-        old = json.loads(file.read_text()).get("sweep", {})
-    except (OSError, ValueError):
-        return
-    if old.get("base_hash") not in (None, sweep.base_hash):
-        raise SweepError(f"{out}: the base scenario (or per_run_seed) differs from the one the "
-                         "recorded runs used; choose another output folder")
+        doc = json.loads(file.read_text())
+        old = doc.get("sweep", {})
+    except (OSError, ValueError, AttributeError):
+        return [], None
+    if not isinstance(old, dict):
+        return [], None
+    new = _plain(sweep.describe())
+    found = []
+    for key, words in _DECIDING:
+        if key not in old or _plain(old[key]) == new.get(key):
+            continue
+        if key == "base_hash":
+            found.append(f"{words} (sweep.json base_hash {old[key]}, now {new[key]})")
+        elif isinstance(old[key], dict) and isinstance(new.get(key), dict):
+            a, b = _plain(old[key]), new[key]
+            parts = [f"{k}: {_short(a.get(k))} recorded, {_short(b.get(k))} now"
+                     for k in dict.fromkeys([*a, *b]) if a.get(k) != b.get(k)]
+            found.append(f"{words} " + "; ".join(parts))
+        else:
+            found.append(f"{words}: {_short(old[key])} recorded, {_short(new.get(key))} now")
+    version = (doc.get("provenance") or {}).get("antibacklash") if isinstance(doc, dict) else None
+    return found, (version if version and version != __version__ else None)
+
+
+def _set_aside(out: Path, path: Path, log) -> Path:
+    """Move the folder's results (and sweep.json) to files of their own, ``results.before-<UTC
+    time>.csv``: a sweep that starts afresh never mixes its rows with them."""
+    from datetime import UTC, datetime
+
+    stamp = datetime.now(UTC).strftime("%Y%m%dT%H%M%SZ")
+    kept = path.with_name(f"{path.stem}.before-{stamp}.csv")
+    try:
+        os.replace(path, kept)
+        if (out / SWEEP_JSON).exists():
+            os.replace(out / SWEEP_JSON, out / f"sweep.before-{stamp}.json")
+    except OSError as exc:
+        raise _files.output_error(kept, exc) from None
+    log(f"note: the recorded rows are set apart in {kept}; the sweep starts afresh")
+    return kept
+
+
+def _check_resume(out: Path, sweep: Sweep, path: Path, set_aside: bool, log) -> None:
+    """Refuse a resume whose sweep differs from the recorded one (or set the old rows apart)."""
+    differences, version = resume_differences(out, sweep)
+    if differences:
+        if set_aside and path.exists():
+            _set_aside(out, path, log)
+            return
+        raise SweepError(f"{out} holds the runs of another sweep: {' | '.join(differences)}; "
+                         "nothing was run: choose another output folder, or set the recorded "
+                         "rows apart (set_aside, --set-aside)")
+    if version:
+        log(f"note: the recorded runs were made by antibacklash {version}, this is "
+            f"{__import__('antibacklash').__version__}: the runs done now are this version's "
+            "(sweep.json records the version of the last one)")
 
 
 def _execute(sweep, table, path, todo, skipped, client, scheduler, workers, progress,
-             log=None) -> int:
-    """Submit the runs not yet recorded and append each finished one; returns how many ran."""
+             log=None, dashboard=None, tls=None) -> int:
+    """Submit the runs not yet recorded and append each finished one; returns how many ran.
+    A row that cannot be written (disk full) stops the sweep: nothing more is scheduled, the
+    runs still queued are cancelled, and every row written so far is kept."""
     if not todo:
         return 0
     ran = 0
     bar = _Progress(len(sweep.points), skipped, enabled=progress, log=log)
-    with _connect(client, scheduler, workers) as cl:
+    with _connect(client, scheduler, workers, dashboard, tls) as cl:
         from distributed import as_completed
         from distributed.client import FutureCancelledError
         from distributed.scheduler import KilledWorker
@@ -364,7 +535,12 @@ def _execute(sweep, table, path, todo, skipped, client, scheduler, workers, prog
                     raise SweepError(
                         f"lost the Dask cluster after {ran} runs ({_one_line(exc)}); "
                         f"the finished runs are in {path}", resumable=True) from None
-                table.append(rows)
+                try:
+                    table.append(rows)
+                except OutputError as exc:
+                    raise OutputError(exc.path, exc.reason, exc.errno,
+                                      f"the sweep stopped; the {table.rows_recorded} rows "
+                                      "written before are kept", resumable=True) from None
                 ran += 1
                 bar.update(any(r["status"] != "ok" for r in rows))
                 fut.release()
@@ -383,16 +559,19 @@ def _execute(sweep, table, path, todo, skipped, client, scheduler, workers, prog
 
 
 def _counts(path: Path) -> dict:
-    """The rows of a results file and how many are ok, partial and failed (for sweep.json)."""
-    _, rows = read_results(path)
-    status = [r.get("status") for r in rows]
-    return {"rows": len(rows), "ok": status.count("ok"), "partial": status.count("partial"),
-            "failed": status.count("error")}
+    """The rows of a results file and how many are ok, partial and failed (for sweep.json),
+    read as a stream."""
+    from .results import count_statuses
+
+    status = count_statuses(path)
+    return {"rows": sum(status.values()), "ok": status.get("ok", 0),
+            "partial": status.get("partial", 0), "failed": status.get("error", 0)}
 
 
 def run_sweep(sweep: Sweep, out, *, scheduler: str | None = None, workers: int | None = None,
               resume: bool = False, client=None, progress: bool = True,
-              log=None) -> SweepOutcome:
+              log=None, dashboard: str | None = None, tls: dict | None = None,
+              set_aside: bool = False) -> SweepOutcome:
     """Run every point of a sweep on Dask and record the results in ``out``.
 
     Parameters
@@ -403,18 +582,28 @@ def run_sweep(sweep: Sweep, out, *, scheduler: str | None = None, workers: int |
         Output folder (``results.csv``, ``sweep.json``; the figure ``sweep.png`` is
         :func:`antibacklash.reporting.write_sweep_figure`).
     scheduler : str, optional
-        Address of a running Dask scheduler (``tcp://host:8786``); default: a LocalCluster.
+        Address of a running Dask scheduler (``tls://host:8786``, or ``tcp://`` on a trusted
+        network); default: a LocalCluster on loopback.
     workers : int, optional
         Worker processes of the LocalCluster (one thread each); default one per CPU core.
     resume : bool
         Continue ``out/results.csv``: runs already recorded (ok or not) are skipped. Without it an
-        existing ``results.csv`` holding rows is an error.
+        existing ``results.csv`` holding rows is an error; a recorded sweep that differs from
+        ``sweep`` (base scenario, ``[set]``, ``[grid]``, ``[random]``, seeding) is refused.
     client : distributed.Client, optional
         Use this client (and its cluster) instead of starting one.
     progress : bool
         Show the progress: a bar on a terminal, else a line through ``log`` once a second.
     log : callable, optional
         ``log(text)`` for notes and progress lines (default: this module's logger, INFO).
+    dashboard : str, optional
+        Serve the LocalCluster's dashboard at this address (``127.0.0.1:8787``); default none.
+    tls : dict, optional
+        ``tls_ca``, ``tls_cert``, ``tls_key`` files for a ``tls://`` scheduler (see
+        :func:`security`; what is missing comes from Dask's configuration).
+    set_aside : bool
+        With ``resume``: when the recorded sweep differs, move its rows to
+        ``results.before-<time>.csv`` and start afresh instead of refusing.
 
     Returns
     -------
@@ -425,6 +614,10 @@ def run_sweep(sweep: Sweep, out, *, scheduler: str | None = None, workers: int |
     SweepError
         Existing results without ``resume``, results of another sweep, no connection to the
         scheduler, the cluster lost, or an interruption (the runs finished so far are kept).
+    OutputError
+        A file cannot be written (disk full, read-only); the rows written before are kept.
+    FolderBusyError
+        Another command is writing ``out``.
     """
     if log is None:
         log = logger.info
@@ -437,8 +630,22 @@ def run_sweep(sweep: Sweep, out, *, scheduler: str | None = None, workers: int |
     out = Path(out)
     if out.exists() and not out.is_dir():
         raise SweepError(f"{out}: not a folder")
-    out.mkdir(parents=True, exist_ok=True)
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise _files.output_error(out, exc) from None
+    from ...provenance import provenance
+
+    with _files.lock_folder(out, provenance()["command"]):
+        return _run_locked(sweep, out, scheduler, workers, resume, client, progress, log,
+                           dashboard, tls, set_aside)
+
+
+def _run_locked(sweep, out, scheduler, workers, resume, client, progress, log, dashboard, tls,
+                set_aside) -> SweepOutcome:
     path = out / RESULTS_NAME
+    if resume:
+        _check_resume(out, sweep, path, set_aside, log)
     try:
         table = ResultsFile(path, sweep.keys, resume=resume)
     except FileExistsError:
@@ -447,8 +654,14 @@ def run_sweep(sweep: Sweep, out, *, scheduler: str | None = None, workers: int |
     for line, _, reason in table.rejected:
         log(f"note: {path}: line {line}: {reason}; not counted as a finished run (it runs "
             "again)")
-    if table.done:
-        _check_resume(out, sweep)
+    foreign = len(table.done - {p.run_id for p in sweep.points})
+    if foreign and set_aside:
+        _set_aside(out, path, log)
+        table = ResultsFile(path, sweep.keys, resume=True)
+    elif foreign:
+        raise SweepError(f"{path} holds {foreign} runs this sweep does not have (another grid "
+                         "or sample); nothing was run: choose another output folder, or set the "
+                         "recorded rows apart (set_aside, --set-aside)")
     t0 = time.perf_counter()
     todo = [p for p in sweep.points if p.run_id not in table.done]
     skipped = len(sweep.points) - len(todo)
@@ -457,14 +670,18 @@ def run_sweep(sweep: Sweep, out, *, scheduler: str | None = None, workers: int |
     ran = 0
     try:
         ran = _execute(sweep, table, path, todo, skipped, client, scheduler, workers, progress,
-                       log)
-    except SweepError as exc:
+                       log, dashboard, tls)
+    except (SweepError, OutputError) as exc:
         try:
             counts = _counts(path)
         except SweepError:  # the results file itself is what failed
             counts = {}
-        _write_json(out, sweep, {"state": "interrupted" if exc.interrupted else "failed",
-                                 "message": str(exc), **counts})
+        interrupted = getattr(exc, "interrupted", False)
+        try:
+            _write_json(out, sweep, {"state": "interrupted" if interrupted else "failed",
+                                     "message": str(exc), **counts})
+        except OutputError:  # the disk is full: the error says what failed
+            pass
         raise
     table.sort()
     counts = _counts(path)
@@ -472,5 +689,6 @@ def run_sweep(sweep: Sweep, out, *, scheduler: str | None = None, workers: int |
     outcome = SweepOutcome(out=out, results=path, points=len(sweep.points), rows=counts["rows"],
                            skipped=skipped, ran=ran, ok=counts["ok"], partial=counts["partial"],
                            failed=counts["failed"], figure=None, elapsed_s=elapsed)
-    _write_json(out, sweep, {"state": "complete", **counts})
+    _write_json(out, sweep, {"state": "complete", **counts,
+                             "results_sha256": _files.sha256(path)})
     return outcome
