@@ -151,12 +151,14 @@ class OutputFolder:
         if self.closed:
             self._write_manifest(complete, note, self._digests)
             return
+        moving = False
         try:
             self._digests = {name: _files.sha256(self.stage / name) for name in self.files
                              if (self.stage / name).is_file()}
             previous = listed(self.out) or []
             # from here the folder mixes two runs until the last rename: the manifest says so
             self._write_manifest(False, "being moved into place", self._digests)
+            moving = True
             self._remove_stale(previous)
             for name in self.files:
                 staged = self.stage / name
@@ -165,10 +167,14 @@ class OutputFolder:
                     target.parent.mkdir(parents=True, exist_ok=True)
                     os.replace(staged, target)
             self._write_manifest(complete, note, self._digests)
-        except OSError as exc:
+        except (OSError, OutputError) as exc:
             self.abort()
-            raise _files.output_error(self.real(exc.filename or self.out / MANIFEST),
-                                      exc) from None
+            where = exc.path if isinstance(exc, OutputError) else (exc.filename or self.out)
+            kept = ("manifest.json marks the folder incomplete" if moving
+                    else "the folder keeps the files it held before")
+            if isinstance(exc, OutputError):
+                raise OutputError(str(self.real(where)), exc.reason, exc.errno, kept) from None
+            raise _files.output_error(self.real(where), exc, kept) from None
         except BaseException:
             self.abort()
             raise

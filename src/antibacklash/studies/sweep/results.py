@@ -129,8 +129,9 @@ def _records(path: Path):
 
 class _Scan:
     """One pass over a results file, holding no row: its header, the run ids recorded, the
-    rejected lines, the status counts, whether the rows are in order, where the complete part
-    ends, and (``offsets``) the order key and place of every valid row."""
+    rejected lines, the status counts, whether the rows are in order, and (``offsets``) the
+    order key and place of every valid row. Memory: a run id and a key per recorded run (about
+    150 bytes), whatever the width of the rows."""
 
     def __init__(self, path: Path, offsets: bool = False):
         self.header: list[str] = []
@@ -141,50 +142,82 @@ class _Scan:
         self.valid = 0
         self.incomplete = False
         self.ordered = True
-        self.end = 0  # bytes of the complete records
         self.places: list[tuple[int, int, int, int]] = []  # (index, scenario_run, offset, size)
-        seen: dict[tuple[str, str], int] = {}
+        seen0: set[str] = set()  # the ids of the runs' first rows
+        seen: set = set()  # (id, scenario_run) of the others
+        repeats: list[tuple[int, str, object]] = []
         last = (-1, -1)
+        cols: tuple[int, int, int, int] | None = None
         for number, offset, text, complete in _records(path):
             if not complete:
                 self.incomplete = True
                 break
-            self.end = offset + len(text.encode("utf-8"))
-            values = next(csv.reader([text]), [])
-            if not self.header and number == 1:
+            values = (text.rstrip("\r\n").split(",") if '"' not in text
+                      else next(csv.reader([text]), []))
+            if number == 1 and not self.header:
                 self.header = values
+                h = {name: i for i, name in enumerate(values)}
+                cols = (h.get("run_id", -1), h.get("index", -1), h.get("scenario_run", -1),
+                        h.get("status", -1))
                 continue
+            assert cols is not None
             self.lines += 1
-            row = self.row(values)
-            reason = None
-            if row is None:
-                reason = f"{len(values)} fields, the header has {len(self.header)}"
-            else:
-                reason = _invalid(row)
-                if reason is None:
-                    key = (row.get("run_id", ""), row.get("scenario_run", ""))
-                    if key in seen:
-                        reason = f"a repeat of line {seen[key]} (run_id {key[0]})"
-                    else:
-                        seen[key] = number
-            if reason is not None:
-                self.rejected.append((number, text.rstrip("\r\n"), reason))
+            line = text.rstrip("\r\n")
+            if len(values) != len(self.header):
+                self.rejected.append((number, line,
+                                      f"{len(values)} fields, the header has {len(self.header)}"))
                 continue
-            assert row is not None
+            rid, index, run, status = (values[c] if c >= 0 else None for c in cols)
+            reason = _invalid_values(rid or "", index, run, status)
+            if reason is None:
+                # the first (or only) controller of a run: its id alone, kept once
+                first_run = run in ("", "0", None)
+                key = rid or "" if first_run else (rid or "", run or "")
+                if key in (seen0 if first_run else seen):
+                    repeats.append((len(self.rejected), line, key))
+                    self.rejected.append((number, line, ""))
+                    continue
+                (seen0 if first_run else seen).add(key)
+            if reason is not None:
+                self.rejected.append((number, line, reason))
+                continue
             self.valid += 1
-            self.ids.add(row["run_id"])
-            status = row.get("status", "")
-            self.statuses[status] = self.statuses.get(status, 0) + 1
-            order = (int(row.get("index") or 0), int(row.get("scenario_run") or 0))
-            self.ordered = self.ordered and order >= last
+            self.statuses[status or ""] = self.statuses.get(status or "", 0) + 1
+            order = (int(index or 0), int(run or 0))
+            if order < last:
+                self.ordered = False
             last = order
             if offsets:
                 self.places.append((*order, offset, len(text.encode("utf-8"))))
+        self.ids = seen0 | {key[0] for key in seen} if seen else seen0
+        if repeats:  # rare: find the line each repeat repeats
+            first = {key: None for _, _, key in repeats}
+            for number, _, text, complete in _records(path):
+                if number == 1 or not complete:
+                    continue
+                values = next(csv.reader([text]), [])
+                if len(values) == len(self.header) and cols is not None:
+                    rid, run = values[cols[0]], values[cols[2]] if cols[2] >= 0 else ""
+                    key = rid if run in ("", "0") else (rid, run)
+                    if key in first and first[key] is None:
+                        first[key] = number
+            for at, line, key in repeats:
+                name = key if isinstance(key, str) else key[0]  # type: ignore[index]
+                self.rejected[at] = (self.rejected[at][0], line,
+                                     f"a repeat of line {first[key]} (run_id {name})")
 
-    def row(self, values: list[str]) -> _TextRow | None:
-        if len(values) != len(self.header):
-            return None
-        return _TextRow(zip(self.header, values))
+
+def _invalid_values(rid: str, index, run, status) -> str | None:
+    """Why the identifying fields of a row are not a recorded run (None: they are one)."""
+    if not _RUN_ID.match(rid):
+        return f"run_id {rid!r} is not a run identifier"
+    if index is not None and not _INT.match(index):
+        return f"index {index!r} is not an integer"
+    if run and not _INT.match(run):  # empty: a failed build
+        return f"scenario_run {run!r} is not an integer"
+    if status is not None and status not in _STATUSES:
+        return f"status {status!r} is not one of {', '.join(_STATUSES)}"
+    return None
 
 
 def _valid_rows(path: Path):
@@ -233,16 +266,8 @@ def count_statuses(path) -> dict[str, int]:
 
 def _invalid(row: Mapping) -> str | None:
     """Why a row of the right length is not a recorded run (None: it is one)."""
-    rid = row.get("run_id", "")
-    if not _RUN_ID.match(rid or ""):
-        return f"run_id {rid!r} is not a run identifier"
-    if "index" in row and not _INT.match(row["index"] or ""):
-        return f"index {row['index']!r} is not an integer"
-    if row.get("scenario_run") and not _INT.match(row["scenario_run"]):  # empty: a failed build
-        return f"scenario_run {row['scenario_run']!r} is not an integer"
-    if "status" in row and row["status"] not in _STATUSES:
-        return f"status {row['status']!r} is not one of {', '.join(_STATUSES)}"
-    return None
+    return _invalid_values(row.get("run_id", "") or "", row.get("index"),
+                           row.get("scenario_run"), row.get("status"))
 
 
 def _atomic_write(path: Path, text: str) -> None:

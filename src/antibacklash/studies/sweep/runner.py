@@ -324,9 +324,15 @@ def _connect(client, scheduler: str | None, workers: int | None, dashboard: str 
         # heartbeat with a traceback (an ERROR); the runs' own errors come back as rows
         # everything on loopback: the scheduler, the workers and their nannies, and the
         # dashboard only when asked for (--dashboard)
-        cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
-                               host="127.0.0.1", dashboard_address=dashboard,
-                               worker_dashboard_address=None, silence_logs=logging.CRITICAL)
+        # (without it the scheduler's HTTP server answers only its health check)
+        import dask.config
+
+        routes = {} if dashboard is not None else {
+            "distributed.scheduler.http.routes": ["distributed.http.health"]}
+        with dask.config.set(routes):
+            cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
+                                   host="127.0.0.1", dashboard_address=dashboard,
+                                   worker_dashboard_address=None, silence_logs=logging.CRITICAL)
     except KeyboardInterrupt:
         raise SweepError("interrupted while the local Dask cluster started; no run was made",
                          resumable=True, interrupted=True) from None
