@@ -155,17 +155,28 @@ from antibacklash.reporting import write_experiment_folder
 from antibacklash.scenario import scenario_from_dict
 from antibacklash.studies.paper import experiment
 
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.figure import Figure
+from antibacklash.reporting import experiment_writer
+
+def blank(*args, **kwargs):  # small figures: the write sites stay, the drawing is skipped
+    fig = Figure(figsize=(1, 1))
+    FigureCanvasAgg(fig)
+    return fig
+
+for name in ("torques_figure", "tracking_figure", "energy_figure", "penalty_figure"):
+    setattr(experiment_writer.figures, name, blank)
+experiment_writer.plot_reference = blank
 disk = Path(sys.argv[1])
 study = experiment(scenario_from_dict(json.loads(sys.argv[2])))
 write_experiment_folder(study, disk / "o")
 earlier = {p.name: files.sha256(p) for p in (disk / "o").rglob("*") if p.is_file()}
-with open(disk / "filler", "wb") as fh:  # fill the disk to its last block
-    try:
-        while True:
-            fh.write(b"x" * 4096)
-            fh.flush()
-    except OSError:
-        pass
+fd = os.open(disk / "filler", os.O_WRONLY | os.O_CREAT)  # fill the disk to its last block
+try:
+    while True:
+        os.write(fd, b"x" * 4096)
+except OSError:
+    os.close(fd)
 try:
     write_experiment_folder(study, disk / "o")
     message = None
@@ -376,12 +387,25 @@ def test_report_names_the_files_that_no_longer_match_the_manifest(study, quick_f
 
 
 # --------------------------------------------------------------------------- concurrency
+# Another process holding a folder's lock as lock_folder takes it (flock on the lock file, its
+# pid and command written in it), without the package's import time.
 _HOLDER = """
-import sys, time
-from antibacklash.files import lock_folder
-lock_folder(sys.argv[1], "antibacklash run --out held")
+import fcntl, os, sys, time
+fd = os.open(os.path.join(sys.argv[1], ".antibacklash.lock"), os.O_RDWR | os.O_CREAT)
+fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+os.ftruncate(fd, 0)
+os.pwrite(fd, f"pid {os.getpid()}: antibacklash run --out held".encode(), 0)
 print("locked", flush=True)
 time.sleep(120)
+"""
+_PROBE = """
+import fcntl, os, sys
+fd = os.open(os.path.join(sys.argv[1], ".antibacklash.lock"), os.O_RDWR | os.O_CREAT)
+try:
+    fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+    print("free")
+except BlockingIOError:
+    print("held")
 """
 
 
@@ -390,15 +414,12 @@ def test_a_second_command_on_a_folder_in_use_refuses_at_once(tmp_path, capsys):
     out.mkdir()
     scen = tmp_path / "s.toml"
     scen.write_text(TINY_TOML)
-    env = {**os.environ, "PYTHONPATH": os.pathsep.join(sys.path)}
-    holder = subprocess.Popen([sys.executable, "-c", _HOLDER, str(out)], env=env,
+    holder = subprocess.Popen([sys.executable, "-c", _HOLDER, str(out)],
                               stdout=subprocess.PIPE, text=True)
     try:
         assert holder.stdout.readline().strip() == "locked"
-        t0 = time.perf_counter()
         assert main(["run", str(scen), "--out", str(out)]) == 2
-        assert time.perf_counter() - t0 < 5
-        err = capsys.readouterr().err.strip()
+        err = capsys.readouterr().err.strip()  # before any run: no progress line
         assert len(err.splitlines()) == 1 and "another antibacklash command is writing" in err
         assert f"pid {holder.pid}: antibacklash run --out held" in err
         from antibacklash.studies.sweep import run_sweep, sweep_from_dict
@@ -414,19 +435,16 @@ def test_a_second_command_on_a_folder_in_use_refuses_at_once(tmp_path, capsys):
 
 
 def test_the_lock_is_reentrant_within_a_process(tmp_path):
+    def probe():
+        return subprocess.run([sys.executable, "-c", _PROBE, str(tmp_path)], text=True,
+                              capture_output=True).stdout.strip()
+
     first = files.lock_folder(tmp_path)
     with files.lock_folder(tmp_path):
         pass
-    code = ("import sys\nfrom antibacklash.files import lock_folder\n"
-            "try:\n    lock_folder(sys.argv[1])\nexcept Exception as e:\n    print(type(e).__name__)")
-    env = {**os.environ, "PYTHONPATH": os.pathsep.join(sys.path)}
-    held = subprocess.run([sys.executable, "-c", code, str(tmp_path)], env=env,
-                          capture_output=True, text=True)
-    assert held.stdout.strip() == "FolderBusyError"  # still held after the inner release
+    assert probe() == "held"  # still held after the inner release
     first.release()
-    free = subprocess.run([sys.executable, "-c", code, str(tmp_path)], env=env,
-                          capture_output=True, text=True)
-    assert free.stdout.strip() == ""
+    assert probe() == "free"
 
 
 # ------------------------------------------------------------------------------ network

@@ -60,6 +60,7 @@ class OutputFolder:
         self._lock = _files.lock_folder(self.out, command)
         self.stage = self.out / STAGING
         self.closed = False
+        self._digests: dict[str, str] = {}
         try:
             if self.stage.exists():  # a crashed run's: ours now that the folder is locked
                 shutil.rmtree(self.stage)

@@ -177,7 +177,10 @@ class _Scan:
                     repeats.append((len(self.rejected), line, key))
                     self.rejected.append((number, line, ""))
                     continue
-                (seen0 if first_run else seen).add(key)
+                if first_run:
+                    seen0.add(rid or "")
+                else:
+                    seen.add(key)
             if reason is not None:
                 self.rejected.append((number, line, reason))
                 continue
