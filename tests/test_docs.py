@@ -103,7 +103,7 @@ API_MODULES = ["antibacklash", "antibacklash.provenance", "antibacklash.errors"]
         "reporting.folder", "studies.paper", "studies.backlash_study", "studies.methods",
         "studies.plan", "studies.sweep", "studies.sweep.values", "studies.workspace",
         "studies.single_run", "studies.stopping", "studies.progress", "robot.parameters",
-        "robot.mixed", "plants.gear", "plants.sensing", "schema", "deprecations")]
+        "robot.mixed", "plants.gear", "plants.sensing", "schema", "files", "deprecations")]
 
 
 def _sections(doc: str | None) -> set[str]:

@@ -53,6 +53,11 @@ EXIT_CODES: tuple[tuple[type[BaseException], int], ...] = (
     (AntibacklashError, EXIT_USAGE),
 )
 
+#: The keywords of run_sweep that its messages name, as the options of ``antibacklash sweep``.
+_SWEEP_FLAGS = (("(set_aside)", "(--set-aside)"), ("tls_ca", "--tls-ca"),
+                ("tls_cert", "--tls-cert"), ("tls_key", "--tls-key"))
+
+
 def exit_code(exc: BaseException) -> int:
     """The exit code of a library error.
 
@@ -523,7 +528,10 @@ def main(argv: list[str] | None = None) -> int:
         return _fail(f"{exc}{hint}", exit_code(exc))
     except SweepError as exc:  # the library says "resume"; the command line's flag is --resume
         hint = "; continue with --resume" if exc.resumable else ""
-        return _fail(f"{exc}{hint}", EXIT_INTERRUPTED if exc.interrupted else exit_code(exc))
+        text = str(exc)
+        for word, flag in _SWEEP_FLAGS:  # the library's keyword, the command line's option
+            text = text.replace(word, flag)
+        return _fail(f"{text}{hint}", EXIT_INTERRUPTED if exc.interrupted else exit_code(exc))
     except AntibacklashError as exc:
         return _fail(str(exc), exit_code(exc))
     except FileNotFoundError as exc:

@@ -26,7 +26,7 @@ from . import figures
 from . import folder as _folder
 from .folder import OutputFolder
 
-F = TypeVar("F", bound=Callable[..., Any])
+_F = TypeVar("_F", bound=Callable[..., Any])
 
 logger = logging.getLogger(__name__)
 
@@ -72,7 +72,7 @@ def run_folder_name(k: int, result, prefix: str = "") -> str:
     return f"runs/{prefix}{k:02d}_{result.info.get('controller', 'run')}_{tag}{extra}"
 
 
-def failing_cleanly(write: F) -> F:
+def failing_cleanly(write: _F) -> _F:
     """Wrap a folder writer: an :class:`OSError` while it writes (ENOSPC, EDQUOT, EROFS, EACCES,
     ...) aborts the folders it opened (their staged files are removed, the earlier run's files
     stay) and becomes one :class:`~antibacklash.errors.OutputError` naming the file and the

@@ -273,8 +273,8 @@ def security(tls_ca: str | None = None, tls_cert: str | None = None,
     key = tls_key or dask.config.get("distributed.comm.tls.client.key", None)
     if not ca:
         raise SweepError("a tls:// scheduler needs the CA certificate that signed its "
-                         "certificate: --tls-ca FILE, or distributed.comm.tls.ca-file in Dask's "
-                         "configuration")
+                         "certificate (tls_ca, or distributed.comm.tls.ca-file in Dask's "
+                         "configuration)")
     return Security(tls_ca_file=ca, tls_client_cert=cert, tls_client_key=key,
                     require_encryption=True)
 
@@ -286,8 +286,8 @@ def _scheduler_security(scheduler: str, tls: dict | None):
     if scheduler.startswith("tls://"):
         return security(**tls)
     if tls:
-        raise SweepError(f"--tls-ca, --tls-cert and --tls-key need a tls:// scheduler address, "
-                         f"got {scheduler!r}")
+        raise SweepError(f"the TLS files (tls_ca, tls_cert, tls_key) need a tls:// scheduler "
+                         f"address, got {scheduler!r}")
     host = scheduler.split("://", 1)[-1].rsplit(":", 1)[0]
     if host not in _LOOPBACK:
         logger.warning("note: %s is a plain tcp:// scheduler: it runs whatever any client that "
@@ -501,7 +501,7 @@ def _check_resume(out: Path, sweep: Sweep, path: Path, set_aside: bool, log) -> 
             return
         raise SweepError(f"{out} holds the runs of another sweep: {' | '.join(differences)}; "
                          "nothing was run: choose another output folder, or set the recorded "
-                         "rows apart (set_aside, --set-aside)")
+                         "rows apart (set_aside)")
     if version:
         log(f"note: the recorded runs were made by antibacklash {version}, this is "
             f"{__import__('antibacklash').__version__}: the runs done now are this version's "
@@ -667,7 +667,7 @@ def _run_locked(sweep, out, scheduler, workers, resume, client, progress, log, d
     elif foreign:
         raise SweepError(f"{path} holds {foreign} runs this sweep does not have (another grid "
                          "or sample); nothing was run: choose another output folder, or set the "
-                         "recorded rows apart (set_aside, --set-aside)")
+                         "recorded rows apart (set_aside)")
     t0 = time.perf_counter()
     todo = [p for p in sweep.points if p.run_id not in table.done]
     skipped = len(sweep.points) - len(todo)
