@@ -127,6 +127,56 @@ def _records(path: Path):
             raise SweepError(f"{path}: cannot be read ({exc.strerror})") from None
 
 
+def _csv_records(path: Path):
+    """The records as ``(line number, 0, -1 when cut off else 0, values)``, parsed by the
+    :mod:`csv` module's C loop (no byte offsets: the fast pass of a resume)."""
+    if path.is_dir():
+        raise SweepError(f"{path}: is a folder, not a results file")
+    try:
+        with open(path, "rb") as raw:
+            raw.seek(0, os.SEEK_END)
+            end = raw.tell()
+            raw.seek(max(end - 1, 0))
+            cut = end > 0 and raw.read(1) != b"\n"
+        text = open(path, encoding="utf-8", newline="")
+    except OSError as exc:
+        raise SweepError(f"{path}: cannot be read ({exc.strerror})") from None
+    with text:
+        reader = csv.reader(text)
+        prev = None
+        line = 0
+        try:
+            for values in reader:
+                if prev is not None:
+                    yield prev
+                prev = (line + 1, 0, 0, values)
+                line = reader.line_num
+        except UnicodeDecodeError:
+            raise SweepError(f"{path}: not a text file (a results.csv is UTF-8 CSV); the file "
+                             "is kept: move it away or choose another output folder") from None
+        except (OSError, csv.Error) as exc:
+            raise SweepError(f"{path}: cannot be read ({exc})") from None
+        if prev is not None:
+            yield (prev[0], 0, -1, prev[3]) if cut else prev
+
+
+def _byte_records(path: Path):
+    """The records as ``(line number, byte offset, size or -1 when cut off, values)``."""
+    for number, offset, text, complete in _records(path):
+        if not complete:
+            yield number, offset, -1, []
+            return
+        values = (text.rstrip("\r\n").split(",") if '"' not in text
+                  else next(csv.reader([text]), []))
+        yield number, offset, len(text.encode("utf-8")), values
+
+
+def _line(values: list[str]) -> str:
+    buf = io.StringIO()
+    csv.writer(buf, lineterminator="").writerow(values)
+    return buf.getvalue()
+
+
 class _Scan:
     """One pass over a results file, holding no row: its header, the run ids recorded, the
     rejected lines, the status counts, whether the rows are in order, and (``offsets``) the
@@ -148,12 +198,11 @@ class _Scan:
         repeats: list[tuple[int, str, object]] = []
         last = (-1, -1)
         cols: tuple[int, int, int, int] | None = None
-        for number, offset, text, complete in _records(path):
-            if not complete:
+        for number, offset, size, values in (_byte_records(path) if offsets
+                                              else _csv_records(path)):
+            if size < 0:
                 self.incomplete = True
                 break
-            values = (text.rstrip("\r\n").split(",") if '"' not in text
-                      else next(csv.reader([text]), []))
             if number == 1 and not self.header:
                 self.header = values
                 h = {name: i for i, name in enumerate(values)}
@@ -162,9 +211,8 @@ class _Scan:
                 continue
             assert cols is not None
             self.lines += 1
-            line = text.rstrip("\r\n")
             if len(values) != len(self.header):
-                self.rejected.append((number, line,
+                self.rejected.append((number, _line(values),
                                       f"{len(values)} fields, the header has {len(self.header)}"))
                 continue
             rid, index, run, status = (values[c] if c >= 0 else None for c in cols)
@@ -174,15 +222,15 @@ class _Scan:
                 first_run = run in ("", "0", None)
                 key = rid or "" if first_run else (rid or "", run or "")
                 if key in (seen0 if first_run else seen):
-                    repeats.append((len(self.rejected), line, key))
-                    self.rejected.append((number, line, ""))
+                    repeats.append((len(self.rejected), _line(values), key))
+                    self.rejected.append((number, "", ""))
                     continue
                 if first_run:
                     seen0.add(rid or "")
                 else:
                     seen.add(key)
             if reason is not None:
-                self.rejected.append((number, line, reason))
+                self.rejected.append((number, _line(values), reason))
                 continue
             self.valid += 1
             self.statuses[status or ""] = self.statuses.get(status or "", 0) + 1
@@ -191,7 +239,7 @@ class _Scan:
                 self.ordered = False
             last = order
             if offsets:
-                self.places.append((*order, offset, len(text.encode("utf-8"))))
+                self.places.append((*order, offset, size))
         self.ids = seen0 | {key[0] for key in seen} if seen else seen0
         if repeats:  # rare: find the line each repeat repeats
             first = {key: None for _, _, key in repeats}
