@@ -31,6 +31,7 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.colors import LogNorm, Normalize
 from matplotlib.figure import Figure
 
+from ..errors import OutputError
 from ..simulation.plot import save
 from ..studies.sweep.values import cell_mean
 from ..studies.sweep.values import metric_values as study_values
@@ -403,6 +404,8 @@ def write_sweep_figure(outcome, sweep, *, log=None):
     Subject to the sweep's ``[figure]`` table (``enabled``, ``metrics``, ``x``, ``y``). A figure
     problem is a note through ``log``, never an error: the results are the product. Never leaves
     the figure of earlier results. Sets and returns ``outcome.figure`` (None if none was drawn).
+    A file that cannot be written (disk full) is the one error: an
+    :class:`~antibacklash.errors.OutputError` (the earlier ``sweep.png`` stays whole).
 
     Parameters
     ----------
@@ -415,6 +418,11 @@ def write_sweep_figure(outcome, sweep, *, log=None):
     Returns
     -------
     pathlib.Path or None
+
+    Raises
+    ------
+    OutputError
+        ``sweep.png`` cannot be written.
     """
     from ..studies.sweep import read_results
 
@@ -428,6 +436,8 @@ def write_sweep_figure(outcome, sweep, *, log=None):
                                  metrics=sweep.figure.get("metrics"), x=sweep.figure.get("x"),
                                  y=sweep.figure.get("y"), log=note)
             fig_path = out / FIGURE_NAME if drawn is not None else None
+        except OutputError:  # a full disk is no figure problem: the earlier sweep.png stays
+            raise
         except Exception as exc:  # noqa: BLE001  (a figure problem is a note)
             note(f"note: sweep figure not written ({type(exc).__name__}: {exc})")
     if fig_path is None and (out / FIGURE_NAME).exists():
