@@ -312,11 +312,30 @@ def lock_folder(folder, command: str = "") -> FolderLock:
         return FolderLock(folder, key)
 
 
-def release_all() -> None:
-    """Release every folder lock this process holds (the end of a command)."""
+def held() -> frozenset[str]:
+    """The folders whose locks this process holds (resolved paths).
+
+    Returns
+    -------
+    frozenset of str
+    """
     with _held_lock:
-        entries = list(_held.values())
-        _held.clear()
+        return frozenset(_held)
+
+
+def release_all(keep: frozenset[str] = frozenset()) -> None:
+    """Release every folder lock this process holds but those of ``keep`` (the end of a
+    command: the locks it took).
+
+    Parameters
+    ----------
+    keep : frozenset of str
+        :func:`held` before the command.
+    """
+    with _held_lock:
+        entries = [entry for key, entry in _held.items() if key not in keep]
+        for key in [key for key in _held if key not in keep]:
+            del _held[key]
     for fd, _ in entries:
         try:
             if fcntl is not None:

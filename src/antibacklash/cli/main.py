@@ -24,7 +24,7 @@ from ..errors import (
     SweepError,
     UnreachablePoseError,
 )
-from ..files import RESOURCE_ERRNOS, lock_folder, reason, release_all, write_text
+from ..files import RESOURCE_ERRNOS, held, lock_folder, reason, release_all, write_text
 from ..provenance import provenance
 from . import conventions
 
@@ -520,6 +520,7 @@ def main(argv: list[str] | None = None) -> int:
         args = parser.parse_args(argv)
     except SystemExit as exc:  # argparse has printed the usage error (or --help)
         return exc.code if isinstance(exc.code, int) else EXIT_USAGE
+    before = held()
     try:
         with conventions.logging_to_stderr(args, argv):
             return int(args.handler(args) or 0)
@@ -547,7 +548,7 @@ def main(argv: list[str] | None = None) -> int:
               "written and marked", file=sys.stderr)
         return EXIT_TERMINATED if terminated else EXIT_INTERRUPTED
     finally:
-        release_all()  # the output folders' locks (the process's end would release them too)
+        release_all(keep=before)  # the locks this command took (its process's end would too)
 
 
 if __name__ == "__main__":  # pragma: no cover
