@@ -330,9 +330,13 @@ def _connect(client, scheduler: str | None, workers: int | None, dashboard: str 
         routes = {} if dashboard is not None else {
             "distributed.scheduler.http.routes": ["distributed.http.health"]}
         with dask.config.set(routes):
-            cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
-                                   host="127.0.0.1", dashboard_address=dashboard,
-                                   worker_dashboard_address=None, silence_logs=logging.CRITICAL)
+            cluster = LocalCluster(
+                n_workers=n, threads_per_worker=1, processes=True, host="127.0.0.1",
+                dashboard_address=dashboard, worker_dashboard_address=None,
+                silence_logs=logging.CRITICAL,
+                # no dashboard: the HTTP server on a free loopback port (not Dask's 8787)
+                scheduler_kwargs=None if dashboard is not None else {
+                    "dashboard_address": "127.0.0.1:0"})
     except KeyboardInterrupt:
         raise SweepError("interrupted while the local Dask cluster started; no run was made",
                          resumable=True, interrupted=True) from None
