@@ -383,7 +383,14 @@ def test_report_names_the_files_that_no_longer_match_the_manifest(study, quick_f
     assert main(["report", str(out)]) == 0
     err = capsys.readouterr().err
     assert "summary.md (changed)" in err and "energy.png (missing)" in err, err
-    assert "summary.md (changed)" in (out / "report.html").read_text()
+    report = (out / "report.html").read_bytes()
+    assert b"summary.md (changed)" in report
+    with failing_open(out, 0, errno.EDQUOT):  # the quota is full: the earlier report stays
+        assert main(["report", str(out)]) == 1
+    last = capsys.readouterr().err.strip().splitlines()[-1]
+    assert last == (f"antibacklash: error: {out / 'report.html'}: cannot be written "
+                    f"({os.strerror(errno.EDQUOT)}, EDQUOT)"), last
+    assert (out / "report.html").read_bytes() == report
 
 
 # --------------------------------------------------------------------------- concurrency
