@@ -253,7 +253,8 @@ TWO = {"scenario": {"duration": 0.05, "controller": {"type": "idc", "antibacklas
 @pytest.fixture(scope="module")
 def client1():
     with distributed.LocalCluster(n_workers=1, threads_per_worker=1, processes=False,
-                                  dashboard_address=None, silence_logs=logging.ERROR) as c, \
+                                  dashboard_address=None, silence_logs=logging.ERROR,
+                                  scheduler_kwargs={"dashboard_address": "127.0.0.1:0"}) as c, \
             distributed.Client(c) as client:
         yield client
 
@@ -455,13 +456,14 @@ def test_the_lock_is_reentrant_within_a_process(tmp_path):
 
 
 # ------------------------------------------------------------------------------ network
-def _listening() -> set[str]:
+def _listening() -> set[tuple[str, int]]:
+    """The (address, port) of every socket this process and its children listen on."""
     psutil = pytest.importorskip("psutil")
     procs = [psutil.Process(), *psutil.Process().children(recursive=True)]
     found = set()
     for p in procs:
         try:
-            found |= {c.laddr.ip for c in p.net_connections(kind="inet")
+            found |= {(c.laddr.ip, c.laddr.port) for c in p.net_connections(kind="inet")
                       if c.status == psutil.CONN_LISTEN}
         except psutil.Error:
             pass
@@ -477,7 +479,8 @@ def test_the_local_cluster_listens_on_loopback_only_dashboard_included():
         assert client.dashboard_link.startswith("http://127.0.0.1:")
         assert client.scheduler.address.startswith("tcp://127.0.0.1:")
         opened = _listening() - before
-    assert opened and opened <= {"127.0.0.1"}, opened
+    # the scheduler, its HTTP server with the dashboard, the worker and its nanny
+    assert len(opened) >= 4 and {ip for ip, _ in opened} == {"127.0.0.1"}, opened
 
 
 def test_the_dashboard_is_off_unless_asked_for():
@@ -509,7 +512,9 @@ def test_a_sweep_on_a_tls_scheduler_with_certificates_made_here(tmp_path):
                    require_encryption=True)
     with distributed.LocalCluster(n_workers=1, threads_per_worker=1, processes=False,
                                   protocol="tls://", host="127.0.0.1", security=sec,
-                                  dashboard_address=None, silence_logs=logging.ERROR) as cluster:
+                                  dashboard_address=None, silence_logs=logging.ERROR,
+                                  scheduler_kwargs={"dashboard_address": "127.0.0.1:0"}
+                                  ) as cluster:
         address = cluster.scheduler_address
         assert address.startswith("tls://127.0.0.1:")
         with pytest.raises(SweepError, match="needs the CA certificate"):
