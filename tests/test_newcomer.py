@@ -51,7 +51,7 @@ def test_run_outputs_number_from_1_mark_what_does_not_apply_and_list_the_report(
     assert main(["report", str(out)]) == 0
     manifest = json.loads((out / "manifest.json").read_text())
     assert "report.html" in manifest["files"]
-    OutputFolder(out, "run")  # as the next run there opens it: the earlier report goes
+    OutputFolder(out, "run").close(complete=True)  # as the next run there: the report goes
     assert not (out / "report.html").exists()
     assert main(["animate", "short.toml", "--run", "3", "--out", "a.gif"]) == 2
     assert "expected a run number 1..2" in capsys.readouterr().err
