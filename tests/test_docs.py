@@ -119,7 +119,7 @@ API_MODULES = ["antibacklash", "antibacklash.provenance", "antibacklash.kernel_c
         "studies.plan", "studies.sweep", "studies.sweep.values", "studies.workspace",
         "studies.single_run", "studies.stopping", "studies.progress", "robot.parameters",
         "robot.mixed", "robot.pinocchio", "robot.loading", "plants.gear", "plants.sensing",
-        "schema", "deprecations")]
+        "schema", "files", "deprecations")]
 
 
 def _sections(doc: str | None) -> set[str]:

@@ -17,7 +17,7 @@ from ..errors import ArgumentError
 from ..studies.plan import SMOOTH, PlanStudy, plan_outputs
 from . import figures
 from .folder import OutputFolder
-from .writing import write_figure, write_scenario
+from .writing import failing_cleanly, scenario_inputs, write_figure, write_scenario
 
 __all__ = ["laws_figure", "write_plan", "write_plan_folder"]
 
@@ -78,6 +78,7 @@ def laws_figure(study: PlanStudy):
     return fig
 
 
+@failing_cleanly
 def write_plan_folder(study: PlanStudy, out, *, formats=("png",)) -> dict:
     """Write the folder of a plan; returns the plan document (``plan.json``).
 
@@ -96,7 +97,7 @@ def write_plan_folder(study: PlanStudy, out, *, formats=("png",)) -> dict:
     """
     import tomli_w
 
-    folder = OutputFolder(out, "plan")
+    folder = OutputFolder(out, "plan", scenario_inputs(study.scenario))
     doc = study.document
     folder.path("plan.json").write_text(json.dumps(doc, indent=2))
     for file, raw in study.planned.items():
