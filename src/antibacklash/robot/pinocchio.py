@@ -462,6 +462,7 @@ class PinocchioRobot:
                     jm = model.joints[s]
                     mask[i, jm.idx_v:jm.idx_v + jm.nv] = 1.0
         # rows 3i..3i+2: point rows of frame i; rows 3K + 3i..: its angular rows
+        self._mask = mask
         self._mask6 = np.vstack((np.repeat(mask, 3, axis=0), np.repeat(mask, 3, axis=0)))
         g6 = np.zeros((6 * k, 6))
         for i in range(k):
@@ -515,7 +516,9 @@ class PinocchioRobot:
         sel = np.zeros((nv, self.n))
         sel[self._act_v, np.arange(self.n)] = 1.0
         self._sel = sel
+        self._zero_m = np.zeros(len(self.task))
         self._e_q: np.ndarray | None = None
+        self._tree = self._packed_tree(fid, order)
 
     def _reference_q(self, reference) -> np.ndarray:
         model = self._model
@@ -555,12 +558,17 @@ class PinocchioRobot:
     def _eval(self, q) -> None:
         """Kinematics at q: frame positions, the stacked rows, the pose and [Jc; Jy]."""
         pin, model, data = self._pin, self._model, self._data
-        pin.computeJointJacobians(model, data, q)
-        upd = pin.updateFramePlacement
-        pos = np.array([upd(model, data, f).translation for f in self._fids])
-        rot = upd(model, data, self._fids[self._ip]).rotation
-        stack, a = _rows_kernel(data.J, pos, self._g6, self._gi, self._gj, self._gs, self._gp,
-                                self._mask6, self._asel)
+        if self._tree is not None:
+            jint, jflt, fint, fflt = self._tree
+            pos, rot, stack, a = _kinematics_kernel(q, jint, jflt, fint, fflt, self._mask6,
+                                                    self._asel, self._ip)
+        else:
+            pin.computeJointJacobians(model, data, q)
+            upd = pin.updateFramePlacement
+            pos = np.array([upd(model, data, f).translation for f in self._fids])
+            rot = upd(model, data, self._fids[self._ip]).rotation
+            stack, a = _rows_kernel(data.J, pos, self._g6, self._gi, self._gj, self._gs,
+                                    self._gp, self._mask6, self._asel)
         pose = self._task_pose(pos[self._ip], rot)
         einv = None
         if self.task_name == "spatial":
@@ -569,6 +577,60 @@ class PinocchioRobot:
         self._e_q, self._e_pos, self._e_stack, self._e_pose = q, pos, stack, pose
         self._e_a, self._e_einv = a, einv
         self._e_res = None
+        self._e_dyn: tuple | None = None  # the pose-only terms of (f, B), when asked
+
+    def _packed_tree(self, fid, order):
+        """The tree as arrays for :func:`_kinematics_kernel` (1-DoF revolute and prismatic
+        joints about any axis, nq = nv, no weld), checked against Pinocchio; else None."""
+        pin, model = self._pin, self._model
+        if not self._euclid or self._has_weld:
+            return None
+        nj = model.njoints
+        jint = np.zeros((nj, 3), dtype=np.int64)
+        jflt = np.zeros((nj, 15))
+        axes = {"X": (1.0, 0.0, 0.0), "Y": (0.0, 1.0, 0.0), "Z": (0.0, 0.0, 1.0)}
+        for j in range(1, nj):
+            jm = model.joints[j]
+            short = jm.shortname()
+            if short.startswith("JointModelR") or short.startswith("JointModelP"):
+                tail = short[len("JointModelR"):]
+                kind = 0 if short.startswith("JointModelR") else 1
+            else:
+                return None
+            if tail in axes:
+                axis = axes[tail]
+            elif tail in ("evoluteUnaligned", "rismaticUnaligned"):
+                axis = tuple(float(x) for x in jm.extract().axis)
+            else:
+                return None
+            if jm.nq != 1 or jm.nv != 1:
+                return None
+            jint[j] = (model.parents[j], kind, jm.idx_q)
+            pl = model.jointPlacements[j]
+            jflt[j, :3] = axis
+            jflt[j, 3:12] = pl.rotation.ravel()
+            jflt[j, 12:] = pl.translation
+        fint = np.array([model.frames[fid[f]].parentJoint for f in order], dtype=np.int64)
+        fflt = np.zeros((len(order), 12))
+        for i, f in enumerate(order):
+            pl = model.frames[fid[f]].placement
+            fflt[i, :9] = pl.rotation.ravel()
+            fflt[i, 9:] = pl.translation
+        tree = (jint, jflt, fint, fflt)
+        # the same kinematics as Pinocchio's, else Pinocchio's own
+        data = model.createData()
+        for seed in range(2):
+            q = self._random_configuration(seed)
+            pin.computeJointJacobians(model, data, q)
+            upd = pin.updateFramePlacement
+            ref = np.array([upd(model, data, f).translation for f in self._fids])
+            rref = upd(model, data, self._fids[self._ip]).rotation
+            pos, rot, _, _ = _kinematics_kernel(q, jint, jflt, fint, fflt, self._mask6,
+                                                np.zeros((0, 6 * self._k)), self._ip)
+            if not (np.allclose(pos, ref, rtol=0, atol=1e-12) and
+                    np.allclose(rot, rref, rtol=0, atol=1e-12)):
+                return None
+        return tree
 
     def _closure_residual(self) -> np.ndarray:
         """All closure residuals at the evaluated q: p_a - p_b, and for welds the rotation
@@ -689,6 +751,10 @@ class PinocchioRobot:
 
     def _state(self, pose) -> np.ndarray:
         """q at ``pose`` (its kinematics evaluated), cached for the last pose asked."""
+        if type(pose) is np.ndarray and pose.dtype == np.float64 and pose.ndim == 1:
+            key = pose.tobytes()  # a pose solved before was checked then
+            if key == self._cache_key and self._e_q is self._q:
+                return self._q  # type: ignore[return-value]
         p = _vector(pose, self.m, "pose")
         key = p.tobytes()
         if key == self._cache_key and self._e_q is self._q:
@@ -918,20 +984,30 @@ class PinocchioRobot:
         """
         pin, model, data = self._pin, self._model, self._data
         q = self._state(pose)
-        yd = _vector(velocity, self.m, "velocity")
-        ainv, v = _velocity_kernel(self._e_a, yd, self.m)
-        pin.computeJointJacobiansTimeVariation(model, data, q, v)
+        yd = velocity
+        if type(yd) is not np.ndarray or yd.dtype != np.float64 or yd.shape != (self.m,):
+            yd = _vector(velocity, self.m, "velocity")  # else checked in the kernel
+        terms = self._e_dyn
         spatial = self._e_einv is not None
-        if spatial:
+        if terms is None:  # once per pose: R, W = M_r^-1 R^T, B and the drift map
+            mass = pin.crba(model, data, q)     # armature included
+            terms = self._e_dyn = _pose_terms_kernel(
+                self._e_a, mass, self._act_v, self.m, self._asel,
+                self._e_einv if spatial else _EYE3, spatial)
+        r, w, b, pdrift, prpy = terms
+        v = r @ yd
+        pin.computeJointJacobiansTimeVariation(model, data, q, v)
+        if spatial:  # rpy'' = E^-1 (alpha - E' rpy')
             de = pin.rpy.computeRpyJacobianTimeDerivative(self._e_pose[3:], yd[3:], pin.WORLD)
-            einv, corr = self._e_einv, de @ yd[3:]
+            extra = prpy @ (de @ yd[3:])
         else:
-            einv, corr = _EYE3, _ZERO3
+            extra = self._zero_m
         bias = pin.nonLinearEffects(model, data, q, v)   # h = C v + g
-        mass = pin.crba(model, data, q)                  # armature included
-        return _projection_kernel(data.dJ, self._g6, self._mask6, self._e_stack, v, self._asel,
-                                  ainv, 3 * self._k, einv, corr, spatial, mass, bias,
-                                  self._act_v, self.m)
+        f = _f_kernel(data.dJ, self._mask, self._e_pos, self._e_stack, v, yd, pdrift, w, bias,
+                      extra)
+        if f[0] != f[0]:
+            _vector(velocity, self.m, "velocity")  # raises for a velocity that is not finite
+        return f, b.copy()
 
     def acceleration(self, pose, velocity, u) -> np.ndarray:
         """y'' = B u - f for drive efforts u (N m or N).
@@ -1093,6 +1169,74 @@ def _rows_kernel(jac, pos, g6, gi, gj, gs, gp, mask6, asel):
 
 
 @njit(cache=True, error_model="numpy")
+def _kinematics_kernel(q, jint, jflt, fint, fflt, mask6, asel, ip):
+    """Forward kinematics of a tree of 1-DoF revolute and prismatic joints (Pinocchio's
+    ``oMi[j] = oMi[parent] jointPlacement[j] X_j(q)``), the frames' origins, the platform's
+    rotation, the stacked frame rows (point rows ``w_j x (p_k - p_j)`` or the axis, angular
+    rows ``w_j``, masked by the frame's support) and A_sel of them."""
+    nj = jint.shape[0]
+    nv = q.size
+    k = fint.size
+    orot = np.zeros((nj, 3, 3))
+    opos = np.zeros((nj, 3))
+    for i in range(3):
+        orot[0, i, i] = 1.0
+    jac = np.zeros((6, nv))
+    for j in range(1, nj):
+        par, kind, iq = jint[j, 0], jint[j, 1], jint[j, 2]
+        u = jflt[j, :3]
+        pr = np.ascontiguousarray(jflt[j, 3:12]).reshape(3, 3)
+        pt = jflt[j, 12:]
+        rp = orot[par] @ pr
+        p = opos[par] + orot[par] @ pt
+        w = rp @ u
+        if kind == 0:
+            c, s = math.cos(q[iq]), math.sin(q[iq])
+            ux, uy, uz = u[0], u[1], u[2]
+            t = 1.0 - c
+            rj = np.empty((3, 3))
+            rj[0, 0] = c + ux * ux * t
+            rj[0, 1] = ux * uy * t - uz * s
+            rj[0, 2] = ux * uz * t + uy * s
+            rj[1, 0] = uy * ux * t + uz * s
+            rj[1, 1] = c + uy * uy * t
+            rj[1, 2] = uy * uz * t - ux * s
+            rj[2, 0] = uz * ux * t - uy * s
+            rj[2, 1] = uz * uy * t + ux * s
+            rj[2, 2] = c + uz * uz * t
+            orot[j] = rp @ rj
+            opos[j] = p
+            jac[0, iq] = p[1] * w[2] - p[2] * w[1]   # p x w: the world origin's velocity
+            jac[1, iq] = p[2] * w[0] - p[0] * w[2]
+            jac[2, iq] = p[0] * w[1] - p[1] * w[0]
+            jac[3:, iq] = w
+        else:
+            orot[j] = rp
+            opos[j] = p + w * q[iq]
+            jac[:3, iq] = w
+    pos = np.empty((k, 3))
+    for i in range(k):
+        j = fint[i]
+        pos[i] = opos[j] + orot[j] @ fflt[i, 9:]
+    rot = orot[fint[ip]] @ np.ascontiguousarray(fflt[ip, :9]).reshape(3, 3)
+    stack = np.empty((6 * k, nv))
+    for i in range(k):
+        pk = pos[i]
+        for c in range(nv):
+            lx = jac[0, c] + jac[4, c] * pk[2] - jac[5, c] * pk[1]
+            ly = jac[1, c] + jac[5, c] * pk[0] - jac[3, c] * pk[2]
+            lz = jac[2, c] + jac[3, c] * pk[1] - jac[4, c] * pk[0]
+            stack[3 * i, c] = lx
+            stack[3 * i + 1, c] = ly
+            stack[3 * i + 2, c] = lz
+            stack[3 * k + 3 * i, c] = jac[3, c]
+            stack[3 * k + 3 * i + 1, c] = jac[4, c]
+            stack[3 * k + 3 * i + 2, c] = jac[5, c]
+    stack = mask6 * stack
+    return pos, rot, stack, asel @ stack
+
+
+@njit(cache=True, error_model="numpy")
 def _newton_kernel(a, pos, dpos, rows, pose, target, angle, full, welds, tol):
     """One Newton step of [closures; task - target]: (max |residual|, the step)."""
     res_c = full if welds else dpos @ pos.ravel()
@@ -1137,6 +1281,62 @@ def _drift_kernel(djac, g6, mask6, stack, v, asel, ainv, k3, einv, corr, spatial
         nv = g.size
         g[nv - 3:] = einv @ (g[nv - 3:] - corr)
     return -(ainv @ g)
+
+
+@njit(cache=True, error_model="numpy")
+def _pose_terms_kernel(a, mass, act, m, asel, einv, spatial):
+    """The pose-only terms of (f, B): R (the last m columns of [Jc; Jy]^-1), W = M_r^-1 R^T,
+    B = M_r^-1 (S R)^T (M_r = R^T M R) and the drift map P = -W M [Jc; Jy]^-1 A_sel' with
+    A_sel' the selection, its rpy rows by E^-1 (f = W h + P d for the stacked frame drift d)."""
+    ainv = np.linalg.inv(a)
+    nv = a.shape[0]
+    n = act.size
+    r = np.ascontiguousarray(ainv[:, nv - m:])
+    rt = np.ascontiguousarray(r.T)
+    mass = np.ascontiguousarray(mass)
+    mr = rt @ (mass @ r)
+    rhs = np.empty((m, n + nv))
+    for j in range(n):
+        rhs[:, j] = r[act[j]]
+    rhs[:, n:] = rt
+    sol = np.linalg.solve(mr, rhs)
+    w = np.ascontiguousarray(sol[:, n:])
+    sel = asel.copy()
+    if spatial:
+        sel[nv - 3:] = einv @ asel[nv - 3:]
+    pm = -((w @ mass) @ ainv)
+    return r, w, np.ascontiguousarray(sol[:, :n]), pm @ sel, pm[:, nv - 3:] @ einv
+
+
+@njit(cache=True, error_model="numpy")
+def _f_kernel(djac, mask, pos, stack, v, yd, pdrift, w, bias, extra):
+    """f = W h + P d - extra (:func:`_pose_terms_kernel`) with the stacked frame drift d: per
+    frame k the point drift dJ_lin vm + (dJ_ang vm) x p_k + w x p' (vm = mask_k v) and the
+    angular drift dJ_ang vm; NaN where the velocity yd is not finite."""
+    k = pos.shape[0]
+    nv = v.size
+    djac = np.ascontiguousarray(djac)
+    drift = np.empty(6 * k)
+    sv = stack @ v
+    vm = np.empty(nv)
+    for i in range(k):
+        for c in range(nv):
+            vm[c] = mask[i, c] * v[c]
+        dv = djac @ vm
+        p = pos[i]
+        om = sv[3 * k + 3 * i:3 * k + 3 * i + 3]
+        pd = sv[3 * i:3 * i + 3]
+        drift[3 * i] = dv[0] + dv[4] * p[2] - dv[5] * p[1] + om[1] * pd[2] - om[2] * pd[1]
+        drift[3 * i + 1] = dv[1] + dv[5] * p[0] - dv[3] * p[2] + om[2] * pd[0] - om[0] * pd[2]
+        drift[3 * i + 2] = dv[2] + dv[3] * p[1] - dv[4] * p[0] + om[0] * pd[1] - om[1] * pd[0]
+        drift[3 * k + 3 * i] = dv[3]
+        drift[3 * k + 3 * i + 1] = dv[4]
+        drift[3 * k + 3 * i + 2] = dv[5]
+    f = w @ bias + pdrift @ drift - extra
+    for x in yd:
+        if not math.isfinite(x):
+            f[:] = np.nan
+    return f
 
 
 @njit(cache=True, error_model="numpy")
