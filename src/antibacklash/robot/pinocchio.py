@@ -519,6 +519,8 @@ class PinocchioRobot:
         self._zero_m = np.zeros(len(self.task))
         self._e_q: np.ndarray | None = None
         self._tree = self._packed_tree(fid, order)
+        self._ik_task = -1 if self._tree is None else \
+            {"planar": 0, "planar-xy": 1, "translation": 2}.get(self.task_name, -1)
 
     def _reference_q(self, reference) -> np.ndarray:
         model = self._model
@@ -703,6 +705,19 @@ class PinocchioRobot:
         predictor R dy); raises UnreachablePoseError naming the loop that does not close."""
         q = self._q if start is None else start
         target = pose if type(pose) is np.ndarray else np.asarray(pose, dtype=float)
+        if self._ik_task >= 0:  # the whole Newton in one compiled call
+            jint, jflt, fint, fflt = self._tree  # type: ignore[misc]
+            try:
+                qn, pos, rot, stack, a, got, ok = _ik_kernel(
+                    q, target, jint, jflt, fint, fflt, self._mask6, self._asel, self._ip,
+                    self._dpos, self._rows, self._angle, self._ik_task, tol, max_iter)
+            except (np.linalg.LinAlgError, ZeroDivisionError):
+                ok = False
+            if ok:
+                self._e_q, self._e_pos, self._e_stack, self._e_pose = qn, pos, stack, got
+                self._e_a, self._e_einv, self._e_res, self._e_dyn = a, None, None, None
+                self._q = qn
+                return qn
         welds = self._has_weld
         for _ in range(max_iter):
             if self._e_q is not q:
@@ -1168,6 +1183,21 @@ def _rows_kernel(jac, pos, g6, gi, gj, gs, gp, mask6, asel):
     return stack, asel @ stack
 
 
+@njit(cache=True, inline="always")
+def _mm3(a, b, out):
+    """out = a b for 3 x 3 matrices (no BLAS call for so small a product)."""
+    for i in range(3):
+        for j in range(3):
+            out[i, j] = a[i, 0] * b[0, j] + a[i, 1] * b[1, j] + a[i, 2] * b[2, j]
+
+
+@njit(cache=True, inline="always")
+def _mv3(a, x, out):
+    """out = a x for a 3 x 3 matrix."""
+    for i in range(3):
+        out[i] = a[i, 0] * x[0] + a[i, 1] * x[1] + a[i, 2] * x[2]
+
+
 @njit(cache=True, error_model="numpy")
 def _kinematics_kernel(q, jint, jflt, fint, fflt, mask6, asel, ip):
     """Forward kinematics of a tree of 1-DoF revolute and prismatic joints (Pinocchio's
@@ -1182,19 +1212,27 @@ def _kinematics_kernel(q, jint, jflt, fint, fflt, mask6, asel, ip):
     for i in range(3):
         orot[0, i, i] = 1.0
     jac = np.zeros((6, nv))
+    rp = np.empty((3, 3))
+    rj = np.empty((3, 3))
+    pl = np.empty((3, 3))
+    tmp = np.empty(3)
+    w = np.empty(3)
     for j in range(1, nj):
         par, kind, iq = jint[j, 0], jint[j, 1], jint[j, 2]
         u = jflt[j, :3]
-        pr = np.ascontiguousarray(jflt[j, 3:12]).reshape(3, 3)
-        pt = jflt[j, 12:]
-        rp = orot[par] @ pr
-        p = opos[par] + orot[par] @ pt
-        w = rp @ u
+        for a in range(3):
+            for b in range(3):
+                pl[a, b] = jflt[j, 3 + 3 * a + b]
+        _mm3(orot[par], pl, rp)
+        _mv3(orot[par], jflt[j, 12:], tmp)
+        p = opos[j]
+        for a in range(3):
+            p[a] = opos[par, a] + tmp[a]
+        _mv3(rp, u, w)
         if kind == 0:
             c, s = math.cos(q[iq]), math.sin(q[iq])
             ux, uy, uz = u[0], u[1], u[2]
             t = 1.0 - c
-            rj = np.empty((3, 3))
             rj[0, 0] = c + ux * ux * t
             rj[0, 1] = ux * uy * t - uz * s
             rj[0, 2] = ux * uz * t + uy * s
@@ -1204,36 +1242,79 @@ def _kinematics_kernel(q, jint, jflt, fint, fflt, mask6, asel, ip):
             rj[2, 0] = uz * ux * t - uy * s
             rj[2, 1] = uz * uy * t + ux * s
             rj[2, 2] = c + uz * uz * t
-            orot[j] = rp @ rj
-            opos[j] = p
+            _mm3(rp, rj, orot[j])
             jac[0, iq] = p[1] * w[2] - p[2] * w[1]   # p x w: the world origin's velocity
             jac[1, iq] = p[2] * w[0] - p[0] * w[2]
             jac[2, iq] = p[0] * w[1] - p[1] * w[0]
-            jac[3:, iq] = w
+            for a in range(3):
+                jac[3 + a, iq] = w[a]
         else:
             orot[j] = rp
-            opos[j] = p + w * q[iq]
-            jac[:3, iq] = w
+            for a in range(3):
+                p[a] += w[a] * q[iq]
+                jac[a, iq] = w[a]
     pos = np.empty((k, 3))
     for i in range(k):
         j = fint[i]
-        pos[i] = opos[j] + orot[j] @ fflt[i, 9:]
-    rot = orot[fint[ip]] @ np.ascontiguousarray(fflt[ip, :9]).reshape(3, 3)
+        _mv3(orot[j], fflt[i, 9:], tmp)
+        for a in range(3):
+            pos[i, a] = opos[j, a] + tmp[a]
+    for a in range(3):
+        for b in range(3):
+            pl[a, b] = fflt[ip, 3 * a + b]
+    rot = np.empty((3, 3))
+    _mm3(orot[fint[ip]], pl, rot)
     stack = np.empty((6 * k, nv))
     for i in range(k):
         pk = pos[i]
         for c in range(nv):
-            lx = jac[0, c] + jac[4, c] * pk[2] - jac[5, c] * pk[1]
-            ly = jac[1, c] + jac[5, c] * pk[0] - jac[3, c] * pk[2]
-            lz = jac[2, c] + jac[3, c] * pk[1] - jac[4, c] * pk[0]
-            stack[3 * i, c] = lx
-            stack[3 * i + 1, c] = ly
-            stack[3 * i + 2, c] = lz
-            stack[3 * k + 3 * i, c] = jac[3, c]
-            stack[3 * k + 3 * i + 1, c] = jac[4, c]
-            stack[3 * k + 3 * i + 2, c] = jac[5, c]
-    stack = mask6 * stack
+            stack[3 * i, c] = mask6[3 * i, c] * (jac[0, c] + jac[4, c] * pk[2] - jac[5, c] * pk[1])
+            stack[3 * i + 1, c] = mask6[3 * i, c] * (jac[1, c] + jac[5, c] * pk[0] -
+                                                     jac[3, c] * pk[2])
+            stack[3 * i + 2, c] = mask6[3 * i, c] * (jac[2, c] + jac[3, c] * pk[1] -
+                                                     jac[4, c] * pk[0])
+            for a in range(3):
+                stack[3 * k + 3 * i + a, c] = mask6[3 * i, c] * jac[3 + a, c]
     return pos, rot, stack, asel @ stack
+
+
+@njit(cache=True, error_model="numpy")
+def _ik_kernel(q, target, jint, jflt, fint, fflt, mask6, asel, ip, dpos, rows, angle, task,
+               tol, max_iter):
+    """Newton on [closures; task(q) - target] from q, every iterate's kinematics by
+    :func:`_kinematics_kernel` (task 0: planar x, y, psi; 1: planar-xy; 2: translation).
+    Returns q, the kinematics there (positions, platform rotation, stacked rows, [Jc; Jy]),
+    the pose and whether it converged (|residual| < tol, steps of at most 2)."""
+    nr = rows.size
+    m = target.size
+    res = np.empty(nr + m)
+    pose = np.empty(m)
+    for _ in range(max_iter):
+        pos, rot, stack, a = _kinematics_kernel(q, jint, jflt, fint, fflt, mask6, asel, ip)
+        pose[0] = pos[ip, 0]
+        pose[1] = pos[ip, 1]
+        if task == 0:
+            pose[2] = math.atan2(rot[1, 0], rot[0, 0])
+        elif task == 2:
+            pose[2] = pos[ip, 2]
+        res_c = dpos @ pos.ravel()
+        for i in range(nr):
+            res[i] = res_c[rows[i]]
+        for i in range(m):
+            e = pose[i] - target[i]
+            if angle[i]:
+                e = (e + np.pi) % (2.0 * np.pi) - np.pi
+            res[nr + i] = e
+        err = np.max(np.abs(res))
+        if err < tol:
+            return q, pos, rot, stack, a, pose, True
+        if not np.isfinite(err):
+            break
+        dq = np.linalg.solve(a, res)
+        if not np.max(np.abs(dq)) <= 2.0:
+            break
+        q = q - dq
+    return q, pos, rot, stack, a, pose, False
 
 
 @njit(cache=True, error_model="numpy")
@@ -1305,7 +1386,8 @@ def _pose_terms_kernel(a, mass, act, m, asel, einv, spatial):
     if spatial:
         sel[nv - 3:] = einv @ asel[nv - 3:]
     pm = -((w @ mass) @ ainv)
-    return r, w, np.ascontiguousarray(sol[:, :n]), pm @ sel, pm[:, nv - 3:] @ einv
+    return (r, w, np.ascontiguousarray(sol[:, :n]), pm @ sel,
+            np.ascontiguousarray(pm[:, nv - 3:]) @ einv)
 
 
 @njit(cache=True, error_model="numpy")
