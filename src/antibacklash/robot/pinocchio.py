@@ -602,7 +602,10 @@ class PinocchioRobot:
             if tail in axes:
                 axis = axes[tail]
             elif tail in ("evoluteUnaligned", "rismaticUnaligned"):
-                axis = tuple(float(x) for x in jm.extract().axis)
+                try:
+                    axis = tuple(float(x) for x in jm.extract().axis)
+                except (AttributeError, RuntimeError, TypeError):
+                    return None
             else:
                 return None
             if jm.nq != 1 or jm.nv != 1:
@@ -706,7 +709,7 @@ class PinocchioRobot:
         q = self._q if start is None else start
         target = pose if type(pose) is np.ndarray else np.asarray(pose, dtype=float)
         if self._ik_task >= 0:  # the whole Newton in one compiled call
-            jint, jflt, fint, fflt = self._tree  # type: ignore[misc]
+            jint, jflt, fint, fflt = self._tree
             try:
                 qn, pos, rot, stack, a, got, ok = _ik_kernel(
                     q, target, jint, jflt, fint, fflt, self._mask6, self._asel, self._ip,
