@@ -26,6 +26,7 @@ from ..errors import (
 )
 from ..files import RESOURCE_ERRNOS, held, lock_folder, reason, release_all, write_text
 from ..provenance import provenance
+from ..robot.interface import effort_unit
 from . import conventions
 
 DASHBOARD = "127.0.0.1:8787"  # --dashboard alone: loopback (studies.sweep.runner.DASHBOARD)
@@ -238,8 +239,7 @@ def _cmd_signs(args) -> int:
 def signs_table(robot, ranked, margin: float, limit: int | None = None) -> str:
     """The table of :func:`~antibacklash.allocation.sign_patterns` as Markdown text."""
     skipped = 2 ** robot.n - len(ranked)
-    units = {d.effort_unit for d in getattr(robot, "drives", ())} or {"N m"}
-    unit = units.pop() if len(units) == 1 else "N m or N"  # revolute: N m, prismatic: N
+    unit = effort_unit(robot)  # revolute: N m, prismatic: N
     energy = {"N m": "N²m²s", "N": "N²s"}.get(unit, "N²m²s or N²s")
     lines = [f"sign patterns of {robot.name} (redundancy {robot.redundancy}) with a margin of "
              f"{margin:g} {unit}, {len(ranked)} evaluated of {2 ** robot.n}"

@@ -14,6 +14,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..robot import HOME, Robot
+from ..robot.interface import effort_unit
 from ..simulation.plot import save
 from ..studies.workspace import WorkspaceMap, robot_properties, workspace_map
 
@@ -91,8 +92,7 @@ def _describe(robot, lines: list[str], *, native: bool) -> str:
         lines.append("null-space sign pattern at home: +-[" + ", ".join(f"{int(v):+d}" for v in pattern)
                      + "] (a matching rl keeps every drive's sign by internal preload)")
     if props.default_rl is not None:
-        unit = "N m" if native else " or ".join(dict.fromkeys(d.effort_unit
-                                                                  for d in robot.drives))
+        unit = effort_unit(robot)
         lines.append(f"default rl (best sign pattern at rest at home, 1 {unit}): ["
                      + ", ".join(f"{v:+g}" for v in props.default_rl) + f"] {unit}; for a path: "
                      "`antibacklash signs SCENARIO.toml`")

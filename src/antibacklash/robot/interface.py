@@ -22,8 +22,8 @@ from typing import Protocol, runtime_checkable
 
 import numpy as np
 
-__all__ = ["TASKS", "Coordinate", "Drive", "ParallelRobot", "angle_mask", "position_mask",
-           "robot_document"]
+__all__ = ["TASKS", "Coordinate", "Drive", "ParallelRobot", "angle_mask", "effort_unit",
+           "position_mask", "robot_document"]
 
 _COORDINATE_KINDS = {"position": "m", "angle": "rad"}
 _DRIVE_KINDS = {"revolute": ("rad", "N m"), "prismatic": ("m", "N")}
@@ -84,6 +84,24 @@ class Drive:
     def effort_unit(self) -> str:
         """SI unit of the drive effort: ``"N m"`` (revolute) or ``"N"`` (prismatic)."""
         return _DRIVE_KINDS[self.kind][1]
+
+
+def effort_unit(robot) -> str:
+    """The unit of a robot's drive efforts, for tables and log lines: ``"N m"`` (revolute
+    drives), ``"N"`` (prismatic drives) or ``"N m or N"`` (both); ``"N m"`` for a robot that
+    names no drives.
+
+    Parameters
+    ----------
+    robot : ParallelRobot
+        The robot (its ``drives``).
+
+    Returns
+    -------
+    str
+    """
+    units = list(dict.fromkeys(d.effort_unit for d in getattr(robot, "drives", ())))
+    return " or ".join(units) if units else "N m"
 
 
 _X, _Y, _Z = Coordinate("x", "position"), Coordinate("y", "position"), Coordinate("z", "position")

@@ -24,6 +24,7 @@ import numpy as np
 from ..allocation import distribute
 from ..errors import ArgumentError, ConfigError
 from ..provenance import provenance
+from ..robot.interface import effort_unit
 from ..simulation.result import same_data
 from ..timing import check_law, drive_boxes, fastest_law, fastest_smooth_law, max_speed
 from ..timing.along import path_dynamics
@@ -129,6 +130,7 @@ def plan(scenario, *, reserve: float | str = 0.05, grid: int | None = None, log=
     fixed = DEFAULT_RESERVE if auto else float(reserve)
     out = Plan(reserve=fixed)
     reserve = fixed
+    unit = effort_unit(robot)  # N m for revolute drives, N for prismatic ones
 
     def check(name, candidate, checked=bounds):
         out.laws[name] = candidate
@@ -136,7 +138,7 @@ def plan(scenario, *, reserve: float | str = 0.05, grid: int | None = None, log=
         if log is not None:
             c = out.checks[name]
             log(f"{name:17s} {c.duration:7.3f} s  feasible {c.feasible!s:5s}  min slack "
-                f"{c.min_slack_nm:7.3f} N m  peak |u| {max(c.peak_torque_nm):6.2f} N m")
+                f"{c.min_slack_nm:7.3f} {unit}  peak |u| {max(c.peak_torque_nm):6.2f} {unit}")
 
     check("scenario", law)
     if isinstance(law, (Smooth, Trapezoidal)) and out.checks["scenario"].max_scale > 0:
@@ -199,7 +201,7 @@ def _plan_smooth(out: Plan, scenario, check, reserve, log, limits: dict, grid, b
     if log is not None:
         rate_text = ", ".join(f"{v:.0f}" for v in peak_rate)
         log(f"{SMOOTH}: reserve {used:g}, planned in {last.total_s:.2f} s ({last.solver_share:.0%}"
-            f" in the solver), feed-forward peak rate [{rate_text}] N m/s, closed loop "
+            f" in the solver), feed-forward peak rate [{rate_text}] {effort_unit(robot)}/s, closed loop "
             f"{'ok' if closed['ok'] else 'FAILS'}")
 
 

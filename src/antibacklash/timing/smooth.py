@@ -191,7 +191,7 @@ class _Section:
         b, a, u, c = self.b, self.a, self.u, self.c
         cons = [b[0] == 0, b[N] == 0, b >= 0, c >= 0, c <= cp.sqrt(b),
                 b[1:] - b[:-1] == 2.0 * cp.multiply(self.ds, a)]
-        for j in range(3):
+        for j in range(dyn.a.shape[1]):  # every task coordinate
             Ka = (sp.diags(dyn.a[:, j]) @ Ra + sp.diags(dyn.c2[:, j]) @ Rab).tocsr()
             Kb = (sp.diags(dyn.c2[:, j]) @ Rb).tocsr()
             cons.append(cp.sum(cp.multiply(dyn.B[:, j, :], u), axis=1)
