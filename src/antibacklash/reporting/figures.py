@@ -171,10 +171,10 @@ def _error_curves(res) -> tuple[np.ndarray, np.ndarray]:
 
 def _coincide(a, b, tol: float = 0.01) -> bool:
     """Whether two runs' error curves differ by at most ``tol`` of their peak everywhere (a
-    line drawn on the other would hide it)."""
-    return all(len(x) == len(y) and np.max(np.abs(x - y)) <= tol * max(np.max(np.abs(x)),
-                                                                        np.max(np.abs(y)), 1e-300)
-               for x, y in zip(a, b))
+    line drawn on the other would hide it); empty curves (a task without angles, a run stopped
+    before its first sample) coincide."""
+    return all(len(x) == len(y) and (len(x) == 0 or np.max(np.abs(x - y)) <= tol * max(
+        np.max(np.abs(x)), np.max(np.abs(y)), 1e-300)) for x, y in zip(a, b))
 
 
 def _coincidence_note(res, base, base_curves, curves) -> str:

@@ -71,7 +71,11 @@ SETTLE = 0.1  # s of closed-loop rest before the path starts: the gears take up 
 UNLOAD_RATE = 1000.0  # N m/s: 1 N m margin per 1 ms period
 #: The study's SMC tuning (see the module text): a loop that leaves the motor-gear mode its damping.
 _SMC = {"lam": 25.0, "p": 25.0, "psi_filter": 0.05}
+#: GPC's lam on the default robot; :func:`study_scenario` puts :func:`gpc_penalty` in its place.
 _GPC = {"lam": 1e-10}
+#: The study's GPC torque penalty relative to the robot's authority, lam / (delta^4 tr S), S the
+#: position rows' B^T B at the start pose (:func:`gpc_penalty`).
+GPC_PENALTY_RATIO = 550.0
 
 #: The study's runs (controller specifications as in scenario files).
 STUDY_RUNS = (
@@ -102,14 +106,90 @@ def study_scenario(scenario, plays=None):
     -------
     (Scenario, list of float)
     """
-    changes = {}
-    if "runs" not in scenario.given:
-        changes["runs"] = STUDY_RUNS
+    changes: dict[str, Any] = {}
+    lam = gpc_penalty(scenario.robot, scenario.reference)
+    runs = (tuple({**r, "lam": lam} if r["type"] == "gpc" else r for r in STUDY_RUNS)
+            if "runs" not in scenario.given else scenario.runs)
+    tuned = tuple(backlash_tuning(scenario.run(spec), lam) for spec in runs)
+    if "runs" not in scenario.given or tuned != tuple(scenario.runs):
+        changes["runs"] = tuned
     if "settle" not in scenario.given:
         changes["settle"] = SETTLE
     if plays is None:
         plays = [float(scenario.plant.replace(plant=BacklashPlant).settings.play_arcmin)]
     return (scenario.replace(**changes) if changes else scenario), list(plays)
+
+
+#: The study's tunings on the backlash plant, by controller (see the module text).
+BACKLASH_TUNINGS: dict[str, dict[str, Any]] = {"smc": _SMC, "gpc": {}}
+
+
+def gpc_penalty(robot, reference) -> float:
+    """The study's GPC torque penalty for a robot: ``lam = GPC_PENALTY_RATIO delta^4 tr S``,
+    two significant digits, with ``S = B_p^T B_p`` from the position rows ``B_p`` of the
+    model's ``x'' = f + B u`` at the start pose and ``delta`` the control period.
+
+    GPC weighs ``lam U^T U`` against the predicted errors, whose Hessian block is ``B^T Q B /
+    delta^4`` (eq. (24)): the loop's bandwidth sets the ratio ``lam / (delta^4 sigma(S))``, not
+    ``lam`` itself. A fixed ``lam`` on a robot with more authority (the five-bar of
+    ``examples/scenario_five_bar.toml``: ``tr S`` = 4.7 against 0.18 (m/s^2 / N m)^2 for the
+    default 4-RRR) makes a loop stiff enough to drive the motor-gear mode into a contact limit
+    cycle (868 crossings per gear at 3' with lam = 1e-10); at the ratio of the default robot
+    (1e-10) it gives 2.6e-9 and no crossings.
+
+    Parameters
+    ----------
+    robot : Robot
+        The controllers' model.
+    reference : Reference
+        The sampled path (its first pose and its period, s).
+
+    Returns
+    -------
+    float
+        ``lam``, m^2 / (N m)^2.
+    """
+    import numpy as np
+
+    from ..robot.interface import position_mask
+
+    pose = np.asarray(reference.pose[0], dtype=float)[: robot.m]
+    _, b = robot.dynamics(pose, np.zeros(robot.m))
+    bp = np.asarray(b)[position_mask(robot.task)]
+    lam = GPC_PENALTY_RATIO * reference.period**4 * float(np.trace(bp.T @ bp))
+    return float(f"{lam:.1e}")
+
+
+def backlash_tuning(spec, lam: float | None = None):
+    """A scenario's own run with the study's backlash-plant tuning (:data:`BACKLASH_TUNINGS`) in
+    every setting the run leaves at its rigid-plant default; the settings it sets stay its own.
+
+    The defaults of SMC (``Lambda = 100``/s, ``P = 200``/s, one-step perturbation estimate) and
+    GPC (``lam = 3e-12`` m^2/(N m)^2) are tuned on the rigid plant; on the backlash plant their
+    velocity feedback ``Lambda + P`` (SMC, ``e'' + (Lambda + P) e' + Lambda P e = 0``) and
+    their bandwidth (GPC) take the damping of the motor-gear mode and the loop diverges within
+    tens of milliseconds of the settling rest (the five-bar of
+    ``examples/scenario_five_bar.toml`` at step 41), as the study's own runs
+    (:data:`STUDY_RUNS`) would without these tunings.
+
+    Parameters
+    ----------
+    spec : RunSpec
+        One of the scenario's runs.
+    lam : float, optional
+        The GPC torque penalty, m^2 / (N m)^2 (:func:`gpc_penalty`).
+
+    Returns
+    -------
+    RunSpec
+        ``spec`` itself where nothing is left to tune (IDC, or every tuned setting given).
+    """
+    tuning = dict(BACKLASH_TUNINGS.get(spec.name, {}))
+    if spec.name == "gpc" and lam is not None:
+        tuning["lam"] = lam
+    changed = spec.settings.changed()
+    todo = {k: v for k, v in tuning.items() if k not in changed}
+    return spec.replace(**todo) if todo else spec
 
 
 def run_label(m: dict) -> str:
