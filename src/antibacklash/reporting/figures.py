@@ -180,8 +180,8 @@ def _coincide(a, b, tol: float = 0.01) -> bool:
 def _coincidence_note(res, base, base_curves, curves) -> str:
     """The note for a run whose errors lie on those of ``base``: by how much they differ, and
     why where the methods say it."""
-    diff = max(float(np.max(np.abs(x - y)) / max(np.max(np.abs(x)), 1e-300))
-               for x, y in zip(base_curves, curves) if len(x))
+    diff = max((float(np.max(np.abs(x - y)) / max(np.max(np.abs(x)), 1e-300))
+                for x, y in zip(base_curves, curves) if len(x)), default=0.0)
     pair = {base.info.get("antibacklash"), res.info.get("antibacklash")}
     if "preload" in pair:
         why = ": the preload is a null-space torque N y2, which moves no platform (B N = 0)"
