@@ -171,17 +171,17 @@ def _error_curves(res) -> tuple[np.ndarray, np.ndarray]:
 
 def _coincide(a, b, tol: float = 0.01) -> bool:
     """Whether two runs' error curves differ by at most ``tol`` of their peak everywhere (a
-    line drawn on the other would hide it)."""
-    return all(len(x) == len(y) and np.max(np.abs(x - y)) <= tol * max(np.max(np.abs(x)),
-                                                                        np.max(np.abs(y)), 1e-300)
-               for x, y in zip(a, b))
+    line drawn on the other would hide it); empty curves (a task without angles, a run stopped
+    before its first sample) coincide."""
+    return all(len(x) == len(y) and (len(x) == 0 or np.max(np.abs(x - y)) <= tol * max(
+        np.max(np.abs(x)), np.max(np.abs(y)), 1e-300)) for x, y in zip(a, b))
 
 
 def _coincidence_note(res, base, base_curves, curves) -> str:
     """The note for a run whose errors lie on those of ``base``: by how much they differ, and
     why where the methods say it."""
-    diff = max(float(np.max(np.abs(x - y)) / max(np.max(np.abs(x)), 1e-300))
-               for x, y in zip(base_curves, curves))
+    diff = max((float(np.max(np.abs(x - y)) / max(np.max(np.abs(x)), 1e-300))
+                for x, y in zip(base_curves, curves) if len(x)), default=0.0)
     pair = {base.info.get("antibacklash"), res.info.get("antibacklash")}
     if "preload" in pair:
         why = ": the preload is a null-space torque N y2, which moves no platform (B N = 0)"
