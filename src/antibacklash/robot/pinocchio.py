@@ -271,15 +271,7 @@ class PinocchioRobot:
         -------
         PinocchioRobot
         """
-        pin = import_pinocchio()
-        source = kwargs.pop("source", str(path))
-        try:
-            model = pin.buildModelFromUrdf(str(path))
-        except (RuntimeError, ValueError, OSError) as exc:
-            raise _err("file", f"cannot read the URDF {str(path)!r}: "
-                       f"{str(exc).splitlines()[0] if str(exc) else type(exc).__name__}",
-                       source) from None
-        return cls(model, source=source, **kwargs)
+        return cls._from_file(path, "URDF", kwargs)
 
     @classmethod
     def from_mjcf(cls, path, **kwargs) -> PinocchioRobot:
@@ -297,12 +289,19 @@ class PinocchioRobot:
         -------
         PinocchioRobot
         """
+        return cls._from_file(path, "MJCF", kwargs)
+
+    @classmethod
+    def _from_file(cls, path, kind: str, kwargs: dict) -> PinocchioRobot:
+        """The tree of a URDF or MJCF file (Pinocchio's reader), a one-line error naming the
+        file when it cannot be read."""
         pin = import_pinocchio()
+        reader = {"URDF": pin.buildModelFromUrdf, "MJCF": pin.buildModelFromMJCF}[kind]
         source = kwargs.pop("source", str(path))
         try:
-            model = pin.buildModelFromMJCF(str(path))
+            model = reader(str(path))
         except (RuntimeError, ValueError, OSError) as exc:
-            raise _err("file", f"cannot read the MJCF {str(path)!r}: "
+            raise _err("file", f"cannot read the {kind} {str(path)!r}: "
                        f"{str(exc).splitlines()[0] if str(exc) else type(exc).__name__}",
                        source) from None
         return cls(model, source=source, **kwargs)
