@@ -16,7 +16,7 @@ which :func:`antibacklash.reporting.write_plan` writes.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field, fields
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
@@ -25,14 +25,13 @@ from ..allocation import distribute
 from ..errors import ArgumentError, ConfigError
 from ..provenance import provenance
 from ..robot.interface import effort_unit
-from ..simulation.result import same_data
 from ..timing import check_law, drive_boxes, fastest_law, fastest_smooth_law, max_speed
 from ..timing.along import path_dynamics
 from ..timing.check import LawCheck
 from ..timing.engagement import engaged_unload_rate
 from ..timing.smooth import SmoothReport, smooth_optimal_law, torque_rates
 from ..trajectory import Smooth, TimeLaw, Trapezoidal, smooth
-from .stopping import study_repr
+from .stopping import ComparedByData, study_repr
 
 __all__ = ["FAST_SMOOTH_FILE", "JERK_RAMP", "PLANNED_FILES", "RATE_PERIODS", "RESERVE_MAX",
            "RESERVE_TOL", "SCALE_SAFETY", "SMOOTH", "Plan", "PlanStudy", "PlannedTorques",
@@ -523,8 +522,8 @@ class PlannedTorques:
     ub: np.ndarray
 
 
-@dataclass(eq=False, repr=False)  # by data, short (as the StudyResult classes)
-class PlanStudy:
+@dataclass(eq=False, repr=False)  # ComparedByData's: by data, short
+class PlanStudy(ComparedByData):
     """A plan with what its folder shows.
 
     ``plan`` the :class:`Plan`; ``document`` plan.json; ``planned`` file name -> the scenario
@@ -542,15 +541,6 @@ class PlanStudy:
     torques: PlannedTorques | None = None
     #: The feed-forward torques along the smooth time-optimal law (None without one).
     smooth_torques: PlannedTorques | None = None
-
-    def __eq__(self, other) -> bool:
-        """The same data, field by field (``same_data``)."""
-        if type(other) is not type(self):
-            return NotImplemented
-        return all(same_data(getattr(self, f.name), getattr(other, f.name))
-                   for f in fields(self))
-
-    __hash__ = None  # type: ignore[assignment]  # mutable, compared by value
 
     def __repr__(self) -> str:
         laws = ", ".join(f"{name} {c.duration:.4g} s" for name, c in self.plan.checks.items())

@@ -64,8 +64,27 @@ def stop_signals() -> Iterator[Stop]:
             signal.signal(sig, handler)
 
 
-@dataclass(kw_only=True)
-class StudyResult:
+class ComparedByData:
+    """Equality by data and a short repr for a study's result dataclass (the
+    :class:`StudyResult` classes and ``PlanStudy``)."""
+
+    def __eq__(self, other) -> bool:
+        """The same data, field by field (``antibacklash.simulation.result.same_data``:
+        arrays by value, every run's ``Result``, the scenario by
+        its file form, the compute times left out)."""
+        if type(other) is not type(self):
+            return NotImplemented
+        return all(same_data(getattr(self, f.name), getattr(other, f.name))
+                   for f in fields(self))  # type: ignore[arg-type]  # a dataclass
+
+    __hash__ = None  # type: ignore[assignment]  # mutable, compared by value
+
+    def __repr__(self) -> str:
+        return study_repr(self)
+
+
+@dataclass(kw_only=True, eq=False, repr=False)  # ComparedByData's: by data, short
+class StudyResult(ComparedByData):
     """What every study returns beside its runs: whether it was interrupted (Ctrl-C, SIGTERM)
     before every run finished, and by which signal."""
 
@@ -78,20 +97,6 @@ class StudyResult:
     def finished(self) -> Any:
         """What :class:`~antibacklash.errors.RunsInterrupted` holds for this study (its runs)."""
         raise NotImplementedError
-
-    def __eq__(self, other) -> bool:
-        """The same data, field by field (``antibacklash.simulation.result.same_data``:
-        arrays by value, every run's ``Result``, the scenario by
-        its file form, the compute times left out)."""
-        if type(other) is not type(self):
-            return NotImplemented
-        return all(same_data(getattr(self, f.name), getattr(other, f.name))
-                   for f in fields(self))
-
-    __hash__ = None  # type: ignore[assignment]  # mutable, compared by value
-
-    def __repr__(self) -> str:
-        return study_repr(self)
 
     def interruption(self) -> RunsInterrupted:
         """The exception that stopped the study, to re-raise once what finished is written.
