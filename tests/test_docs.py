@@ -116,7 +116,7 @@ API_MODULES = ["antibacklash", "antibacklash.provenance", "antibacklash.kernel_c
         "reporting.experiment_writer", "reporting.backlash_writer", "reporting.methods_writer",
         "reporting.plan_writer", "reporting.sweep_writer", "reporting.writing",
         "reporting.folder", "studies.paper", "studies.backlash_study", "studies.methods",
-        "studies.plan", "studies.sweep", "studies.sweep.values", "studies.workspace",
+        "studies.coincidence", "studies.plan", "studies.sweep", "studies.sweep.values", "studies.workspace",
         "studies.single_run", "studies.stopping", "studies.progress", "robot.parameters",
         "robot.mixed", "robot.pinocchio", "robot.loading", "plants.gear", "plants.sensing",
         "schema", "files", "deprecations")]

@@ -29,6 +29,7 @@ from ..simulation.plot import (
 )
 from ..studies.backlash_study import half_play, play_of
 from ..studies.backlash_study import run_label as study_label
+from ..studies.coincidence import coincidences
 from ..studies.methods import margin_curves
 from ..studies.paper import default_penalty
 
@@ -138,15 +139,14 @@ def tracking_figure(results, path=None, title: str | None = None, *, fig=None):
     """
     fig, (ax1, ax2) = _panels(fig, 2, (10, 6))
     styles = ["-", "--", ":", "-."]
-    curves = [_error_curves(res) for res in results]
+    lying = {c.run: c for c in coincidences(results)}
     notes = []
     for j, res in enumerate(results):
         style: dict[str, Any] = {"ls": styles[j % len(styles)], "color": f"C{j}"}
-        on = next((k for k in range(j) if _coincide(curves[k], curves[j])), None)
-        if on is not None:
+        if j in lying:
             # a run drawn exactly over an earlier one: a wide, pale band beneath it, and a note
             style = {"ls": "-", "color": f"C{j}", "lw": 5.0, "alpha": 0.35, "zorder": 1}
-            notes.append(_coincidence_note(res, results[on], curves[on], curves[j]))
+            notes.append(_coincidence_note(res, results[lying[j].on], lying[j].difference))
         plot_tracking(res, ax1, legend=False, **style)
         plot_orientation(res, ax2, legend=False, **style)
     ax1.set_xlabel("")
@@ -158,30 +158,9 @@ def tracking_figure(results, path=None, title: str | None = None, *, fig=None):
     return _done(fig, path)
 
 
-def _error_curves(res) -> tuple[np.ndarray, np.ndarray]:
-    """The position error's norm (mm) and the angle errors (mrad) of a run, as the tracking
-    figure draws them (``|e_xy|`` and ``e_psi`` for the n-RRR)."""
-    e = res.error
-    task = getattr(res, "task", ())
-    if not task:
-        return np.hypot(e[:, 0], e[:, 1]) * 1e3, e[:, 2] * 1e3
-    pos = np.array([c.kind == "position" for c in task])
-    return np.linalg.norm(e[:, pos], axis=1) * 1e3, (e[:, ~pos] * 1e3).ravel()
-
-
-def _coincide(a, b, tol: float = 0.01) -> bool:
-    """Whether two runs' error curves differ by at most ``tol`` of their peak everywhere (a
-    line drawn on the other would hide it); empty curves (a task without angles, a run stopped
-    before its first sample) coincide."""
-    return all(len(x) == len(y) and (len(x) == 0 or np.max(np.abs(x - y)) <= tol * max(
-        np.max(np.abs(x)), np.max(np.abs(y)), 1e-300)) for x, y in zip(a, b))
-
-
-def _coincidence_note(res, base, base_curves, curves) -> str:
-    """The note for a run whose errors lie on those of ``base``: by how much they differ, and
-    why where the methods say it."""
-    diff = max((float(np.max(np.abs(x - y)) / max(np.max(np.abs(x)), 1e-300))
-                for x, y in zip(base_curves, curves) if len(x)), default=0.0)
+def _coincidence_note(res, base, diff: float) -> str:
+    """The note for a run whose errors lie on those of ``base`` (``diff`` of its peak, from
+    :func:`~antibacklash.studies.coincidence.coincidences`), and why where the methods say it."""
     pair = {base.info.get("antibacklash"), res.info.get("antibacklash")}
     if "preload" in pair:
         why = ": the preload is a null-space torque N y2, which moves no platform (B N = 0)"
