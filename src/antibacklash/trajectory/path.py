@@ -357,12 +357,12 @@ class Path:
         UnreachablePoseError
             At the first point a leg cannot reach.
         """
-        from .reference import out_of_reach, transmission_table
+        from .reference import has_leg_table, out_of_reach, transmission_table
 
         count = max(int(math.ceil(self.length / step)), 1) + 1
         s = np.linspace(0.0, self.length, min(count, MAX_SAMPLES))
         pose = self.pose(s)
-        if not all(hasattr(robot, a) for a in ("base", "anchor", "l1", "l2")):
+        if not has_leg_table(robot):
             # any other robot: its own reach check, pose by pose (x, y first: planar paths)
             for k, p in enumerate(pose):
                 try:

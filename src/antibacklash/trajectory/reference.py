@@ -60,6 +60,13 @@ _OLD_HEADER = ",".join(f"{n} [{u}]" for n, u in CSV_COLUMNS)
 _ARRAYS = ("t", "pose", "velocity", "acceleration", "s", "s_dot", "s_ddot")
 
 
+def has_leg_table(robot) -> bool:
+    """Whether :func:`transmission_table` describes ``robot`` (the n-RRR's arrays ``base``,
+    ``anchor``, ``l1``, ``l2``); another robot of the interface is checked pose by pose, by its
+    own ``check_reach``."""
+    return all(hasattr(robot, a) for a in ("base", "anchor", "l1", "l2"))
+
+
 def transmission_table(robot, pose):
     """Reach and transmission of every leg at many poses, without a Python loop over poses.
 
@@ -308,7 +315,7 @@ class Reference:
         margin = sch.number(margin, "margin", nonnegative=True, error=PathConfigError)
         if margin >= 1.0:
             raise PathConfigError("margin", "a transmission margin 0 <= margin < 1", margin)
-        if all(hasattr(robot, a) for a in ("base", "anchor", "l1", "l2")):
+        if has_leg_table(robot):
             reachable, trans = transmission_table(robot, self.pose)
         else:  # any object with the per-pose Robot interface
             reachable, trans = self._transmission_loop(robot)
