@@ -27,6 +27,7 @@ from ..errors import (
 from ..files import RESOURCE_ERRNOS, held, lock_folder, reason, release_all, write_text
 from ..provenance import provenance
 from ..robot.interface import effort_unit
+from ..robot.units import effort_document, in_effort_units
 from . import conventions
 
 DASHBOARD = "127.0.0.1:8787"  # --dashboard alone: loopback (studies.sweep.runner.DASHBOARD)
@@ -139,48 +140,13 @@ def _cmd_robot_show(args) -> int:
 
     robot = _load_robot(args.robot)
     out = output_folder(args.out)
-    if robot.packed() is None:  # a robot of another kind (a URDF): its interface alone
-        print(_describe_any(robot))
-        fig = _drawing(robot)
-    else:
-        print(describe_robot(robot))
-        fig = workspace_figure(robot)
+    print(describe_robot(robot))  # one description for every robot
+    # a robot of another kind (a URDF) is drawn at home: its workspace map takes half a minute
+    fig = _drawing(robot) if robot.packed() is None else workspace_figure(robot)
     for fmt in args.format:
         save(fig, out / f"workspace.{fmt}", dpi=150)
         print(f"wrote {out / f'workspace.{fmt}'}")
     return 0
-
-
-def _describe_any(robot) -> str:
-    """``robot show`` for a robot other than the n-RRR: its description and the properties at
-    the home pose from the robot interface."""
-    import numpy as np
-
-    d = robot.describe()
-    task = ", ".join(f"{c.name} [{c.unit}]" for c in robot.task)
-    lines = [f"robot {robot.name!r} ({d.get('type', type(robot).__name__)}"
-             + (f", {d['source']}" if d.get("source") else "") + f"): task {task}; "
-             f"{robot.n} drives, degree of redundancy r = {robot.redundancy}",
-             "drives: " + ", ".join(f"{x.name} ({x.kind}, {x.effort_unit})"
-                                    for x in robot.drives),
-             "home pose: [" + ", ".join(f"{v:.6g}" for v in robot.home) + "]; drive positions "
-             "there: [" + ", ".join(f"{v:.6g}" for v in robot.drive_positions(robot.home)) + "]",
-             f"gravity {list(map(float, robot.gravity))} m/s^2, drive inertia "
-             f"{list(map(float, robot.drive_inertia))}"]
-    for key in ("platform", "closures"):
-        if key in d:
-            lines.append(f"{key}: {d[key]}")
-    if robot.redundancy:
-        ns = robot.null_space(robot.home)
-        lines.append("null space of J_a^T at home (columns): " + "; ".join(
-            "[" + ", ".join(f"{v:+.3f}" for v in col) + "]" for col in ns.T))
-    pattern = robot.null_sign_pattern(robot.home)
-    if pattern is not None:
-        lines.append("null-space sign pattern at home: +-[" + ", ".join(
-            f"{int(v):+d}" for v in pattern) + "]; for a path: `antibacklash signs SCENARIO.toml`")
-    lines.append("reduced mass matrix M_r at home: diag = [" + ", ".join(
-        f"{v:.4g}" for v in np.diag(robot.mass_matrix(robot.home))) + "]")
-    return "\n".join(lines)
 
 
 def _drawing(robot):
@@ -229,9 +195,9 @@ def _cmd_signs(args) -> int:
     out = output_folder(args.out)
     ranked = sign_patterns(robot, scenario.reference, margin, scenario.lb, scenario.ub)
     print(signs_table(robot, ranked, margin, limit=args.top))
-    write_text(out / "signs.json", json.dumps(
-        {"robot": robot.name, "margin_nm": margin, "samples": len(scenario.reference.t),
-         "patterns": [p.describe() for p in ranked]}, indent=1))
+    doc = {"robot": robot.name, "margin_nm": margin, "samples": len(scenario.reference.t),
+           "patterns": [p.describe() for p in ranked]}
+    write_text(out / "signs.json", json.dumps(effort_document(doc, effort_unit(robot)), indent=1))
     print(f"wrote {out / 'signs.json'}")
     return EXIT_OK
 
@@ -240,7 +206,7 @@ def signs_table(robot, ranked, margin: float, limit: int | None = None) -> str:
     """The table of :func:`~antibacklash.allocation.sign_patterns` as Markdown text."""
     skipped = 2 ** robot.n - len(ranked)
     unit = effort_unit(robot)  # revolute: N m, prismatic: N
-    energy = {"N m": "N²m²s", "N": "N²s"}.get(unit, "N²m²s or N²s")
+    energy = in_effort_units("N²m²s", unit)
     lines = [f"sign patterns of {robot.name} (redundancy {robot.redundancy}) with a margin of "
              f"{margin:g} {unit}, {len(ranked)} evaluated of {2 ** robot.n}"
              + (f" (the {skipped} others no null-space direction reaches)" if skipped else "")
@@ -401,8 +367,9 @@ def _cmd_plan(args) -> int:
     else:  # the drive limits of the command line replace the scenario's
         scenario = _with_limits(args)
     if scenario.lb is None or scenario.ub is None:
-        return _fail(f"{args.scenario or 'the default scenario'}: planning needs finite torque "
-                     "limits: give lb and ub (N m) in the scenario, or --lb and --ub")
+        return _fail(in_effort_units(
+            f"{args.scenario or 'the default scenario'}: planning needs finite torque limits: "
+            "give lb and ub (N m) in the scenario, or --lb and --ub", effort_unit(scenario.robot)))
     output_folder(args.out)
     scenario.check_reachable()
     backlash = args.plant == "backlash" or scenario.plant.name == "backlash"

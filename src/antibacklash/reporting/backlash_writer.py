@@ -32,15 +32,6 @@ from .writing import (
 __all__ = ["run_backlash_study", "study_markdown", "write_study", "write_study_folder"]
 
 
-def _effort_unit(doc: dict) -> str:
-    """The drives' effort unit of a study document: N m, N (prismatic drives, as the plant's
-    parameters name them) or both."""
-    runs = doc.get("runs") or [{}]
-    kinds = set((runs[0].get("plant_parameters") or {}).get("drive_kinds") or ["revolute"])
-    return {frozenset({"revolute"}): "N m", frozenset({"prismatic"}): "N"}.get(
-        frozenset(kinds), "N m or N")
-
-
 def study_markdown(doc: dict) -> str:
     """summary.md: the run table and what the study shows, measured.
 
@@ -56,14 +47,13 @@ def study_markdown(doc: dict) -> str:
     sc = doc["scenario"]
     unit = play_of(doc["runs"][0])[1] if doc["runs"] else "arcmin"
     symbol = "'" if unit == "arcmin" else unit
-    effort = _effort_unit(doc)
     lines = ["# antibacklash: backlash study", "",
              f"Robot `{doc['robot']['name']}`, backlash plant, {sc['samples']} samples at "
-             f"{sc['period'] * 1e3:g} ms, rl = {sc['rl']} {effort}. Gap crossings and contact loss "
+             f"{sc['period'] * 1e3:g} ms, rl = {sc['rl']} N m. Gap crossings and contact loss "
              "count from the start of the path (the first 50 ms after the plant's reset, while "
              "the gears take up their play, lie in the settling rest).", "",
              f"| play [{symbol}] | run | max e_xy [mm] | max e_psi [mrad] | energy u.u | gap crossings | "
-             f"contact loss | sign changes (command) | min margin [{effort}] |",
+             f"contact loss | sign changes (command) | min margin [N m] |",
              "|---|---|---|---|---|---|---|---|---|"]
     for m in doc["runs"]:
         flag = " (partial)" if m.get("partial") else ""

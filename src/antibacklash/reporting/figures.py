@@ -18,6 +18,7 @@ from typing import Any
 
 import numpy as np
 
+from ..robot import units as _units
 from ..simulation.plot import (
     TIME_LABEL,
     axes_of,
@@ -34,8 +35,36 @@ from ..studies.methods import margin_curves
 from ..studies.paper import default_penalty
 
 __all__ = ["deflection_figure", "energy_figure", "error_vs_play_figure", "figure_legend",
-           "penalty_figure", "phase_plane_figure", "planned_torques_figure", "run_label",
+           "in_effort_units", "penalty_figure", "phase_plane_figure", "planned_torques_figure", "run_label",
            "torques_figure", "tracking_figure"]
+
+
+def in_effort_units(fig, unit: str):
+    """Every text of a figure (titles, axis labels, legends, notes), drawn for revolute drives,
+    in the drives' effort unit ``unit`` (:func:`antibacklash.robot.units.in_effort_units`:
+    ``[N m]`` -> ``[N]``, torque -> force for prismatic drives); nothing changes for ``"N m"``.
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+    unit : str
+        One of :data:`~antibacklash.robot.units.EFFORT_UNITS`.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        ``fig``.
+    """
+    if unit == "N m":
+        return fig
+    from matplotlib.text import Text
+
+    for text in fig.findobj(Text):
+        old = text.get_text()
+        new = _units.in_effort_units(old, unit)
+        if new != old:
+            text.set_text(new)
+    return fig
 
 
 def _figure(fig, figsize):

@@ -26,6 +26,7 @@ from pathlib import Path
 
 from .. import files as _files
 from ..errors import OutputError
+from ..robot.units import effort_document, in_effort_units
 
 MANIFEST = "manifest.json"
 #: Where a folder's files are written before they are moved into place.
@@ -45,9 +46,13 @@ class OutputFolder:
         Recorded in the manifest.
     inputs : dict, optional
         What made the folder (the scenario's file and digest), recorded in the manifest.
+    unit : str
+        The effort unit of the robot's drives (``"N m"``, ``"N"``, ``"N m or N"``,
+        :mod:`antibacklash.robot.units`): :meth:`write_document`, :meth:`write_text` and the
+        figures (:func:`~antibacklash.reporting.writing.write_figure`) name it.
     """
 
-    def __init__(self, out, command: str, inputs: dict | None = None):
+    def __init__(self, out, command: str, inputs: dict | None = None, unit: str = "N m"):
         self.out = Path(out)
         try:
             self.out.mkdir(parents=True, exist_ok=True)
@@ -55,6 +60,7 @@ class OutputFolder:
             raise _files.output_error(self.out, exc) from None
         self.command = command
         self.inputs = dict(inputs or {})
+        self.unit = unit
         self.files: list[str] = []
         self.current = ""  # the file being written (named by an error without a file name)
         self._lock = _files.lock_folder(self.out, command)
@@ -90,6 +96,47 @@ class OutputFolder:
         file = self.stage / name
         if file.parent != self.stage:
             file.parent.mkdir(parents=True, exist_ok=True)
+        return file
+
+    def write_document(self, name: str, doc) -> Path:
+        """Write a JSON document (a summary, a plan) in the folder's effort unit: its keys and
+        sentences through :func:`~antibacklash.robot.units.effort_document` (``peak_force_n``
+        for prismatic drives; a revolute robot's as they are).
+
+        Parameters
+        ----------
+        name : str
+            Relative to the folder (``summary.json``).
+        doc : dict
+            Plain types, canonical keys (``peak_torque_nm``).
+
+        Returns
+        -------
+        pathlib.Path
+            The staged file.
+        """
+        file = self.path(name)
+        file.write_text(json.dumps(effort_document(doc, self.unit), indent=2))
+        return file
+
+    def write_text(self, name: str, text: str) -> Path:
+        """Write a text (a Markdown summary) in the folder's effort unit
+        (:func:`~antibacklash.robot.units.in_effort_units`).
+
+        Parameters
+        ----------
+        name : str
+            Relative to the folder (``summary.md``).
+        text : str
+            Written for revolute drives (N m, torque).
+
+        Returns
+        -------
+        pathlib.Path
+            The staged file.
+        """
+        file = self.path(name)
+        file.write_text(in_effort_units(text, self.unit))
         return file
 
     def save_result(self, name: str, result, robot=None) -> Path:

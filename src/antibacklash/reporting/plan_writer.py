@@ -11,13 +11,17 @@ time-optimal law also ``planned-fast-smooth.toml`` and ``smooth_law.png`` (:func
 
 from __future__ import annotations
 
-import json
-
 from ..errors import ArgumentError
 from ..studies.plan import SMOOTH, PlanStudy, plan_outputs
 from . import figures
 from .folder import OutputFolder
-from .writing import failing_cleanly, scenario_inputs, write_figure, write_scenario
+from .writing import (
+    failing_cleanly,
+    scenario_inputs,
+    study_unit,
+    write_figure,
+    write_scenario,
+)
 
 __all__ = ["laws_figure", "write_plan", "write_plan_folder"]
 
@@ -97,9 +101,9 @@ def write_plan_folder(study: PlanStudy, out, *, formats=("png",)) -> dict:
     """
     import tomli_w
 
-    folder = OutputFolder(out, "plan", scenario_inputs(study.scenario))
+    folder = OutputFolder(out, "plan", scenario_inputs(study.scenario), study_unit(study))
     doc = study.document
-    folder.path("plan.json").write_text(json.dumps(doc, indent=2))
+    folder.write_document("plan.json", doc)
     for file, raw in study.planned.items():
         folder.path(file).write_text(tomli_w.dumps(raw))
     write_scenario(folder, study.scenario)

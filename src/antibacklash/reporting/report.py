@@ -20,6 +20,7 @@ from pathlib import Path
 
 from .. import files as _files
 from ..errors import ReportError
+from ..robot.units import canonical_document, canonical_key, in_effort_units
 
 logger = logging.getLogger(__name__)
 
@@ -123,19 +124,28 @@ HEADERS = {
 }
 
 
-def header(key: str) -> str:
+def header(key: str, unit: str = "N m") -> str:
     """A readable column header: :data:`HEADERS`, else the key with its unit suffix in
-    brackets (``max_error_xy_mm`` -> ``max error xy [mm]``).
+    brackets (``max_error_xy_mm`` -> ``max error xy [mm]``), in the drives' effort unit: the
+    one the key names (``peak_force_n`` -> ``peak |u_i| [N]``,
+    :func:`~antibacklash.robot.units.canonical_key`), else ``unit`` (``rl [N]``).
 
     Parameters
     ----------
     key : str
-        A metric or field name.
+        A metric or field name, canonical or as an output of other drives names it.
+    unit : str
+        The effort unit of the document (:data:`~antibacklash.robot.units.EFFORT_UNITS`).
 
     Returns
     -------
     str
     """
+    canonical, named = canonical_key(key)
+    return in_effort_units(_header(canonical), named if named != "N m" else unit)
+
+
+def _header(key: str) -> str:
     if key in HEADERS:
         return HEADERS[key]
     units = {"mm": "mm", "mrad": "mrad", "nm": "N m", "s": "s", "us": "µs", "arcmin": "arcmin",
@@ -146,10 +156,10 @@ def header(key: str) -> str:
     return key.replace("_", " ")
 
 
-def _table(columns, rows, *, row_class=None, headers: bool = False) -> str:
+def _table(columns, rows, *, row_class=None, headers: bool = False, unit: str = "N m") -> str:
     out = ["<div class='scroll'><table><thead><tr>"]
     texty = {c: any(_is_text(r.get(c)) for r in rows) for c in columns}
-    out += [f"<th{_cls(texty[c])} title='{_e(c)}'>{_e(header(c) if headers else c)}</th>"
+    out += [f"<th{_cls(texty[c])} title='{_e(c)}'>{_e(header(c, unit) if headers else c)}</th>"
             for c in columns]
     out.append("</tr></thead><tbody>")
     for r in rows:
@@ -161,14 +171,14 @@ def _table(columns, rows, *, row_class=None, headers: bool = False) -> str:
     return "".join(out)
 
 
-def _kv_table(d: dict, *, headers: bool = False) -> str:
+def _kv_table(d: dict, *, headers: bool = False, unit: str = "N m") -> str:
     """Key-value rows; a value that is a list of tables becomes a table of its own."""
     rows = []
     for k, v in d.items():
-        name = header(k) if headers else k
+        name = header(k, unit) if headers else k
         if isinstance(v, list) and v and all(isinstance(x, dict) for x in v):
             cols = list(dict.fromkeys(c for x in v for c in x))
-            cell = _table(cols, v, headers=True)
+            cell = _table(cols, v, headers=True, unit=unit)
         else:
             cell = _e(_fmt(v))
         rows.append(f"<tr><th class='t'>{_e(name)}</th><td class='t'>{cell}</td></tr>")
@@ -285,18 +295,20 @@ def _toml_text(d) -> str:
 
 
 # ------------------------------------------------------------------------- summary.json
-def _runs_section(doc: dict) -> str:
+def _runs_section(doc: dict, unit: str = "N m") -> str:
     runs = doc.get("runs") or []
     if not runs:
         return "<p>No runs recorded.</p>"
     keys = list(dict.fromkeys(k for m in runs for k in m))
-    cols = [c for c in RUN_COLUMNS if c in keys] + [c for c in keys if c not in RUN_COLUMNS]
+    order = {c: RUN_COLUMNS.index(canonical_key(c)[0]) for c in keys
+             if canonical_key(c)[0] in RUN_COLUMNS}
+    cols = sorted(order, key=order.__getitem__) + [c for c in keys if c not in order]
     parts = [_table(cols, runs, row_class=lambda m: "partial" if m.get("partial") else "",
-                    headers=True)]
+                    headers=True, unit=unit)]
     try:
         from ..studies.paper import recorded_claims
 
-        groups = recorded_claims(doc)
+        groups = recorded_claims(canonical_document(doc)[0])
     except Exception:  # noqa: BLE001  (a folder of another study: no claims to show)
         groups = {}
     for group, title in (("paper", "The paper's claims, measured"),
@@ -330,8 +342,8 @@ def _provenance_section(prov: dict) -> str:
     return _kv_table(rows)
 
 
-def _scenario_section(sc: dict, folder: Path) -> str:
-    parts = [_kv_table(_flat(sc), headers=True)]
+def _scenario_section(sc: dict, folder: Path, unit: str = "N m") -> str:
+    parts = [_kv_table(_flat(sc), headers=True, unit=unit)]
     src = sc.get("source")
     if src:
         for cand in (Path(src), folder / src):
@@ -498,23 +510,28 @@ def build_report(folder) -> str:
     sections: list[tuple[str, str, str]] = []
     robot = None
     provenance = None
+    unit = "N m"  # the drives' effort unit, as the keys of the files name it
     summary = folder / "summary.json"
     if summary.exists():
         doc = _load_json(summary)
+        unit = canonical_document(doc)[1]
         robot = doc.get("robot")
-        sections.append(("runs", "Runs (summary.json)", _runs_section(doc)))
+        sections.append(("runs", "Runs (summary.json)", _runs_section(doc, unit)))
         provenance = doc.get("provenance")
         extra = {k: v for k, v in doc.items()
                  if k not in ("robot", "scenario", "runs", "provenance", "claims")}
         if extra:
-            sections.append(("fields", "Other fields", _kv_table(extra, headers=True)))
+            sections.append(("fields", "Other fields", _kv_table(extra, headers=True, unit=unit)))
         if isinstance(doc.get("scenario"), dict):
-            sections.append(("scenario", "Scenario", _scenario_section(doc["scenario"], folder)))
+            sections.append(("scenario", "Scenario",
+                             _scenario_section(doc["scenario"], folder, unit)))
     if kind == "sweep":
         from ..studies.sweep.results import read_results
 
         sweep_doc = _load_json(folder / "sweep.json") if (folder / "sweep.json").exists() else None
         results = read_results(folder) if (folder / "results.csv").exists() else None
+        if results and unit == "N m":
+            unit = canonical_document(dict.fromkeys(results[0]))[1]
         sections = _sweep_sections(folder, sweep_doc, results) + sections
         robot = robot or (sweep_doc or {}).get("robot")
         provenance = (sweep_doc or {}).get("provenance")
@@ -537,7 +554,8 @@ def build_report(folder) -> str:
     nav = "".join(f"<a href='#{_e(i)}'>{_e(t)}</a>" for i, t, _ in sections)
     body = [f"<h1>antibacklash {_e(title)}: {_e(folder.name)}</h1>",
             f"<p class='meta'>Output folder <code>{_e(folder)}</code>, report of antibacklash "
-            f"{_e(__version__)}. SI units; errors in mm and mrad, torques in N m.</p>",
+            f"{_e(__version__)}. "
+            f"{_e(in_effort_units('SI units; errors in mm and mrad, torques in N m.', unit))}</p>",
             f"<nav>{nav}</nav>"]
     body += [f"<section id='{_e(i)}'><h2>{_e(t)}</h2>{content}</section>"
              for i, t, content in sections]

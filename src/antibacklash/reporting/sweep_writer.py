@@ -32,9 +32,11 @@ from matplotlib.colors import LogNorm, Normalize
 from matplotlib.figure import Figure
 
 from ..errors import OutputError
+from ..robot.units import canonical_document
 from ..simulation.plot import save
-from ..studies.sweep.values import cell_mean
+from ..studies.sweep.values import cell_mean, written_name
 from ..studies.sweep.values import metric_values as study_values
+from .figures import in_effort_units
 from .report import header
 
 #: Heatmap columns beyond this many categories fall back to scatter plots.
@@ -107,6 +109,7 @@ def metric_values(columns: list[str], rows: list[dict], name: str):
     if got is None:
         return None
     vals, how = got
+    name = written_name(columns, name)  # its unit: peak_force_n for prismatic drives
     if how is None:
         return vals, header(name)
     label = header(name).replace(" per drive", "")
@@ -203,6 +206,8 @@ def sweep_figure(columns: list[str], rows: list[dict], keys: list[str], path=Non
     n = sum(1 for r in done_any)
     fig.suptitle(f"Sweep over {', '.join(varied) or 'one point'}: {n} of {len(rows)} results "
                  "finished")
+    # the drives' effort unit, as the columns name it (peak_force_n: N)
+    in_effort_units(fig, canonical_document(dict.fromkeys(columns))[1])
     if path is not None:
         save(fig, Path(path), dpi=150)
     return fig

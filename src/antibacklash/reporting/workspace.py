@@ -25,28 +25,44 @@ def _mass_units(robot) -> str:
     return ", ".join("kg m^2" if c.kind == "angle" else "kg" for c in robot.task)
 
 
+def _per_drive(values, units: list[str], spec: str) -> str:
+    """``[a, b, c] unit`` when every drive has the same unit, else ``[a unit, b unit, ...]``."""
+    if len(set(units)) == 1:
+        return "[" + ", ".join(f"{v:{spec}}" for v in values) + f"] {units[0]}"
+    return "[" + ", ".join(f"{v:{spec}} {u}" for v, u in zip(values, units)) + "]"
+
+
 def _describe_other(robot) -> list[str]:
-    """The head of :func:`describe_robot` for a robot other than the n-RRR (its ``describe()``)."""
+    """The head of :func:`describe_robot` for a robot other than the n-RRR: its ``describe()``
+    (type, source, platform, closures), task, drives with their units, the home pose with the
+    drive positions there, gravity and the drive-side inertia."""
     d = robot.describe()
     task = ", ".join(f"{c.name} [{c.unit}]" for c in robot.task)
     kinds = ", ".join(f"{dr.name} ({dr.kind}, {dr.effort_unit})" for dr in robot.drives)
+    inertia_units = ["kg m^2" if dr.kind == "revolute" else "kg" for dr in robot.drives]
     lines = [f"robot {robot.name!r}: {d.get('type', type(robot).__name__)}, {robot.n} drives, "
              f"task {task} (m = {robot.m}), degree of redundancy r = {robot.redundancy}",
              f"drives: {kinds}",
              "home pose (" + ", ".join(f"{v:g}" for v in robot.home) + "), gravity ["
-             + ", ".join(f"{v:g}" for v in robot.gravity) + "] m/s^2, drive-side inertia ["
-             + ", ".join(f"{v:.4g}" for v in robot.drive_inertia) + "]"]
+             + ", ".join(f"{v:g}" for v in robot.gravity) + "] m/s^2, drive-side inertia "
+             + _per_drive(robot.drive_inertia, inertia_units, ".4g"),
+             "drive positions at home: " + _per_drive(robot.drive_positions(robot.home),
+                                                      [dr.unit for dr in robot.drives], ".6g")]
     if d.get("source"):
         lines.append(f"source: {d['source']}")
+    lines += [f"{key}: {d[key]}" for key in ("platform", "closures") if key in d]
     return lines
 
 
 def describe_robot(robot: Robot) -> str:
     """A plain-text description: parameters and key properties at the home pose.
 
-    The n-RRR lists its legs; any other robot of the interface its ``describe()``, task and
-    drives, and the kinematic isotropy of its actuator Jacobian for the transmission
-    (:func:`~antibacklash.studies.workspace.transmission_measure`).
+    What ``antibacklash robot show`` prints for every robot. The n-RRR lists its legs; any
+    other robot of the interface its ``describe()`` (type, source, platform, closures), task,
+    drives with their units and its drive positions at home, and the kinematic isotropy of its
+    actuator Jacobian for the transmission
+    (:func:`~antibacklash.studies.workspace.transmission_measure`). Then, for both, what
+    :func:`~antibacklash.studies.workspace.robot_properties` finds at home.
 
     Parameters
     ----------

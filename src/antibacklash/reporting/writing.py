@@ -14,7 +14,6 @@ run (:class:`~.folder.OutputFolder` writes into a staging folder first).
 from __future__ import annotations
 
 import functools
-import json
 import logging
 from collections.abc import Callable, Iterator, Sequence
 from contextlib import contextmanager
@@ -22,6 +21,7 @@ from typing import Any, TypeVar
 
 from .. import files as _files
 from ..errors import OutputError, RunsInterrupted
+from ..robot.interface import effort_unit
 from . import figures
 from . import folder as _folder
 from .folder import OutputFolder
@@ -68,7 +68,8 @@ def write_scenario(folder: OutputFolder, scenario, name: str = SCENARIO_NAME) ->
 
 
 def write_figure(folder: OutputFolder, fig, stem: str, formats: Sequence[str] | None) -> None:
-    """Save ``fig`` as ``stem.<format>`` for each format, recorded in the folder's manifest.
+    """Save ``fig`` as ``stem.<format>`` for each format, recorded in the folder's manifest, its
+    texts in the folder's effort unit (:func:`~.figures.in_effort_units`).
 
     Parameters
     ----------
@@ -79,6 +80,7 @@ def write_figure(folder: OutputFolder, fig, stem: str, formats: Sequence[str] | 
     formats : sequence of str
         ``png``, ``pdf``, ``svg`` (default ``png``).
     """
+    figures.in_effort_units(fig, folder.unit)
     for kind in formats or ("png",):
         logger.debug("wrote %s", figures.save(fig, folder.path(f"{stem}.{kind}")))
 
@@ -164,9 +166,11 @@ def scenario_inputs(scenario) -> dict:
 
 
 def open_folder(out, command: str, doc: dict, text: str,
-                inputs: dict | None = None) -> OutputFolder:
+                inputs: dict | None = None, unit: str = "N m") -> OutputFolder:
     """Open the output folder of ``command`` and write its summaries first: ``summary.json``
-    (``doc``) and ``summary.md`` (``text``).
+    (``doc``) and ``summary.md`` (``text``), both in the drives' effort unit ``unit``
+    (:func:`~antibacklash.robot.units.effort_document`: ``peak_force_n`` and "N" for prismatic
+    drives; a revolute robot's as they are).
 
     Parameters
     ----------
@@ -179,14 +183,17 @@ def open_folder(out, command: str, doc: dict, text: str,
         The Markdown summary.
     inputs : dict, optional
         What made the folder (:func:`scenario_inputs`), recorded in its manifest.
+    unit : str
+        The drives' effort unit (:data:`~antibacklash.robot.units.EFFORT_UNITS`); ``doc`` and
+        ``text`` are written for revolute drives (canonical keys, N m).
 
     Returns
     -------
     OutputFolder
     """
-    folder = OutputFolder(out, command, inputs)
-    folder.path("summary.json").write_text(json.dumps(doc, indent=2))
-    folder.path("summary.md").write_text(text)
+    folder = OutputFolder(out, command, inputs, unit)
+    folder.write_document("summary.json", doc)
+    folder.write_text("summary.md", text)
     return folder
 
 
@@ -194,7 +201,8 @@ def open_study_folder(out, command: str, study, markdown: Callable[[dict], str],
                       **extra) -> tuple[OutputFolder, dict]:
     """Open the folder of a study's result and write its summaries (:func:`open_folder`): the
     study's summary document with the keys ``extra`` added (the run folders, the figure files),
-    and ``markdown`` of it; a study that was interrupted is marked ``interrupted`` in the
+    and ``markdown`` of it, in the effort unit of the study's robot (:func:`study_unit`); a study
+    that was interrupted is marked ``interrupted`` in the
     document and "PARTIAL: interrupted after ``done``" at the head of the Markdown.
 
     Parameters
@@ -223,7 +231,24 @@ def open_study_folder(out, command: str, study, markdown: Callable[[dict], str],
         doc["interrupted"] = True
         text = f"**PARTIAL: interrupted after {done}.**\n\n" + text
     inputs = scenario_inputs(getattr(study, "scenario", None))
-    return open_folder(out, command, doc, text, inputs), doc
+    return open_folder(out, command, doc, text, inputs, study_unit(study)), doc
+
+
+def study_unit(study) -> str:
+    """The effort unit of a study's robot (:func:`~antibacklash.robot.interface.effort_unit`):
+    ``"N m"``, ``"N"`` or ``"N m or N"``; ``"N m"`` for a study without a scenario.
+
+    Parameters
+    ----------
+    study : StudyResult or Scenario
+        Its ``scenario`` (or itself) and the scenario's ``robot``.
+
+    Returns
+    -------
+    str
+    """
+    scenario = getattr(study, "scenario", study)
+    return effort_unit(getattr(scenario, "robot", None))
 
 
 @contextmanager

@@ -23,7 +23,7 @@ from typing import Protocol, runtime_checkable
 import numpy as np
 
 __all__ = ["TASKS", "Coordinate", "Drive", "ParallelRobot", "angle_mask", "effort_unit",
-           "position_mask", "robot_document"]
+           "effort_unit_of", "position_mask", "robot_document"]
 
 _COORDINATE_KINDS = {"position": "m", "angle": "rad"}
 _DRIVE_KINDS = {"revolute": ("rad", "N m"), "prismatic": ("m", "N")}
@@ -89,7 +89,7 @@ class Drive:
 def effort_unit(robot) -> str:
     """The unit of a robot's drive efforts, for tables and log lines: ``"N m"`` (revolute
     drives), ``"N"`` (prismatic drives) or ``"N m or N"`` (both); ``"N m"`` for a robot that
-    names no drives.
+    names no drives. :mod:`antibacklash.robot.units` names the outputs by it.
 
     Parameters
     ----------
@@ -100,8 +100,24 @@ def effort_unit(robot) -> str:
     -------
     str
     """
-    units = list(dict.fromkeys(d.effort_unit for d in getattr(robot, "drives", ())))
-    return " or ".join(units) if units else "N m"
+    return effort_unit_of(d.kind for d in getattr(robot, "drives", ()))
+
+
+def effort_unit_of(kinds) -> str:
+    """The effort unit of drives of the given kinds.
+
+    Parameters
+    ----------
+    kinds : iterable of str
+        ``"revolute"`` and/or ``"prismatic"``, one per drive (none: revolute).
+
+    Returns
+    -------
+    str
+        ``"N m"`` (revolute only), ``"N"`` (prismatic only) or ``"N m or N"`` (both).
+    """
+    found = frozenset(kinds) or frozenset({"revolute"})
+    return {frozenset({"revolute"}): "N m", frozenset({"prismatic"}): "N"}.get(found, "N m or N")
 
 
 _X, _Y, _Z = Coordinate("x", "position"), Coordinate("y", "position"), Coordinate("z", "position")

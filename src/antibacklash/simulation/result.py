@@ -10,6 +10,8 @@ import numpy as np
 
 from ..errors import ResultFileError
 from ..robot import TASKS, Coordinate, Drive
+from ..robot.interface import effort_unit_of
+from ..robot.units import canonical_document, effort_document, effort_key
 from .metrics import _nothing_to_meet, run_metrics
 
 
@@ -125,16 +127,18 @@ class Result:
                              (unit + suffix).replace("_", "/")))
         n = self.u.shape[1]
         kinds = ["revolute"] * n if self.drives is None else [d.kind for d in self.drives]
-        eff = ["Nm" if k == "revolute" else "N" for k in kinds]
+        eff = [effort_unit_of([k]) for k in kinds]  # each drive's own: N m or N
         vel = ["rad_s" if k == "revolute" else "m_s" for k in kinds]
-        cols += [(f"u{i + 1}_{eff[i]}", self.u[:, i], _unit(eff[i])) for i in range(n)]
-        cols += [(f"u_min_norm{i + 1}_{eff[i]}", self.u_min_norm[:, i], _unit(eff[i]))
+        unit = effort_unit_of(kinds)  # the null space and the violation mix every drive's
+        cols += [(effort_key(f"u{i + 1}_Nm", eff[i]), self.u[:, i], eff[i]) for i in range(n)]
+        cols += [(effort_key(f"u_min_norm{i + 1}_Nm", eff[i]), self.u_min_norm[:, i], eff[i])
                  for i in range(n)]
         cols += [(f"phi_dot{i + 1}_{vel[i]}", self.drive_velocity[:, i], vel[i].replace("_", "/"))
                  for i in range(n)]
-        cols += [(f"y2_{j + 1}_Nm", self.y2[:, j], "N m") for j in range(self.y2.shape[1])]
+        cols += [(effort_key(f"y2_{j + 1}_Nm", unit), self.y2[:, j], unit)
+                 for j in range(self.y2.shape[1])]
         cols += [("feasible", self.feasible.astype(float), ""),
-                 ("violation_Nm", self.violation, "N m"),
+                 (effort_key("violation_Nm", unit), self.violation, unit),
                  ("step_time_us", self.step_time * 1e6, "us")]
         return cols
 
@@ -208,7 +212,8 @@ class Result:
             meta["drives"] = [[d.name, d.kind] for d in self.drives]
         if robot is not None:
             meta["robot"] = robot.to_dict() if hasattr(robot, "to_dict") else robot.describe()
-        (d / "result.json").write_text(json.dumps(jsonable(meta), indent=2))
+        unit = effort_unit_of(x.kind for x in self.drives or ())
+        (d / "result.json").write_text(json.dumps(effort_document(jsonable(meta), unit), indent=2))
         return d
 
     @classmethod
@@ -248,6 +253,8 @@ class Result:
                 meta = json.loads(js.read_text())
             except ValueError as exc:
                 raise ResultFileError(f"{js}: not a readable JSON file ({exc})") from None
+            if isinstance(meta, dict):  # its keys as written in the drives' unit: canonical
+                meta = dict(canonical_document(meta)[0])  # type: ignore[arg-type]
         t = arrays["t"]
         if "period" in arrays:
             period = float(arrays["period"])
@@ -288,10 +295,6 @@ class Result:
         from .plot import plot
 
         return plot(self, kind, ax, path=path, **options)
-
-
-def _unit(name: str) -> str:
-    return "N m" if name == "Nm" else name
 
 
 #: The arrays of a :class:`Result` (``result.npz`` keys, besides ``plant_*``, ``period``).

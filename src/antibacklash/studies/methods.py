@@ -74,7 +74,7 @@ from ..control import IDC, default_rl
 from ..deprecations import module_getattr
 from ..errors import RunsInterrupted
 from ..plants import BacklashPlant, play_key
-from ..robot.interface import robot_document
+from ..robot.interface import effort_unit, robot_document
 from ..scenario import RunSpec
 from ..simulation import jsonable
 from .backlash_study import _SMC, DEFAULT_PLAYS, SETTLE, UNLOAD_RATE
@@ -609,7 +609,7 @@ def method_comparison(scenario, plays=DEFAULT_PLAYS, margins=DEFAULT_MARGINS, *,
         try:
             bounds[margin] = smoothest_d2u(scenario, margin)[0]
         except RuntimeError as exc:  # no distribution keeps the signs: the runs will say so
-            log(f"margin {margin:g} N m: {exc}")
+            log(f"margin {margin:g} {effort_unit(scenario.robot)}: {exc}")
     interrupted, signum = False, None
     try:
         rows = compare_methods(scenario, plays, margins, log=log, **select)

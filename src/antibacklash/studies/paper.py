@@ -21,7 +21,7 @@ import numpy as np
 from ..control import GPC
 from ..errors import RunsInterrupted
 from ..provenance import provenance
-from ..robot.interface import robot_document
+from ..robot.interface import effort_unit, robot_document
 from ..simulation import jsonable
 from .progress import bar
 from .stopping import StudyResult, stop_signals
@@ -137,7 +137,8 @@ def run_all(scenario, *, log=None, progress=None) -> list:
                     " + unload rate" if res.info.get("unload_rate") else "")
                 log(f"[{i}/{total}] {label:28s} "
                     f"{time.perf_counter() - t0:5.1f} s  max |e_xy| {m['max_error_xy_mm']:.4f} mm  "
-                    f"min margin {fmt(m['min_margin_nm'])} N m  {state}")
+                    f"min margin {fmt(m['min_margin_nm'])} {effort_unit(scenario.robot)}  "
+                    f"{state}")
             if stop():
                 if log is not None:
                     log(f"interrupted: keeping the {len(results)} runs of {total} done so far")

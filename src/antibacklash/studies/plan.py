@@ -25,6 +25,7 @@ from ..allocation import distribute
 from ..errors import ArgumentError, ConfigError
 from ..provenance import provenance
 from ..robot.interface import effort_unit
+from ..robot.units import in_effort_units
 from ..timing import check_law, drive_boxes, fastest_law, fastest_smooth_law, max_speed
 from ..timing.along import path_dynamics
 from ..timing.check import LawCheck
@@ -118,8 +119,8 @@ def plan(scenario, *, reserve: float | str = 0.05, grid: int | None = None, log=
     Plan
     """
     if scenario.lb is None or scenario.ub is None:
-        raise ConfigError("lb, ub", "finite torque limits",
-                          message="planning needs finite torque limits: give lb and ub (N m)")
+        raise ConfigError("lb, ub", "finite torque limits", message=in_effort_units(
+            "planning needs finite torque limits: give lb and ub (N m)", effort_unit(scenario.robot)))
     auto = isinstance(reserve, str)
     if auto and reserve != "auto":
         raise ArgumentError(f"reserve: expected a fraction in [0, 1) or 'auto', got {reserve!r}")

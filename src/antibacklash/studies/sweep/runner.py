@@ -117,6 +117,8 @@ def run_point(task: Task) -> list[dict]:
     list of dict
         One row per controller.
     """
+    from ...robot.interface import effort_unit
+    from ...robot.units import effort_document
     from ...scenario import scenario_from_dict
     from ...simulation import jsonable
 
@@ -135,7 +137,8 @@ def run_point(task: Task) -> list[dict]:
             with warnings.catch_warnings():
                 warnings.simplefilter("ignore", RuntimeWarning)
                 res = scen.simulate(spec)
-            metrics = jsonable(res.metrics())
+            # the row names the drives' unit: peak_force_n_1 for prismatic drives
+            metrics = effort_document(jsonable(res.metrics()), effort_unit(scen.robot))
         except Exception as exc:
             rows.append(_row(point, k, "error", _one_line(exc), time.perf_counter() - t1))
             continue

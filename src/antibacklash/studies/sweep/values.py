@@ -13,6 +13,37 @@ from typing import cast
 
 import numpy as np
 
+from ...robot.units import canonical_key
+
+
+def written_name(columns: list[str], name: str) -> str:
+    """The name a metric has in ``results.csv``: ``name`` itself, or the same metric named in
+    another drives' effort unit (``min_margin_nm`` asked of a prismatic robot's results:
+    ``min_margin_n``; :func:`~antibacklash.robot.units.canonical_key`), so a sweep file names
+    its metrics in either form.
+
+    Parameters
+    ----------
+    columns : list of str
+        The columns of ``results.csv``.
+    name : str
+        A metric.
+
+    Returns
+    -------
+    str
+        The metric's name in ``columns`` (``name`` when no column is that metric).
+    """
+    bases = {c: c.rsplit("_", 1)[0] if c.rsplit("_", 1)[-1].isdigit() else c for c in columns}
+    if name in columns or name in bases.values():
+        return name
+    want = canonical_key(name)[0]
+    for c, base in bases.items():
+        for cand in (c, base):
+            if canonical_key(cand)[0] == want:
+                return cand
+    return name
+
 
 def metric_values(columns: list[str], rows: list[dict], name: str
                   ) -> tuple[list[float | None], str | None] | None:
@@ -33,6 +64,7 @@ def metric_values(columns: list[str], rows: list[dict], name: str
     (list, str or None) or None
         None when the metric is not in the results.
     """
+    name = written_name(columns, name)
     if name in columns:
         vals: list[float | None] = []
         for r in rows:
