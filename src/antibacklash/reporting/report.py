@@ -235,8 +235,10 @@ def _robot_section(robot_dict) -> str:
             parts.append(_figure(_robot_png(robot, robot_dict), caption, "robot"))
     except Exception as exc:  # an unusual robot that cannot be drawn at home: the table remains
         parts.append(f"<p>(no drawing: {_e(exc)})</p>")
-    top = {k: v for k, v in robot_dict.items() if k not in ("legs", "platform")}
-    for k, v in (robot_dict.get("platform") or {}).items():
+    platform = robot_dict.get("platform")
+    nested = isinstance(platform, dict)  # the n-RRR's platform table; a URDF robot's: a frame
+    top = {k: v for k, v in robot_dict.items() if k != "legs" and not (k == "platform" and nested)}
+    for k, v in (platform.items() if nested else ()):
         top[f"platform.{k}"] = v
     parts.append(_kv_table(top))
     legs = robot_dict.get("legs") or []
@@ -317,7 +319,8 @@ def _runs_section(doc: dict, unit: str = "N m") -> str:
         if checks:
             parts.append(f"<h3>{title}</h3><ul>")
             parts += [f"<li><span class='{'ok' if ok else 'bad'}'>"
-                      f"{'holds' if ok else 'DOES NOT HOLD'}</span>: {_e(text)}</li>"
+                      f"{'holds' if ok else 'DOES NOT HOLD'}</span>: "
+                      f"{_e(in_effort_units(text, unit))}</li>"
                       for ok, text in checks]
             parts.append("</ul>")
     return "".join(parts)
