@@ -118,7 +118,7 @@ API_MODULES = ["antibacklash", "antibacklash.provenance", "antibacklash.kernel_c
         "reporting.folder", "studies.paper", "studies.backlash_study", "studies.methods",
         "studies.coincidence", "studies.plan", "studies.sweep", "studies.sweep.values", "studies.workspace",
         "studies.single_run", "studies.stopping", "studies.progress", "robot.parameters",
-        "robot.mixed", "robot.pinocchio", "robot.loading", "plants.gear", "plants.sensing",
+        "robot.mixed", "robot.pinocchio", "robot.loading", "robot.units", "plants.gear", "plants.sensing",
         "schema", "files", "deprecations")]
 
 

@@ -1,5 +1,5 @@
 """The drives' effort unit in every output: key names, headers, labels and lines (docs/design.md,
-section "Outputs").
+section 10.1).
 
 A drive's effort is a torque in N m (revolute drive) or a force in N (prismatic drive,
 :class:`~antibacklash.robot.interface.Drive`). The toolkit computes every effort quantity in the
@@ -8,13 +8,10 @@ drive's own SI unit and names it in code by its *canonical* key, written for rev
 programs to read (summary.json, summary.md, results.csv, result.json/.csv, plan.json,
 signs.json, figure labels, log lines) names the unit the robot's drives really have:
 
-==================  =====================  ==========================  ======================
-robot's drives      unit (:func:`effort_unit`)   key: ``nm`` / ``Nm`` becomes  word ``torque`` becomes
-==================  =====================  ==========================  ======================
-revolute            ``N m``                ``nm`` / ``Nm`` (unchanged)   ``torque`` (unchanged)
-prismatic           ``N``                  ``n`` / ``N``                 ``force``
-both kinds (mixed)  ``N m or N``           ``nm_or_n`` / ``Nm_or_N``     ``effort``
-==================  =====================  ==========================  ======================
+* revolute drives, unit ``"N m"``: keys and texts as they are;
+* prismatic drives, unit ``"N"``: the key token ``nm`` (``Nm`` in a time series' column)
+  becomes ``n`` (``N``) and, in such a key, the word ``torque`` becomes ``force``;
+* both kinds (a mixed robot), unit ``"N m or N"``: ``nm_or_n`` (``Nm_or_N``) and ``effort``;
 
 so a 4-PRR's summary holds ``peak_force_n`` and ``min_margin_n`` (values in N), a mixed robot's
 ``peak_effort_nm_or_n`` (each drive's entry in its own unit), and a revolute robot's keys and
