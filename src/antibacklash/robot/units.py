@@ -25,6 +25,7 @@ and say which unit the document was written in.
 from __future__ import annotations
 
 import re
+from typing import Any
 
 from .interface import effort_unit, effort_unit_of
 
@@ -201,7 +202,7 @@ def effort_document(doc, unit: str):
     return doc
 
 
-def canonical_document(doc) -> tuple[object, str]:
+def canonical_document(doc) -> tuple[Any, str]:
     """A document read from an output file with its keys canonical (:func:`canonical_key`), and
     the effort unit its keys were written in (``"N m"`` when no key says another).
 

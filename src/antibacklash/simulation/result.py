@@ -254,7 +254,7 @@ class Result:
             except ValueError as exc:
                 raise ResultFileError(f"{js}: not a readable JSON file ({exc})") from None
             if isinstance(meta, dict):  # its keys as written in the drives' unit: canonical
-                meta = dict(canonical_document(meta)[0])  # type: ignore[arg-type]
+                meta = canonical_document(meta)[0]
         t = arrays["t"]
         if "period" in arrays:
             period = float(arrays["period"])
