@@ -42,3 +42,23 @@ def test_bad_robot_file_is_one_line_exit_2(tmp_path):
 def test_missing_robot_file(tmp_path, capsys):
     assert main(["robot", "show", str(tmp_path / "nope.toml")]) == 2
     assert "nope.toml: no such file" in capsys.readouterr().err
+
+
+@pytest.mark.slow
+def test_robot_show_prints_one_description_for_every_robot(tmp_path, capsys):
+    """A URDF robot's text is describe_robot's, as the n-RRR's is: it names its closures and
+    its drive positions at home in the drives' units."""
+    pytest.importorskip("pinocchio")
+    from pathlib import Path
+
+    from antibacklash.reporting.workspace import describe_robot
+    from antibacklash.robot import load_robot
+
+    robots = Path(__file__).resolve().parents[1] / "examples" / "robots"
+    for name, unit in (("five_bar_3leg.toml", "rad"), ("4-PRR.toml", "m")):
+        assert main(["robot", "show", str(robots / name), "--out", str(tmp_path / name)]) == 0
+        out = capsys.readouterr().out
+        text = describe_robot(load_robot(robots / name))
+        assert out.startswith(text + "\n") and "closures: [" in text
+        line = next(t for t in text.splitlines() if t.startswith("drive positions at home"))
+        assert line.endswith(f"] {unit}")

@@ -22,8 +22,8 @@ from antibacklash.robot.units import (
 EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
 
 # what a text written in N m leaves behind: the unit, the key token, the CSV column suffix, the
-# energy unit of u.u
-_REVOLUTE = re.compile(r"N m\b|\b\w+_nm\b|\w+_nm_\w+|_Nm\b|N²m²|N\^2 m\^2")
+# energy unit of u.u, the word torque
+_REVOLUTE = re.compile(r"N m\b|\b\w+_nm\b|\w+_nm_\w+|_Nm\b|N²m²|N\^2 m\^2|\b[Tt]orques?\b")
 
 
 # ------------------------------------------------------------------------------ the mapping

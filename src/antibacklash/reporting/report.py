@@ -206,10 +206,10 @@ def _images(folder: Path) -> list[Path]:
                                         p.name))
 
 
-def _figures_section(folder: Path) -> str:
+def _figures_section(folder: Path, unit: str = "N m") -> str:
     parts = []
     for p in _images(folder):
-        caption = CAPTIONS.get(p.name, p.name)
+        caption = in_effort_units(CAPTIONS.get(p.name, p.name), unit)
         size = p.stat().st_size
         if size > MAX_EMBED_BYTES:
             parts.append(f"<p>{_e(p.name)}: {size / 2**20:.1f} MiB, too large to embed "
@@ -538,7 +538,7 @@ def build_report(folder) -> str:
         sections = _sweep_sections(folder, sweep_doc, results) + sections
         robot = robot or (sweep_doc or {}).get("robot")
         provenance = (sweep_doc or {}).get("provenance")
-    sections.insert(1 if sections else 0, ("figures", "Figures", _figures_section(folder)))
+    sections.insert(1 if sections else 0, ("figures", "Figures", _figures_section(folder, unit)))
     sections.append(("robot", "Robot", _robot_section(robot)))
     problems = folder_problems(folder)
     if problems:

@@ -34,8 +34,11 @@ METRICS: dict[str, tuple[str, str]] = {
     "peak_torque_nm": ("N m", "per drive: max over time of |u_i|"),
     "step_time_us_median": ("us", "median compute time of one control step"),
 }
-"""The figures of merit of a run (:func:`run_metrics`): name -> (unit, meaning). A robot whose
-task is not the planar (x, y, psi) adds those of :data:`TASK_METRICS`. Per-drive values
+"""The figures of merit of a run (:func:`run_metrics`): name -> (unit, meaning), units as for
+revolute drives; a prismatic drive's efforts are in N (``energy_u2`` in N^2 s), and the outputs
+name them so (``peak_force_n``, ``min_margin_n``: :mod:`antibacklash.robot.units`) while these
+keys stay the names in code. A robot whose task is not the planar (x, y, psi) adds those of
+:data:`TASK_METRICS`. Per-drive values
 are lists in drive order (drive 1 first). A plant adds its own (``Plant.metrics``, e.g. the
 backlash plant's ``gap_crossings``), listed in :data:`PLANT_METRICS`."""
 

@@ -115,6 +115,9 @@ class Result:
             error; per drive the torque ``u{i}_Nm``, the unconstrained torque
             ``u_min_norm{i}_Nm`` and the drive velocity ``phi_dot{i}_rad_s``; the null-space
             coordinates ``y2_{j}_Nm``; ``feasible`` (1/0), ``violation_Nm``, ``step_time_us``.
+            A prismatic drive's efforts are in N and named so (``u1_N``, ``y2_1_N`` when every
+            drive is prismatic: :func:`~antibacklash.robot.units.effort_key`), its velocity
+            ``phi_dot{i}_m_s``.
         """
         cols: list[tuple[str, np.ndarray, str]] = [("t_s", self.t, "s")]
         units = tuple(c.unit for c in self.task)
