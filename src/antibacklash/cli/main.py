@@ -28,6 +28,7 @@ from ..files import RESOURCE_ERRNOS, held, lock_folder, reason, release_all, wri
 from ..provenance import provenance
 from ..robot.interface import effort_unit
 from . import conventions
+from .workspace import add_workspace_command
 
 DASHBOARD = "127.0.0.1:8787"  # --dashboard alone: loopback (studies.sweep.runner.DASHBOARD)
 
@@ -661,6 +662,8 @@ def build_parser() -> argparse.ArgumentParser:
     pl.add_argument("--no-smooth", dest="smooth", action="store_false",
                     help="skip the smooth time-optimal law and its checks")
     conventions.add_format_option(pl)
+
+    add_workspace_command(sub)
 
     sweep = sub.add_parser("sweep", help="run a parameter sweep on Dask (results.csv, figure)")
     sweep.add_argument("sweep", help="sweep TOML file (base scenario + [grid] / [random])")

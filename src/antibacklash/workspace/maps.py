@@ -20,7 +20,7 @@ from ..errors import ArgumentError, UnreachablePoseError
 from ..robot import kernels as kn
 from .margin import BOUND_NAMES, _box, _patterns, evaluate, velocity_corners
 
-__all__ = ["MarginMap", "margin_map", "native_terms"]
+__all__ = ["MarginMap", "margin_map", "native_terms", "reach_mask"]
 
 
 @dataclass(frozen=True)
@@ -138,6 +138,36 @@ def _terms(robot, poses: np.ndarray, corners: np.ndarray):
     B[~ok] = 0.0
     F[~ok] = 0.0
     return B, F, ok
+
+
+def reach_mask(robot, grid) -> np.ndarray:
+    """Where the robot reaches the poses of ``grid`` (``(..., m)``): the n-RRR's legs in one
+    compiled loop, any other robot by its ``check_reach``.
+
+    Parameters
+    ----------
+    robot : ParallelRobot
+    grid : array_like, shape (..., m)
+        Poses, m and rad.
+
+    Returns
+    -------
+    numpy.ndarray of bool, shape (...)
+    """
+    poses = np.asarray(grid, dtype=float)
+    flat = poses.reshape(-1, robot.m)
+    packed = robot.packed() if hasattr(robot, "packed") else None
+    if packed is not None and robot.m == 3:
+        ok = _terms(robot, flat, np.zeros((1, 3)))[2]
+    else:
+        ok = np.zeros(len(flat), dtype=bool)
+        for p in range(len(flat)):
+            try:
+                robot.check_reach(flat[p])
+            except UnreachablePoseError:
+                continue
+            ok[p] = True
+    return ok.reshape(poses.shape[:-1])
 
 
 def _chunk(robot, poses, corners, d, patterns):
