@@ -21,7 +21,7 @@ from antibacklash.errors import ArgumentError, BoundsError, UnreachablePoseError
 from antibacklash.robot import TASKS, Drive, Robot, load_robot
 from antibacklash.timing.forces import feasible_forces
 from antibacklash.workspace import margin, margin_map, required_box
-from antibacklash.workspace.margin import velocity_corners
+from antibacklash.workspace.inclusion import velocity_corners
 
 ROBOTS = Path(__file__).resolve().parent.parent / "examples" / "robots"
 LB, UB = -40.0, 40.0

@@ -281,7 +281,7 @@ def backlash_free_workspace(robot, accel, *, lb, ub, alpha: float | None = None,
                             requirement: float = 1.0, resolution: int = 201,
                             extent: float | None = None, workers: int | None = None,
                             source: str | None = None) -> WorkspaceStudy:
-    r"""The margin ``s^*`` (:func:`antibacklash.workspace.margin`) of the box ``|x''|, |y''|
+    r"""The margin ``s^*`` (:func:`~antibacklash.workspace.inclusion.margin`) of the box ``|x''|, |y''|
     (, |z''|) <= a`` and ``|angle''| <= alpha`` on an x, y grid, for each ``a`` of ``accel``.
 
     Parameters

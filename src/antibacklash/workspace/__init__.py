@@ -14,8 +14,8 @@ Dask for fine grids of any robot (docs/design.md, section 13; docs/guide/workspa
 
 from __future__ import annotations
 
+from .inclusion import BOUND_NAMES, Margin, all_patterns, margin, pattern_boxes, required_box
 from .maps import MarginMap, margin_map
-from .margin import BOUND_NAMES, Margin, all_patterns, margin, pattern_boxes, required_box
 
 __all__ = ["BOUND_NAMES", "Margin", "MarginMap", "all_patterns", "margin", "margin_map",
            "pattern_boxes", "required_box"]

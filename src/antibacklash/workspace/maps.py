@@ -1,4 +1,4 @@
-r"""The margin of :mod:`antibacklash.workspace.margin` on a grid of poses.
+r"""The margin of :mod:`antibacklash.workspace.inclusion` on a grid of poses.
 
 :func:`margin_map` takes any array of poses (a planar x, y grid, a z-slice of a translation
 robot, ...), gathers ``f`` at each pose and velocity corner and ``B`` (y'' = B u - f, paper eq.
@@ -18,7 +18,7 @@ from numba import njit
 
 from ..errors import ArgumentError, UnreachablePoseError
 from ..robot import kernels as kn
-from .margin import BOUND_NAMES, _box, _patterns, evaluate, velocity_corners
+from .inclusion import BOUND_NAMES, _box, _patterns, evaluate, velocity_corners
 
 __all__ = ["MarginMap", "margin_map", "native_terms", "reach_mask"]
 
@@ -36,7 +36,7 @@ class MarginMap:
     drive : numpy.ndarray of int, shape (...)
         The limiting drive, from 0; -1 where unreachable or none limits.
     bound : numpy.ndarray of int8, shape (...)
-        Its bound's code (:data:`~antibacklash.workspace.margin.BOUND_NAMES`: 1 ``ub``, -1
+        Its bound's code (:data:`~antibacklash.workspace.inclusion.BOUND_NAMES`: 1 ``ub``, -1
         ``lb``, 0 ``rl``).
     pattern : numpy.ndarray of int, shape (...)
         Index into :attr:`patterns` of the pattern used; -1 where unreachable.
@@ -182,7 +182,7 @@ def _chunk(robot, poses, corners, d, patterns):
 
 def margin_map(robot, grid, box, *, lo, hi, rl=None, velocity=None, requirement: float = 1.0,
                workers: int | None = None, chunk: int = 20000) -> MarginMap:
-    r"""The margin ``s^*`` (:func:`~antibacklash.workspace.margin.margin`) at every pose of
+    r"""The margin ``s^*`` (:func:`~antibacklash.workspace.inclusion.margin`) at every pose of
     ``grid``: ``min_{S, +-} (h^+-_S -+ n_S^T f) / (|n_S|^T d)``, the best pattern's where ``rl``
     is None.
 

@@ -1,5 +1,5 @@
-r"""The margin of a box of platform accelerations in the zonotope of feasible forces (docs/design.md,
-section 13).
+r"""Whether a box of platform accelerations lies in the zonotope of feasible forces, and its margin
+(docs/design.md, section 13).
 
 With the drive boxes ``lo_i <= u_i <= hi_i`` of a sign pattern (the requirement ``rl_i = s_i r``
 and the torque limits, :class:`~antibacklash.allocation.DriveBounds`), the platform forces a
@@ -213,12 +213,27 @@ def facet_normals(B: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     N = np.empty((P, len(subsets), m))
     rows = np.arange(m)
     for j in range(m):
-        N[:, :, j] = (-1.0) ** j * np.linalg.det(A[:, :, rows != j, :])
+        N[:, :, j] = (-1.0) ** j * _det(A[:, :, rows != j, :])
     scale = np.prod(np.linalg.norm(B, axis=1)[:, subsets], axis=2)   # (P, K)
     with np.errstate(invalid="ignore"):
         dependent = ~(np.linalg.norm(N, axis=2) > PARALLEL_RTOL * scale) | ~(scale > 0)
     N[dependent] = 0.0
     return subsets, N
+
+
+def _det(a: np.ndarray) -> np.ndarray:
+    """Determinants of a stack of k x k matrices (``(..., k, k)``), written out for k <= 3
+    (LAPACK's LU per 2 x 2 matrix costs far more than the products)."""
+    k = a.shape[-1]
+    if k == 1:
+        return a[..., 0, 0]
+    if k == 2:
+        return a[..., 0, 0] * a[..., 1, 1] - a[..., 0, 1] * a[..., 1, 0]
+    if k == 3:
+        return (a[..., 0, 0] * (a[..., 1, 1] * a[..., 2, 2] - a[..., 1, 2] * a[..., 2, 1])
+                - a[..., 0, 1] * (a[..., 1, 0] * a[..., 2, 2] - a[..., 1, 2] * a[..., 2, 0])
+                + a[..., 0, 2] * (a[..., 1, 0] * a[..., 2, 1] - a[..., 1, 1] * a[..., 2, 0]))
+    return np.linalg.det(a)
 
 
 @dataclass(frozen=True)
