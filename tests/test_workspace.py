@@ -281,3 +281,72 @@ def test_cli_bad_input_is_one_line(tmp_path, capsys, argv, words):
     assert main([*argv, "--out", str(tmp_path / "o")]) == 2
     lines = capsys.readouterr().err.strip().splitlines()
     assert len(lines) == 1 and words in lines[0], lines
+
+
+class PointMass3:
+    """A point mass in space (task x, y, z) on four cables-like prismatic legs: ``B`` has the
+    columns ``e_i / M`` (``e_i`` from anchor i to the mass), ``f = -g``."""
+
+    task = TASKS["translation"]
+
+    def __init__(self):
+        self.anchors = np.array([[1.0, 0.0, -0.4], [-0.5, 0.87, -0.4], [-0.5, -0.87, -0.4],
+                                 [0.0, 0.0, 1.0]])
+        self.mass, self.gravity = 3.0, np.array([0.0, 0.0, -9.81])
+        self.drives = tuple(Drive(f"leg{i + 1}", "prismatic") for i in range(4))
+        self.home, self.m, self.n, self.name = np.zeros(3), 3, 4, "point mass 3"
+
+    def check_reach(self, pose) -> None:
+        if np.min(np.linalg.norm(np.asarray(pose) - self.anchors, axis=1)) < 0.2:
+            raise UnreachablePoseError(list(pose), 0, "too close to an anchor")
+
+    def dynamics(self, pose, velocity):
+        d = np.asarray(pose, dtype=float) - self.anchors
+        e = d / np.linalg.norm(d, axis=1)[:, None]
+        return -self.gravity, e.T / self.mass
+
+    def segments(self, pose):
+        return [np.stack((a, np.asarray(pose, float))) for a in self.anchors]
+
+    def packed(self, *, rotor_inertia: bool = True):
+        return None
+
+
+def test_z_slices_give_a_volume_and_the_pointwise_margin():
+    from antibacklash.studies.backlash_free import backlash_free_workspace
+
+    robot = PointMass3()
+    rl = [2.0, 2.0, 2.0, 2.0]             # every leg pushes: the null space of B is all positive
+    study = backlash_free_workspace(robot, 1.0, lb=-100, ub=100, rl=rl, z=[-0.1, 0.0, 0.1],
+                                    extent=0.6, resolution=13)
+    assert study.margin.shape == (1, 3, 13, 13)
+    doc = study.summary
+    assert doc["reachable_volume_m3"] == pytest.approx(sum(doc["reachable_area_m2"]) * 0.1)
+    free = doc["accelerations"][0]["backlash_free_volume_m3"]
+    assert 0 < free <= doc["reachable_volume_m3"]
+    k, j, i = 2, 4, 9
+    pose = np.array([study.x[i], study.y[j], study.z[k]])
+    assert study.margin[0, k, j, i] == pytest.approx(
+        margin(robot, pose, required_box(robot, 1.0), lo=-100, hi=100, rl=rl).value, rel=1e-12)
+
+
+def test_the_worst_psi_of_a_range():
+    from antibacklash.studies.backlash_free import backlash_free_workspace
+
+    robot = Robot.default()
+    rl = [-1.0, 1.0, -1.0, 1.0]
+    study = backlash_free_workspace(robot, 5.0, lb=LB, ub=UB, rl=rl, psi_range=(-0.2, 0.2),
+                                    psi_samples=3, extent=0.3, resolution=7)
+    d = required_box(robot, 5.0)
+    for j, i in [(3, 3), (2, 4), (1, 3)]:
+        values = []
+        for psi in (-0.2, 0.0, 0.2):
+            try:
+                values.append(margin(robot, [study.x[i], study.y[j], psi], d, lo=LB, hi=UB,
+                                     rl=rl).value)
+            except UnreachablePoseError:
+                values.append(np.nan)
+        if np.all(np.isfinite(values)):
+            assert study.margin[0, j, i] == pytest.approx(min(values), rel=1e-12)
+        else:
+            assert not study.reachable[j, i]
