@@ -43,17 +43,22 @@ def workspace_markdown(doc: dict) -> str:
     str
     """
     psi = doc["psi_rad"]
-    where = (f"psi = {psi[0]:g} rad" if len(psi) == 1 else
-             f"the worst psi of [{psi[0]:g}, {psi[-1]:g}] rad ({len(psi)} samples)")
+    parts = []
+    if "psi" in doc["task"]:
+        parts.append(f"psi = {psi[0]:g} rad" if len(psi) == 1 else
+                     f"the worst psi of [{psi[0]:g}, {psi[-1]:g}] rad ({len(psi)} samples)")
     if doc.get("z_m"):
-        where += ", z = " + ", ".join(f"{v:g}" for v in doc["z_m"]) + " m"
+        parts.append("z = " + ", ".join(f"{v:g}" for v in doc["z_m"]) + " m")
+    where = ", ".join(parts) or "the x, y plane"
     vel = ("zero velocity" if doc["velocity"] is None else
            "velocity bound [" + ", ".join(f"{v:g}" for v in doc["velocity"]) + "] (worst corner)")
     rl = ("the best sign pattern at each pose" if doc["rl"] is None else
-          "rl = [" + ", ".join(f"{v:g}" for v in doc["rl"]) + "]")
+          "rl = [" + ", ".join(f"{v:g}" for v in doc["rl"]) + f"] {doc.get('effort_unit', 'N m')}")
+    angular = (f"; angular acceleration bound {doc['alpha_rad_s2']:g} rad/s^2"
+               if any(c in doc["task"] for c in ("psi", "rx", "ry", "rz")) else "")
     lines = [f"# Backlash-free workspace of {doc['robot']}", "",
              f"At {where}, {vel}, {rl}, torque limits [{min(doc['lb']):g}, {max(doc['ub']):g}] "
-             f"N m; angular acceleration bound {doc['alpha_rad_s2']:g} rad/s^2. Grid "
+             f"{doc.get('effort_unit', 'N m')}{angular}. Grid "
              f"{doc['grid']['nx']} x {doc['grid']['ny']} (cell {doc['grid']['cell_m2']:.3g} m^2), "
              f"{doc['seconds']:.2f} s.", ""]
     reach = sum(doc["reachable_area_m2"])
@@ -92,11 +97,13 @@ def _panel_margin(ax, study: WorkspaceStudy, margin: np.ndarray, others, reachab
     from matplotlib.lines import Line2D
 
     for j, (a, m) in enumerate(others):
-        if np.nanmax(np.where(np.isfinite(m), m, np.nan), initial=-np.inf) >= 1.0:
+        inside = np.isfinite(m) & (np.nan_to_num(m, nan=-1.0) >= 1.0)
+        if inside.any():
             ax.contour(study.x, study.y, np.nan_to_num(m, nan=-1.0), levels=[1.0],
                        colors=[colors[j % len(colors)]], linewidths=1.6)
+        area = f"{inside.sum() * study.cell:.4f} m$^2$" if inside.any() else "none"
         handles.append(Line2D([], [], color=colors[j % len(colors)], lw=1.6,
-                              label=f"s* = 1 at a = {a:g} m/s$^2$"))
+                              label=f"$s^*$ = 1 at a = {a:g} m/s$^2$ ({area})"))
     if reachable.any():
         ax.contour(study.x, study.y, reachable.astype(float), levels=[0.5], colors=["k"],
                    linewidths=1.0, linestyles="--")
@@ -190,8 +197,9 @@ def backlash_free_figure(study: WorkspaceStudy, slice_index: int = 0):
         + ([f"z = {study.z[slice_index]:g} m"] if study.z is not None else [])) or "x, y"
     free = sum(doc["accelerations"][0]["backlash_free_area_m2"][slice_index:slice_index + 1])
     reach = doc["reachable_area_m2"][slice_index]
-    fig.suptitle(f"{doc['robot']}: backlash-free workspace at {where}, |u| within "
-                 f"[{min(doc['lb']):g}, {max(doc['ub']):g}]: {free:.4f} of {reach:.4f} m$^2$ "
+    fig.suptitle(f"{doc['robot']}: backlash-free workspace at {where}, u within "
+                 f"[{min(doc['lb']):g}, {max(doc['ub']):g}] {doc['effort_unit']}: {free:.4f} of "
+                 f"{reach:.4f} m$^2$ "
                  f"reachable at a = {a0:g} m/s$^2$")
     return fig
 

@@ -25,6 +25,7 @@ import numpy as np
 
 from ..allocation import DriveBounds
 from ..errors import ArgumentError
+from ..robot.interface import effort_unit
 from ..workspace import BOUND_NAMES, margin_map, required_box
 from ..workspace.maps import reach_mask
 from .stopping import ComparedByData
@@ -239,6 +240,7 @@ class WorkspaceStudy(ComparedByData):
             "psi": "fixed" if len(self.psi) == 1 else "worst over the samples",
             "z_m": None if self.z is None else [float(v) for v in self.z],
             "lb": [float(v) for v in self.lb], "ub": [float(v) for v in self.ub],
+            "effort_unit": effort_unit(self.robot),
             "rl": None if self.rl is None else [float(v) for v in self.rl],
             "sign_pattern": "given" if self.rl is not None else
                             f"best of {len(self.patterns)} at each pose (r = {self.requirement:g})",
