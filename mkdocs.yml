@@ -19,6 +19,7 @@ nav:
       - The backlash study: guide/backlash.md
       - Gears that stay engaged, motor-side sensing: guide/continuity.md
       - Backlash-free motion within the limits: guide/planning.md
+      - The backlash-free workspace: guide/workspace.md
       - Sweeps, reports, animations: guide/studies.md
       - Sweeps on several machines: sweeps.md
       - Results in Python: guide/results.md
@@ -38,6 +39,7 @@ nav:
       - control: api/control.md
       - plants: api/plants.md
       - timing: api/timing.md
+      - workspace: api/workspace.md
       - simulation: api/simulation.md
       - scenario: api/scenario.md
       - studies: api/studies.md

@@ -119,6 +119,8 @@ API_MODULES = ["antibacklash", "antibacklash.provenance", "antibacklash.kernel_c
         "studies.coincidence", "studies.plan", "studies.sweep", "studies.sweep.values", "studies.workspace",
         "studies.single_run", "studies.stopping", "studies.progress", "robot.parameters",
         "robot.mixed", "robot.pinocchio", "robot.loading", "plants.gear", "plants.sensing",
+        "workspace", "workspace.inclusion", "workspace.maps", "studies.backlash_free",
+        "reporting.workspace_writer", "cli.workspace",
         "schema", "files", "deprecations")]
 
 
