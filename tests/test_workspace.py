@@ -188,6 +188,12 @@ def test_the_limiting_drive_moves_the_margin_most():
         relaxed[i] *= 0.5
         gains.append(margin(robot, pose, d, lo=LB, hi=UB, rl=relaxed).value - got.value)
     assert int(np.argmax(gains)) == got.drive and gains[got.drive] > 0
+    free = margin(robot, pose, d, lo=LB, hi=UB, rl=np.zeros(4))   # no requirement: a limit
+    assert free.bound in ("ub", "lb") and free.value > got.value
+    k = free.drive
+    wider = margin(robot, pose, d, lo=np.where(np.arange(4) == k, 2 * LB, LB),
+                   hi=np.where(np.arange(4) == k, 2 * UB, UB), rl=np.zeros(4))
+    assert wider.value > free.value
 
 
 def test_the_compiled_map_is_the_per_pose_margin():

@@ -57,7 +57,7 @@ def workspace_markdown(doc: dict) -> str:
     angular = (f"; angular acceleration bound {doc['alpha_rad_s2']:g} rad/s^2"
                if any(c in doc["task"] for c in ("psi", "rx", "ry", "rz")) else "")
     lines = [f"# Backlash-free workspace of {doc['robot']}", "",
-             f"At {where}, {vel}, {rl}, torque limits [{min(doc['lb']):g}, {max(doc['ub']):g}] "
+             f"At {where}, {vel}, {rl}, drive limits [{min(doc['lb']):g}, {max(doc['ub']):g}] "
              f"{doc.get('effort_unit', 'N m')}{angular}. Grid "
              f"{doc['grid']['nx']} x {doc['grid']['ny']} (cell {doc['grid']['cell_m2']:.3g} m^2), "
              f"{doc['seconds']:.2f} s.", ""]
