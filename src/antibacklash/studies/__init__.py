@@ -10,6 +10,9 @@
   -> :class:`~.plan.PlanStudy`);
 * :mod:`.sweep`: parameter sweeps on Dask, with an atomic ``results.csv`` and ``--resume``
   (:func:`~.sweep.run_sweep` -> :class:`~.sweep.SweepOutcome`);
+* :mod:`.backlash_free`: the backlash-free workspace at a required acceleration, the margin
+  of its box on a grid (:func:`~.backlash_free.backlash_free_workspace` ->
+  :class:`~.backlash_free.WorkspaceStudy`, ``antibacklash workspace``);
 * :mod:`.workspace` and :mod:`.single_run`: what ``robot show`` and ``animate`` show.
 
 Studies compute and record: each returns its result (runs, summary document, checks or claims,
