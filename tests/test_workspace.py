@@ -20,7 +20,7 @@ from antibacklash.control import default_rl
 from antibacklash.errors import ArgumentError, BoundsError, UnreachablePoseError
 from antibacklash.robot import TASKS, Drive, Robot, load_robot
 from antibacklash.timing.forces import feasible_forces
-from antibacklash.workspace import margin, margin_map, required_box
+from antibacklash.workspace import margin, margin_map, margin_maps, required_box
 from antibacklash.workspace.inclusion import velocity_corners
 
 ROBOTS = Path(__file__).resolve().parent.parent / "examples" / "robots"
@@ -213,6 +213,9 @@ def test_the_compiled_map_is_the_per_pose_margin():
         one = margin(robot, grid[j, i], d, lo=LB, hi=UB, rl=rl, velocity=0.2)
         assert native.margin[j, i] == pytest.approx(one.value, rel=1e-10)
         assert native.drive[j, i] == one.drive
+    two = margin_maps(robot, grid, [d, 2 * d], lo=LB, hi=UB, rl=rl, velocity=0.2)
+    np.testing.assert_array_equal(two[0].margin, native.margin)
+    np.testing.assert_allclose(two[1].margin, native.margin / 2, rtol=1e-12)
     best = margin_map(robot, grid, d, lo=LB, hi=UB, velocity=0.2)
     assert np.all(best.margin[best.reachable] >= native.margin[native.reachable] - 1e-12)
 

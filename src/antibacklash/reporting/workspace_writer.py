@@ -69,7 +69,7 @@ def workspace_markdown(doc: dict) -> str:
     else:
         lines.append(f"Reachable area: {_fmt_area(reach)} m^2.")
     lines += ["", "| a [m/s^2] | backlash-free " + ("volume [m^3]" if volume else "area [m^2]")
-              + " | share of reachable | largest margin | largest a [m/s^2] | limited by |",
+              + " | share of reachable | largest margin | a s* [m/s^2] | limited by |",
               "|---|---|---|---|---|---|"]
     for e in doc["accelerations"]:
         value = e["backlash_free_volume_m3"] if volume else sum(e["backlash_free_area_m2"])
@@ -82,8 +82,9 @@ def workspace_markdown(doc: dict) -> str:
     lines += ["", "The margin s* is the largest scale of the required acceleration box whose "
               "vertices all have a sign-keeping distribution within the limits (exact: a box is "
               "inside the zonotope of feasible forces iff its vertices are); s* >= 1 is the "
-              "backlash-free workspace. \"limited by\": the share of the reachable region where "
-              "that drive's bound (ub/lb: torque limit, rl: sign requirement) limits s*.", ""]
+              "backlash-free workspace; a s* is the largest backlash-free acceleration (the whole "
+              "box, angular bound too, scaled by s*). \"limited by\": the share of the reachable "
+              "region where that drive's bound (ub/lb: torque limit, rl: sign requirement) limits s*.", ""]
     return "\n".join(lines)
 
 

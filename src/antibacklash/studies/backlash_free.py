@@ -26,7 +26,7 @@ import numpy as np
 from ..allocation import DriveBounds
 from ..errors import ArgumentError
 from ..robot.interface import effort_unit
-from ..workspace import BOUND_NAMES, margin_map, required_box
+from ..workspace import BOUND_NAMES, margin_maps, required_box
 from ..workspace.maps import reach_mask
 from .stopping import ComparedByData
 
@@ -372,9 +372,9 @@ def backlash_free_workspace(robot, accel, *, lb, ub, alpha: float | None = None,
     pattern = np.empty(shape, dtype=np.intp)
     reachable: np.ndarray = np.ones(grid.shape[1:-1], dtype=bool)
     patterns = np.empty((0, robot.n))
-    for k, box in enumerate(boxes):
-        mm = margin_map(robot, grid, box, lo=lb, hi=ub, rl=rl, velocity=velocity,
-                        requirement=requirement, workers=workers)
+    maps = margin_maps(robot, grid, boxes, lo=lb, hi=ub, rl=rl, velocity=velocity,
+                       requirement=requirement, workers=workers)
+    for k, mm in enumerate(maps):
         worst = np.argmin(np.where(mm.reachable, mm.margin, np.inf), axis=0)[None]
         margin[k] = np.take_along_axis(mm.margin, worst, axis=0)[0]
         drive[k] = np.take_along_axis(mm.drive, worst, axis=0)[0]

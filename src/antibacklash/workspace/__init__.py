@@ -15,7 +15,7 @@ Dask for fine grids of any robot (docs/design.md, section 13; docs/guide/workspa
 from __future__ import annotations
 
 from .inclusion import BOUND_NAMES, Margin, all_patterns, margin, pattern_boxes, required_box
-from .maps import MarginMap, margin_map
+from .maps import MarginMap, margin_map, margin_maps
 
-__all__ = ["BOUND_NAMES", "Margin", "MarginMap", "all_patterns", "margin", "margin_map",
+__all__ = ["BOUND_NAMES", "Margin", "MarginMap", "all_patterns", "margin", "margin_map", "margin_maps",
            "pattern_boxes", "required_box"]

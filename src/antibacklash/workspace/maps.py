@@ -20,7 +20,7 @@ from ..errors import ArgumentError, UnreachablePoseError
 from ..robot import kernels as kn
 from .inclusion import BOUND_NAMES, _box, _patterns, evaluate, velocity_corners
 
-__all__ = ["MarginMap", "margin_map", "native_terms", "reach_mask"]
+__all__ = ["MarginMap", "margin_map", "margin_maps", "native_terms", "reach_mask"]
 
 
 @dataclass(frozen=True)
@@ -170,18 +170,20 @@ def reach_mask(robot, grid) -> np.ndarray:
     return ok.reshape(poses.shape[:-1])
 
 
-def _chunk(robot, poses, corners, d, patterns):
-    """The margin arrays of one chunk of poses (flat)."""
+def _chunk(robot, poses, corners, boxes, patterns):
+    """The margin arrays of one chunk of poses (flat), one tuple per box: ``(f, B)`` once."""
     B, F, ok = _terms(robot, poses, corners)
     _, box_lo, box_hi, lo_code, hi_code = patterns
-    ev = evaluate(B, F, d, box_lo, box_hi, lo_code, hi_code)
-    margin = np.where(ok, ev.margin, np.nan)
-    return (margin, np.where(ok, ev.drive, -1), np.where(ok, ev.bound, 0).astype(np.int8),
-            np.where(ok, ev.pattern, -1), ok)
+    out = []
+    for d in boxes:
+        ev = evaluate(B, F, d, box_lo, box_hi, lo_code, hi_code)
+        out.append((np.where(ok, ev.margin, np.nan), np.where(ok, ev.drive, -1),
+                    np.where(ok, ev.bound, 0).astype(np.int8), np.where(ok, ev.pattern, -1), ok))
+    return out
 
 
 def margin_map(robot, grid, box, *, lo, hi, rl=None, velocity=None, requirement: float = 1.0,
-               workers: int | None = None, chunk: int = 20000) -> MarginMap:
+               workers: int | None = None, chunk: int | None = None) -> MarginMap:
     r"""The margin ``s^*`` (:func:`~antibacklash.workspace.inclusion.margin`) at every pose of
     ``grid``: ``min_{S, +-} (h^+-_S -+ n_S^T f) / (|n_S|^T d)``, the best pattern's where ``rl``
     is None.
@@ -206,12 +208,53 @@ def margin_map(robot, grid, box, *, lo, hi, rl=None, velocity=None, requirement:
     workers : int, optional
         Dask worker processes (chunks of ``chunk`` poses on the process scheduler); default:
         in this process.
-    chunk : int
-        Poses per Dask task.
+    chunk : int, optional
+        Poses per Dask task (default: four tasks per worker).
 
     Returns
     -------
     MarginMap
+
+    Raises
+    ------
+    ArgumentError
+        A grid whose last axis is not m, a bad box, velocity or worker count.
+    BoundsError
+        Limits that are not finite, or an ``rl`` beyond them.
+    """
+    return margin_maps(robot, grid, [box], lo=lo, hi=hi, rl=rl, velocity=velocity,
+                       requirement=requirement, workers=workers, chunk=chunk)[0]
+
+
+def margin_maps(robot, grid, boxes, *, lo, hi, rl=None, velocity=None, requirement: float = 1.0,
+                workers: int | None = None, chunk: int | None = None) -> list[MarginMap]:
+    r""":func:`margin_map` for several boxes at once: ``(f, B)`` at each pose are computed once
+    (what costs most for a robot without a compiled model) and every box evaluated on them.
+
+    Parameters
+    ----------
+    robot : ParallelRobot
+    grid : array_like, shape (..., m)
+        Poses (m, rad).
+    boxes : sequence of array_like, each shape (m,)
+        Half widths of the required boxes (m/s^2, rad/s^2).
+    lo, hi : float or array_like, shape (n,)
+        Finite torque limits (N m).
+    rl : array_like, shape (n,), optional
+        Requirement (N m); default: the best of every pattern.
+    velocity : float or array_like, shape (m,), optional
+        Velocity bound (m/s, rad/s).
+    requirement : float
+        ``r`` of every pattern when ``rl`` is None (N m).
+    workers : int, optional
+        Dask worker processes.
+    chunk : int, optional
+        Poses per Dask task (default: four tasks per worker).
+
+    Returns
+    -------
+    list of MarginMap
+        One per box.
 
     Raises
     ------
@@ -227,21 +270,29 @@ def margin_map(robot, grid, box, *, lo, hi, rl=None, velocity=None, requirement:
     if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int)
                                 or workers < 1):
         raise ArgumentError(f"workers: expected a number of processes >= 1, got {workers!r}")
-    d = _box(robot, box)
+    ds = [_box(robot, box) for box in boxes]
     corners = velocity_corners(robot, velocity)
     patterns = _patterns(robot, lo, hi, rl, requirement)
     shape = poses.shape[:-1]
     flat = poses.reshape(-1, robot.m)
-    if workers is None or workers == 1 or len(flat) <= chunk:
-        parts = [_chunk(robot, flat, corners, d, patterns)]
+    if workers is not None and workers > 1:
+        step = chunk if chunk is not None and chunk >= 1 else -(-len(flat) // (4 * workers))
+    else:
+        step = len(flat)
+    if step >= len(flat):
+        parts = [_chunk(robot, flat, corners, ds, patterns)]
     else:
         import dask
 
-        tasks = [dask.delayed(_chunk)(robot, flat[a:a + chunk], corners, d, patterns)
-                 for a in range(0, len(flat), chunk)]
+        tasks = [dask.delayed(_chunk)(robot, flat[a:a + step], corners, ds, patterns)
+                 for a in range(0, len(flat), step)]
         parts = list(dask.compute(*tasks, scheduler="processes", num_workers=workers))
-    margin, drive, bound, pattern, ok = (np.concatenate([p[i] for p in parts]).reshape(shape)
-                                         for i in range(5))
     rl_ = patterns[0]
-    return MarginMap(poses=poses, margin=margin, drive=drive, bound=bound, pattern=pattern,
-                     patterns=np.sign(rl_), rl=rl_, reachable=ok, box=d, velocity=corners)
+    maps = []
+    for k, d in enumerate(ds):
+        margin, drive, bound, pattern, ok = (
+            np.concatenate([p[k][i] for p in parts]).reshape(shape) for i in range(5))
+        maps.append(MarginMap(poses=poses, margin=margin, drive=drive, bound=bound,
+                              pattern=pattern, patterns=np.sign(rl_), rl=rl_, reachable=ok,
+                              box=d, velocity=corners))
+    return maps
