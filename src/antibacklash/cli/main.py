@@ -271,6 +271,12 @@ def signs_table(robot, ranked, margin: float, limit: int | None = None) -> str:
 
 
 # ---------------------------------------------------------------------------------------- path
+def _cmd_design(args) -> int:
+    from .design import run_design_command
+
+    return run_design_command(args)
+
+
 def _cmd_path(args) -> int:
     from .path import run_path_command
 
@@ -711,6 +717,9 @@ def build_parser() -> argparse.ArgumentParser:
     anim.add_argument("--result", metavar="DIR",
                       help="draw a saved run (a folder with result.npz, e.g. out/run/runs/"
                            "02_idc_optimal) instead of simulating a scenario")
+    from .design import add_design_command
+
+    add_design_command(sub, _cmd_design)
     conventions.add_level_options_to_commands(parser)
     return parser
 
