@@ -54,11 +54,12 @@ def pareto_figure(study: DesignStudy):
     if len(front):
         ax.step(energy[front], area[front], where="post", color="tab:blue", lw=1.4)
         ax.plot(energy[front], area[front], "o", color="tab:blue", ms=5, label="Pareto front")
-    for label, e, w, color in (("default", study.default_energy, study.default_area, "k"),
-                               ("best", study.best_energy, study.best_area, "tab:red")):
-        if math.isfinite(e[0]):
-            ax.plot(e[0], w.area, "*", ms=14, color=color,
-                    label=f"{label}: {w.area:.3f} m$^2$, {e[0]:.0f} N$^2$m$^2$s")
+    for label, design, e, color in (("default", study.default, study.default_energy, "k"),
+                                    ("best", study.best, study.best_energy, "tab:red")):
+        found = study.search_area(design)
+        if math.isfinite(e[0]) and found is not None:
+            ax.plot(e[0], found, "*", ms=14, color=color,
+                    label=f"{label}: {found:.3f} m$^2$, {e[0]:.0f} N$^2$m$^2$s")
     ob = study.objective
     ax.set_xlabel(r"drive energy $\sum_k \|u_k\|^2 \delta$ along the paper's path "
                   r"[N$^2$ m$^2$ s]")
@@ -96,7 +97,7 @@ def design_maps_figure(study: DesignStudy):
         for i in range(robot.n):
             ax.plot([base[i, 0], elbow[i, 0], anchor[i, 0]],
                     [base[i, 1], elbow[i, 1], anchor[i, 1]], "-o", color="k", lw=1.2, ms=3)
-        ax.fill(*np.vstack((anchor, anchor[:1])).T, color="0.6", alpha=0.6, ec="k")
+        ax.fill(*np.vstack((anchor, anchor[:1])).T, color="0.6", alpha=0.25, ec="k")
         rl = "" if w.rl is None else ", rl = [" + ", ".join(f"{v:+g}" for v in w.rl) + "]"
         ax.set_title(f"{label}: {w.area:.4f} m$^2$ backlash-free of {w.reachable:.4f} m$^2$"
                      f"{rl}", fontsize=9)

@@ -35,6 +35,7 @@ import math
 import time
 from collections.abc import Callable, Iterable, Mapping
 from dataclasses import asdict, dataclass, field
+from typing import Any
 
 import numpy as np
 
@@ -497,7 +498,7 @@ class _Recorder:
     def __init__(self, workers: int, progress: Callable[[int, float], None] | None):
         self.workers, self.progress = workers, progress
         self.points: list[tuple[np.ndarray, float]] = []
-        self._pool = None
+        self._pool: Any = None
 
     def __call__(self, func, iterable: Iterable):
         xs = [np.array(x, dtype=float) for x in iterable]
@@ -573,6 +574,20 @@ class DesignStudy:
         """
         return (self.best_area.area / self.default_area.area if self.default_area.area > 0
                 else math.inf)
+
+    def search_area(self, design: Design) -> float | None:
+        """The area (m^2, on the search grid) the search measured for ``design``.
+
+        Parameters
+        ----------
+        design : Design
+
+        Returns
+        -------
+        float or None
+            None when the search did not evaluate it.
+        """
+        return next((e.area for e in self.evaluations if e.design == design), None)
 
     def document(self) -> dict:
         """``design.json``: parameters, areas (m^2), energies, evaluations and time.
@@ -681,9 +696,9 @@ def design_study(space: DesignSpace | None = None, objective: AreaObjective | No
         ev = Evaluation(design, -value)
         if -value > 0:
             robot = design_robot(design)
-            e, r, kept = path_energy(robot, default_rl(robot, ob.margin, ob.lb, ob.ub)
-                                     if ob.pattern == "home" else _area_of(design, ob).rl,
-                                     reference, ob.lb, ob.ub)
+            rl = (default_rl(robot, ob.margin, ob.lb, ob.ub) if ob.pattern == "home" else
+                  backlash_free_area(robot, ob, reach_extent(design) + ob.cell).rl)
+            e, r, kept = path_energy(robot, rl, reference, ob.lb, ob.ub)
             ev = Evaluation(design, -value, e if kept else math.nan, r if kept else math.nan)
         evaluations.append(ev)
     front = pareto_front([e.area for e in evaluations], [e.energy for e in evaluations])
@@ -749,10 +764,12 @@ def _read_options(d: Mapping) -> tuple[DesignSpace, AreaObjective, DesignSearch]
             ob[key] = sch.number(ob_d[key], path, positive=key in ("cell", "margin"),
                                  nonnegative=key in ("accel", "angular"))
     objective = AreaObjective(**ob)
-    if not objective.lb < -objective.margin < objective.margin < objective.ub:
-        raise ConfigError("objective.lb", f"lb < -margin and ub > margin (a drive box on each "
-                          f"side of 0 wider than the margin {objective.margin:g} N m)",
-                          [objective.lb, objective.ub])
+    for key, value in (("lb", -objective.lb), ("ub", objective.ub)):
+        if not value > objective.margin:
+            side = "< -margin" if key == "lb" else "> margin"
+            raise ConfigError(f"objective.{key}", f"a limit {side} (a drive box on each side "
+                              f"of 0 beyond the sign margin {objective.margin:g} N m)",
+                              getattr(objective, key))
     default = DesignSpace()
     ranges, fixed = dict(default.ranges), {}
     for key in DESIGN_KEYS:
