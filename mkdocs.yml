@@ -19,6 +19,7 @@ nav:
       - The backlash study: guide/backlash.md
       - Gears that stay engaged, motor-side sensing: guide/continuity.md
       - Backlash-free motion within the limits: guide/planning.md
+      - Designing for a larger backlash-free workspace: guide/workspace-design.md
       - Sweeps, reports, animations: guide/studies.md
       - Sweeps on several machines: sweeps.md
       - Results in Python: guide/results.md

@@ -22,7 +22,7 @@ from antibacklash.studies.design import (
     design_study,
     link_densities,
     pareto_front,
-    reach_extent,
+    reach_bound,
     read_design_options,
 )
 
@@ -74,7 +74,7 @@ def test_a_design_that_cannot_reach_home_is_refused():
 @pytest.mark.parametrize("design", [Design(), Design(legs=3, l1=0.5, l2=0.35),
                                     Design(legs=6, base_radius=0.6, platform_radius=0.25)])
 def test_no_reachable_point_lies_beyond_the_reach_extent(design):
-    robot, extent = design_robot(design), reach_extent(design)
+    robot, extent = design_robot(design), reach_bound(design)
     rng = np.random.default_rng(0)
     pts = rng.uniform(-1.5 * extent, 1.5 * extent, size=(4000, 2))
     far = 0.0
@@ -88,7 +88,7 @@ def test_no_reachable_point_lies_beyond_the_reach_extent(design):
 
 
 def test_the_default_area_is_the_margin_map_count():
-    w = backlash_free_area(Robot.default(), COARSE, reach_extent(Design()) + COARSE.cell)
+    w = backlash_free_area(Robot.default(), COARSE, reach_bound(Design()) + COARSE.cell)
     np.testing.assert_array_equal(w.rl, [-1.0, 1.0, -1.0, 1.0])
     assert w.area == pytest.approx(np.sum(w.margin >= 1.0) * COARSE.cell**2)
     assert 0.06 < w.area < 0.1 < 0.28 < w.reachable < 0.36  # about 0.080 of 0.311 m^2

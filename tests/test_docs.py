@@ -117,6 +117,7 @@ API_MODULES = ["antibacklash", "antibacklash.provenance", "antibacklash.kernel_c
         "reporting.plan_writer", "reporting.sweep_writer", "reporting.writing",
         "reporting.folder", "studies.paper", "studies.backlash_study", "studies.methods",
         "studies.coincidence", "studies.plan", "studies.sweep", "studies.sweep.values", "studies.workspace",
+        "studies.design", "reporting.design_writer",
         "studies.single_run", "studies.stopping", "studies.progress", "robot.parameters",
         "robot.mixed", "robot.pinocchio", "robot.loading", "plants.gear", "plants.sensing",
         "schema", "files", "deprecations")]

@@ -3,7 +3,8 @@
 Each study of :mod:`antibacklash.studies` returns its result (runs, summary, checks); a writer
 here writes its folder: the experiment (:mod:`.experiment_writer`), the backlash study
 (:mod:`.backlash_writer`), the method comparison (:mod:`.methods_writer`), the plan
-(:mod:`.plan_writer`) and the sweep figure (:mod:`.sweep_writer`), with what they share
+(:mod:`.plan_writer`), the design study (:mod:`.design_writer`) and the sweep figure
+(:mod:`.sweep_writer`), with what they share
 (:mod:`.writing`, :mod:`.folder`). Figures of runs and studies (:mod:`.figures`), the Fig. 3
 analogue of a reference (:mod:`.trajectory`), the workspace (:mod:`.workspace`), the
 self-contained HTML report of a folder (:mod:`.report`) and the animation (:mod:`.animation`).

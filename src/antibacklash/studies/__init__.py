@@ -10,6 +10,8 @@
   -> :class:`~.plan.PlanStudy`);
 * :mod:`.sweep`: parameter sweeps on Dask, with an atomic ``results.csv`` and ``--resume``
   (:func:`~.sweep.run_sweep` -> :class:`~.sweep.SweepOutcome`);
+* :mod:`.design`: robot geometries for a larger backlash-free workspace, by differential
+  evolution (:func:`~.design.design_study` -> :class:`~.design.DesignStudy`);
 * :mod:`.workspace` and :mod:`.single_run`: what ``robot show`` and ``animate`` show.
 
 Studies compute and record: each returns its result (runs, summary document, checks or claims,
