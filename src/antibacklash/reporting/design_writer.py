@@ -144,7 +144,8 @@ def design_markdown(doc: dict) -> str:
              f"margin {ob['margin']:g} N m) within [{ob['lb']:g}, {ob['ub']:g}] N m; links as "
              "uniform rods of the default's linear densities.", "",
              f"Search: differential evolution, seed {doc['search']['seed']}, "
-             f"{doc['evaluations']} evaluations in {doc['time_s']:.1f} s (cell "
+             f"{doc['evaluations']} evaluations in {doc['time_s']:.1f} s ({doc['cpu_s']:.1f} s "
+             f"of processor time; cell "
              f"{ob['cell']:g} m); areas below on cells of {doc['search']['final_cell']:g} m.", "",
              "| design | base radius [m] | l1 [m] | l2 [m] | platform radius [m] | legs | "
              "elbows | backlash-free [m^2] | reachable [m^2] | energy [N^2 m^2 s] |",

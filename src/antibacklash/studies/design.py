@@ -549,8 +549,9 @@ def pareto_front(area, energy) -> np.ndarray:
 class DesignStudy:
     """The outcome of :func:`design_study`: the ``default`` and ``best`` designs, their areas on
     the final grid (:class:`WorkspaceArea`), every ``evaluations`` of the search, the
-    ``pareto`` indices into it, the evaluation count ``nfev``, the search time ``seconds``,
-    the settings and the robot of the best design."""
+    ``pareto`` indices into it, the evaluation count ``nfev``, the search's wall-clock time
+    ``seconds`` and the processor time of this process ``cpu_seconds`` (without workers'), the
+    settings and the robot of the best design."""
 
     default: Design
     best: Design
@@ -566,6 +567,7 @@ class DesignStudy:
     best_robot: Robot
     default_energy: tuple[float, float, bool]
     best_energy: tuple[float, float, bool]
+    cpu_seconds: float = math.nan
 
     @property
     def improvement(self) -> float:
@@ -620,6 +622,7 @@ class DesignStudy:
             "improvement": self.improvement,
             "evaluations": self.nfev,
             "time_s": self.seconds,
+            "cpu_s": self.cpu_seconds,
             "pareto": [{"parameters": self.evaluations[i].design.to_dict(),
                         "area_m2": self.evaluations[i].area,
                         "energy_n2m2s": _plain(self.evaluations[i].energy)}
@@ -669,7 +672,7 @@ def design_study(space: DesignSpace | None = None, objective: AreaObjective | No
     se = search or DesignSearch()
     default = Design()
     bounds, integral = space.bounds()
-    start = time.perf_counter()
+    start, cpu = time.perf_counter(), time.process_time()
     recorder = _Recorder(se.workers, progress)
     func = _Negative(space, ob)
     try:
@@ -684,7 +687,7 @@ def design_study(space: DesignSpace | None = None, objective: AreaObjective | No
             best, nfev = space.design([]), 1
     finally:
         recorder.close()
-    seconds = time.perf_counter() - start
+    seconds, cpu = time.perf_counter() - start, time.process_time() - cpu
     final = ob.with_cell(se.final_cell)
     default_area = _area_of(default, final)
     best_area = _area_of(best, final)
@@ -713,7 +716,7 @@ def design_study(space: DesignSpace | None = None, objective: AreaObjective | No
 
     return DesignStudy(default, best, default_area, best_area, evaluations, front, nfev,
                        seconds, ob, space, se, design_robot(best, name="design-workspace best"),
-                       energy(default, default_area.rl), energy(best, best_area.rl))
+                       energy(default, default_area.rl), energy(best, best_area.rl), cpu)
 
 
 # ------------------------------------------------------------------------------ options file
