@@ -1,4 +1,4 @@
-r"""The margin of :mod:`antibacklash.workspace.margin` on a grid of poses.
+r"""The margin of :mod:`antibacklash.workspace.inclusion` on a grid of poses.
 
 :func:`margin_map` takes any array of poses (a planar x, y grid, a z-slice of a translation
 robot, ...), gathers ``f`` at each pose and velocity corner and ``B`` (y'' = B u - f, paper eq.
@@ -18,9 +18,9 @@ from numba import njit
 
 from ..errors import ArgumentError, UnreachablePoseError
 from ..robot import kernels as kn
-from .margin import BOUND_NAMES, _box, _patterns, evaluate, velocity_corners
+from .inclusion import BOUND_NAMES, _box, _patterns, evaluate, velocity_corners
 
-__all__ = ["MarginMap", "margin_map", "native_terms"]
+__all__ = ["MarginMap", "margin_map", "native_terms", "reach_mask"]
 
 
 @dataclass(frozen=True)
@@ -36,7 +36,7 @@ class MarginMap:
     drive : numpy.ndarray of int, shape (...)
         The limiting drive, from 0; -1 where unreachable or none limits.
     bound : numpy.ndarray of int8, shape (...)
-        Its bound's code (:data:`~antibacklash.workspace.margin.BOUND_NAMES`: 1 ``ub``, -1
+        Its bound's code (:data:`~antibacklash.workspace.inclusion.BOUND_NAMES`: 1 ``ub``, -1
         ``lb``, 0 ``rl``).
     pattern : numpy.ndarray of int, shape (...)
         Index into :attr:`patterns` of the pattern used; -1 where unreachable.
@@ -140,6 +140,36 @@ def _terms(robot, poses: np.ndarray, corners: np.ndarray):
     return B, F, ok
 
 
+def reach_mask(robot, grid) -> np.ndarray:
+    """Where the robot reaches the poses of ``grid`` (``(..., m)``): the n-RRR's legs in one
+    compiled loop, any other robot by its ``check_reach``.
+
+    Parameters
+    ----------
+    robot : ParallelRobot
+    grid : array_like, shape (..., m)
+        Poses, m and rad.
+
+    Returns
+    -------
+    numpy.ndarray of bool, shape (...)
+    """
+    poses = np.asarray(grid, dtype=float)
+    flat = poses.reshape(-1, robot.m)
+    packed = robot.packed() if hasattr(robot, "packed") else None
+    if packed is not None and robot.m == 3:
+        ok = _terms(robot, flat, np.zeros((1, 3)))[2]
+    else:
+        ok = np.zeros(len(flat), dtype=bool)
+        for p in range(len(flat)):
+            try:
+                robot.check_reach(flat[p])
+            except UnreachablePoseError:
+                continue
+            ok[p] = True
+    return ok.reshape(poses.shape[:-1])
+
+
 def _chunk(robot, poses, corners, d, patterns):
     """The margin arrays of one chunk of poses (flat)."""
     B, F, ok = _terms(robot, poses, corners)
@@ -152,7 +182,7 @@ def _chunk(robot, poses, corners, d, patterns):
 
 def margin_map(robot, grid, box, *, lo, hi, rl=None, velocity=None, requirement: float = 1.0,
                workers: int | None = None, chunk: int = 20000) -> MarginMap:
-    r"""The margin ``s^*`` (:func:`~antibacklash.workspace.margin.margin`) at every pose of
+    r"""The margin ``s^*`` (:func:`~antibacklash.workspace.inclusion.margin`) at every pose of
     ``grid``: ``min_{S, +-} (h^+-_S -+ n_S^T f) / (|n_S|^T d)``, the best pattern's where ``rl``
     is None.
 
