@@ -287,22 +287,22 @@ def backlash_free_area(robot, objective: AreaObjective | None = None, extent: fl
     objective : AreaObjective, optional
         Default :class:`AreaObjective` (5 m/s^2, +-40 N m, the home pattern).
     extent : float, optional
-        Half width of the grid, m (default: from the robot's reach, as ``robot show``).
+        Half width of the grid, m (default: the scan of the robot's reach,
+        :func:`~antibacklash.studies.backlash_free.reach_extent`).
 
     Returns
     -------
     WorkspaceArea
     """
     from ..workspace import margin_map, required_box
+    from .backlash_free import reach_extent, slice_poses
 
     ob = objective or AreaObjective()
     if extent is None:
-        from .workspace import _reach_extent
-        extent = _reach_extent(robot, ob.psi)
+        extent = reach_extent(robot, [ob.psi])
     xs = _grid(extent, ob.cell)
     box = required_box(robot, ob.accel, ob.angular)
-    gx, gy = np.meshgrid(xs, xs)
-    poses = np.stack((gx, gy, np.full_like(gx, ob.psi)), axis=-1)
+    poses = slice_poses(robot, xs, xs, psi=ob.psi)
     try:
         patterns = _patterns(robot, ob)
     except ConfigError as exc:  # no redundancy, or no pattern at rest at home
