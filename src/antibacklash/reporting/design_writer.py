@@ -144,8 +144,8 @@ def design_markdown(doc: dict) -> str:
              f"margin {ob['margin']:g} N m) within [{ob['lb']:g}, {ob['ub']:g}] N m; links as "
              "uniform rods of the default's linear densities.", "",
              f"Search: differential evolution, seed {doc['search']['seed']}, "
-             f"{doc['evaluations']} evaluations in {doc['time_s']:.1f} s ({doc['cpu_s']:.1f} s "
-             f"of processor time; cell "
+             f"{doc['evaluations']} evaluations in {doc['time_s']:.1f} s "
+             f"({doc['cpu_s'] or 0:.1f} s of processor time; cell "
              f"{ob['cell']:g} m); areas below on cells of {doc['search']['final_cell']:g} m.", "",
              "| design | base radius [m] | l1 [m] | l2 [m] | platform radius [m] | legs | "
              "elbows | backlash-free [m^2] | reachable [m^2] | energy [N^2 m^2 s] |",
@@ -154,11 +154,13 @@ def design_markdown(doc: dict) -> str:
         e = doc[key]
         p = e["parameters"]
         energy = "-" if e["energy_n2m2s"] is None else f"{e['energy_n2m2s']:.0f}"
+        reach = "-" if e["reachable_m2"] is None else f"{e['reachable_m2']:.4f}"
         lines.append(f"| {key} | {p['base_radius']:.4f} | {p['l1']:.4f} | {p['l2']:.4f} | "
                      f"{p['platform_radius']:.4f} | {p['legs']} | {p['elbows']} | "
-                     f"{e['area_m2']:.4f} | {e['reachable_m2']:.4f} | {energy} |")
-    lines += ["", f"The best design's backlash-free area is **{doc['improvement']:.2f} x** the "
-              "default's.", "",
+                     f"{e['area_m2']:.4f} | {reach} | {energy} |")
+    ratio = ("the default has none" if doc["improvement"] is None else
+             f"**{doc['improvement']:.2f} x** the default's")
+    lines += ["", f"The best design's backlash-free area is {ratio}.", "",
               f"Pareto front (area against drive energy along the paper's path): "
               f"{len(doc['pareto'])} designs (design.json, pareto.png).", ""]
     return "\n".join(lines)

@@ -330,8 +330,8 @@ def path_energy(robot, rl, reference, lb=None, ub=None) -> tuple[float, float, b
     Parameters
     ----------
     robot : Robot
-    rl : (n,) array_like
-        N m.
+    rl : (n,) array_like or None
+        N m; None: no requirement to price (NaN).
     reference : Reference
     lb, ub : float, optional
         N m.
@@ -342,6 +342,8 @@ def path_energy(robot, rl, reference, lb=None, ub=None) -> tuple[float, float, b
         ``E``, the ratio and whether the pattern is kept along the whole path (NaN, NaN,
         False where the robot does not reach the path).
     """
+    if rl is None:  # a robot that keeps no pattern (no redundancy, no pattern at home)
+        return math.nan, math.nan, False
     rl = np.asarray(rl, dtype=float)
     try:
         ranked = sign_patterns(robot, reference, float(np.max(np.abs(rl))), lb, ub)
@@ -602,7 +604,7 @@ class DesignStudy:
         dict
         """
         def area(w: WorkspaceArea) -> dict:
-            return {"area_m2": w.area, "reachable_m2": w.reachable,
+            return {"area_m2": w.area, "reachable_m2": _plain(w.reachable),
                     "rl": None if w.rl is None else [float(v) for v in w.rl]}
 
         def energy(e) -> dict:
@@ -619,10 +621,10 @@ class DesignStudy:
                         **energy(self.default_energy)},
             "best": {"parameters": self.best.to_dict(), **area(self.best_area),
                      **energy(self.best_energy)},
-            "improvement": self.improvement,
+            "improvement": _plain(self.improvement),
             "evaluations": self.nfev,
             "time_s": self.seconds,
-            "cpu_s": self.cpu_seconds,
+            "cpu_s": _plain(self.cpu_seconds),
             "pareto": [{"parameters": self.evaluations[i].design.to_dict(),
                         "area_m2": self.evaluations[i].area,
                         "energy_n2m2s": _plain(self.evaluations[i].energy)}
@@ -690,8 +692,18 @@ def design_study(space: DesignSpace | None = None, objective: AreaObjective | No
     seconds, cpu = time.perf_counter() - start, time.process_time() - cpu
     final = ob.with_cell(se.final_cell)
     default_area = _area_of(default, final)
+    assert default_area is not None  # the default robot reaches home
     best_area = _area_of(best, final)
-    assert default_area is not None and best_area is not None  # both reached home before
+    if best_area is None:  # nothing scored: the first evaluated design that is a robot
+        for x, _ in sorted(recorder.points, key=lambda p: p[1]):
+            best = space.design(x)
+            best_area = _area_of(best, final)
+            if best_area is not None:
+                break
+        else:
+            raise ConfigError("space", "a design space with robots that reach the home pose",
+                              message="no evaluated design reaches the home pose (0, 0, 0); "
+                                      "widen the link lengths' ranges")
     reference = reference if reference is not None else load_scenario().reference
     reference = reference[::ENERGY_STEP]
     evaluations, seen = [], set()
