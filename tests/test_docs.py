@@ -120,6 +120,8 @@ API_MODULES = ["antibacklash", "antibacklash.provenance", "antibacklash.kernel_c
         "studies.design", "reporting.design_writer",
         "studies.single_run", "studies.stopping", "studies.progress", "robot.parameters",
         "robot.mixed", "robot.pinocchio", "robot.loading", "plants.gear", "plants.sensing",
+        "workspace", "workspace.inclusion", "workspace.maps", "studies.backlash_free",
+        "reporting.workspace_writer", "cli.workspace",
         "schema", "files", "deprecations")]
 
 
