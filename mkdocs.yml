@@ -20,6 +20,7 @@ nav:
       - Gears that stay engaged, motor-side sensing: guide/continuity.md
       - Backlash-free motion within the limits: guide/planning.md
       - The backlash-free workspace: guide/workspace.md
+      - Designing for a larger backlash-free workspace: guide/workspace-design.md
       - Sweeps, reports, animations: guide/studies.md
       - Sweeps on several machines: sweeps.md
       - Results in Python: guide/results.md
