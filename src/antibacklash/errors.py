@@ -97,16 +97,20 @@ class UnreachablePoseError(AntibacklashError, ValueError):
     """A platform pose cannot be reached by some leg (or only with too little transmission).
 
     Attributes ``pose`` (x, y, psi), ``leg`` (0-based index, or None) and ``time`` (s, or None);
-    the message numbers legs from 1, as every output the user reads does.
+    the message numbers legs from 1, as every output the user reads does. ``coordinates``
+    names the pose's values where they are not (x, y, psi) (a pose in space: x, y, z and
+    rx, ry, rz).
     """
 
     def __init__(self, pose, leg: int | None = None, reason: str = "out of reach",
-                 time: float | None = None, source: str | None = None):
+                 time: float | None = None, source: str | None = None,
+                 coordinates: tuple[str, ...] | None = None):
         self.pose = tuple(float(v) for v in pose)
         self.leg = leg
         self.reason = reason
         self.time = time
         self.source = source
+        self.coordinates = None if coordinates is None else tuple(coordinates)
         super().__init__(str(self))
 
     def with_source(self, source: str | None) -> UnreachablePoseError:
@@ -121,15 +125,20 @@ class UnreachablePoseError(AntibacklashError, ValueError):
         -------
         UnreachablePoseError
         """
-        return type(self)(self.pose, self.leg, self.reason, self.time, source)
+        return type(self)(self.pose, self.leg, self.reason, self.time, source, self.coordinates)
 
     def __str__(self) -> str:
-        x, y, psi = self.pose
         at = f"{self.source}: path: " if self.source else ""
         at += f"t = {self.time:.4f} s: " if self.time is not None else ""
         leg = f"leg {self.leg + 1}" if self.leg is not None else "the robot"
-        return (f"{at}pose (x={x:.6g} m, y={y:.6g} m, psi={psi:.6g} rad) is unreachable for "
-                f"{leg}: {self.reason}")
+        if self.coordinates is None and len(self.pose) == 3:
+            x, y, psi = self.pose
+            where = f"x={x:.6g} m, y={y:.6g} m, psi={psi:.6g} rad"
+        else:
+            names = self.coordinates or ("x", "y", "z", "rx", "ry", "rz")[:len(self.pose)]
+            where = ", ".join(f"{n}={v:.6g} {'rad' if n in ('psi', 'rx', 'ry', 'rz') else 'm'}"
+                              for n, v in zip(names, self.pose))
+        return f"{at}pose ({where}) is unreachable for {leg}: {self.reason}"
 
 
 class ArgumentError(AntibacklashError, ValueError):

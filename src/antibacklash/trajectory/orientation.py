@@ -1,4 +1,4 @@
-"""The platform orientation psi along a path, as a function of the path length (rad).
+"""The platform orientation along a path: psi (rad) in the plane, roll-pitch-yaw angles in space.
 
 Values ``psi_0 .. psi_m`` are given at the ends of the ``m`` segments (``psi_k`` where segment ``k``
 starts, ``psi_m`` at the end of the path). Inside segment ``k``, with ``u = (s - s_k) / L_k`` in
@@ -22,7 +22,7 @@ import numpy as np
 from .. import schema as sch
 from ..errors import PathConfigError
 
-__all__ = ["Orientation", "KINDS"]
+__all__ = ["Orientation", "SpatialOrientation", "KINDS", "SPATIAL_KINDS"]
 
 KINDS = ("constant", "linear", "smooth")
 
@@ -160,3 +160,214 @@ class Orientation:
         if self.kind == "constant":
             return f"Orientation.constant({float(self.values[0])!r})"
         return f"Orientation.{self.kind}({self.values.tolist()})"
+
+
+#: The kinds of :class:`SpatialOrientation`.
+SPATIAL_KINDS = ("constant", "slerp", "smooth")
+
+
+def _blend(kind: str, u: np.ndarray):
+    """``h(u), h'(u), h''(u)``: ``u`` (slerp) or the quintic ``10u^3 - 15u^4 + 6u^5``."""
+    if kind == "slerp":
+        return u, np.ones(u.shape), np.zeros(u.shape)
+    h = u**3 * (10.0 - 15.0 * u + 6.0 * u**2)
+    h1 = 30.0 * u**2 * (1.0 - u) ** 2
+    h2 = 60.0 * u * (1.0 - u) * (1.0 - 2.0 * u)
+    return h, h1, h2
+
+
+class SpatialOrientation:
+    """The platform orientation along a path in space: roll-pitch-yaw angles at the segment
+    ends, interpolated on SO(3) (docs/design.md, section 5).
+
+    With ``R_k = R(rpy_k)`` (:func:`~.rotation.rotation_matrix`) at the start of segment ``k``,
+    ``w_k = log(R_k^T R_{k+1})`` and ``u = (s - s_k) / L_k``:
+
+        R(s) = R_k Exp(h(u) w_k),      omega_s = (h'(u) / L_k) R_k w_k,
+        omega_ss = (h''(u) / L_k^2) R_k w_k,
+
+    the world angular velocity per unit path length (rad/m) and its derivative; ``h(u) = u``
+    (``slerp``: the shortest rotation at a constant rate, whose rate jumps at a junction unless
+    it is a stop or the rates agree) or the quintic blend ``10u^3 - 15u^4 + 6u^5`` (``smooth``:
+    zero angular rate and acceleration at every segment end, no stops needed). The angles follow
+    as ``rpy(s) = rpy(R(s))``, ``rpy_s = E^-1 omega_s``, ``rpy_ss = E^-1 (omega_ss - E_s rpy_s)``
+    (:func:`~.rotation.rpy_rates`), so with a time law ``rpy' = rpy_s s' = E^-1 omega`` and
+    ``rpy'' = rpy_s s'' + rpy_ss s'^2``.
+
+    Parameters
+    ----------
+    kind : {"constant", "slerp", "smooth"}
+    values : array_like
+        ``constant``: one orientation ``(rx, ry, rz)`` (rad). ``slerp`` / ``smooth``: one per
+        segment end, ``len(segments) + 1`` of them (checked when the path is built).
+    key : str
+        The key named in errors.
+    """
+
+    def __init__(self, kind: str, values, key: str = "orientation"):
+        self.kind = sch.choice(kind, sch.join(key, "type"), SPATIAL_KINDS, error=PathConfigError)
+        if kind == "constant":
+            self.values = np.array([sch.vector(values, sch.join(key, "value"), 3,
+                                               error=PathConfigError)])
+        else:
+            vkey = sch.join(key, "values")
+            if isinstance(values, (str, bytes)) or not hasattr(values, "__len__"):
+                raise PathConfigError(vkey, "a list of orientations [rx, ry, rz]", values)
+            rows = [sch.vector(v, sch.join(vkey, i), 3, error=PathConfigError)
+                    for i, v in enumerate(values)]
+            if len(rows) < 2:
+                raise PathConfigError(vkey, "at least 2 orientations (one per segment end)",
+                                      [list(r) for r in rows])
+            self.values = np.array(rows, dtype=float)
+        self.key = key
+        #: The key of the values in errors (``values`` or ``values_deg`` of a file).
+        self.values_key = sch.join(key, "values")
+
+    @classmethod
+    def constant(cls, rpy=(0.0, 0.0, 0.0)) -> SpatialOrientation:
+        """One orientation ``(rx, ry, rz)`` (rad) along the whole path.
+
+        Parameters
+        ----------
+        rpy : (3,) array_like
+            rad.
+
+        Returns
+        -------
+        SpatialOrientation
+        """
+        return cls("constant", rpy)
+
+    @classmethod
+    def slerp(cls, values) -> SpatialOrientation:
+        """Slerp between orientations at the segment ends (a constant angular rate in s).
+
+        Parameters
+        ----------
+        values : sequence of (3,) array_like
+            rad, one per segment end.
+
+        Returns
+        -------
+        SpatialOrientation
+        """
+        return cls("slerp", values)
+
+    @classmethod
+    def smooth(cls, values) -> SpatialOrientation:
+        """The rotation between the segment-end orientations blended by the quintic ``h(u)``
+        (zero angular rate and acceleration at the segment ends, C2 in s).
+
+        Parameters
+        ----------
+        values : sequence of (3,) array_like
+            rad, one per segment end.
+
+        Returns
+        -------
+        SpatialOrientation
+        """
+        return cls("smooth", values)
+
+    def knots(self, segments: int) -> np.ndarray:
+        """The orientations at the ``segments + 1`` segment ends (rad), ``(segments + 1, 3)``.
+
+        Parameters
+        ----------
+        segments : int
+
+        Returns
+        -------
+        numpy.ndarray
+        """
+        if self.kind == "constant":
+            return np.repeat(self.values, segments + 1, axis=0)
+        if len(self.values) != segments + 1:
+            raise PathConfigError(self.values_key,
+                                  f"{segments + 1} orientations (one per segment end of "
+                                  f"{segments} segments)", f"{len(self.values)} orientations")
+        return self.values.copy()
+
+    def _steps(self):
+        """``R_k`` and the world rotation vectors ``a_k = R_k log(R_k^T R_{k+1})`` (rad)."""
+        from scipy.spatial.transform import Rotation
+
+        from .rotation import SEQUENCE
+
+        rot = Rotation.from_euler(SEQUENCE, self.values)
+        w = (rot[:-1].inv() * rot[1:]).as_rotvec()
+        return rot, rot[:-1].apply(w), w
+
+    def rates(self, lengths) -> np.ndarray:
+        """World angular velocity per unit path length at the start and the end of each
+        segment, ``(segments, 2, 3)`` (rad/m): what must agree at a junction without a stop.
+
+        Parameters
+        ----------
+        lengths : array_like
+            Segment lengths, m.
+
+        Returns
+        -------
+        numpy.ndarray
+        """
+        lengths = np.asarray(lengths, dtype=float)
+        if self.kind != "slerp":  # zero at every segment end
+            return np.zeros((len(lengths), 2, 3))
+        _, a, _ = self._steps()
+        rate = a / lengths[:, None]
+        return np.stack((rate, rate), axis=1)
+
+    def evaluate(self, index, u, length):
+        """rpy, d rpy/ds and d2 rpy/ds2 inside segments.
+
+        Parameters
+        ----------
+        index : int array
+            Segment index of each sample.
+        u : float array
+            Fraction ``(s - s_k) / L_k`` in ``[0, 1]``.
+        length : float array
+            ``L_k`` of each sample's segment (m).
+
+        Returns
+        -------
+        rpy, rpy_s, rpy_ss : ndarray, each u.shape + (3,)
+            rad, rad/m, rad/m^2.
+        """
+        from scipy.spatial.transform import Rotation
+
+        from .rotation import SEQUENCE, rpy_rates
+
+        u = np.asarray(u, dtype=float)
+        if self.kind == "constant":
+            zero = np.zeros(u.shape + (3,))
+            return np.broadcast_to(self.values[0], u.shape + (3,)).copy(), zero, zero.copy()
+        index = np.asarray(index).reshape(-1)
+        uf = u.reshape(-1)
+        length = np.broadcast_to(np.asarray(length, dtype=float), u.shape).reshape(-1)
+        rot, a, w = self._steps()
+        h, h1, h2 = _blend(self.kind, uf)
+        r = rot[index] * Rotation.from_rotvec(h[:, None] * w[index])
+        rpy = r.as_euler(SEQUENCE)
+        omega = (h1 / length)[:, None] * a[index]
+        alpha = (h2 / length**2)[:, None] * a[index]
+        rate, acc = rpy_rates(rpy, omega, alpha)
+        shape = u.shape + (3,)
+        return rpy.reshape(shape), rate.reshape(shape), acc.reshape(shape)
+
+    def to_dict(self) -> dict:
+        """The scenario-file form: ``{type, value}`` or ``{type, values}``.
+
+        Returns
+        -------
+        dict
+        """
+        if self.kind == "constant":
+            return {"type": "constant", "value": [float(x) for x in self.values[0]]}
+        return {"type": self.kind, "values": [[float(x) for x in row] for row in self.values]}
+
+    def __repr__(self) -> str:
+        if self.kind == "constant":
+            return f"SpatialOrientation.constant({self.values[0].tolist()})"
+        return f"SpatialOrientation.{self.kind}({self.values.tolist()})"

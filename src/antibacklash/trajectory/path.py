@@ -18,6 +18,13 @@ Continuity rules, checked when the path is built:
   :data:`PSI_SLOPE_TOLERANCE`, or the junction is a stop (the ``smooth`` law never needs one).
 
 Stops split the path into sections; the time law runs rest to rest over each section in turn.
+
+In space (segments of ``dim = 3``: :class:`~.segments.Line` with 3-element points,
+:class:`~.segments.Arc3`, :class:`~.segments.Helix`) the pose is ``[x, y, z]`` (task
+"translation") without an orientation schedule, and ``[x, y, z, rx, ry, rz]`` (task "spatial")
+with one (:class:`~.orientation.SpatialOrientation`: roll-pitch-yaw angles, rad, interpolated on
+SO(3)); ``y_ss = [d^2 p/ds^2, rpy_ss]``. With ``slerp`` the world angular rate per unit length
+must agree at a junction without a stop, within :data:`PSI_SLOPE_TOLERANCE` (rad/m).
 """
 
 from __future__ import annotations
@@ -31,9 +38,13 @@ import numpy as np
 from .. import schema as sch
 from ..errors import PathConfigError, UnreachablePoseError
 from .laws import Profile, TimeLaw, trapezoidal
-from .orientation import Orientation
-from .reference import Reference
+from .orientation import Orientation, SpatialOrientation
+from .reference import Reference, rows_for_task
 from .segments import Arc, Line, Segment
+
+#: The task coordinates of a path's poses by its task.
+COORDINATES = {"planar": ("x", "y", "psi"), "translation": ("x", "y", "z"),
+               "spatial": ("x", "y", "z", "rx", "ry", "rz")}
 
 __all__ = ["Path", "Schedule", "default_reference", "POSITION_TOLERANCE", "TANGENT_TOLERANCE",
            "PSI_SLOPE_TOLERANCE", "DEFAULT_V_MAX", "DEFAULT_A_MAX", "DEFAULT_PERIOD"]
@@ -57,6 +68,12 @@ DEFAULT_PERIOD = 1e-3
 #: The most samples a reference may have (2000 s at 1 ms): a bound checked before allocating.
 MAX_SAMPLES = 2_000_000
 """Sampling period of the default reference (s)."""
+
+
+def _distance(a, b) -> float:
+    """|a - b| (m): ``hypot`` in the plane, the Euclidean norm in space."""
+    d = np.asarray(a) - np.asarray(b)
+    return float(np.hypot(*d)) if d.size == 2 else float(np.linalg.norm(d))
 
 
 def _fmt(p) -> str:
@@ -134,12 +151,14 @@ class Schedule:
 
 
 class Path:
-    """Segments joined end to end with an orientation law psi(s) and optional stops.
+    """Segments joined end to end with an orientation law and optional stops.
 
     Parameters
     ----------
     segments : sequence of Segment
-        :class:`~.segments.Line` and :class:`~.segments.Arc` objects, in travel order.
+        :class:`~.segments.Line` and :class:`~.segments.Arc` objects in the plane, or
+        :class:`~.segments.Line` (3-element points), :class:`~.segments.Arc3` and
+        :class:`~.segments.Helix` objects in space, in travel order.
     psi : float, sequence of float or Orientation, default 0.0
         Orientation of the platform (rad): a number (constant), ``len(segments) + 1`` values at
         the segment ends (linear in the path length inside each segment), or an
@@ -148,6 +167,21 @@ class Path:
         Junctions where the motion comes to rest: stop ``k`` (``1 <= k < len(segments)``) lies
         between ``segments[k - 1]`` and ``segments[k]``. A corner (tangent discontinuity) is
         allowed only at a stop.
+    orientation : SpatialOrientation or array_like, optional
+        For a path in space: the platform orientation (roll-pitch-yaw, rad): a
+        :class:`~.orientation.SpatialOrientation`, one ``(rx, ry, rz)`` (constant) or one per
+        segment end (slerp). Without it the path is a translation ``[x, y, z]``. A planar path
+        takes ``psi`` instead.
+
+    Attributes
+    ----------
+    task : str
+        ``"planar"`` (pose ``[x, y, psi]``), ``"translation"`` (``[x, y, z]``) or ``"spatial"``
+        (``[x, y, z, rx, ry, rz]``).
+    coordinates : tuple of str
+        The names of the pose's columns.
+    dim : int
+        2 (planar) or 3 (in space).
 
     Raises
     ------
@@ -157,7 +191,8 @@ class Path:
         a bad stop index or a wrong number of psi values. The message names the segments.
     """
 
-    def __init__(self, segments: Sequence[Segment], psi=0.0, stops: Sequence[int] = ()):
+    def __init__(self, segments: Sequence[Segment], psi=0.0, stops: Sequence[int] = (),
+                 orientation=None):
         if isinstance(segments, Segment):
             segments = [segments]
         segments = list(segments)
@@ -167,12 +202,40 @@ class Path:
         for i, seg in enumerate(segments):
             if not isinstance(seg, Segment):
                 raise PathConfigError(f"segments[{i}]", "a Line or an Arc", type(seg).__name__)
+            if seg.dim != segments[0].dim:
+                raise PathConfigError(f"segments[{i}]", f"a segment in {segments[0].dim}-D as "
+                                      "segments[0] (all in the plane or all in space)",
+                                      f"{seg.dim}-D")
         self.segments: tuple[Segment, ...] = tuple(segments)
+        self.dim = segments[0].dim
         m = len(segments)
         self.lengths = np.array([seg.length for seg in segments])
         self.boundaries = np.concatenate(([0.0], np.cumsum(self.lengths)))
         self.length = float(self.boundaries[-1])
 
+        self.spatial: SpatialOrientation | None = None
+        if self.dim == 3:
+            zero = (psi.kind == "constant" and psi.values[0] == 0.0
+                    if isinstance(psi, Orientation) else isinstance(psi, (int, float)) and psi == 0)
+            if not zero:
+                raise PathConfigError("psi", "no psi on a path in space (give its orientation)",
+                                      message="psi is the orientation of a planar path; a path "
+                                              "in space takes an orientation schedule "
+                                              "(orientation = {type = \"smooth\", values = "
+                                              "[[rx, ry, rz], ...]})")
+            if orientation is not None and not isinstance(orientation, SpatialOrientation):
+                rows = np.asarray(orientation, dtype=float)
+                orientation = (SpatialOrientation.constant(rows) if rows.ndim == 1
+                               else SpatialOrientation.slerp(rows))
+            self.spatial = orientation
+        elif orientation is not None:
+            raise PathConfigError("orientation", "no orientation schedule on a planar path",
+                                  message="a planar path turns the platform by psi; an "
+                                          "orientation schedule needs segments in space "
+                                          "(3-element points, arc3, helix)")
+        self.task = "planar" if self.dim == 2 else (
+            "translation" if self.spatial is None else "spatial")
+        self.coordinates = COORDINATES[self.task]
         if isinstance(psi, Orientation):
             self.orientation = psi
         elif isinstance(psi, (int, float, np.integer, np.floating)) and not isinstance(psi, bool):
@@ -180,6 +243,8 @@ class Path:
         else:
             self.orientation = Orientation.linear(psi)
         self.psi_knots = self.orientation.knots(m)
+        if self.spatial is not None:
+            self.rpy_knots = self.spatial.knots(m)
 
         self.stops = self._check_stops(stops, m)
         self._check_continuity()
@@ -205,7 +270,7 @@ class Path:
     def _check_continuity(self) -> None:
         for k in range(1, len(self.segments)):
             prev, seg = self.segments[k - 1], self.segments[k]
-            gap = float(np.hypot(*(seg.start - prev.end)))
+            gap = _distance(seg.start, prev.end)
             if gap > POSITION_TOLERANCE:
                 raise PathConfigError(
                     f"segments[{k}]", "", message=(
@@ -215,7 +280,10 @@ class Path:
             if k in self.stops:
                 continue
             t0, t1 = prev.end_tangent, seg.start_tangent
-            angle = math.atan2(t0[0] * t1[1] - t0[1] * t1[0], float(t0 @ t1))
+            if self.dim == 2:
+                angle = math.atan2(t0[0] * t1[1] - t0[1] * t1[0], float(t0 @ t1))
+            else:
+                angle = math.atan2(float(np.linalg.norm(np.cross(t0, t1))), float(t0 @ t1))
             if abs(angle) > TANGENT_TOLERANCE:
                 raise PathConfigError(
                     f"segments[{k}]", "", message=(
@@ -232,12 +300,21 @@ class Path:
                             f"dpsi/ds jumps from {left:.4g} to {right:.4g} rad/m between "
                             f"segments[{k - 1}] and segments[{k}] (linear psi law): put a stop "
                             f"there (stops = [{k}]) or use psi type \"smooth\""))
+            if self.spatial is not None and self.spatial.kind == "slerp":
+                rates = self.spatial.rates(self.lengths)
+                jump = float(np.linalg.norm(rates[k, 0] - rates[k - 1, 1]))
+                if jump > PSI_SLOPE_TOLERANCE:
+                    raise PathConfigError(
+                        f"segments[{k}]", "", message=(
+                            f"the angular rate per length jumps by {jump:.4g} rad/m between "
+                            f"segments[{k - 1}] and segments[{k}] (slerp orientation): put a "
+                            f"stop there (stops = [{k}]) or use orientation type \"smooth\""))
 
     # ---------------------------------------------------------------------------- geometry
     @property
     def closed(self) -> bool:
         """True when the path ends where it starts (within :data:`POSITION_TOLERANCE`)."""
-        return bool(np.hypot(*(self.end - self.start)) <= POSITION_TOLERANCE)
+        return bool(_distance(self.end, self.start) <= POSITION_TOLERANCE)
 
     @property
     def start(self) -> np.ndarray:
@@ -251,7 +328,7 @@ class Path:
 
     @property
     def start_pose(self) -> np.ndarray:
-        """Pose ``[x, y, psi]`` at ``s = 0``."""
+        """Pose at ``s = 0`` (``[x, y, psi]`` for a planar path, :attr:`coordinates`)."""
         return self.pose(0.0)
 
     @property
@@ -290,6 +367,8 @@ class Path:
 
         Returns three arrays of shape ``s.shape + (3,)``: ``[x, y, psi]`` (m, rad),
         ``[t_x, t_y, psi_s]`` (1, rad/m) and ``[kappa n_x, kappa n_y, psi_ss]`` (1/m, rad/m^2).
+        In space: ``[p, rpy]``, ``[t, rpy_s]``, ``[d^2 p/ds^2, rpy_ss]`` (``s.shape + (6,)``),
+        or the position parts alone for a translation (``s.shape + (3,)``).
 
         Parameters
         ----------
@@ -307,8 +386,8 @@ class Path:
         shape = s.shape
         idx, local = self.locate(s.ravel(), lo if lo is None else np.ravel(lo),
                                  hi if hi is None else np.ravel(hi))
-        n = idx.size
-        pos, tan, curv = np.zeros((n, 2)), np.zeros((n, 2)), np.zeros((n, 2))
+        n, dim = idx.size, self.dim
+        pos, tan, curv = np.zeros((n, dim)), np.zeros((n, dim)), np.zeros((n, dim))
         for k, seg in enumerate(self.segments):
             mask = idx == k
             if not np.any(mask):
@@ -316,16 +395,23 @@ class Path:
             sl = local[mask]
             pos[mask] = seg.position(sl)
             tan[mask] = seg.tangent(sl)
-            curv[mask] = seg.curvature(sl)[:, None] * seg.normal(sl)
-        psi, psi_s, psi_ss = self.orientation.evaluate(idx, local / self.lengths[idx],
-                                                       self.lengths[idx])
-        pose = np.column_stack((pos, psi)).reshape(shape + (3,))
-        d1 = np.column_stack((tan, psi_s)).reshape(shape + (3,))
-        d2 = np.column_stack((curv, psi_ss)).reshape(shape + (3,))
+            if dim == 2:
+                curv[mask] = seg.curvature(sl)[:, None] * seg.normal(sl)
+            else:
+                curv[mask] = seg.curvature_vector(sl)
+        width = len(self.coordinates)
+        if self.task == "translation":
+            return pos.reshape(shape + (3,)), tan.reshape(shape + (3,)), curv.reshape(shape + (3,))
+        law = self.orientation if self.spatial is None else self.spatial
+        psi, psi_s, psi_ss = law.evaluate(idx, local / self.lengths[idx], self.lengths[idx])
+        pose = np.column_stack((pos, psi)).reshape(shape + (width,))
+        d1 = np.column_stack((tan, psi_s)).reshape(shape + (width,))
+        d2 = np.column_stack((curv, psi_ss)).reshape(shape + (width,))
         return pose, d1, d2
 
     def pose(self, s):
-        """Pose ``[x, y, psi]`` at path lengths ``s`` (m, rad).
+        """Pose ``[x, y, psi]`` at path lengths ``s`` (m, rad); in space the columns of
+        :attr:`coordinates`.
 
         Parameters
         ----------
@@ -334,7 +420,7 @@ class Path:
 
         Returns
         -------
-        numpy.ndarray, shape (3,) or (N, 3)
+        numpy.ndarray, shape (3,) or (N, 3) (or (6,), (N, 6))
         """
         return self.geometry(s)[0]
 
@@ -362,14 +448,17 @@ class Path:
         count = max(int(math.ceil(self.length / step)), 1) + 1
         s = np.linspace(0.0, self.length, min(count, MAX_SAMPLES))
         pose = self.pose(s)
-        if not has_leg_table(robot):
-            # any other robot: its own reach check, pose by pose (x, y first: planar paths)
-            for k, p in enumerate(pose):
+        if not has_leg_table(robot) or self.task != "planar":
+            # any other robot: its own reach check, pose by pose, in its task coordinates
+            rows = (pose[:, :robot.m] if self.task == "planar"  # x, y first: planar paths
+                    else rows_for_task(pose, self.coordinates, robot.task))
+            for k, p in enumerate(rows):
                 try:
-                    robot.check_reach(p[:robot.m])
+                    robot.check_reach(p)
                 except UnreachablePoseError as exc:
                     time = None if law is None else self._time_at(law, float(s[k]))
-                    raise UnreachablePoseError(p, exc.leg, exc.reason, time=time) from None
+                    raise UnreachablePoseError(pose[k], exc.leg, exc.reason, time=time,
+                                               coordinates=self.coordinates) from None
             return
         reachable, _ = transmission_table(robot, pose)
         rows = np.flatnonzero(~reachable.all(axis=1))
@@ -477,7 +566,8 @@ class Path:
         velocity = d1 * sd[:, None]
         acceleration = d1 * sdd[:, None] + d2 * (sd**2)[:, None]
         ref = Reference(t=t, pose=pose, velocity=velocity, acceleration=acceleration, s=s,
-                        s_dot=sd, s_ddot=sdd, period=period, path=self, law=law)
+                        s_dot=sd, s_ddot=sdd, period=period, path=self, law=law,
+                        task=self.task)
         return ref if cut is None else ref[:cut + 1]
 
     # ------------------------------------------------------------------------ construction
@@ -527,8 +617,11 @@ class Path:
         -------
         dict
         """
-        d = {"segments": [seg.to_dict() for seg in self.segments],
-             "psi": self.orientation.to_dict()}
+        d: dict = {"segments": [seg.to_dict() for seg in self.segments]}
+        if self.dim == 2:
+            d["psi"] = self.orientation.to_dict()
+        elif self.spatial is not None:
+            d["orientation"] = self.spatial.to_dict()
         if self.stops:
             d["stops"] = list(self.stops)
         return d
@@ -537,8 +630,9 @@ class Path:
         return len(self.segments)
 
     def __repr__(self) -> str:
+        law = f"psi={self.orientation!r}" if self.dim == 2 else f"orientation={self.spatial!r}"
         return (f"Path({len(self.segments)} segments, length={self.length:.6g} m, "
-                f"stops={list(self.stops)}, psi={self.orientation!r})")
+                f"stops={list(self.stops)}, {law})")
 
 
 def default_reference(period: float = DEFAULT_PERIOD) -> Reference:

@@ -2,7 +2,8 @@
 
 Time is the first axis of every array; ``pose = [x, y, psi]`` (m, m, rad), ``velocity`` (m/s,
 rad/s), ``acceleration`` (m/s^2, rad/s^2), the path length ``s`` (m) and its derivatives. Samples
-are at a constant ``period`` (s).
+are at a constant ``period`` (s). A path in space gives ``[x, y, z]`` (task "translation") or
+``[x, y, z, rx, ry, rz]`` (task "spatial", roll-pitch-yaw angles, rad; ``Reference.task``).
 """
 
 from __future__ import annotations
@@ -21,7 +22,13 @@ if TYPE_CHECKING:
     from .laws import TimeLaw
     from .path import Path
 
-__all__ = ["CSV_COLUMNS", "CSV_HEADER", "Reference", "column_name", "transmission_table"]
+__all__ = ["CSV_COLUMNS", "CSV_HEADER", "Reference", "column_name", "csv_columns",
+           "rows_for_task", "transmission_table"]
+
+#: The pose columns of a reference by its task.
+TASK_COORDINATES = {"planar": ("x", "y", "psi"), "planar-xy": ("x", "y"),
+                    "translation": ("x", "y", "z"), "spatial": ("x", "y", "z", "rx", "ry", "rz")}
+_ANGLES = ("psi", "rx", "ry", "rz")
 
 CSV_COLUMNS = (
     ("t", "s"), ("s", "m"), ("s_dot", "m/s"), ("s_ddot", "m/s^2"),
@@ -58,6 +65,79 @@ CSV_HEADER = ",".join(column_name(n, u) for n, u in CSV_COLUMNS)
 _OLD_HEADER = ",".join(f"{n} [{u}]" for n, u in CSV_COLUMNS)
 
 _ARRAYS = ("t", "pose", "velocity", "acceleration", "s", "s_dot", "s_ddot")
+
+
+def csv_columns(coordinates) -> tuple[tuple[str, str], ...]:
+    """The columns of ``Reference.to_csv`` for pose columns ``coordinates``: (name, unit); for
+    the planar ``("x", "y", "psi")`` they are :data:`CSV_COLUMNS`.
+
+    Parameters
+    ----------
+    coordinates : sequence of str
+        The pose columns' names (``Reference.coordinates``).
+
+    Returns
+    -------
+    tuple of (str, str)
+    """
+    def unit(name: str, suffix: str) -> str:
+        return ("rad" if name in _ANGLES else "m") + suffix
+
+    cols = [("t", "s"), ("s", "m"), ("s_dot", "m/s"), ("s_ddot", "m/s^2")]
+    for tail, suffix in (("", ""), ("_dot", "/s"), ("_ddot", "/s^2")):
+        cols += [(c + tail, unit(c, suffix)) for c in coordinates]
+    return tuple(cols)
+
+
+def _converted(arrays, own: tuple[str, ...], task, key: str = "path"):
+    """``arrays`` (pose first, then its derivatives; columns ``own``) in the coordinates of
+    ``task``: the same, a translation with the identity orientation appended for a spatial
+    task, or a spatial pose without its angles for a translation (only where they are zero)."""
+    names = tuple(c.name for c in task)
+    if names == own:
+        return arrays
+    if own == TASK_COORDINATES["translation"] and names == TASK_COORDINATES["spatial"]:
+        return [np.concatenate((a, np.zeros(a.shape[:-1] + (3,))), axis=-1) for a in arrays]
+    if own == TASK_COORDINATES["spatial"] and names == TASK_COORDINATES["translation"]:
+        worst = max(float(np.abs(a[..., 3:]).max(initial=0.0)) for a in arrays[:2])
+        if worst > 0.0:
+            raise PathConfigError(f"{key}.orientation", "no orientation schedule for a robot "
+                                  "with the task (x, y, z)",
+                                  message=f"the robot only translates (x, y, z), but the path "
+                                          f"turns the platform (angles or rates up to "
+                                          f"{worst:.4g}); leave out its orientation")
+        return [a[..., :3] for a in arrays]
+    raise PathConfigError(key, f"a path in the coordinates ({', '.join(names)})",
+                          message=f"the path's poses are ({', '.join(own)}); a robot with the "
+                                  f"task ({', '.join(names)}) cannot follow them"
+                                  + (" (write its points with 3 elements, x, y, z)"
+                                     if "z" in names and "z" not in own else ""))
+
+
+def rows_for_task(pose, coordinates, task, key: str = "path") -> np.ndarray:
+    """Poses of a path in space (columns ``coordinates``) in a robot's task coordinates.
+
+    The same poses for the same coordinates; a translation ``[x, y, z]`` with the identity
+    orientation appended for a spatial task; a spatial pose without its angles for a translation
+    task, where they are zero (else :class:`~antibacklash.errors.PathConfigError`, as for any
+    other pair).
+
+    Parameters
+    ----------
+    pose : array_like, shape (N, k)
+        Poses, m and rad.
+    coordinates : sequence of str
+        Their columns' names.
+    task : sequence of Coordinate
+        The robot's task coordinates.
+    key : str
+        Named in errors.
+
+    Returns
+    -------
+    numpy.ndarray, shape (N, m)
+    """
+    return _converted([np.asarray(pose, dtype=float)], tuple(coordinates), task, key)[0]
 
 
 def has_leg_table(robot) -> bool:
@@ -134,6 +214,10 @@ class Reference:
         The path sampled (None for a reference read from a file).
     law : TimeLaw or None
         The time law used.
+    task : str or None
+        The task of the pose columns: ``"planar"`` ``[x, y, psi]``, ``"planar-xy"``,
+        ``"translation"`` ``[x, y, z]`` or ``"spatial"`` ``[x, y, z, rx, ry, rz]``; None: by the
+        column count (3 planar, 2 planar-xy, 6 spatial). :attr:`coordinates` names them.
     lookahead : Reference or None
         The samples after a cut (``head``, a slice, ``Path.sample(duration=...)``): what the
         controllers' look-ahead (SMC's next sample, GPC's prediction horizon) sees beyond the
@@ -155,6 +239,7 @@ class Reference:
     path: Path | None = field(default=None, repr=False)
     law: TimeLaw | None = field(default=None, repr=False)
     lookahead: Reference | None = field(default=None, repr=False)
+    task: str | None = field(default=None, repr=False)
 
     def __post_init__(self):
         n = len(self.t)
@@ -167,6 +252,11 @@ class Reference:
                 raise ArgumentError(f"Reference.{name}: expected shape {want}, got {a.shape}")
             object.__setattr__(self, name, a)
         object.__setattr__(self, "period", float(self.period))
+        if self.task is not None and (self.task not in TASK_COORDINATES
+                                      or len(TASK_COORDINATES[self.task]) != m):
+            raise ArgumentError(f"Reference.task: expected one of "
+                                f"{', '.join(map(repr, TASK_COORDINATES))} with {m} columns, got "
+                                f"{self.task!r}")
         ahead = self.lookahead
         if ahead is not None and (not isinstance(ahead, Reference) or ahead.lookahead is not None):
             raise ArgumentError("Reference.lookahead: expected a Reference without a lookahead "
@@ -190,7 +280,7 @@ class Reference:
         whole = self.extended()
         after = rows[-1] + step if len(rows) else len(whole)
         tail = {name: getattr(whole, name)[after::step] for name in _ARRAYS}
-        ahead = (Reference(**tail, period=self.period * step)
+        ahead = (Reference(**tail, period=self.period * step, task=self.task)
                  if len(tail["t"]) and len(rows) else None)
         return replace(self, **arrays, period=self.period * step, lookahead=ahead)
 
@@ -231,12 +321,26 @@ class Reference:
         count = int(math.floor(duration / self.period + 1e-9)) + 1
         return self[:count]
 
+    @property
+    def coordinates(self) -> tuple[str, ...]:
+        """The names of the pose columns (``("x", "y", "psi")`` for a planar reference)."""
+        if self.task is not None:
+            return TASK_COORDINATES[self.task]
+        width = self.pose.shape[1]
+        for names in TASK_COORDINATES.values():
+            if len(names) == width:
+                return names
+        return tuple(f"y{j + 1}" for j in range(width))
+
     def for_task(self, task) -> Reference:
         """This reference in the task coordinates of a robot (``robot.task``).
 
-        The paths are planar, ``[x, y, psi]``: a robot whose task is ``"planar"`` (x, y, psi)
+        A planar path, ``[x, y, psi]``: a robot whose task is ``"planar"`` (x, y, psi)
         takes the reference as it is; one whose task is ``"planar-xy"`` (x, y) takes its x and y
-        columns, and only when the orientation schedule is zero throughout.
+        columns, and only when the orientation schedule is zero throughout. A path in space: a
+        robot of its task takes it as it is, a spatial robot takes a translation with the
+        identity orientation, a translation robot a spatial path whose orientation is zero
+        throughout (:func:`rows_for_task`).
 
         Parameters
         ----------
@@ -254,8 +358,17 @@ class Reference:
             A task the planar paths do not describe, or a non-zero psi schedule for x, y.
         """
         names = tuple(c.name for c in task)
-        if names == ("x", "y", "psi") or self.pose.shape[1] == len(names) != 3:
+        own = self.coordinates
+        if names == own or (self.task is None and self.pose.shape[1] == len(names) != 3):
             return self
+        if own != TASK_COORDINATES["planar"]:
+            pose, vel, acc = _converted([self.pose, self.velocity, self.acceleration], own, task)
+            ahead = None if self.lookahead is None else self.lookahead.for_task(task)
+            width = pose.shape[1]
+            new = next(k for k, v in TASK_COORDINATES.items() if len(v) == width
+                       and v == names)
+            return replace(self, pose=pose, velocity=vel, acceleration=acc, lookahead=ahead,
+                           task=new)
         if names != ("x", "y"):
             raise PathConfigError("path", "a robot whose task is planar (x, y, psi) or x, y",
                                   message=f"the paths are planar (x, y, psi); a robot with the "
@@ -271,7 +384,8 @@ class Reference:
         cols = slice(0, 2)
         ahead = None if self.lookahead is None else self.lookahead.for_task(task)
         return replace(self, pose=self.pose[:, cols], velocity=self.velocity[:, cols],
-                       acceleration=self.acceleration[:, cols], lookahead=ahead)
+                       acceleration=self.acceleration[:, cols], lookahead=ahead,
+                       task=None if self.task is None else "planar-xy")
 
     @property
     def duration(self) -> float:
@@ -280,7 +394,10 @@ class Reference:
 
     @property
     def speed(self) -> np.ndarray:
-        """Speed of the point E, ``|[x', y']|`` (m/s); equals ``|s'|``."""
+        """Speed of the point E, ``|[x', y']|`` (``|[x', y', z']|`` in space, m/s); equals
+        ``|s'|``."""
+        if "z" in self.coordinates:
+            return np.linalg.norm(self.velocity[:, :3], axis=1)
         return np.hypot(self.velocity[:, 0], self.velocity[:, 1])
 
     def __repr__(self) -> str:
@@ -316,6 +433,8 @@ class Reference:
         if margin >= 1.0:
             raise PathConfigError("margin", "a transmission margin 0 <= margin < 1", margin)
         if has_leg_table(robot):
+            if self.pose.shape[1] != 3 or "z" in self.coordinates:
+                self.for_task(robot.task)  # the error naming the coordinates
             reachable, trans = transmission_table(robot, self.pose)
         else:  # any object with the per-pose Robot interface
             reachable, trans = self._transmission_loop(robot)
@@ -337,12 +456,15 @@ class Reference:
         reachable = np.ones((len(self), n), dtype=bool)
         trans = np.zeros((len(self), n))
         measure = getattr(robot, "transmission", None)
-        for k, pose in enumerate(self.pose):
+        own = self.coordinates
+        poses = (self.pose[:, :robot.m] if own == TASK_COORDINATES["planar"]  # x, y first
+                 else rows_for_task(self.pose, own, robot.task))
+        for k, pose in enumerate(poses):
             try:
                 if measure is not None:
-                    trans[k] = measure(pose[:robot.m])  # planar paths: x, y first
+                    trans[k] = measure(pose)
                 else:  # a robot of the interface without a transmission: its reach check
-                    robot.check_reach(pose[:robot.m])
+                    robot.check_reach(pose)
                     trans[k] = 1.0
             except UnreachablePoseError as exc:
                 reachable[k, exc.leg if exc.leg is not None else 0] = False
@@ -350,7 +472,8 @@ class Reference:
 
     # ----------------------------------------------------------------------------- files
     def table(self) -> np.ndarray:
-        """The samples as an ``(N, 13)`` array in the order of :data:`CSV_COLUMNS`.
+        """The samples as an ``(N, 13)`` array in the order of :data:`CSV_COLUMNS` (in space
+        ``(N, 4 + 3 m)``, :func:`csv_columns`).
 
         Returns
         -------
@@ -371,7 +494,9 @@ class Reference:
         pathlib.Path
         """
         file = FilePath(file)
-        header = CSV_HEADER
+        own = self.coordinates
+        header = (CSV_HEADER if own == TASK_COORDINATES["planar"]
+                  else ",".join(column_name(n, u) for n, u in csv_columns(own)))
         np.savetxt(file, self.table(), delimiter=",", header=header, comments="", fmt="%.12g")
         return file
 
@@ -391,10 +516,16 @@ class Reference:
         file = FilePath(file)
         with file.open() as fh:
             header = fh.readline().strip()
-        if header not in (CSV_HEADER, _OLD_HEADER):
+        headers = {",".join(column_name(n, u) for n, u in csv_columns(v)): k
+                   for k, v in TASK_COORDINATES.items() if k != "planar-xy"}
+        if header not in (CSV_HEADER, _OLD_HEADER) and header not in headers:
             raise PathConfigError("<header>", CSV_HEADER, header, source=str(file))
+        task = headers.get(header, "planar")
+        m = len(TASK_COORDINATES[task])
         data = np.loadtxt(file, delimiter=",", skiprows=1, ndmin=2)
         t = data[:, 0]
         period = float(np.median(np.diff(t))) if len(t) > 1 else 0.0
-        return cls(t=t, s=data[:, 1], s_dot=data[:, 2], s_ddot=data[:, 3], pose=data[:, 4:7],
-                   velocity=data[:, 7:10], acceleration=data[:, 10:13], period=period)
+        return cls(t=t, s=data[:, 1], s_dot=data[:, 2], s_ddot=data[:, 3],
+                   pose=data[:, 4:4 + m], velocity=data[:, 4 + m:4 + 2 * m],
+                   acceleration=data[:, 4 + 2 * m:4 + 3 * m], period=period,
+                   task=None if task == "planar" else task)

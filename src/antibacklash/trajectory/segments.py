@@ -1,4 +1,5 @@
-"""Path segments in the plane: straight lines and circular arcs (docs/design.md, section 5).
+"""Path segments: straight lines, circular arcs in the plane or in any plane of space, helices
+(docs/design.md, section 5).
 
 Every segment is parameterised by its own arc length ``s`` in ``[0, length]`` (m) and gives exactly
 
@@ -14,6 +15,11 @@ With a time law ``s(t)`` this gives the exact derivatives of the platform point,
 
 All evaluation methods accept a scalar or an array of path lengths; array input returns arrays with
 the path length as the first axis (``(N, 2)`` for points and vectors, ``(N,)`` for curvature).
+
+In space (``dim = 3``: a :class:`Line` with 3-element points, :class:`Arc3`, :class:`Helix`) the
+curvature is the unsigned ``|d^2 p/ds^2|`` and ``n`` the principal normal;
+:meth:`Segment.curvature_vector` gives ``d^2 p / ds^2 = kappa n`` in either case, so that
+``p''(t) = t(s) s'' + (d^2 p/ds^2) s'^2``; points and vectors are ``(N, 3)``.
 """
 
 from __future__ import annotations
@@ -26,7 +32,7 @@ import numpy as np
 from .. import schema as sch
 from ..errors import PathConfigError
 
-__all__ = ["Segment", "Line", "Arc"]
+__all__ = ["Segment", "Line", "Arc", "Arc3", "Helix"]
 
 
 def _perp(v: np.ndarray) -> np.ndarray:
@@ -34,12 +40,53 @@ def _perp(v: np.ndarray) -> np.ndarray:
     return np.stack((-v[..., 1], v[..., 0]), axis=-1)
 
 
-def _point(value, name: str) -> np.ndarray:
-    return np.array(sch.vector(value, name, 2, error=PathConfigError), dtype=float)
+def _point(value, name: str, length: int | None = 2) -> np.ndarray:
+    if length is None:  # a point in the plane or in space
+        if (isinstance(value, (list, tuple, np.ndarray)) and len(value) not in (2, 3)):
+            raise PathConfigError(name, "a list of 2 (x, y) or 3 (x, y, z) numbers", value)
+        length = len(value) if isinstance(value, (list, tuple, np.ndarray)) else 2
+    return np.array(sch.vector(value, name, length, error=PathConfigError), dtype=float)
+
+
+def _axis(value, name: str) -> np.ndarray:
+    """A unit 3-vector from a non-zero direction."""
+    v = _point(value, name, 3)
+    norm = float(np.linalg.norm(v))
+    if not norm > 1e-12:
+        raise PathConfigError(name, "a non-zero direction (3 numbers)", [float(x) for x in v])
+    return v / norm
+
+
+def plane_axes(normal: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The in-plane axes ``(a, b)`` of the plane with unit ``normal``: ``a`` is the world x axis
+    projected onto the plane (the y axis when the normal is along x), ``b = normal x a``, so the
+    angle about the normal runs counter-clockwise seen from its tip (right-hand rule); for the
+    normal +z they are the x and y axes of the plane.
+
+    Parameters
+    ----------
+    normal : numpy.ndarray, shape (3,)
+        Unit normal.
+
+    Returns
+    -------
+    (numpy.ndarray, numpy.ndarray)
+        Unit vectors, orthogonal to each other and to ``normal``.
+    """
+    ref = np.array([1.0, 0.0, 0.0])
+    if abs(float(normal @ ref)) > 1.0 - 1e-9:
+        ref = np.array([0.0, 1.0, 0.0])
+    a = ref - (ref @ normal) * normal
+    a = a / np.linalg.norm(a)
+    return a, np.cross(normal, a)
 
 
 class Segment(ABC):
-    """A planar curve parameterised by arc length, ``s in [0, length]``."""
+    """A curve parameterised by arc length, ``s in [0, length]``, in the plane (``dim = 2``) or
+    in space (``dim = 3``)."""
+
+    #: 2 for a planar segment (points x, y), 3 for one in space (x, y, z).
+    dim: int = 2
 
     @property
     @abstractmethod
@@ -98,6 +145,20 @@ class Segment(ABC):
         dict
         """
 
+    def curvature_vector(self, s):
+        """``d^2 p / ds^2 = kappa(s) n(s)`` (1/m).
+
+        Parameters
+        ----------
+        s : float or array_like
+            Arc length along the segment, m (0 <= s <= length).
+
+        Returns
+        -------
+        numpy.ndarray, shape (dim,) or (N, dim)
+        """
+        return np.asarray(self.curvature(s))[..., None] * self.normal(s)
+
     def normal(self, s):
         """Left unit normal ``n(s) = perp(t(s)) = [-t_y, t_x]``.
 
@@ -134,21 +195,24 @@ class Segment(ABC):
 
 
 class Line(Segment):
-    """A straight segment from ``start`` to ``end`` (m).
+    """A straight segment from ``start`` to ``end`` (m), in the plane (2-element points) or in
+    space (3-element points).
 
     ``p(s) = p0 + t s`` with ``t = (p1 - p0) / |p1 - p0|``, ``kappa = 0``.
 
     Raises
     ------
     PathConfigError
-        If a point is not two finite numbers or the segment has zero length.
+        If a point is not two (or three) finite numbers, the points differ in length, or the
+        segment has zero length.
     """
 
     def __init__(self, start, end):
-        self._p0 = _point(start, "start")
-        self._p1 = _point(end, "end")
+        self._p0 = _point(start, "start", None)
+        self._p1 = _point(end, "end", len(self._p0))
+        self.dim = len(self._p0)
         d = self._p1 - self._p0
-        self._length = float(math.hypot(d[0], d[1]))
+        self._length = float(math.hypot(d[0], d[1]) if self.dim == 2 else np.linalg.norm(d))
         if not self._length > 0.0:
             raise PathConfigError("end", "a point different from start (a line of length > 0)",
                                   [float(v) for v in end])
@@ -164,10 +228,20 @@ class Line(Segment):
 
     def tangent(self, s):
         s = np.asarray(s, dtype=float)
-        return np.broadcast_to(self._t, s.shape + (2,)).copy()
+        return np.broadcast_to(self._t, s.shape + (self.dim,)).copy()
 
     def curvature(self, s):
         return np.zeros(np.shape(s))
+
+    def normal(self, s):
+        if self.dim == 2:
+            return super().normal(s)
+        return np.zeros(np.shape(s) + (3,))  # no principal normal on a straight line
+
+    def curvature_vector(self, s):
+        if self.dim == 2:
+            return super().curvature_vector(s)
+        return np.zeros(np.shape(s) + (3,))
 
     @property
     def start(self) -> np.ndarray:
@@ -274,3 +348,174 @@ class Arc(Segment):
     def __repr__(self) -> str:
         return (f"Arc(center={self._c.tolist()}, radius={self._r!r}, "
                 f"start_angle={self._a0!r}, sweep={self._sweep!r})")
+
+
+class _Circular3(Segment):
+    """A curve winding about an axis: ``p = c + r (cos a A + sin a B) + h (s / k) n`` with
+    ``a = a0 + sigma s / k``, ``k = sqrt(r^2 + h^2)`` (m per rad of winding)."""
+
+    dim = 3
+
+    def _setup(self, center, radius, axis, start_angle, rise: float, winding: float):
+        self._c = _point(center, "center", 3)
+        self._r = sch.number(radius, "radius", positive=True, error=PathConfigError)
+        self._n = axis
+        self._a0 = sch.number(start_angle, "start_angle", error=PathConfigError)
+        self._u, self._v = plane_axes(axis)
+        self._h = rise                    # rise along the axis per rad of winding, m
+        self._k = math.hypot(self._r, self._h)
+        self._sigma = 1.0 if winding > 0 else -1.0
+        self._length = self._k * abs(winding)
+
+    @property
+    def length(self) -> float:
+        return self._length
+
+    def angle(self, s):
+        """Angle ``a(s) = start_angle + sign s / k`` about the axis (rad).
+
+        Parameters
+        ----------
+        s : float or array_like
+            Arc length along the segment, m (0 <= s <= length).
+
+        Returns
+        -------
+        float or numpy.ndarray
+            rad, shaped like ``s``.
+        """
+        return self._a0 + self._sigma * np.asarray(s, dtype=float) / self._k
+
+    def _radial(self, a):
+        a = np.asarray(a)[..., None]
+        return np.cos(a) * self._u + np.sin(a) * self._v
+
+    def position(self, s):
+        s = np.asarray(s, dtype=float)
+        return (self._c + self._r * self._radial(self.angle(s))
+                + (self._h / self._k) * s[..., None] * self._n)
+
+    def tangent(self, s):
+        a = np.asarray(self.angle(s))[..., None]
+        side = -np.sin(a) * self._u + np.cos(a) * self._v
+        return (self._sigma * self._r / self._k) * side + (self._h / self._k) * self._n
+
+    def curvature(self, s):
+        return np.full(np.shape(s), self._r / self._k**2)
+
+    def normal(self, s):
+        return -self._radial(self.angle(s))
+
+    def curvature_vector(self, s):
+        return -(self._r / self._k**2) * self._radial(self.angle(s))
+
+
+class Arc3(_Circular3):
+    """A circular arc in any plane of space (m, rad).
+
+    Parameters
+    ----------
+    center : (3,) array_like
+        Centre of the circle (m).
+    radius : float
+        Radius ``r > 0`` (m).
+    normal : (3,) array_like
+        Normal of the arc's plane (any length > 0; it is normalised).
+    start_angle : float
+        Angle of the first point about the normal (rad), from the in-plane axis ``A``
+        (:func:`plane_axes`: the world x axis projected onto the plane, the y axis when the
+        normal is along x).
+    sweep : float
+        Signed swept angle (rad), ``0 < |sweep| <= 2 pi``: > 0 counter-clockwise seen from the tip
+        of the normal (right-hand rule).
+
+    Notes
+    -----
+    With ``(A, B)`` the in-plane axes, ``sigma = sign(sweep)`` and ``a(s) = start_angle + sigma s /
+    r``: ``p(s) = c + r (cos a A + sin a B)``, ``t(s) = sigma (-sin a A + cos a B)``,
+    ``d^2 p/ds^2 = -(p - c) / r^2``. Length ``r |sweep|``. With the normal ``[0, 0, 1]`` it is
+    the planar :class:`Arc` at the centre's height.
+    """
+
+    def __init__(self, center, radius, normal, start_angle, sweep):
+        axis = _axis(normal, "normal")
+        sweep = sch.number(sweep, "sweep", error=PathConfigError)
+        if not 0.0 < abs(sweep) <= 2.0 * math.pi + 1e-12:
+            raise PathConfigError("sweep", "a signed angle with 0 < |sweep| <= 2 pi rad", sweep)
+        self._sweep = sweep
+        self._setup(center, radius, axis, start_angle, 0.0, sweep)
+
+    @property
+    def sweep(self) -> float:
+        """Signed swept angle (rad), > 0 counter-clockwise about the normal."""
+        return self._sweep
+
+    def to_dict(self) -> dict:
+        return {"type": "arc3", "center": [float(v) for v in self._c], "radius": self._r,
+                "normal": [float(v) for v in self._n], "start_angle": self._a0,
+                "sweep": self._sweep}
+
+    def __repr__(self) -> str:
+        return (f"Arc3(center={self._c.tolist()}, radius={self._r!r}, normal={self._n.tolist()}, "
+                f"start_angle={self._a0!r}, sweep={self._sweep!r})")
+
+
+class Helix(_Circular3):
+    """A circular helix about an axis (m, rad).
+
+    Parameters
+    ----------
+    center : (3,) array_like
+        The point of the axis at the height of the first point (m).
+    radius : float
+        Radius ``r > 0`` (m).
+    axis : (3,) array_like
+        Direction of the axis (any length > 0; it is normalised); the helix rises along it.
+    pitch : float
+        Rise along the axis per turn (m), signed (< 0: it descends); 0 gives a circle.
+    turns : float
+        Signed number of turns, ``turns != 0``: > 0 counter-clockwise about the axis (right-hand
+        rule), < 0 clockwise.
+    start_angle : float, default 0
+        Angle of the first point about the axis (rad), from the in-plane axis ``A`` of
+        :func:`plane_axes`.
+
+    Notes
+    -----
+    With ``h = pitch / (2 pi)``, ``k = sqrt(r^2 + h^2)``, ``sigma = sign(turns)`` and ``a(s) =
+    start_angle + sigma s / k``:
+
+        p(s) = c + r (cos a A + sin a B) + h (s / k) n,
+        t(s) = (sigma r / k) (-sin a A + cos a B) + (h / k) n,
+        d^2 p/ds^2 = -(r / k^2) (cos a A + sin a B),
+
+    length ``2 pi |turns| k``, constant curvature ``r / k^2``.
+    """
+
+    def __init__(self, center, radius, axis, pitch, turns, start_angle=0.0):
+        unit = _axis(axis, "axis")
+        self._pitch = sch.number(pitch, "pitch", error=PathConfigError)
+        self._turns = sch.number(turns, "turns", error=PathConfigError)
+        if self._turns == 0.0:
+            raise PathConfigError("turns", "a signed number of turns != 0", turns)
+        self._setup(center, radius, unit, start_angle, self._pitch / (2.0 * math.pi),
+                    2.0 * math.pi * self._turns)
+
+    @property
+    def pitch(self) -> float:
+        """Rise along the axis per turn (m)."""
+        return self._pitch
+
+    @property
+    def turns(self) -> float:
+        """Signed number of turns."""
+        return self._turns
+
+    def to_dict(self) -> dict:
+        return {"type": "helix", "center": [float(v) for v in self._c], "radius": self._r,
+                "axis": [float(v) for v in self._n], "pitch": self._pitch,
+                "turns": self._turns, "start_angle": self._a0}
+
+    def __repr__(self) -> str:
+        return (f"Helix(center={self._c.tolist()}, radius={self._r!r}, axis={self._n.tolist()}, "
+                f"pitch={self._pitch!r}, turns={self._turns!r}, start_angle={self._a0!r})")
