@@ -11,6 +11,20 @@ With a drive-side (rotor) mass ``D_i`` (kg) moving with each leg length, the kin
 
 and ``B = M_r^-1 J_a^T``, ``f = M_r^-1 (J_a^T D J_a' p' - M g)``. Without drive mass
 ``B = [e_1 .. e_n] / M`` and ``f = -g``.
+
+:class:`RigidBodyRobot`: a rigid body (task "spatial": position p and roll-pitch-yaw angles,
+m = 6) on n massless prismatic legs from base anchors ``A_i`` to body points ``r_i`` (body frame).
+Leg i's length is ``L_i = |p + R r_i - A_i|``, its force ``u_i`` acts along
+``e_i = (p + R r_i - A_i) / L_i`` at ``R r_i``. Newton-Euler in world coordinates, with
+``omega = E(rpy) rpy'`` and ``I_w = R I_b R^T``:
+
+    M p'' = sum u_i e_i + M g,      I_w omega' + omega x I_w omega = sum u_i (R r_i) x e_i,
+    rpy'' = E^-1 (omega' - E' rpy'),
+
+so ``B = [[W_f / M], [E^-1 I_w^-1 W_t]]`` (``W_f``, ``W_t`` the columns ``e_i`` and
+``(R r_i) x e_i``), ``f = [-g, E^-1 (I_w^-1 (omega x I_w omega) + E' rpy')]``, exactly;
+``J_a = [e_i^T, ((R r_i) x e_i)^T E]`` (``L' = J_a y'``) and ``M_r = diag(M I, E^T I_w E)``
+with ``B = M_r^-1 J_a^T``.
 """
 
 from __future__ import annotations
@@ -21,6 +35,11 @@ import numpy as np
 
 from antibacklash.errors import ArgumentError, UnreachablePoseError
 from antibacklash.robot import TASKS, Drive
+from antibacklash.trajectory.rotation import (
+    rotation_matrix,
+    rpy_jacobian,
+    rpy_jacobian_derivative,
+)
 
 
 class PointMassRobot:
@@ -157,3 +176,145 @@ class Unpacked:
 
     def link_side(self):
         return Unpacked(self._robot.link_side())
+
+
+def _cross(a, b):
+    """Row-wise (or 1-D) cross products, without np.cross's overhead."""
+    return np.stack((a[..., 1] * b[..., 2] - a[..., 2] * b[..., 1],
+                     a[..., 2] * b[..., 0] - a[..., 0] * b[..., 2],
+                     a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]), axis=-1)
+
+
+class RigidBodyRobot:
+    """A rigid body in space on n prismatic legs (see the module text); task "spatial"."""
+
+    task = TASKS["spatial"]
+
+    def __init__(self, base, body, mass: float = 5.0, inertia=(0.05, 0.05, 0.08),
+                 gravity=(0.0, 0.0, 0.0), home=(0.0, 0.0, 0.5, 0.0, 0.0, 0.0),
+                 name: str = "rigid body", min_length: float = 0.05):
+        self.base = np.asarray(base, dtype=float)
+        self.body = np.asarray(body, dtype=float)
+        self.mass = float(mass)
+        self.inertia = np.diag(np.asarray(inertia, dtype=float))
+        self.gravity = np.asarray(gravity, dtype=float)
+        self.home = np.asarray(home, dtype=float)
+        self.name = name
+        self.min_length = min_length
+        self.drive_inertia = np.zeros(len(self.base))
+        self.drives = tuple(Drive(f"leg{i + 1}", "prismatic") for i in range(len(self.base)))
+
+    @classmethod
+    def eight_legs(cls, **kwargs) -> RigidBodyRobot:
+        """Eight legs, anchors on two circles at irregular angles and heights (rank 6)."""
+        a = 2 * math.pi * np.arange(8) / 8 + np.array([0.1, -0.2, 0.25, 0.0, -0.1, 0.3, -0.25, 0.15])
+        b = a + np.array([0.6, -0.5, 0.7, -0.6, 0.5, -0.7, 0.55, -0.45])
+        zb = np.array([0.0, 0.05, -0.03, 0.02, 0.04, -0.05, 0.01, -0.02])
+        zp = np.array([0.02, -0.03, 0.04, -0.01, 0.03, -0.04, 0.0, 0.05])
+        base = np.column_stack((0.6 * np.cos(a), 0.6 * np.sin(a), zb))
+        body = np.column_stack((0.2 * np.cos(b), 0.2 * np.sin(b), zp))
+        return cls(base, body, **kwargs)
+
+    m = property(lambda self: 6)
+    n = property(lambda self: len(self.base))
+    redundancy = property(lambda self: self.n - 6)
+
+    # ------------------------------------------------------------------ kinematics
+    def _legs(self, pose):
+        y = np.asarray(pose, dtype=float)
+        if y.shape != (6,) or not np.isfinite(y).all():
+            raise ArgumentError(f"pose: expected 6 finite values (x, y, z, rx, ry, rz), got {y}")
+        rot = rotation_matrix(y[3:])
+        arm = self.body @ rot.T                       # R r_i, (n, 3)
+        d = y[:3] + arm - self.base
+        length = np.sqrt(np.einsum("ij,ij->i", d, d))
+        short = np.flatnonzero(length < self.min_length)
+        if short.size:
+            raise UnreachablePoseError(y, int(short[0]), f"leg shorter than {self.min_length} m")
+        return length, d / length[:, None], arm, rot
+
+    def _wrench(self, pose):
+        _, e, arm, rot = self._legs(pose)
+        return e.T, _cross(arm, e).T, rot
+
+    def check_reach(self, pose) -> None:
+        self._legs(pose)
+
+    def drive_positions(self, pose) -> np.ndarray:
+        return self._legs(pose)[0]
+
+    def actuator_jacobian(self, pose) -> np.ndarray:
+        wf, wt, _ = self._wrench(pose)
+        return np.hstack((wf.T, wt.T @ rpy_jacobian(np.asarray(pose, float)[3:])))
+
+    def drive_velocity(self, pose, velocity) -> np.ndarray:
+        return self.actuator_jacobian(pose) @ np.asarray(velocity, float)
+
+    def forward_kinematics(self, drives, guess=None) -> np.ndarray:
+        q = np.asarray(drives, dtype=float)
+        y = np.array(self.home if guess is None else guess, dtype=float)
+        for _ in range(50):
+            dy = np.linalg.lstsq(self.actuator_jacobian(y), q - self.drive_positions(y),
+                                 rcond=None)[0]
+            y = y + dy
+            if np.linalg.norm(dy) < 1e-13:
+                return y
+        raise UnreachablePoseError(y, None, "forward kinematics did not converge")
+
+    def null_space(self, pose) -> np.ndarray:
+        wf, wt, _ = self._wrench(pose)
+        _, _, vt = np.linalg.svd(np.vstack((wf, wt)))
+        return vt[6:].T.copy()
+
+    def null_sign_pattern(self, pose, tol: float = 1e-9):
+        if self.redundancy != 1:
+            return None
+        v = self.null_space(pose)[:, 0]
+        return np.where(np.abs(v) > tol, np.sign(v), 0.0)
+
+    # ------------------------------------------------------------------ dynamics
+    def mass_matrix(self, pose) -> np.ndarray:
+        y = np.asarray(pose, dtype=float)
+        rot = rotation_matrix(y[3:])
+        e = rpy_jacobian(y[3:])
+        out = np.zeros((6, 6))
+        out[:3, :3] = self.mass * np.eye(3)
+        out[3:, 3:] = e.T @ rot @ self.inertia @ rot.T @ e
+        return out
+
+    def dynamics(self, pose, velocity):
+        y, v = np.asarray(pose, dtype=float), np.asarray(velocity, dtype=float)
+        wf, wt, rot = self._wrench(y)
+        e = rpy_jacobian(y[3:])
+        iw = rot @ self.inertia @ rot.T
+        omega = e @ v[3:]
+        rhs = np.linalg.solve(iw, np.column_stack((wt, _cross(omega, iw @ omega))))
+        rhs[:, -1] += rpy_jacobian_derivative(y[3:], v[3:]) @ v[3:]
+        rot_part = np.linalg.solve(e, rhs)
+        b = np.vstack((wf / self.mass, rot_part[:, :-1]))
+        return np.concatenate((-self.gravity, rot_part[:, -1])), b
+
+    def acceleration(self, pose, velocity, u) -> np.ndarray:
+        f, b = self.dynamics(pose, velocity)
+        return b @ np.asarray(u, dtype=float) - f
+
+    def kinetic_energy(self, pose, velocity) -> float:
+        v = np.asarray(velocity, dtype=float)
+        return 0.5 * float(v @ self.mass_matrix(pose) @ v)
+
+    def link_side(self) -> RigidBodyRobot:
+        return self
+
+    # ------------------------------------------------------------------ description
+    def describe(self) -> dict:
+        return {"type": "rigid-body", "name": self.name, "m": 6, "n": self.n,
+                "task": [c.name for c in self.task], "drive_kinds": ["prismatic"] * self.n,
+                "source": None}
+
+    def segments(self, pose) -> list[np.ndarray]:
+        y = np.asarray(pose, dtype=float)
+        ends = y[:3] + self.body @ rotation_matrix(y[3:]).T
+        return [np.stack((a, p)) for a, p in zip(self.base, ends)]
+
+    def packed(self, *, rotor_inertia: bool = True):
+        return None

@@ -19,6 +19,7 @@ from ..allocation import Allocation, DriveBounds, distribute
 from ..allocation.patterns import rank as rank_patterns
 from ..errors import BoundsError, ConfigError
 from ..robot import Robot
+from ..trajectory.rotation import orientation_columns, rpy_error
 
 
 def default_rl(robot: Robot, margin: float = 1.0, lb=None, ub=None) -> np.ndarray:
@@ -214,6 +215,34 @@ def per_coordinate(value: np.ndarray, task, key: str, default=None) -> np.ndarra
     raise ConfigError(key, f"one value or {m} of them, one per task coordinate ({names})", got)
 
 
+def pose_difference(y_d, y, columns: slice | None) -> np.ndarray:
+    """``y_d - y`` with the orientation part on SO(3): the feedback error of the controllers.
+
+    The angle columns ``columns`` (:func:`orientation_columns`) take
+    ``-E(rpy)^-1 R_d log(R_d^T R)`` (:func:`~antibacklash.trajectory.rotation.rpy_error`),
+    the rotation from the actual to the desired orientation in the rate space of the angles,
+    instead of a subtraction of angles; every other column is ``y_d - y`` as it is.
+
+    Parameters
+    ----------
+    y_d : numpy.ndarray, shape (m,) or (N, m)
+        Desired poses, m and rad.
+    y : numpy.ndarray, shape (m,)
+        Actual pose, m and rad.
+    columns : slice or None
+        The roll-pitch-yaw columns; None: the plain difference.
+
+    Returns
+    -------
+    numpy.ndarray
+        Shaped like ``y_d``, m and rad.
+    """
+    e = y_d - y
+    if columns is not None:
+        e[..., columns] = -rpy_error(y_d[..., columns], y[columns])
+    return e
+
+
 def _rate(value, key: str) -> float | None:
     if value is None:
         return None
@@ -338,6 +367,8 @@ class Controller(ABC):
                                       "use 'optimal'")
         self.settings = settings
         self.model = model
+        #: The roll-pitch-yaw columns of the task (their feedback on SO(3)), or None.
+        self.orientation = orientation_columns(model.task)
         #: The drive bounds: requirement and limits, and their boxes (N m).
         self.bounds = self._bounds(model, settings, bounds, rl, lb, ub)
         self.reference = None

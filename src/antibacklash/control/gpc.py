@@ -10,7 +10,15 @@ from .. import schema as sch
 from ..allocation import Allocation, distribute
 from ..allocation import qp as daqp_qp
 from ..errors import ConfigError, InfeasibleAllocationError
-from .base import Controller, ControllerSettings, SettingField, gains, kind_weights, per_coordinate
+from .base import (
+    Controller,
+    ControllerSettings,
+    SettingField,
+    gains,
+    kind_weights,
+    per_coordinate,
+    pose_difference,
+)
 
 
 def _horizon(value, key: str) -> int:
@@ -87,6 +95,9 @@ class GPC(Controller):
         y_hat = G U + F,   G = delta^2 (T kron B),
         F_i = y + (i+1) delta y' - (i+1)^2 delta^2 / 2 f,   i = 0..N-1,
 
+    (for the roll-pitch-yaw angles of a spatial task the predicted error ``F_i - w_i`` is
+    ``(F_i - y) + (y - w_i)`` with ``y - w_i`` the SO(3) error in the rate space of the angles,
+    :func:`~antibacklash.control.base.pose_difference`, not a difference of angles),
     the criterion (eq. (24)) J = sum_i (y_hat_i - w_i)^T Q (y_hat_i - w_i) + lam U^T U with w the
     reference poses of the next N samples, and (divided by delta^4, which changes no minimiser)
 
@@ -170,7 +181,10 @@ class GPC(Controller):
         assert d is not None, "reset() binds a reference before step()"
         f, b = self.model.dynamics(pose, velocity)
         free = pose + self._steps * d * velocity - 0.5 * (self._steps * d) ** 2 * f  # F, (N, m)
-        r = (free - self._future(k)) / (d * d)                                    # (F - w) / delta^2
+        if self.orientation is None:
+            r = (free - self._future(k)) / (d * d)                                # (F - w) / delta^2
+        else:  # F - w = (F - y) + (y - w), y - w on SO(3) for the angles
+            r = ((free - pose) - pose_difference(self._future(k), pose, self.orientation)) / (d * d)
         bq = b.T * self.weights                                                   # B^T Q, (n, m)
         return b, bq @ b, bq @ r.T @ self._t
 

@@ -8,7 +8,7 @@ import numpy as np
 
 from .. import schema as sch
 from ..allocation import Allocation
-from .base import Controller, ControllerSettings, SettingField, gains, per_coordinate
+from .base import Controller, ControllerSettings, SettingField, gains, per_coordinate, pose_difference
 
 #: Antibacklash names of IDC/SMC and the distribution method behind each.
 DISTRIBUTION = {"none": "min-norm", "paper": "paper", "paper-literal": "paper-literal",
@@ -31,6 +31,10 @@ class IDC(Controller):
     The new input (eq. (3)) is the PD-corrected reference acceleration
 
         q = y_d'' + K_D (y_d' - y') + K_P (y_d - y),
+
+    with, for the roll-pitch-yaw angles of a spatial task, the SO(3) error
+    ``y_d - y = -E(rpy)^-1 R_d log(R_d^T R)`` in their place
+    (:func:`~antibacklash.control.base.pose_difference`),
 
     and the torques solve ``B(y) u = q + f(y, y')`` through
     :func:`~antibacklash.allocation.distribute`: minimum norm (``"none"``), the paper's five steps
@@ -81,5 +85,8 @@ class IDC(Controller):
         kp, kd = self.gains
         y_d, v_d, a_d = self.desired(k)
         f, b = self.model.dynamics(pose, velocity)
-        q = a_d + kd * (v_d - velocity) + kp * (y_d - pose)
+        if self.orientation is None:
+            q = a_d + kd * (v_d - velocity) + kp * (y_d - pose)
+        else:  # the orientation error on SO(3), in the rate space of the angles
+            q = a_d + kd * (v_d - velocity) + kp * pose_difference(y_d, pose, self.orientation)
         return self.allocate(b, q + f)

@@ -8,7 +8,7 @@ import numpy as np
 
 from .. import schema as sch
 from ..allocation import Allocation
-from .base import Controller, ControllerSettings, SettingField, gains, per_coordinate
+from .base import Controller, ControllerSettings, SettingField, gains, per_coordinate, pose_difference
 from .idc import DISTRIBUTION
 
 
@@ -42,7 +42,10 @@ class SMC(Controller):
         C B_X u = s(k+1) - C [A(k) + Psi(k) - X_d(k+1)]
 
     through :func:`~antibacklash.allocation.distribute` (C B_X is 3 x n and has the null space of
-    B, so the antibacklash term moves nothing).
+    B, so the antibacklash term moves nothing). For the roll-pitch-yaw angles of a spatial task
+    the pose errors ``y - y_d(k)`` in s(k) and ``y - y_d(k+1)`` in ``A(k) - X_d(k+1)`` are the
+    SO(3) error in the rate space of the angles
+    (:func:`~antibacklash.control.base.pose_difference`), not differences of angles.
 
     Parameters
     ----------
@@ -116,10 +119,17 @@ class SMC(Controller):
         a_v = velocity - d * f
         y_d, v_d, _ = self.desired(k)
         y_d1, v_d1, _ = self.desired(k + 1)
-        s = lam * (pose - y_d) + (velocity - v_d)
+        rot = self.orientation
+        if rot is None:
+            s = lam * (pose - y_d) + (velocity - v_d)
+        else:  # the orientation error on SO(3), in the rate space of the angles
+            s = lam * -pose_difference(y_d, pose, rot) + (velocity - v_d)
         s_next = self._decay * s - gain_k * self._switch(s)
         # C [A(k) + Psi(k) - X_d(k+1)], Psi(k) = Psi(k-1) = X(k) - A(k-1) - B_X(k-1) u(k-1)
-        t_y = a_y - y_d1
+        if rot is None:
+            t_y = a_y - y_d1
+        else:  # A(k) - y_d(k+1) = (A(k) - y(k)) + (y(k) - y_d(k+1)), the latter on SO(3)
+            t_y = (a_y - pose) - pose_difference(y_d1, pose, rot)
         t_v = a_v - v_d1
         if self._prev is not None:
             p_ay, p_av, p_by, p_bv = self._prev

@@ -13,6 +13,7 @@ import numpy as np
 
 from ..allocation import boxes, rule
 from ..robot import TASKS
+from ..trajectory.rotation import log_error, orientation_columns
 
 METRICS: dict[str, tuple[str, str]] = {
     "controller": ("", "control law: idc, smc or gpc"),
@@ -24,7 +25,8 @@ METRICS: dict[str, tuple[str, str]] = {
     "max_error_xy_mm": ("mm", "max over time of the position error |e_xy| = |(x, y) - (x_d, y_d)|"),
     "rms_error_xy_mm": ("mm", "root mean square of |e_xy| over time"),
     "max_error_psi_mrad": ("mrad", "max over time of |psi - psi_d| (of the angle coordinates "
-                           "for another task; 0 without one)"),
+                           "for another task, the SO(3) error |log(R_d^T R)| for a spatial "
+                           "one; 0 without one)"),
     "energy_u2": ("N^2 m^2 s", "drive energy measure, integral of u . u dt"),
     "energy_mech": ("J", "mechanical work through the drives, integral of |u . phi'| dt"),
     "sign_changes": ("", "per drive: sign changes of the torque u_i (exact zeros skipped)"),
@@ -43,10 +45,16 @@ TASK_METRICS: dict[str, tuple[str, str]] = {
     "max_error_position_mm": ("mm", "max over time of the norm of the error of the position "
                               "coordinates"),
     "rms_error_position_mm": ("mm", "root mean square over time of that norm"),
-    "max_error_angle_mrad": ("mrad", "max over time and angle coordinates of |e| (0 without one)"),
+    "max_error_angle_mrad": ("mrad", "max over time and angle coordinates of |e| (0 without one); "
+                             "for a spatial task (rx, ry, rz) the orientation error "
+                             "|log(R_d^T R)|, the angle between the desired and the actual "
+                             "orientation"),
+    "rms_error_angle_mrad": ("mrad", "root mean square over time of that angle error"),
 }
 """The generic tracking errors of a run on a robot whose task is not the planar (x, y, psi),
-over the position and the angle coordinates of its task (``robot.task``)."""
+over the position and the angle coordinates of its task (``robot.task``). The orientation of a
+spatial task is measured on SO(3), not by its angles' differences:
+``|log(R_d^T R)|`` (:func:`antibacklash.trajectory.rotation.log_error`)."""
 
 PLANT_METRICS: dict[str, tuple[str, str]] = {
     "gap_crossings": ("", "per drive: flank-to-flank crossings of the gear play"),
@@ -134,7 +142,13 @@ def run_metrics(result) -> dict:
         [j for j, c in enumerate(task) if c.kind == "position"][:2]
     angles = [j for j, c in enumerate(task) if c.kind == "angle"]
     exy = np.hypot(e[:, xy[0]], e[:, xy[1]]) if len(e) else np.zeros(1)
-    angle = np.abs(e[:, angles]).max() if len(e) and angles else 0.0
+    rot = orientation_columns(task)
+    turn = (np.linalg.norm(log_error(result.reference[:, rot], result.pose[:, rot]), axis=1)
+            if rot is not None and len(e) else None)
+    if turn is not None:
+        angle = float(turn.max())
+    else:
+        angle = np.abs(e[:, angles]).max() if len(e) and angles else 0.0
     u = result.u
     out = {
         "controller": result.info.get("controller"),
@@ -156,11 +170,11 @@ def run_metrics(result) -> dict:
         "step_time_us_median": float(np.median(result.step_time) * 1e6) if len(u) else 0.0,
     }
     if tuple(task) != TASKS["planar"]:
-        out.update(task_errors(e, task))
+        out.update(task_errors(e, task, turn))
     return out
 
 
-def task_errors(error: np.ndarray, task) -> dict:
+def task_errors(error: np.ndarray, task, orientation=None) -> dict:
     """The generic tracking errors of :data:`TASK_METRICS` over the coordinates of ``task``.
 
     Parameters
@@ -169,18 +183,27 @@ def task_errors(error: np.ndarray, task) -> dict:
         Pose error over time, m and rad.
     task : sequence of Coordinate
         The task coordinates of its columns.
+    orientation : numpy.ndarray, shape (N,), optional
+        The orientation error ``|log(R_d^T R)|`` over time (rad), for a spatial task; it then
+        stands for the angle columns.
 
     Returns
     -------
     dict
         ``max_error_position_mm``, ``rms_error_position_mm`` (norm over the position
-        coordinates, mm) and ``max_error_angle_mrad`` (max |e| over the angles, mrad).
+        coordinates, mm), ``max_error_angle_mrad`` and ``rms_error_angle_mrad`` (max |e| over
+        the angles, or the orientation error, mrad).
     """
     pos = [j for j, c in enumerate(task) if c.kind == "position"]
     ang = [j for j, c in enumerate(task) if c.kind == "angle"]
     e = np.asarray(error, dtype=float)
     ep = np.linalg.norm(e[:, pos], axis=1) if len(e) and pos else np.zeros(1)
+    if orientation is not None:
+        ea = np.asarray(orientation, dtype=float)
+    else:
+        ea = np.abs(e[:, ang]).max(axis=1) if len(e) and ang else np.zeros(1)
+    ea = ea if ea.size else np.zeros(1)
     return {"max_error_position_mm": float(ep.max() * 1e3),
             "rms_error_position_mm": float(np.sqrt(np.mean(ep**2)) * 1e3),
-            "max_error_angle_mrad": float(np.abs(e[:, ang]).max() * 1e3) if len(e) and ang
-            else 0.0}
+            "max_error_angle_mrad": float(ea.max() * 1e3),
+            "rms_error_angle_mrad": float(np.sqrt(np.mean(ea**2)) * 1e3)}

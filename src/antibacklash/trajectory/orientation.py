@@ -206,6 +206,8 @@ class SpatialOrientation:
 
     def __init__(self, kind: str, values, key: str = "orientation"):
         self.kind = sch.choice(kind, sch.join(key, "type"), SPATIAL_KINDS, error=PathConfigError)
+        if isinstance(values, np.ndarray):
+            values = values.tolist()
         if kind == "constant":
             self.values = np.array([sch.vector(values, sch.join(key, "value"), 3,
                                                error=PathConfigError)])

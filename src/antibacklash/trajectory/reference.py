@@ -372,7 +372,9 @@ class Reference:
         if names != ("x", "y"):
             raise PathConfigError("path", "a robot whose task is planar (x, y, psi) or x, y",
                                   message=f"the paths are planar (x, y, psi); a robot with the "
-                                          f"task ({', '.join(names)}) cannot follow them")
+                                          f"task ({', '.join(names)}) cannot follow them"
+                                          + (" (a path in space has points of 3 elements, "
+                                             "x, y, z)" if "z" in names else ""))
         if self.pose.shape[1] != 3:
             raise PathConfigError("path", "a planar reference (x, y, psi)", self.pose.shape)
         worst = float(np.abs(self.pose[:, 2]).max(initial=0.0))

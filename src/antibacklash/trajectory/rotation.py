@@ -19,16 +19,21 @@ vector of ``R_d^T R`` (the SO(3) logarithm, rad, in the desired frame; :func:`lo
 controllers take it into the rate space of the angles by :func:`rpy_error`.
 
 Every function is vectorised over leading axes (rows of poses). SciPy's
-:class:`scipy.spatial.transform.Rotation` does the conversions, logarithms and slerp.
+:class:`scipy.spatial.transform.Rotation` does the conversion to angles, slerp and the logarithm
+of rotations near pi; the rotation matrix, ``E^-1`` and the logarithm below 3 rad are closed
+forms in NumPy, since the controllers evaluate them at every step of a 1 kHz loop (one SciPy
+conversion costs more than the rest of the orientation error together).
 """
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 from scipy.spatial.transform import Rotation
 
-__all__ = ["rotation_matrix", "rpy_from_matrix", "log_error", "rpy_error", "slerp",
-           "rpy_jacobian", "rpy_jacobian_derivative", "rpy_rates"]
+__all__ = ["orientation_columns", "rotation_matrix", "rpy_from_matrix", "rotation_log", "log_error",
+           "rpy_error", "slerp", "rpy_jacobian", "rpy_jacobian_derivative", "rpy_rates"]
 
 #: The Euler sequence of ``pin.rpy`` in SciPy's notation: extrinsic x, y, z.
 SEQUENCE = "xyz"
@@ -45,6 +50,12 @@ def _rotations(rpy) -> tuple[Rotation, tuple[int, ...]]:
 def rotation_matrix(rpy) -> np.ndarray:
     """The rotation matrix ``R = Rz(rz) Ry(ry) Rx(rx)`` of roll-pitch-yaw angles.
 
+    With ``c_, s_`` the cosines and sines of the angles::
+
+        R = [[cz cy, cz sy sx - sz cx, cz sy cx + sz sx],
+             [sz cy, sz sy sx + cz cx, sz sy cx - cz sx],
+             [-sy,   cy sx,            cy cx]]
+
     Parameters
     ----------
     rpy : array_like, shape (..., 3)
@@ -55,8 +66,52 @@ def rotation_matrix(rpy) -> np.ndarray:
     numpy.ndarray, shape (..., 3, 3)
         Rotation from the platform frame to the world frame.
     """
-    rot, lead = _rotations(rpy)
-    return rot.as_matrix().reshape(lead + (3, 3))
+    a = np.asarray(rpy, dtype=float)
+    if a.shape[-1:] != (3,):
+        raise ValueError(f"rpy: expected 3 angles (rx, ry, rz) on the last axis, got shape "
+                         f"{a.shape}")
+    c, s = np.cos(a), np.sin(a)
+    cx, cy, cz = c[..., 0], c[..., 1], c[..., 2]
+    sx, sy, sz = s[..., 0], s[..., 1], s[..., 2]
+    rows = (np.stack((cz * cy, cz * sy * sx - sz * cx, cz * sy * cx + sz * sx), -1),
+            np.stack((sz * cy, sz * sy * sx + cz * cx, sz * sy * cx - cz * sx), -1),
+            np.stack((-sy, cy * sx, cy * cx), -1))
+    return np.stack(rows, axis=-2)
+
+
+#: Below this angle (rad) :func:`rotation_log` uses the closed form, above it SciPy.
+_CLOSED_FORM = 3.0
+
+
+def rotation_log(matrix) -> np.ndarray:
+    """The rotation vector ``log(R)`` of rotation matrices (rad, ``|log R| <= pi``).
+
+    ``v = vee(R - R^T) = 2 sin(theta) a``, ``cos(theta) = (tr R - 1) / 2``, so ``log R = theta
+    a = theta / (2 sin theta) v`` (the factor 1/2 at theta = 0); rotations within 3 rad of
+    the identity use it, the others SciPy's ``Rotation.as_rotvec``.
+
+    Parameters
+    ----------
+    matrix : array_like, shape (..., 3, 3)
+        Rotation matrices.
+
+    Returns
+    -------
+    numpy.ndarray, shape (..., 3)
+        rad.
+    """
+    r = np.asarray(matrix, dtype=float)
+    v = np.stack((r[..., 2, 1] - r[..., 1, 2], r[..., 0, 2] - r[..., 2, 0],
+                  r[..., 1, 0] - r[..., 0, 1]), axis=-1)
+    sin2 = np.linalg.norm(v, axis=-1)                       # 2 sin(theta)
+    cos2 = r[..., 0, 0] + r[..., 1, 1] + r[..., 2, 2] - 1.0  # 2 cos(theta)
+    theta = np.arctan2(sin2, cos2)
+    factor = np.where(sin2 > 1e-12, theta / np.where(sin2 > 1e-12, sin2, 1.0), 0.5)
+    out = factor[..., None] * v
+    far = theta > _CLOSED_FORM
+    if np.any(far):
+        out[far] = Rotation.from_matrix(r[far].reshape(-1, 3, 3)).as_rotvec()
+    return out
 
 
 def rpy_from_matrix(matrix) -> np.ndarray:
@@ -99,10 +154,8 @@ def log_error(rpy_d, rpy) -> np.ndarray:
     numpy.ndarray, shape (..., 3)
         ``e = log(R_d^T R)``, rad.
     """
-    a, b = np.broadcast_arrays(np.asarray(rpy_d, dtype=float), np.asarray(rpy, dtype=float))
-    rd, lead = _rotations(a)
-    r, _ = _rotations(b)
-    return (rd.inv() * r).as_rotvec().reshape(lead + (3,))
+    rd, r = rotation_matrix(rpy_d), rotation_matrix(rpy)
+    return rotation_log(np.swapaxes(rd, -1, -2) @ r)
 
 
 def rpy_jacobian(rpy) -> np.ndarray:
@@ -175,13 +228,49 @@ def rpy_rates(rpy, omega, alpha=None):
     numpy.ndarray or (numpy.ndarray, numpy.ndarray)
         ``rpy'`` (rad/s), and ``rpy''`` (rad/s^2) when ``alpha`` is given.
     """
-    e = rpy_jacobian(rpy)
-    rate = np.linalg.solve(e, np.asarray(omega, dtype=float)[..., None])[..., 0]
+    a = np.asarray(rpy, dtype=float)
+    rate = _solve_e(a, np.asarray(omega, dtype=float))
     if alpha is None:
         return rate
     rhs = np.asarray(alpha, dtype=float) - np.einsum(
-        "...ij,...j->...i", rpy_jacobian_derivative(rpy, rate), rate)
-    return rate, np.linalg.solve(e, rhs[..., None])[..., 0]
+        "...ij,...j->...i", rpy_jacobian_derivative(a, rate), rate)
+    return rate, _solve_e(a, rhs)
+
+
+def _matrix_one(rpy) -> list[list[float]]:
+    """:func:`rotation_matrix` of one pose, in floats."""
+    cx, cy, cz = (math.cos(v) for v in rpy)
+    sx, sy, sz = (math.sin(v) for v in rpy)
+    return [[cz * cy, cz * sy * sx - sz * cx, cz * sy * cx + sz * sx],
+            [sz * cy, sz * sy * sx + cz * cx, sz * sy * cx - cz * sx],
+            [-sy, cy * sx, cy * cx]]
+
+
+def _rpy_error_one(rpy_d, rpy) -> list[float] | None:
+    """:func:`rpy_error` of one pose in floats (None beyond the closed form's 3 rad)."""
+    d, r = _matrix_one(rpy_d), _matrix_one(rpy)
+    w = [[sum(r[i][k] * d[j][k] for k in range(3)) for j in range(3)] for i in range(3)]
+    v = (w[2][1] - w[1][2], w[0][2] - w[2][0], w[1][0] - w[0][1])   # 2 sin(theta) a
+    sin2 = math.sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2])
+    theta = math.atan2(sin2, w[0][0] + w[1][1] + w[2][2] - 1.0)
+    if theta > _CLOSED_FORM:
+        return None
+    f = theta / sin2 if sin2 > 1e-12 else 0.5
+    wx, wy, wz = f * v[0], f * v[1], f * v[2]
+    cy, sy = math.cos(rpy[1]), math.sin(rpy[1])
+    cz, sz = math.cos(rpy[2]), math.sin(rpy[2])
+    rx = (cz * wx + sz * wy) / cy
+    return [rx, -sz * wx + cz * wy, wz + sy * rx]
+
+
+def _solve_e(rpy: np.ndarray, w: np.ndarray) -> np.ndarray:
+    """``E(rpy)^-1 w`` in closed form: the first two rows of E are ``Rz(rz) [cy rx', ry']``, so
+    ``rx' = (cz w_x + sz w_y) / cy``, ``ry' = -sz w_x + cz w_y``, ``rz' = w_z + sy rx'``."""
+    cy, sy = np.cos(rpy[..., 1]), np.sin(rpy[..., 1])
+    cz, sz = np.cos(rpy[..., 2]), np.sin(rpy[..., 2])
+    wx, wy, wz = w[..., 0], w[..., 1], w[..., 2]
+    rx = (cz * wx + sz * wy) / cy
+    return np.stack((rx, -sz * wx + cz * wy, wz + sy * rx), axis=-1)
 
 
 def rpy_error(rpy_d, rpy) -> np.ndarray:
@@ -204,9 +293,14 @@ def rpy_error(rpy_d, rpy) -> np.ndarray:
     numpy.ndarray, shape (..., 3)
         rad.
     """
-    e = log_error(rpy_d, rpy)
-    world = np.einsum("...ij,...j->...i", rotation_matrix(rpy_d), e)
-    return rpy_rates(np.broadcast_to(np.asarray(rpy, dtype=float), world.shape), world)
+    a, b = np.asarray(rpy_d, dtype=float), np.asarray(rpy, dtype=float)
+    if a.shape == b.shape == (3,):  # one pose, a step of a controller: in floats
+        one = _rpy_error_one(a.tolist(), b.tolist())
+        if one is not None:
+            return np.array(one)
+    rd, r = rotation_matrix(a), rotation_matrix(b)
+    world = rotation_log(r @ np.swapaxes(rd, -1, -2))  # log(R R_d^T) = R_d log(R_d^T R)
+    return _solve_e(np.broadcast_to(np.asarray(rpy, dtype=float), world.shape), world)
 
 
 def slerp(rpy_a, rpy_b, u) -> np.ndarray:
@@ -232,3 +326,24 @@ def slerp(rpy_a, rpy_b, u) -> np.ndarray:
     u = np.asarray(u, dtype=float)
     out = Slerp([0.0, 1.0], ends)(np.clip(u.reshape(-1), 0.0, 1.0)).as_euler(SEQUENCE)
     return out.reshape(u.shape + (3,))
+
+
+def orientation_columns(task) -> slice | None:
+    """The columns of the roll-pitch-yaw angles ``(rx, ry, rz)`` in a task, or None.
+
+    Parameters
+    ----------
+    task : sequence of Coordinate or str
+        The robot's task coordinates (or their names).
+
+    Returns
+    -------
+    slice or None
+        ``slice(3, 6)`` for the task "spatial"; None for a task without them (planar: psi is
+        one angle about a fixed axis, its difference is its error).
+    """
+    names = tuple(getattr(c, "name", c) for c in task)
+    for j in range(len(names) - 2):
+        if names[j:j + 3] == ("rx", "ry", "rz"):
+            return slice(j, j + 3)
+    return None

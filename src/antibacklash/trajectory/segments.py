@@ -41,6 +41,8 @@ def _perp(v: np.ndarray) -> np.ndarray:
 
 
 def _point(value, name: str, length: int | None = 2) -> np.ndarray:
+    if isinstance(value, np.ndarray) and value.ndim == 1:
+        value = value.tolist()
     if length is None:  # a point in the plane or in space
         if (isinstance(value, (list, tuple, np.ndarray)) and len(value) not in (2, 3)):
             raise PathConfigError(name, "a list of 2 (x, y) or 3 (x, y, z) numbers", value)
