@@ -23,6 +23,7 @@ nav:
       - Sweeps on several machines: sweeps.md
       - Results in Python: guide/results.md
       - Scenario files and the robot: guide/scenarios.md
+      - Path files, planar and in space: guide/paths.md
       - Any parallel robot from a URDF: guide/robots.md
       - When things go wrong: guide/errors.md
       - The code, tests, speed: guide/development.md

@@ -17,6 +17,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import PathConfigError
+from ..trajectory.reference import rows_for_task
 
 
 @dataclass(frozen=True)
@@ -44,13 +45,19 @@ class PathDynamics:
 def path_dynamics(robot, path, s, lo_segment=None, hi_segment=None) -> PathDynamics:
     """:class:`PathDynamics` of ``robot`` along ``path`` at path lengths ``s`` (m).
 
-    The paths are planar (x, y, psi); a robot whose task is (x, y) takes their x and y, for a
-    path that keeps psi = 0 (:class:`~antibacklash.errors.PathConfigError` otherwise).
+    A planar path (x, y, psi): a robot whose task is (x, y) takes its x and y, for a path that
+    keeps psi = 0 (:class:`~antibacklash.errors.PathConfigError` otherwise). A path in space
+    gives its poses and derivatives in the robot's task coordinates
+    (:func:`~antibacklash.trajectory.rows_for_task`: a translation with the identity
+    orientation for a spatial robot).
     """
     s = np.asarray(s, dtype=float)
     pose, d1, d2 = path.geometry(s, lo_segment, hi_segment)
     names = tuple(c.name for c in robot.task)
-    if names != ("x", "y", "psi"):
+    own = tuple(getattr(path, "coordinates", ("x", "y", "psi")))
+    if own != ("x", "y", "psi"):
+        pose, d1, d2 = (rows_for_task(a, own, robot.task) for a in (pose, d1, d2))
+    elif names != ("x", "y", "psi"):
         if names != ("x", "y"):
             raise PathConfigError("path", "a robot whose task is planar (x, y, psi) or x, y",
                                   message=f"the paths are planar (x, y, psi); a robot with the "
