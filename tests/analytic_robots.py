@@ -35,11 +35,6 @@ import numpy as np
 
 from antibacklash.errors import ArgumentError, UnreachablePoseError
 from antibacklash.robot import TASKS, Drive
-from antibacklash.trajectory.rotation import (
-    rotation_matrix,
-    rpy_jacobian,
-    rpy_jacobian_derivative,
-)
 
 
 class PointMassRobot:
@@ -176,6 +171,30 @@ class Unpacked:
 
     def link_side(self):
         return Unpacked(self._robot.link_side())
+
+
+def rotation_matrix(rpy) -> np.ndarray:
+    """R = Rz(rz) Ry(ry) Rx(rx) of one pose (written out, independent of the package)."""
+    cx, cy, cz = (math.cos(v) for v in rpy)
+    sx, sy, sz = (math.sin(v) for v in rpy)
+    return np.array([[cz * cy, cz * sy * sx - sz * cx, cz * sy * cx + sz * sx],
+                     [sz * cy, sz * sy * sx + cz * cx, sz * sy * cx - cz * sx],
+                     [-sy, cy * sx, cy * cx]])
+
+
+def rpy_jacobian(rpy) -> np.ndarray:
+    """E with omega = E rpy' (world angular velocity) of one pose."""
+    cy, sy, cz, sz = math.cos(rpy[1]), math.sin(rpy[1]), math.cos(rpy[2]), math.sin(rpy[2])
+    return np.array([[cz * cy, -sz, 0.0], [sz * cy, cz, 0.0], [-sy, 0.0, 1.0]])
+
+
+def rpy_jacobian_derivative(rpy, rate) -> np.ndarray:
+    """dE/dt along rpy' = rate."""
+    cy, sy, cz, sz = math.cos(rpy[1]), math.sin(rpy[1]), math.cos(rpy[2]), math.sin(rpy[2])
+    dy, dz = rate[1], rate[2]
+    return np.array([[-sz * cy * dz - cz * sy * dy, -cz * dz, 0.0],
+                     [cz * cy * dz - sz * sy * dy, -sz * dz, 0.0],
+                     [-cy * dy, 0.0, 0.0]])
 
 
 def _cross(a, b):

@@ -302,6 +302,32 @@ def test_reach_checks_name_the_leg():
 
 
 # ------------------------------------------------------------------------ closed loop
+def test_the_analytic_rigid_body_meets_the_interface():
+    from antibacklash.robot import ParallelRobot
+
+    body = RigidBodyRobot.eight_legs()
+    assert isinstance(body, ParallelRobot) and (body.m, body.n, body.redundancy) == (6, 8, 2)
+    pose = body.home + np.array([0.01, -0.02, 0.03, 0.1, -0.05, 0.2])
+    vel = np.array([0.1, 0.2, -0.1, 0.5, -0.3, 0.4])
+    u = np.arange(8) - 3.5
+    f, b = body.dynamics(pose, vel)
+    assert np.linalg.matrix_rank(b) == 6
+    np.testing.assert_allclose(b @ body.null_space(pose), 0.0, atol=1e-14)
+    np.testing.assert_allclose(body.mass_matrix(pose) @ b, body.actuator_jacobian(pose).T,
+                               atol=1e-14)
+    h = 1e-6
+    jac = np.column_stack([(body.drive_positions(pose + h * e) - body.drive_positions(pose - h * e))
+                           / (2 * h) for e in np.eye(6)])
+    np.testing.assert_allclose(body.actuator_jacobian(pose), jac, atol=1e-8)
+    # energy balance without gravity: d/dt T = u . L'
+    acc = body.acceleration(pose, vel, u)
+    rate = (body.kinetic_energy(pose + h * vel, vel + h * acc)
+            - body.kinetic_energy(pose - h * vel, vel - h * acc)) / (2 * h)
+    assert rate == pytest.approx(u @ body.drive_velocity(pose, vel), rel=1e-6)
+    np.testing.assert_allclose(body.forward_kinematics(body.drive_positions(pose)), pose,
+                               atol=1e-12)
+
+
 @pytest.fixture(scope="module")
 def robot():
     return RigidBodyRobot.eight_legs(gravity=(0.0, 0.0, -9.81))
@@ -373,3 +399,17 @@ def test_idc_brings_an_orientation_error_back_along_its_axis(robot):
     along = errors @ axis
     off = np.linalg.norm(errors - along[:, None] * axis, axis=1)
     assert off.max() < 0.01 * size[0]
+
+
+def test_a_turn_across_the_wrap_of_rz_is_tracked(robot):
+    """rz from 3.0 to -3.0 rad is a turn of 0.28 rad through pi: the reference's angles jump by
+    2 pi there, the controller's SO(3) error and the loop's divergence check do not."""
+    c = CENTRE
+    ref = Path([Line(c, c + [0.002, 0.0, 0.0])],
+               orientation=SpatialOrientation.smooth([[0.0, 0.0, 3.0], [0.0, 0.0, -3.0]])).sample(
+        trapezoidal(0.05, 1.0), 1e-3)
+    assert np.abs(np.diff(ref.pose[:, 5])).max() > 6.0           # the jump of the angles
+    res = simulate(RigidPlant(robot), IDC(robot, rl=pattern(robot, ref.pose[0])), ref)
+    m = res.metrics()
+    assert not res.partial and m["max_error_angle_mrad"] < 3.0     # of a 0.28 rad turn in 90 ms
+    assert m["max_error_position_mm"] < 0.05

@@ -22,6 +22,7 @@ from ..errors import (
 )
 from ..plants import Plant, RigidPlant
 from ..robot import Robot
+from ..trajectory.rotation import orientation_columns, rpy_error
 from .result import Result
 
 #: A run whose tracking error exceeds this (m, or rad for psi) is stopped as diverged.
@@ -155,6 +156,7 @@ def simulate(plant, controller, reference, /, *args, noise: dict | None = None, 
     plant_log: dict[str, list] = {}
 
     controller.reset(reference)
+    rot = orientation_columns(model.task)
     v0 = reference.velocity[0] if initial_velocity is None else np.asarray(initial_velocity, float)
     plant.reset(reference.pose[0], v0)
     pose, vel = plant.pose.copy(), plant.velocity.copy()
@@ -163,6 +165,11 @@ def simulate(plant, controller, reference, /, *args, noise: dict | None = None, 
         out["pose"][k], out["velocity"][k] = pose, vel
         dvel[k] = plant.drive_velocity()
         err = np.abs(pose - reference.pose[k]).max()
+        if not err <= divergence_limit and rot is not None and np.isfinite(pose).all():
+            # the angles of a spatial task wrap at +-pi: their error is the SO(3) one
+            e = np.abs(pose - reference.pose[k])
+            e[rot] = np.abs(rpy_error(reference.pose[k][rot], pose[rot]))
+            err = e.max()
         if not err <= divergence_limit:
             done, message = k, (f"diverged at step {k} (t = {reference.t[k]:.4f} s): tracking error "
                                 f"{err:.3g} exceeds {divergence_limit:g}")
