@@ -413,3 +413,9 @@ def test_a_turn_across_the_wrap_of_rz_is_tracked(robot):
     m = res.metrics()
     assert not res.partial and m["max_error_angle_mrad"] < 3.0     # of a 0.28 rad turn in 90 ms
     assert m["max_error_position_mm"] < 0.05
+    from matplotlib.figure import Figure
+
+    from antibacklash.simulation.plot import plot_orientation
+
+    line = plot_orientation(res, Figure().add_subplot()).axes[0].lines[0].get_ydata()
+    assert line.max() == pytest.approx(m["max_error_angle_mrad"])  # not the 2 pi of the angles

@@ -16,6 +16,7 @@ import numpy as np
 
 from .. import files as _files
 from ..errors import ArgumentError
+from ..trajectory.rotation import log_error, orientation_columns
 
 __all__ = ["KINDS", "TIME_LABEL", "axes_of", "legend_outside", "plot", "plot_orientation",
            "plot_torques", "plot_tracking", "run_label", "save"]
@@ -194,7 +195,8 @@ def plot_tracking(result, ax=None, *, label: str | None = None, path=None, legen
 
 def plot_orientation(result, ax=None, *, label: str | None = None, path=None,
                      legend: bool = True, **style):
-    """The orientation error ``e_psi(t) = psi - psi_d`` of a run, mrad.
+    """The orientation error ``e_psi(t) = psi - psi_d`` of a run, mrad (for a spatial task
+    ``|log(R_d^T R)|``, the angle between the desired and the actual orientation).
 
     Parameters
     ----------
@@ -219,6 +221,11 @@ def plot_orientation(result, ax=None, *, label: str | None = None, path=None,
     if "psi" in names:
         j = names.index("psi")
         return _error_line(result, result.error[:, j] * 1e3, r"orientation error $e_\psi$ [mrad]",
+                           ax, label, path, legend, style)
+    rot = orientation_columns(task or ())
+    if rot is not None:  # a spatial task: the angle between the orientations, on SO(3)
+        turn = np.linalg.norm(log_error(result.reference[:, rot], result.pose[:, rot]), axis=1)
+        return _error_line(result, turn * 1e3, r"orientation error $|\log(R_d^T R)|$ [mrad]",
                            ax, label, path, legend, style)
     angles = [j for j, c in enumerate(task or ()) if c.kind == "angle"]  # another task
     values = (np.abs(result.error[:, angles]).max(axis=1) if angles
