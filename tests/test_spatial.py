@@ -242,6 +242,10 @@ def test_translation_paths_and_task_conversions():
         ref.for_task(TASKS["planar"])
     with pytest.raises(PathConfigError, match="3 elements"):
         Path.stadium().sample(trapezoidal(0.5, 5.0)).for_task(TASKS["translation"])
+    with pytest.raises(PathConfigError, match="ry reaches 85 deg: the roll-pitch-yaw angles "
+                                              "are singular"):
+        spatial_path(orientation=SpatialOrientation.smooth(
+            [[0.0, 0.0, 0.0], [0.0, 0.0, 0.0], [0.0, math.radians(85.0), 0.0], [0.0, 0.0, 0.0]]))
     d = path_from_dict(spatial_path().to_dict())
     np.testing.assert_allclose(d.pose(np.linspace(0, d.length, 11)),
                                spatial_path().pose(np.linspace(0, d.length, 11)), atol=1e-15)

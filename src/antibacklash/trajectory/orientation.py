@@ -13,6 +13,10 @@ starts, ``psi_m`` at the end of the path). Inside segment ``k``, with ``u = (s -
   across junctions and needs no stops.
 
 With a time law ``s(t)``: ``psi' = psi_s s'`` and ``psi'' = psi_s s'' + psi_ss s'^2``.
+
+A path in space takes a :class:`SpatialOrientation` instead: roll-pitch-yaw angles at the
+segment ends, interpolated on SO(3) (slerp or the same quintic blend of one rotation), whose
+angle rates follow from the angular velocity, ``rpy' = E(rpy)^-1 omega``.
 """
 
 from __future__ import annotations

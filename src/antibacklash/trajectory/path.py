@@ -39,15 +39,11 @@ from .. import schema as sch
 from ..errors import PathConfigError, UnreachablePoseError
 from .laws import Profile, TimeLaw, trapezoidal
 from .orientation import Orientation, SpatialOrientation
-from .reference import Reference, rows_for_task
+from .reference import TASK_COORDINATES, Reference, rows_for_task
 from .segments import Arc, Line, Segment
 
-#: The task coordinates of a path's poses by its task.
-COORDINATES = {"planar": ("x", "y", "psi"), "translation": ("x", "y", "z"),
-               "spatial": ("x", "y", "z", "rx", "ry", "rz")}
-
 __all__ = ["Path", "Schedule", "default_reference", "POSITION_TOLERANCE", "TANGENT_TOLERANCE",
-           "PSI_SLOPE_TOLERANCE", "DEFAULT_V_MAX", "DEFAULT_A_MAX", "DEFAULT_PERIOD"]
+           "PSI_SLOPE_TOLERANCE", "PITCH_LIMIT", "DEFAULT_V_MAX", "DEFAULT_A_MAX", "DEFAULT_PERIOD"]
 
 POSITION_TOLERANCE = 1e-9
 """Largest gap between the end of a segment and the start of the next (m)."""
@@ -57,6 +53,9 @@ TANGENT_TOLERANCE = 1e-6
 
 PSI_SLOPE_TOLERANCE = 1e-9
 """Largest jump of dpsi/ds at a junction without a stop, ``linear`` psi law (rad/m)."""
+
+PITCH_LIMIT = math.radians(80.0)
+"""Largest |ry| of a spatial path's orientation (rad): the angles are singular at +-pi/2."""
 
 DEFAULT_V_MAX = 0.5
 """Speed limit of the default reference (m/s)."""
@@ -235,7 +234,7 @@ class Path:
                                           "(3-element points, arc3, helix)")
         self.task = "planar" if self.dim == 2 else (
             "translation" if self.spatial is None else "spatial")
-        self.coordinates = COORDINATES[self.task]
+        self.coordinates = TASK_COORDINATES[self.task]
         if isinstance(psi, Orientation):
             self.orientation = psi
         elif isinstance(psi, (int, float, np.integer, np.floating)) and not isinstance(psi, bool):
@@ -251,6 +250,10 @@ class Path:
         # Sections between stops: (first segment, last segment) and their path-length range.
         bounds = [0, *self.stops, m]
         self._sections = [(bounds[i], bounds[i + 1] - 1) for i in range(len(bounds) - 1)]
+        if self.task == "spatial":  # 32 points of each segment
+            u = np.linspace(0.0, 1.0, 33)
+            s = (self.boundaries[:-1, None] + self.lengths[:, None] * u).ravel()
+            self._check_pitch(self.pose(s)[:, 4])
 
     # ------------------------------------------------------------------------------ checks
     @staticmethod
@@ -309,6 +312,16 @@ class Path:
                             f"the angular rate per length jumps by {jump:.4g} rad/m between "
                             f"segments[{k - 1}] and segments[{k}] (slerp orientation): put a "
                             f"stop there (stops = [{k}]) or use orientation type \"smooth\""))
+
+    def _check_pitch(self, ry) -> None:
+        """The roll-pitch-yaw angles are singular at ry = +-pi/2: refuse a schedule whose |ry|
+        exceeds :data:`PITCH_LIMIT` (its angle rates grow as 1 / cos ry)."""
+        worst = float(np.abs(ry).max(initial=0.0))
+        if worst > PITCH_LIMIT:
+            raise PathConfigError(
+                "orientation", "", message=(
+                    f"ry reaches {math.degrees(worst):.4g} deg: the roll-pitch-yaw angles are "
+                    f"singular at ry = +-90 deg; keep |ry| <= {math.degrees(PITCH_LIMIT):g} deg"))
 
     # ---------------------------------------------------------------------------- geometry
     @property
