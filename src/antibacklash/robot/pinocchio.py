@@ -215,7 +215,7 @@ class PinocchioRobot:
                        f"configuration ({self._worst_loop(self._q_ref)})", source)
         jc = self._closure_jacobian(q0)
         rank = _rank(jc)
-        if rank < generic:
+        if rank < generic and not self._overconstrained(q0, rank):
             raise _err("closures", f"the closure Jacobian loses rank at home (rank {rank} of "
                        f"{generic}): a singular assembly", source)
         # the independent closure rows, once: a rank-revealing QR of Jc^T
@@ -683,6 +683,24 @@ class PinocchioRobot:
                 return q
             q = self._step(q, -np.linalg.lstsq(jc, res, rcond=None)[0])
         return None
+
+    def _overconstrained(self, q0, rank: int) -> bool:
+        """Whether the closure rows lose rank at every assembled configuration near ``q0``
+        (an overconstrained mechanism, such as a fourth parallelogram arm repeating the
+        others' orientation constraint), not only at ``q0`` (a singular assembly): the loops
+        are closed again from small steps along the closures' null space (tangent motions);
+        False when none closes (an isolated assembly)."""
+        jc = self._closure_jacobian(q0)
+        _, _, vt = np.linalg.svd(jc)
+        tangent = vt[rank:]
+        rng = np.random.default_rng(0)
+        near = []
+        for _ in range(3):
+            dq = 0.02 * rng.standard_normal(len(tangent)) @ tangent
+            qn = self._close(self._step(q0, dq))
+            if qn is not None:
+                near.append(_rank(self._closure_jacobian(qn)))
+        return bool(near) and max(near) == rank
 
     def _worst_loop(self, q) -> str:
         self._eval(q)
