@@ -189,3 +189,30 @@ def test_bad_delta_descriptions_name_the_file_and_element(changes, where, what, 
         load_robot(path)
     msg = str(info.value)
     assert "\n" not in msg and msg.startswith(f"{path}: {where}") and what in msg, msg
+
+
+def test_gpc_weighs_every_translation_coordinate_as_a_position(delta):
+    """The default output weights come from the coordinate kinds: x, y, z are positions (1
+    each), not the planar task's [1, 1, 0.01] for (x, y, psi)."""
+    from antibacklash.control import GPC
+
+    np.testing.assert_array_equal(GPC(delta).weights, [1.0, 1.0, 1.0])
+    np.testing.assert_array_equal(GPC(delta, q=[1.0, 2.0, 3.0]).weights, [1.0, 2.0, 3.0])
+
+
+def test_the_dynamics_along_a_path_in_space(delta):
+    """timing.path_dynamics of a 3-D line: b = a s'' + c2 s'^2 + c0 equals y'' + f of the robot
+    at the same state (the planner's constraint rows)."""
+    from antibacklash.timing.along import path_dynamics
+    from antibacklash.trajectory import Line, Path
+
+    path = Path([Line([-0.05, 0.02, -0.45], [0.05, -0.03, -0.38])])
+    s = np.linspace(0.0, path.length, 4)
+    dyn = path_dynamics(delta, path, s)
+    tangent = (np.array([0.05, -0.03, -0.38]) - [-0.05, 0.02, -0.45]) / path.length
+    sd, sdd = 0.7, 3.0
+    for k in range(s.size):
+        f, b = delta.dynamics(dyn.pose[k], tangent * sd)
+        np.testing.assert_allclose(dyn.B[k], b, rtol=1e-12)
+        np.testing.assert_allclose(dyn.a[k] * sdd + dyn.c2[k] * sd**2 + dyn.c0[k],
+                                   tangent * sdd + f, rtol=1e-9, atol=1e-9)

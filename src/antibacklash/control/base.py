@@ -176,7 +176,8 @@ def kind_weights(task) -> np.ndarray:
 def per_coordinate(value: np.ndarray, task, key: str, default=None) -> np.ndarray:
     """A per-coordinate setting fitted to a robot's task: ``m`` values as they are, equal values
     (a single number) repeated m times, and the planar default ``default(TASKS["planar"])``
-    replaced by ``default(task)``.
+    replaced by ``default(task)`` (also for a task of three other coordinates: the
+    translation x, y, z takes ``[1, 1, 1]``, not the planar ``[1, 1, 0.01]``).
 
     Parameters
     ----------
@@ -200,15 +201,15 @@ def per_coordinate(value: np.ndarray, task, key: str, default=None) -> np.ndarra
     """
     m = len(task)
     a = np.asarray(value, dtype=float)
-    if a.shape == (m,):
-        return a
-    if a.size and np.all(a == a.reshape(-1)[0]):
-        return np.full(m, float(a.reshape(-1)[0]))
-    if default is not None:
+    if default is not None:  # first: a task of 3 other coordinates (x, y, z) takes its own
         from ..robot import TASKS
 
         if np.array_equal(a, default(TASKS["planar"])):
             return default(task)
+    if a.shape == (m,):
+        return a
+    if a.size and np.all(a == a.reshape(-1)[0]):
+        return np.full(m, float(a.reshape(-1)[0]))
     names = ", ".join(c.name for c in task)
     got = [int(v) if float(v).is_integer() else float(v) for v in a.reshape(-1)]
     raise ConfigError(key, f"one value or {m} of them, one per task coordinate ({names})", got)

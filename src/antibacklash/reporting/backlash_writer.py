@@ -20,6 +20,7 @@ from ..studies.paper import fmt
 from . import figures
 from .writing import (
     SCENARIO_NAME,
+    error_columns,
     failing_cleanly,
     open_study_folder,
     run_folder_name,
@@ -57,18 +58,20 @@ def study_markdown(doc: dict) -> str:
     unit = play_of(doc["runs"][0])[1] if doc["runs"] else "arcmin"
     symbol = "'" if unit == "arcmin" else unit
     effort = _effort_unit(doc)
+    err, _, ang = error_columns(doc["robot"])
     lines = ["# antibacklash: backlash study", "",
              f"Robot `{doc['robot']['name']}`, backlash plant, {sc['samples']} samples at "
              f"{sc['period'] * 1e3:g} ms, rl = {sc['rl']} {effort}. Gap crossings and contact loss "
              "count from the start of the path (the first 50 ms after the plant's reset, while "
              "the gears take up their play, lie in the settling rest).", "",
-             f"| play [{symbol}] | run | max e_xy [mm] | max e_psi [mrad] | energy u.u | gap crossings | "
+             f"| play [{symbol}] | run | {err[0]} | {ang[0]} | energy u.u | gap crossings | "
              f"contact loss | sign changes (command) | min margin [{effort}] |",
              "|---|---|---|---|---|---|---|---|---|"]
     for m in doc["runs"]:
         flag = " (partial)" if m.get("partial") else ""
-        lines.append(f"| {play_of(m)[0]:g} | {run_label(m)}{flag} | {m['max_error_xy_mm']:.4f} | "
-                     f"{m['max_error_psi_mrad']:.4f} | {m['energy_u2']:.0f} | {m['gap_crossings']} | "
+        lines.append(f"| {play_of(m)[0]:g} | {run_label(m)}{flag} | {fmt(m.get(err[1]), '.4f')} | "
+                     f"{fmt(m.get(ang[1]) if ang[1] else None, '.4f')} | {m['energy_u2']:.0f} | "
+                     f"{m['gap_crossings']} | "
                      f"{[round(v, 3) for v in m['contact_loss_fraction']]} | {m['sign_changes']} | "
                      f"{fmt(m['min_margin_nm'], '.3f')} |")
     lines += ["", "## Maximum tracking error against play", ""]
@@ -81,7 +84,7 @@ def study_markdown(doc: dict) -> str:
         for label in dict.fromkeys(run_label(m) for m in doc["runs"]):
             by = {play_of(m)[0]: m for m in doc["runs"] if run_label(m) == label}
             if lo in by and hi in by:
-                a, b = by[lo]["max_error_xy_mm"], by[hi]["max_error_xy_mm"]
+                a, b = by[lo][err[1]], by[hi][err[1]]
                 lines.append(f"| {label} | {a:.4f} | {b:.4f} | {b / a:.2f} |")
     else:
         lines.append("(one play only: study several plays for the dependence on the play)")

@@ -25,6 +25,7 @@ from . import figures
 from .trajectory import plot_reference
 from .writing import (
     FORMATS,
+    error_columns,
     failing_cleanly,
     open_study_folder,
     run_folder_name,
@@ -63,11 +64,12 @@ def summary_markdown(doc: dict) -> str:
     str
     """
     sc = doc["scenario"]
+    columns = error_columns(doc["robot"])
     lines = ["# antibacklash: experiment summary", "",
              f"Robot `{doc['robot']['name']}` ({_drive_count(doc['robot'])}), "
              f"plant `{sc['plant']['type']}`, {sc['samples']} samples at {sc['period'] * 1e3:g} ms "
              f"({sc['duration_s']:.3f} s simulated, samples x period), rl = {sc['rl']} N m.", "",
-             "| controller | antibacklash | max e_xy [mm] | rms e_xy [mm] | max e_psi [mrad] | "
+             f"| controller | antibacklash | {' | '.join(h for h, _ in columns)} | "
              "energy u.u [N²m²s] | energy mech [J] | sign changes | min margin [N m] | "
              "infeasible | peak torque [N m] | step [us] |",
              "|---|---|---|---|---|---|---|---|---|---|---|---|"]
@@ -78,8 +80,9 @@ def summary_markdown(doc: dict) -> str:
         infeasible = (f"{m['infeasible_steps']}"
                       if m["antibacklash"] != "none" or limits else "-")
         lines.append(
-            f"| {m['controller'].upper()}{flag} | {m['antibacklash']} | {m['max_error_xy_mm']:.4f} | "
-            f"{m['rms_error_xy_mm']:.4f} | {m['max_error_psi_mrad']:.4f} | {m['energy_u2']:.1f} | "
+            f"| {m['controller'].upper()}{flag} | {m['antibacklash']} | "
+            f"{' | '.join(fmt(m.get(k), '.4f') if k else '-' for _, k in columns)} | "
+            f"{m['energy_u2']:.1f} | "
             f"{m['energy_mech']:.2f} | {m['sign_changes']} | {fmt(m['min_margin_nm'], '.3f')} | "
             f"{infeasible} | {[round(v, 1) for v in m['peak_torque_nm']]} | "
             f"{m['step_time_us_median']:.0f} |")

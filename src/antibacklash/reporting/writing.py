@@ -35,6 +35,33 @@ FORMATS = ("png", "pdf", "svg")
 SCENARIO_NAME = "scenario.toml"
 
 
+def error_columns(robot: dict) -> list[tuple[str, str | None]]:
+    """The tracking-error columns of a summary table for a robot's description (``task``).
+
+    The planar robots' x-y error ``|(e_x, e_y)|`` and orientation error ``|e_psi|``; for a task
+    in space the position error ``|(e_x, e_y, e_z)|`` and the orientation error (the angle of
+    ``R_d^T R``; none for a translation task).
+
+    Parameters
+    ----------
+    robot : dict
+        The robot's ``describe()`` as a summary document holds it.
+
+    Returns
+    -------
+    list of (str, str or None)
+        (header, metric key) for the maximum and rms position error (mm) and the maximum
+        orientation error (mrad); the key None where the task has no orientation.
+    """
+    task = robot.get("task")
+    if task in ("translation", "spatial"):
+        return [("max e_pos [mm]", "max_error_position_mm"),
+                ("rms e_pos [mm]", "rms_error_position_mm"),
+                ("max e_ang [mrad]", "max_error_angle_mrad" if task == "spatial" else None)]
+    return [("max e_xy [mm]", "max_error_xy_mm"), ("rms e_xy [mm]", "rms_error_xy_mm"),
+            ("max e_psi [mrad]", "max_error_psi_mrad")]
+
+
 def write_scenario(folder: OutputFolder, scenario, name: str = SCENARIO_NAME) -> bool:
     """Write ``scenario`` as ``name`` into the folder (``antibacklash run`` on it reproduces the
     runs), where its robot can be written as a robot table (``to_dict``); a robot built in
