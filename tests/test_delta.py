@@ -216,3 +216,25 @@ def test_the_dynamics_along_a_path_in_space(delta):
         np.testing.assert_allclose(dyn.B[k], b, rtol=1e-12)
         np.testing.assert_allclose(dyn.a[k] * sdd + dyn.c2[k] * sd**2 + dyn.c0[k],
                                    tangent * sdd + f, rtol=1e-9, atol=1e-9)
+
+
+def test_the_delta_scenario_keeps_every_drive_sign():
+    """The first 0.15 s of examples/scenario_delta.toml (up from the pick point and into the
+    first arc at 20 m/s^2): without antibacklash the drives change sign, with it none does and
+    no step misses the requirement, with the same tracking."""
+    import tomllib
+
+    from antibacklash.scenario import scenario_from_dict
+
+    examples = ROBOTS.parent
+    d = tomllib.loads((examples / "scenario_delta.toml").read_text())
+    d.update(duration=0.15, runs=[{"type": "idc", "antibacklash": "none"},
+                                  {"type": "idc", "antibacklash": "optimal",
+                                   "unload_rate": 1000.0}])
+    scen = scenario_from_dict(d, base_dir=examples, source="scenario_delta.toml")
+    np.testing.assert_array_equal(scen.rl, [-1.0, 1.0, -1.0, 1.0])
+    none, keep = (scen.simulate(spec).metrics() for spec in scen.runs)
+    assert sum(none["sign_changes"]) > 0
+    assert keep["sign_changes"] == [0, 0, 0, 0] and keep["infeasible_steps"] == 0
+    assert keep["min_margin_nm"] >= -1e-9
+    assert keep["max_error_position_mm"] < 2 * none["max_error_position_mm"]
