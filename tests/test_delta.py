@@ -122,7 +122,7 @@ def test_the_closures_hold_on_every_row_and_the_platform_keeps_its_orientation(d
 def test_the_mjcf_twin_gives_the_same_dynamics(delta):
     """delta4.xml (one top-level body, closure frames as sites) is the same tree."""
     twin = load_robot(ROBOTS / "delta4_mjcf.toml")
-    assert twin.describe()["type"] == "urdf" or twin.m == 3
+    assert twin.table["type"] == "mjcf" and twin.source.endswith("delta4_mjcf.toml")
     assert twin.model.nv == delta.model.nv == 23
     rng = np.random.default_rng(9)
     for pose, vel in _poses(rng, 4):

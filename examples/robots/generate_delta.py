@@ -18,7 +18,7 @@ The tree and its loop closures (the robot TOML names the closures):
   that constraint, so one of the 21 closure rows is dependent at every assembled pose (the robot
   keeps the independent rows, chosen once at the reference configuration).
 
-Every joint's zero is the home pose (the platform 0.40 m below the base plane, upper arms 18.6
+Every joint's zero is the home pose (the platform 0.40 m below the base plane, upper arms 17.2
 degrees below the horizontal), so the reference configuration is q = 0. Sizes: base circle
 radius 0.2 m, platform anchor radius 0.06 m, upper arm 0.25 m, forearm rods 0.5 m, 0.08 m apart.
 Masses: upper arm 0.35 kg, rod 0.05 kg, universal-joint cross and platform hinge 0.01 kg each,
