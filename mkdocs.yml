@@ -27,6 +27,7 @@ nav:
       - Scenario files and the robot: guide/scenarios.md
       - Path files, planar and in space: guide/paths.md
       - Any parallel robot from a URDF: guide/robots.md
+      - Spatial robots, a Delta and a Stewart platform: guide/spatial.md
       - When things go wrong: guide/errors.md
       - The code, tests, speed: guide/development.md
   - Notebooks:
