@@ -19,11 +19,15 @@ nav:
       - The backlash study: guide/backlash.md
       - Gears that stay engaged, motor-side sensing: guide/continuity.md
       - Backlash-free motion within the limits: guide/planning.md
+      - The backlash-free workspace: guide/workspace.md
+      - Designing for a larger backlash-free workspace: guide/workspace-design.md
       - Sweeps, reports, animations: guide/studies.md
       - Sweeps on several machines: sweeps.md
       - Results in Python: guide/results.md
       - Scenario files and the robot: guide/scenarios.md
+      - Path files, planar and in space: guide/paths.md
       - Any parallel robot from a URDF: guide/robots.md
+      - Spatial robots, a Delta and a Stewart platform: guide/spatial.md
       - When things go wrong: guide/errors.md
       - The code, tests, speed: guide/development.md
   - Notebooks:
@@ -38,6 +42,7 @@ nav:
       - control: api/control.md
       - plants: api/plants.md
       - timing: api/timing.md
+      - workspace: api/workspace.md
       - simulation: api/simulation.md
       - scenario: api/scenario.md
       - studies: api/studies.md

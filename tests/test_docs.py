@@ -115,10 +115,14 @@ API_MODULES = ["antibacklash", "antibacklash.provenance", "antibacklash.kernel_c
         "reporting.workspace", "reporting.animation", "reporting.report",
         "reporting.experiment_writer", "reporting.backlash_writer", "reporting.methods_writer",
         "reporting.plan_writer", "reporting.sweep_writer", "reporting.writing",
-        "reporting.folder", "studies.paper", "studies.backlash_study", "studies.methods",
+        "reporting.folder", "trajectory.rotation", "studies.paper", "studies.backlash_study",
+        "studies.methods",
         "studies.coincidence", "studies.plan", "studies.sweep", "studies.sweep.values", "studies.workspace",
+        "studies.design", "reporting.design_writer",
         "studies.single_run", "studies.stopping", "studies.progress", "robot.parameters",
         "robot.mixed", "robot.pinocchio", "robot.loading", "robot.units", "plants.gear", "plants.sensing",
+        "workspace", "workspace.inclusion", "workspace.maps", "studies.backlash_free",
+        "reporting.workspace_writer", "cli.workspace",
         "schema", "files", "deprecations")]
 
 

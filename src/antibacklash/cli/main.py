@@ -29,6 +29,7 @@ from ..provenance import provenance
 from ..robot.interface import effort_unit
 from ..robot.units import effort_document, in_effort_units
 from . import conventions
+from .workspace import add_workspace_command
 
 DASHBOARD = "127.0.0.1:8787"  # --dashboard alone: loopback (studies.sweep.runner.DASHBOARD)
 
@@ -237,6 +238,12 @@ def signs_table(robot, ranked, margin: float, limit: int | None = None) -> str:
 
 
 # ---------------------------------------------------------------------------------------- path
+def _cmd_design(args) -> int:
+    from .design import run_design_command
+
+    return run_design_command(args)
+
+
 def _cmd_path(args) -> int:
     from .path import run_path_command
 
@@ -629,6 +636,8 @@ def build_parser() -> argparse.ArgumentParser:
                     help="skip the smooth time-optimal law and its checks")
     conventions.add_format_option(pl)
 
+    add_workspace_command(sub)
+
     sweep = sub.add_parser("sweep", help="run a parameter sweep on Dask (results.csv, figure)")
     sweep.add_argument("sweep", help="sweep TOML file (base scenario + [grid] / [random])")
     sweep.add_argument("--out", default="out/sweep", help="output folder (default: %(default)s)")
@@ -678,6 +687,9 @@ def build_parser() -> argparse.ArgumentParser:
     anim.add_argument("--result", metavar="DIR",
                       help="draw a saved run (a folder with result.npz, e.g. out/run/runs/"
                            "02_idc_optimal) instead of simulating a scenario")
+    from .design import add_design_command
+
+    add_design_command(sub, _cmd_design)
     conventions.add_level_options_to_commands(parser)
     return parser
 
