@@ -157,3 +157,70 @@ class Unpacked:
 
     def link_side(self):
         return Unpacked(self._robot.link_side())
+
+
+def _rpy_matrix(rpy) -> np.ndarray:
+    """R = Rz(rz) Ry(ry) Rx(rx) (the roll-pitch-yaw angles of Pinocchio's ``pin.rpy``)."""
+    rx, ry, rz = (float(v) for v in rpy)
+    cx, sx, cy, sy, cz, sz = (math.cos(rx), math.sin(rx), math.cos(ry), math.sin(ry),
+                              math.cos(rz), math.sin(rz))
+    return np.array([[cz * cy, cz * sy * sx - sz * cx, cz * sy * cx + sz * sx],
+                     [sz * cy, sz * sy * sx + cz * cx, sz * sy * cx - cz * sx],
+                     [-sy, cy * sx, cy * cx]])
+
+
+class PlatformRobot:
+    """A rigid platform in space on n prismatic legs, for the drawings (kinematics only).
+
+    Leg i runs from the base anchor ``a_i`` to the platform anchor ``p + R b_i`` (R of the
+    roll-pitch-yaw angles); its drive is its length. Task ``"spatial"`` (x, y, z, rx, ry, rz;
+    m = 6) or, with ``task="translation"``, a point-like platform that does not turn (m = 3).
+    ``segments(pose)`` gives one (2, 3) polyline per leg, base to platform, as a URDF robot's
+    do for a task other than the planar ones.
+    """
+
+    def __init__(self, base, platform, task: str = "spatial", name: str = "hexapod",
+                 height: float = 0.5):
+        self.base = np.asarray(base, dtype=float)
+        self.anchors = np.asarray(platform, dtype=float)
+        self.task = TASKS[task]
+        self.name = name
+        self.drives = tuple(Drive(f"leg{i + 1}", "prismatic") for i in range(len(self.base)))
+        self.home = np.zeros(len(self.task))
+        self.home[2] = height
+        self.gravity = np.array([0.0, 0.0, -9.81])
+
+    @classmethod
+    def stewart(cls, n: int = 8, task: str = "spatial", **kwargs) -> PlatformRobot:
+        """Base anchors on a circle of 0.5 m at z = 0, platform anchors on one of 0.2 m,
+        turned by 30 deg (an eight-leg layout for n = 8)."""
+        a = 2 * math.pi * np.arange(n) / n
+        base = np.column_stack((0.5 * np.cos(a), 0.5 * np.sin(a), np.zeros(n)))
+        b = a + math.pi / 6
+        plat = np.column_stack((0.2 * np.cos(b), 0.2 * np.sin(b), np.zeros(n)))
+        return cls(base, plat, task, **kwargs)
+
+    m = property(lambda self: len(self.task))
+    n = property(lambda self: len(self.base))
+    redundancy = property(lambda self: self.n - self.m)
+
+    def _tips(self, pose) -> np.ndarray:
+        y = np.asarray(pose, dtype=float)
+        if y.shape != (self.m,) or not np.isfinite(y).all():
+            raise ArgumentError(f"pose: expected {self.m} finite values, got {y}")
+        rot = _rpy_matrix(y[3:6]) if self.m == 6 else np.eye(3)
+        return y[:3] + self.anchors @ rot.T
+
+    def drive_positions(self, pose) -> np.ndarray:
+        return np.linalg.norm(self._tips(pose) - self.base, axis=1)
+
+    def describe(self) -> dict:
+        return {"type": "platform", "name": self.name, "m": self.m, "n": self.n,
+                "task": [c.name for c in self.task], "drive_kinds": ["prismatic"] * self.n,
+                "source": None}
+
+    def segments(self, pose) -> list[np.ndarray]:
+        return [np.stack((a, tip)) for a, tip in zip(self.base, self._tips(pose))]
+
+    def packed(self, *, rotor_inertia: bool = True):
+        return None

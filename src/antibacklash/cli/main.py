@@ -184,10 +184,14 @@ def _describe_any(robot) -> str:
 
 
 def _drawing(robot):
-    """The robot drawn at its home pose (its ``segments``)."""
+    """The robot drawn at its home pose (its ``segments``): on 3-D axes for a spatial task."""
     from matplotlib.figure import Figure
 
+    from ..reporting.scene3d import is_spatial, robot_figure
     from ..reporting.trajectory import draw_robot
+
+    if is_spatial(robot.task):
+        return robot_figure(robot)
 
     fig = Figure(figsize=(5, 5))
     ax = fig.add_subplot()

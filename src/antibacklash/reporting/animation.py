@@ -8,7 +8,9 @@ zero; link 2 and the platform neutral), the reference path of E (dashed) and the
 far, the time. Right: the drive torques against time with a cursor at the current time.
 
 Frames are taken every ``1 / (fps * period)`` samples, so the animation plays in real time at
-about ``fps`` frames per second (25 by default) and stays small. ``.gif`` files are written with
+about ``fps`` frames per second (25 by default) and stays small. A spatial robot (task x, y, z,
+and rx, ry, rz) is drawn on 3-D axes (:mod:`.scene3d`) with its legs coloured so, in at most
+:data:`MAX_FRAMES_3D` frames (a lower frame rate for a longer run, still in real time). ``.gif`` files are written with
 Matplotlib's Pillow writer; ``.mp4`` files with FFmpeg from the optional ``imageio-ffmpeg``
 package (``pip install 'antibacklash[video]'``).
 """
@@ -29,10 +31,11 @@ from matplotlib.patches import Polygon
 from .. import files as _files
 from ..errors import AnimationError
 from ..studies.single_run import choose_run, single_run
+from .scene3d import draw_robot_3d, equal_box, is_spatial, scene_points
 
 logger = logging.getLogger(__name__)
 
-__all__ = ["NEAR_ZERO", "NEGATIVE", "POSITIVE", "SUFFIXES", "ZERO_BAND", "animate",
+__all__ = ["MAX_FPS_3D", "MAX_FRAMES_3D", "NEAR_ZERO", "NEGATIVE", "POSITIVE", "SUFFIXES", "ZERO_BAND", "animate",
            "animate_result", "animate_saved", "choose_run", "frame_indices", "leg_frames",
            "sign_colors"]
 
@@ -41,6 +44,9 @@ POSITIVE, NEGATIVE, NEAR_ZERO = "#d62728", "#1f77b4", "#9a9a9a"
 #: Default half-width of the "near zero" band, N m.
 ZERO_BAND = 0.1
 SUFFIXES = (".gif", ".mp4")
+#: The most frames of a 3-D animation and its highest frame rate, 1/s (each 3-D frame takes
+#: longer to draw): a longer run plays in real time at a lower frame rate.
+MAX_FRAMES_3D, MAX_FPS_3D = 60, 12.5
 
 
 def _writer(out: Path, fps: float):
@@ -116,7 +122,9 @@ def animate_result(robot, result, out, *, reference=None, fps: float = 25.0, dpi
     robot : ParallelRobot
         Drawn at the run's poses (``robot.joint_positions`` of the n-RRR; any other robot by
         the first n polylines of its ``segments(pose)``, one per drive from its base to the
-        platform: :func:`leg_frames`).
+        platform: :func:`leg_frames`). A robot whose task lies in space (x, y, z) is drawn on
+        3-D axes (:func:`~antibacklash.reporting.scene3d.draw_robot_3d`), in at most
+        :data:`MAX_FRAMES_3D` frames.
     result : Result
         The run (:func:`antibacklash.simulation.simulate`).
     out : path-like
@@ -146,6 +154,9 @@ def animate_result(robot, result, out, *, reference=None, fps: float = 25.0, dpi
     count = len(result.t)
     if count == 0:
         raise AnimationError("the run has no samples to animate")
+    if is_spatial(getattr(robot, "task", ())):
+        return _animate_spatial(robot, result, out, reference=reference, fps=fps, dpi=dpi,
+                                zero_band=zero_band, title=title, progress=progress)
     idx, rate = frame_indices(count, result.period, fps)
     writer, rc = _writer(out, rate)
     n = robot.n
@@ -256,6 +267,109 @@ def animate_result(robot, result, out, *, reference=None, fps: float = 25.0, dpi
                 clock.set_text(f"t = {result.t[k]:6.3f} s")
                 writer.grab_frame()
     return out
+
+
+def _animate_spatial(robot, result, out: Path, *, reference, fps: float, dpi: int,
+                     zero_band: float, title: str | None, progress) -> Path:
+    """:func:`animate_result` of a robot whose task lies in space: the robot on 3-D axes (the
+    first n polylines, one per drive, coloured by the sign of its effort), the reference path
+    (dashed) and the path travelled; the efforts against time on the right. At most
+    :data:`MAX_FRAMES_3D` frames, played in real time."""
+    count = len(result.t)
+    duration = max(count * result.period, result.period)
+    idx, rate = frame_indices(count, result.period,
+                              min(fps, MAX_FPS_3D, MAX_FRAMES_3D / duration))
+    writer, rc = _writer(out, rate)
+    n = robot.n
+    ref_pose = np.asarray(reference.pose if reference is not None else result.reference)
+    u = result.u
+    units = [d.effort_unit for d in robot.drives]
+    band_unit = units[0] if len(set(units)) == 1 else "N m or N"
+
+    fig = Figure(figsize=(10.0, 5.6), dpi=dpi)
+    FigureCanvasAgg(fig)
+    grid = fig.add_gridspec(n, 2, width_ratios=(1.35, 1.0), left=0.02, right=0.98, top=0.92,
+                            bottom=0.16, wspace=0.12, hspace=0.15)
+    ax = fig.add_subplot(grid[:, 0], projection="3d")
+    ax.computed_zorder = False
+    scene = draw_robot_3d(ax, robot, result.pose[idx[0]], label=False)
+    points = [ref_pose[:, :3], result.pose[:, :3]]
+    points += [scene_points(robot, result.pose[k]) for k in idx[:: max(1, len(idx) // 8)]]
+    equal_box(ax, np.vstack(points), zoom=0.95)
+    ax.set_xlabel("$x$ [m]", fontsize=8)
+    ax.set_ylabel("$y$ [m]", fontsize=8)
+    ax.set_zlabel("$z$ [m]", fontsize=8)
+    ax.tick_params(labelsize=6)
+    ax.view_init(elev=24.0, azim=-58.0)
+    ax.plot(*ref_pose[:, :3].T, "--", color="#e377c2", lw=1.2, zorder=8)
+    travelled, = ax.plot([], [], [], color="k", lw=1.0, zorder=9)
+    clock = ax.text2D(0.02, 0.97, "", transform=ax.transAxes, va="top", fontsize=9,
+                      family="monospace")
+    fig.legend(handles=[Line2D([], [], color=POSITIVE, lw=4, label="$u_i > 0$"),
+                        Line2D([], [], color=NEGATIVE, lw=4, label="$u_i < 0$"),
+                        Line2D([], [], color=NEAR_ZERO, lw=4,
+                               label=f"$|u_i| \\leq$ {zero_band:g} {band_unit}"),
+                        Line2D([], [], color="#e377c2", ls="--", label="reference path"),
+                        Line2D([], [], color="k", label="path travelled")],
+               loc="lower left", bbox_to_anchor=(0.02, 0.01), fontsize=7, ncol=5, frameon=False)
+    if title is None:
+        info = result.info
+        title = f"{str(info.get('controller', '?')).upper()}, antibacklash: " \
+                f"{info.get('antibacklash', '?')}"
+        if result.partial:
+            title += " (partial run)"
+    ax.set_title(title, fontsize=10)
+
+    cursors, dots = [], []
+    first = None
+    for i in range(n):
+        tax = fig.add_subplot(grid[i, 1], sharex=first)
+        first = first or tax
+        tax.axhspan(-zero_band, zero_band, color="0.9")
+        tax.axhline(0.0, color="0.5", lw=0.6)
+        tax.plot(result.t, u[:, i], color="0.25", lw=0.9)
+        if result.rl[i]:
+            tax.axhline(result.rl[i], color="0.4", lw=0.7, ls=":")
+        cursors.append(tax.axvline(result.t[0], color="k", lw=0.8))
+        dots.append(tax.plot([], [], "o", ms=4, zorder=5)[0])
+        tax.set_ylabel(f"$u_{{{i + 1}}}$ [{units[i]}]", fontsize=7, rotation=0, ha="right",
+                       va="center")
+        tax.tick_params(labelsize=6)
+        tax.yaxis.set_major_locator(_few_ticks())
+        if i < n - 1:
+            tax.tick_params(labelbottom=False)
+    assert first is not None
+    first.set_xlim(result.t[0], result.t[-1])
+    fig.axes[-1].set_xlabel("time $t$ [s]", fontsize=8)
+
+    out.parent.mkdir(parents=True, exist_ok=True)
+    import matplotlib
+
+    from ..studies.progress import bar
+
+    with matplotlib.rc_context(rc), warnings.catch_warnings(), \
+            bar(len(idx), "frames", progress, unit="frame") as frames_bar, \
+            _files.replacing(out) as tmp:  # whole or not at all: a full disk keeps no stub
+        warnings.simplefilter("ignore", UserWarning)
+        with writer.saving(fig, str(tmp), dpi):
+            for k in idx:
+                frames_bar.update(1)
+                colors = sign_colors(u[k], zero_band)
+                scene.update(result.pose[k], colors)
+                for i in range(n):
+                    cursors[i].set_xdata([result.t[k], result.t[k]])
+                    dots[i].set_data([result.t[k]], [u[k, i]])
+                    dots[i].set_color(colors[i])
+                travelled.set_data_3d(*result.pose[: k + 1, :3].T)
+                clock.set_text(f"t = {result.t[k]:6.3f} s")
+                writer.grab_frame()
+    return out
+
+
+def _few_ticks():
+    from matplotlib.ticker import MaxNLocator
+
+    return MaxNLocator(3)
 
 
 def leg_frames(robot, pose) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

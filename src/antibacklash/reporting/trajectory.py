@@ -17,6 +17,7 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
 from ..simulation.plot import save
+from .scene3d import draw_robot_3d, equal_box, is_spatial, scene_points
 
 __all__ = ["plot_reference", "draw_robot", "save_fig3", "FIG3_NAME"]
 
@@ -118,6 +119,8 @@ def plot_reference(reference, robot, path=None, *, fig=None) -> Figure:
     matplotlib.figure.Figure
     """
     path = path if path is not None else reference.path
+    if is_spatial(getattr(robot, "task", ())):
+        return _plot_spatial_reference(reference, robot, path, fig)
     t = reference.t
     p, v, a = reference.pose, reference.velocity, reference.acceleration
     # a platform that does not turn: its three flat orientation panels are left out (the title
@@ -149,7 +152,86 @@ def plot_reference(reference, robot, path=None, *, fig=None) -> Figure:
     ]
     if not turning:
         del cols[1]
-    colors = ("tab:blue", "tab:orange")
+    _columns(fig, gs, t, cols)
+    fig.suptitle("Desired trajectory with the kinematic characteristics\n"
+                 + _info(reference, path, None if turning else p[0, 2]), fontsize=11)
+    return fig
+
+
+def _plot_spatial_reference(reference, robot, path, fig) -> Figure:
+    """:func:`plot_reference` of a robot whose task lies in space: the path in 3-D with the
+    robot at the start, and x, y, z (and rx, ry, rz where the platform turns) against time."""
+    t = reference.t
+    p, v, a = reference.pose, reference.velocity, reference.acceleration
+    names = [c.name for c in robot.task][: p.shape[1]]
+    pos = [j for j, c in enumerate(robot.task[: p.shape[1]]) if c.kind == "position"]
+    ang = [j for j, c in enumerate(robot.task[: p.shape[1]]) if c.kind == "angle"]
+    turning = bool(ang) and bool(np.ptp(p[:, ang]) > 0 or np.any(v[:, ang]) or np.any(a[:, ang]))
+    if fig is None:
+        fig = Figure(figsize=(17.0 if turning else 14.0, 9.0), layout="constrained")
+        FigureCanvasAgg(fig)
+    gs = fig.add_gridspec(3, 4 if turning else 3, width_ratios=(1.8,) + (1.0,) * (
+        3 if turning else 2), wspace=0.08)
+    ax = fig.add_subplot(gs[:, 0], projection="3d")
+    ax.computed_zorder = False  # the path over the platform it passes through
+    draw_robot_3d(ax, robot, p[0])
+    ax.plot(*p[:, :3].T, color=_PATH, lw=2.0, label="path of the platform point", zorder=8)
+    ax.plot(*p[0, :3], "o", color=_PATH, ms=6, label="start", zorder=9)
+    if path is not None and getattr(path, "stops", None):
+        for stop in path.stops:
+            q = np.asarray(path.pose(path.boundaries[stop]), dtype=float).ravel()
+            if q.size >= 3:
+                ax.plot(*q[:3], "X", color="k", ms=7,
+                        label="stop" if stop == path.stops[0] else None)
+    equal_box(ax, np.vstack((scene_points(robot, p[0]), p[:, :3])), zoom=0.9)
+    ax.set_xlabel("$x$ [m]")
+    ax.set_ylabel("$y$ [m]")
+    ax.set_zlabel("$z$ [m]")
+    ax.tick_params(labelsize=7)
+    ax.view_init(elev=24.0, azim=-58.0)
+    ax.set_title("desired path and robot at the start pose")
+    ax.legend(loc="upper center", bbox_to_anchor=(0.5, 0.02), ncol=3, fontsize=8, frameon=False)
+
+    def curves(arr, dots):
+        return [(arr[:, j], f"${dots}{{{_tex(names[j])}}}$") for j in pos]
+
+    cols = [
+        ("platform point", [
+            ("position [m]", curves(p, "")),
+            ("velocity [m/s]", curves(v, "\\dot")),
+            ("acceleration [m/s$^2$]", curves(a, "\\ddot")),
+        ]),
+        ("orientation (roll-pitch-yaw)", [
+            ("angle [rad]", [(p[:, j], f"${_tex(names[j])}$") for j in ang]),
+            ("angle rate [rad/s]", [(v[:, j], f"$\\dot{{{_tex(names[j])}}}$") for j in ang]),
+            ("angle acceleration [rad/s$^2$]",
+             [(a[:, j], f"$\\ddot{{{_tex(names[j])}}}$") for j in ang]),
+        ]),
+        ("along the path", [
+            ("path length $s$ [m]", [(reference.s, "s")]),
+            ("path speed $\\dot s$ [m/s]", [(reference.s_dot, "$\\dot s$")]),
+            ("tangential acceleration $\\ddot s$ [m/s$^2$]", [(reference.s_ddot, "$\\ddot s$")]),
+        ]),
+    ]
+    if not turning:
+        del cols[1]
+    _columns(fig, gs, t, cols)
+    info = _info(reference, path, None)
+    if ang and not turning:
+        info += ", orientation constant: " + ", ".join(f"{names[j]} = {p[0, j]:g}" for j in ang) \
+            + " rad"
+    fig.suptitle("Desired trajectory with the kinematic characteristics\n" + info, fontsize=11)
+    return fig
+
+
+def _tex(name: str) -> str:
+    """A coordinate's name as math text: rx -> r_x."""
+    return f"{name[0]}_{name[1:]}" if len(name) > 1 and name[0] == "r" else name
+
+
+def _columns(fig, gs, t, cols) -> None:
+    """The columns of kinematic characteristics right of the path panel (one per group)."""
+    colors = ("tab:blue", "tab:orange", "tab:green")
     for c, (title, rows) in enumerate(cols, start=1):
         first = None
         for r, (ylabel, curves) in enumerate(rows):
@@ -170,6 +252,11 @@ def plot_reference(reference, robot, path=None, *, fig=None) -> Figure:
                 ax.set_xlabel("time $t$ [s]")
             else:
                 ax.tick_params(labelbottom=False)
+
+
+def _info(reference, path, psi) -> str:
+    """The title's second line: path length, samples, period, duration, the law (and the
+    constant orientation ``psi``, rad, of a platform that does not turn)."""
     law = reference.law
     info = (f"{len(reference)} samples, period {reference.period * 1e3:g} ms, "
             f"duration {reference.duration:.4g} s")
@@ -180,10 +267,9 @@ def plot_reference(reference, robot, path=None, *, fig=None) -> Figure:
         info += f", law: {spec.pop('type', 'law')} (" + ", ".join(
             f"{k} = {v:g}" if isinstance(v, (int, float)) else f"{k} = {v}"
             for k, v in spec.items()) + ")"
-    if not turning:
-        info += f", orientation constant: $\\psi$ = {p[0, 2]:g} rad"
-    fig.suptitle("Desired trajectory with the kinematic characteristics\n" + info, fontsize=11)
-    return fig
+    if psi is not None:
+        info += f", orientation constant: $\\psi$ = {psi:g} rad"
+    return info
 
 
 def save_fig3(reference, robot, file, path=None, *, dpi: int = 120) -> FilePath:

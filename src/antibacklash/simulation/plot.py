@@ -187,14 +187,18 @@ def plot_tracking(result, ax=None, *, label: str | None = None, path=None, legen
         return _error_line(result, np.hypot(e[:, 0], e[:, 1]) * 1e3,
                            "position error $|e_{xy}|$ [mm]", ax, label, path, legend, style)
     pos = [j for j, c in enumerate(result.task) if c.kind == "position"]  # another task
-    return _error_line(result, np.linalg.norm(e[:, pos], axis=1) * 1e3,
-                       f"position error $|e|$ ({', '.join(names[j] for j in pos)}) [mm]", ax,
+    which = [names[j] for j in pos]
+    ylabel = ("position error $|e_{xyz}|$ [mm]" if which == ["x", "y", "z"] else
+              f"position error $|e|$ ({', '.join(which)}) [mm]")
+    return _error_line(result, np.linalg.norm(e[:, pos], axis=1) * 1e3, ylabel, ax,
                        label, path, legend, style)
 
 
 def plot_orientation(result, ax=None, *, label: str | None = None, path=None,
                      legend: bool = True, **style):
-    """The orientation error ``e_psi(t) = psi - psi_d`` of a run, mrad.
+    """The orientation error ``e_psi(t) = psi - psi_d`` of a run, mrad; of a task with the
+    roll-pitch-yaw angles rx, ry, rz the angle ``|log(R_d^T R)|`` of the rotation from the
+    desired orientation to the actual one.
 
     Parameters
     ----------
@@ -220,12 +224,40 @@ def plot_orientation(result, ax=None, *, label: str | None = None, path=None,
         j = names.index("psi")
         return _error_line(result, result.error[:, j] * 1e3, r"orientation error $e_\psi$ [mrad]",
                            ax, label, path, legend, style)
+    if all(a in names for a in _RPY):  # a platform that turns in space: the angle of R_d^T R
+        cols = [names.index(a) for a in _RPY]
+        values = _rotation_error(result.reference[:, cols], result.pose[:, cols])
+        return _error_line(result, values * 1e3,
+                           r"orientation error $|\log(R_d^{\mathsf{T}} R)|$ [mrad]", ax, label,
+                           path, legend, style)
     angles = [j for j, c in enumerate(task or ()) if c.kind == "angle"]  # another task
     values = (np.abs(result.error[:, angles]).max(axis=1) if angles
               else np.zeros(len(result.t)))
     what = ", ".join(names[j] for j in angles) if angles else "no angle coordinate"
     return _error_line(result, values * 1e3, f"orientation error max $|e|$ ({what}) [mrad]", ax,
                        label, path, legend, style)
+
+
+#: The roll-pitch-yaw coordinates of a spatial task.
+_RPY = ("rx", "ry", "rz")
+
+
+def _rotation_error(rpy_d, rpy) -> np.ndarray:
+    """The angle ``|log(R_d^T R)|`` (rad, in [0, pi]) of the rotation from the desired
+    orientation to the actual one, ``R = Rz(rz) Ry(ry) Rx(rx)`` of roll-pitch-yaw angles
+    (..., 3): ``2 atan2(|v|, |w|)`` of the unit quaternion (w, v) of ``R_d^T R``, exact near zero
+    where the arccos of ``(trace - 1) / 2`` is not."""
+    from scipy.spatial.transform import Rotation
+
+    a = np.asarray(rpy_d, dtype=float)
+    b = np.asarray(rpy, dtype=float)
+    shape = np.broadcast_shapes(a.shape, b.shape)[:-1]
+    # extrinsic x, y, z: R = Rz Ry Rx
+    ra = Rotation.from_euler("xyz", np.broadcast_to(a, (*shape, 3)).reshape(-1, 3))
+    rb = Rotation.from_euler("xyz", np.broadcast_to(b, (*shape, 3)).reshape(-1, 3))
+    q = (ra.inv() * rb).as_quat()  # (x, y, z, w)
+    angle = 2.0 * np.arctan2(np.linalg.norm(q[:, :3], axis=1), np.abs(q[:, 3]))
+    return angle.reshape(shape)
 
 
 def _error_line(result, values, ylabel: str, ax, label, path, legend: bool, style):

@@ -1,0 +1,150 @@
+"""The 3-D drawings of a spatial robot (``robot show``, the run figures, the animation): a 3-D
+axes, one line per polyline, equal scales on x, y and z; the figures of runs with m = 3 and
+m = 6 task coordinates name their errors in mm and mrad and their efforts per drive in N."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from analytic_robots import PlatformRobot, _rpy_matrix
+from matplotlib.figure import Figure
+
+from antibacklash.robot import Drive
+from antibacklash.simulation import Result
+from antibacklash.trajectory import Reference
+
+
+def _helix(m: int, count: int = 240, period: float = 2e-3) -> Reference:
+    """A quarter of a helix round the z axis (radius 0.08 m, rising 0.04 m) above the base; for
+    m = 6 the platform turns by up to 0.1 rad about each axis."""
+    t = np.arange(count) * period
+    tau = t / t[-1]
+    s_law = 3 * tau**2 - 2 * tau**3  # from rest to rest
+    phi = 0.5 * np.pi * s_law
+    pose = np.zeros((count, m))
+    pose[:, 0] = 0.08 * np.cos(phi) - 0.08
+    pose[:, 1] = 0.08 * np.sin(phi)
+    pose[:, 2] = 0.5 + 0.04 * s_law
+    if m == 6:
+        pose[:, 3:] = 0.1 * s_law[:, None] * np.array([1.0, -0.6, 0.8])
+    vel = np.gradient(pose, period, axis=0)
+    acc = np.gradient(vel, period, axis=0)
+    length = float(np.sum(np.linalg.norm(np.diff(pose[:, :3], axis=0), axis=1)))
+    s = length * s_law
+    sd = np.gradient(s, period)
+    return Reference(t, pose, vel, acc, s, sd, np.gradient(sd, period), period)
+
+
+def _run(robot, reference, antibacklash: str, wobble: float) -> Result:
+    """A run that follows ``reference`` with a small error (``wobble`` m and rad), torques
+    that change sign without antibacklash and keep them with it."""
+    count, n = len(reference.t), robot.n
+    t = reference.t
+    err = wobble * np.sin(40 * t)[:, None] * np.linspace(1.0, 0.5, robot.m)
+    phase = np.linspace(0, np.pi, n)
+    u = 20 * np.sin(8 * t[:, None] + phase)
+    rl = np.where(np.arange(n) % 2, 1.0, -1.0)
+    if antibacklash != "none":
+        u = rl * (np.abs(u) + 2.0)
+    return Result(t=t, pose=reference.pose + err, velocity=reference.velocity,
+                  reference=reference.pose, u=u, u_min_norm=u, y2=np.zeros((count, n - robot.m)),
+                  feasible=np.ones(count, bool), violation=np.zeros(count),
+                  drive_velocity=np.zeros((count, n)), step_time=np.full(count, 1e-4), rl=rl,
+                  period=reference.period,
+                  info={"controller": "idc", "antibacklash": antibacklash, "plant": "rigid"},
+                  task=robot.task, drives=tuple(Drive(f"leg{i + 1}", "prismatic")
+                                                for i in range(n)))
+
+
+@pytest.fixture(scope="module")
+def stewart():
+    return PlatformRobot.stewart(8)
+
+
+@pytest.fixture(scope="module")
+def delta_like():
+    """Three translations, four legs."""
+    return PlatformRobot.stewart(4, task="translation", name="point on four legs")
+
+
+def _box_is_the_data(ax) -> bool:
+    ranges = np.array([np.ptp(ax.get_xlim()), np.ptp(ax.get_ylim()), np.ptp(ax.get_zlim())])
+    box = np.asarray(ax.get_box_aspect(), dtype=float)
+    return bool(np.allclose(box / box.max(), ranges / ranges.max(), rtol=1e-9))
+
+
+def test_robot_show_draws_a_spatial_robot_in_3d(stewart, tmp_path):
+    from antibacklash.reporting.scene3d import robot_figure
+
+    pose = stewart.home.copy()
+    pose[3:] = [0.1, -0.05, 0.2]
+    fig = robot_figure(stewart, pose, tmp_path / "robot.png")
+    (ax,) = fig.axes
+    assert ax.name == "3d"
+    legs = [ln for ln in ax.get_lines() if ln.get_label() in ("legs, links", "_child0")
+            or ln.get_color() == "#1f4e79"]
+    assert len(legs) == len(stewart.segments(pose)) == 8
+    for line, seg in zip(legs, stewart.segments(pose)):
+        np.testing.assert_allclose(np.array(line.get_data_3d()).T, seg)
+    assert _box_is_the_data(ax)
+    assert (ax.get_xlabel(), ax.get_ylabel(), ax.get_zlabel()) == ("$x$ [m]", "$y$ [m]",
+                                                                   "$z$ [m]")
+    # the platform is the polygon of the legs' platform ends, its frame R(rx, ry, rz)
+    from antibacklash.reporting.scene3d import platform_rotation
+
+    np.testing.assert_allclose(platform_rotation(pose), _rpy_matrix(pose[3:]), atol=1e-15)
+    assert (tmp_path / "robot.png").stat().st_size > 10_000
+
+
+def test_the_cli_draws_a_spatial_robot_and_a_planar_one_as_before(stewart):
+    from antibacklash.cli.main import _drawing
+    from antibacklash.robot import load_robot
+
+    fig = _drawing(stewart)
+    assert fig.axes[0].name == "3d"
+    planar = load_robot("examples/robots/4-PRR.toml")
+    assert _drawing(planar).axes[0].name == "rectilinear"
+
+
+@pytest.mark.parametrize("m", [3, 6])
+def test_the_figures_of_a_spatial_run(m, stewart, delta_like, tmp_path):
+    from antibacklash.reporting import figures
+    from antibacklash.reporting.scene3d import path_figure
+    from antibacklash.reporting.trajectory import plot_reference
+
+    robot = stewart if m == 6 else delta_like
+    ref = _helix(m)
+    runs = [_run(robot, ref, "none", 2e-5), _run(robot, ref, "optimal", 1e-5)]
+    fig = path_figure(ref, robot, runs, tmp_path / "path.png")
+    ax = fig.axes[0]
+    assert ax.name == "3d" and _box_is_the_data(ax)
+    labels = [ln.get_label() for ln in ax.get_lines()]
+    assert "desired path" in labels
+    assert sum(lab.startswith("travelled, IDC") for lab in labels) == 2
+    assert any("error x" in lab for lab in labels)  # micrometres magnified, and said so
+    fig = plot_reference(ref, robot)
+    assert fig.axes[0].name == "3d"
+    titles = [a.get_title() for a in fig.axes]
+    assert ("orientation (roll-pitch-yaw)" in titles) == (m == 6)
+    fig.savefig(tmp_path / "fig3.png", dpi=60)
+    fig = figures.tracking_figure(runs, title="IDC")
+    ylabels = [a.get_ylabel() for a in fig.axes]
+    assert "position error $|e|$ (x, y, z) [mm]" in ylabels
+    if m == 6:
+        assert any("orientation error" in y and "mrad" in y for y in ylabels)
+    fig = figures.torques_figure(*runs)
+    assert [a.get_ylabel() for a in fig.axes] == [f"$u_{{{i}}}$ [N]" for i in range(1, 9 if m
+                                                                                   == 6 else 5)]
+    fig.savefig(tmp_path / "torques.png", dpi=60)
+
+
+def test_the_animation_of_a_spatial_run_is_3d_and_short(stewart, tmp_path):
+    from antibacklash.reporting.animation import animate_result
+
+    ref = _helix(6)
+    run = _run(stewart, ref, "optimal", 1e-5)
+    out = animate_result(stewart, run, tmp_path / "a.gif", fps=10, dpi=50)
+    from PIL import Image
+
+    with Image.open(out) as im:
+        assert im.n_frames >= 5
