@@ -1,6 +1,7 @@
 """Tests of antibacklash.allocation (docs/design.md, section 4).
 
-Property-based over random B (3 x n, n = 3..6; generic, rank-deficient, badly scaled), right-hand
+Property-based over random B (3 x n, n = 3..6, and 6 x 8, the spatial task of an eight-leg
+Stewart platform; generic, rank-deficient, badly scaled), right-hand
 sides (consistent or not), sign patterns, margins and limits. Independent references: the SVD
 (numpy.linalg.pinv / svd), quadprog through qpsolvers, and the HiGHS linear program of SciPy.
 """
@@ -28,6 +29,8 @@ from antibacklash.errors import InfeasibleAllocationError
 
 PAPER_RL = np.array([-1.0, 1.0, -1.0, 1.0])
 FAST = settings(max_examples=examples(150), deadline=None, suppress_health_check=[HealthCheck.too_slow])
+SPATIAL = settings(max_examples=examples(60), deadline=None,
+                   suppress_health_check=[HealthCheck.too_slow])
 SLOW = settings(max_examples=examples(80), deadline=None, suppress_health_check=[HealthCheck.too_slow])
 
 
@@ -51,32 +54,35 @@ class Problem:
 
 
 @st.composite
-def matrices(draw, n=None):
-    n = draw(st.integers(3, 6)) if n is None else n
+def matrices(draw, n=None, m=3):
+    """B (m x n; n = m..m + 3 unless given): generic, rank-deficient or badly scaled."""
+    n = draw(st.integers(m, m + 3)) if n is None else n
     kind = draw(st.sampled_from(["generic", "generic", "rank-deficient", "badly-scaled"]))
     rng = np.random.default_rng(draw(st.integers(0, 2**32 - 1)))
     if kind == "rank-deficient":
-        k = draw(st.integers(0, 2))
-        B = rng.normal(size=(3, k)) @ rng.normal(size=(k, n)) if k else np.zeros((3, n))
+        k = draw(st.integers(0, m - 1))
+        B = rng.normal(size=(m, k)) @ rng.normal(size=(k, n)) if k else np.zeros((m, n))
     else:
-        B = rng.normal(size=(3, n))
+        B = rng.normal(size=(m, n))
         if kind == "badly-scaled":
-            B = (10.0 ** rng.uniform(-3, 3, size=(3, 1))) * B * (10.0 ** rng.uniform(-3, 3, size=n))
+            B = (10.0 ** rng.uniform(-3, 3, size=(m, 1))) * B * (10.0 ** rng.uniform(-3, 3, size=n))
     return B, kind, rng
 
 
 @st.composite
-def problems(draw, n=None, limits=True):
-    B, kind, rng = draw(matrices(n))
+def problems(draw, n=None, limits=True, m=3):
+    """Distribution problems with an m x n B (3 x n by default; 6 x 8 for the Stewart
+    platform's spatial task)."""
+    B, kind, rng = draw(matrices(n, m))
     n = B.shape[1]
     rank = np.linalg.matrix_rank(B)
-    consistent = rank == 3 or draw(st.booleans())
+    consistent = rank == m or draw(st.booleans())
     if consistent:
         b = B @ rng.normal(scale=5.0, size=n)
-        if rank == 3:
-            b = rng.normal(scale=5.0, size=3) * np.abs(B).max(axis=1)
+        if rank == m:
+            b = rng.normal(scale=5.0, size=m) * np.abs(B).max(axis=1)
     else:
-        b = rng.normal(scale=5.0, size=3)
+        b = rng.normal(scale=5.0, size=m)
     scale = 1.0 + float(np.abs(np.linalg.pinv(B) @ b).max())
     pattern = draw(st.sampled_from(["paper", "random", "none"]))
     if pattern == "paper" and n == 4:
@@ -260,6 +266,18 @@ def test_decomposition_bad_input():
 @FAST
 @given(problems())
 def test_every_method_solves_the_equation_and_reports_honestly(p):
+    check_every_method(p)
+
+
+@pytest.mark.slow
+@settings(max_examples=examples(25), deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(problems(n=8, m=6))
+def test_every_method_solves_the_6x8_equation_and_reports_honestly(p):
+    check_every_method(p)
+
+
+def check_every_method(p: Problem) -> None:
+    """Every method: u = u1 + N y2 solves B u = b (least squares), flags and violations true."""
     rank = np.linalg.matrix_rank(p.B)
     for method in methods_for(p):
         a = call(p, method)
@@ -327,6 +345,19 @@ def test_min_norm_is_the_pseudo_inverse_solution(p):
 @SLOW
 @given(problems())
 def test_optimal_has_the_norm_of_an_independent_qp_and_never_exceeds_paper(p):
+    check_optimal_against_the_independent_qp(p)
+
+
+@SPATIAL
+@given(problems(n=8, m=6))
+def test_optimal_6x8_has_the_norm_of_an_independent_qp(p):
+    """The spatial case (m = 6 task coordinates, n = 8 drives, r = 2: the Stewart platform)."""
+    check_optimal_against_the_independent_qp(p)
+
+
+def check_optimal_against_the_independent_qp(p: Problem) -> None:
+    """optimal (and qp) against quadprog's min ||u||^2 over the least-squares solutions in the
+    boxes; infeasible: the least violation of HiGHS's LP; never worse than paper (r = 1)."""
     a = call(p, "optimal")
     x = reference_qp(p)
     if a.feasible:
