@@ -112,7 +112,7 @@ API_MODULES = ["antibacklash", "antibacklash.provenance", "antibacklash.kernel_c
     f"antibacklash.{m}" for m in (
         "robot", "trajectory", "allocation", "control", "plants", "timing", "simulation",
         "scenario", "studies", "reporting", "cli", "reporting.figures", "simulation.plot",
-        "reporting.workspace", "reporting.animation", "reporting.report",
+        "reporting.workspace", "reporting.animation", "reporting.report", "reporting.scene3d",
         "reporting.experiment_writer", "reporting.backlash_writer", "reporting.methods_writer",
         "reporting.plan_writer", "reporting.sweep_writer", "reporting.writing",
         "reporting.folder", "studies.paper", "studies.backlash_study", "studies.methods",

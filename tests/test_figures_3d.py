@@ -7,7 +7,6 @@ from __future__ import annotations
 import numpy as np
 import pytest
 from analytic_robots import PlatformRobot, _rpy_matrix
-from matplotlib.figure import Figure
 
 from antibacklash.robot import Drive
 from antibacklash.simulation import Result
@@ -115,9 +114,14 @@ def test_the_figures_of_a_spatial_run(m, stewart, delta_like, tmp_path):
     robot = stewart if m == 6 else delta_like
     ref = _helix(m)
     runs = [_run(robot, ref, "none", 2e-5), _run(robot, ref, "optimal", 1e-5)]
-    fig = path_figure(ref, robot, runs, tmp_path / "path.png")
-    ax = fig.axes[0]
-    assert ax.name == "3d" and _box_is_the_data(ax)
+    fig = path_figure(ref, robot, runs)
+    robot_ax, ax = fig.axes
+    assert robot_ax.name == ax.name == "3d"
+    assert _box_is_the_data(robot_ax) and _box_is_the_data(ax)
+    # the robot at the start and at three poses along the path, a line per leg each
+    legs = [ln for ln in robot_ax.get_lines() if ln.get_marker() == "o" and len(ln.get_xdata())
+            == 2]
+    assert len(legs) == 4 * robot.n
     labels = [ln.get_label() for ln in ax.get_lines()]
     assert "desired path" in labels
     assert sum(lab.startswith("travelled, IDC") for lab in labels) == 2
@@ -126,25 +130,65 @@ def test_the_figures_of_a_spatial_run(m, stewart, delta_like, tmp_path):
     assert fig.axes[0].name == "3d"
     titles = [a.get_title() for a in fig.axes]
     assert ("orientation (roll-pitch-yaw)" in titles) == (m == 6)
-    fig.savefig(tmp_path / "fig3.png", dpi=60)
+    if m == 6:
+        fig.draw_without_rendering()
     fig = figures.tracking_figure(runs, title="IDC")
     ylabels = [a.get_ylabel() for a in fig.axes]
-    assert "position error $|e|$ (x, y, z) [mm]" in ylabels
+    assert "position error $|e_{xyz}|$ [mm]" in ylabels
     if m == 6:
         assert any("orientation error" in y and "mrad" in y for y in ylabels)
     fig = figures.torques_figure(*runs)
     assert [a.get_ylabel() for a in fig.axes] == [f"$u_{{{i}}}$ [N]" for i in range(1, 9 if m
                                                                                    == 6 else 5)]
-    fig.savefig(tmp_path / "torques.png", dpi=60)
 
 
-def test_the_animation_of_a_spatial_run_is_3d_and_short(stewart, tmp_path):
-    from antibacklash.reporting.animation import animate_result
-
-    ref = _helix(6)
-    run = _run(stewart, ref, "optimal", 1e-5)
-    out = animate_result(stewart, run, tmp_path / "a.gif", fps=10, dpi=50)
+def test_the_animation_of_a_spatial_run_is_3d_and_short(stewart, tmp_path, monkeypatch):
     from PIL import Image
 
+    from antibacklash.reporting import animation
+
+    ref = _helix(6, count=100, period=1e-3)
+    run = _run(stewart, ref, "optimal", 1e-5)
+    grabbed = []
+    real = animation._animate_spatial
+
+    def spy(*args, **kwargs):
+        grabbed.append(True)
+        return real(*args, **kwargs)
+
+    monkeypatch.setattr(animation, "_animate_spatial", spy)
+    monkeypatch.setattr(animation, "MIN_FRAMES_3D", 4)  # a 0.1 s run: 4 frames, slowed down
+    out = animation.animate_result(stewart, run, tmp_path / "a.gif", dpi=40)
+    assert grabbed
     with Image.open(out) as im:
-        assert im.n_frames >= 5
+        assert im.n_frames == 5  # every 25th sample and the last
+        # slowed 0.025 s of the run per 1 / 12.5 s frame
+        assert im.info["duration"] == pytest.approx(1000 / animation.MAX_FPS_3D, abs=1)
+
+
+def test_the_orientation_error_is_the_angle_of_r_d_transpose_r():
+    from scipy.linalg import logm
+
+    from antibacklash.simulation.plot import _rotation_error
+
+    rng = np.random.default_rng(5)
+    a = rng.uniform(-0.5, 0.5, (20, 3))
+    b = a + rng.normal(scale=0.05, size=(20, 3))
+    want = [np.linalg.norm(np.real(logm(_rpy_matrix(x).T @ _rpy_matrix(y)))) / np.sqrt(2)
+            for x, y in zip(a, b)]
+    np.testing.assert_allclose(_rotation_error(a, b), want, rtol=1e-9, atol=1e-14)
+    assert _rotation_error(a, a).max() < 1e-12
+
+
+def test_robot_show_of_the_stewart_platform_writes_a_3d_drawing(tmp_path, capsys):
+    from antibacklash.cli.main import _drawing, main
+    from antibacklash.robot import load_robot
+
+    pytest.importorskip("pinocchio")
+    robot = load_robot("examples/robots/stewart8.toml")
+    ax = _drawing(robot).axes[0]
+    segments = robot.segments(robot.home)
+    assert ax.name == "3d" and len(ax.get_lines()) == len(segments) + 3  # and the frame's axes
+    assert _box_is_the_data(ax)
+    assert main(["robot", "show", "examples/robots/stewart8.toml", "--out", str(tmp_path)]) == 0
+    assert (tmp_path / "workspace.png").stat().st_size > 10_000

@@ -9,8 +9,9 @@ far, the time. Right: the drive torques against time with a cursor at the curren
 
 Frames are taken every ``1 / (fps * period)`` samples, so the animation plays in real time at
 about ``fps`` frames per second (25 by default) and stays small. A spatial robot (task x, y, z,
-and rx, ry, rz) is drawn on 3-D axes (:mod:`.scene3d`) with its legs coloured so, in at most
-:data:`MAX_FRAMES_3D` frames (a lower frame rate for a longer run, still in real time). ``.gif`` files are written with
+and rx, ry, rz) is drawn on 3-D axes (:mod:`.scene3d`) with its legs coloured so, in
+:data:`MIN_FRAMES_3D` to :data:`MAX_FRAMES_3D` frames (a lower frame rate for a longer run, still
+in real time; a short run slowed down, said in the title). ``.gif`` files are written with
 Matplotlib's Pillow writer; ``.mp4`` files with FFmpeg from the optional ``imageio-ffmpeg``
 package (``pip install 'antibacklash[video]'``).
 """
@@ -35,18 +36,19 @@ from .scene3d import draw_robot_3d, equal_box, is_spatial, scene_points
 
 logger = logging.getLogger(__name__)
 
-__all__ = ["MAX_FPS_3D", "MAX_FRAMES_3D", "NEAR_ZERO", "NEGATIVE", "POSITIVE", "SUFFIXES", "ZERO_BAND", "animate",
-           "animate_result", "animate_saved", "choose_run", "frame_indices", "leg_frames",
-           "sign_colors"]
+__all__ = ["MAX_FPS_3D", "MAX_FRAMES_3D", "MIN_FRAMES_3D", "NEAR_ZERO", "NEGATIVE", "POSITIVE",
+           "SUFFIXES", "ZERO_BAND", "animate", "animate_result", "animate_saved", "choose_run",
+           "frame_indices", "leg_frames", "sign_colors"]
 
 #: Torque sign colours: positive, negative, within the zero band.
 POSITIVE, NEGATIVE, NEAR_ZERO = "#d62728", "#1f77b4", "#9a9a9a"
 #: Default half-width of the "near zero" band, N m.
 ZERO_BAND = 0.1
 SUFFIXES = (".gif", ".mp4")
-#: The most frames of a 3-D animation and its highest frame rate, 1/s (each 3-D frame takes
-#: longer to draw): a longer run plays in real time at a lower frame rate.
-MAX_FRAMES_3D, MAX_FPS_3D = 60, 12.5
+#: The fewest and most frames of a 3-D animation and its highest frame rate, 1/s (each 3-D
+#: frame takes longer to draw): a longer run plays in real time at a lower frame rate, a run
+#: shorter than ``MIN_FRAMES_3D / MAX_FPS_3D`` slowed down (said in the title).
+MIN_FRAMES_3D, MAX_FRAMES_3D, MAX_FPS_3D = 20, 60, 12.5
 
 
 def _writer(out: Path, fps: float):
@@ -123,8 +125,8 @@ def animate_result(robot, result, out, *, reference=None, fps: float = 25.0, dpi
         Drawn at the run's poses (``robot.joint_positions`` of the n-RRR; any other robot by
         the first n polylines of its ``segments(pose)``, one per drive from its base to the
         platform: :func:`leg_frames`). A robot whose task lies in space (x, y, z) is drawn on
-        3-D axes (:func:`~antibacklash.reporting.scene3d.draw_robot_3d`), in at most
-        :data:`MAX_FRAMES_3D` frames.
+        3-D axes (:func:`~antibacklash.reporting.scene3d.draw_robot_3d`), in
+        :data:`MIN_FRAMES_3D` to :data:`MAX_FRAMES_3D` frames.
     result : Result
         The run (:func:`antibacklash.simulation.simulate`).
     out : path-like
@@ -273,12 +275,20 @@ def _animate_spatial(robot, result, out: Path, *, reference, fps: float, dpi: in
                      zero_band: float, title: str | None, progress) -> Path:
     """:func:`animate_result` of a robot whose task lies in space: the robot on 3-D axes (the
     first n polylines, one per drive, coloured by the sign of its effort), the reference path
-    (dashed) and the path travelled; the efforts against time on the right. At most
-    :data:`MAX_FRAMES_3D` frames, played in real time."""
+    (dashed) and the path travelled; the efforts against time on the right. Between
+    :data:`MIN_FRAMES_3D` and :data:`MAX_FRAMES_3D` frames, in real time or slowed down."""
     count = len(result.t)
-    duration = max(count * result.period, result.period)
-    idx, rate = frame_indices(count, result.period,
-                              min(fps, MAX_FPS_3D, MAX_FRAMES_3D / duration))
+    duration = count * result.period
+    rate = min(fps, MAX_FPS_3D)
+    # frames at `rate` in real time, between MIN_FRAMES_3D (a short run slowed down) and
+    # MAX_FRAMES_3D (a long one at a lower rate)
+    frames = int(np.clip(round(duration * rate), min(MIN_FRAMES_3D, count), MAX_FRAMES_3D))
+    step = max(1, count // max(frames, 1))
+    idx = np.arange(0, count, step)
+    if idx[-1] != count - 1:
+        idx = np.append(idx, count - 1)
+    rate = min(rate, 1.0 / (step * result.period))
+    slowed = 1.0 / (rate * step * result.period)
     writer, rc = _writer(out, rate)
     n = robot.n
     ref_pose = np.asarray(reference.pose if reference is not None else result.reference)
@@ -292,7 +302,7 @@ def _animate_spatial(robot, result, out: Path, *, reference, fps: float, dpi: in
                             bottom=0.16, wspace=0.12, hspace=0.15)
     ax = fig.add_subplot(grid[:, 0], projection="3d")
     ax.computed_zorder = False
-    scene = draw_robot_3d(ax, robot, result.pose[idx[0]], label=False)
+    scene = draw_robot_3d(ax, robot, result.pose[idx[0]], label=False, frame=False)
     points = [ref_pose[:, :3], result.pose[:, :3]]
     points += [scene_points(robot, result.pose[k]) for k in idx[:: max(1, len(idx) // 8)]]
     equal_box(ax, np.vstack(points), zoom=0.95)
@@ -305,7 +315,7 @@ def _animate_spatial(robot, result, out: Path, *, reference, fps: float, dpi: in
     travelled, = ax.plot([], [], [], color="k", lw=1.0, zorder=9)
     clock = ax.text2D(0.02, 0.97, "", transform=ax.transAxes, va="top", fontsize=9,
                       family="monospace")
-    fig.legend(handles=[Line2D([], [], color=POSITIVE, lw=4, label="$u_i > 0$"),
+    legend = fig.legend(handles=[Line2D([], [], color=POSITIVE, lw=4, label="$u_i > 0$"),
                         Line2D([], [], color=NEGATIVE, lw=4, label="$u_i < 0$"),
                         Line2D([], [], color=NEAR_ZERO, lw=4,
                                label=f"$|u_i| \\leq$ {zero_band:g} {band_unit}"),
@@ -318,20 +328,21 @@ def _animate_spatial(robot, result, out: Path, *, reference, fps: float, dpi: in
                 f"{info.get('antibacklash', '?')}"
         if result.partial:
             title += " (partial run)"
+        if slowed > 1.05:
+            title += f"\n(slowed {slowed:.2g} times)"
     ax.set_title(title, fontsize=10)
 
-    cursors, dots = [], []
+    panels = []
     first = None
     for i in range(n):
         tax = fig.add_subplot(grid[i, 1], sharex=first)
         first = first or tax
+        panels.append(tax)
         tax.axhspan(-zero_band, zero_band, color="0.9")
         tax.axhline(0.0, color="0.5", lw=0.6)
         tax.plot(result.t, u[:, i], color="0.25", lw=0.9)
         if result.rl[i]:
             tax.axhline(result.rl[i], color="0.4", lw=0.7, ls=":")
-        cursors.append(tax.axvline(result.t[0], color="k", lw=0.8))
-        dots.append(tax.plot([], [], "o", ms=4, zorder=5)[0])
         tax.set_ylabel(f"$u_{{{i + 1}}}$ [{units[i]}]", fontsize=7, rotation=0, ha="right",
                        va="center")
         tax.tick_params(labelsize=6)
@@ -340,7 +351,27 @@ def _animate_spatial(robot, result, out: Path, *, reference, fps: float, dpi: in
             tax.tick_params(labelbottom=False)
     assert first is not None
     first.set_xlim(result.t[0], result.t[-1])
-    fig.axes[-1].set_xlabel("time $t$ [s]", fontsize=8)
+    panels[-1].set_xlabel("time $t$ [s]", fontsize=8)
+    # the effort panels and the legend stay as they are: drawn once into an image beneath the
+    # frames, so that a frame draws the 3-D axes and the cursors only
+    ax.set_visible(False)
+    fig.canvas.draw()
+    static = np.asarray(fig.canvas.buffer_rgba()).copy()  # type: ignore[attr-defined]
+    ax.set_visible(True)
+    legend.set_visible(False)
+    for tax in panels:
+        tax.set_visible(False)
+    fig.figimage(static, 0, 0, origin="upper", zorder=-1)
+    from matplotlib.transforms import blended_transform_factory
+
+    cursors: list[Line2D] = []
+    dots: list[Line2D] = []
+    for tax in panels:  # on the panels' coordinates, drawn by the figure
+        cursors.append(Line2D([result.t[0]] * 2, [0.0, 1.0], color="k", lw=0.8,
+                              transform=blended_transform_factory(tax.transData, tax.transAxes)))
+        dots.append(Line2D([], [], marker="o", ls="", ms=4, transform=tax.transData))
+        fig.add_artist(cursors[-1])
+        fig.add_artist(dots[-1])
 
     out.parent.mkdir(parents=True, exist_ok=True)
     import matplotlib

@@ -11,7 +11,9 @@ The folder also holds ``scenario.toml`` (:meth:`Scenario.to_toml
 each run's time series in ``runs/<NN>_<controller>_<method>/`` (:meth:`Result.save
 <antibacklash.simulation.Result.save>`, read back with :meth:`Result.load
 <antibacklash.simulation.Result.load>`). ``formats`` (default ``("png",)``) lists the file
-types each figure is written in (``png``, ``pdf``, ``svg``).
+types each figure is written in (``png``, ``pdf``, ``svg``). A robot whose task lies in space
+adds ``path3d.png``: the path in 3-D as the runs without and with antibacklash travelled it
+(:func:`~antibacklash.reporting.scene3d.path_figure`).
 """
 
 from __future__ import annotations
@@ -22,6 +24,7 @@ from typing import Any
 
 from ..studies.paper import Experiment, experiment, fmt, penalty_pairs, recorded_claims, summary
 from . import figures
+from .scene3d import is_spatial, path_figure
 from .trajectory import plot_reference
 from .writing import (
     FORMATS,
@@ -132,6 +135,9 @@ def _experiment_figures(study: Experiment, doc: dict) -> dict[str, Callable[[], 
     plots: dict[str, Callable[[], Any]] = {
         "fig3_trajectory": lambda: plot_reference(scenario.reference, scenario.robot)}
     pair = study.torque_pair()
+    if is_spatial(scenario.robot.task):  # the path in space, as the runs travelled it
+        plots["path3d"] = lambda: path_figure(scenario.reference, scenario.robot,
+                                              pair if pair is not None else study.runs[:2])
     if pair is not None:
         plots["fig5_torques"] = lambda: figures.torques_figure(*pair)
     for ctl, (stem, title) in FIGURE_OF.items():

@@ -33,6 +33,7 @@ MAX_EMBED_BYTES = 25 * 2**20
 CAPTIONS = {
     "sweep.png": "Sweep: metrics over the swept parameters",
     "fig3_trajectory.png": "Fig. 3: the desired trajectory and its kinematic characteristics",
+    "path3d.png": "The path in space, desired and travelled, with the robot along it",
     "fig5_torques.png": "Fig. 5: drive torques without and with the antibacklash condition",
     "fig6_idc.png": "Fig. 6: tracking errors, IDC",
     "fig7_smc.png": "Fig. 7: tracking errors, SMC",
@@ -257,19 +258,25 @@ def _robot_png(robot, robot_dict) -> str:
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
 
+    from .scene3d import is_spatial, robot_figure
     from .trajectory import draw_robot
 
-    fig = Figure(figsize=(5.0, 5.0), layout="constrained")
-    FigureCanvasAgg(fig)
-    ax = fig.add_subplot()
-    draw_robot(ax, robot, robot.home)
-    ax.set_aspect("equal", adjustable="datalim")
-    ax.margins(0.1)
-    ax.grid(alpha=0.3)
-    ax.set_xlabel("x [m]")
-    ax.set_ylabel("y [m]")
-    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.12), ncol=3, fontsize=7, frameon=False)
-    ax.set_title(robot_dict.get("name", "robot"))
+    if is_spatial(getattr(robot, "task", ())):  # on 3-D axes
+        fig = robot_figure(robot, fig=Figure(figsize=(5.6, 5.4), layout="constrained"))
+        FigureCanvasAgg(fig)
+    else:
+        fig = Figure(figsize=(5.0, 5.0), layout="constrained")
+        FigureCanvasAgg(fig)
+        ax = fig.add_subplot()
+        draw_robot(ax, robot, robot.home)
+        ax.set_aspect("equal", adjustable="datalim")
+        ax.margins(0.1)
+        ax.grid(alpha=0.3)
+        ax.set_xlabel("x [m]")
+        ax.set_ylabel("y [m]")
+        ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.12), ncol=3, fontsize=7,
+                  frameon=False)
+        ax.set_title(robot_dict.get("name", "robot"))
     buf = io.BytesIO()
     fig.savefig(buf, format="png", dpi=90)
     return _data_uri(buf.getvalue(), "image/png")

@@ -6,7 +6,7 @@ rx, ry, rz) gives its polylines in space (``robot.segments(pose)``, each (k, 3),
 - one line per polyline: a leg, link or chain from the base to the platform; a loop closure (two
   frame origins that coincide when the loop is closed) as a point;
 - the base: the filled polygon of the polylines' first points (a point shared by every chain, the
-  root of a tree, is left out and the next point taken);
+  root of a tree, is left out of the drawing and the next point taken);
 - the platform: the filled polygon of its anchors (the closure points and the chains' ends near
   the platform point, ordered round their centroid in their best-fit plane), and its frame
   ``R = Rz(rz) Ry(ry) Rx(rx)`` as three short axes (x red, y green, z blue);
@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
@@ -120,8 +121,10 @@ def _parts(robot, pose) -> _Parts:
     chains = [s for s, ln in zip(segs, lengths) if not (len(s) == 2 and ln <= 1e-4 * scale)]
     centre = y[:3].copy()
     firsts = np.array([c[0] for c in chains]) if chains else np.zeros((0, 3))
-    shared = len(chains) > 1 and np.ptp(firsts, axis=0).max(initial=0.0) <= tol
-    base = _polygon([c[1] if shared and len(c) > 2 else c[0] for c in chains], 1e-3 * scale)
+    if len(chains) > 1 and np.ptp(firsts, axis=0).max(initial=0.0) <= tol:
+        # every chain starts at the root of the tree (the world origin): not a joint of the robot
+        chains = [c[1:] if len(c) > 2 else c for c in chains]
+    base = _polygon([c[0] for c in chains], 1e-3 * scale)
     ends = [c[-1] for c in chains]
     if closures:  # the loops close at the platform: its anchors are there, and chains end there
         anchors = [0.5 * (c[0] + c[1]) for c in closures]
@@ -195,13 +198,16 @@ class Scene:
     chains first, in the order of ``segments``, then the closure points), the base and platform
     polygons and the platform's frame axes. :meth:`update` redraws them at another pose."""
 
-    robot: object
-    ax: object
+    robot: Any
+    ax: Any
     lines: list = field(default_factory=list)
-    base: object = None
-    platform: object = None
+    base: Any = None
+    platform: Any = None
     frame: list = field(default_factory=list)
     chains: int = 0
+    #: The chains of each leg: chains that start at one base point belong to one leg, the legs
+    #: in the order of their first chain; with as many legs as drives leg i is drive i's.
+    legs: list = field(default_factory=list)
 
     def update(self, pose, colors=None) -> None:
         """Move the drawing to ``pose``; ``colors`` (one per leg, the first ones) recolours
@@ -212,17 +218,37 @@ class Scene:
         pose : array_like, shape (m,)
             m and rad.
         colors : sequence of str, optional
-            Colours of the first chains (e.g. by the sign of each drive's torque).
+            A colour per drive (e.g. by the sign of its effort): the chains of leg i take
+            ``colors[i]`` where there are as many legs as colours, else chain i does.
         """
         parts = _parts(self.robot, pose)
         for line, seg in zip(self.lines, [*parts.chains, *parts.closures]):
             line.set_data_3d(seg[:, 0], seg[:, 1], seg[:, 2])
-        for line, c in zip(self.lines, colors or ()):
-            line.set_color(c)
+        groups = self.legs if colors is not None and len(self.legs) == len(colors) else \
+            [[j] for j in range(self.chains)]
+        for chains, c in zip(groups, colors or ()):
+            for j in chains:
+                self.lines[j].set_color(c)
         if self.platform is not None and parts.platform is not None:
             self.platform.set_verts([parts.platform])
         for line, axis in zip(self.frame, _frame_ends(parts)):
             line.set_data_3d(*axis.T)
+
+
+def _legs(chains) -> list[list[int]]:
+    """The chains grouped by their first point (one group per base joint), in order."""
+    groups: list[list[int]] = []
+    starts: list[np.ndarray] = []
+    scale = max((float(np.ptp(np.vstack(chains), axis=0).max()) if chains else 0.0), 1e-3)
+    for j, c in enumerate(chains):
+        for g, p in enumerate(starts):
+            if np.linalg.norm(c[0] - p) <= 1e-6 * scale:
+                groups[g].append(j)
+                break
+        else:
+            starts.append(c[0])
+            groups.append([j])
+    return groups
 
 
 def _frame_ends(parts: _Parts) -> list[np.ndarray]:
@@ -259,7 +285,7 @@ def draw_robot_3d(ax, robot, pose, *, label: bool = True, alpha: float = 1.0,
     from mpl_toolkits.mplot3d.art3d import Poly3DCollection
 
     parts = _parts(robot, pose)
-    scene = Scene(robot, ax, chains=len(parts.chains))
+    scene = Scene(robot, ax, chains=len(parts.chains), legs=_legs(parts.chains))
     for j, seg in enumerate(parts.chains):
         scene.lines.append(ax.plot(*seg.T, "-o", color=LEG, lw=2.0, ms=3.0, alpha=alpha, zorder=3,
                                    label="legs, links" if label and j == 0 else None)[0])
@@ -323,11 +349,11 @@ def robot_figure(robot, pose=None, path=None, *, fig=None):
 
 
 def _magnification(error: float, size: float) -> float:
-    """A power of ten that draws a tracking error of ``error`` m at about a twentieth of the
-    path's ``size`` (1 when the error is that large already)."""
+    """A power of ten that draws a tracking error of ``error`` m at a twentieth to a tenth of
+    the path's ``size`` (1 when the error is that large already)."""
     if not error > 0 or not size > 0:
         return 1.0
-    return float(10.0 ** max(0.0, math.floor(math.log10(0.05 * size / error))))
+    return float(10.0 ** max(0.0, math.floor(math.log10(0.1 * size / error))))
 
 
 def path_figure(reference, robot, results=(), path=None, *, poses: int = 3, fig=None):
@@ -372,9 +398,10 @@ def path_figure(reference, robot, results=(), path=None, *, poses: int = 3, fig=
         drawn.append(scene_points(robot, desired[k]))
     draw_robot_3d(left, robot, desired[0])
     drawn.append(scene_points(robot, desired[0]))
+    right.computed_zorder = False  # the runs over the desired path
     for ax in (left, right):
-        ax.plot(*p.T, "--" if ax is right else "-", color=_PATH, lw=1.8, zorder=8,
-                label="desired path" if ax is right else None)
+        ax.plot(*p.T, "--" if ax is right else "-", color=_PATH, lw=1.8 if ax is left else 1.4,
+                zorder=8 if ax is left else 2, label="desired path" if ax is right else None)
         ax.plot(*p[0], "o", color=_PATH, ms=6, zorder=9, label="start" if ax is right else None)
     size = float(np.ptp(p, axis=0).max())
     runs = [r for r in results if len(r.t)]
@@ -386,7 +413,7 @@ def path_figure(reference, robot, results=(), path=None, *, poses: int = 3, fig=
         q = r.reference[:, :3] + gain * (r.pose[:, :3] - r.reference[:, :3])
         travelled.append(q)
         what = f"travelled, {run_label(r)}" + (f" (error x{gain:g})" if gain > 1 else "")
-        right.plot(*q.T, color=f"C{j}", lw=1.1, label=what)
+        right.plot(*q.T, color=f"C{j}", lw=1.1, label=what, zorder=4 + j)
     equal_box(left, np.vstack(drawn), zoom=0.9)
     equal_box(right, np.vstack(travelled), pad=0.1, zoom=0.85)
     for ax in (left, right):
