@@ -72,12 +72,13 @@ def _box_is_the_data(ax) -> bool:
     return bool(np.allclose(box / box.max(), ranges / ranges.max(), rtol=1e-9))
 
 
-def test_robot_show_draws_a_spatial_robot_in_3d(stewart, tmp_path):
+def test_robot_show_draws_a_spatial_robot_in_3d(stewart):
     from antibacklash.reporting.scene3d import robot_figure
 
     pose = stewart.home.copy()
     pose[3:] = [0.1, -0.05, 0.2]
-    fig = robot_figure(stewart, pose, tmp_path / "robot.png")
+    fig = robot_figure(stewart, pose)
+    fig.draw_without_rendering()
     (ax,) = fig.axes
     assert ax.name == "3d"
     legs = [ln for ln in ax.get_lines() if ln.get_label() in ("legs, links", "_child0")
@@ -92,7 +93,6 @@ def test_robot_show_draws_a_spatial_robot_in_3d(stewart, tmp_path):
     from antibacklash.reporting.scene3d import platform_rotation
 
     np.testing.assert_allclose(platform_rotation(pose), _rpy_matrix(pose[3:]), atol=1e-15)
-    assert (tmp_path / "robot.png").stat().st_size > 10_000
 
 
 def test_the_cli_draws_a_spatial_robot_and_a_planar_one_as_before(stewart):
@@ -135,8 +135,9 @@ def test_the_figures_of_a_spatial_run(m, stewart, delta_like, tmp_path):
     fig = figures.tracking_figure(runs, title="IDC")
     ylabels = [a.get_ylabel() for a in fig.axes]
     assert "position error $|e_{xyz}|$ [mm]" in ylabels
-    if m == 6:
-        assert any("orientation error" in y and "mrad" in y for y in ylabels)
+    # the angle of R_d^T R for m = 6; a platform that only translates has no second panel
+    assert ylabels[1:] == ([r"orientation error $|\log(R_d^{\mathsf{T}} R)|$ [mrad]"]
+                           if m == 6 else [])
     fig = figures.torques_figure(*runs)
     assert [a.get_ylabel() for a in fig.axes] == [f"$u_{{{i}}}$ [N]" for i in range(1, 9 if m
                                                                                    == 6 else 5)]
@@ -166,18 +167,21 @@ def test_the_animation_of_a_spatial_run_is_3d_and_short(stewart, tmp_path, monke
         assert im.info["duration"] == pytest.approx(1000 / animation.MAX_FPS_3D, abs=1)
 
 
-def test_the_orientation_error_is_the_angle_of_r_d_transpose_r():
+def test_the_orientation_error_drawn_is_the_angle_of_r_d_transpose_r():
     from scipy.linalg import logm
 
-    from antibacklash.simulation.plot import _rotation_error
+    from antibacklash.simulation.plot import plot_orientation
 
     rng = np.random.default_rng(5)
     a = rng.uniform(-0.5, 0.5, (20, 3))
     b = a + rng.normal(scale=0.05, size=(20, 3))
     want = [np.linalg.norm(np.real(logm(_rpy_matrix(x).T @ _rpy_matrix(y)))) / np.sqrt(2)
             for x, y in zip(a, b)]
-    np.testing.assert_allclose(_rotation_error(a, b), want, rtol=1e-9, atol=1e-14)
-    assert _rotation_error(a, a).max() < 1e-12
+    ref = _helix(6, count=20)
+    run = _run(PlatformRobot.stewart(8), ref, "none", 0.0)
+    run.reference[:, 3:], run.pose[:, 3:] = a, b
+    (line,) = plot_orientation(run).axes[0].get_lines()
+    np.testing.assert_allclose(line.get_ydata(), np.array(want) * 1e3, rtol=1e-9)
 
 
 def test_robot_show_of_the_stewart_platform_writes_a_3d_drawing(tmp_path, capsys):

@@ -121,7 +121,8 @@ def torques_figure(unconstrained, constrained, path=None, *, fig=None):
 
 def tracking_figure(results, path=None, title: str | None = None, *, fig=None):
     """Position error ``|e_xy|`` (mm) and orientation error ``e_psi`` (mrad) against time for
-    several runs (the paper's Fig. 6-8).
+    several runs (the paper's Fig. 6-8); of a spatial task ``|e_xyz|`` and the angle
+    ``|log(R_d^T R)|``, of a platform that only translates in space the position error alone.
 
     Parameters
     ----------
@@ -137,7 +138,12 @@ def tracking_figure(results, path=None, title: str | None = None, *, fig=None):
     -------
     matplotlib.figure.Figure
     """
-    fig, (ax1, ax2) = _panels(fig, 2, (10, 6))
+    # a platform that only translates in space (x, y, z) has no orientation error to draw
+    tasks = [[c for c in getattr(r, "task", ())] for r in results]
+    translation = bool(tasks) and all("z" in [c.name for c in task] and
+                                      all(c.kind != "angle" for c in task) for task in tasks)
+    fig, axes = _panels(fig, 1 if translation else 2, (10, 3.6) if translation else (10, 6))
+    ax1, ax2 = axes[0], (axes[1] if len(axes) > 1 else None)
     styles = ["-", "--", ":", "-."]
     lying = {c.run: c for c in coincidences(results)}
     notes = []
@@ -148,8 +154,10 @@ def tracking_figure(results, path=None, title: str | None = None, *, fig=None):
             style = {"ls": "-", "color": f"C{j}", "lw": 5.0, "alpha": 0.35, "zorder": 1}
             notes.append(_coincidence_note(res, results[lying[j].on], lying[j].difference))
         plot_tracking(res, ax1, legend=False, **style)
-        plot_orientation(res, ax2, legend=False, **style)
-    ax1.set_xlabel("")
+        if ax2 is not None:
+            plot_orientation(res, ax2, legend=False, **style)
+    if ax2 is not None:
+        ax1.set_xlabel("")
     if notes:
         ax1.set_title("\n".join(notes), fontsize=8, loc="left")
     figure_legend(fig, (ax1,))

@@ -29,6 +29,7 @@ from typing import Any
 import numpy as np
 
 from ..simulation.plot import run_label, save
+from ..trajectory.rotation import rotation_matrix
 
 __all__ = ["LEG", "PLATFORM", "Scene", "draw_robot_3d", "equal_box", "is_spatial",
            "path_figure", "platform_rotation", "robot_figure", "scene_points"]
@@ -70,14 +71,7 @@ def platform_rotation(pose) -> np.ndarray:
     numpy.ndarray, shape (3, 3)
     """
     y = np.asarray(pose, dtype=float)
-    if y.size < 6:
-        return np.eye(3)
-    rx, ry, rz = (float(v) for v in y[3:6])
-    cx, sx, cy, sy, cz, sz = (math.cos(rx), math.sin(rx), math.cos(ry), math.sin(ry),
-                              math.cos(rz), math.sin(rz))
-    return np.array([[cz * cy, cz * sy * sx - sz * cx, cz * sy * cx + sz * sx],
-                     [sz * cy, sz * sy * sx + cz * cx, sz * sy * cx - cz * sx],
-                     [-sy, cy * sx, cy * cx]])
+    return np.eye(3) if y.size < 6 else rotation_matrix(y[3:6])
 
 
 @dataclass

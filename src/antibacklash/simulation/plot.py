@@ -16,6 +16,7 @@ import numpy as np
 
 from .. import files as _files
 from ..errors import ArgumentError
+from ..trajectory.rotation import log_error
 
 __all__ = ["KINDS", "TIME_LABEL", "axes_of", "legend_outside", "plot", "plot_orientation",
            "plot_torques", "plot_tracking", "run_label", "save"]
@@ -226,7 +227,8 @@ def plot_orientation(result, ax=None, *, label: str | None = None, path=None,
                            ax, label, path, legend, style)
     if all(a in names for a in _RPY):  # a platform that turns in space: the angle of R_d^T R
         cols = [names.index(a) for a in _RPY]
-        values = _rotation_error(result.reference[:, cols], result.pose[:, cols])
+        values = np.linalg.norm(log_error(result.reference[:, cols], result.pose[:, cols]),
+                                axis=-1)
         return _error_line(result, values * 1e3,
                            r"orientation error $|\log(R_d^{\mathsf{T}} R)|$ [mrad]", ax, label,
                            path, legend, style)
@@ -240,24 +242,6 @@ def plot_orientation(result, ax=None, *, label: str | None = None, path=None,
 
 #: The roll-pitch-yaw coordinates of a spatial task.
 _RPY = ("rx", "ry", "rz")
-
-
-def _rotation_error(rpy_d, rpy) -> np.ndarray:
-    """The angle ``|log(R_d^T R)|`` (rad, in [0, pi]) of the rotation from the desired
-    orientation to the actual one, ``R = Rz(rz) Ry(ry) Rx(rx)`` of roll-pitch-yaw angles
-    (..., 3): ``2 atan2(|v|, |w|)`` of the unit quaternion (w, v) of ``R_d^T R``, exact near zero
-    where the arccos of ``(trace - 1) / 2`` is not."""
-    from scipy.spatial.transform import Rotation
-
-    a = np.asarray(rpy_d, dtype=float)
-    b = np.asarray(rpy, dtype=float)
-    shape = np.broadcast_shapes(a.shape, b.shape)[:-1]
-    # extrinsic x, y, z: R = Rz Ry Rx
-    ra = Rotation.from_euler("xyz", np.broadcast_to(a, (*shape, 3)).reshape(-1, 3))
-    rb = Rotation.from_euler("xyz", np.broadcast_to(b, (*shape, 3)).reshape(-1, 3))
-    q = (ra.inv() * rb).as_quat()  # (x, y, z, w)
-    angle = 2.0 * np.arctan2(np.linalg.norm(q[:, :3], axis=1), np.abs(q[:, 3]))
-    return angle.reshape(shape)
 
 
 def _error_line(result, values, ylabel: str, ax, label, path, legend: bool, style):
