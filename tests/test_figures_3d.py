@@ -196,3 +196,8 @@ def test_robot_show_of_the_stewart_platform_writes_a_3d_drawing(tmp_path, capsys
     assert _box_is_the_data(ax)
     assert main(["robot", "show", "examples/robots/stewart8.toml", "--out", str(tmp_path)]) == 0
     assert (tmp_path / "workspace.png").stat().st_size > 10_000
+    # the report draws it from its robot table (its platform names a frame)
+    from antibacklash.reporting.report import _robot_section
+
+    html = _robot_section(robot.table)
+    assert 'alt="robot"' in html and "no drawing" not in html and ">platform<" in html

@@ -226,8 +226,11 @@ def _robot_section(robot_dict) -> str:
             parts.append(_figure(_robot_png(robot, robot_dict), caption, "robot"))
     except Exception as exc:  # an unusual robot that cannot be drawn at home: the table remains
         parts.append(f"<p>(no drawing: {_e(exc)})</p>")
-    top = {k: v for k, v in robot_dict.items() if k not in ("legs", "platform")}
-    for k, v in (robot_dict.get("platform") or {}).items():
+    platform = robot_dict.get("platform")
+    # the n-RRR's platform is a table of parameters; a URDF robot's names its frame
+    top = {k: v for k, v in robot_dict.items()
+           if k != "legs" and not (k == "platform" and isinstance(platform, dict))}
+    for k, v in (platform.items() if isinstance(platform, dict) else ()):
         top[f"platform.{k}"] = v
     parts.append(_kv_table(top))
     legs = robot_dict.get("legs") or []
