@@ -227,10 +227,9 @@ def _robot_section(robot_dict) -> str:
     except Exception as exc:  # an unusual robot that cannot be drawn at home: the table remains
         parts.append(f"<p>(no drawing: {_e(exc)})</p>")
     platform = robot_dict.get("platform")
-    # the n-RRR's platform is a table of parameters; a URDF robot's names its frame
-    top = {k: v for k, v in robot_dict.items()
-           if k != "legs" and not (k == "platform" and isinstance(platform, dict))}
-    for k, v in (platform.items() if isinstance(platform, dict) else ()):
+    nested = isinstance(platform, dict)  # the n-RRR's platform table; a URDF robot's: a frame
+    top = {k: v for k, v in robot_dict.items() if k != "legs" and not (k == "platform" and nested)}
+    for k, v in (platform.items() if nested else ()):
         top[f"platform.{k}"] = v
     parts.append(_kv_table(top))
     legs = robot_dict.get("legs") or []
