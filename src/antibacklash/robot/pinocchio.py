@@ -224,6 +224,7 @@ class PinocchioRobot:
         _, _, piv = scipy.linalg.qr(jc.T, pivoting=True, mode="economic")
         self._rows = np.sort(piv[:rank]).astype(np.int64)
         self._asel = self._selection()
+        self._pack()
         if not self._platform_constrained():
             raise _err("platform", f"frame {platform!r} is not constrained by any closure "
                        "(no closure frame on it or beyond it in the tree)", source)
@@ -518,8 +519,7 @@ class PinocchioRobot:
         self._zero_m = np.zeros(len(self.task))
         self._e_q: np.ndarray | None = None
         self._tree = self._packed_tree(fid, order)
-        self._ik_task = -1 if self._tree is None else \
-            {"planar": 0, "planar-xy": 1, "translation": 2}.get(self.task_name, -1)
+        self._ck: tuple | None = None  # the compiled tree (_pack), once the rows are chosen
 
     def _reference_q(self, reference) -> np.ndarray:
         model = self._model
@@ -636,6 +636,59 @@ class PinocchioRobot:
                 return None
         return tree
 
+    def _pack(self) -> None:
+        """The compiled tree (:func:`_tree_dynamics`): the constants in ci and cf, the state
+        buffers st and si and views of st's parts; none for a tree that _packed_tree does not
+        take, or one whose inertias Pinocchio does not keep per joint as mass, lever and
+        rotational inertia."""
+        self._ck = None
+        if self._tree is None:
+            return
+        model = self._model
+        jint, jflt, fint, fflt = self._tree
+        nj, nv, k, m, n = model.njoints, self._nv, self._k, len(self.task), self.n
+        rp, rm = np.full(nv, -1, dtype=np.int64), np.full(nv, -1, dtype=np.int64)
+        for i, row in enumerate(self._asel):
+            plus, minus = np.flatnonzero(row == 1.0), np.flatnonzero(row == -1.0)
+            if plus.size != 1 or minus.size > 1 or np.count_nonzero(row) != plus.size + \
+                    minus.size:
+                return
+            rp[i] = plus[0]
+            if minus.size:
+                rm[i] = minus[0]
+        task = {"planar": 0, "planar-xy": 1, "translation": 2, "spatial": 3}[self.task_name]
+        sizes = _st_sizes(nj, nv, k, m, n)
+        offs = np.concatenate(([0], np.cumsum(sizes))).astype(np.int64)
+        ci = np.concatenate((np.array([nj, nv, k, m, n, len(self._rows), task, self._ip],
+                                      dtype=np.int64), offs, jint.ravel(), fint, rp, rm,
+                             self._act_v.astype(np.int64), self._angle.astype(np.int64)))
+        inert = np.zeros((nj, 13))
+        for j in range(1, nj):
+            it = model.inertias[j]
+            inert[j, 0] = it.mass
+            inert[j, 1:4] = it.lever
+            inert[j, 4:] = np.asarray(it.inertia).ravel()
+        cf = np.concatenate((jflt.ravel(), fflt.ravel(), inert.ravel(),
+                             np.asarray(model.armature, dtype=float), self._mask.ravel(),
+                             np.asarray(model.gravity.linear, dtype=float), [1e-13]))
+        st = np.zeros(int(offs[-1]))
+        si = np.zeros(_SI_PIV + nv, dtype=np.int64)
+        part = {name: st[offs[i]:offs[i + 1]] for i, name in enumerate(_ST_PARTS)}
+        self._bq, self._bpose = part["q"], part["pose"]
+        self._bpos, self._ba = part["pos"].reshape(k, 3), part["a"].reshape(nv, nv)
+        self._beinv = part["einv"].reshape(3, 3) if task == 3 else None
+        self._bb, self._bf = part["b"].reshape(m, n), part["f"]
+        self._ck = (ci, cf, st, si)
+
+    def _adopt(self) -> None:
+        """The state of the compiled tree's buffers (q, its kinematics) as the evaluated one."""
+        self._q = self._e_q = self._bq
+        self._e_pos, self._e_pose, self._e_a = self._bpos, self._bpose, self._ba
+        self._e_einv = self._beinv
+        self._e_stack = None  # by _eval when the Pinocchio path asks
+        self._e_res = None
+        self._e_dyn = None
+
     def _closure_residual(self) -> np.ndarray:
         """All closure residuals at the evaluated q: p_a - p_b, and for welds the rotation
         error R_b log3(R_b^T R_a) (rad, world)."""
@@ -707,19 +760,12 @@ class PinocchioRobot:
         predictor R dy); raises UnreachablePoseError naming the loop that does not close."""
         q = self._q if start is None else start
         target = pose if type(pose) is np.ndarray else np.asarray(pose, dtype=float)
-        if self._ik_task >= 0:  # the whole Newton in one compiled call
-            jint, jflt, fint, fflt = self._tree
-            try:
-                qn, pos, rot, stack, a, got, ok = _ik_kernel(
-                    q, target, jint, jflt, fint, fflt, self._mask6, self._asel, self._ip,
-                    self._dpos, self._rows, self._angle, self._ik_task, tol, max_iter)
-            except (np.linalg.LinAlgError, ZeroDivisionError):
-                ok = False
-            if ok:
-                self._e_q, self._e_pos, self._e_stack, self._e_pose = qn, pos, stack, got
-                self._e_a, self._e_einv, self._e_res, self._e_dyn = a, None, None, None
-                self._q = qn
-                return qn
+        if self._ck is not None:  # the whole Newton in one compiled call
+            ci, cf, st, si = self._ck
+            if _tree_solve(ci, cf, st, si, target, q, q is self._bq, max_iter) == 1:
+                self._adopt()
+                return self._bq
+            self._e_q = None  # st's kinematics dropped (its q kept)
         welds = self._has_weld
         for _ in range(max_iter):
             if self._e_q is not q:
@@ -955,25 +1001,6 @@ class PinocchioRobot:
                                    "forward kinematics did not converge")
 
     # ---------------------------------------------------------------------- dynamics
-    def _terms(self, pose, velocity):
-        """R (nv, m), a0 (nv,), M (nv, nv) and M a0 + h (nv,) at a state."""
-        pin, model, data = self._pin, self._model, self._data
-        q = self._state(pose)
-        yd = _vector(velocity, self.m, "velocity")
-        ainv, v = _velocity_kernel(self._e_a, yd, self.m)
-        pin.computeJointJacobiansTimeVariation(model, data, q, v)
-        spatial = self._e_einv is not None
-        if spatial:
-            de = pin.rpy.computeRpyJacobianTimeDerivative(self._e_pose[3:], yd[3:], pin.WORLD)
-            einv, corr = self._e_einv, de @ yd[3:]
-        else:
-            einv, corr = _EYE3, _ZERO3
-        a0 = _drift_kernel(data.dJ, self._g6, self._mask6, self._e_stack, v, self._asel, ainv,
-                           3 * self._k, einv, corr, spatial)
-        tau0 = pin.rnea(model, data, q, v, a0)      # M a0 + h (armature included)
-        mass = pin.crba(model, data, q)
-        return ainv[:, self._nv - self.m:], a0, mass, tau0
-
     def dynamics(self, pose, velocity) -> tuple[np.ndarray, np.ndarray]:
         """(f, B) of y'' = B u - f (drive-side inertia included).
 
@@ -999,11 +1026,43 @@ class PinocchioRobot:
         UnreachablePoseError
             Naming the loop that does not close.
         """
+        m = self.m
+        yd = velocity
+        if type(yd) is not np.ndarray or yd.dtype != np.float64 or yd.shape != (m,):
+            yd = _vector(velocity, m, "velocity")  # else checked in the kernel
+        if self._ck is None:
+            return self._dynamics_pin(pose, yd, velocity)
+        p = pose
+        if type(p) is not np.ndarray or p.dtype != np.float64 or p.shape != (m,):
+            p = _vector(pose, m, "pose")  # else checked in the kernel
+        ci, cf, st, si = self._ck
+        q = self._q
+        status = _tree_dynamics(ci, cf, st, si, p, yd, q, q is self._bq, 25)
+        if status != 1:
+            if status == 2:
+                _vector(pose, m, "pose")  # raises for a pose that is not finite
+            self._e_q = None
+            self._cache_key = None
+            self._state(p)  # the Newton of _solve, from home if need be; else it raises
+            status = _tree_dynamics(ci, cf, st, si, p, yd, self._q, False, 25)
+            if status != 1:
+                raise UnreachablePoseError(_pose3(p), None, "a parallel singularity (the "
+                                           "reduced mass matrix is singular)")
+        if self._e_pos is not self._bpos or self._e_q is not self._bq:
+            self._adopt()
+        self._cache_key = p.tobytes()
+        f = self._bf.copy()
+        if f[0] != f[0]:
+            _vector(velocity, m, "velocity")  # raises for a velocity that is not finite
+        return f, self._bb.copy()
+
+    def _dynamics_pin(self, pose, yd, velocity) -> tuple[np.ndarray, np.ndarray]:
+        """(f, B) by Pinocchio's crba, computeJointJacobiansTimeVariation and nonLinearEffects
+        between compiled projections (a tree that _pack does not take)."""
         pin, model, data = self._pin, self._model, self._data
         q = self._state(pose)
-        yd = velocity
-        if type(yd) is not np.ndarray or yd.dtype != np.float64 or yd.shape != (self.m,):
-            yd = _vector(velocity, self.m, "velocity")  # else checked in the kernel
+        if self._e_stack is None:
+            self._eval(q)
         terms = self._e_dyn
         spatial = self._e_einv is not None
         if terms is None:  # once per pose: R, W = M_r^-1 R^T, B and the drift map
@@ -1281,45 +1340,6 @@ def _kinematics_kernel(q, jint, jflt, fint, fflt, mask6, asel, ip):
 
 
 @njit(cache=True, error_model="numpy")
-def _ik_kernel(q, target, jint, jflt, fint, fflt, mask6, asel, ip, dpos, rows, angle, task,
-               tol, max_iter):
-    """Newton on [closures; task(q) - target] from q, every iterate's kinematics by
-    :func:`_kinematics_kernel` (task 0: planar x, y, psi; 1: planar-xy; 2: translation).
-    Returns q, the kinematics there (positions, platform rotation, stacked rows, [Jc; Jy]),
-    the pose and whether it converged (|residual| < tol, steps of at most 2)."""
-    nr = rows.size
-    m = target.size
-    res = np.empty(nr + m)
-    pose = np.empty(m)
-    for _ in range(max_iter):
-        pos, rot, stack, a = _kinematics_kernel(q, jint, jflt, fint, fflt, mask6, asel, ip)
-        pose[0] = pos[ip, 0]
-        pose[1] = pos[ip, 1]
-        if task == 0:
-            pose[2] = math.atan2(rot[1, 0], rot[0, 0])
-        elif task == 2:
-            pose[2] = pos[ip, 2]
-        res_c = dpos @ pos.ravel()
-        for i in range(nr):
-            res[i] = res_c[rows[i]]
-        for i in range(m):
-            e = pose[i] - target[i]
-            if angle[i]:
-                e = (e + np.pi) % (2.0 * np.pi) - np.pi
-            res[nr + i] = e
-        err = np.max(np.abs(res))
-        if err < tol:
-            return q, pos, rot, stack, a, pose, True
-        if not np.isfinite(err):
-            break
-        dq = np.linalg.solve(a, res)
-        if not np.max(np.abs(dq)) <= 2.0:
-            break
-        q = q - dq
-    return q, pos, rot, stack, a, pose, False
-
-
-@njit(cache=True, error_model="numpy")
 def _newton_kernel(a, pos, dpos, rows, pose, target, angle, full, welds, tol):
     """One Newton step of [closures; task - target]: (max |residual|, the step)."""
     res_c = full if welds else dpos @ pos.ravel()
@@ -1338,32 +1358,6 @@ def _newton_kernel(a, pos, dpos, rows, pose, target, angle, full, welds, tol):
         return err, np.zeros(nr + m), 0.0
     dq = np.linalg.solve(a, res)
     return err, dq, np.max(np.abs(dq))
-
-
-@njit(cache=True, error_model="numpy")
-def _velocity_kernel(a, yd, m):
-    """[Jc; Jy]^-1 and v = R y' (R: its last m columns)."""
-    ainv = np.linalg.inv(a)
-    nv = a.shape[0]
-    return ainv, np.ascontiguousarray(ainv[:, nv - m:]) @ yd
-
-
-@njit(cache=True, error_model="numpy")
-def _drift_kernel(djac, g6, mask6, stack, v, asel, ainv, k3, einv, corr, spatial):
-    """a0 = -[Jc; Jy]^-1 [gc; gy]: the rows' drift (G dJ) v masked, plus w x p' per point."""
-    drift = (mask6 * (g6 @ np.ascontiguousarray(djac))) @ v
-    sv = stack @ v
-    for i in range(k3 // 3):
-        w = sv[k3 + 3 * i:k3 + 3 * i + 3]
-        pd = sv[3 * i:3 * i + 3]
-        drift[3 * i] += w[1] * pd[2] - w[2] * pd[1]
-        drift[3 * i + 1] += w[2] * pd[0] - w[0] * pd[2]
-        drift[3 * i + 2] += w[0] * pd[1] - w[1] * pd[0]
-    g = asel @ drift
-    if spatial:  # rpy'' = E^-1 (alpha - E' rpy')
-        nv = g.size
-        g[nv - 3:] = einv @ (g[nv - 3:] - corr)
-    return -(ainv @ g)
 
 
 @njit(cache=True, error_model="numpy")
@@ -1423,32 +1417,604 @@ def _f_kernel(djac, mask, pos, stack, v, yd, pdrift, w, bias, extra):
     return f
 
 
-@njit(cache=True, error_model="numpy")
-def _projection_kernel(djac, g6, mask6, stack, v, asel, ainv, k3, einv, corr, spatial, mass,
-                       bias, act, m):
-    """(f, B): the drift a0 (:func:`_drift_kernel`), M a0 + h and the reduced form."""
-    a0 = _drift_kernel(djac, g6, mask6, stack, v, asel, ainv, k3, einv, corr, spatial)
-    nv = a0.size
-    r = np.ascontiguousarray(ainv[:, nv - m:])
-    tau0 = np.ascontiguousarray(mass) @ a0 + bias
-    return _reduced_kernel(r, mass, tau0, act, act.size)
+# ------------------------------------------------------------ the compiled tree, one call
+# A tree of 1-DoF revolute and prismatic joints without weld closures is evaluated whole here:
+# its constants are packed in two arrays (ci: integers, cf: floats; PinocchioRobot._pack) and
+# the state of the last pose lies in one float buffer st (its parts at the offsets ci[8:]) and
+# one integer buffer si, written in place: a call unboxes five arrays and boxes none.
+_ST_PARTS = ("q", "q0", "pose", "target", "orot", "opos", "jac", "pos", "rot", "a", "lu", "einv",
+             "r", "w", "b", "pm", "mass", "f", "ib")
+_SI_KIN, _SI_TERMS, _SI_PIV = 0, 1, 2   # si: st holds a pose's kinematics; its (f, B) terms
+_CI_HDR = 8 + len(_ST_PARTS) + 1         # the sizes, then the offsets of the parts of st
 
 
-@njit(cache=True, error_model="numpy")
-def _reduced_kernel(r, mass, tau0, act, n):
-    """f = M_r^-1 R^T (M a0 + h) and B = M_r^-1 (S R)^T with M_r = R^T M R."""
-    m = r.shape[1]
-    rt = np.ascontiguousarray(r.T)
-    mr = rt @ (np.ascontiguousarray(mass) @ r)
-    rhs = np.empty((m, n + 1))
+def _st_sizes(nj: int, nv: int, k: int, m: int, n: int) -> tuple[int, ...]:
+    return (nv, nv, m, m, 9 * nj, 3 * nj, 6 * nv, 3 * k, 9, nv * nv, nv * nv, 9, nv * m, m * nv,
+            m * n, m * nv, nv * nv, m, 36 * nj)
+
+
+@njit(cache=True)
+def _st(ci, st):
+    """Views of the state buffer's parts (in the order of _ST_PARTS)."""
+    nj, nv, k, m, n = ci[0], ci[1], ci[2], ci[3], ci[4]
+    o = ci[8:_CI_HDR]
+    return (st[o[0]:o[1]], st[o[1]:o[2]], st[o[2]:o[3]], st[o[3]:o[4]],
+            st[o[4]:o[5]].reshape((nj, 3, 3)), st[o[5]:o[6]].reshape((nj, 3)),
+            st[o[6]:o[7]].reshape((6, nv)), st[o[7]:o[8]].reshape((k, 3)),
+            st[o[8]:o[9]].reshape((3, 3)), st[o[9]:o[10]].reshape((nv, nv)),
+            st[o[10]:o[11]].reshape((nv, nv)), st[o[11]:o[12]].reshape((3, 3)),
+            st[o[12]:o[13]].reshape((nv, m)), st[o[13]:o[14]].reshape((m, nv)),
+            st[o[14]:o[15]].reshape((m, n)), st[o[15]:o[16]].reshape((m, nv)),
+            st[o[16]:o[17]].reshape((nv, nv)), st[o[17]:o[18]],
+            st[o[18]:o[19]].reshape((nj, 6, 6)))
+
+
+@njit(cache=True)
+def _consts(ci, cf):
+    """Views of the packed constants: joints (parent, kind, index), frames' joints, the rows
+    of [Jc; Jy] as (plus, minus) stacked rows, drive indices, angle flags; joint axes and
+    placements, frame placements, inertias, armature, support masks, gravity, tolerance."""
+    nj, nv, k, m, n = ci[0], ci[1], ci[2], ci[3], ci[4]
+    o = _CI_HDR
+    jint = ci[o:o + 3 * nj].reshape((nj, 3))
+    o += 3 * nj
+    fint = ci[o:o + k]
+    o += k
+    rp = ci[o:o + nv]
+    rm = ci[o + nv:o + 2 * nv]
+    act = ci[o + 2 * nv:o + 2 * nv + n]
+    ang = ci[o + 2 * nv + n:o + 2 * nv + n + m]
+    jflt = cf[:15 * nj].reshape((nj, 15))
+    o = 15 * nj
+    fflt = cf[o:o + 12 * k].reshape((k, 12))
+    o += 12 * k
+    inert = cf[o:o + 13 * nj].reshape((nj, 13))
+    o += 13 * nj
+    arm = cf[o:o + nv]
+    o += nv
+    mask = cf[o:o + k * nv].reshape((k, nv))
+    o += k * nv
+    return jint, fint, rp, rm, act, ang, jflt, fflt, inert, arm, mask, cf[o:o + 3], cf[o + 3]
+
+
+@njit(cache=True)
+def _lu_factor(a, piv):
+    """In place: P a = L U (partial pivoting, unit L below the diagonal); False if singular."""
+    n = a.shape[0]
+    for kk in range(n):
+        p = kk
+        big = abs(a[kk, kk])
+        for i in range(kk + 1, n):
+            if abs(a[i, kk]) > big:
+                big = abs(a[i, kk])
+                p = i
+        piv[kk] = p
+        if not big > 0.0:
+            return False
+        if p != kk:
+            for j in range(n):
+                t = a[kk, j]
+                a[kk, j] = a[p, j]
+                a[p, j] = t
+        inv = 1.0 / a[kk, kk]
+        for i in range(kk + 1, n):
+            lik = a[i, kk] * inv
+            a[i, kk] = lik
+            if lik != 0.0:
+                for j in range(kk + 1, n):
+                    a[i, j] -= lik * a[kk, j]
+    return True
+
+
+@njit(cache=True)
+def _lu_solve(lu, piv, b):
+    """b <- a^-1 b with _lu_factor's factors of a."""
+    n = lu.shape[0]
+    for kk in range(n):
+        p = piv[kk]
+        if p != kk:
+            t = b[kk]
+            b[kk] = b[p]
+            b[p] = t
+    for i in range(n):
+        s = b[i]
+        for j in range(i):
+            s -= lu[i, j] * b[j]
+        b[i] = s
+    for i in range(n - 1, -1, -1):
+        s = b[i]
+        for j in range(i + 1, n):
+            s -= lu[i, j] * b[j]
+        b[i] = s / lu[i, i]
+
+
+@njit(cache=True)
+def _lu_solve_t(lu, piv, b):
+    """b <- a^-T b with _lu_factor's factors of a (a^T = U^T L^T P)."""
+    n = lu.shape[0]
+    for i in range(n):
+        s = b[i]
+        for j in range(i):
+            s -= lu[j, i] * b[j]
+        b[i] = s / lu[i, i]
+    for i in range(n - 1, -1, -1):
+        s = b[i]
+        for j in range(i + 1, n):
+            s -= lu[j, i] * b[j]
+        b[i] = s
+    for kk in range(n - 1, -1, -1):
+        p = piv[kk]
+        if p != kk:
+            t = b[kk]
+            b[kk] = b[p]
+            b[p] = t
+
+
+@njit(cache=True)
+def _tree_eval(ci, cf, st, target):
+    """The kinematics at st's q into st: joint placements, the world joint Jacobian, the
+    frames' origins, the platform's rotation, [Jc; Jy] (its rpy rows by E^-1 for a spatial
+    task: omega = E rpy') and the pose. Returns max |[closures; pose - target]| (inf if NaN)."""
+    nj, nv, k, m, nr, task, ip = ci[0], ci[1], ci[2], ci[3], ci[5], ci[6], ci[7]
+    q, _, pose, _, orot, opos, jac, pos, rot, a, _, einv = _st(ci, st)[:12]
+    jint, fint, rp, rm, _, ang, jflt, fflt = _consts(ci, cf)[:8]
+    mask = _consts(ci, cf)[10]
+    rp3 = np.empty((3, 3))
+    rj = np.empty((3, 3))
+    pl = np.empty((3, 3))
+    tmp = np.empty(3)
+    w = np.empty(3)
+    for i in range(3):
+        for b in range(3):
+            orot[0, i, b] = 1.0 if i == b else 0.0
+        opos[0, i] = 0.0
+    for j in range(1, nj):
+        par, kind, iq = jint[j, 0], jint[j, 1], jint[j, 2]
+        u = jflt[j, :3]
+        for x in range(3):
+            for b in range(3):
+                pl[x, b] = jflt[j, 3 + 3 * x + b]
+        _mm3(orot[par], pl, rp3)
+        _mv3(orot[par], jflt[j, 12:], tmp)
+        p = opos[j]
+        for x in range(3):
+            p[x] = opos[par, x] + tmp[x]
+        _mv3(rp3, u, w)
+        if kind == 0:
+            c, s = math.cos(q[iq]), math.sin(q[iq])
+            ux, uy, uz = u[0], u[1], u[2]
+            t = 1.0 - c
+            rj[0, 0] = c + ux * ux * t
+            rj[0, 1] = ux * uy * t - uz * s
+            rj[0, 2] = ux * uz * t + uy * s
+            rj[1, 0] = uy * ux * t + uz * s
+            rj[1, 1] = c + uy * uy * t
+            rj[1, 2] = uy * uz * t - ux * s
+            rj[2, 0] = uz * ux * t - uy * s
+            rj[2, 1] = uz * uy * t + ux * s
+            rj[2, 2] = c + uz * uz * t
+            _mm3(rp3, rj, orot[j])
+            jac[0, iq] = p[1] * w[2] - p[2] * w[1]   # p x w: the world origin's velocity
+            jac[1, iq] = p[2] * w[0] - p[0] * w[2]
+            jac[2, iq] = p[0] * w[1] - p[1] * w[0]
+            for x in range(3):
+                jac[3 + x, iq] = w[x]
+        else:
+            orot[j] = rp3
+            for x in range(3):
+                p[x] += w[x] * q[iq]
+                jac[x, iq] = w[x]
+                jac[3 + x, iq] = 0.0
+    for i in range(k):
+        j = fint[i]
+        _mv3(orot[j], fflt[i, 9:], tmp)
+        for x in range(3):
+            pos[i, x] = opos[j, x] + tmp[x]
+    for x in range(3):
+        for b in range(3):
+            pl[x, b] = fflt[ip, 3 * x + b]
+    _mm3(orot[fint[ip]], pl, rot)
+    for i in range(nv):
+        ai = a[i]
+        for c in range(nv):
+            ai[c] = 0.0
+        for sgn in range(2):
+            srow = rp[i] if sgn == 0 else rm[i]
+            if srow < 0:
+                continue
+            sg = 1.0 if sgn == 0 else -1.0
+            if srow < 3 * k:  # a point row: mask (J_lin + J_ang x p)
+                fi, comp = srow // 3, srow % 3
+                mk = mask[fi]
+                p0, p1, p2 = pos[fi, 0], pos[fi, 1], pos[fi, 2]
+                if comp == 0:
+                    for c in range(nv):
+                        ai[c] += sg * mk[c] * (jac[0, c] + jac[4, c] * p2 - jac[5, c] * p1)
+                elif comp == 1:
+                    for c in range(nv):
+                        ai[c] += sg * mk[c] * (jac[1, c] + jac[5, c] * p0 - jac[3, c] * p2)
+                else:
+                    for c in range(nv):
+                        ai[c] += sg * mk[c] * (jac[2, c] + jac[3, c] * p1 - jac[4, c] * p0)
+            else:  # an angular row: mask J_ang
+                fi = (srow - 3 * k) // 3
+                mk = mask[fi]
+                jr = jac[3 + (srow - 3 * k) % 3]
+                for c in range(nv):
+                    ai[c] += sg * mk[c] * jr[c]
+    pose[0] = pos[ip, 0]
+    pose[1] = pos[ip, 1]
+    if task == 0:
+        pose[2] = math.atan2(rot[1, 0], rot[0, 0])
+    elif task >= 2:
+        pose[2] = pos[ip, 2]
+    if task == 3:  # roll-pitch-yaw as pin.rpy.matrixToRpy (R = Rz Ry Rx), pitch in [-pi/2, pi/2]
+        pose[5] = math.atan2(rot[1, 0], rot[0, 0])
+        pose[4] = math.atan2(-rot[2, 0], math.sqrt(rot[0, 0] ** 2 + rot[1, 0] ** 2))
+        pose[3] = math.atan2(rot[2, 1], rot[2, 2])
+        cp, sp = math.cos(pose[4]), math.sin(pose[4])
+        cy, sy = math.cos(pose[5]), math.sin(pose[5])
+        einv[0, 0], einv[0, 1], einv[0, 2] = cy / cp, sy / cp, 0.0
+        einv[1, 0], einv[1, 1], einv[1, 2] = -sy, cy, 0.0
+        einv[2, 0], einv[2, 1], einv[2, 2] = cy * sp / cp, sy * sp / cp, 1.0
+        for c in range(nv):
+            w0, w1, w2 = a[nv - 3, c], a[nv - 2, c], a[nv - 1, c]
+            for x in range(3):
+                a[nv - 3 + x, c] = einv[x, 0] * w0 + einv[x, 1] * w1 + einv[x, 2] * w2
+    posf = pos.ravel()
+    err = 0.0
+    for i in range(nr):
+        e = abs(posf[rp[i]] - posf[rm[i]])
+        if not e <= err:
+            err = e
+    for i in range(m):
+        e = pose[i] - target[i]
+        if ang[i]:
+            e = (e + np.pi) % (2.0 * np.pi) - np.pi
+        e = abs(e)
+        if not e <= err:
+            err = e
+    return err if math.isfinite(err) else np.inf
+
+
+@njit(cache=True)
+def _tree_solve(ci, cf, st, si, target, start, warm, max_iter):
+    """Newton on [closures; task(q) - target] (the pose kept by st when it holds target), from
+    st's q and its factored [Jc; Jy] (warm) or from start. Returns 1 (st holds the solution and
+    its kinematics), 0 (no convergence: st's kinematics dropped, q restored) or 2 (target not
+    finite). The first step from a solved pose is the predictor R (target - pose)."""
+    nv, m, nr = ci[1], ci[3], ci[5]
+    q, q0, pose, tgt, _, _, _, pos, _, a, lu = _st(ci, st)[:11]
+    rp, rm, ang = _consts(ci, cf)[2], _consts(ci, cf)[3], _consts(ci, cf)[5]
+    tol = _consts(ci, cf)[12]
+    piv = si[_SI_PIV:_SI_PIV + nv]
+    for i in range(m):
+        if not math.isfinite(target[i]):
+            return 2
+    if warm and si[_SI_KIN] == 1:
+        same = True
+        for i in range(m):
+            if tgt[i] != target[i]:
+                same = False
+        if same:
+            return 1
+        have_lu = True
+        # the residual at the solved pose: its closures (below tol), the pose error
+        posf = pos.ravel()
+        err = 0.0
+        for i in range(nr):
+            e = abs(posf[rp[i]] - posf[rm[i]])
+            if e > err:
+                err = e
+        for i in range(m):
+            e = pose[i] - target[i]
+            if ang[i]:
+                e = (e + np.pi) % (2.0 * np.pi) - np.pi
+            if abs(e) > err:
+                err = abs(e)
+    else:
+        for i in range(nv):
+            q[i] = start[i]
+        err = _tree_eval(ci, cf, st, target)
+        have_lu = False
+    for i in range(nv):
+        q0[i] = q[i]
+    for i in range(m):
+        tgt[i] = target[i]
+    si[_SI_TERMS] = 0
+    res = np.empty(nv)
+    ok = False
+    for _ in range(max_iter + 1):
+        if err < tol:
+            ok = True
+            break
+        if not err < np.inf:
+            break
+        if not have_lu:
+            lu[:, :] = a
+            if not _lu_factor(lu, piv):
+                break
+        posf = pos.ravel()
+        for i in range(nr):
+            res[i] = posf[rp[i]] - posf[rm[i]]
+        for i in range(m):
+            e = pose[i] - target[i]
+            if ang[i]:
+                e = (e + np.pi) % (2.0 * np.pi) - np.pi
+            res[nr + i] = e
+        _lu_solve(lu, piv, res)
+        big = 0.0
+        for i in range(nv):
+            if not abs(res[i]) <= big:
+                big = abs(res[i])
+        if not big <= 2.0:
+            break
+        for i in range(nv):
+            q[i] -= res[i]
+        err = _tree_eval(ci, cf, st, target)
+        have_lu = False
+    if not ok:
+        for i in range(nv):
+            q[i] = q0[i]
+        si[_SI_KIN] = 0
+        return 0
+    if not have_lu:
+        lu[:, :] = a
+        if not _lu_factor(lu, piv):
+            si[_SI_KIN] = 0
+            return 0
+    si[_SI_KIN] = 1
+    return 1
+
+
+@njit(cache=True)
+def _body_inertia(inert, orot, opos, j, out):
+    """out (6, 6) = body j's spatial inertia in the world at the origin, for V = (v, w) (v the
+    velocity of the body's point at the origin): [[m I, -m [c]x], [m [c]x, I_w + m (|c|^2 I
+    - c c^T)]] with c its centre of mass and I_w = R I_c R^T."""
+    mass = inert[j, 0]
+    c0 = opos[j, 0] + orot[j, 0, 0] * inert[j, 1] + orot[j, 0, 1] * inert[j, 2] + \
+        orot[j, 0, 2] * inert[j, 3]
+    c1 = opos[j, 1] + orot[j, 1, 0] * inert[j, 1] + orot[j, 1, 1] * inert[j, 2] + \
+        orot[j, 1, 2] * inert[j, 3]
+    c2 = opos[j, 2] + orot[j, 2, 0] * inert[j, 1] + orot[j, 2, 1] * inert[j, 2] + \
+        orot[j, 2, 2] * inert[j, 3]
+    for x in range(6):
+        for y in range(6):
+            out[x, y] = 0.0
+    for x in range(3):
+        out[x, x] = mass
+    out[0, 4], out[0, 5], out[1, 3] = mass * c2, -mass * c1, -mass * c2
+    out[1, 5], out[2, 3], out[2, 4] = mass * c0, mass * c1, -mass * c0
+    for x in range(3):
+        for y in range(3):
+            out[3 + y, x] = out[x, 3 + y]
+    cc = c0 * c0 + c1 * c1 + c2 * c2
+    cv = (c0, c1, c2)
+    for x in range(3):
+        for y in range(3):
+            s = 0.0
+            for a in range(3):
+                ra = orot[j, x, a]
+                for b in range(3):
+                    s += ra * inert[j, 4 + 3 * a + b] * orot[j, y, b]
+            out[3 + x, 3 + y] = s - mass * cv[x] * cv[y] + (mass * cc if x == y else 0.0)
+
+
+@njit(cache=True, inline="always")
+def _mv6(a, x, out):
+    """out = a x for a 6 x 6 matrix."""
+    for i in range(6):
+        s = 0.0
+        for j in range(6):
+            s += a[i, j] * x[j]
+        out[i] = s
+
+
+@njit(cache=True)
+def _tree_terms(ci, cf, st, si):
+    """The pose-only terms of (f, B) at st's pose: M (composite rigid bodies, armature on the
+    diagonal), R = [Jc; Jy]^-1 [0; I], W = M_r^-1 R^T, B = M_r^-1 (S R)^T (M_r = R^T M R) and
+    the drift map P = -W M [Jc; Jy]^-1."""
+    nj, nv, m, n = ci[0], ci[1], ci[3], ci[4]
+    parts = _st(ci, st)
+    orot, opos, jac, lu = parts[4], parts[5], parts[6], parts[10]
+    r, w, b, pm, mass = parts[12], parts[13], parts[14], parts[15], parts[16]
+    jint, act, inert, arm = _consts(ci, cf)[0], _consts(ci, cf)[4], _consts(ci, cf)[8], \
+        _consts(ci, cf)[9]
+    piv = si[_SI_PIV:_SI_PIV + nv]
+    # composite inertias (6 x 6, world, at the origin), summed from the leaves
+    ib = parts[18]
+    for j in range(1, nj):
+        _body_inertia(inert, orot, opos, j, ib[j])
+    ic = ib.copy()
+    for j in range(nj - 1, 0, -1):
+        par = jint[j, 0]
+        if par > 0:
+            ic[par] += ic[j]
+    fj = np.empty(6)
+    for j in range(1, nj):
+        iv = jint[j, 2]
+        for y in range(6):
+            s = 0.0
+            for x in range(6):
+                s += ic[j, y, x] * jac[x, iv]
+            fj[y] = s
+        i = j
+        while i > 0:
+            ii = jint[i, 2]
+            s = 0.0
+            for y in range(6):
+                s += jac[y, ii] * fj[y]
+            mass[ii, iv] = s
+            mass[iv, ii] = s
+            i = jint[i, 0]
+    for i in range(nv):
+        mass[i, i] += arm[i]
+    # R: the last m columns of [Jc; Jy]^-1
+    x = np.empty(nv)
+    for c in range(m):
+        for i in range(nv):
+            x[i] = 0.0
+        x[nv - m + c] = 1.0
+        _lu_solve(lu, piv, x)
+        for i in range(nv):
+            r[i, c] = x[i]
+    mr_ = mass @ r                                   # M R (nv, m)
+    mred = np.ascontiguousarray(r.T) @ mr_            # M_r (m, m)
+    for i in range(m):
+        for c in range(i):
+            s = 0.5 * (mred[i, c] + mred[c, i])
+            mred[i, c] = s
+            mred[c, i] = s
+    pm_piv = np.empty(m, dtype=np.int64)
+    if not _lu_factor(mred, pm_piv):
+        return False
+    y = np.empty(m)
     for j in range(n):
-        rhs[:, j] = r[act[j]]
-    rhs[:, n] = rt @ tau0
-    sol = np.linalg.solve(mr, rhs)
-    return sol[:, n].copy(), sol[:, :n].copy()
+        for i in range(m):
+            y[i] = r[act[j], i]
+        _lu_solve(mred, pm_piv, y)
+        for i in range(m):
+            b[i, j] = y[i]
+    for j in range(nv):
+        for i in range(m):
+            y[i] = r[j, i]
+        _lu_solve(mred, pm_piv, y)
+        for i in range(m):
+            w[i, j] = y[i]
+    wm = w @ mass                                     # W M (m, nv)
+    for i in range(m):
+        for c in range(nv):
+            x[c] = -wm[i, c]
+        _lu_solve_t(lu, piv, x)
+        for c in range(nv):
+            pm[i, c] = x[c]
+    si[_SI_TERMS] = 1
+    return True
 
 
-_I1, _I2 = [1, 2, 0], [2, 0, 1]  # cross product a x b = a[I1] b[I2] - a[I2] b[I1]
+@njit(cache=True)
+def _tree_dynamics(ci, cf, st, si, target, yd, start, warm, max_iter):
+    """(f, B) of y'' = B u - f at (target, yd) into st's f and b: the pose solved
+    (:func:`_tree_solve`), its terms (:func:`_tree_terms`) once per pose, then with v = R y'
+    the bodies' velocities V_j = V_p + S_j v_j and drift accelerations A_j = A_p + V_j x S_j v_j
+    (the classical acceleration of a frame point p: a + alpha x p + w x p'), the bias
+    h = C v + g by Newton-Euler (F_j = I_j (A_j - g) + V_j x* I_j V_j summed to the root) and
+    f = W h + P d with d the rows' drift (rpy rows: E^-1 (alpha - E' rpy')).
+    Returns _tree_solve's status (3: a singular reduced mass matrix)."""
+    nj, nv, k, m, n, nr, task = ci[0], ci[1], ci[2], ci[3], ci[4], ci[5], ci[6]
+    status = _tree_solve(ci, cf, st, si, target, start, warm, max_iter)
+    if status != 1:
+        return status
+    if si[_SI_TERMS] != 1:
+        if not _tree_terms(ci, cf, st, si):
+            return 3
+    parts = _st(ci, st)
+    pose, jac, pos, r, w, pm, f = parts[2], parts[6], parts[7], parts[12], parts[13], \
+        parts[15], parts[17]
+    einv, ib = parts[11], parts[18]
+    jint, fint, rp, rm = _consts(ci, cf)[:4]
+    grav = _consts(ci, cf)[11]
+    finite = True
+    for i in range(m):
+        if not math.isfinite(yd[i]):
+            finite = False
+    if not finite:
+        for i in range(m):
+            f[i] = np.nan
+        return 1
+    v = r @ yd
+    vel = np.zeros((nj, 6))     # V_j = (velocity of the world origin, w), world
+    acc = np.zeros((nj, 6))     # A_j with v' = 0 (the drift), world
+    frc = np.zeros((nj, 6))
+    iv6 = np.empty(6)
+    ag = np.zeros(6)
+    for j in range(1, nj):
+        par, iv = jint[j, 0], jint[j, 2]
+        qd = v[iv]
+        vp = vel[par]
+        vj = vel[j]
+        for x in range(6):
+            vj[x] = vp[x] + jac[x, iv] * qd
+        s0, s1, s2 = jac[0, iv] * qd, jac[1, iv] * qd, jac[2, iv] * qd
+        t0, t1, t2 = jac[3, iv] * qd, jac[4, iv] * qd, jac[5, iv] * qd
+        # V_j x (S qd) = (w x s + v x t, w x t)
+        a_ = acc[j]
+        ap = acc[par]
+        a_[0] = ap[0] + vj[4] * s2 - vj[5] * s1 + vj[1] * t2 - vj[2] * t1
+        a_[1] = ap[1] + vj[5] * s0 - vj[3] * s2 + vj[2] * t0 - vj[0] * t2
+        a_[2] = ap[2] + vj[3] * s1 - vj[4] * s0 + vj[0] * t1 - vj[1] * t0
+        a_[3] = ap[3] + vj[4] * t2 - vj[5] * t1
+        a_[4] = ap[4] + vj[5] * t0 - vj[3] * t2
+        a_[5] = ap[5] + vj[3] * t1 - vj[4] * t0
+        for x in range(3):
+            ag[x] = a_[x] - grav[x]
+            ag[3 + x] = a_[3 + x]
+        fj = frc[j]
+        _mv6(ib[j], ag, fj)
+        _mv6(ib[j], vj, iv6)
+        # V x* F = (w x f, w x n + v x f)
+        f0, f1, f2, n0, n1, n2 = iv6[0], iv6[1], iv6[2], iv6[3], iv6[4], iv6[5]
+        fj[0] += vj[4] * f2 - vj[5] * f1
+        fj[1] += vj[5] * f0 - vj[3] * f2
+        fj[2] += vj[3] * f1 - vj[4] * f0
+        fj[3] += vj[4] * n2 - vj[5] * n1 + vj[1] * f2 - vj[2] * f1
+        fj[4] += vj[5] * n0 - vj[3] * n2 + vj[2] * f0 - vj[0] * f2
+        fj[5] += vj[3] * n1 - vj[4] * n0 + vj[0] * f1 - vj[1] * f0
+    h = np.empty(nv)
+    for j in range(nj - 1, 0, -1):
+        par, iv = jint[j, 0], jint[j, 2]
+        s = 0.0
+        for x in range(6):
+            s += jac[x, iv] * frc[j, x]
+        h[iv] = s
+        if par > 0:
+            for x in range(6):
+                frc[par, x] += frc[j, x]
+    # the drift of the rows: classical accelerations of the frames' points, angular ones
+    g = np.empty(nv)
+    for i in range(nv):
+        val = 0.0
+        for sgn in range(2):
+            srow = rp[i] if sgn == 0 else rm[i]
+            if srow < 0:
+                continue
+            if srow < 3 * k:
+                fi, comp = srow // 3, srow % 3
+                vb, ab = vel[fint[fi]], acc[fint[fi]]
+                p0, p1, p2 = pos[fi, 0], pos[fi, 1], pos[fi, 2]
+                pd0 = vb[0] + vb[4] * p2 - vb[5] * p1
+                pd1 = vb[1] + vb[5] * p0 - vb[3] * p2
+                pd2 = vb[2] + vb[3] * p1 - vb[4] * p0
+                if comp == 0:
+                    d = ab[0] + ab[4] * p2 - ab[5] * p1 + vb[4] * pd2 - vb[5] * pd1
+                elif comp == 1:
+                    d = ab[1] + ab[5] * p0 - ab[3] * p2 + vb[5] * pd0 - vb[3] * pd2
+                else:
+                    d = ab[2] + ab[3] * p1 - ab[4] * p0 + vb[3] * pd1 - vb[4] * pd0
+            else:
+                fi = (srow - 3 * k) // 3
+                d = acc[fint[fi], 3 + (srow - 3 * k) % 3]
+            val += d if sgn == 0 else -d
+        g[i] = val
+    if task == 3:  # rpy'' = E^-1 (alpha - E' rpy')
+        cp, sp = math.cos(pose[4]), math.sin(pose[4])
+        cy, sy = math.cos(pose[5]), math.sin(pose[5])
+        dp, dy = yd[4], yd[5]
+        dr = yd[3]
+        c0 = (-sp * cy * dp - cp * sy * dy) * dr - cy * dy * dp
+        c1 = (cp * cy * dy - sp * sy * dp) * dr - sy * dy * dp
+        c2 = -cp * dp * dr
+        a0, a1, a2 = g[nv - 3] - c0, g[nv - 2] - c1, g[nv - 1] - c2
+        for x in range(3):
+            g[nv - 3 + x] = einv[x, 0] * a0 + einv[x, 1] * a1 + einv[x, 2] * a2
+    for i in range(m):
+        s = 0.0
+        for c in range(nv):
+            s += w[i, c] * h[c] + pm[i, c] * g[c]
+        f[i] = s
+    return 1
 
 
 _EYE3, _ZERO3, _EMPTY = np.eye(3), np.zeros(3), np.zeros(0)
