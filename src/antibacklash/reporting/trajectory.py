@@ -195,9 +195,10 @@ def _plot_spatial_reference(reference, robot, path, fig) -> Figure:
     def curves(arr, dots):
         return [(arr[:, j], f"${dots}{{{_tex(names[j])}}}$") for j in pos]
 
+    start = [(p[:, j] - p[0, j], f"${_tex(names[j])} - {_tex(names[j])}_0$") for j in pos]
     cols = [
         ("platform point", [
-            ("position [m]", curves(p, "")),
+            ("position from the start [m]", start),
             ("velocity [m/s]", curves(v, "\\dot")),
             ("acceleration [m/s$^2$]", curves(a, "\\ddot")),
         ]),
@@ -216,7 +217,8 @@ def _plot_spatial_reference(reference, robot, path, fig) -> Figure:
     if not turning:
         del cols[1]
     _columns(fig, gs, t, cols)
-    info = _info(reference, path, None)
+    info = _info(reference, path, None) + ", start (" + ", ".join(
+        names[j] for j in pos) + ") = (" + ", ".join(f"{p[0, j]:.4g}" for j in pos) + ") m"
     if ang and not turning:
         info += ", orientation constant: " + ", ".join(f"{names[j]} = {p[0, j]:g}" for j in ang) \
             + " rad"
