@@ -122,7 +122,7 @@ def test_the_closures_hold_on_every_row_and_the_platform_keeps_its_orientation(d
 def test_the_mjcf_twin_gives_the_same_dynamics(delta):
     """delta4.xml (one top-level body, closure frames as sites) is the same tree."""
     twin = load_robot(ROBOTS / "delta4_mjcf.toml")
-    assert twin.describe()["type"] == "urdf" or twin.m == 3
+    assert twin.table["type"] == "mjcf" and twin.source.endswith("delta4_mjcf.toml")
     assert twin.model.nv == delta.model.nv == 23
     rng = np.random.default_rng(9)
     for pose, vel in _poses(rng, 4):
@@ -189,3 +189,52 @@ def test_bad_delta_descriptions_name_the_file_and_element(changes, where, what, 
         load_robot(path)
     msg = str(info.value)
     assert "\n" not in msg and msg.startswith(f"{path}: {where}") and what in msg, msg
+
+
+def test_gpc_weighs_every_translation_coordinate_as_a_position(delta):
+    """The default output weights come from the coordinate kinds: x, y, z are positions (1
+    each), not the planar task's [1, 1, 0.01] for (x, y, psi)."""
+    from antibacklash.control import GPC
+
+    np.testing.assert_array_equal(GPC(delta).weights, [1.0, 1.0, 1.0])
+    np.testing.assert_array_equal(GPC(delta, q=[1.0, 2.0, 3.0]).weights, [1.0, 2.0, 3.0])
+
+
+def test_the_dynamics_along_a_path_in_space(delta):
+    """timing.path_dynamics of a 3-D line: b = a s'' + c2 s'^2 + c0 equals y'' + f of the robot
+    at the same state (the planner's constraint rows)."""
+    from antibacklash.timing.along import path_dynamics
+    from antibacklash.trajectory import Line, Path
+
+    path = Path([Line([-0.05, 0.02, -0.45], [0.05, -0.03, -0.38])])
+    s = np.linspace(0.0, path.length, 4)
+    dyn = path_dynamics(delta, path, s)
+    tangent = (np.array([0.05, -0.03, -0.38]) - [-0.05, 0.02, -0.45]) / path.length
+    sd, sdd = 0.7, 3.0
+    for k in range(s.size):
+        f, b = delta.dynamics(dyn.pose[k], tangent * sd)
+        np.testing.assert_allclose(dyn.B[k], b, rtol=1e-12)
+        np.testing.assert_allclose(dyn.a[k] * sdd + dyn.c2[k] * sd**2 + dyn.c0[k],
+                                   tangent * sdd + f, rtol=1e-9, atol=1e-9)
+
+
+def test_the_delta_scenario_keeps_every_drive_sign():
+    """The first 0.15 s of examples/scenario_delta.toml (up from the pick point and into the
+    first arc at 20 m/s^2): without antibacklash the drives change sign, with it none does and
+    no step misses the requirement, with the same tracking."""
+    import tomllib
+
+    from antibacklash.scenario import scenario_from_dict
+
+    examples = ROBOTS.parent
+    d = tomllib.loads((examples / "scenario_delta.toml").read_text())
+    d.update(duration=0.15, runs=[{"type": "idc", "antibacklash": "none"},
+                                  {"type": "idc", "antibacklash": "optimal",
+                                   "unload_rate": 1000.0}])
+    scen = scenario_from_dict(d, base_dir=examples, source="scenario_delta.toml")
+    np.testing.assert_array_equal(scen.rl, [-1.0, 1.0, -1.0, 1.0])
+    none, keep = (scen.simulate(spec).metrics() for spec in scen.runs)
+    assert sum(none["sign_changes"]) > 0
+    assert keep["sign_changes"] == [0, 0, 0, 0] and keep["infeasible_steps"] == 0
+    assert keep["min_margin_nm"] >= -1e-9
+    assert keep["max_error_position_mm"] < 2 * none["max_error_position_mm"]

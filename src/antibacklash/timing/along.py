@@ -25,7 +25,8 @@ class PathDynamics:
     """Coefficients of ``b = a s'' + c2 s'^2 + c0`` at the path lengths ``s`` (m), and ``B``.
 
     ``a``, ``c2``, ``c0`` have shape (N, m); ``B`` (N, m, n); ``pose`` (N, m), in the robot's
-    task coordinates (m = 3 for the planar x, y, psi; 2 for x, y)
+    task coordinates (m = 3 for the planar x, y, psi; 2 for x, y; 3 for x, y, z; 6 for x, y, z,
+    rx, ry, rz)
     """
 
     s: np.ndarray
