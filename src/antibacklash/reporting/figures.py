@@ -205,7 +205,10 @@ def energy_figure(results, path=None, *, fig=None):
     x = np.arange(len(results))
     colors = ["tab:blue" if m["antibacklash"] == "none" else "tab:red" for m in metrics]
     ax1.bar(x, [m["energy_u2"] for m in metrics], color=colors)
-    ax1.set_ylabel(r"drive energy $\int u^\mathsf{T} u\,\mathrm{d}t$ [N$^2$m$^2$s]")
+    kinds = {d.kind for r in results for d in (getattr(r, "drives", None) or ())}
+    unit = ("N$^2$m$^2$s" if kinds <= {"revolute"} else "N$^2$s" if kinds == {"prismatic"}
+            else "(N m or N)$^2$s")
+    ax1.set_ylabel(rf"drive energy $\int u^\mathsf{{T}} u\,\mathrm{{d}}t$ [{unit}]")
     ax2.bar(x, [m["energy_mech"] for m in metrics], color=colors)
     ax2.set_ylabel(r"mechanical work $\int |u^\mathsf{T} \dot\varphi|\,\mathrm{d}t$ [J]")
     for ax in (ax1, ax2):
