@@ -150,7 +150,8 @@ def torques_figure(unconstrained, constrained, path=None, *, fig=None):
 
 def tracking_figure(results, path=None, title: str | None = None, *, fig=None):
     """Position error ``|e_xy|`` (mm) and orientation error ``e_psi`` (mrad) against time for
-    several runs (the paper's Fig. 6-8).
+    several runs (the paper's Fig. 6-8); of a spatial task ``|e_xyz|`` and the angle
+    ``|log(R_d^T R)|``, of a platform that only translates in space the position error alone.
 
     Parameters
     ----------
@@ -166,7 +167,12 @@ def tracking_figure(results, path=None, title: str | None = None, *, fig=None):
     -------
     matplotlib.figure.Figure
     """
-    fig, (ax1, ax2) = _panels(fig, 2, (10, 6))
+    # a platform that only translates in space (x, y, z) has no orientation error to draw
+    tasks = [[c for c in getattr(r, "task", ())] for r in results]
+    translation = bool(tasks) and all("z" in [c.name for c in task] and
+                                      all(c.kind != "angle" for c in task) for task in tasks)
+    fig, axes = _panels(fig, 1 if translation else 2, (10, 3.6) if translation else (10, 6))
+    ax1, ax2 = axes[0], (axes[1] if len(axes) > 1 else None)
     styles = ["-", "--", ":", "-."]
     lying = {c.run: c for c in coincidences(results)}
     notes = []
@@ -177,8 +183,10 @@ def tracking_figure(results, path=None, title: str | None = None, *, fig=None):
             style = {"ls": "-", "color": f"C{j}", "lw": 5.0, "alpha": 0.35, "zorder": 1}
             notes.append(_coincidence_note(res, results[lying[j].on], lying[j].difference))
         plot_tracking(res, ax1, legend=False, **style)
-        plot_orientation(res, ax2, legend=False, **style)
-    ax1.set_xlabel("")
+        if ax2 is not None:
+            plot_orientation(res, ax2, legend=False, **style)
+    if ax2 is not None:
+        ax1.set_xlabel("")
     if notes:
         ax1.set_title("\n".join(notes), fontsize=8, loc="left")
     figure_legend(fig, (ax1,))
@@ -226,7 +234,10 @@ def energy_figure(results, path=None, *, fig=None):
     x = np.arange(len(results))
     colors = ["tab:blue" if m["antibacklash"] == "none" else "tab:red" for m in metrics]
     ax1.bar(x, [m["energy_u2"] for m in metrics], color=colors)
-    ax1.set_ylabel(r"drive energy $\int u^\mathsf{T} u\,\mathrm{d}t$ [N$^2$m$^2$s]")
+    kinds = {d.kind for r in results for d in (getattr(r, "drives", None) or ())}
+    unit = ("N$^2$m$^2$s" if kinds <= {"revolute"} else "N$^2$s" if kinds == {"prismatic"}
+            else "(N m or N)$^2$s")
+    ax1.set_ylabel(rf"drive energy $\int u^\mathsf{{T}} u\,\mathrm{{d}}t$ [{unit}]")
     ax2.bar(x, [m["energy_mech"] for m in metrics], color=colors)
     ax2.set_ylabel(r"mechanical work $\int |u^\mathsf{T} \dot\varphi|\,\mathrm{d}t$ [J]")
     for ax in (ax1, ax2):

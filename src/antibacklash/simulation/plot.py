@@ -188,8 +188,10 @@ def plot_tracking(result, ax=None, *, label: str | None = None, path=None, legen
         return _error_line(result, np.hypot(e[:, 0], e[:, 1]) * 1e3,
                            "position error $|e_{xy}|$ [mm]", ax, label, path, legend, style)
     pos = [j for j, c in enumerate(result.task) if c.kind == "position"]  # another task
-    return _error_line(result, np.linalg.norm(e[:, pos], axis=1) * 1e3,
-                       f"position error $|e|$ ({', '.join(names[j] for j in pos)}) [mm]", ax,
+    which = [names[j] for j in pos]
+    ylabel = ("position error $|e_{xyz}|$ [mm]" if which == ["x", "y", "z"] else
+              f"position error $|e|$ ({', '.join(which)}) [mm]")
+    return _error_line(result, np.linalg.norm(e[:, pos], axis=1) * 1e3, ylabel, ax,
                        label, path, legend, style)
 
 
@@ -233,6 +235,10 @@ def plot_orientation(result, ax=None, *, label: str | None = None, path=None,
     what = ", ".join(names[j] for j in angles) if angles else "no angle coordinate"
     return _error_line(result, values * 1e3, f"orientation error max $|e|$ ({what}) [mrad]", ax,
                        label, path, legend, style)
+
+
+#: The roll-pitch-yaw coordinates of a spatial task.
+_RPY = ("rx", "ry", "rz")
 
 
 def _error_line(result, values, ylabel: str, ax, label, path, legend: bool, style):
