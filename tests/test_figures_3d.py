@@ -136,7 +136,7 @@ def test_the_figures_of_a_spatial_run(m, stewart, delta_like, tmp_path):
     ylabels = [a.get_ylabel() for a in fig.axes]
     assert "position error $|e_{xyz}|$ [mm]" in ylabels
     # the angle of R_d^T R for m = 6; a platform that only translates has no second panel
-    assert ylabels[1:] == ([r"orientation error $|\log(R_d^{\mathsf{T}} R)|$ [mrad]"]
+    assert ylabels[1:] == ([r"orientation error $|\log(R_d^T R)|$ [mrad]"]
                            if m == 6 else [])
     assert figures.energy_figure(runs).axes[0].get_ylabel().endswith("[N$^2$s]")
     fig = figures.torques_figure(*runs)
