@@ -163,3 +163,47 @@ def test_bad_descriptions_name_the_file_and_element(sub, where, what, tmp_path):
         load_robot(path)
     msg = str(info.value)
     assert "\n" not in msg and msg.startswith(f"{path}: {where}") and what in msg, msg
+
+
+def test_antibacklash_keeps_every_leg_force_sign_on_the_scenario():
+    """The first 0.15 s of examples/scenario_stewart.toml (the tilted circle, rl = 20 N times
+    the best sign pattern of `antibacklash signs`): IDC with antibacklash keeps every sign, at
+    no cost in tracking."""
+    import tomllib
+
+    from antibacklash.scenario import scenario_from_dict
+
+    doc = tomllib.loads((ROBOTS.parent / "scenario_stewart.toml").read_text())
+    del doc["rl_margin"]  # the sign search over 256 patterns is the CLI's (minutes)
+    doc.update(duration=0.15, rl=[20.0, 20.0, -20.0, -20.0, 20.0, 20.0, -20.0, -20.0],
+               runs=[{"type": "idc", "antibacklash": "none"},
+                     {"type": "idc", "antibacklash": "optimal"}])
+    scenario = scenario_from_dict(doc, base_dir=ROBOTS.parent)
+    assert scenario.reference.pose.shape[1] == 6
+    none, optimal = (scenario.simulate(spec).metrics() for spec in scenario.runs)
+    assert optimal["sign_changes"] == [0] * 8 and optimal["infeasible_steps"] == 0
+    assert none["infeasible_steps"] > 0
+    assert optimal["max_error_position_mm"] <= 2.0 * none["max_error_position_mm"]
+    assert optimal["energy_u2"] > none["energy_u2"]
+
+
+def test_path_dynamics_of_the_spatial_path_is_the_reduced_form(stewart):
+    """timing.along on the scenario's tilted circle (a path in space with an orientation
+    schedule): b = a s'' + c2 s'^2 + c0 equals y'' + f at the reference's states."""
+    import tomllib
+
+    from antibacklash.timing.along import path_dynamics
+    from antibacklash.trajectory.config import law_from_dict, path_from_dict
+
+    doc = tomllib.loads((ROBOTS.parent / "scenario_stewart.toml").read_text())
+    path = path_from_dict(doc["path"])
+    ref = path.sample(law_from_dict(doc["law"]), 0.001)
+    ks = np.array([200, 700, 1300])
+    dyn = path_dynamics(stewart, path, ref.s[ks])
+    assert dyn.B.shape == (3, 6, 8)
+    force = dyn.force(ref.s_ddot[ks], ref.s_dot[ks])
+    for i, k in enumerate(ks):
+        f, b = stewart.dynamics(ref.pose[k], ref.velocity[k])
+        np.testing.assert_allclose(dyn.pose[i], ref.pose[k], atol=1e-12)
+        np.testing.assert_allclose(force[i], ref.acceleration[k] + f, rtol=1e-9, atol=1e-9)
+        np.testing.assert_allclose(dyn.B[i], b, rtol=1e-12, atol=1e-14)

@@ -17,6 +17,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import PathConfigError
+from ..trajectory.reference import rows_for_task
 
 
 @dataclass(frozen=True)
@@ -24,7 +25,8 @@ class PathDynamics:
     """Coefficients of ``b = a s'' + c2 s'^2 + c0`` at the path lengths ``s`` (m), and ``B``.
 
     ``a``, ``c2``, ``c0`` have shape (N, m); ``B`` (N, m, n); ``pose`` (N, m), in the robot's
-    task coordinates (m = 3 for the planar x, y, psi; 2 for x, y)
+    task coordinates (m = 3 for the planar x, y, psi; 2 for x, y; 3 for x, y, z; 6 for x, y, z,
+    rx, ry, rz)
     """
 
     s: np.ndarray
@@ -44,13 +46,18 @@ class PathDynamics:
 def path_dynamics(robot, path, s, lo_segment=None, hi_segment=None) -> PathDynamics:
     """:class:`PathDynamics` of ``robot`` along ``path`` at path lengths ``s`` (m).
 
-    The paths are planar (x, y, psi); a robot whose task is (x, y) takes their x and y, for a
-    path that keeps psi = 0 (:class:`~antibacklash.errors.PathConfigError` otherwise).
+    A planar path (x, y, psi) serves a robot whose task is planar, or (x, y) for a path that
+    keeps psi = 0 (:class:`~antibacklash.errors.PathConfigError` otherwise); a path in space
+    (x, y, z with or without the roll-pitch-yaw angles) serves a translation or spatial task
+    (:func:`~antibacklash.trajectory.reference.rows_for_task`).
     """
     s = np.asarray(s, dtype=float)
     pose, d1, d2 = path.geometry(s, lo_segment, hi_segment)
     names = tuple(c.name for c in robot.task)
-    if names != ("x", "y", "psi"):
+    own = tuple(getattr(path, "coordinates", ("x", "y", "psi")))
+    if own != ("x", "y", "psi"):  # a path in space: its poses and derivatives in the task's
+        pose, d1, d2 = (rows_for_task(a, own, robot.task) for a in (pose, d1, d2))
+    elif names != ("x", "y", "psi"):
         if names != ("x", "y"):
             raise PathConfigError("path", "a robot whose task is planar (x, y, psi) or x, y",
                                   message=f"the paths are planar (x, y, psi); a robot with the "
