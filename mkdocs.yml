@@ -24,6 +24,7 @@ nav:
       - Results in Python: guide/results.md
       - Scenario files and the robot: guide/scenarios.md
       - Any parallel robot from a URDF: guide/robots.md
+      - Spatial robots, Delta and Stewart platform: guide/spatial.md
       - When things go wrong: guide/errors.md
       - The code, tests, speed: guide/development.md
   - Notebooks:
