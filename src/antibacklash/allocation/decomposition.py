@@ -4,7 +4,10 @@ Implements paper eq. (11)-(16) (Lawson & Hanson, Theorems I and II): QR with col
 an orthogonal transform from the right that compresses the trapezoid ``[R11 R12]`` to a square
 triangle ``W``, and from it the minimum-norm (least-squares) solution of ``A x = b``, an
 orthonormal basis of the null space of ``A`` and the residual ``||c2||`` of an inconsistent
-right-hand side. LAPACK through :func:`scipy.linalg.qr`.
+right-hand side. LAPACK (``geqp3``, ``geqrf``, ``orgqr``, ``trtrs``) called as
+:func:`scipy.linalg.qr` and :func:`scipy.linalg.solve_triangular` call it, without their
+argument checks (a control step decomposes a small matrix every sample; the input is checked
+once here).
 """
 
 from __future__ import annotations
@@ -12,7 +15,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-import scipy.linalg
+from scipy.linalg import lapack
 
 from ..errors import ArgumentError
 
@@ -87,7 +90,7 @@ class CompleteOrthogonalDecomposition:
         k = self.rank
         out = np.zeros((n, m))
         if k:
-            Winv_Q1 = scipy.linalg.solve_triangular(self.W, self.Q[:k], lower=True)
+            Winv_Q1 = _solve_lower(self.W, self.Q[:k])
             out[self.perm] = self.K[:, :k] @ Winv_Q1
         return out
 
@@ -118,10 +121,56 @@ class CompleteOrthogonalDecomposition:
         c = self.Q @ b
         u1 = np.zeros(n)
         if k:
-            y1 = scipy.linalg.solve_triangular(self.W, c[:k], lower=True)
+            y1 = _solve_lower(self.W, c[:k])
             u1[self.perm] = self.K[:, :k] @ y1
         residual = float(np.linalg.norm(c[k:]))
         return u1, residual
+
+
+def _lapack(f, name: str, *args, **kwargs):
+    """A LAPACK routine with its optimal workspace (queried first), as SciPy's ``safecall``."""
+    kwargs["lwork"] = -1
+    kwargs["lwork"] = int(f(*args, **kwargs)[-2][0].real)
+    ret = f(*args, **kwargs)
+    if ret[-1] < 0:
+        raise ValueError(f"illegal value in argument {-ret[-1]} of LAPACK {name}")
+    return ret[:-2]
+
+
+def _qr(a: np.ndarray, pivoting: bool = False):
+    """``(Q, R, perm)``: :func:`scipy.linalg.qr` (full mode) of a finite float64 matrix with
+    the same LAPACK calls (``geqp3`` or ``geqrf``, then ``orgqr``); ``perm`` None without
+    pivoting."""
+    m, n = a.shape
+    if pivoting:
+        qr, jpvt, tau = _lapack(lapack.dgeqp3, "geqp3", a)
+        jpvt -= 1
+    else:
+        qr, tau = _lapack(lapack.dgeqrf, "geqrf", a)
+        jpvt = None
+    r = qr.copy()
+    for i in range(1, m):  # np.triu, without its mask
+        r[i, :min(i, n)] = 0.0
+    if m < n:
+        q, = _lapack(lapack.dorgqr, "orgqr", qr[:, :m], tau, overwrite_a=1)
+    else:
+        qqr = np.empty((m, m))
+        qqr[:, :n] = qr
+        q, = _lapack(lapack.dorgqr, "orgqr", qqr, tau, overwrite_a=1)
+    return q, r, jpvt
+
+
+def _solve_lower(w: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """``w^-1 b`` for a lower triangular ``w``: :func:`scipy.linalg.solve_triangular`'s LAPACK
+    ``trtrs`` call (a C-ordered ``w`` passed transposed)."""
+    b = np.array(b, dtype=float)
+    if w.flags.f_contiguous:
+        x, info = lapack.dtrtrs(w, b, overwrite_b=1, lower=1, trans=0)
+    else:
+        x, info = lapack.dtrtrs(w.T, b, overwrite_b=1, lower=0, trans=1)
+    if info > 0:
+        raise np.linalg.LinAlgError(f"singular matrix: resolution failed at diagonal {info - 1}")
+    return x
 
 
 def complete_orthogonal_decomposition(A, tol: float | None = None
@@ -165,7 +214,7 @@ def complete_orthogonal_decomposition(A, tol: float | None = None
     if not np.isfinite(A).all():
         raise ArgumentError("A: contains NaN or infinite entries")
     m, n = A.shape
-    H, R, perm = scipy.linalg.qr(A, pivoting=True)  # A[:, perm] = H R, so Q = H^T
+    H, R, perm = _qr(A, pivoting=True)  # A[:, perm] = H R, so Q = H^T
     Q = H.T
     diag = np.abs(np.diag(R))
     if tol is None:
@@ -177,7 +226,7 @@ def complete_orthogonal_decomposition(A, tol: float | None = None
     k = int(np.count_nonzero(diag > tol))
     # With pivoting |R_jj| is non-increasing, so the leading k entries are the large ones.
     if k:
-        Z, T = scipy.linalg.qr(R[:k].T)  # [R11 R12]^T = Z T, T upper triangular (n x k)
+        Z, T = _qr(R[:k].T)[:2]  # [R11 R12]^T = Z T, T upper triangular (n x k)
         K = Z
         W = np.ascontiguousarray(T[:k].T)
     else:
