@@ -224,7 +224,6 @@ class PinocchioRobot:
         _, _, piv = scipy.linalg.qr(jc.T, pivoting=True, mode="economic")
         self._rows = np.sort(piv[:rank]).astype(np.int64)
         self._asel = self._selection()
-        self._pack()
         if not self._platform_constrained():
             raise _err("platform", f"frame {platform!r} is not constrained by any closure "
                        "(no closure frame on it or beyond it in the tree)", source)
@@ -232,6 +231,7 @@ class PinocchioRobot:
         if dof != m:
             raise _err("task", f"task {task!r} has {m} coordinates but the platform has {dof} "
                        f"degree{'s' if dof != 1 else ''} of freedom", source)
+        self._pack()
         self._q = q0.copy()
         self._cache_key: bytes | None = None
         self._link_side: PinocchioRobot | None = None
