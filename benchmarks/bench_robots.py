@@ -94,26 +94,27 @@ def _spatial_reference(robot, duration: float = 0.3):
     acc = amp * w ** 2 * np.cos(ph)
     s = np.zeros_like(t)
     return Reference(t=t, pose=pose, velocity=vel, acceleration=acc, s=s, s_dot=s, s_ddot=s,
-                     period=period)
+                     period=period, task=robot.task_name)
 
 
 def _step_us(robot, ref, repeat: int = 5) -> tuple[float, float]:
     """The IDC + optimal control step (model evaluation included), us: the median of
     ``simulate``'s step times (wall clock, the robot shared with the rigid plant), and the
-    process CPU time per ``controller.step`` replaying the closed loop's measured states (a new
-    pose every step), median of ``repeat``."""
+    median process CPU time of ``controller.step`` replaying the closed loop's measured states
+    ``repeat`` times (a new pose every step)."""
     controller = IDC(robot, antibacklash="optimal")
     res = simulate(RigidPlant(robot), controller, ref)
     wall = float(np.median(res.step_time)) * 1e6
     controller.reset(ref)
     poses, vels = res.pose.copy(), res.velocity.copy()
+    clock = time.process_time
     per = []
     for _ in range(repeat):
-        t0 = time.process_time()
         for k in range(len(poses)):
+            t0 = clock()
             controller.step(k, poses[k], vels[k])
-        per.append((time.process_time() - t0) / len(poses) * 1e6)
-    return wall, statistics.median(per)
+            per.append(clock() - t0)
+    return wall, statistics.median(per) * 1e6
 
 
 def _constraint_dynamics(robot):
@@ -192,7 +193,7 @@ def spatial(native) -> None:
     print("spatial robots, (f, B) per call (x: ratio to the native 4-RRR; cd: ratio to one "
           "constraintDynamics call of the same model):")
     print(f"  {labels[0]:40s} {base:8.1f} us  {1.0:6.1f}x")
-    for i, name in enumerate(robots):
+    for i in range(len(robots)):
         same, moving, cd = meds[1 + 3 * i:4 + 3 * i]
         for label, med in zip(labels[1 + 3 * i:4 + 3 * i], (same, moving, cd)):
             print(f"  {label:40s} {med:8.1f} us  {med / base:6.1f}x  {med / cd:5.2f} cd")

@@ -1878,11 +1878,19 @@ def _tree_terms(ci, cf, st, si):
         _lu_solve(lu, piv, x)
         for i in range(nv):
             r[i, c] = x[i]
-    mr_ = mass @ r                                   # M R (nv, m)
-    mred = np.ascontiguousarray(r.T) @ mr_            # M_r (m, m)
+    mr_ = np.zeros((nv, m))                           # M R
+    for i in range(nv):
+        for kk in range(nv):
+            mik = mass[i, kk]
+            if mik != 0.0:
+                for c in range(m):
+                    mr_[i, c] += mik * r[kk, c]
+    mred = np.zeros((m, m))                           # M_r = R^T M R
     for i in range(m):
-        for c in range(i):
-            s = 0.5 * (mred[i, c] + mred[c, i])
+        for c in range(i, m):
+            s = 0.0
+            for kk in range(nv):
+                s += r[kk, i] * mr_[kk, c]
             mred[i, c] = s
             mred[c, i] = s
     pm_piv = np.empty(m, dtype=np.int64)
@@ -1901,10 +1909,12 @@ def _tree_terms(ci, cf, st, si):
         _lu_solve(mred, pm_piv, y)
         for i in range(m):
             w[i, j] = y[i]
-    wm = w @ mass                                     # W M (m, nv)
-    for i in range(m):
+    for i in range(m):                                # P = -W M [Jc; Jy]^-1
         for c in range(nv):
-            x[c] = -wm[i, c]
+            s = 0.0
+            for kk in range(nv):
+                s += w[i, kk] * mass[kk, c]
+            x[c] = -s
         _lu_solve_t(lu, piv, x)
         for c in range(nv):
             pm[i, c] = x[c]
@@ -1921,7 +1931,7 @@ def _tree_dynamics(ci, cf, st, si, target, yd, start, warm, max_iter):
     h = C v + g by Newton-Euler (F_j = I_j (A_j - g) + V_j x* I_j V_j summed to the root) and
     f = W h + P d with d the rows' drift (rpy rows: E^-1 (alpha - E' rpy')).
     Returns _tree_solve's status (3: a singular reduced mass matrix)."""
-    nj, nv, k, m, n, nr, task = ci[0], ci[1], ci[2], ci[3], ci[4], ci[5], ci[6]
+    nj, nv, k, m, task = ci[0], ci[1], ci[2], ci[3], ci[6]
     status = _tree_solve(ci, cf, st, si, target, start, warm, max_iter)
     if status != 1:
         return status
@@ -1942,7 +1952,10 @@ def _tree_dynamics(ci, cf, st, si, target, yd, start, warm, max_iter):
         for i in range(m):
             f[i] = np.nan
         return 1
-    v = r @ yd
+    v = np.zeros(nv)
+    for i in range(nv):
+        for c in range(m):
+            v[i] += r[i, c] * yd[c]
     vel = np.zeros((nj, 6))     # V_j = (velocity of the world origin, w), world
     acc = np.zeros((nj, 6))     # A_j with v' = 0 (the drift), world
     frc = np.zeros((nj, 6))
