@@ -127,10 +127,18 @@ class CompleteOrthogonalDecomposition:
         return u1, residual
 
 
+_LWORK: dict = {}  # the optimal workspace per routine and shape (LAPACK's answer to a query)
+
+
 def _lapack(f, name: str, *args, **kwargs):
-    """A LAPACK routine with its optimal workspace (queried first), as SciPy's ``safecall``."""
-    kwargs["lwork"] = -1
-    kwargs["lwork"] = int(f(*args, **kwargs)[-2][0].real)
+    """A LAPACK routine with its optimal workspace (queried once per shape), as SciPy's
+    ``safecall``."""
+    key = (name, *(np.shape(a) for a in args))
+    lwork = _LWORK.get(key)
+    if lwork is None:
+        kwargs["lwork"] = -1
+        lwork = _LWORK[key] = int(f(*args, **kwargs)[-2][0].real)
+    kwargs["lwork"] = lwork
     ret = f(*args, **kwargs)
     if ret[-1] < 0:
         raise ValueError(f"illegal value in argument {-ret[-1]} of LAPACK {name}")
