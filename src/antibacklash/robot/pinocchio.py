@@ -14,6 +14,11 @@ per mechanism (a rank-revealing QR of ``Jc^T`` at the reference configuration); 
 drift comes from one joint Jacobian and its time variation, vectorised over the closure frames.
 The tree state of a pose is found by Newton on the closure residuals with the pose fixed, from
 the previous solution (continuation keeps the assembly branch of the reference configuration).
+A tree of 1-DoF revolute and prismatic joints without weld closures is evaluated whole in one
+compiled call (:func:`_tree_dynamics`: the Newton iteration, the mass matrix by composite rigid
+bodies, the bias by Newton-Euler, the drift and the projection), its state kept in buffers that
+the call writes in place; other trees take Pinocchio's ``crba``, ``nonLinearEffects`` and
+``computeJointJacobiansTimeVariation``.
 
 Pinocchio (``pip install antibacklash[pinocchio]``, the ``pin`` wheel) is imported when a robot
 is built, not with this module.
@@ -306,6 +311,10 @@ class PinocchioRobot:
                        f"{str(exc).splitlines()[0] if str(exc) else type(exc).__name__}",
                        source) from None
         return cls(model, source=source, **kwargs)
+
+    def __copy__(self) -> PinocchioRobot:
+        # a copy of its own state buffers (the compiled tree writes them in place)
+        return self._rebuilt()
 
     def __repr__(self) -> str:
         return (f"PinocchioRobot(name={self.name!r}, task={self.task_name!r}, drives={self.n}, "
@@ -2048,7 +2057,7 @@ def _tree_dynamics(ci, cf, st, si, target, yd, start, warm, max_iter):
     return 1
 
 
-_EYE3, _ZERO3, _EMPTY = np.eye(3), np.zeros(3), np.zeros(0)
+_EYE3, _EMPTY = np.eye(3), np.zeros(0)
 
 
 def _rank(a) -> int:
