@@ -14,6 +14,11 @@ per mechanism (a rank-revealing QR of ``Jc^T`` at the reference configuration); 
 drift comes from one joint Jacobian and its time variation, vectorised over the closure frames.
 The tree state of a pose is found by Newton on the closure residuals with the pose fixed, from
 the previous solution (continuation keeps the assembly branch of the reference configuration).
+A tree of 1-DoF revolute and prismatic joints without weld closures is evaluated whole in one
+compiled call (:func:`_tree_dynamics`: the Newton iteration, the mass matrix by composite rigid
+bodies, the bias by Newton-Euler, the drift and the projection), its state kept in buffers that
+the call writes in place; other trees take Pinocchio's ``crba``, ``nonLinearEffects`` and
+``computeJointJacobiansTimeVariation``.
 
 Pinocchio (``pip install antibacklash[pinocchio]``, the ``pin`` wheel) is imported when a robot
 is built, not with this module.
@@ -224,7 +229,6 @@ class PinocchioRobot:
         _, _, piv = scipy.linalg.qr(jc.T, pivoting=True, mode="economic")
         self._rows = np.sort(piv[:rank]).astype(np.int64)
         self._asel = self._selection()
-        self._pack()
         if not self._platform_constrained():
             raise _err("platform", f"frame {platform!r} is not constrained by any closure "
                        "(no closure frame on it or beyond it in the tree)", source)
@@ -232,6 +236,7 @@ class PinocchioRobot:
         if dof != m:
             raise _err("task", f"task {task!r} has {m} coordinates but the platform has {dof} "
                        f"degree{'s' if dof != 1 else ''} of freedom", source)
+        self._pack()
         self._q = q0.copy()
         self._cache_key: bytes | None = None
         self._link_side: PinocchioRobot | None = None
@@ -306,6 +311,10 @@ class PinocchioRobot:
                        f"{str(exc).splitlines()[0] if str(exc) else type(exc).__name__}",
                        source) from None
         return cls(model, source=source, **kwargs)
+
+    def __copy__(self) -> PinocchioRobot:
+        # a copy of its own state buffers (the compiled tree writes them in place)
+        return self._rebuilt()
 
     def __repr__(self) -> str:
         return (f"PinocchioRobot(name={self.name!r}, task={self.task_name!r}, drives={self.n}, "
@@ -1878,11 +1887,19 @@ def _tree_terms(ci, cf, st, si):
         _lu_solve(lu, piv, x)
         for i in range(nv):
             r[i, c] = x[i]
-    mr_ = mass @ r                                   # M R (nv, m)
-    mred = np.ascontiguousarray(r.T) @ mr_            # M_r (m, m)
+    mr_ = np.zeros((nv, m))                           # M R
+    for i in range(nv):
+        for kk in range(nv):
+            mik = mass[i, kk]
+            if mik != 0.0:
+                for c in range(m):
+                    mr_[i, c] += mik * r[kk, c]
+    mred = np.zeros((m, m))                           # M_r = R^T M R
     for i in range(m):
-        for c in range(i):
-            s = 0.5 * (mred[i, c] + mred[c, i])
+        for c in range(i, m):
+            s = 0.0
+            for kk in range(nv):
+                s += r[kk, i] * mr_[kk, c]
             mred[i, c] = s
             mred[c, i] = s
     pm_piv = np.empty(m, dtype=np.int64)
@@ -1901,10 +1918,12 @@ def _tree_terms(ci, cf, st, si):
         _lu_solve(mred, pm_piv, y)
         for i in range(m):
             w[i, j] = y[i]
-    wm = w @ mass                                     # W M (m, nv)
-    for i in range(m):
+    for i in range(m):                                # P = -W M [Jc; Jy]^-1
         for c in range(nv):
-            x[c] = -wm[i, c]
+            s = 0.0
+            for kk in range(nv):
+                s += w[i, kk] * mass[kk, c]
+            x[c] = -s
         _lu_solve_t(lu, piv, x)
         for c in range(nv):
             pm[i, c] = x[c]
@@ -1921,7 +1940,7 @@ def _tree_dynamics(ci, cf, st, si, target, yd, start, warm, max_iter):
     h = C v + g by Newton-Euler (F_j = I_j (A_j - g) + V_j x* I_j V_j summed to the root) and
     f = W h + P d with d the rows' drift (rpy rows: E^-1 (alpha - E' rpy')).
     Returns _tree_solve's status (3: a singular reduced mass matrix)."""
-    nj, nv, k, m, n, nr, task = ci[0], ci[1], ci[2], ci[3], ci[4], ci[5], ci[6]
+    nj, nv, k, m, task = ci[0], ci[1], ci[2], ci[3], ci[6]
     status = _tree_solve(ci, cf, st, si, target, start, warm, max_iter)
     if status != 1:
         return status
@@ -1942,7 +1961,10 @@ def _tree_dynamics(ci, cf, st, si, target, yd, start, warm, max_iter):
         for i in range(m):
             f[i] = np.nan
         return 1
-    v = r @ yd
+    v = np.zeros(nv)
+    for i in range(nv):
+        for c in range(m):
+            v[i] += r[i, c] * yd[c]
     vel = np.zeros((nj, 6))     # V_j = (velocity of the world origin, w), world
     acc = np.zeros((nj, 6))     # A_j with v' = 0 (the drift), world
     frc = np.zeros((nj, 6))
@@ -2035,7 +2057,7 @@ def _tree_dynamics(ci, cf, st, si, target, yd, start, warm, max_iter):
     return 1
 
 
-_EYE3, _ZERO3, _EMPTY = np.eye(3), np.zeros(3), np.zeros(0)
+_EYE3, _EMPTY = np.eye(3), np.zeros(0)
 
 
 def _rank(a) -> int:
