@@ -236,6 +236,21 @@ def test_a_run_that_misses_its_limits_says_so_and_exits_1(tmp_path, capsys):
     assert "infeasible at 101 of 101 steps" in capsys.readouterr().err
 
 
+@pytest.mark.slow
+def test_a_run_without_antibacklash_is_judged_on_the_limits_alone(tmp_path, capsys):
+    # its sign changes are reported, not a failure; leaving the torque limits is
+    scen = tmp_path / "s.toml"
+    body = ('duration = 0.1\nlb = {0}\nub = {1}\nrl = [-1.0, 1.0, -1.0, 1.0]\n'
+            '[controller]\ntype = "idc"\nantibacklash = "none"\n')
+    scen.write_text(body.format(-200.0, 200.0))
+    assert main(["run", str(scen), "--out", str(tmp_path / "wide")]) == 0
+    err = capsys.readouterr().err
+    assert "IDC none" in err and " ok" in err
+    scen.write_text(body.format(-0.5, 0.5))
+    assert main(["run", str(scen), "--out", str(tmp_path / "tight")]) == 1
+    assert "beyond the torque limits" in capsys.readouterr().err
+
+
 def test_a_default_requirement_no_pattern_can_keep_names_the_best_and_where_it_fails(
         tmp_path, capsys):
     """Without rl the scenario takes the best sign pattern along its path; with limits that no

@@ -364,7 +364,7 @@ def _runs_code(doc: dict, scenario) -> int:
     """1 when a run is partial or missed its requirement or limits (``studies.paper.failed``)."""
     from ..studies.paper import failed
 
-    limits = scenario.lb is not None or scenario.ub is not None
+    limits = (scenario.lb, scenario.ub)
     return EXIT_PARTIAL if any(failed(m, limits) for m in doc["runs"]) else EXIT_OK
 
 

@@ -307,7 +307,7 @@ def run_study(scenario, plays, *, log=None, progress=None) -> list[tuple[float, 
                 runs_bar.update(1)
                 out.append((play, res))
                 _log_run(log, done, total, play, res, time.perf_counter() - t0,
-                         scenario.lb is not None or scenario.ub is not None)
+                         (scenario.lb, scenario.ub))
                 if stop():
                     if log is not None:
                         log(f"interrupted: keeping the {done} runs of {total} done so far")
@@ -315,7 +315,7 @@ def run_study(scenario, plays, *, log=None, progress=None) -> list[tuple[float, 
     return out
 
 
-def _log_run(log, done, total, play, res, seconds, limits: bool) -> None:
+def _log_run(log, done, total, play, res, seconds, limits) -> None:
     if log is not None:
         m = res.metrics()
         state = run_state(res, limits)

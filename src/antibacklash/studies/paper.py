@@ -22,6 +22,7 @@ from ..control import GPC
 from ..errors import RunsInterrupted
 from ..provenance import provenance
 from ..robot.interface import effort_unit, robot_document
+from ..robot.units import canonical_key
 from ..simulation import jsonable
 from .progress import bar
 from .stopping import StudyResult, stop_signals
@@ -33,28 +34,59 @@ logger = logging.getLogger(__name__)
 EXPECTED_TO_MISS = ("paper-literal",)
 
 
-def missed(m: dict, limits: bool) -> bool:
-    """Whether a run missed what it had to meet: a requirement (any antibacklash method) or
-    finite torque limits (``limits``), at some step. A run without antibacklash and without
-    limits has nothing to miss (its sign changes are reported instead).
+def missed(m: dict, limits) -> bool:
+    """Whether a run missed what it had to meet, at some step: its requirement and the torque
+    limits (any antibacklash method), or only the limits (a run without antibacklash: its sign
+    changes are reported, not judged). A run without antibacklash and without limits has
+    nothing to miss.
 
     Parameters
     ----------
     m : dict
         A run's metrics.
-    limits : bool
-        Whether the scenario has torque limits.
+    limits : tuple of (lb, ub) or bool
+        The scenario's torque limits ``(lb, ub)`` (N m or N; None where it has none), or only
+        whether it has any (then a run without antibacklash counts its requirement too).
 
     Returns
     -------
     bool
     """
-    if m.get("antibacklash") == "none" and not limits:
-        return False
+    if m.get("antibacklash") == "none":
+        if isinstance(limits, tuple):
+            return beyond_limits(m, *limits)
+        if not limits:
+            return False
     return (m.get("infeasible_steps") or 0) > 0
 
 
-def failed(m: dict, limits: bool) -> bool:
+def beyond_limits(m: dict, lb, ub) -> bool:
+    """Whether a run's peak drive effort ``max_t |u_i|`` exceeds drive i's limit
+    ``max(-lb_i, ub_i)`` for some drive (exact for symmetric limits; for asymmetric ones a run
+    is counted only when it leaves the wider side too).
+
+    Parameters
+    ----------
+    m : dict
+        A run's metrics (``peak_torque_nm`` per drive).
+    lb, ub : float, array_like or None
+        Torque limits (N m, or N for prismatic drives); None for none.
+
+    Returns
+    -------
+    bool
+    """
+    key = next((k for k in m if canonical_key(k)[0] == "peak_torque_nm"), "peak_torque_nm")
+    peak = np.asarray(m.get(key, []), dtype=float)  # the key as written for its drives' unit
+    if peak.size == 0 or (lb is None and ub is None):
+        return False
+    lo = np.broadcast_to(-np.inf if lb is None else np.asarray(lb, dtype=float), peak.shape)
+    hi = np.broadcast_to(np.inf if ub is None else np.asarray(ub, dtype=float), peak.shape)
+    bound = np.maximum(-lo, hi)
+    return bool((peak > bound * (1 + 1e-9)).any())
+
+
+def failed(m: dict, limits) -> bool:
     """A run that makes a command's exit code 1: partial, or missed what it had to meet (unless
     its method is expected to: :data:`EXPECTED_TO_MISS`).
 
@@ -62,8 +94,8 @@ def failed(m: dict, limits: bool) -> bool:
     ----------
     m : dict
         A run's metrics.
-    limits : bool
-        Whether the scenario has torque limits.
+    limits : tuple of (lb, ub) or bool
+        The scenario's torque limits, as for :func:`missed`.
 
     Returns
     -------
@@ -73,14 +105,15 @@ def failed(m: dict, limits: bool) -> bool:
                                       and m.get("antibacklash") not in EXPECTED_TO_MISS)
 
 
-def run_state(res, limits: bool) -> str:
-    """The state of a run for its progress line: ok, PARTIAL, or infeasible at K of M steps.
+def run_state(res, limits) -> str:
+    """The state of a run for its progress line: ok, PARTIAL, infeasible at K of M steps, or
+    (a run without antibacklash) beyond the limits.
 
     Parameters
     ----------
     res : Result
-    limits : bool
-        Whether the scenario has torque limits.
+    limits : tuple of (lb, ub) or bool
+        The scenario's torque limits, as for :func:`missed`.
 
     Returns
     -------
@@ -90,6 +123,8 @@ def run_state(res, limits: bool) -> str:
     if res.partial:
         return f"PARTIAL: {res.message}"
     if missed(m, limits):
+        if m.get("antibacklash") == "none" and isinstance(limits, tuple):
+            return "beyond the torque limits"
         return f"infeasible at {m['infeasible_steps']} of {m['steps']} steps"
     return "ok"
 
@@ -132,7 +167,7 @@ def run_all(scenario, *, log=None, progress=None) -> list:
             results.append(res)
             if log is not None:
                 m = res.metrics()
-                state = run_state(res, scenario.lb is not None or scenario.ub is not None)
+                state = run_state(res, (scenario.lb, scenario.ub))
                 label = f"{spec['type'].upper()} {res.info['antibacklash']}" + (
                     " + unload rate" if res.info.get("unload_rate") else "")
                 log(f"[{i}/{total}] {label:28s} "
