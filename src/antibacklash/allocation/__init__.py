@@ -14,7 +14,7 @@ from .bounds import DriveBounds
 from .codes import MethodCode
 from .decomposition import CompleteOrthogonalDecomposition, complete_orthogonal_decomposition
 from .distribution import FEASIBILITY_RTOL, METHODS, Allocation, distribute, violation
-from .patterns import SignPattern, feed_forward, sign_patterns
+from .patterns import SignPattern, best_sign_pattern, feed_forward, sign_patterns
 from .rule import boxes
 
 __all__ = [
@@ -25,6 +25,7 @@ __all__ = [
     "METHODS",
     "MethodCode",
     "SignPattern",
+    "best_sign_pattern",
     "boxes",
     "complete_orthogonal_decomposition",
     "distribute",

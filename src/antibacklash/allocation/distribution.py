@@ -286,14 +286,22 @@ def _min_norm(p: _Problem):
 
 def _optimal(p: _Problem):
     """The minimum-norm ``u`` in the boxes, else the least violation (:mod:`.rule`)."""
-    r = p.N.shape[1]
+    y2, u = _optimal_on(p.u1, p.N, p.lo, p.hi)
+    return y2, u, None
+
+
+def _optimal_on(u1: np.ndarray, N: np.ndarray, lo: np.ndarray, hi: np.ndarray):
+    """``(y2, u)`` of the ``"optimal"`` rule on a basis ``u1``, ``N`` and the boxes ``lo``/``hi``
+    (arrays of n): the general path's method without the decomposition, for callers that reuse
+    one basis under many boxes (:mod:`.patterns`)."""
+    r = N.shape[1]
     if r == 0:
-        return np.zeros(0), p.u1.copy(), None
+        return np.zeros(0), u1.copy()
     if r == 1:
-        y = rule.optimal_y2(p.u1, np.ascontiguousarray(p.N[:, 0]), p.lo, p.hi)
-        return np.array([y]), p.u1 + p.N[:, 0] * y, None
-    y2 = rule.optimal_y2_qp(p.u1, p.N, p.lo, p.hi)
-    return y2, p.u1 + p.N @ y2, None
+        y = rule.optimal_y2(u1, np.ascontiguousarray(N[:, 0]), lo, hi)
+        return np.array([y]), u1 + N[:, 0] * y
+    y2 = rule.optimal_y2_qp(u1, N, lo, hi)
+    return y2, u1 + N @ y2
 
 
 def _paper(p: _Problem, literal: bool = False):

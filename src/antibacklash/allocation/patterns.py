@@ -27,10 +27,13 @@ from numba import njit
 
 from ..errors import ArgumentError
 from . import _fast
-from .distribution import _limits, distribute
-from .rule import boxes_of, slack, worst
+from .bounds import DriveBounds
+from .decomposition import complete_orthogonal_decomposition
+from .distribution import _limits, _optimal_on, distribute
+from .qp import ABSENT
+from .rule import boxes_of, min_norm_y2, qp_rows, slack, tolerance, worst
 
-__all__ = ["SignPattern", "feed_forward", "sign_patterns"]
+__all__ = ["SignPattern", "best_sign_pattern", "feed_forward", "sign_patterns"]
 
 
 @dataclass(frozen=True)
@@ -149,13 +152,70 @@ def _along(Bs, bs, rl, lb, ub):
     return count, first, drive, least, e, e1, True
 
 
-def _reachable(B: np.ndarray, pattern: np.ndarray) -> bool:
+def _admissible(u1: np.ndarray, N: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> bool:
+    r"""Whether some ``y2`` puts ``u = u1 + N y2`` in the boxes ``lo <= u <= hi`` (within the
+    feasibility tolerance of the antibacklash rule): the ``feasible`` flag of the ``"optimal"``
+    distribution on this basis without its least-violation point.
+
+    One redundant drive or none: the closed form (the interval of :func:`~.rule.interval`, else
+    the 1-D minimax), as the rule does. More: the minimum-norm QP in ``y2`` where it succeeds
+    (compiled, a feasible problem); else one HiGHS linear programme, the least worst violation
+    ``t* = min t`` s.t. ``lo_i - t <= u1_i + N_i y2 <= hi_i + t`` over the drives ``y2`` moves
+    (the first programme of the lexicographic least violation), judged as the rule judges ``u``.
+    """
+    r = N.shape[1]
+    if r <= 1:
+        u = _optimal_on(u1, N, lo, hi)[1]
+    else:
+        y2, ok = min_norm_y2(u1, N, lo, hi)
+        if ok:
+            u = u1 + N @ y2
+        else:
+            u = u1 + N @ _least_worst(u1, N, lo, hi)
+    return bool(worst(u, lo, hi)[0] <= tolerance(u))
+
+
+def _least_worst(u1: np.ndarray, N: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> np.ndarray:
+    """The ``y2`` of least worst violation of the boxes (one linear programme, HiGHS); zeros where
+    no bounded drive moves with ``y2`` or HiGHS gives no point."""
+    from scipy.optimize import linprog
+
+    r = N.shape[1]
+    Nr, up, low, _scale = qp_rows(u1, N, lo, hi)
+    flo, fup = low > -ABSENT, up < ABSENT
+    if not (flo.any() or fup.any()):
+        return np.zeros(r)
+    # rows  N y2 - t <= up  and  -N y2 - t <= -low
+    a_ub = np.vstack([np.hstack([Nr[fup], -np.ones((int(fup.sum()), 1))]),
+                      np.hstack([-Nr[flo], -np.ones((int(flo.sum()), 1))])])
+    b_ub = np.concatenate([up[fup], -low[flo]])
+    cost = np.zeros(r + 1)
+    cost[-1] = 1.0
+    res = linprog(cost, A_ub=a_ub, b_ub=b_ub, bounds=[(None, None)] * r + [(0.0, None)],
+                  method="highs")
+    if res.status != 0 or res.x is None or not np.isfinite(res.x).all():
+        return np.zeros(r)
+    return np.asarray(res.x[:r], dtype=float)
+
+
+def _basis(B: np.ndarray, b: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """``(u1, N)`` of ``B u = b`` by the complete orthogonal decomposition, as the general path
+    of :func:`~.distribution.distribute` takes them."""
+    cod = complete_orthogonal_decomposition(B)
+    return cod.solve(b)[0], cod.N
+
+
+def _reachable(B: np.ndarray, pattern: np.ndarray, N: np.ndarray | None = None) -> bool:
     """Whether some null-space direction ``N y2`` has the signs of ``pattern`` (all strict) at
-    ``B``: the requirement ``s_i u_i >= 1`` is feasible on ``B u = 0``."""
+    ``B``: the requirement ``s_i u_i >= 1`` is feasible on ``B u = 0`` (``N`` the null-space
+    basis of a non-3-row ``B`` where the caller has it)."""
     m, n = B.shape
     lb, ub = np.full(n, -math.inf), np.full(n, math.inf)
     if m != 3:  # the compiled basis is that of a 3 x n B
-        return bool(distribute(B, np.zeros(m), pattern.astype(float), "optimal", lb, ub).feasible)
+        if N is None:
+            N = _basis(B, np.zeros(m))[1]
+        lo, hi = boxes_of(pattern.astype(float), lb, ub)
+        return _admissible(np.zeros(n), N, lo, hi)
     out, ok, feasible, *_ = _fast.solve(B, np.zeros(3), pattern.astype(float), lb, ub,
                                         _fast.OPTIMAL)
     return bool(ok and feasible)
@@ -195,38 +255,90 @@ def sign_patterns(robot, reference, margin: float = 1.0, lb=None, ub=None) -> li
     ArgumentError
         ``margin`` not a finite number > 0, or limits of the wrong shape.
     """
+    return rank(*_prepared(robot, reference, margin, lb, ub))
+
+
+def _prepared(robot, reference, margin, lb, ub):
+    """The arguments of :func:`rank` for :func:`sign_patterns` (``margin`` and limits checked)."""
     if isinstance(margin, bool) or not isinstance(margin, (int, float)) or not (
             math.isfinite(margin) and margin > 0):
         raise ArgumentError(f"margin: expected a number > 0 (N m), got {margin!r}")
     lba, uba = _limits(lb, ub, robot.n)
     Bs, bs = feed_forward(robot, reference)
-    return rank(Bs, bs, np.asarray(reference.t, dtype=float), float(reference.period), margin,
-                lba, uba)
+    return (Bs, bs, np.asarray(reference.t, dtype=float), float(reference.period), margin, lba,
+            uba)
 
 
-def rank(Bs, bs, t, period: float, margin: float, lb, ub) -> list[SignPattern]:
+def best_sign_pattern(robot, reference, margin: float = 1.0, lb=None, ub=None) -> SignPattern:
+    r"""The first entry of :func:`sign_patterns`: the feasible pattern of least drive energy
+    ``sum_k ||u_k||^2 delta`` (N^2 m^2 s), found without ranking the others.
+
+    A pattern is dropped at the first sample where the feasibility test of the antibacklash rule
+    (some ``y2`` with ``lo <= u1_k + N_k y2 <= hi``) fails; only the patterns kept at every
+    sample are distributed in full. Where no pattern is feasible the whole ranking decides (the
+    pattern kept at the most samples).
+
+    Parameters
+    ----------
+    robot : ParallelRobot
+        The robot (n drives).
+    reference : Reference
+        The sampled path, in the robot's task coordinates.
+    margin : float
+        Margin ``r > 0`` of every requirement (N m).
+    lb, ub : float or array_like, optional
+        Hard torque limits (N m).
+
+    Returns
+    -------
+    SignPattern
+        Equal to ``sign_patterns(robot, reference, margin, lb, ub)[0]``.
+
+    Raises
+    ------
+    ArgumentError
+        ``margin`` not a finite number > 0, or limits of the wrong shape.
+    """
+    Bs, bs, t, period, margin, lba, uba = _prepared(robot, reference, margin, lb, ub)
+    return rank(Bs, bs, t, period, margin, lba, uba, best=True)[0]
+
+
+def rank(Bs, bs, t, period: float, margin: float, lb, ub, best: bool = False
+         ) -> list[SignPattern]:
     """:func:`sign_patterns` on the feed-forward ``(Bs, bs)`` of samples at times ``t`` (s), ``lb``
-    and ``ub`` arrays of n (infinite: no limit)."""
+    and ``ub`` arrays of n (infinite: no limit). ``best``: only the feasible patterns (the list
+    starts with the same entry), each pattern dropped at its first infeasible sample; the full
+    ranking where none is feasible."""
     n = Bs.shape[2]
     samples = Bs.shape[0]
     compiled = Bs.shape[1] == 3  # the compiled kernels take a 3 x n B
     redundant = n - Bs.shape[1] >= 1  # a null space to reach a pattern with (B has full rank)
     found = []
+    bases: list | None = None  # (u1, N) of every sample (general path), shared by the patterns
+    start = None if compiled or not redundant else _basis(Bs[0], bs[0])
     for signs in itertools.product((-1.0, 1.0), repeat=n):
         pattern = np.array(signs)
         rl = margin * pattern
-        if redundant and not _reachable(Bs[0], pattern):
+        if redundant and not _reachable(Bs[0], pattern, None if start is None else start[1]):
             if compiled:
                 got = _fast.solve(Bs[0], bs[0], rl, lb, ub, _fast.OPTIMAL)
                 meets = got[1] and got[2]
             else:
-                meets = distribute(Bs[0], bs[0], rl, "optimal", lb, ub).feasible
+                assert start is not None  # the general path's basis at the start
+                meets = _admissible(start[0], start[1], *boxes_of(rl, lb, ub))
             if not meets:
                 continue
         count, first, drive, least, e, e1, ok = (_along(Bs, bs, rl, lb, ub) if compiled
                                                  else (0, -1, -1, 0.0, 0.0, 0.0, False))
         if not ok:
-            count, first, drive, least, e, e1 = _along_general(Bs, bs, rl, lb, ub)
+            if compiled:
+                count, first, drive, least, e, e1 = _along_general(Bs, bs, rl, lb, ub)
+            else:
+                if bases is None:
+                    bases = [_basis(Bs[j], bs[j]) for j in range(samples)]
+                if best and not _kept(bases, rl, lb, ub):
+                    continue
+                count, first, drive, least, e, e1 = _along_bases(bases, rl, lb, ub)
         feasible = count == samples
         found.append(SignPattern(
             pattern=pattern, rl=rl, feasible=feasible, feasible_samples=int(count),
@@ -239,7 +351,16 @@ def rank(Bs, bs, t, period: float, margin: float, lb, ub) -> list[SignPattern]:
         return (not p.feasible, p.energy if p.feasible else -p.feasible_samples,
                 -p.pattern[-1], tuple(p.pattern))
 
+    if best and not any(p.feasible for p in found):
+        return rank(Bs, bs, t, period, margin, lb, ub)
     return sorted(found, key=key)
+
+
+def _kept(bases, rl, lb, ub) -> bool:
+    """Whether the requirement ``rl`` can be kept at every sample of ``bases`` (``(u1, N)`` each,
+    :func:`_admissible`), stopping at the first where it cannot."""
+    lo, hi = DriveBounds.of(rl, lb, ub, len(rl)).boxes
+    return all(_admissible(u1, N, lo, hi) for u1, N in bases)
 
 
 def _along_general(Bs, bs, rl, lb, ub):
@@ -258,3 +379,23 @@ def _along_general(Bs, bs, rl, lb, ub):
         least = min(least, float(slack(a.u, lo, hi)[rl != 0].min(initial=math.inf)))
     return count, first, drive, least, e, e1
 
+
+
+def _along_bases(bases, rl, lb, ub):
+    """:func:`_along_general` on the bases ``(u1, N)`` of the samples (a non-3-row ``B``): the
+    ``"optimal"`` rule of the general path of :func:`~.distribution.distribute` at each sample,
+    the decomposition done once for every pattern."""
+    bounds = DriveBounds.of(rl, lb, ub, len(rl))
+    blo, bhi = bounds.boxes
+    lo, hi = boxes_of(rl, lb, ub)
+    count, first, drive, least, e, e1 = 0, -1, -1, math.inf, 0.0, 0.0
+    for j, (u1, N) in enumerate(bases):
+        u = _optimal_on(u1, N, blo, bhi)[1]
+        e += float(u @ u)
+        e1 += float(u1 @ u1)
+        if bounds.judge(u)[0]:
+            count += 1
+        elif first < 0:
+            first, drive = j, worst(u, lo, hi)[1]
+        least = min(least, float(slack(u, lo, hi)[rl != 0].min(initial=math.inf)))
+    return count, first, drive, least, e, e1

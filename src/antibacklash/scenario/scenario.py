@@ -57,7 +57,7 @@ from pathlib import Path
 import numpy as np
 
 from .. import schema as sch
-from ..allocation import DriveBounds, sign_patterns
+from ..allocation import DriveBounds, best_sign_pattern
 from ..errors import ArgumentError, BoundsError, ConfigError, ScenarioError, UnreachablePoseError
 from ..plants import PLANTS
 from ..robot import Robot, load_robot
@@ -472,7 +472,7 @@ def path_rl(robot, reference, margin: float, lb=None, ub=None) -> np.ndarray:
     cannot choose its torques: there the default is the pattern its feed-forward keeps at the
     most samples (GPC ``"qp"`` then keeps it by changing the motion, the paper's section 3)."""
     m = margin if margin > 0 else 1.0
-    best = sign_patterns(robot, reference, m, lb, ub)[0]
+    best = best_sign_pattern(robot, reference, m, lb, ub)
     if not best.feasible and robot.redundancy > 0:
         t, drive = best.first_infeasible or (float("nan"), 0)
         signs = ", ".join(f"{int(v):+d}" for v in best.pattern)

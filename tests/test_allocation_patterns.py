@@ -1,0 +1,93 @@
+"""The sign-pattern study's feasibility test and shared bases (allocation/patterns.py) against the
+least-violation distribution they stand for: on random problems of every shape (6 x 8 among
+them) the test says ``feasible`` exactly where ``distribute(method="optimal")`` does, and the
+ranking on random feed-forwards is that of a loop of ``distribute`` calls, energies included."""
+
+from __future__ import annotations
+
+import itertools
+import math
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+from property_examples import examples
+
+from antibacklash.allocation import distribute
+from antibacklash.allocation.patterns import _admissible, _basis, _reachable, rank
+from antibacklash.allocation.rule import boxes_of
+
+SHAPES = [(6, 8), (6, 9), (6, 7), (4, 7), (3, 6), (2, 5), (3, 4), (5, 5)]
+
+
+def _problem(seed: int, m: int, n: int):
+    rng = np.random.default_rng(seed)
+    B = rng.normal(size=(m, n))
+    if seed % 7 == 0 and n > m:  # a rank-deficient B: one row repeated
+        B[-1] = B[0]
+    b = rng.normal(size=m) * rng.choice([0.0, 1.0, 5.0])
+    rl = rng.choice([-1.0, 1.0], size=n) * rng.uniform(0.1, 2.0)
+    if seed % 5 == 0:
+        rl[rng.integers(n)] = 0.0  # a drive without a requirement
+    lim = rng.choice([math.inf, 3.0, 10.0])
+    return B, b, rl, np.full(n, -lim), np.full(n, lim)
+
+
+@settings(max_examples=examples(120), deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(st.integers(0, 2**31 - 1), st.sampled_from(SHAPES))
+def test_the_feasibility_test_agrees_with_the_least_violation_distribution(seed, shape):
+    B, b, rl, lb, ub = _problem(seed, *shape)
+    u1, N = _basis(B, b)
+    expected = distribute(B, b, rl, "optimal", lb, ub).feasible
+    assert _admissible(u1, N, *boxes_of(rl, lb, ub)) == expected
+
+
+@pytest.mark.parametrize("shape", [(6, 8), (4, 7), (2, 5)])
+def test_reachability_agrees_with_the_least_violation_distribution(shape):
+    m, n = shape
+    rng = np.random.default_rng(n)
+    for _ in range(2):
+        B = rng.normal(size=(m, n))
+        for signs in itertools.product((-1.0, 1.0), repeat=n):
+            pattern = np.array(signs)
+            expected = distribute(B, np.zeros(m), pattern, "optimal").feasible
+            assert _reachable(B, pattern) == expected, pattern
+
+
+def _reference(Bs, bs, margin, lb, ub):
+    """(pattern, feasible samples, energy sum ||u||^2) by distribute alone, in rank's order."""
+    n = Bs.shape[2]
+    found = []
+    for signs in itertools.product((-1.0, 1.0), repeat=n):
+        pattern = np.array(signs)
+        rl = margin * pattern
+        if not distribute(Bs[0], np.zeros(Bs.shape[1]), pattern, "optimal").feasible and \
+                not distribute(Bs[0], bs[0], rl, "optimal", lb, ub).feasible:
+            continue
+        got = [distribute(B, b, rl, "optimal", lb, ub) for B, b in zip(Bs, bs)]
+        count = sum(a.feasible for a in got)
+        e = sum(float(a.u @ a.u) for a in got)
+        found.append((count != len(Bs), e if count == len(Bs) else -count, -pattern[-1],
+                      tuple(pattern), count, e))
+    return [(f[3], f[4], f[5]) for f in sorted(found)]
+
+
+@pytest.mark.parametrize("shape", [(6, 8), (4, 6)])
+def test_the_ranking_is_that_of_the_least_violation_distribution(shape):
+    m, n = shape
+    rng = np.random.default_rng(m * n)
+    k = 12
+    # a slowly varying feed-forward: B and b drift from a random start
+    B0, dB = rng.normal(size=(m, n)), rng.normal(size=(m, n)) * 0.05
+    b0, db = rng.normal(size=m) * 2.0, rng.normal(size=m)
+    Bs = np.array([B0 + j * dB for j in range(k)])
+    bs = np.array([b0 + j * db for j in range(k)])
+    lb, ub = np.full(n, -8.0), np.full(n, 8.0)
+    ranked = rank(Bs, bs, np.arange(k) * 0.01, 0.01, 0.5, lb, ub)
+    ref = _reference(Bs, bs, 0.5, lb, ub)
+    assert [tuple(p.pattern) for p in ranked] == [r[0] for r in ref]
+    assert [p.feasible_samples for p in ranked] == [r[1] for r in ref]
+    assert [p.energy for p in ranked] == [r[2] * 0.01 for r in ref]
+    best = rank(Bs, bs, np.arange(k) * 0.01, 0.01, 0.5, lb, ub, best=True)[0]
+    assert best.describe() == ranked[0].describe()
