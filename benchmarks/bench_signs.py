@@ -3,16 +3,18 @@
 :func:`antibacklash.allocation.patterns.rank` tests every pattern at the start of the path by a
 feasibility test (the closed form for one redundant drive, the compiled QP in ``y2`` and one
 HiGHS linear programme for more) and decomposes each sample's ``B`` once for every pattern it
-evaluates. The reference here is the study as a loop of ``distribute(method="optimal")`` calls:
-the least-violation distribution at the start for every pattern, then at every sample for each
-pattern it keeps. Both must rank the same patterns in the same order with the same energies;
-the script checks that and prints the median time of each (seconds) and their ratio.
+evaluates. The reference here is the study as it was: the least-violation distribution
+``distribute(method="optimal")`` as the test at the start for every pattern, then one call per
+sample for each pattern it keeps (a non-3-row ``B``; the compiled 3 x n loop is unchanged, so
+the default robot's ratio shows that nothing regressed). Both must rank the same patterns in
+the same order with the same energies; the script checks that and prints the median time of
+each (seconds) and their ratio.
 
 Two problems: the default 4-RRR along the default path (3 x 4, every sample), and the eight-leg
 Stewart platform of ``examples/scenario_stewart.toml`` (6 x 8, r = 2) on every ``--stride``-th
 sample of its path (a reduced count, so that the run stays under a minute).
 
-Run: ``python benchmarks/bench_signs.py [--repeat 3] [--stride 40]``.
+Run: ``python benchmarks/bench_signs.py [--repeat 3] [--stride 100]``.
 """
 
 from __future__ import annotations
@@ -28,32 +30,42 @@ from pathlib import Path
 
 import numpy as np
 
-from antibacklash.allocation import distribute
+from antibacklash.allocation import _fast, distribute
 from antibacklash.allocation.distribution import _limits
-from antibacklash.allocation.patterns import feed_forward, rank
-from antibacklash.allocation.rule import boxes_of, slack, worst
+from antibacklash.allocation.patterns import _along, _along_general, feed_forward, rank
 
 ROOT = Path(__file__).resolve().parents[1]
 
 
 def reference_rank(Bs, bs, t, period, margin, lb, ub):
-    """The ranking by ``distribute`` alone (least violation at the start, then every sample)."""
-    n, samples = Bs.shape[2], Bs.shape[0]
+    """The ranking as it was computed before: the least-violation distribution of
+    ``distribute`` as the feasibility test at the start for every pattern, and a decomposition
+    per sample and pattern (a non-3-row ``B``); the compiled 3 x n loop as it is."""
+    m, n = Bs.shape[1], Bs.shape[2]
+    samples = Bs.shape[0]
+    compiled = m == 3
     found = []
     for signs in itertools.product((-1.0, 1.0), repeat=n):
         pattern = np.array(signs)
         rl = margin * pattern
-        reach = distribute(Bs[0], np.zeros(Bs.shape[1]), pattern, "optimal").feasible
-        if not reach and not distribute(Bs[0], bs[0], rl, "optimal", lb, ub).feasible:
-            continue
-        lo, hi = boxes_of(rl, lb, ub)
-        count, least, e = 0, math.inf, 0.0
-        for j in range(samples):
-            a = distribute(Bs[j], bs[j], rl, "optimal", lb, ub)
-            e += float(a.u @ a.u)
-            count += bool(a.feasible)
-            worst(a.u, lo, hi)
-            least = min(least, float(slack(a.u, lo, hi)[rl != 0].min(initial=math.inf)))
+        free = np.full(n, -math.inf), np.full(n, math.inf)
+        if compiled:
+            got = _fast.solve(Bs[0], np.zeros(3), pattern, *free, _fast.OPTIMAL)
+            reach = bool(got[1] and got[2])
+        else:
+            reach = distribute(Bs[0], np.zeros(m), pattern, "optimal", *free).feasible
+        if not reach:
+            if compiled:
+                got = _fast.solve(Bs[0], bs[0], rl, lb, ub, _fast.OPTIMAL)
+                meets = got[1] and got[2]
+            else:
+                meets = distribute(Bs[0], bs[0], rl, "optimal", lb, ub).feasible
+            if not meets:
+                continue
+        count, _, _, _, e, _, ok = (_along(Bs, bs, rl, lb, ub) if compiled
+                                    else (0, -1, -1, 0.0, 0.0, 0.0, False))
+        if not ok:
+            count, _, _, _, e, _ = _along_general(Bs, bs, rl, lb, ub)
         found.append((count != samples, e * period if count == samples else -count,
                       -pattern[-1], tuple(pattern), e * period, count))
     return sorted(found)
@@ -91,7 +103,7 @@ def _median(f, repeat: int) -> tuple[float, object]:
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeat", type=int, default=3)
-    parser.add_argument("--stride", type=int, default=40, help="Stewart: every k-th sample")
+    parser.add_argument("--stride", type=int, default=100, help="Stewart: every k-th sample")
     args = parser.parse_args(argv)
     print(f"python {platform.python_version()}, {platform.machine()}, median of {args.repeat}")
     print("| problem | samples | patterns kept | reference [s] | rank [s] | ratio |")
