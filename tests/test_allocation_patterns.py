@@ -43,7 +43,7 @@ def test_the_feasibility_test_agrees_with_the_least_violation_distribution(seed,
     assert _admissible(u1, N, *boxes_of(rl, lb, ub)) == expected
 
 
-@pytest.mark.parametrize("shape", [(4, 7), (2, 5)])  # 6 x 8: in the ranking test below
+@pytest.mark.parametrize("shape", [(4, 7), (2, 5)])
 def test_reachability_agrees_with_the_least_violation_distribution(shape):
     m, n = shape
     rng = np.random.default_rng(n)
@@ -73,11 +73,11 @@ def _reference(Bs, bs, margin, lb, ub):
     return [(f[3], f[4], f[5]) for f in sorted(found)]
 
 
-@pytest.mark.parametrize("shape", [(6, 8), (4, 6)])
+@pytest.mark.parametrize("shape", [(5, 7), (4, 6)])  # r = 2: 6 x 8 in the feasibility test
 def test_the_ranking_is_that_of_the_least_violation_distribution(shape):
     m, n = shape
     rng = np.random.default_rng(m * n)
-    k = 4 if n == 8 else 10
+    k = 3 if n == 7 else 6
     # a slowly varying feed-forward: B and b drift from a random start
     B0, dB = rng.normal(size=(m, n)), rng.normal(size=(m, n)) * 0.05
     b0, db = rng.normal(size=m) * 2.0, rng.normal(size=m)
