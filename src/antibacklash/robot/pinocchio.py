@@ -1578,14 +1578,14 @@ def _lu_solve_t(lu, piv, b):
 
 
 @njit(cache=True)
-def _tree_eval(ci, cf, st, target):
+def _tree_eval(ci, parts, cons, target):
     """The kinematics at st's q into st: joint placements, the world joint Jacobian, the
     frames' origins, the platform's rotation, [Jc; Jy] (its rpy rows by E^-1 for a spatial
     task: omega = E rpy') and the pose. Returns max |[closures; pose - target]| (inf if NaN)."""
     nj, nv, k, m, nr, task, ip = ci[0], ci[1], ci[2], ci[3], ci[5], ci[6], ci[7]
-    q, _, pose, _, orot, opos, jac, pos, rot, a, _, einv = _st(ci, st)[:12]
-    jint, fint, rp, rm, _, ang, jflt, fflt = _consts(ci, cf)[:8]
-    mask = _consts(ci, cf)[10]
+    q, _, pose, _, orot, opos, jac, pos, rot, a, _, einv = parts[:12]
+    jint, fint, rp, rm, _, ang, jflt, fflt = cons[:8]
+    mask = cons[10]
     rp3 = np.empty((3, 3))
     rj = np.empty((3, 3))
     pl = np.empty((3, 3))
@@ -1706,14 +1706,20 @@ def _tree_eval(ci, cf, st, target):
 
 @njit(cache=True)
 def _tree_solve(ci, cf, st, si, target, start, warm, max_iter):
+    """:func:`_tree_solve_v` on the views of st and the constants."""
+    return _tree_solve_v(ci, _st(ci, st), _consts(ci, cf), si, target, start, warm, max_iter)
+
+
+@njit(cache=True)
+def _tree_solve_v(ci, parts, cons, si, target, start, warm, max_iter):
     """Newton on [closures; task(q) - target] (the pose kept by st when it holds target), from
     st's q and its factored [Jc; Jy] (warm) or from start. Returns 1 (st holds the solution and
     its kinematics), 0 (no convergence: st's kinematics dropped, q restored) or 2 (target not
     finite). The first step from a solved pose is the predictor R (target - pose)."""
     nv, m, nr = ci[1], ci[3], ci[5]
-    q, q0, pose, tgt, _, _, _, pos, _, a, lu = _st(ci, st)[:11]
-    rp, rm, ang = _consts(ci, cf)[2], _consts(ci, cf)[3], _consts(ci, cf)[5]
-    tol = _consts(ci, cf)[12]
+    q, q0, pose, tgt, _, _, _, pos, _, a, lu = parts[:11]
+    rp, rm, ang = cons[2], cons[3], cons[5]
+    tol = cons[12]
     piv = si[_SI_PIV:_SI_PIV + nv]
     for i in range(m):
         if not math.isfinite(target[i]):
@@ -1742,7 +1748,7 @@ def _tree_solve(ci, cf, st, si, target, start, warm, max_iter):
     else:
         for i in range(nv):
             q[i] = start[i]
-        err = _tree_eval(ci, cf, st, target)
+        err = _tree_eval(ci, parts, cons, target)
         have_lu = False
     for i in range(nv):
         q0[i] = q[i]
@@ -1778,7 +1784,7 @@ def _tree_solve(ci, cf, st, si, target, start, warm, max_iter):
             break
         for i in range(nv):
             q[i] -= res[i]
-        err = _tree_eval(ci, cf, st, target)
+        err = _tree_eval(ci, parts, cons, target)
         have_lu = False
     if not ok:
         for i in range(nv):
@@ -1839,16 +1845,14 @@ def _mv6(a, x, out):
 
 
 @njit(cache=True)
-def _tree_terms(ci, cf, st, si):
+def _tree_terms(ci, parts, cons, si):
     """The pose-only terms of (f, B) at st's pose: M (composite rigid bodies, armature on the
     diagonal), R = [Jc; Jy]^-1 [0; I], W = M_r^-1 R^T, B = M_r^-1 (S R)^T (M_r = R^T M R) and
     the drift map P = -W M [Jc; Jy]^-1."""
     nj, nv, m, n = ci[0], ci[1], ci[3], ci[4]
-    parts = _st(ci, st)
     orot, opos, jac, lu = parts[4], parts[5], parts[6], parts[10]
     r, w, b, pm, mass = parts[12], parts[13], parts[14], parts[15], parts[16]
-    jint, act, inert, arm = _consts(ci, cf)[0], _consts(ci, cf)[4], _consts(ci, cf)[8], \
-        _consts(ci, cf)[9]
+    jint, act, inert, arm = cons[0], cons[4], cons[8], cons[9]
     piv = si[_SI_PIV:_SI_PIV + nv]
     # composite inertias (6 x 6, world, at the origin), summed from the leaves
     ib = parts[18]
@@ -1941,18 +1945,19 @@ def _tree_dynamics(ci, cf, st, si, target, yd, start, warm, max_iter):
     f = W h + P d with d the rows' drift (rpy rows: E^-1 (alpha - E' rpy')).
     Returns _tree_solve's status (3: a singular reduced mass matrix)."""
     nj, nv, k, m, task = ci[0], ci[1], ci[2], ci[3], ci[6]
-    status = _tree_solve(ci, cf, st, si, target, start, warm, max_iter)
+    parts = _st(ci, st)
+    cons = _consts(ci, cf)
+    status = _tree_solve_v(ci, parts, cons, si, target, start, warm, max_iter)
     if status != 1:
         return status
     if si[_SI_TERMS] != 1:
-        if not _tree_terms(ci, cf, st, si):
+        if not _tree_terms(ci, parts, cons, si):
             return 3
-    parts = _st(ci, st)
     pose, jac, pos, r, w, pm, f = parts[2], parts[6], parts[7], parts[12], parts[13], \
         parts[15], parts[17]
     einv, ib = parts[11], parts[18]
-    jint, fint, rp, rm = _consts(ci, cf)[:4]
-    grav = _consts(ci, cf)[11]
+    jint, fint, rp, rm = cons[:4]
+    grav = cons[11]
     finite = True
     for i in range(m):
         if not math.isfinite(yd[i]):
