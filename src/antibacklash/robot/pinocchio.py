@@ -687,7 +687,7 @@ class PinocchioRobot:
         self._bpos, self._ba = part["pos"].reshape(k, 3), part["a"].reshape(nv, nv)
         self._beinv = part["einv"].reshape(3, 3) if task == 3 else None
         self._bb, self._bf = part["b"].reshape(m, n), part["f"]
-        self._ck = (ci, cf, st, si)
+        self._ck = (ci, cf, st, si, (m,))
 
     def _adopt(self) -> None:
         """The state of the compiled tree's buffers (q, its kinematics) as the evaluated one."""
@@ -788,7 +788,7 @@ class PinocchioRobot:
         q = self._q if start is None else start
         target = pose if type(pose) is np.ndarray else np.asarray(pose, dtype=float)
         if self._ck is not None:  # the whole Newton in one compiled call
-            ci, cf, st, si = self._ck
+            ci, cf, st, si, _ = self._ck
             if _tree_solve(ci, cf, st, si, target, q, q is self._bq, max_iter) == 1:
                 self._adopt()
                 return self._bq
@@ -1053,35 +1053,38 @@ class PinocchioRobot:
         UnreachablePoseError
             Naming the loop that does not close.
         """
-        m = self.m
-        yd = velocity
-        if type(yd) is not np.ndarray or yd.dtype != np.float64 or yd.shape != (m,):
-            yd = _vector(velocity, m, "velocity")  # else checked in the kernel
-        if self._ck is None:
+        ck = self._ck
+        if ck is None:
+            m = self.m
+            yd = velocity
+            if type(yd) is not np.ndarray or yd.dtype != np.float64 or yd.shape != (m,):
+                yd = _vector(velocity, m, "velocity")
             return self._dynamics_pin(pose, yd, velocity)
+        ci, cf, st, si, shape = ck
+        yd = velocity
+        if type(yd) is not np.ndarray or yd.dtype is not _F64 or yd.shape != shape:
+            yd = _vector(velocity, shape[0], "velocity")  # else checked in the kernel
         p = pose
-        if type(p) is not np.ndarray or p.dtype != np.float64 or p.shape != (m,):
-            p = _vector(pose, m, "pose")  # else checked in the kernel
-        ci, cf, st, si = self._ck
+        if type(p) is not np.ndarray or p.dtype is not _F64 or p.shape != shape:
+            p = _vector(pose, shape[0], "pose")  # else checked in the kernel
         q = self._q
         status = _tree_dynamics(ci, cf, st, si, p, yd, q, q is self._bq, 25)
-        if status != 1:
+        if status != 1 and status != 4:
             if status == 2:
-                _vector(pose, m, "pose")  # raises for a pose that is not finite
+                _vector(pose, shape[0], "pose")  # raises for a pose that is not finite
             self._e_q = None
             self._cache_key = None
             self._state(p)  # the Newton of _solve, from home if need be; else it raises
             status = _tree_dynamics(ci, cf, st, si, p, yd, self._q, False, 25)
-            if status != 1:
+            if status != 1 and status != 4:
                 raise UnreachablePoseError(_pose3(p), None, "a parallel singularity (the "
                                            "reduced mass matrix is singular)")
         if self._e_pos is not self._bpos or self._e_q is not self._bq:
             self._adopt()
         self._cache_key = p.tobytes()
-        f = self._bf.copy()
-        if f[0] != f[0]:
-            _vector(velocity, m, "velocity")  # raises for a velocity that is not finite
-        return f, self._bb.copy()
+        if status == 4:
+            _vector(velocity, shape[0], "velocity")  # raises for a velocity that is not finite
+        return self._bf.copy(), self._bb.copy()
 
     def _dynamics_pin(self, pose, yd, velocity) -> tuple[np.ndarray, np.ndarray]:
         """(f, B) by Pinocchio's crba, computeJointJacobiansTimeVariation and nonLinearEffects
@@ -1824,13 +1827,14 @@ def _body_inertia(inert, orot, opos, j, out):
             out[3 + y, x] = out[x, 3 + y]
     cc = c0 * c0 + c1 * c1 + c2 * c2
     cv = (c0, c1, c2)
+    ri = np.empty((3, 3))   # R I_c, then (R I_c) R^T
+    for x in range(3):
+        for b in range(3):
+            ri[x, b] = orot[j, x, 0] * inert[j, 4 + b] + orot[j, x, 1] * inert[j, 7 + b] + \
+                orot[j, x, 2] * inert[j, 10 + b]
     for x in range(3):
         for y in range(3):
-            s = 0.0
-            for a in range(3):
-                ra = orot[j, x, a]
-                for b in range(3):
-                    s += ra * inert[j, 4 + 3 * a + b] * orot[j, y, b]
+            s = ri[x, 0] * orot[j, y, 0] + ri[x, 1] * orot[j, y, 1] + ri[x, 2] * orot[j, y, 2]
             out[3 + x, 3 + y] = s - mass * cv[x] * cv[y] + (mass * cc if x == y else 0.0)
 
 
@@ -1943,7 +1947,8 @@ def _tree_dynamics(ci, cf, st, si, target, yd, start, warm, max_iter):
     (the classical acceleration of a frame point p: a + alpha x p + w x p'), the bias
     h = C v + g by Newton-Euler (F_j = I_j (A_j - g) + V_j x* I_j V_j summed to the root) and
     f = W h + P d with d the rows' drift (rpy rows: E^-1 (alpha - E' rpy')).
-    Returns _tree_solve's status (3: a singular reduced mass matrix)."""
+    Returns _tree_solve's status (3: a singular reduced mass matrix; 4: solved, f NaN for
+    a velocity that is not finite)."""
     nj, nv, k, m, task = ci[0], ci[1], ci[2], ci[3], ci[6]
     parts = _st(ci, st)
     cons = _consts(ci, cf)
@@ -1965,7 +1970,7 @@ def _tree_dynamics(ci, cf, st, si, target, yd, start, warm, max_iter):
     if not finite:
         for i in range(m):
             f[i] = np.nan
-        return 1
+        return 4
     v = np.zeros(nv)
     for i in range(nv):
         for c in range(m):
@@ -2063,6 +2068,7 @@ def _tree_dynamics(ci, cf, st, si, target, yd, start, warm, max_iter):
 
 
 _EYE3, _EMPTY = np.eye(3), np.zeros(0)
+_F64 = np.dtype(np.float64)  # the dtype of float arrays (a singleton; others take _vector)
 
 
 def _rank(a) -> int:
