@@ -1827,14 +1827,13 @@ def _body_inertia(inert, orot, opos, j, out):
             out[3 + y, x] = out[x, 3 + y]
     cc = c0 * c0 + c1 * c1 + c2 * c2
     cv = (c0, c1, c2)
-    ri = np.empty((3, 3))   # R I_c, then (R I_c) R^T
-    for x in range(3):
-        for b in range(3):
-            ri[x, b] = orot[j, x, 0] * inert[j, 4 + b] + orot[j, x, 1] * inert[j, 7 + b] + \
-                orot[j, x, 2] * inert[j, 10 + b]
-    for x in range(3):
+    for x in range(3):   # row x of R I_c, then of (R I_c) R^T
+        ra, rb, rc = orot[j, x, 0], orot[j, x, 1], orot[j, x, 2]
+        r0 = ra * inert[j, 4] + rb * inert[j, 7] + rc * inert[j, 10]
+        r1 = ra * inert[j, 5] + rb * inert[j, 8] + rc * inert[j, 11]
+        r2 = ra * inert[j, 6] + rb * inert[j, 9] + rc * inert[j, 12]
         for y in range(3):
-            s = ri[x, 0] * orot[j, y, 0] + ri[x, 1] * orot[j, y, 1] + ri[x, 2] * orot[j, y, 2]
+            s = r0 * orot[j, y, 0] + r1 * orot[j, y, 1] + r2 * orot[j, y, 2]
             out[3 + x, 3 + y] = s - mass * cv[x] * cv[y] + (mass * cc if x == y else 0.0)
 
 
