@@ -687,7 +687,7 @@ class PinocchioRobot:
         self._bpos, self._ba = part["pos"].reshape(k, 3), part["a"].reshape(nv, nv)
         self._beinv = part["einv"].reshape(3, 3) if task == 3 else None
         self._bb, self._bf = part["b"].reshape(m, n), part["f"]
-        self._ck = (ci, cf, st, si)
+        self._ck = (ci, cf, st, si, (m,))
 
     def _adopt(self) -> None:
         """The state of the compiled tree's buffers (q, its kinematics) as the evaluated one."""
@@ -788,7 +788,7 @@ class PinocchioRobot:
         q = self._q if start is None else start
         target = pose if type(pose) is np.ndarray else np.asarray(pose, dtype=float)
         if self._ck is not None:  # the whole Newton in one compiled call
-            ci, cf, st, si = self._ck
+            ci, cf, st, si, _ = self._ck
             if _tree_solve(ci, cf, st, si, target, q, q is self._bq, max_iter) == 1:
                 self._adopt()
                 return self._bq
@@ -1053,35 +1053,38 @@ class PinocchioRobot:
         UnreachablePoseError
             Naming the loop that does not close.
         """
-        m = self.m
-        yd = velocity
-        if type(yd) is not np.ndarray or yd.dtype != np.float64 or yd.shape != (m,):
-            yd = _vector(velocity, m, "velocity")  # else checked in the kernel
-        if self._ck is None:
+        ck = self._ck
+        if ck is None:
+            m = self.m
+            yd = velocity
+            if type(yd) is not np.ndarray or yd.dtype != np.float64 or yd.shape != (m,):
+                yd = _vector(velocity, m, "velocity")
             return self._dynamics_pin(pose, yd, velocity)
+        ci, cf, st, si, shape = ck
+        yd = velocity
+        if type(yd) is not np.ndarray or yd.dtype is not _F64 or yd.shape != shape:
+            yd = _vector(velocity, shape[0], "velocity")  # else checked in the kernel
         p = pose
-        if type(p) is not np.ndarray or p.dtype != np.float64 or p.shape != (m,):
-            p = _vector(pose, m, "pose")  # else checked in the kernel
-        ci, cf, st, si = self._ck
+        if type(p) is not np.ndarray or p.dtype is not _F64 or p.shape != shape:
+            p = _vector(pose, shape[0], "pose")  # else checked in the kernel
         q = self._q
         status = _tree_dynamics(ci, cf, st, si, p, yd, q, q is self._bq, 25)
-        if status != 1:
+        if status != 1 and status != 4:
             if status == 2:
-                _vector(pose, m, "pose")  # raises for a pose that is not finite
+                _vector(pose, shape[0], "pose")  # raises for a pose that is not finite
             self._e_q = None
             self._cache_key = None
             self._state(p)  # the Newton of _solve, from home if need be; else it raises
             status = _tree_dynamics(ci, cf, st, si, p, yd, self._q, False, 25)
-            if status != 1:
+            if status != 1 and status != 4:
                 raise UnreachablePoseError(_pose3(p), None, "a parallel singularity (the "
                                            "reduced mass matrix is singular)")
         if self._e_pos is not self._bpos or self._e_q is not self._bq:
             self._adopt()
         self._cache_key = p.tobytes()
-        f = self._bf.copy()
-        if f[0] != f[0]:
-            _vector(velocity, m, "velocity")  # raises for a velocity that is not finite
-        return f, self._bb.copy()
+        if status == 4:
+            _vector(velocity, shape[0], "velocity")  # raises for a velocity that is not finite
+        return self._bf.copy(), self._bb.copy()
 
     def _dynamics_pin(self, pose, yd, velocity) -> tuple[np.ndarray, np.ndarray]:
         """(f, B) by Pinocchio's crba, computeJointJacobiansTimeVariation and nonLinearEffects
@@ -1578,14 +1581,14 @@ def _lu_solve_t(lu, piv, b):
 
 
 @njit(cache=True)
-def _tree_eval(ci, cf, st, target):
+def _tree_eval(ci, parts, cons, target):
     """The kinematics at st's q into st: joint placements, the world joint Jacobian, the
     frames' origins, the platform's rotation, [Jc; Jy] (its rpy rows by E^-1 for a spatial
     task: omega = E rpy') and the pose. Returns max |[closures; pose - target]| (inf if NaN)."""
     nj, nv, k, m, nr, task, ip = ci[0], ci[1], ci[2], ci[3], ci[5], ci[6], ci[7]
-    q, _, pose, _, orot, opos, jac, pos, rot, a, _, einv = _st(ci, st)[:12]
-    jint, fint, rp, rm, _, ang, jflt, fflt = _consts(ci, cf)[:8]
-    mask = _consts(ci, cf)[10]
+    q, _, pose, _, orot, opos, jac, pos, rot, a, _, einv = parts[:12]
+    jint, fint, rp, rm, _, ang, jflt, fflt = cons[:8]
+    mask = cons[10]
     rp3 = np.empty((3, 3))
     rj = np.empty((3, 3))
     pl = np.empty((3, 3))
@@ -1706,14 +1709,20 @@ def _tree_eval(ci, cf, st, target):
 
 @njit(cache=True)
 def _tree_solve(ci, cf, st, si, target, start, warm, max_iter):
+    """:func:`_tree_solve_v` on the views of st and the constants."""
+    return _tree_solve_v(ci, _st(ci, st), _consts(ci, cf), si, target, start, warm, max_iter)
+
+
+@njit(cache=True)
+def _tree_solve_v(ci, parts, cons, si, target, start, warm, max_iter):
     """Newton on [closures; task(q) - target] (the pose kept by st when it holds target), from
     st's q and its factored [Jc; Jy] (warm) or from start. Returns 1 (st holds the solution and
     its kinematics), 0 (no convergence: st's kinematics dropped, q restored) or 2 (target not
     finite). The first step from a solved pose is the predictor R (target - pose)."""
     nv, m, nr = ci[1], ci[3], ci[5]
-    q, q0, pose, tgt, _, _, _, pos, _, a, lu = _st(ci, st)[:11]
-    rp, rm, ang = _consts(ci, cf)[2], _consts(ci, cf)[3], _consts(ci, cf)[5]
-    tol = _consts(ci, cf)[12]
+    q, q0, pose, tgt, _, _, _, pos, _, a, lu = parts[:11]
+    rp, rm, ang = cons[2], cons[3], cons[5]
+    tol = cons[12]
     piv = si[_SI_PIV:_SI_PIV + nv]
     for i in range(m):
         if not math.isfinite(target[i]):
@@ -1742,7 +1751,7 @@ def _tree_solve(ci, cf, st, si, target, start, warm, max_iter):
     else:
         for i in range(nv):
             q[i] = start[i]
-        err = _tree_eval(ci, cf, st, target)
+        err = _tree_eval(ci, parts, cons, target)
         have_lu = False
     for i in range(nv):
         q0[i] = q[i]
@@ -1778,7 +1787,7 @@ def _tree_solve(ci, cf, st, si, target, start, warm, max_iter):
             break
         for i in range(nv):
             q[i] -= res[i]
-        err = _tree_eval(ci, cf, st, target)
+        err = _tree_eval(ci, parts, cons, target)
         have_lu = False
     if not ok:
         for i in range(nv):
@@ -1818,13 +1827,13 @@ def _body_inertia(inert, orot, opos, j, out):
             out[3 + y, x] = out[x, 3 + y]
     cc = c0 * c0 + c1 * c1 + c2 * c2
     cv = (c0, c1, c2)
-    for x in range(3):
+    for x in range(3):   # row x of R I_c, then of (R I_c) R^T
+        ra, rb, rc = orot[j, x, 0], orot[j, x, 1], orot[j, x, 2]
+        r0 = ra * inert[j, 4] + rb * inert[j, 7] + rc * inert[j, 10]
+        r1 = ra * inert[j, 5] + rb * inert[j, 8] + rc * inert[j, 11]
+        r2 = ra * inert[j, 6] + rb * inert[j, 9] + rc * inert[j, 12]
         for y in range(3):
-            s = 0.0
-            for a in range(3):
-                ra = orot[j, x, a]
-                for b in range(3):
-                    s += ra * inert[j, 4 + 3 * a + b] * orot[j, y, b]
+            s = r0 * orot[j, y, 0] + r1 * orot[j, y, 1] + r2 * orot[j, y, 2]
             out[3 + x, 3 + y] = s - mass * cv[x] * cv[y] + (mass * cc if x == y else 0.0)
 
 
@@ -1839,16 +1848,14 @@ def _mv6(a, x, out):
 
 
 @njit(cache=True)
-def _tree_terms(ci, cf, st, si):
+def _tree_terms(ci, parts, cons, si):
     """The pose-only terms of (f, B) at st's pose: M (composite rigid bodies, armature on the
     diagonal), R = [Jc; Jy]^-1 [0; I], W = M_r^-1 R^T, B = M_r^-1 (S R)^T (M_r = R^T M R) and
     the drift map P = -W M [Jc; Jy]^-1."""
     nj, nv, m, n = ci[0], ci[1], ci[3], ci[4]
-    parts = _st(ci, st)
     orot, opos, jac, lu = parts[4], parts[5], parts[6], parts[10]
     r, w, b, pm, mass = parts[12], parts[13], parts[14], parts[15], parts[16]
-    jint, act, inert, arm = _consts(ci, cf)[0], _consts(ci, cf)[4], _consts(ci, cf)[8], \
-        _consts(ci, cf)[9]
+    jint, act, inert, arm = cons[0], cons[4], cons[8], cons[9]
     piv = si[_SI_PIV:_SI_PIV + nv]
     # composite inertias (6 x 6, world, at the origin), summed from the leaves
     ib = parts[18]
@@ -1939,20 +1946,22 @@ def _tree_dynamics(ci, cf, st, si, target, yd, start, warm, max_iter):
     (the classical acceleration of a frame point p: a + alpha x p + w x p'), the bias
     h = C v + g by Newton-Euler (F_j = I_j (A_j - g) + V_j x* I_j V_j summed to the root) and
     f = W h + P d with d the rows' drift (rpy rows: E^-1 (alpha - E' rpy')).
-    Returns _tree_solve's status (3: a singular reduced mass matrix)."""
+    Returns _tree_solve's status (3: a singular reduced mass matrix; 4: solved, f NaN for
+    a velocity that is not finite)."""
     nj, nv, k, m, task = ci[0], ci[1], ci[2], ci[3], ci[6]
-    status = _tree_solve(ci, cf, st, si, target, start, warm, max_iter)
+    parts = _st(ci, st)
+    cons = _consts(ci, cf)
+    status = _tree_solve_v(ci, parts, cons, si, target, start, warm, max_iter)
     if status != 1:
         return status
     if si[_SI_TERMS] != 1:
-        if not _tree_terms(ci, cf, st, si):
+        if not _tree_terms(ci, parts, cons, si):
             return 3
-    parts = _st(ci, st)
     pose, jac, pos, r, w, pm, f = parts[2], parts[6], parts[7], parts[12], parts[13], \
         parts[15], parts[17]
     einv, ib = parts[11], parts[18]
-    jint, fint, rp, rm = _consts(ci, cf)[:4]
-    grav = _consts(ci, cf)[11]
+    jint, fint, rp, rm = cons[:4]
+    grav = cons[11]
     finite = True
     for i in range(m):
         if not math.isfinite(yd[i]):
@@ -1960,7 +1969,7 @@ def _tree_dynamics(ci, cf, st, si, target, yd, start, warm, max_iter):
     if not finite:
         for i in range(m):
             f[i] = np.nan
-        return 1
+        return 4
     v = np.zeros(nv)
     for i in range(nv):
         for c in range(m):
@@ -2058,6 +2067,7 @@ def _tree_dynamics(ci, cf, st, si, target, yd, start, warm, max_iter):
 
 
 _EYE3, _EMPTY = np.eye(3), np.zeros(0)
+_F64 = np.dtype(np.float64)  # the dtype of float arrays (a singleton; others take _vector)
 
 
 def _rank(a) -> int:
