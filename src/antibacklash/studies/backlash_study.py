@@ -62,7 +62,7 @@ from ..provenance import provenance
 from ..robot.interface import robot_document
 from ..simulation import jsonable
 from .paper import run_state
-from .progress import bar
+from .progress import bar, tracking_text
 from .stopping import StudyResult, stop_signals
 
 logger = logging.getLogger(__name__)
@@ -322,7 +322,7 @@ def _log_run(log, done, total, play, res, seconds, limits) -> None:
         unit = "um" if "play_um" in res.info.get("plant_parameters", {}) else "arcmin"
         label = run_label({**m, "unload_rate": res.info.get("unload_rate")})
         log(f"[{done}/{total}] play {play_text(play, unit)} {label:28s} {seconds:5.1f} s"
-            f"  max |e_xy| {m['max_error_xy_mm']:.4f} mm  crossings {m['gap_crossings']}  {state}")
+            f"  {tracking_text(m)}  crossings {m['gap_crossings']}  {state}")
 
 
 def study_summary(scenario, results) -> dict:

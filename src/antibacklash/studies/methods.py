@@ -78,6 +78,7 @@ from ..robot.interface import effort_unit, robot_document
 from ..scenario import RunSpec
 from ..simulation import jsonable
 from .backlash_study import _SMC, DEFAULT_PLAYS, SETTLE, UNLOAD_RATE
+from .progress import tracking_text
 from .stopping import StudyResult, stop_signals
 
 logger = logging.getLogger(__name__)
@@ -232,7 +233,7 @@ def compare_methods(scenario, plays=DEFAULT_PLAYS, margins=DEFAULT_MARGINS, *,
                 state = f"PARTIAL: {res.message}" if res.partial else "ok"
                 log(f"[{i}/{len(cases)}] {ctrl:8s} {sensing:19s} play {play:g}{symbol} margin "
                     f"{margin:g} {method:22s} {time.perf_counter() - t0:4.1f} s  crossings "
-                    f"{r['gap_crossings']}  max |e_xy| {r['max_error_xy_mm']:.4f} mm  {state}")
+                    f"{r['gap_crossings']}  {tracking_text(r)}  {state}")
             if stop():
                 raise RunsInterrupted(rows, stop.signum)
     return jsonable(rows)

@@ -24,7 +24,7 @@ from ..provenance import provenance
 from ..robot.interface import effort_unit, robot_document
 from ..robot.units import canonical_key
 from ..simulation import jsonable
-from .progress import bar
+from .progress import bar, tracking_text
 from .stopping import StudyResult, stop_signals
 
 logger = logging.getLogger(__name__)
@@ -171,7 +171,7 @@ def run_all(scenario, *, log=None, progress=None) -> list:
                 label = f"{spec['type'].upper()} {res.info['antibacklash']}" + (
                     " + unload rate" if res.info.get("unload_rate") else "")
                 log(f"[{i}/{total}] {label:28s} "
-                    f"{time.perf_counter() - t0:5.1f} s  max |e_xy| {m['max_error_xy_mm']:.4f} mm  "
+                    f"{time.perf_counter() - t0:5.1f} s  {tracking_text(m)}  "
                     f"min margin {fmt(m['min_margin_nm'])} {effort_unit(scenario.robot)}  "
                     f"{state}")
             if stop():

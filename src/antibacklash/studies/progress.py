@@ -89,3 +89,22 @@ def bar(total: int, desc: str, enabled: bool | None = None, unit: str = "run"):
         yield progress
     finally:
         progress.close()
+
+
+def tracking_text(m: dict) -> str:
+    """The tracking error of a run for its progress line: ``max |e_xy| ... mm`` on the planar
+    (x, y, psi) task, ``max |e_pos| ... mm`` over the position coordinates of another task
+    (:data:`~antibacklash.simulation.metrics.TASK_METRICS`).
+
+    Parameters
+    ----------
+    m : dict
+        A run's metrics.
+
+    Returns
+    -------
+    str
+    """
+    if "max_error_position_mm" in m:
+        return f"max |e_pos| {m['max_error_position_mm']:.4f} mm"
+    return f"max |e_xy| {m['max_error_xy_mm']:.4f} mm"
