@@ -186,17 +186,25 @@ class _Section:
         Ra, Rb, Rab = Ra.tocsr(), Rb.tocsr(), Rab.tocsr()
         self.b = cp.Variable(N + 1)
         self.a = cp.Variable(N)
-        self.u = cp.Variable((R, n))
+        # the torques scaled to their boxes, u = mid + half v with |v| <= 1: every variable
+        # and row of order one whatever the units (600 N forces of a Stewart platform, 40 N m
+        # of a planar robot), so that the interior point solver does not stall
+        lo_, hi_ = np.asarray(lo, float), np.asarray(hi, float)
+        mid, half = 0.5 * (hi_ + lo_), np.maximum(0.5 * (hi_ - lo_), 1e-12)
+        self.mid, self.half = mid, half
+        self.v = cp.Variable((R, n))
         self.c = cp.Variable(N + 1)
-        b, a, u, c = self.b, self.a, self.u, self.c
+        b, a, v, c = self.b, self.a, self.v, self.c
         cons = [b[0] == 0, b[N] == 0, b >= 0, c >= 0, c <= cp.sqrt(b),
                 b[1:] - b[:-1] == 2.0 * cp.multiply(self.ds, a)]
-        for j in range(dyn.a.shape[1]):  # every task coordinate
-            Ka = (sp.diags(dyn.a[:, j]) @ Ra + sp.diags(dyn.c2[:, j]) @ Rab).tocsr()
-            Kb = (sp.diags(dyn.c2[:, j]) @ Rb).tocsr()
-            cons.append(cp.sum(cp.multiply(dyn.B[:, j, :], u), axis=1)
-                        == Ka @ a + Kb @ b + dyn.c0[:, j])
-        cons += [u >= np.broadcast_to(lo, (R, n)), u <= np.broadcast_to(hi, (R, n))]
+        for j in range(dyn.a.shape[1]):  # every task coordinate, each row scaled to order one
+            Bh = dyn.B[:, j, :] * half
+            w = 1.0 / np.maximum(np.abs(Bh).sum(axis=1), 1e-12)
+            Ka = (sp.diags(w * dyn.a[:, j]) @ Ra + sp.diags(w * dyn.c2[:, j]) @ Rab).tocsr()
+            Kb = (sp.diags(w * dyn.c2[:, j]) @ Rb).tocsr()
+            cons.append(cp.sum(cp.multiply(Bh * w[:, None], v), axis=1)
+                        == Ka @ a + Kb @ b + w * (dyn.c0[:, j] - dyn.B[:, j, :] @ mid))
+        cons += [v >= -1.0, v <= 1.0]
         # tangents of dt(b) at the previous iterate: dt_lin = t0 + gl b_k + gr b_{k+1}; the time
         # between consecutive rows: half an interval between knots, one period across a
         # junction (the torque steps within a control period) and from or to rest
@@ -209,16 +217,16 @@ class _Section:
         G = sp.csr_matrix((np.full(inside.size, 0.5), (inside, gaps_[inside])),
                           shape=(R - 1, N))
         tau = G @ dt_lin + np.where(gaps_ < 0, self.period, 0.0)
-        if rate is not None:
-            du = u[1:] - u[:-1]
-            lim = cp.reshape(tau, (R - 1, 1), order="F") @ np.reshape(rate, (1, n))
-            cons += [du <= lim, -du <= lim]
+        if rate is not None:  # in the scaled torques: |v_{r+1} - v_r| <= (R_i / half_i) tau
+            dv = v[1:] - v[:-1]
+            lim = cp.reshape(tau, (R - 1, 1), order="F") @ np.reshape(rate / half, (1, n))
+            cons += [dv <= lim, -dv <= lim]
         if unload is not None:  # toward the bound: s_i (u_{r+1} - u_r) >= -rho_i tau
             held = np.flatnonzero(signs != 0)
             if held.size:
-                du = u[1:, held] - u[:-1, held]
+                du = v[1:, held] - v[:-1, held]
                 lim = (cp.reshape(tau, (R - 1, 1), order="F")
-                       @ np.reshape(unload[held], (1, held.size)))
+                       @ np.reshape(unload[held] / half[held], (1, held.size)))
                 cons.append(cp.multiply(du, np.broadcast_to(signs[held], (R - 1, held.size)))
                             >= -lim)
         if jerk is not None:
@@ -412,6 +420,12 @@ def smooth_optimal_law(path, robot, rl, lb=None, ub=None, *, rate_max=None,
         duration = sum(sec.duration(b) for sec, b in zip(sections, new))
         out.durations.append(duration)
         out.iterations = it + 1
+        if it == 0:  # the first feasible iterate (the start is not one: it ignores the rates)
+            current, total = new, duration
+            if not any(sec.smooth for sec in sections):  # convex in one solve
+                converged = True
+                break
+            continue
         improved = duration <= total
         if improved:
             current = new
