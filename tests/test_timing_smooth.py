@@ -185,3 +185,40 @@ def test_the_reserve_search_result_holds_in_closed_loop(tmp_path):
         below = [t for t in trials if t["reserve"] < found]
         assert below and not max(below, key=lambda t: t["reserve"])["ok"]
         assert found - max(t["reserve"] for t in below) <= RESERVE_TOL + 1e-9
+
+
+def test_the_stewart_smooth_law_is_its_last_feasible_iterate():
+    """The eight-leg Stewart platform (forces of +-600 N, B of 6 x 8): the convex programme in
+    torques scaled to their boxes is solved (the unscaled one stalled in Clarabel, "insufficient
+    progress", or not, from one process to the next) and the law is the last SCP iterate (not
+    the start, which ignores the unloading bound)."""
+    import tomllib
+
+    from antibacklash.scenario import scenario_from_dict
+    from antibacklash.studies.plan import smooth_limits
+
+    examples = Path_examples()
+    with open(examples / "scenario_stewart.toml", "rb") as f:
+        doc = tomllib.load(f)
+    doc.pop("rl_margin")  # its best sign pattern times 20 N, given (the search takes a minute)
+    doc["rl"] = [20.0, 20.0, -20.0, -20.0, 20.0, 20.0, -20.0, -20.0]
+    scenario = scenario_from_dict(doc, base_dir=examples)
+    ref = scenario.reference
+    limits = smooth_limits(scenario)
+
+    report = SmoothReport()
+    law = smooth_optimal_law(ref.path, scenario.robot, scenario.bounds, reserve=0.05,
+                             grid=40, period=float(ref.period), report=report, **limits)
+    assert report.iterations >= 1 and report.durations
+    # the law is the SCP solution: its duration is the last accepted iterate's (the tabulation
+    # into half-period phases moves it by up to 10 % on this coarse grid), not the start's
+    assert ref.path.duration(law) == pytest.approx(min(report.durations), rel=0.1)
+    # no faster than the time-optimal law without rate bounds (0.379 s on the 300-point grid),
+    # far from the slow constant-speed start (about 9 s)
+    assert 0.37 < ref.path.duration(law) < 1.5
+
+
+def Path_examples():
+    from pathlib import Path as _P
+
+    return _P(__file__).resolve().parents[1] / "examples"
