@@ -36,8 +36,13 @@ convex function: every subproblem's solution satisfies the true bounds, and ``b^
 feasible for the next subproblem, so the motion time never grows from one iterate to the next.
 The first iterate is the law without those rows, its ``b`` scaled by :data:`START_SCALE` (by a
 quarter of that, then a slow constant speed, should its subproblem fail); the
-iteration stops when the time falls by less than ``tol`` (relative). Each subproblem is the
-same cvxpy problem with new parameter values (one canonicalisation, solved by Clarabel).
+iteration stops when the time falls by less than ``tol`` (relative); the first iterate is not
+a law (it ignores the rate rows): the law is the first subproblem's solution or a later, faster
+one. Each subproblem is the same cvxpy problem with new parameter values (one canonicalisation,
+solved by Clarabel), in torques scaled to their boxes, ``u = (hi + lo) / 2 + (hi - lo) / 2 v``
+with ``|v| <= 1``, and every dynamics row divided by the sum of its scaled coefficients: the
+solver sees numbers of order one whatever the units (Clarabel stalled, "insufficient
+progress", on the forces of hundreds of newtons of a Stewart platform).
 
 The result is a :class:`~antibacklash.trajectory.Tabulated` law: per grid interval an even
 number of constant-acceleration phases of at most half a control period, at the piecewise
