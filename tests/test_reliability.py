@@ -301,7 +301,8 @@ def test_an_interrupted_sweep_records_its_state_and_exits_130(tmp_path):
     pytest.importorskip("distributed")
     sweep_file = tmp_path / "s.toml"
     sweep_file.write_text('[scenario]\nduration = 0.8\n[scenario.controller]\ntype = "idc"\n'
-                          '[grid]\nrl_margin = [0.5, 1.0, 1.5, 2.0, 2.5, 3.0]\n'
+                          '[grid]\nrl_margin = [0.25, 0.5, 0.75, 1.0, 1.25, 1.5, 1.75, 2.0, '
+                          '2.25, 2.5, 2.75, 3.0]\n'  # 24 runs: many still queued at the signal
                           '"controller.antibacklash" = ["none", "optimal"]\n')
     out = tmp_path / "out"
     env = {**os.environ, "PYTHONUNBUFFERED": "1"}
