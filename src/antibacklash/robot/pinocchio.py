@@ -1289,37 +1289,36 @@ def _mv3(a, x, out):
         out[i] = a[i, 0] * x[0] + a[i, 1] * x[1] + a[i, 2] * x[2]
 
 
-@njit(cache=True, error_model="numpy")
-def _kinematics_kernel(q, jint, jflt, fint, fflt, mask6, asel, ip):
-    """Forward kinematics of a tree of 1-DoF revolute and prismatic joints (Pinocchio's
-    ``oMi[j] = oMi[parent] jointPlacement[j] X_j(q)``), the frames' origins, the platform's
-    rotation, the stacked frame rows (point rows ``w_j x (p_k - p_j)`` or the axis, angular
-    rows ``w_j``, masked by the frame's support) and A_sel of them."""
-    nj = jint.shape[0]
-    nv = q.size
-    k = fint.size
-    orot = np.zeros((nj, 3, 3))
-    opos = np.zeros((nj, 3))
-    for i in range(3):
-        orot[0, i, i] = 1.0
-    jac = np.zeros((6, nv))
-    rp = np.empty((3, 3))
+@njit(cache=True)
+def _placements(q, jint, jflt, fint, fflt, ip, orot, opos, jac, pos, rot):
+    """Forward kinematics of a tree of 1-DoF revolute and prismatic joints into the given
+    arrays (every entry written): Pinocchio's ``oMi[j] = oMi[parent] jointPlacement[j] X_j(q)``
+    as rotations ``orot`` and origins ``opos``, the world joint Jacobian ``jac`` (6 x nv: the
+    world origin's velocity ``p x w`` or the axis ``w``, then ``w`` for a revolute joint, 0 for
+    a prismatic one; Rodrigues' formula for ``X_j``), the frames' origins ``pos`` and the
+    platform's rotation ``rot``."""
+    nj, k = jint.shape[0], fint.size
+    rp3 = np.empty((3, 3))
     rj = np.empty((3, 3))
     pl = np.empty((3, 3))
     tmp = np.empty(3)
     w = np.empty(3)
+    for i in range(3):
+        for b in range(3):
+            orot[0, i, b] = 1.0 if i == b else 0.0
+        opos[0, i] = 0.0
     for j in range(1, nj):
         par, kind, iq = jint[j, 0], jint[j, 1], jint[j, 2]
         u = jflt[j, :3]
-        for a in range(3):
+        for x in range(3):
             for b in range(3):
-                pl[a, b] = jflt[j, 3 + 3 * a + b]
-        _mm3(orot[par], pl, rp)
+                pl[x, b] = jflt[j, 3 + 3 * x + b]
+        _mm3(orot[par], pl, rp3)
         _mv3(orot[par], jflt[j, 12:], tmp)
         p = opos[j]
-        for a in range(3):
-            p[a] = opos[par, a] + tmp[a]
-        _mv3(rp, u, w)
+        for x in range(3):
+            p[x] = opos[par, x] + tmp[x]
+        _mv3(rp3, u, w)
         if kind == 0:
             c, s = math.cos(q[iq]), math.sin(q[iq])
             ux, uy, uz = u[0], u[1], u[2]
@@ -1333,28 +1332,44 @@ def _kinematics_kernel(q, jint, jflt, fint, fflt, mask6, asel, ip):
             rj[2, 0] = uz * ux * t - uy * s
             rj[2, 1] = uz * uy * t + ux * s
             rj[2, 2] = c + uz * uz * t
-            _mm3(rp, rj, orot[j])
+            _mm3(rp3, rj, orot[j])
             jac[0, iq] = p[1] * w[2] - p[2] * w[1]   # p x w: the world origin's velocity
             jac[1, iq] = p[2] * w[0] - p[0] * w[2]
             jac[2, iq] = p[0] * w[1] - p[1] * w[0]
-            for a in range(3):
-                jac[3 + a, iq] = w[a]
+            for x in range(3):
+                jac[3 + x, iq] = w[x]
         else:
-            orot[j] = rp
-            for a in range(3):
-                p[a] += w[a] * q[iq]
-                jac[a, iq] = w[a]
-    pos = np.empty((k, 3))
+            orot[j] = rp3
+            for x in range(3):
+                p[x] += w[x] * q[iq]
+                jac[x, iq] = w[x]
+                jac[3 + x, iq] = 0.0
     for i in range(k):
         j = fint[i]
         _mv3(orot[j], fflt[i, 9:], tmp)
-        for a in range(3):
-            pos[i, a] = opos[j, a] + tmp[a]
-    for a in range(3):
+        for x in range(3):
+            pos[i, x] = opos[j, x] + tmp[x]
+    for x in range(3):
         for b in range(3):
-            pl[a, b] = fflt[ip, 3 * a + b]
-    rot = np.empty((3, 3))
+            pl[x, b] = fflt[ip, 3 * x + b]
     _mm3(orot[fint[ip]], pl, rot)
+
+
+@njit(cache=True, error_model="numpy")
+def _kinematics_kernel(q, jint, jflt, fint, fflt, mask6, asel, ip):
+    """Forward kinematics of a tree of 1-DoF revolute and prismatic joints (Pinocchio's
+    ``oMi[j] = oMi[parent] jointPlacement[j] X_j(q)``), the frames' origins, the platform's
+    rotation, the stacked frame rows (point rows ``w_j x (p_k - p_j)`` or the axis, angular
+    rows ``w_j``, masked by the frame's support) and A_sel of them."""
+    nj = jint.shape[0]
+    nv = q.size
+    k = fint.size
+    orot = np.empty((nj, 3, 3))
+    opos = np.empty((nj, 3))
+    jac = np.empty((6, nv))
+    pos = np.empty((k, 3))
+    rot = np.empty((3, 3))
+    _placements(q, jint, jflt, fint, fflt, ip, orot, opos, jac, pos, rot)
     stack = np.empty((6 * k, nv))
     for i in range(k):
         pk = pos[i]
@@ -1585,65 +1600,11 @@ def _tree_eval(ci, parts, cons, target):
     """The kinematics at st's q into st: joint placements, the world joint Jacobian, the
     frames' origins, the platform's rotation, [Jc; Jy] (its rpy rows by E^-1 for a spatial
     task: omega = E rpy') and the pose. Returns max |[closures; pose - target]| (inf if NaN)."""
-    nj, nv, k, m, nr, task, ip = ci[0], ci[1], ci[2], ci[3], ci[5], ci[6], ci[7]
+    nv, k, m, nr, task, ip = ci[1], ci[2], ci[3], ci[5], ci[6], ci[7]
     q, _, pose, _, orot, opos, jac, pos, rot, a, _, einv = parts[:12]
     jint, fint, rp, rm, _, ang, jflt, fflt = cons[:8]
     mask = cons[10]
-    rp3 = np.empty((3, 3))
-    rj = np.empty((3, 3))
-    pl = np.empty((3, 3))
-    tmp = np.empty(3)
-    w = np.empty(3)
-    for i in range(3):
-        for b in range(3):
-            orot[0, i, b] = 1.0 if i == b else 0.0
-        opos[0, i] = 0.0
-    for j in range(1, nj):
-        par, kind, iq = jint[j, 0], jint[j, 1], jint[j, 2]
-        u = jflt[j, :3]
-        for x in range(3):
-            for b in range(3):
-                pl[x, b] = jflt[j, 3 + 3 * x + b]
-        _mm3(orot[par], pl, rp3)
-        _mv3(orot[par], jflt[j, 12:], tmp)
-        p = opos[j]
-        for x in range(3):
-            p[x] = opos[par, x] + tmp[x]
-        _mv3(rp3, u, w)
-        if kind == 0:
-            c, s = math.cos(q[iq]), math.sin(q[iq])
-            ux, uy, uz = u[0], u[1], u[2]
-            t = 1.0 - c
-            rj[0, 0] = c + ux * ux * t
-            rj[0, 1] = ux * uy * t - uz * s
-            rj[0, 2] = ux * uz * t + uy * s
-            rj[1, 0] = uy * ux * t + uz * s
-            rj[1, 1] = c + uy * uy * t
-            rj[1, 2] = uy * uz * t - ux * s
-            rj[2, 0] = uz * ux * t - uy * s
-            rj[2, 1] = uz * uy * t + ux * s
-            rj[2, 2] = c + uz * uz * t
-            _mm3(rp3, rj, orot[j])
-            jac[0, iq] = p[1] * w[2] - p[2] * w[1]   # p x w: the world origin's velocity
-            jac[1, iq] = p[2] * w[0] - p[0] * w[2]
-            jac[2, iq] = p[0] * w[1] - p[1] * w[0]
-            for x in range(3):
-                jac[3 + x, iq] = w[x]
-        else:
-            orot[j] = rp3
-            for x in range(3):
-                p[x] += w[x] * q[iq]
-                jac[x, iq] = w[x]
-                jac[3 + x, iq] = 0.0
-    for i in range(k):
-        j = fint[i]
-        _mv3(orot[j], fflt[i, 9:], tmp)
-        for x in range(3):
-            pos[i, x] = opos[j, x] + tmp[x]
-    for x in range(3):
-        for b in range(3):
-            pl[x, b] = fflt[ip, 3 * x + b]
-    _mm3(orot[fint[ip]], pl, rot)
+    _placements(q, jint, jflt, fint, fflt, ip, orot, opos, jac, pos, rot)
     for i in range(nv):
         ai = a[i]
         for c in range(nv):
