@@ -74,15 +74,16 @@ def test_fast_path_and_general_path_agree(problem, method):
 
 @st.composite
 def problems_3xn(draw):
-    """Well-conditioned 3 x n problems (n = 3, 5..8) with sign requirements and, sometimes,
-    limits."""
-    n = draw(st.sampled_from([3, 5, 6, 7, 8]))
+    """Well-conditioned m x n problems (3 x n with n = 3, 5..8; the spatial 6 x 8 and 6 x 7, and
+    5 x 6, 2 x 3) with sign requirements and, sometimes, limits."""
+    m, n = draw(st.sampled_from([(3, 3), (3, 5), (3, 6), (3, 7), (3, 8), (6, 8), (6, 7), (5, 6),
+                                 (2, 3)]))
     rng = np.random.default_rng(draw(st.integers(0, 2**32 - 1)))
     while True:
-        B = rng.normal(size=(3, n))
+        B = rng.normal(size=(m, n))
         if np.linalg.cond(B) < 50.0:
             break
-    b = rng.normal(scale=5.0, size=3)
+    b = rng.normal(scale=5.0, size=m)
     scale = 1.0 + float(np.abs(np.linalg.pinv(B) @ b).max())
     rl = rng.choice([-1.0, 0.0, 1.0], size=n) * rng.uniform(0.0, 1.0, size=n) * scale
     lb = ub = None
@@ -95,11 +96,12 @@ def problems_3xn(draw):
 @SETTINGS
 @given(problems_3xn(), st.sampled_from(["optimal", "min-norm", "paper"]))
 def test_compiled_path_for_any_number_of_legs_agrees_with_the_decomposition(problem, method):
-    """The Householder basis (n != 4) gives the decomposition's u1 and null space (as the
-    projector N N^T: a basis of dimension >= 2 is not unique), and the same torques."""
+    """The Householder basis (any m x n but 3 x 4) gives the decomposition's u1 and null space
+    (as the projector N N^T: a basis of dimension >= 2 is not unique; one null vector with the
+    decomposition's sign), and the same torques."""
     B, b, rl, lb, ub = problem
-    n = B.shape[1]
-    if method == "paper" and n > 4:
+    m, n = B.shape
+    if method == "paper" and n - m > 1:
         with pytest.raises(ValueError, match="one redundant drive"):
             distribute(B, b, rl, method, lb, ub)
         return
@@ -112,14 +114,16 @@ def test_compiled_path_for_any_number_of_legs_agrees_with_the_decomposition(prob
     scale = 1.0 + float(np.abs(general.u).max())
     np.testing.assert_allclose(fast.u1, general.u1, rtol=0, atol=1e-9 * scale)
     np.testing.assert_allclose(fast.N @ fast.N.T, general.N @ general.N.T, rtol=0, atol=1e-9)
-    np.testing.assert_allclose(fast.N.T @ fast.N, np.eye(n - 3), rtol=0, atol=1e-12)
+    np.testing.assert_allclose(fast.N.T @ fast.N, np.eye(n - m), rtol=0, atol=1e-12)
+    if n - m == 1:
+        np.testing.assert_allclose(fast.N, general.N, rtol=0, atol=1e-9)
     np.testing.assert_allclose(B @ fast.N, 0.0, rtol=0, atol=1e-12 * np.abs(B).max())
     np.testing.assert_allclose(fast.u, fast.u1 + fast.N @ fast.y2, rtol=0, atol=1e-9 * scale)
     assert fast.feasible == general.feasible
     if fast.feasible:  # the minimum-norm feasible u is unique
         np.testing.assert_allclose(fast.u, general.u, rtol=0, atol=1e-7 * scale)
     assert fast.violation == pytest.approx(general.violation, abs=1e-7 * scale)
-    assert (fast.method, fast.rank) == (general.method, general.rank) == (method, 3)
+    assert (fast.method, fast.rank) == (general.method, general.rank) == (method, m)
 
 
 def _rule_inputs(rng, n):

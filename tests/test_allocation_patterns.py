@@ -88,6 +88,7 @@ def test_the_ranking_is_that_of_the_least_violation_distribution(shape):
     ref = _reference(Bs, bs, 0.5, lb, ub)
     assert [tuple(p.pattern) for p in ranked] == [r[0] for r in ref]
     assert [p.feasible_samples for p in ranked] == [r[1] for r in ref]
-    assert [p.energy for p in ranked] == [r[2] * 0.01 for r in ref]
+    # the same distributions: energies equal up to the summation order of u1 + N y2
+    assert [p.energy for p in ranked] == pytest.approx([r[2] * 0.01 for r in ref], rel=1e-13)
     best = rank(Bs, bs, np.arange(k) * 0.01, 0.01, 0.5, lb, ub, best=True)[0]
     assert best.describe() == ranked[0].describe()

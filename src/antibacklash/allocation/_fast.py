@@ -1,9 +1,10 @@
 """The controllers' case of :func:`~antibacklash.allocation.distribute`, in one compiled call.
 
-A full-row-rank ``3 x n`` ``B`` (a planar n-RRR robot, ``n >= 3`` drives, redundancy
-``r = n - 3``) is what IDC, SMC and GPC ask for every control period. :func:`basis` gives its
-minimum-norm solution ``u1`` and an orthonormal null-space basis ``N`` without the complete
-orthogonal decomposition: in closed form for ``n = 4`` (:func:`basis_3x4_into`, the cofactor
+A full-row-rank ``m x n`` ``B`` (``m`` task coordinates, ``n >= m`` drives, redundancy
+``r = n - m``: a planar n-RRR robot's ``3 x n``, a Delta's ``3 x 4``, an eight-leg Stewart
+platform's ``6 x 8``) is what IDC, SMC and GPC ask for every control period. :func:`basis` gives
+its minimum-norm solution ``u1`` and an orthonormal null-space basis ``N`` without the complete
+orthogonal decomposition: in closed form for ``3 x 4`` (:func:`basis_3x4_into`, the cofactor
 vector, whose sign is a smooth function of ``B``), by a Householder QR of ``B^T`` otherwise
 (:func:`householder_basis_into`). :func:`solve` applies the antibacklash rule of :mod:`.rule` to
 them, the same compiled functions the general path calls, so that one call from Python does the
@@ -34,10 +35,11 @@ MIN_NORM, PAPER, OPTIMAL, PAPER_LITERAL = (int(MethodCode.MIN_NORM), int(MethodC
 
 
 @njit(cache=True)
-def layout(n: int) -> tuple[int, int, int, int, int, int, int]:
+def layout(n: int, m: int = 3) -> tuple[int, int, int, int, int, int, int]:
     """Offsets ``(Y2, U, U1, NV, LO, HI, SIZE)`` of the array :func:`solve` returns first for
-    ``n`` drives: ``[y2 (r), u (n), u1 (n), N (n x r, row by row), lo (n), hi (n)]``."""
-    r = n - 3
+    ``n`` drives and ``m`` task coordinates (``r = n - m``): ``[y2 (r), u (n), u1 (n), N (n x r,
+    row by row), lo (n), hi (n)]``."""
+    r = n - m
     return 0, r, r + n, r + 2 * n, r + 2 * n + n * r, r + 3 * n + n * r, r + 4 * n + n * r
 
 
@@ -131,27 +133,30 @@ def basis_3x4_into(B, b, u1, nv):
 
 @njit(cache=True)
 def householder_basis_into(B, b, u1, nflat):
-    r"""``u1`` and ``N`` of a ``3 x n`` ``B`` from the Householder QR of ``B^T``; returns ``ok``.
+    r"""``u1`` and ``N`` of an ``m x n`` ``B`` (``m <= n``) from the Householder QR of ``B^T``;
+    returns ``ok``.
 
-    ``B^T = Q [R; 0]`` (``Q`` orthogonal ``n x n`` as the product of three reflections
-    ``H_k = I - beta_k v_k v_k^T``, ``R`` upper triangular ``3 x 3``), so ``B = [R^T 0] Q^T``:
-    the last ``n - 3`` columns of ``Q`` span the null space (``N``, written row by row into
-    ``nflat``), and ``u1 = Q_{:, :3} R^{-T} b`` is the solution orthogonal to it, the minimum-norm
+    ``B^T = Q [R; 0]`` (``Q`` orthogonal ``n x n`` as the product of ``m`` reflections
+    ``H_k = I - beta_k v_k v_k^T``, ``R`` upper triangular ``m x m``), so ``B = [R^T 0] Q^T``:
+    the last ``n - m`` columns of ``Q`` span the null space (``N``, written row by row into
+    ``nflat``), and ``u1 = Q_{:, :m} R^{-T} b`` is the solution orthogonal to it, the minimum-norm
     one. ``ok`` is False unless ``||B||_F ||R^-1||_F < 1 / FAST_MIN_VOLUME`` (since
     ``||R^-1||_2 = 1 / sigma_min(B)``, this bounds ``cond_2(B)``), which also rejects non-finite
-    entries.
+    entries. One null vector (``n = m + 1``) is oriented as the decomposition orients it,
+    ``det([B; N^T]) > 0``: ``[B; N^T] = diag(R^T, 1) Q^T`` and ``det Q = (-1)^m``, so the sign is
+    that of ``(-1)^m prod R_kk``.
     """
-    n = B.shape[1]
-    r = n - 3
-    a = np.empty((n, 3))
+    m, n = B.shape
+    r = n - m
+    a = np.empty((n, m))
     fro2 = 0.0
     for i in range(n):
-        for k in range(3):
+        for k in range(m):
             a[i, k] = B[k, i]
             fro2 += B[k, i] * B[k, i]
-    v = np.zeros((n, 3))
-    beta = np.zeros(3)
-    for k in range(3):
+    v = np.zeros((n, m))
+    beta = np.zeros(m)
+    for k in range(m):
         norm2 = 0.0
         for i in range(k, n):
             norm2 += a[i, k] * a[i, k]
@@ -166,36 +171,48 @@ def householder_basis_into(B, b, u1, nflat):
         for i in range(k, n):
             vv += v[i, k] * v[i, k]
         beta[k] = 2.0 / vv
-        for j in range(k, 3):
+        for j in range(k, m):
             t = 0.0
             for i in range(k, n):
                 t += v[i, k] * a[i, j]
             t *= beta[k]
             for i in range(k, n):
                 a[i, j] -= t * v[i, k]
-    r00, r01, r02, r11, r12, r22 = a[0, 0], a[0, 1], a[0, 2], a[1, 1], a[1, 2], a[2, 2]
-    # R^-1 in closed form: its Frobenius norm bounds 1 / sigma_min(B) from above.
-    i00, i11, i22 = 1.0 / r00, 1.0 / r11, 1.0 / r22
-    i01 = -r01 * i00 * i11
-    i12 = -r12 * i11 * i22
-    i02 = (r01 * r12 - r02 * r11) * i00 * i11 * i22
-    inv2 = i00 * i00 + i11 * i11 + i22 * i22 + i01 * i01 + i12 * i12 + i02 * i02
+    # R^-1 by back substitution, column by column: its Frobenius norm bounds 1 / sigma_min(B)
+    # from above.
+    inv2 = 0.0
+    x = np.zeros(n)
+    for j in range(m):
+        for i in range(j, -1, -1):
+            t = 1.0 if i == j else 0.0
+            for c in range(i + 1, j + 1):
+                t -= a[i, c] * x[c]
+            x[i] = t / a[i, i]
+            inv2 += x[i] * x[i]
     if not fro2 * inv2 < 1.0 / (FAST_MIN_VOLUME * FAST_MIN_VOLUME):
         return False
-    # w = R^-T b (forward substitution), then Q [w; 0] and the columns 3.. of Q, each as
-    # H_0 H_1 H_2 applied to a vector.
-    w0 = b[0] / r00
-    w1 = (b[1] - r01 * w0) / r11
-    w2 = (b[2] - r02 * w0 - r12 * w1) / r22
-    x = np.zeros(n)
+    # w = R^-T b (forward substitution), then Q [w; 0] and the columns m.. of Q, each as
+    # H_0 H_1 ... H_{m-1} applied to a vector.
+    w = np.empty(m)
+    for i in range(m):
+        t = b[i]
+        for c in range(i):
+            t -= a[c, i] * w[c]
+        w[i] = t / a[i, i]
+    sign = 1.0
+    if r == 1:
+        for k in range(m):
+            sign = -sign if a[k, k] < 0.0 else sign
+        sign = -sign if m % 2 == 1 else sign
     for col in range(-1, r):
         for i in range(n):
             x[i] = 0.0
         if col < 0:
-            x[0], x[1], x[2] = w0, w1, w2
+            for i in range(m):
+                x[i] = w[i]
         else:
-            x[3 + col] = 1.0
-        for k in range(2, -1, -1):
+            x[m + col] = sign
+        for k in range(m - 1, -1, -1):
             t = 0.0
             for i in range(k, n):
                 t += v[i, k] * x[i]
@@ -213,26 +230,28 @@ def householder_basis_into(B, b, u1, nflat):
 
 @njit(cache=True)
 def basis_into(B, b, u1, nflat):
-    """``u1`` and ``N`` (row by row into ``nflat``) of a ``3 x n`` ``B``: :func:`basis_3x4_into`
-    for ``n = 4``, :func:`householder_basis_into` otherwise; returns ``ok``."""
-    if B.shape[1] == 4:
+    """``u1`` and ``N`` (row by row into ``nflat``) of an ``m x n`` ``B`` (``m <= n``):
+    :func:`basis_3x4_into` for a ``3 x 4`` ``B``, :func:`householder_basis_into` otherwise;
+    returns ``ok``."""
+    if B.shape[0] == 3 and B.shape[1] == 4:
         return basis_3x4_into(B, b, u1, nflat)
     return householder_basis_into(B, b, u1, nflat)
 
 
 @njit(cache=True)
 def basis(B, b):
-    """(ok, u1 (n,), N (n, n - 3)): :func:`basis_into` into new arrays."""
-    n = B.shape[1]
+    """(ok, u1 (n,), N (n, n - m)): :func:`basis_into` into new arrays."""
+    m, n = B.shape
     u1 = np.zeros(n)
-    nflat = np.zeros(n * (n - 3))
+    nflat = np.zeros(n * (n - m))
     ok = basis_into(B, b, u1, nflat)
-    return ok, u1, nflat.reshape((n, n - 3))
+    return ok, u1, nflat.reshape((n, n - m))
 
 
 @njit(cache=True)
 def solve(B, b, rl, lb, ub, method):
-    """One distribution of a 3 x n system: ``(out, ok, feasible, violation, drive, residual)``.
+    """One distribution of an m x n system (``m <= n``): ``(out, ok, feasible, violation, drive,
+    residual)``.
 
     ``out`` holds ``[y2 (r), u (n), u1 (n), N (n x r), lo (n), hi (n)]`` at the offsets of
     :func:`layout` (the boxes are those of :func:`~.rule.boxes_into`). ``ok`` is False when ``B``
@@ -244,11 +263,13 @@ def solve(B, b, rl, lb, ub, method):
     ``drive`` as in :func:`~.rule.worst` (for a clipped paper result those of ``U*``),
     ``residual`` ``||b - B u||``, nonzero only where the paper's Step 5 clipped.
     """
-    n = B.shape[1]
-    r = n - 3
-    o_y2, o_u, o_u1, o_nv, o_lo, o_hi, size = layout(n)
+    m, n = B.shape
+    r = n - m
+    o_y2, o_u, o_u1, o_nv, o_lo, o_hi, size = layout(n, m)
     out = np.zeros(size)
-    check = b[0] + b[1] + b[2]
+    check = 0.0
+    for k in range(m):
+        check += b[k]
     for i in range(n):
         check += rl[i]
     if not math.isfinite(check) or (r >= 2 and (method == PAPER or method == PAPER_LITERAL)):
@@ -288,7 +309,7 @@ def solve(B, b, rl, lb, ub, method):
         out[o_y2] = y
     if clipped:
         res = 0.0
-        for k in range(3):
+        for k in range(m):
             d = b[k]
             for j in range(n):
                 d -= B[k, j] * u[j]

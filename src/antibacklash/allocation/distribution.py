@@ -12,10 +12,9 @@ orthonormal null-space basis (``B N = 0``), ``y2`` free. Each drive ``i`` may ca
 Together they are the drive bounds, one :class:`~.bounds.DriveBounds` with one box per drive; the
 *violation* of a torque vector is the worst amount (N m) by which it leaves these boxes.
 :func:`distribute` is a short dispatcher: it checks the input, takes ``u1`` and ``N`` from the
-compiled basis of a
-well-conditioned ``3 x n`` system (:mod:`._fast`, one compiled call) or from the complete
-orthogonal decomposition, and applies the method of :data:`METHODS`, each a function of the antibacklash
-rule (:mod:`.rule`).
+compiled basis of a well-conditioned ``m x n`` system with ``n >= m`` (:mod:`._fast`, one
+compiled call) or from the complete orthogonal decomposition (:func:`basis_of`), and applies the
+method of :data:`METHODS`, each a function of the antibacklash rule (:mod:`.rule`).
 """
 
 from __future__ import annotations
@@ -38,7 +37,7 @@ __all__ = ["Allocation", "METHODS", "FEASIBILITY_RTOL", "distribute", "violation
 
 _ON_INFEASIBLE = ("least-violation", "raise")
 _FLOAT = np.dtype(float)
-_LAYOUT: dict = {}  # n -> _fast.layout(n)
+_LAYOUT: dict = {}  # (n, m) -> _fast.layout(n, m)
 _SHAPE_3X4 = (3, 4)
 
 
@@ -115,9 +114,9 @@ class Allocation:
 
     @classmethod
     def from_compiled(cls, out: np.ndarray, n: int, feasible: bool, violation: float,
-                      residual: float, method: str) -> Allocation:
-        """The allocation of one compiled 3 x n call (:func:`._fast.solve`, ``out`` in its
-        :func:`~._fast.layout` for ``n`` drives).
+                      residual: float, method: str, m: int = 3) -> Allocation:
+        """The allocation of one compiled m x n call (:func:`._fast.solve`, ``out`` in its
+        :func:`~._fast.layout` for ``n`` drives and ``m`` task coordinates, rank ``m``).
 
         The controllers' path, where a call costs a few microseconds, so its shape is the
         measured faster one (benchmarks/bench_allocation.py): the instance is filled without the
@@ -139,21 +138,23 @@ class Allocation:
             |B u - b|.
         method : str
             The distribution method's name.
+        m : int
+            Rows of ``B`` (the rank of the compiled basis).
 
         Returns
         -------
         Allocation
         """
         a = _new(cls)
-        lay = _LAYOUT.get(n)
+        lay = _LAYOUT.get((n, m))
         if lay is None:
-            lay = _layout(n)
+            lay = _layout(n, m)
         d = a.__dict__
         d["u"] = out[lay[1]:lay[2]]
         d["feasible"] = feasible
         d["violation"] = violation
         d["method"] = method
-        d["rank"] = 3
+        d["rank"] = m
         d["residual"] = residual
         d["_out"] = out
         d["_lay"] = lay
@@ -184,8 +185,8 @@ _LAZY = {"u1": lambda out, lay: out[lay[2]:lay[3]],
          "y2": lambda out, lay: out[lay[0]:lay[1]]}
 
 
-def _layout(n: int) -> tuple[int, ...]:
-    got = _LAYOUT[n] = _fast.layout(n)
+def _layout(n: int, m: int = 3) -> tuple[int, ...]:
+    got = _LAYOUT[n, m] = _fast.layout(n, m)
     return got
 
 
@@ -551,15 +552,15 @@ def distribute(B, b, rl=None, method: str = "optimal", lb=None, ub=None,
         options = _NO_OPTIONS
     else:
         options = _options(n, u_prev, unload, smoothing, barrier)
-    if code >= 0:  # a method of the rule: the compiled 3 x n path
-        if m == 3 and n >= 3:
+    if code >= 0:  # a method of the rule: the compiled m x n path
+        if n >= m:
             out, ok, feasible, viol, at, residual = _fast.solve(Ba, ba, rla, lba, uba, code)
-            if ok:  # the compiled basis applied (rank 3, so n - 3 redundant drives)
+            if ok:  # the compiled basis applied (rank m, so n - m redundant drives)
                 if not feasible and n - m >= 2 and code == _fast.OPTIMAL:  # least violation
-                    feasible, viol, at = _optimal_qp_into(out, n)
+                    feasible, viol, at = _optimal_qp_into(out, n, m)
                 if not feasible and on_infeasible == "raise":
                     raise _infeasible(method, viol, at)
-                return Allocation.from_compiled(out, n, feasible, viol, residual, method)
+                return Allocation.from_compiled(out, n, feasible, viol, residual, method, m)
     elif shape == _SHAPE_3X4 and method in continuity.FAST_3X4:  # the compiled 3 x 4 path
         fast = continuity.FAST_3X4[method]
         prev = options["u_prev"]
@@ -632,12 +633,13 @@ def _options(n: int, u_prev, unload, smoothing, barrier) -> dict:
     return out
 
 
-def _optimal_qp_into(out: np.ndarray, n: int) -> tuple[bool, float, int]:
+def _optimal_qp_into(out: np.ndarray, n: int, m: int = 3) -> tuple[bool, float, int]:
     """The ``"optimal"`` rule for ``r >= 2`` on a compiled basis (``out`` in the layout of
-    :func:`._fast.layout`): ``y2`` of :func:`~.rule.optimal_y2_qp` and ``u = u1 + N y2`` written
-    into ``out``; returns ``(feasible, violation, drive)``."""
-    lay = _LAYOUT.get(n)
-    y0, iu, iu1, inv, ilo, ihi, size = _layout(n) if lay is None else lay
+    :func:`._fast.layout` for ``n`` drives and ``m`` rows): ``y2`` of
+    :func:`~.rule.optimal_y2_qp` and ``u = u1 + N y2`` written into ``out``; returns
+    ``(feasible, violation, drive)``."""
+    lay = _LAYOUT.get((n, m))
+    y0, iu, iu1, inv, ilo, ihi, size = _layout(n, m) if lay is None else lay
     u1, lo, hi = out[iu1:inv], out[ilo:ihi], out[ihi:size]
     N = out[inv:ilo].reshape(n, iu)
     y2 = rule.optimal_y2_qp(u1, N, lo, hi)
@@ -649,25 +651,32 @@ def _optimal_qp_into(out: np.ndarray, n: int) -> tuple[bool, float, int]:
     return feasible, (0.0 if feasible else viol), at
 
 
+def basis_of(Ba: np.ndarray, ba: np.ndarray, closed_form: bool = True):
+    """``(u1, N, rank, residual, Q1)`` of ``B u = b`` as :func:`distribute` takes them: the
+    compiled basis of a well-conditioned ``m x n`` ``B`` with ``n >= m`` (:func:`._fast.basis`,
+    ``closed_form``), else the complete orthogonal decomposition (``Q1``: the first ``rank`` rows
+    of its ``Q`` where ``B`` is rank deficient, else None; ``residual`` ``||c2||``)."""
+    m, n = Ba.shape
+    ok, u1, N = (_fast.basis(Ba, ba) if closed_form and n >= m else (False, None, None))
+    if ok:
+        assert u1 is not None and N is not None  # the compiled basis gives both when ok
+        return u1, N, m, 0.0, None
+    cod = complete_orthogonal_decomposition(Ba)
+    u1, residual = cod.solve(ba)
+    rank = cod.rank
+    return u1, cod.N, rank, residual, (None if rank == m else cod.Q[:rank])
+
+
 def _general(Ba, ba, bounds: DriveBounds, method: str, on_infeasible: str, *,
              closed_form: bool = True, options: dict | None = None) -> Allocation:
     """The general path of :func:`distribute` (checked arrays and bounds): ``u1`` and ``N`` from
-    the compiled basis of a well-conditioned 3 x n ``B`` (``closed_form``) or the complete
+    the compiled basis of a well-conditioned m x n ``B`` (``closed_form``) or the complete
     orthogonal decomposition, then the method of :data:`METHODS`."""
     m, n = Ba.shape
     solve = METHODS[method][1]
     _finite(Ba, "B")
     _finite(ba, "b")
-    ok, u1, N = (_fast.basis(Ba, ba) if closed_form and m == 3 and n >= 3
-                 else (False, None, None))
-    if ok:
-        assert u1 is not None and N is not None  # the compiled basis gives both when ok
-        rank, residual, Q1 = 3, 0.0, None
-    else:
-        cod = complete_orthogonal_decomposition(Ba)
-        u1, residual = cod.solve(ba)
-        N, rank = cod.N, cod.rank
-        Q1 = None if rank == m else cod.Q[:rank]
+    u1, N, rank, residual, Q1 = basis_of(Ba, ba, closed_form)
     problem = _Problem(u1=u1, N=N, rl=bounds._rl, lb=bounds._lb, ub=bounds._ub, lo=bounds._lo,
                        hi=bounds._hi, B=Ba, b=ba, rank=rank, Q1=Q1, bounds=bounds,
                        options=_NO_OPTIONS if options is None else options)

@@ -28,8 +28,7 @@ from numba import njit
 from ..errors import ArgumentError
 from . import _fast
 from .bounds import DriveBounds
-from .decomposition import complete_orthogonal_decomposition
-from .distribution import _limits, _optimal_on, distribute
+from .distribution import _limits, _optimal_on, basis_of, distribute
 from .qp import ABSENT
 from .rule import boxes_of, min_norm_y2, qp_rows, slack, tolerance, worst
 
@@ -199,10 +198,10 @@ def _least_worst(u1: np.ndarray, N: np.ndarray, lo: np.ndarray, hi: np.ndarray) 
 
 
 def _basis(B: np.ndarray, b: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """``(u1, N)`` of ``B u = b`` by the complete orthogonal decomposition, as the general path
-    of :func:`~.distribution.distribute` takes them."""
-    cod = complete_orthogonal_decomposition(B)
-    return cod.solve(b)[0], cod.N
+    """``(u1, N)`` of ``B u = b`` as :func:`~.distribution.distribute` takes them
+    (:func:`~.distribution.basis_of`)."""
+    u1, N = basis_of(B, b)[:2]
+    return u1, N
 
 
 def _reachable(B: np.ndarray, pattern: np.ndarray, N: np.ndarray | None = None) -> bool:

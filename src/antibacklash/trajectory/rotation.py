@@ -21,8 +21,9 @@ controllers take it into the rate space of the angles by :func:`rpy_error`.
 Every function is vectorised over leading axes (rows of poses). SciPy's
 :class:`scipy.spatial.transform.Rotation` does the conversion to angles, slerp and the logarithm
 of rotations near pi; the rotation matrix, ``E^-1`` and the logarithm below 3 rad are closed
-forms in NumPy, since the controllers evaluate them at every step of a 1 kHz loop (one SciPy
-conversion costs more than the rest of the orientation error together).
+forms in NumPy (and, for the one pose of a control step, compiled with Numba), since the
+controllers evaluate them at every step of a 1 kHz loop (one SciPy conversion costs more than
+the rest of the orientation error together).
 """
 
 from __future__ import annotations
@@ -30,6 +31,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from numba import njit
 from scipy.spatial.transform import Rotation
 
 __all__ = ["orientation_columns", "rotation_matrix", "rpy_from_matrix", "rotation_log", "log_error",
@@ -237,30 +239,40 @@ def rpy_rates(rpy, omega, alpha=None):
     return rate, _solve_e(a, rhs)
 
 
-def _matrix_one(rpy) -> list[list[float]]:
-    """:func:`rotation_matrix` of one pose, in floats."""
-    cx, cy, cz = (math.cos(v) for v in rpy)
-    sx, sy, sz = (math.sin(v) for v in rpy)
-    return [[cz * cy, cz * sy * sx - sz * cx, cz * sy * cx + sz * sx],
-            [sz * cy, sz * sy * sx + cz * cx, sz * sy * cx - cz * sx],
-            [-sy, cy * sx, cy * cx]]
+@njit(cache=True)
+def _matrix_into(rpy, R):
+    """:func:`rotation_matrix` of one pose, written into ``R`` (3, 3)."""
+    cx, cy, cz = math.cos(rpy[0]), math.cos(rpy[1]), math.cos(rpy[2])
+    sx, sy, sz = math.sin(rpy[0]), math.sin(rpy[1]), math.sin(rpy[2])
+    R[0, 0], R[0, 1], R[0, 2] = cz * cy, cz * sy * sx - sz * cx, cz * sy * cx + sz * sx
+    R[1, 0], R[1, 1], R[1, 2] = sz * cy, sz * sy * sx + cz * cx, sz * sy * cx - cz * sx
+    R[2, 0], R[2, 1], R[2, 2] = -sy, cy * sx, cy * cx
 
 
-def _rpy_error_one(rpy_d, rpy) -> list[float] | None:
-    """:func:`rpy_error` of one pose in floats (None beyond the closed form's 3 rad)."""
-    d, r = _matrix_one(rpy_d), _matrix_one(rpy)
-    w = [[sum(r[i][k] * d[j][k] for k in range(3)) for j in range(3)] for i in range(3)]
-    v = (w[2][1] - w[1][2], w[0][2] - w[2][0], w[1][0] - w[0][1])   # 2 sin(theta) a
-    sin2 = math.sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2])
-    theta = math.atan2(sin2, w[0][0] + w[1][1] + w[2][2] - 1.0)
+@njit(cache=True)
+def _rpy_error_into(rpy_d, rpy, out) -> bool:
+    """:func:`rpy_error` of one pose, compiled, written into ``out`` (3,); False beyond the
+    closed form's 3 rad (``out`` then meaningless)."""
+    d = np.empty((3, 3))
+    r = np.empty((3, 3))
+    _matrix_into(rpy_d, d)
+    _matrix_into(rpy, r)
+    w = np.empty((3, 3))  # R R_d^T
+    for i in range(3):
+        for j in range(3):
+            w[i, j] = r[i, 0] * d[j, 0] + r[i, 1] * d[j, 1] + r[i, 2] * d[j, 2]
+    v0, v1, v2 = w[2, 1] - w[1, 2], w[0, 2] - w[2, 0], w[1, 0] - w[0, 1]   # 2 sin(theta) a
+    sin2 = math.sqrt(v0 * v0 + v1 * v1 + v2 * v2)
+    theta = math.atan2(sin2, w[0, 0] + w[1, 1] + w[2, 2] - 1.0)
     if theta > _CLOSED_FORM:
-        return None
+        return False
     f = theta / sin2 if sin2 > 1e-12 else 0.5
-    wx, wy, wz = f * v[0], f * v[1], f * v[2]
+    wx, wy, wz = f * v0, f * v1, f * v2
     cy, sy = math.cos(rpy[1]), math.sin(rpy[1])
     cz, sz = math.cos(rpy[2]), math.sin(rpy[2])
     rx = (cz * wx + sz * wy) / cy
-    return [rx, -sz * wx + cz * wy, wz + sy * rx]
+    out[0], out[1], out[2] = rx, -sz * wx + cz * wy, wz + sy * rx
+    return True
 
 
 def _solve_e(rpy: np.ndarray, w: np.ndarray) -> np.ndarray:
@@ -294,10 +306,10 @@ def rpy_error(rpy_d, rpy) -> np.ndarray:
         rad.
     """
     a, b = np.asarray(rpy_d, dtype=float), np.asarray(rpy, dtype=float)
-    if a.shape == b.shape == (3,):  # one pose, a step of a controller: in floats
-        one = _rpy_error_one(a.tolist(), b.tolist())
-        if one is not None:
-            return np.array(one)
+    if a.shape == b.shape == (3,):  # one pose, a step of a controller: compiled
+        one = np.empty(3)
+        if _rpy_error_into(a, b, one):
+            return one
     rd, r = rotation_matrix(a), rotation_matrix(b)
     world = rotation_log(r @ np.swapaxes(rd, -1, -2))  # log(R R_d^T) = R_d log(R_d^T R)
     return _solve_e(np.broadcast_to(np.asarray(rpy, dtype=float), world.shape), world)
