@@ -21,6 +21,8 @@ angle rates follow from the angular velocity, ``rpy' = E(rpy)^-1 omega``.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+
 import numpy as np
 
 from .. import schema as sch
@@ -31,7 +33,116 @@ __all__ = ["Orientation", "SpatialOrientation", "KINDS", "SPATIAL_KINDS"]
 KINDS = ("constant", "linear", "smooth")
 
 
-class Orientation:
+def _quintic(u: np.ndarray):
+    """The blend ``h(u) = 10u^3 - 15u^4 + 6u^5`` and its derivatives ``h'(u)``, ``h''(u)``."""
+    h = u**3 * (10.0 - 15.0 * u + 6.0 * u**2)
+    h1 = 30.0 * u**2 * (1.0 - u) ** 2
+    h2 = 60.0 * u * (1.0 - u) * (1.0 - 2.0 * u)
+    return h, h1, h2
+
+
+class _Knots:
+    """Values at the ends of a path's segments, each of shape :attr:`shape`: one for the whole
+    path (``constant``) or one per segment end (every other kind of :attr:`KINDS`).
+
+    The mechanism that :class:`Orientation` (scalar psi) and :class:`SpatialOrientation`
+    (roll-pitch-yaw angles, shape ``(3,)``) share: reading the values, their ``segments + 1``
+    knots, the scenario-file form and the repr.
+    """
+
+    #: The kinds of schedule; ``constant`` first.
+    KINDS: tuple[str, ...] = ()
+    #: The shape of one value: ``()`` for psi, ``(3,)`` for roll-pitch-yaw angles.
+    shape: tuple[int, ...] = ()
+    #: What the values are called in errors ("values", "orientations").
+    noun = "values"
+    #: The key of a constant's value under :attr:`key` (None: the key itself).
+    constant_key: str | None = "value"
+    #: What a list of values holds, for errors.
+    items = "numbers"
+
+    def __init__(self, kind: str, values, key: str):
+        self.kind = sch.choice(kind, sch.join(key, "type"), self.KINDS, error=PathConfigError)
+        if isinstance(values, np.ndarray):
+            values = values.tolist()
+        #: The key named in errors.
+        self.key = key
+        #: The key of the values in errors (``values`` or ``values_deg`` of a file).
+        self.values_key = sch.join(key, "values")
+        if kind == "constant":
+            one = key if self.constant_key is None else sch.join(key, self.constant_key)
+            self.values = np.array([self._value(values, one)])
+            return
+        if isinstance(values, (str, bytes)) or not isinstance(values, Sequence):
+            raise PathConfigError(self.values_key, f"a list of {self.items}", values)
+        rows = [self._value(v, sch.join(self.values_key, i)) for i, v in enumerate(values)]
+        if len(rows) < 2:
+            raise PathConfigError(self.values_key, f"at least 2 {self.noun} (one per segment "
+                                  "end)", np.array(rows).tolist())
+        self.values = np.array(rows, dtype=float)
+
+    def _value(self, value, key: str):
+        """One value of :attr:`shape` at ``key``: a number or a list of numbers."""
+        if not self.shape:
+            return sch.number(value, key, error=PathConfigError)
+        return sch.vector(value, key, self.shape[0], error=PathConfigError)
+
+    @classmethod
+    def smooth(cls, values):
+        """The values at the segment ends blended by the quintic ``h(u) = 10u^3 - 15u^4 + 6u^5``
+        inside each segment: zero rate and acceleration at every segment end, C2 in s.
+
+        Parameters
+        ----------
+        values : sequence
+            rad, one per segment end (psi: numbers; in space: ``(rx, ry, rz)`` each).
+
+        Returns
+        -------
+        Orientation or SpatialOrientation
+            Of the class it is called on.
+        """
+        return cls("smooth", values)
+
+    def knots(self, segments: int) -> np.ndarray:
+        """The values at the ``segments + 1`` segment ends (rad), ``(segments + 1,) + shape``.
+
+        Parameters
+        ----------
+        segments : int
+
+        Returns
+        -------
+        numpy.ndarray
+        """
+        if self.kind == "constant":
+            return np.repeat(self.values, segments + 1, axis=0)
+        if len(self.values) != segments + 1:
+            raise PathConfigError(self.values_key,
+                                  f"{segments + 1} {self.noun} (one per segment end of "
+                                  f"{segments} segments)", f"{len(self.values)} {self.noun}")
+        return self.values.copy()
+
+    def to_dict(self):
+        """The scenario-file form: ``{type, values}``; a constant as its own class writes it.
+
+        Returns
+        -------
+        float or dict
+        """
+        if self.kind == "constant":
+            return self._constant_dict()
+        return {"type": self.kind, "values": self.values.tolist()}
+
+    def _constant_dict(self):
+        return {"type": "constant", "value": self.values[0].tolist()}
+
+    def __repr__(self) -> str:
+        values = self.values[0] if self.kind == "constant" else self.values
+        return f"{type(self).__name__}.{self.kind}({values.tolist()!r})"
+
+
+class Orientation(_Knots):
     """psi along a path: ``constant``, ``linear`` or ``smooth`` between values at segment ends.
 
     Use the constructors :meth:`constant`, :meth:`linear`, :meth:`smooth`.
@@ -44,16 +155,11 @@ class Orientation:
         ``len(segments) + 1`` values (checked when the path is built).
     """
 
+    KINDS = KINDS
+    constant_key = None
+
     def __init__(self, kind: str, values):
-        self.kind = sch.choice(kind, "psi.type", KINDS, error=PathConfigError)
-        if kind == "constant":
-            self.values = np.array([sch.number(values, "psi", error=PathConfigError)])
-        else:
-            vals = sch.vector(values, "psi.values", error=PathConfigError)
-            if len(vals) < 2:
-                raise PathConfigError("psi.values", "at least 2 values (one per segment end)",
-                                      list(values))
-            self.values = np.array(vals, dtype=float)
+        super().__init__(kind, values, "psi")
 
     @classmethod
     def constant(cls, value: float = 0.0) -> Orientation:
@@ -85,39 +191,6 @@ class Orientation:
         """
         return cls("linear", values)
 
-    @classmethod
-    def smooth(cls, values) -> Orientation:
-        """psi blended by ``h(u) = 10u^3 - 15u^4 + 6u^5`` inside each segment (C2 in s).
-
-        Parameters
-        ----------
-        values : sequence of float
-            rad, one per segment end.
-
-        Returns
-        -------
-        Orientation
-        """
-        return cls("smooth", values)
-
-    def knots(self, segments: int) -> np.ndarray:
-        """The values at the ``segments + 1`` segment ends (rad).
-
-        Parameters
-        ----------
-        segments : int
-
-        Returns
-        -------
-        numpy.ndarray
-        """
-        if self.kind == "constant":
-            return np.full(segments + 1, self.values[0])
-        if len(self.values) != segments + 1:
-            raise PathConfigError("psi.values", f"{segments + 1} values (one per segment end of "
-                                  f"{segments} segments)", f"{len(self.values)} values")
-        return self.values.copy()
-
     def evaluate(self, index, u, length):
         """psi, dpsi/ds and d2psi/ds2 inside segments.
 
@@ -144,43 +217,18 @@ class Orientation:
         d = v[index + 1] - p0
         if self.kind == "linear":
             return p0 + d * u, d / length, np.zeros(u.shape)
-        h = u**3 * (10.0 - 15.0 * u + 6.0 * u**2)
-        h1 = 30.0 * u**2 * (1.0 - u) ** 2
-        h2 = 60.0 * u * (1.0 - u) * (1.0 - 2.0 * u)
+        h, h1, h2 = _quintic(u)
         return p0 + d * h, d * h1 / length, d * h2 / length**2
 
-    def to_dict(self):
-        """The scenario-file form: a number (constant) or ``{type, values}``.
-
-        Returns
-        -------
-        float or dict
-        """
-        if self.kind == "constant":
-            return float(self.values[0])
-        return {"type": self.kind, "values": [float(x) for x in self.values]}
-
-    def __repr__(self) -> str:
-        if self.kind == "constant":
-            return f"Orientation.constant({float(self.values[0])!r})"
-        return f"Orientation.{self.kind}({self.values.tolist()})"
+    def _constant_dict(self):
+        return float(self.values[0])
 
 
 #: The kinds of :class:`SpatialOrientation`.
 SPATIAL_KINDS = ("constant", "slerp", "smooth")
 
 
-def _blend(kind: str, u: np.ndarray):
-    """``h(u), h'(u), h''(u)``: ``u`` (slerp) or the quintic ``10u^3 - 15u^4 + 6u^5``."""
-    if kind == "slerp":
-        return u, np.ones(u.shape), np.zeros(u.shape)
-    h = u**3 * (10.0 - 15.0 * u + 6.0 * u**2)
-    h1 = 30.0 * u**2 * (1.0 - u) ** 2
-    h2 = 60.0 * u * (1.0 - u) * (1.0 - 2.0 * u)
-    return h, h1, h2
-
-
-class SpatialOrientation:
+class SpatialOrientation(_Knots):
     """The platform orientation along a path in space: roll-pitch-yaw angles at the segment
     ends, interpolated on SO(3) (docs/design.md, section 5).
 
@@ -208,26 +256,13 @@ class SpatialOrientation:
         The key named in errors.
     """
 
+    KINDS = SPATIAL_KINDS
+    shape = (3,)
+    noun = "orientations"
+    items = "orientations [rx, ry, rz]"
+
     def __init__(self, kind: str, values, key: str = "orientation"):
-        self.kind = sch.choice(kind, sch.join(key, "type"), SPATIAL_KINDS, error=PathConfigError)
-        if isinstance(values, np.ndarray):
-            values = values.tolist()
-        if kind == "constant":
-            self.values = np.array([sch.vector(values, sch.join(key, "value"), 3,
-                                               error=PathConfigError)])
-        else:
-            vkey = sch.join(key, "values")
-            if isinstance(values, (str, bytes)) or not hasattr(values, "__len__"):
-                raise PathConfigError(vkey, "a list of orientations [rx, ry, rz]", values)
-            rows = [sch.vector(v, sch.join(vkey, i), 3, error=PathConfigError)
-                    for i, v in enumerate(values)]
-            if len(rows) < 2:
-                raise PathConfigError(vkey, "at least 2 orientations (one per segment end)",
-                                      [list(r) for r in rows])
-            self.values = np.array(rows, dtype=float)
-        self.key = key
-        #: The key of the values in errors (``values`` or ``values_deg`` of a file).
-        self.values_key = sch.join(key, "values")
+        super().__init__(kind, values, key)
 
     @classmethod
     def constant(cls, rpy=(0.0, 0.0, 0.0)) -> SpatialOrientation:
@@ -258,41 +293,6 @@ class SpatialOrientation:
         SpatialOrientation
         """
         return cls("slerp", values)
-
-    @classmethod
-    def smooth(cls, values) -> SpatialOrientation:
-        """The rotation between the segment-end orientations blended by the quintic ``h(u)``
-        (zero angular rate and acceleration at the segment ends, C2 in s).
-
-        Parameters
-        ----------
-        values : sequence of (3,) array_like
-            rad, one per segment end.
-
-        Returns
-        -------
-        SpatialOrientation
-        """
-        return cls("smooth", values)
-
-    def knots(self, segments: int) -> np.ndarray:
-        """The orientations at the ``segments + 1`` segment ends (rad), ``(segments + 1, 3)``.
-
-        Parameters
-        ----------
-        segments : int
-
-        Returns
-        -------
-        numpy.ndarray
-        """
-        if self.kind == "constant":
-            return np.repeat(self.values, segments + 1, axis=0)
-        if len(self.values) != segments + 1:
-            raise PathConfigError(self.values_key,
-                                  f"{segments + 1} orientations (one per segment end of "
-                                  f"{segments} segments)", f"{len(self.values)} orientations")
-        return self.values.copy()
 
     def _steps(self):
         """``R_k`` and the world rotation vectors ``a_k = R_k log(R_k^T R_{k+1})`` (rad)."""
@@ -353,7 +353,8 @@ class SpatialOrientation:
         uf = u.reshape(-1)
         length = np.broadcast_to(np.asarray(length, dtype=float), u.shape).reshape(-1)
         rot, a, w = self._steps()
-        h, h1, h2 = _blend(self.kind, uf)
+        h, h1, h2 = ((uf, np.ones(uf.shape), np.zeros(uf.shape)) if self.kind == "slerp"
+                     else _quintic(uf))
         r = rot[index] * Rotation.from_rotvec(h[:, None] * w[index])
         rpy = r.as_euler(SEQUENCE)
         omega = (h1 / length)[:, None] * a[index]
@@ -361,19 +362,3 @@ class SpatialOrientation:
         rate, acc = rpy_rates(rpy, omega, alpha)
         shape = u.shape + (3,)
         return rpy.reshape(shape), rate.reshape(shape), acc.reshape(shape)
-
-    def to_dict(self) -> dict:
-        """The scenario-file form: ``{type, value}`` or ``{type, values}``.
-
-        Returns
-        -------
-        dict
-        """
-        if self.kind == "constant":
-            return {"type": "constant", "value": [float(x) for x in self.values[0]]}
-        return {"type": self.kind, "values": [[float(x) for x in row] for row in self.values]}
-
-    def __repr__(self) -> str:
-        if self.kind == "constant":
-            return f"SpatialOrientation.constant({self.values[0].tolist()})"
-        return f"SpatialOrientation.{self.kind}({self.values.tolist()})"

@@ -261,7 +261,83 @@ class Line(Segment):
         return f"Line(start={self._p0.tolist()}, end={self._p1.tolist()})"
 
 
-class Arc(Segment):
+def _sweep(value) -> float:
+    """A signed swept angle (rad), ``0 < |sweep| <= 2 pi``."""
+    sweep = sch.number(value, "sweep", error=PathConfigError)
+    if not 0.0 < abs(sweep) <= 2.0 * math.pi + 1e-12:
+        raise PathConfigError("sweep", "a signed angle with 0 < |sweep| <= 2 pi rad", value)
+    return sweep
+
+
+class _Circular(Segment):
+    """A curve winding about a centre at the angle ``a(s) = a0 + sigma s / k`` (rad), ``k`` the
+    path length per rad of winding (m): ``k = r`` on a circle, ``sqrt(r^2 + h^2)`` on a helix
+    rising ``h`` per rad; the point ``c + r e(a)`` with ``e(a)`` the unit radial vector of the
+    subclass (``[cos a, sin a]`` in the plane), moving at ``(sigma r / k) e'(a)``."""
+
+    def _circle(self, center, radius, start_angle) -> None:
+        self._c = _point(center, "center", self.dim)
+        self._r = sch.number(radius, "radius", positive=True, error=PathConfigError)
+        self._a0 = sch.number(start_angle, "start_angle", error=PathConfigError)
+
+    def _wind(self, rise: float, winding: float) -> None:
+        """``rise`` along the axis per rad (m), ``winding`` the signed angle swept (rad)."""
+        self._h = rise
+        self._k = math.hypot(self._r, rise)  # exactly r when rise = 0
+        self._sigma = 1.0 if winding > 0 else -1.0
+        self._length = self._k * abs(winding)
+
+    @property
+    def center(self) -> np.ndarray:
+        """Centre of the circle (m)."""
+        return self._c.copy()
+
+    @property
+    def radius(self) -> float:
+        """Radius (m)."""
+        return self._r
+
+    @property
+    def start_angle(self) -> float:
+        """Angle of the first point about the centre (rad)."""
+        return self._a0
+
+    @property
+    def length(self) -> float:
+        return self._length
+
+    def angle(self, s):
+        """Angle ``a(s) = start_angle + sigma s / k`` about the centre (rad): ``sigma`` the sign
+        of the sweep (or of the turns), ``k = r`` on an arc, ``sqrt(r^2 + h^2)`` on a helix.
+
+        Parameters
+        ----------
+        s : float or array_like
+            Arc length along the segment, m (0 <= s <= length).
+
+        Returns
+        -------
+        float or numpy.ndarray
+            rad, shaped like ``s``.
+        """
+        return self._a0 + self._sigma * np.asarray(s, dtype=float) / self._k
+
+    @abstractmethod
+    def _radial(self, a):
+        """The unit radial vectors ``e(a)`` at angles ``a`` (last axis: dim)."""
+
+    @abstractmethod
+    def _side(self, a):
+        """Their derivatives ``e'(a)``."""
+
+    def position(self, s):
+        return self._c + self._r * self._radial(self.angle(s))
+
+    def tangent(self, s):
+        return (self._sigma * self._r / self._k) * self._side(self.angle(s))
+
+
+class Arc(_Circular):
     """A circular arc (m, rad).
 
     Parameters
@@ -285,60 +361,20 @@ class Arc(Segment):
     """
 
     def __init__(self, center, radius, start_angle, sweep):
-        self._c = _point(center, "center")
-        self._r = sch.number(radius, "radius", positive=True, error=PathConfigError)
-        self._a0 = sch.number(start_angle, "start_angle", error=PathConfigError)
-        self._sweep = sch.number(sweep, "sweep", error=PathConfigError)
-        if not 0.0 < abs(self._sweep) <= 2.0 * math.pi + 1e-12:
-            raise PathConfigError("sweep", "a signed angle with 0 < |sweep| <= 2 pi rad", sweep)
-        self._sigma = 1.0 if self._sweep > 0 else -1.0
-
-    @property
-    def center(self) -> np.ndarray:
-        """Centre of the circle (m)."""
-        return self._c.copy()
-
-    @property
-    def radius(self) -> float:
-        """Radius (m)."""
-        return self._r
-
-    @property
-    def start_angle(self) -> float:
-        """Polar angle of the first point (rad)."""
-        return self._a0
+        self._circle(center, radius, start_angle)
+        self._sweep = _sweep(sweep)
+        self._wind(0.0, self._sweep)
 
     @property
     def sweep(self) -> float:
         """Signed swept angle (rad), > 0 CCW."""
         return self._sweep
 
-    @property
-    def length(self) -> float:
-        return self._r * abs(self._sweep)
+    def _radial(self, a):
+        return np.stack((np.cos(a), np.sin(a)), axis=-1)
 
-    def angle(self, s):
-        """Polar angle ``a(s) = start_angle + sign(sweep) s / r`` (rad).
-
-        Parameters
-        ----------
-        s : float or array_like
-            Arc length along the segment, m (0 <= s <= length).
-
-        Returns
-        -------
-        float or numpy.ndarray
-            rad, shaped like ``s``.
-        """
-        return self._a0 + self._sigma * np.asarray(s, dtype=float) / self._r
-
-    def position(self, s):
-        a = self.angle(s)
-        return self._c + self._r * np.stack((np.cos(a), np.sin(a)), axis=-1)
-
-    def tangent(self, s):
-        a = self.angle(s)
-        return self._sigma * np.stack((-np.sin(a), np.cos(a)), axis=-1)
+    def _side(self, a):
+        return np.stack((-np.sin(a), np.cos(a)), axis=-1)
 
     def curvature(self, s):
         return np.full(np.shape(s), self._sigma / self._r)
@@ -352,55 +388,33 @@ class Arc(Segment):
                 f"start_angle={self._a0!r}, sweep={self._sweep!r})")
 
 
-class _Circular3(Segment):
-    """A curve winding about an axis: ``p = c + r (cos a A + sin a B) + h (s / k) n`` with
-    ``a = a0 + sigma s / k``, ``k = sqrt(r^2 + h^2)`` (m per rad of winding)."""
+class _Circular3(_Circular):
+    """A curve winding about an axis ``n`` in space: ``p = c + r (cos a A + sin a B) + h (s / k)
+    n`` with ``a = a0 + sigma s / k``, ``k = sqrt(r^2 + h^2)`` (m per rad of winding) and
+    ``(A, B)`` the in-plane axes of :func:`plane_axes`."""
 
     dim = 3
 
     def _setup(self, center, radius, axis, start_angle, rise: float, winding: float):
-        self._c = _point(center, "center", 3)
-        self._r = sch.number(radius, "radius", positive=True, error=PathConfigError)
+        self._circle(center, radius, start_angle)
         self._n = axis
-        self._a0 = sch.number(start_angle, "start_angle", error=PathConfigError)
         self._u, self._v = plane_axes(axis)
-        self._h = rise                    # rise along the axis per rad of winding, m
-        self._k = math.hypot(self._r, self._h)
-        self._sigma = 1.0 if winding > 0 else -1.0
-        self._length = self._k * abs(winding)
-
-    @property
-    def length(self) -> float:
-        return self._length
-
-    def angle(self, s):
-        """Angle ``a(s) = start_angle + sign s / k`` about the axis (rad).
-
-        Parameters
-        ----------
-        s : float or array_like
-            Arc length along the segment, m (0 <= s <= length).
-
-        Returns
-        -------
-        float or numpy.ndarray
-            rad, shaped like ``s``.
-        """
-        return self._a0 + self._sigma * np.asarray(s, dtype=float) / self._k
+        self._wind(rise, winding)
 
     def _radial(self, a):
         a = np.asarray(a)[..., None]
         return np.cos(a) * self._u + np.sin(a) * self._v
 
+    def _side(self, a):
+        a = np.asarray(a)[..., None]
+        return -np.sin(a) * self._u + np.cos(a) * self._v
+
     def position(self, s):
         s = np.asarray(s, dtype=float)
-        return (self._c + self._r * self._radial(self.angle(s))
-                + (self._h / self._k) * s[..., None] * self._n)
+        return super().position(s) + (self._h / self._k) * s[..., None] * self._n
 
     def tangent(self, s):
-        a = np.asarray(self.angle(s))[..., None]
-        side = -np.sin(a) * self._u + np.cos(a) * self._v
-        return (self._sigma * self._r / self._k) * side + (self._h / self._k) * self._n
+        return super().tangent(s) + (self._h / self._k) * self._n
 
     def curvature(self, s):
         return np.full(np.shape(s), self._r / self._k**2)
@@ -441,11 +455,8 @@ class Arc3(_Circular3):
 
     def __init__(self, center, radius, normal, start_angle, sweep):
         axis = _axis(normal, "normal")
-        sweep = sch.number(sweep, "sweep", error=PathConfigError)
-        if not 0.0 < abs(sweep) <= 2.0 * math.pi + 1e-12:
-            raise PathConfigError("sweep", "a signed angle with 0 < |sweep| <= 2 pi rad", sweep)
-        self._sweep = sweep
-        self._setup(center, radius, axis, start_angle, 0.0, sweep)
+        self._sweep = _sweep(sweep)
+        self._setup(center, radius, axis, start_angle, 0.0, self._sweep)
 
     @property
     def sweep(self) -> float:
