@@ -21,7 +21,7 @@ import pytest
 pin = pytest.importorskip("pinocchio", reason="the Pinocchio front end needs the 'pin' package "
                           "(pip install 'antibacklash[pinocchio]')")
 
-from antibacklash.errors import RobotConfigError  # noqa: E402
+from antibacklash.errors import RobotConfigError, UnreachablePoseError  # noqa: E402
 from antibacklash.robot import ParallelRobot, PinocchioRobot, load_robot  # noqa: E402
 
 ROBOTS = Path(__file__).resolve().parents[1] / "examples" / "robots"
@@ -164,6 +164,16 @@ def test_the_delta_meets_the_interface(delta):
     # opposite arms share the null space with alternate signs
     np.testing.assert_allclose(np.abs(delta.null_space(delta.home)[:, 0]), 0.5, atol=1e-4)
     assert all(s.shape[1] == 3 for s in delta.segments(delta.home))
+
+
+def test_an_unreachable_delta_pose_is_named_in_x_y_z(delta):
+    """The one-line message names the task's coordinates (x, y, z in m), not the plane's psi."""
+    with pytest.raises(UnreachablePoseError) as info:
+        delta.check_reach([0.0, 0.0, -0.95])  # 0.5 m below the working height: no assembly
+    text = str(info.value)
+    assert "\n" not in text and "psi" not in text
+    assert "x=0 m, y=0 m, z=-0.95 m" in text
+    assert info.value.coordinates == ("x", "y", "z")
 
 
 @pytest.mark.parametrize("changes, where, what", [

@@ -422,7 +422,9 @@ def reach_error(robot: ParallelRobot, pose, leg: int) -> UnreachablePoseError:
     UnreachablePoseError
     """
     own = getattr(robot, "unreachable_error", None)
-    return own(pose, leg) if own is not None else UnreachablePoseError(pose, leg)
+    if own is not None:
+        return own(pose, leg)
+    return UnreachablePoseError(pose, leg, coordinates=tuple(c.name for c in robot.task))
 
 
 # ------------------------------------------------------------------------------------ state
@@ -954,7 +956,8 @@ class BacklashPlant(Plant):
                              "period (a gear chattering without end); reduce max_step")
         if status >= 0 or not np.isfinite(self._x).all():
             raise UnreachablePoseError(self._x[lay.pose], status if status >= 0 else None,
-                                       "the plant left the workspace")
+                                       "the plant left the workspace",
+                                       coordinates=tuple(c.name for c in self.robot.task))
         self._period = float(period)
         self.pose, self.velocity = self._x[lay.pose].copy(), self._x[lay.velocity].copy()
         return self.pose.copy(), self.velocity.copy()

@@ -60,7 +60,8 @@ class RigidPlant(Plant):
             pose, vel, bad = rk4(self.robot, self.pose, self.velocity, u, period / k, k)
         if bad >= 0 or not (np.isfinite(pose).all() and np.isfinite(vel).all()):
             raise UnreachablePoseError(pose, bad if bad >= 0 else None,
-                                       "the plant left the workspace")
+                                       "the plant left the workspace",
+                                       coordinates=tuple(c.name for c in self.robot.task))
         self.pose, self.velocity = pose, vel
         return pose.copy(), vel.copy()
 

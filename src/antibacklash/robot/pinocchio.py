@@ -831,13 +831,18 @@ class PinocchioRobot:
                 return None
         return q
 
+    def _pose_error(self, pose, reason: str) -> UnreachablePoseError:
+        """The error at ``pose``, its values named by the task's coordinates (x, y, z, ...)."""
+        return UnreachablePoseError(np.asarray(pose, dtype=float).ravel(), None, reason,
+                                    coordinates=tuple(c.name for c in self.task))
+
     def _unreachable(self, pose, q) -> UnreachablePoseError:
         try:
             reason = self._worst_loop(q) + " (no assembly on the reference branch)"
         except (ValueError, RuntimeError, np.linalg.LinAlgError):
             reason = "the loops do not close (no assembly on the reference branch)"
         self._e_q = None
-        return UnreachablePoseError(_pose3(pose), None, reason)
+        return self._pose_error(pose, reason)
 
     def _state(self, pose) -> np.ndarray:
         """q at ``pose`` (its kinematics evaluated), cached for the last pose asked."""
@@ -910,8 +915,8 @@ class PinocchioRobot:
         self._state(pose)
         s = np.linalg.svd(self._e_a, compute_uv=False)
         if s[-1] <= 1e-9 * s[0]:
-            raise UnreachablePoseError(_pose3(pose), None, "a parallel singularity (the closure "
-                                       "and task rows [Jc; Jy] lose rank)")
+            raise self._pose_error(pose, "a parallel singularity (the closure and task rows "
+                                   "[Jc; Jy] lose rank)")
 
     def transmission(self, pose) -> np.ndarray:
         """Transmission per drive: the conditioning of [Jc; Jy] relative to home, in [0, 1].
@@ -1024,8 +1029,7 @@ class PinocchioRobot:
                 return self._e_pose.copy()
             jac = np.vstack((self._e_a[:nc], self._sel.T))
             q = self._step(q, -np.linalg.lstsq(jac, res, rcond=None)[0])
-        raise UnreachablePoseError(_pose3(self._e_pose), None,
-                                   "forward kinematics did not converge")
+        raise self._pose_error(self._e_pose, "forward kinematics did not converge")
 
     # ---------------------------------------------------------------------- dynamics
     def dynamics(self, pose, velocity) -> tuple[np.ndarray, np.ndarray]:
@@ -1077,8 +1081,8 @@ class PinocchioRobot:
             self._state(p)  # the Newton of _solve, from home if need be; else it raises
             status = _tree_dynamics(ci, cf, st, si, p, yd, self._q, False, 25)
             if status != 1 and status != 4:
-                raise UnreachablePoseError(_pose3(p), None, "a parallel singularity (the "
-                                           "reduced mass matrix is singular)")
+                raise self._pose_error(p, "a parallel singularity (the reduced mass matrix "
+                                       "is singular)")
         if self._e_pos is not self._bpos or self._e_q is not self._bq:
             self._adopt()
         self._cache_key = p.tobytes()
@@ -2048,11 +2052,3 @@ def _vector(v, size: int, name: str) -> np.ndarray:
     if not np.all(np.isfinite(a)):
         raise ArgumentError(f"{name}: expected finite values, got {a.tolist()}")
     return a
-
-
-def _pose3(pose) -> tuple[float, float, float]:
-    """A pose for UnreachablePoseError's message (x, y, and psi or 0)."""
-    p = np.asarray(pose, dtype=float).ravel()
-    return (float(p[0]) if p.size > 0 else 0.0, float(p[1]) if p.size > 1 else 0.0,
-            float(p[2]) if p.size > 2 else 0.0)
-
