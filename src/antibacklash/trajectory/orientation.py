@@ -21,6 +21,7 @@ angle rates follow from the angular velocity, ``rpy' = E(rpy)^-1 omega``.
 
 from __future__ import annotations
 
+from abc import ABC, abstractmethod
 from collections.abc import Sequence
 
 import numpy as np
@@ -41,13 +42,14 @@ def _quintic(u: np.ndarray):
     return h, h1, h2
 
 
-class _Knots:
+class _Knots(ABC):
     """Values at the ends of a path's segments, each of shape :attr:`shape`: one for the whole
     path (``constant``) or one per segment end (every other kind of :attr:`KINDS`).
 
     The mechanism that :class:`Orientation` (scalar psi) and :class:`SpatialOrientation`
     (roll-pitch-yaw angles, shape ``(3,)``) share: reading the values, their ``segments + 1``
-    knots, the scenario-file form and the repr.
+    knots, the scenario-file form, the repr and the evaluation of a constant; a subclass
+    interpolates between the knots (``_between``).
     """
 
     #: The kinds of schedule; ``constant`` first.
@@ -103,6 +105,34 @@ class _Knots:
             Of the class it is called on.
         """
         return cls("smooth", values)
+
+    def evaluate(self, index, u, length):
+        """The values and their first two derivatives in the path length inside segments:
+        psi, dpsi/ds, d2psi/ds2 (rad, rad/m, rad/m^2) or the roll-pitch-yaw angles and theirs.
+
+        Parameters
+        ----------
+        index : int array
+            Segment index of each sample.
+        u : float array
+            Fraction ``(s - s_k) / L_k`` in ``[0, 1]``.
+        length : float array
+            ``L_k`` of each sample's segment (m).
+
+        Returns
+        -------
+        value, value_s, value_ss : ndarray
+            Each ``u.shape + shape`` (``u.shape`` for psi, ``u.shape + (3,)`` in space).
+        """
+        u = np.asarray(u, dtype=float)
+        if self.kind == "constant":
+            shape = u.shape + self.shape
+            return np.broadcast_to(self.values[0], shape).copy(), np.zeros(shape), np.zeros(shape)
+        return self._between(np.asarray(index), u, length)
+
+    @abstractmethod
+    def _between(self, index, u, length):
+        """:meth:`evaluate` of a kind other than ``constant``, at arrays ``index`` and ``u``."""
 
     def knots(self, segments: int) -> np.ndarray:
         """The values at the ``segments + 1`` segment ends (rad), ``(segments + 1,) + shape``.
@@ -191,28 +221,9 @@ class Orientation(_Knots):
         """
         return cls("linear", values)
 
-    def evaluate(self, index, u, length):
-        """psi, dpsi/ds and d2psi/ds2 inside segments.
-
-        Parameters
-        ----------
-        index : int array
-            Segment index of each sample.
-        u : float array
-            Fraction ``(s - s_k) / L_k`` in ``[0, 1]``.
-        length : float array
-            ``L_k`` of each sample's segment (m).
-
-        Returns
-        -------
-        psi, psi_s, psi_ss : ndarray
-            ``psi`` (rad), ``dpsi/ds`` (rad/m) and ``d2psi/ds2`` (rad/m^2), shaped like ``u``.
-        """
-        u = np.asarray(u, dtype=float)
-        if self.kind == "constant":
-            return np.full(u.shape, self.values[0]), np.zeros(u.shape), np.zeros(u.shape)
+    def _between(self, index, u, length):
+        """psi, dpsi/ds, d2psi/ds2: linear or blended between the knots."""
         v = self.values
-        index = np.asarray(index)
         p0 = v[index]
         d = v[index + 1] - p0
         if self.kind == "linear":
@@ -324,32 +335,13 @@ class SpatialOrientation(_Knots):
         rate = a / lengths[:, None]
         return np.stack((rate, rate), axis=1)
 
-    def evaluate(self, index, u, length):
-        """rpy, d rpy/ds and d2 rpy/ds2 inside segments.
-
-        Parameters
-        ----------
-        index : int array
-            Segment index of each sample.
-        u : float array
-            Fraction ``(s - s_k) / L_k`` in ``[0, 1]``.
-        length : float array
-            ``L_k`` of each sample's segment (m).
-
-        Returns
-        -------
-        rpy, rpy_s, rpy_ss : ndarray, each u.shape + (3,)
-            rad, rad/m, rad/m^2.
-        """
+    def _between(self, index, u, length):
+        """rpy, d rpy/ds, d2 rpy/ds2 from the rotation between the knots (class notes)."""
         from scipy.spatial.transform import Rotation
 
         from .rotation import SEQUENCE, rpy_rates
 
-        u = np.asarray(u, dtype=float)
-        if self.kind == "constant":
-            zero = np.zeros(u.shape + (3,))
-            return np.broadcast_to(self.values[0], u.shape + (3,)).copy(), zero, zero.copy()
-        index = np.asarray(index).reshape(-1)
+        index = index.reshape(-1)
         uf = u.reshape(-1)
         length = np.broadcast_to(np.asarray(length, dtype=float), u.shape).reshape(-1)
         rot, a, w = self._steps()
