@@ -19,6 +19,7 @@ from antibacklash.plants import RigidPlant
 from antibacklash.robot import TASKS
 from antibacklash.simulation import simulate
 from antibacklash.trajectory import (
+    Arc,
     Arc3,
     Helix,
     Line,
@@ -173,6 +174,26 @@ def test_3d_segments_lie_on_their_curves_with_exact_derivatives():
     flat = Arc3(CENTRE, 0.03, [0, 0, 1], 0.3, 1.0)
     assert np.allclose(flat.position(0.01), [0.03 * math.cos(0.3 + 0.01 / 0.03),
                                              0.03 * math.sin(0.3 + 0.01 / 0.03), 0.5])
+
+
+def test_a_planar_arc_an_arc3_about_z_and_a_flat_helix_are_one_circle():
+    """The three circular segments share their arc-length parameterisation: in the plane z = 0.5
+    with the same start and sweep they give the same points, tangents and d^2 p/ds^2."""
+    centre, radius, start, sweep = CENTRE[:2], 0.03, 0.3, -1.7
+    arc = Arc(centre, radius, start, sweep)
+    arc3 = Arc3(CENTRE, radius, [0, 0, 1], start, sweep)
+    flat = Helix(CENTRE, radius, [0, 0, 1], 0.0, sweep / (2 * math.pi), start_angle=start)
+    s = np.linspace(0.0, arc.length, 13)
+    assert arc3.length == arc.length and flat.length == pytest.approx(arc.length, abs=1e-15)
+    for seg in (arc3, flat):
+        np.testing.assert_allclose(seg.angle(s), arc.angle(s), atol=1e-15)
+        np.testing.assert_allclose(seg.position(s)[:, :2], arc.position(s), atol=1e-15)
+        np.testing.assert_allclose(seg.position(s)[:, 2], 0.5, atol=1e-15)
+        np.testing.assert_allclose(seg.tangent(s)[:, :2], arc.tangent(s), atol=1e-15)
+        np.testing.assert_allclose(seg.curvature_vector(s)[:, :2], arc.curvature_vector(s),
+                                   atol=1e-12)
+        assert (seg.radius, seg.start_angle) == (radius, start)
+        np.testing.assert_array_equal(seg.center, CENTRE)
 
 
 def test_spatial_reference_matches_finite_differences_and_rests_at_stops():
