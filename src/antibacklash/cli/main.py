@@ -618,19 +618,22 @@ def build_parser() -> argparse.ArgumentParser:
                          "(replaces the scenario's lb; e.g. --lb -40 --ub 40)")
     pl.add_argument("--ub", type=torques, metavar="NM[,...]",
                     help="upper drive torque limits, N m (replaces the scenario's ub)")
-    pl.add_argument("--reserve", type=reserve, default=0.05, metavar="R",
+    pl.add_argument("--reserve", type=reserve, metavar="R",
                     help="fraction of every drive box kept free for feedback, or 'auto': the "
                          "smallest with which the closed-loop IDC and SMC runs with "
                          "antibacklash keep signs and limits (for the smooth time-optimal law; "
-                         "default: %(default)s)")
+                         "default: the scenario's plan.reserve, else 0.05)")
     pl.add_argument("--rate", type=_positive, metavar="NMS",
                     help="torque-rate bound of the smooth time-optimal law, N m/s (default: "
-                         "every drive's box in 5 control periods)")
+                         "the scenario's plan.rate, else every drive's box in 5 control "
+                         "periods)")
     pl.add_argument("--unload-rate", type=_positive, metavar="NMS",
                     help="bound on a drive's rate toward its sign bound, N m/s (default: the "
-                         "rate that keeps the gear engaged, at most the continuity method's)")
+                         "scenario's plan.unload_rate, else the rate that keeps the gear "
+                         "engaged, at most the continuity method's)")
     pl.add_argument("--jerk", type=_positive, metavar="MS3",
-                    help="path-jerk bound of the smooth time-optimal law, m/s^3 (default: none)")
+                    help="path-jerk bound of the smooth time-optimal law, m/s^3 (default: the "
+                         "scenario's plan.jerk, else none)")
     pl.add_argument("--plant", choices=("backlash",),
                     help="also check the smooth law on the backlash plant (gap crossings per "
                          "drive); a scenario on a backlash plant is checked anyway")

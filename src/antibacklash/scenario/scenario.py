@@ -36,6 +36,13 @@ Schema (every table optional; the defaults are the paper's experiment)::
     velocity = 1e-4                 # m/s, rad/s
     seed = 0
 
+    [plan]                          # options of `antibacklash plan` (PlanOptions; the command
+    reserve = "auto"                # line's flags override them): a fraction in [0, 1) of every
+                                    # drive box kept for feedback (default 0.05), or "auto"
+    rate = 8.0e4                    # N m/s, torque-rate bound of the smooth time-optimal law
+    unload_rate = 700.0             # N m/s, its bound toward the sign bound
+    jerk = 1.0e4                    # m/s^3, its path-jerk bound
+
 Every error is a :class:`~antibacklash.errors.ScenarioError` naming the file and the key path.
 
 The document is validated once, into a frozen :class:`Scenario` whose runs are
@@ -64,13 +71,13 @@ from ..robot import Robot, load_robot
 from ..simulation import simulate
 from ..trajectory import Reference
 from ..trajectory.config import reference_from_scenario
-from .specs import PlantSpec, RunSpec
+from .specs import PlanOptions, PlantSpec, RunSpec
 
 _E = ScenarioError
 #: The longest closed-loop rest before the path, s.
 MAX_SETTLE = 60.0
 TOP_KEYS = ("robot", "period", "rl", "rl_margin", "lb", "ub", "duration", "settle", "path", "law",
-            "controller", "runs", "plant", "noise")
+            "controller", "runs", "plant", "noise", "plan")
 
 #: The paper's experiment: IDC/SMC/GPC without and with antibacklash; the paper's Steps 1-5 in
 #: the repaired reading ("paper", IDC and SMC) and as written (IDC "paper-literal"); GPC
@@ -125,7 +132,7 @@ def default_runs(robot) -> list[dict]:
 #: set each (``Scenario.given`` names the fields the document set).
 _GIVEN_BY = {"robot": ("robot",), "rl": ("rl", "rl_margin"), "lb": ("lb",), "ub": ("ub",),
              "runs": ("controller", "runs"), "plant": ("plant",), "noise": ("noise",),
-             "seed": ("noise",), "settle": ("settle",)}
+             "seed": ("noise",), "settle": ("settle",), "plan_options": ("plan",)}
 
 
 @dataclass(frozen=True)
@@ -140,6 +147,8 @@ class Scenario:
     ``noise`` and ``seed`` the sensor noise, ``settle`` the rest before the path, s. ``given``
     names the fields the scenario document set (the others are the defaults); ``raw`` is the
     document itself, kept to write ``scenario.toml`` back out (path, law and duration as given).
+    ``plan_options`` (:class:`~antibacklash.scenario.PlanOptions`, the ``[plan]`` table) are
+    the options of ``antibacklash plan``; they change no run.
 
     Frozen: vary it with :meth:`replace`. Run and plant tables (mappings) given to the
     constructor are read as by a scenario file (:meth:`RunSpec.from_dict`,
@@ -156,6 +165,7 @@ class Scenario:
     noise: dict = field(default_factory=dict)
     seed: int = 0
     settle: float = 0.0
+    plan_options: PlanOptions = field(default_factory=PlanOptions)
     source: str | None = None
     raw: dict = field(default_factory=dict, repr=False)
     given: frozenset[str] = frozenset()
@@ -166,6 +176,8 @@ class Scenario:
         object.__setattr__(self, "runs", runs)
         if not isinstance(self.plant, PlantSpec):
             object.__setattr__(self, "plant", PlantSpec.from_dict(self.plant))
+        if not isinstance(self.plan_options, PlanOptions):
+            object.__setattr__(self, "plan_options", _plan_options(self.plan_options))
 
     def replace(self, **changes) -> Scenario:
         """This scenario with some fields changed, checked as a scenario file's values are:
@@ -176,7 +188,8 @@ class Scenario:
         ----------
         **changes
             Any of ``robot``, ``rl``, ``lb``, ``ub``, ``runs``, ``plant``, ``noise``, ``seed``,
-            ``settle``; vary a run or the plant through its spec, e.g.
+            ``settle``, ``plan_options`` (a :class:`PlanOptions` or a ``[plan]`` table); vary a
+            run or the plant through its spec, e.g.
             ``scenario.replace(plant=scenario.plant.replace(play_arcmin=5.0))``.
 
         Returns
@@ -201,6 +214,8 @@ class Scenario:
                 changes["noise"] = _noise(changes["noise"])[0]
             if "seed" in changes:
                 changes["seed"] = _noise({"seed": changes["seed"]})[1]
+            if "plan_options" in changes:
+                changes["plan_options"] = _plan_options(changes["plan_options"])
             new = dataclasses.replace(self, given=self.given | set(changes), **changes)
             if "runs" in changes:
                 new._check_runs(None)
@@ -349,8 +364,8 @@ class Scenario:
         """The scenario-file form of this scenario: a document :func:`scenario_from_dict` (and
         ``antibacklash run``) turns into the same robot, reference, runs and plant.
 
-        The robot is written inline, the requirement as ``rl``, every run in ``[[runs]]`` and
-        the plant from their specs (:meth:`RunSpec.to_dict`, :meth:`PlantSpec.to_dict`: what
+        The robot is written inline, the requirement as ``rl``, every run in ``[[runs]]``, the
+        plant and the ``[plan]`` options (when any differs from its default) from their specs (:meth:`RunSpec.to_dict`, :meth:`PlantSpec.to_dict`: what
         ran, also after :meth:`replace`); the path and law tables and the duration as the
         document gave them (the defaults when it gave none).
 
@@ -373,6 +388,9 @@ class Scenario:
         d["runs"] = [spec.to_dict() for spec in self.runs]
         d["plant"] = self.plant.to_dict()
         d["noise"] = {**self.noise, "seed": int(self.seed)}
+        plan = self.plan_options.changed()
+        if plan:
+            d["plan"] = plan
         return _toml_ready(d)
 
     def to_toml(self, path=None) -> str:
@@ -518,9 +536,11 @@ def _build(d, source, base_dir: Path, robot_file) -> Scenario:
     plant = PlantSpec.from_dict(d.get("plant", {}))
     noise, seed = _noise(d.get("noise", {}))
     settle = _settle(d.get("settle", 0.0), reference)
+    plan_options = _plan_options(d.get("plan", {}))
     given = frozenset(name for name, keys in _GIVEN_BY.items() if any(k in d for k in keys))
     scen = Scenario(robot=robot, reference=reference, runs=tuple(runs), rl=rl, lb=lb, ub=ub,
-                    plant=plant, noise=noise, seed=seed, settle=settle, source=source,
+                    plant=plant, noise=noise, seed=seed, settle=settle,
+                    plan_options=plan_options, source=source,
                     raw=dict(d), given=given | ({"robot"} if robot_file is not None else set()))
     # what the robot rules out, checked once here: each run's controller and the plant built
     # from their specs against the robot (lengths, "paper" on r != 1, the gear's step)
@@ -590,6 +610,14 @@ def _settle(value, reference) -> float:
         raise _E("settle", "a path that starts at rest",
                  message="a settling rest needs a path that starts at rest")
     return settle
+
+
+def _plan_options(value) -> PlanOptions:
+    """The ``[plan]`` table (or a :class:`PlanOptions`) as checked options; errors under
+    ``plan.<key>``."""
+    if isinstance(value, PlanOptions):
+        return value
+    return PlanOptions.from_dict(value, path="plan", error=_E)
 
 
 def _noise(nz):

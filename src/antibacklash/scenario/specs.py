@@ -7,7 +7,8 @@ settings field's own check (:meth:`antibacklash.schema.Settings.replace`), and b
 controller or plant per run with ``spec.build(...)``. Their scenario tables (``[[runs]]``,
 ``[plant]``) are derived from the settings (:meth:`RunSpec.to_dict`, :meth:`PlantSpec.to_dict`:
 the fields that differ from the defaults), so a written ``scenario.toml`` describes the specs
-that ran and loads back to equal specs.
+that ran and loads back to equal specs. The options of ``antibacklash plan`` for the scenario
+(``[plan]``: reserve, torque-rate, unloading-rate and jerk bounds) are :class:`PlanOptions`.
 
 Both are also read-only mappings of that table (``spec["type"]``, ``spec.get("antibacklash")``,
 ``dict(spec)``), the form runs and plants had as plain dictionaries.
@@ -26,7 +27,7 @@ from ..errors import ArgumentError, ConfigError, ScenarioError
 from ..plants import PLANTS, Plant, PlantSettings
 from ..robot import Robot
 
-__all__ = ["Mismatch", "PlantSpec", "RunSpec"]
+__all__ = ["DEFAULT_RESERVE", "Mismatch", "PlanOptions", "PlantSpec", "RunSpec"]
 
 #: The robot parameters that ``Mismatch.mass_scale`` multiplies.
 MASS_KEYS = ("platform_mass", "platform_inertia", "m1", "m2", "i1", "i2", "rotor_inertia")
@@ -378,3 +379,56 @@ class PlantSpec(_TableView):
 
     def __repr__(self) -> str:
         return f"PlantSpec({self.plant.__name__}, {self.to_dict()!r})"
+
+
+# -------------------------------------------------------------------------------- the plan
+#: The fraction of every drive box the planned laws keep free for feedback unless told otherwise.
+DEFAULT_RESERVE = 0.05
+
+
+def _reserve(value, key: str):
+    """A reserve: a fraction in [0, 1) or ``"auto"``."""
+    expected = "a fraction in [0, 1) or \"auto\""
+    if isinstance(value, str):
+        if value.strip().lower() == "auto":
+            return "auto"
+        raise ConfigError(key, expected, value)
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise ConfigError(key, expected, value)
+    fraction = sch.number(value, key, nonnegative=True)
+    if fraction >= 1.0:
+        raise ConfigError(key, expected, value)
+    return fraction
+
+
+@dataclasses.dataclass(frozen=True, eq=False)
+class PlanOptions(sch.Settings):
+    r"""The options of ``antibacklash plan`` that belong to a scenario (its ``[plan]`` table):
+    how much of every drive box the planned laws leave to the feedback and the bounds of the
+    smooth time-optimal law (:func:`antibacklash.studies.plan.plan`,
+    :func:`~antibacklash.studies.plan.smooth_limits`). The command line's ``--reserve``,
+    ``--rate``, ``--unload-rate`` and ``--jerk`` override them.
+
+    ``reserve`` shrinks the box ``[lo_i, hi_i]`` of drive i to
+    ``[lo_i + reserve h_i, hi_i - reserve h_i]``, ``h_i = (hi_i - lo_i) / 2``; ``"auto"``: the
+    smallest reserve with which the closed-loop IDC and SMC runs with antibacklash keep signs and
+    limits (searched for the smooth law). ``rate``: ``|du_i/dt| <= rate`` (N m/s, N/s for a
+    prismatic drive; None: a drive's limits' range in 5 control periods); ``unload_rate``: the
+    bound on ``|du_i/dt|`` toward the sign bound (N m/s; None: the rate that keeps the gear
+    engaged, at most the continuity method's); ``jerk``: ``|dddot y| <= jerk`` along the path
+    (m/s^3; None: no bound).
+    """
+
+    of = "plan"
+
+    reserve: float | str = sch.setting(
+        DEFAULT_RESERVE, _reserve,
+        "fraction of every drive box kept free for feedback, [0, 1), or \"auto\"")
+    rate: float | None = sch.setting(
+        None, sch.optional(sch.positive),
+        "torque-rate bound of the smooth time-optimal law, N m/s (N/s for prismatic drives)")
+    unload_rate: float | None = sch.setting(
+        None, sch.optional(sch.positive),
+        "bound on a drive's rate toward its sign bound, N m/s (N/s for prismatic drives)")
+    jerk: float | None = sch.setting(
+        None, sch.optional(sch.positive), "path-jerk bound of the smooth time-optimal law, m/s^3")

@@ -469,9 +469,7 @@ def claims(doc: dict) -> dict[str, list[tuple[bool, str]]]:
                      f"{ratio:.3f})"))
     ref = by.get(("idc", "none"))
     if ref:
-        ours.append((ref["max_error_xy_mm"] <= 0.05,
-                     f"IDC with the exact model tracks within 0.05 mm "
-                     f"({ref['max_error_xy_mm']:.4f} mm)"))
+        ours.append(_tracking_claim(ref, doc.get("scenario") or {}))
     for r in doc.get("paper_steps", []):
         m = by.get((r["controller"], r["antibacklash"]))
         if m is None:
@@ -492,6 +490,36 @@ def claims(doc: dict) -> dict[str, list[tuple[bool, str]]]:
                          f"{fmt(m['min_margin_nm'])} N m): Step 4's candidate nearest rl puts "
                          "one drive on its bound and pushes another across zero"))
     return {"paper": paper, "ours": ours}
+
+
+#: The tracking error (mm) within which IDC without antibacklash follows the path on a plant that
+#: is its model (the sanity check of the claims).
+EXACT_TRACKING_MM = 0.05
+
+
+def _tracking_claim(ref: dict, scenario: dict) -> tuple[bool, str]:
+    """The claim of IDC's tracking, on what the scenario ran: "with the exact model" only for a
+    rigid plant without mismatch or noise; otherwise it names how the plant differs (its type,
+    the masses' scale, the sensor noise). The error is that of the position coordinates
+    (``max_error_position_mm``, ``|e_pos|``) on a task other than the planar one, else
+    ``max_error_xy_mm``."""
+    plant = scenario.get("plant") or {}
+    differs = []
+    if plant.get("type", "rigid") != "rigid":
+        differs.append(f"the {plant['type']} plant")
+    scale = (plant.get("mismatch") or {}).get("mass_scale")
+    if scale is not None and scale != 1.0:
+        differs.append(f"masses {scale:g} times the model's")
+    if any(scenario.get("noise") or {}):
+        differs.append("sensor noise")
+    if "max_error_position_mm" in ref:
+        error, what = ref["max_error_position_mm"], " max |e_pos|"
+    else:
+        error, what = ref["max_error_xy_mm"], ""
+    where = (f"on a plant that is not its model ({', '.join(differs)})" if differs
+             else "with the exact model")
+    return (error <= EXACT_TRACKING_MM,
+            f"IDC {where} tracks within {EXACT_TRACKING_MM:g} mm ({error:.4f} mm{what})")
 
 
 def recorded_claims(doc: dict) -> dict[str, list[tuple[bool, str]]]:

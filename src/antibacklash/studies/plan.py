@@ -26,6 +26,7 @@ from ..errors import ArgumentError, ConfigError
 from ..provenance import provenance
 from ..robot.interface import effort_unit
 from ..robot.units import in_effort_units
+from ..scenario.specs import DEFAULT_RESERVE  # the laws' reserve when the smooth one's is searched
 from ..timing import check_law, drive_boxes, fastest_law, fastest_smooth_law, max_speed
 from ..timing.along import path_dynamics
 from ..timing.check import LawCheck
@@ -81,7 +82,7 @@ class Plan:
                 for name, c in self.checks.items()]
 
 
-def plan(scenario, *, reserve: float | str = 0.05, grid: int | None = None, log=None,
+def plan(scenario, *, reserve: float | str | None = None, grid: int | None = None, log=None,
          smooth_law: bool = True, rate: float | None = None, unload_rate: float | None = None,
          jerk: float | None = None, smooth_grid: int | None = None, backlash: bool = False,
          plays=None) -> Plan:
@@ -90,15 +91,19 @@ def plan(scenario, *, reserve: float | str = 0.05, grid: int | None = None, log=
     of every drive box free for feedback. With ``smooth_law``, also :data:`SMOOTH`, the smooth
     time-optimal law (:func:`~antibacklash.timing.smooth_optimal_law` with
     :func:`smooth_limits`), checked in closed loop (:func:`closed_loop_check`) and, with
-    ``backlash``, on the backlash plant (:func:`backlash_check`).
+    ``backlash``, on the backlash plant (:func:`backlash_check`). ``reserve``, ``rate``,
+    ``unload_rate`` and ``jerk`` left None take the scenario's ``[plan]`` options
+    (``scenario.plan_options``, :class:`~antibacklash.scenario.PlanOptions`), and their
+    defaults where it gives none.
 
     Parameters
     ----------
     scenario : Scenario
-    reserve : float or "auto"
-        Fraction of every drive box kept free for feedback. ``"auto"``: the smooth law's
-        reserve is the smallest for which the closed-loop check passes (bisection to
-        :data:`RESERVE_TOL`, :func:`reserve_search`); the other laws keep 0.05.
+    reserve : float or "auto", optional
+        Fraction of every drive box kept free for feedback (default: the scenario's
+        ``plan.reserve``, else 0.05). ``"auto"``: the smooth law's reserve is the smallest for
+        which the closed-loop check passes (bisection to :data:`RESERVE_TOL`,
+        :func:`reserve_search`); the other laws keep 0.05.
     grid : int, optional
         Grid points of the path for toppra.
     log : callable, optional
@@ -106,7 +111,8 @@ def plan(scenario, *, reserve: float | str = 0.05, grid: int | None = None, log=
         Plan the smooth time-optimal law too.
     rate, unload_rate, jerk : float, optional
         Its torque-rate bound (N m/s), unloading-rate bound (N m/s) and path-jerk bound
-        (m/s^3); defaults in :func:`smooth_limits`.
+        (m/s^3); default the scenario's ``plan.rate``, ``plan.unload_rate``, ``plan.jerk``, else
+        those of :func:`smooth_limits`.
     smooth_grid : int, optional
         Grid points of the path for the smooth law.
     backlash : bool
@@ -121,6 +127,11 @@ def plan(scenario, *, reserve: float | str = 0.05, grid: int | None = None, log=
     if scenario.lb is None or scenario.ub is None:
         raise ConfigError("lb, ub", "finite torque limits", message=in_effort_units(
             "planning needs finite torque limits: give lb and ub (N m)", effort_unit(scenario.robot)))
+    options = scenario.plan_options
+    reserve = options.reserve if reserve is None else reserve
+    rate = options.rate if rate is None else rate
+    unload_rate = options.unload_rate if unload_rate is None else unload_rate
+    jerk = options.jerk if jerk is None else jerk
     auto = isinstance(reserve, str)
     if auto and reserve != "auto":
         raise ArgumentError(f"reserve: expected a fraction in [0, 1) or 'auto', got {reserve!r}")
@@ -207,10 +218,6 @@ def _plan_smooth(out: Plan, scenario, check, reserve, log, limits: dict, grid, b
 
 def _listed(value):
     return None if value is None else [float(v) for v in np.broadcast_to(value, np.shape(value))]
-
-
-#: The reserve of the laws other than the smooth one when that one's is searched.
-DEFAULT_RESERVE = 0.05
 
 
 def smooth_limits(scenario, *, rate: float | None = None, unload_rate: float | None = None,

@@ -29,6 +29,10 @@ _E = ScenarioError
 #: The most runs a sweep may have (checked before any run is made).
 MAX_RUNS = 100_000
 SWEEP_KEYS = ("scenario", "per_run_seed", "set", "grid", "random", "figure")
+#: Scenario keys a sweep refuses to set or vary, with the reason: they change none of its runs
+#: (a base scenario may still hold them).
+NOT_SWEPT = {"plan": "the [plan] options are read by `antibacklash plan` only and change no "
+                     "simulated run"}
 RANDOM_KINDS = ("range", "integers", "choice")
 FIGURE_KEYS = ("metrics", "x", "y", "enabled")
 DEFAULT_FIGURE_METRICS = ("max_error_xy_mm", "energy_u2")
@@ -305,9 +309,12 @@ def _build(d, source, base_dir: Path) -> Sweep:
         for key in table:
             where = sch.join(section, key)
             parts = parse_key(key, where)
-            if parts[0] not in TOP_KEYS:
-                raise _E(where, "a scenario key", message=f"unknown scenario key {parts[0]!r} "
-                         f"(allowed: {', '.join(TOP_KEYS)})")
+            if parts[0] not in TOP_KEYS or parts[0] in NOT_SWEPT:
+                allowed = ", ".join(k for k in TOP_KEYS if k not in NOT_SWEPT)
+                raise _E(where, "a scenario key", message=(
+                    f"{parts[0]!r} cannot be swept: {NOT_SWEPT[parts[0]]} (allowed: {allowed})"
+                    if parts[0] in NOT_SWEPT else
+                    f"unknown scenario key {parts[0]!r} (allowed: {allowed})"))
             for other, (osec, oparts) in parsed.items():
                 if _overlap(parts, oparts):
                     raise _E(where, "a key set once", message=f"overlaps {osec}.{other}")
