@@ -61,6 +61,10 @@ def test_example_scenario_loads():
     ({"law": {"type": "trapezoidal", "v_max": 0, "a_max": 1}}, "law.v_max", "> 0"),
     ({"robot": {"legs": [], "platform": {"mass": 1, "inertia": 1}}}, "robot.legs", "at least 3"),
     ({"robot": "missing.toml"}, "robot", "no such robot file"),
+    ({"plan": {"reserve": 1.5}}, "plan.reserve", 'a fraction in [0, 1) or "auto"'),
+    ({"plan": {"reserve": "fast"}}, "plan.reserve", 'a fraction in [0, 1) or "auto"'),
+    ({"plan": {"jerk": 0}}, "plan.jerk", "> 0"),
+    ({"plan": {"unload-rate": 700.0}}, "plan.unload-rate", "unknown key"),
 ])
 def test_validation_names_the_key(d, key, fragment):
     with pytest.raises(ConfigError) as info:
@@ -222,7 +226,7 @@ def test_scenario_replace_checks_and_records_what_it_changed():
 
 
 def _specs(sc):
-    return (sc.runs, sc.plant, sc.rl.tolist(), sc.settle, sc.noise, sc.seed)
+    return (sc.runs, sc.plant, sc.rl.tolist(), sc.settle, sc.noise, sc.seed, sc.plan_options)
 
 
 @pytest.mark.parametrize("doc", [
@@ -232,7 +236,7 @@ def _specs(sc):
                "unload_rate": 1000.0}, {"type": "gpc", "antibacklash": "preload"}],
      "plant": {"type": "backlash", "max_step": 2e-4, "mismatch": {"mass_scale": 0.95},
                "backlash": {"play_arcmin": [1, 2, 3, 4], "sensing": "motor"}},
-     "noise": {"pose": 1e-6, "seed": 3}},
+     "noise": {"pose": 1e-6, "seed": 3}, "plan": {"reserve": "auto", "jerk": 5000.0}},
 ])
 def test_a_written_scenario_loads_back_to_the_same_specs(doc, tmp_path):
     sc = scenario_from_dict(doc)

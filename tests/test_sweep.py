@@ -119,6 +119,7 @@ def test_random_points_are_seeded():
     ({"scenario": BASE, "grid": {"controller.kpp": [1.0]}}, "controller.kpp"),
     ({"scenario": {**BASE, "period": -1.0}, "grid": {"rl_margin": [1.0]}}, "scenario.period"),
     ({"scenario": BASE, "grid": {"rl_margin": [1.0]}, "extra": 1}, "extra"),
+    ({"scenario": BASE, "grid": {"plan.reserve": [0.1, 0.2]}}, "grid.plan.reserve"),
 ])
 def test_sweep_validation_names_the_key(doc, where):
     with pytest.raises(ScenarioError) as info:

@@ -142,6 +142,39 @@ def test_plan_reserve_must_be_a_fraction_or_auto(tmp_path, capsys):
     assert "'auto'" in capsys.readouterr().err
 
 
+def test_plan_options_come_from_the_scenario_and_the_flags_override_them(tmp_path, capsys,
+                                                                         monkeypatch):
+    import antibacklash.studies.plan as study
+    from antibacklash.errors import ArgumentError
+
+    calls = []
+
+    def planned(scenario, **options):  # the options plan() is given, then stop
+        calls.append(study.plan_options(scenario, reserve=options["reserve"],
+                                        rate=options["rate"], jerk=options["jerk"],
+                                        unload_rate=options["unload_rate"]))
+        raise ArgumentError("stop here")
+
+    monkeypatch.setattr(study, "plan", planned)
+    scen = tmp_path / "s.toml"
+    head = ("lb = -40.0\nub = 40.0\nrl = [-1.0, 1.0, -1.0, 1.0]\n"
+            '[path]\ntype = "stadium"\nhalf_length = 0.01\nradius = 0.01\n')
+    scen.write_text(head + '[plan]\nreserve = "auto"\nrate = 1.0e4\njerk = 5000.0\n')
+    out = str(tmp_path / "out")
+    assert main(["plan", str(scen), "--out", out]) == 2
+    assert main(["plan", str(scen), "--reserve", "0.2", "--jerk", "3000", "--out", out]) == 2
+    assert main(["plan", str(scen), "--lb", "-30", "--unload-rate", "500", "--out", out]) == 2
+    file, flags, limits = calls
+    assert (file.reserve, file.rate, file.jerk, file.unload_rate) == ("auto", 1e4, 5000.0, None)
+    assert (flags.reserve, flags.rate, flags.jerk) == (0.2, 1e4, 3000.0)
+    assert (limits.reserve, limits.unload_rate) == ("auto", 500.0)
+    capsys.readouterr()
+    scen.write_text(head + "[plan]\nreserve = 1.5\n")
+    assert main(["plan", str(scen), "--out", out]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.count("\n") == 0 and "s.toml: plan.reserve: expected a fraction in [0, 1)" in err
+
+
 def test_plan_needs_finite_limits(tmp_path, capsys):
     assert main(["plan", "--out", str(tmp_path)]) == 2
     assert "finite torque limits" in capsys.readouterr().err

@@ -365,9 +365,10 @@ class Scenario:
         ``antibacklash run``) turns into the same robot, reference, runs and plant.
 
         The robot is written inline, the requirement as ``rl``, every run in ``[[runs]]``, the
-        plant and the ``[plan]`` options (when any differs from its default) from their specs (:meth:`RunSpec.to_dict`, :meth:`PlantSpec.to_dict`: what
-        ran, also after :meth:`replace`); the path and law tables and the duration as the
-        document gave them (the defaults when it gave none).
+        plant and the ``[plan]`` options (those that differ from their defaults) from their
+        specs (:meth:`RunSpec.to_dict`, :meth:`PlantSpec.to_dict`: what ran, also after
+        :meth:`replace`); the path and law tables and the duration as the document gave them
+        (the defaults when it gave none).
 
         Returns
         -------

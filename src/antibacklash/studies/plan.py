@@ -26,7 +26,7 @@ from ..errors import ArgumentError, ConfigError
 from ..provenance import provenance
 from ..robot.interface import effort_unit
 from ..robot.units import in_effort_units
-from ..scenario.specs import DEFAULT_RESERVE  # the laws' reserve when the smooth one's is searched
+from ..scenario.specs import DEFAULT_RESERVE, PlanOptions
 from ..timing import check_law, drive_boxes, fastest_law, fastest_smooth_law, max_speed
 from ..timing.along import path_dynamics
 from ..timing.check import LawCheck
@@ -38,7 +38,8 @@ from .stopping import ComparedByData, study_repr
 __all__ = ["FAST_SMOOTH_FILE", "JERK_RAMP", "PLANNED_FILES", "RATE_PERIODS", "RESERVE_MAX",
            "RESERVE_TOL", "SCALE_SAFETY", "SMOOTH", "Plan", "PlanStudy", "PlannedTorques",
            "backlash_check", "closed_loop_check", "plan", "plan_outputs", "planned_scenario",
-           "planned_document", "planned_torques", "reserve_search", "smooth_limits", "gear_of"]
+           "plan_options", "planned_document", "planned_torques", "reserve_search", "smooth_limits",
+           "gear_of"]
 
 #: A jerk-limited base law for a scenario whose law is not ``smooth``: its acceleration ramps in
 #: this many seconds (``j_max = a_max / JERK_RAMP``).
@@ -127,14 +128,13 @@ def plan(scenario, *, reserve: float | str | None = None, grid: int | None = Non
     if scenario.lb is None or scenario.ub is None:
         raise ConfigError("lb, ub", "finite torque limits", message=in_effort_units(
             "planning needs finite torque limits: give lb and ub (N m)", effort_unit(scenario.robot)))
-    options = scenario.plan_options
-    reserve = options.reserve if reserve is None else reserve
-    rate = options.rate if rate is None else rate
-    unload_rate = options.unload_rate if unload_rate is None else unload_rate
-    jerk = options.jerk if jerk is None else jerk
-    auto = isinstance(reserve, str)
-    if auto and reserve != "auto":
+    if isinstance(reserve, str) and reserve != "auto":
         raise ArgumentError(f"reserve: expected a fraction in [0, 1) or 'auto', got {reserve!r}")
+    options = plan_options(scenario, reserve=reserve, rate=rate, unload_rate=unload_rate,
+                           jerk=jerk)
+    reserve, rate, unload_rate, jerk = (options.reserve, options.rate, options.unload_rate,
+                                        options.jerk)
+    auto = isinstance(reserve, str)
     ref = scenario.reference
     path, law, period = ref.path, ref.law, float(ref.period)
     robot, bounds = scenario.robot, scenario.bounds
@@ -169,6 +169,30 @@ def plan(scenario, *, reserve: float | str | None = None, grid: int | None = Non
                      smooth_limits(scenario, rate=rate, unload_rate=unload_rate, jerk=jerk),
                      smooth_grid, backlash, plays)
     return out
+
+
+def plan_options(scenario, **given) -> PlanOptions:
+    """The options a plan of ``scenario`` uses: its ``[plan]`` table
+    (``scenario.plan_options``) with every option of ``given`` that is not None in its place
+    (the command line's flags over the file), checked as the table's keys are.
+
+    Parameters
+    ----------
+    scenario : Scenario
+    **given
+        ``reserve`` (a fraction in [0, 1) or ``"auto"``), ``rate``, ``unload_rate`` (N m/s) and
+        ``jerk`` (m/s^3); None: the scenario's.
+
+    Returns
+    -------
+    PlanOptions
+
+    Raises
+    ------
+    ConfigError
+        A bad value, under its name; an unknown option.
+    """
+    return scenario.plan_options.replace(**{k: v for k, v in given.items() if v is not None})
 
 
 def _plan_smooth(out: Plan, scenario, check, reserve, log, limits: dict, grid, backlash: bool,
