@@ -106,6 +106,19 @@ def test_the_qp_claim_states_the_range_of_penalties_where_it_holds():
     assert not any("deficient-rank" in t for t in ours)  # the paper's claim, not ours
 
 
+def test_the_tracking_claim_says_on_which_plant_idc_ran():
+    doc = _doc({3e-12: 0.0203})
+    exact = [(ok, t) for ok, t in claims(doc)["ours"] if t.startswith("IDC with")]
+    assert exact == [(True, "IDC with the exact model tracks within 0.05 mm (0.0127 mm)")]
+    doc["runs"][0]["max_error_position_mm"] = 0.2711  # a task with z: the position error
+    doc["scenario"] = {"plant": {"type": "rigid", "mismatch": {"mass_scale": 1.05}},
+                       "noise": {"pose": 1e-6}}
+    ours = [(ok, t) for ok, t in claims(doc)["ours"] if t.startswith("IDC ") and "tracks" in t]
+    assert ours == [(False, "IDC on a plant that is not its model (masses 1.05 times the "
+                            "model's, sensor noise) tracks within 0.05 mm (0.2711 mm max |e_pos|)")]
+    assert not any("exact model" in t for _, t in claims(doc)["ours"])
+
+
 @pytest.mark.slow
 def test_the_experiment_records_claims_in_two_groups_and_the_penalty_study(tmp_path):
     sc = scenario_from_dict({"duration": 0.1, "runs": [
