@@ -26,6 +26,7 @@ from ..errors import ArgumentError, ConfigError
 from ..provenance import provenance
 from ..robot.interface import effort_unit
 from ..robot.units import in_effort_units
+from ..scenario.specs import DEFAULT_RESERVE, PlanOptions
 from ..timing import check_law, drive_boxes, fastest_law, fastest_smooth_law, max_speed
 from ..timing.along import path_dynamics
 from ..timing.check import LawCheck
@@ -37,7 +38,8 @@ from .stopping import ComparedByData, study_repr
 __all__ = ["FAST_SMOOTH_FILE", "JERK_RAMP", "PLANNED_FILES", "RATE_PERIODS", "RESERVE_MAX",
            "RESERVE_TOL", "SCALE_SAFETY", "SMOOTH", "Plan", "PlanStudy", "PlannedTorques",
            "backlash_check", "closed_loop_check", "plan", "plan_outputs", "planned_scenario",
-           "planned_document", "planned_torques", "reserve_search", "smooth_limits", "gear_of"]
+           "plan_options", "planned_document", "planned_torques", "reserve_search", "smooth_limits",
+           "gear_of"]
 
 #: A jerk-limited base law for a scenario whose law is not ``smooth``: its acceleration ramps in
 #: this many seconds (``j_max = a_max / JERK_RAMP``).
@@ -81,7 +83,7 @@ class Plan:
                 for name, c in self.checks.items()]
 
 
-def plan(scenario, *, reserve: float | str = 0.05, grid: int | None = None, log=None,
+def plan(scenario, *, reserve: float | str | None = None, grid: int | None = None, log=None,
          smooth_law: bool = True, rate: float | None = None, unload_rate: float | None = None,
          jerk: float | None = None, smooth_grid: int | None = None, backlash: bool = False,
          plays=None) -> Plan:
@@ -90,15 +92,19 @@ def plan(scenario, *, reserve: float | str = 0.05, grid: int | None = None, log=
     of every drive box free for feedback. With ``smooth_law``, also :data:`SMOOTH`, the smooth
     time-optimal law (:func:`~antibacklash.timing.smooth_optimal_law` with
     :func:`smooth_limits`), checked in closed loop (:func:`closed_loop_check`) and, with
-    ``backlash``, on the backlash plant (:func:`backlash_check`).
+    ``backlash``, on the backlash plant (:func:`backlash_check`). ``reserve``, ``rate``,
+    ``unload_rate`` and ``jerk`` left None take the scenario's ``[plan]`` options
+    (``scenario.plan_options``, :class:`~antibacklash.scenario.PlanOptions`), and their
+    defaults where it gives none.
 
     Parameters
     ----------
     scenario : Scenario
-    reserve : float or "auto"
-        Fraction of every drive box kept free for feedback. ``"auto"``: the smooth law's
-        reserve is the smallest for which the closed-loop check passes (bisection to
-        :data:`RESERVE_TOL`, :func:`reserve_search`); the other laws keep 0.05.
+    reserve : float or "auto", optional
+        Fraction of every drive box kept free for feedback (default: the scenario's
+        ``plan.reserve``, else 0.05). ``"auto"``: the smooth law's reserve is the smallest for
+        which the closed-loop check passes (bisection to :data:`RESERVE_TOL`,
+        :func:`reserve_search`); the other laws keep 0.05.
     grid : int, optional
         Grid points of the path for toppra.
     log : callable, optional
@@ -106,7 +112,8 @@ def plan(scenario, *, reserve: float | str = 0.05, grid: int | None = None, log=
         Plan the smooth time-optimal law too.
     rate, unload_rate, jerk : float, optional
         Its torque-rate bound (N m/s), unloading-rate bound (N m/s) and path-jerk bound
-        (m/s^3); defaults in :func:`smooth_limits`.
+        (m/s^3); default the scenario's ``plan.rate``, ``plan.unload_rate``, ``plan.jerk``, else
+        those of :func:`smooth_limits`.
     smooth_grid : int, optional
         Grid points of the path for the smooth law.
     backlash : bool
@@ -121,9 +128,13 @@ def plan(scenario, *, reserve: float | str = 0.05, grid: int | None = None, log=
     if scenario.lb is None or scenario.ub is None:
         raise ConfigError("lb, ub", "finite torque limits", message=in_effort_units(
             "planning needs finite torque limits: give lb and ub (N m)", effort_unit(scenario.robot)))
-    auto = isinstance(reserve, str)
-    if auto and reserve != "auto":
+    if isinstance(reserve, str) and reserve != "auto":
         raise ArgumentError(f"reserve: expected a fraction in [0, 1) or 'auto', got {reserve!r}")
+    options = plan_options(scenario, reserve=reserve, rate=rate, unload_rate=unload_rate,
+                           jerk=jerk)
+    reserve, rate, unload_rate, jerk = (options.reserve, options.rate, options.unload_rate,
+                                        options.jerk)
+    auto = isinstance(reserve, str)
     ref = scenario.reference
     path, law, period = ref.path, ref.law, float(ref.period)
     robot, bounds = scenario.robot, scenario.bounds
@@ -158,6 +169,30 @@ def plan(scenario, *, reserve: float | str = 0.05, grid: int | None = None, log=
                      smooth_limits(scenario, rate=rate, unload_rate=unload_rate, jerk=jerk),
                      smooth_grid, backlash, plays)
     return out
+
+
+def plan_options(scenario, **given) -> PlanOptions:
+    """The options a plan of ``scenario`` uses: its ``[plan]`` table
+    (``scenario.plan_options``) with every option of ``given`` that is not None in its place
+    (the command line's flags over the file), checked as the table's keys are.
+
+    Parameters
+    ----------
+    scenario : Scenario
+    **given
+        ``reserve`` (a fraction in [0, 1) or ``"auto"``), ``rate``, ``unload_rate`` (N m/s) and
+        ``jerk`` (m/s^3); None: the scenario's.
+
+    Returns
+    -------
+    PlanOptions
+
+    Raises
+    ------
+    ConfigError
+        A bad value, under its name; an unknown option.
+    """
+    return scenario.plan_options.replace(**{k: v for k, v in given.items() if v is not None})
 
 
 def _plan_smooth(out: Plan, scenario, check, reserve, log, limits: dict, grid, backlash: bool,
@@ -207,10 +242,6 @@ def _plan_smooth(out: Plan, scenario, check, reserve, log, limits: dict, grid, b
 
 def _listed(value):
     return None if value is None else [float(v) for v in np.broadcast_to(value, np.shape(value))]
-
-
-#: The reserve of the laws other than the smooth one when that one's is searched.
-DEFAULT_RESERVE = 0.05
 
 
 def smooth_limits(scenario, *, rate: float | None = None, unload_rate: float | None = None,
