@@ -106,17 +106,18 @@ def test_the_qp_claim_states_the_range_of_penalties_where_it_holds():
     assert not any("deficient-rank" in t for t in ours)  # the paper's claim, not ours
 
 
-def test_the_tracking_claim_says_on_which_plant_idc_ran():
+def test_the_tracking_claim_is_made_on_the_exact_model_only():
     doc = _doc({3e-12: 0.0203})
     exact = [(ok, t) for ok, t in claims(doc)["ours"] if t.startswith("IDC with")]
     assert exact == [(True, "IDC with the exact model tracks within 0.05 mm (0.0127 mm)")]
-    doc["runs"][0]["max_error_position_mm"] = 0.2711  # a task with z: the position error
-    doc["scenario"] = {"plant": {"type": "rigid", "mismatch": {"mass_scale": 1.05}},
-                       "noise": {"pose": 1e-6}}
-    ours = [(ok, t) for ok, t in claims(doc)["ours"] if t.startswith("IDC ") and "tracks" in t]
-    assert ours == [(False, "IDC on a plant that is not its model (masses 1.05 times the "
-                            "model's, sensor noise) tracks within 0.05 mm (0.2711 mm max |e_pos|)")]
-    assert not any("exact model" in t for _, t in claims(doc)["ours"])
+    doc["runs"][0]["max_error_position_mm"] = 0.0311  # a task with z: the position error
+    exact = [(ok, t) for ok, t in claims(doc)["ours"] if t.startswith("IDC with")]
+    assert exact == [(True, "IDC with the exact model tracks within 0.05 mm (0.0311 mm "
+                            "max |e_pos|)")]
+    for scenario in ({"plant": {"type": "rigid", "mismatch": {"mass_scale": 1.05}}},
+                     {"noise": {"pose": 1e-6}}, {"plant": {"type": "backlash"}}):
+        doc["scenario"] = scenario  # a plant that is not the model: no claim of the exact model
+        assert not any("tracks within" in t for _, t in claims(doc)["ours"]), scenario
 
 
 @pytest.mark.slow

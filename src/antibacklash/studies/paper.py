@@ -452,24 +452,24 @@ def claims(doc: dict) -> dict[str, list[tuple[bool, str]]]:
         base, m = by.get((ctl, "none")), by.get((ctl, "optimal"))
         if base is None or m is None:
             continue
-        rxy = m["max_error_xy_mm"] / base["max_error_xy_mm"]
-        rpsi = (m["max_error_psi_mrad"] / base["max_error_psi_mrad"]
-                if base["max_error_psi_mrad"] > 0 else 1.0)
+        (e, pos), (e0, _) = _position_error(m), _position_error(base)
+        (a, ang), (a0, _) = _angle_error(m), _angle_error(base)
+        rxy, rpsi = e / e0, (a / a0 if a0 > 0 else 1.0)
         ours.append((abs(rxy - 1) <= XY_TOLERANCE and abs(rpsi - 1) <= PSI_TOLERANCE,
                      f"{ctl.upper()} optimal: the null-space torque leaves the tracking unchanged "
-                     f"(max e_xy x{rxy:.3f}, tolerance {XY_TOLERANCE:.0%}; max e_psi x{rpsi:.3f}, "
-                     f"tolerance {PSI_TOLERANCE:.0%}: {base['max_error_psi_mrad'] * 1e3:.1f} and "
-                     f"{m['max_error_psi_mrad'] * 1e3:.1f} urad)"))
+                     f"(max {pos} x{rxy:.3f}, tolerance {XY_TOLERANCE:.0%}; max {ang} x{rpsi:.3f}, "
+                     f"tolerance {PSI_TOLERANCE:.0%}: {a0 * 1e3:.1f} and {a * 1e3:.1f} urad)"))
     gp = by.get(("gpc", "preload"))
     if g0 and gp:
-        ratio = gp["max_error_xy_mm"] / g0["max_error_xy_mm"]
+        ratio = _position_error(gp)[0] / _position_error(g0)[0]
         ours.append((keeps_sign(gp) and abs(ratio - 1) <= XY_TOLERANCE,
                      f"GPC preload: the requirement holds (min margin "
                      f"{fmt(gp['min_margin_nm'])} N m) with the tracking of GPC none (ratio "
                      f"{ratio:.3f})"))
     ref = by.get(("idc", "none"))
-    if ref:
-        ours.append(_tracking_claim(ref, doc.get("scenario") or {}))
+    tracking = _tracking_claim(ref, doc.get("scenario") or {}) if ref else None
+    if tracking is not None:
+        ours.append(tracking)
     for r in doc.get("paper_steps", []):
         m = by.get((r["controller"], r["antibacklash"]))
         if m is None:
@@ -497,29 +497,37 @@ def claims(doc: dict) -> dict[str, list[tuple[bool, str]]]:
 EXACT_TRACKING_MM = 0.05
 
 
-def _tracking_claim(ref: dict, scenario: dict) -> tuple[bool, str]:
-    """The claim of IDC's tracking, on what the scenario ran: "with the exact model" only for a
-    rigid plant without mismatch or noise; otherwise it names how the plant differs (its type,
-    the masses' scale, the sensor noise). The error is that of the position coordinates
-    (``max_error_position_mm``, ``|e_pos|``) on a task other than the planar one, else
-    ``max_error_xy_mm``."""
+def _tracking_claim(ref: dict, scenario: dict) -> tuple[bool, str] | None:
+    """The claim of IDC's tracking on the exact model, the sanity check of the claims: None (no
+    claim) where the scenario's plant is not the model (another plant type, scaled masses,
+    sensor noise), since the threshold is that of the exact model. The error is that of the
+    position coordinates (:func:`_position_error`)."""
     plant = scenario.get("plant") or {}
-    differs = []
-    if plant.get("type", "rigid") != "rigid":
-        differs.append(f"the {plant['type']} plant")
     scale = (plant.get("mismatch") or {}).get("mass_scale")
-    if scale is not None and scale != 1.0:
-        differs.append(f"masses {scale:g} times the model's")
-    if any(scenario.get("noise") or {}):
-        differs.append("sensor noise")
-    if "max_error_position_mm" in ref:
-        error, what = ref["max_error_position_mm"], " max |e_pos|"
-    else:
-        error, what = ref["max_error_xy_mm"], ""
-    where = (f"on a plant that is not its model ({', '.join(differs)})" if differs
-             else "with the exact model")
+    if (plant.get("type", "rigid") != "rigid" or (scale is not None and scale != 1.0)
+            or any(scenario.get("noise") or {})):
+        return None
+    error, label = _position_error(ref)
+    what = "" if label == "e_xy" else f" max |{label}|"
     return (error <= EXACT_TRACKING_MM,
-            f"IDC {where} tracks within {EXACT_TRACKING_MM:g} mm ({error:.4f} mm{what})")
+            f"IDC with the exact model tracks within {EXACT_TRACKING_MM:g} mm ({error:.4f} mm{what})")
+
+
+def _position_error(m: dict) -> tuple[float, str]:
+    """``(max error, label)`` of a run's position coordinates, mm: ``max_error_position_mm``
+    (``e_pos``, x, y and z) on a task other than the planar one, else ``max_error_xy_mm``
+    (``e_xy``)."""
+    if "max_error_position_mm" in m:
+        return m["max_error_position_mm"], "e_pos"
+    return m["max_error_xy_mm"], "e_xy"
+
+
+def _angle_error(m: dict) -> tuple[float, str]:
+    """``(max error, label)`` of a run's orientation, mrad: ``max_error_angle_mrad`` (``e_ang``,
+    the SO(3) error) on a spatial task, else ``max_error_psi_mrad`` (``e_psi``)."""
+    if "max_error_angle_mrad" in m:
+        return m["max_error_angle_mrad"], "e_ang"
+    return m["max_error_psi_mrad"], "e_psi"
 
 
 def recorded_claims(doc: dict) -> dict[str, list[tuple[bool, str]]]:
