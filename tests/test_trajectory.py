@@ -15,6 +15,7 @@ from antibacklash.trajectory import (
     Orientation,
     Path,
     Reference,
+    Tabulated,
     Trapezoidal,
     default_reference,
     law_from_dict,
@@ -269,6 +270,25 @@ def test_path_with_a_stop_comes_to_rest_there():
     # before the stop the motion is along +x, after it along +y
     assert np.all(np.abs(ref.velocity[:k, 1]) < 1e-15)
     assert np.all(np.abs(ref.velocity[k + 1:, 0]) < 1e-15)
+
+
+def test_a_tabulated_law_runs_each_section_its_own_table_when_lengths_repeat():
+    """Two sections of one length (out and back): the second runs the second table, not the
+    first (the tables of a time-optimal law differ where the dynamics differ)."""
+    path = Path([Line((0.0, 0.0), (0.1, 0.0)), Line((0.1, 0.0), (0.1, 0.1))], stops=[1])
+    slow = ([0.4, 0.4], [0.625, -0.625], 0.1)   # 0.8 s over 0.1 m, peak 0.25 m/s
+    fast = ([0.2, 0.2], [2.5, -2.5], 0.1)       # 0.4 s over 0.1 m, peak 0.5 m/s
+    law = Tabulated([slow, fast])
+    sched = path.schedule(law)
+    assert [p.duration for p in sched.profiles] == pytest.approx([0.8, 0.4])
+    assert path.duration(law) == pytest.approx(1.2)
+    ref = path.sample(law, 1e-3)
+    k = int(round(1.0 / ref.period))           # 0.2 s into the second section: its peak
+    assert ref.s[k] == pytest.approx(0.15) and ref.s_dot[k] == pytest.approx(0.5)
+    assert path.duration(Tabulated([fast, slow])) == pytest.approx(1.2)
+    assert path.sample(Tabulated([fast, slow]), 1e-3).t[-1] == pytest.approx(1.2)
+    # a table of one section serves every section of its length, as before
+    assert path.duration(Tabulated([fast])) == pytest.approx(0.8)
 
 
 # --------------------------------------------------------------------------- reference

@@ -134,6 +134,23 @@ class TimeLaw(ABC):
         Profile
         """
 
+    def profiles(self, distances) -> list[Profile]:
+        """The motions over the sections of a path, in order: one per distance (m).
+
+        A law of limits runs every section alike (:meth:`profile` of each distance); a
+        :class:`Tabulated` law gives each section its own table, matched in order.
+
+        Parameters
+        ----------
+        distances : sequence of float
+            Lengths of the path's sections between stops, m (>= 0), in path order.
+
+        Returns
+        -------
+        list of Profile
+        """
+        return [self.profile(d) for d in distances]
+
     def duration(self, distance: float) -> float:
         """Motion time over ``distance`` (s).
 
@@ -312,7 +329,9 @@ class Tabulated(TimeLaw):
     What a time-optimal parameterisation produces (:func:`antibacklash.timing.fastest_law`): the
     profile of a section is exact (``s'`` at the phase ends follows from the durations and
     accelerations). A tabulated law belongs to its path: :meth:`profile` returns the section whose
-    distance matches.
+    distance matches, and :meth:`profiles` (what a path's schedule asks for) gives the sections in
+    order, so that two sections of the same length (a circle in two half turns with a stop
+    between) each run their own table.
 
     Parameters
     ----------
@@ -332,16 +351,50 @@ class Tabulated(TimeLaw):
             self.sections.append(Profile(d, a, np.zeros_like(d), float(distance)))
         if not self.sections:
             raise PathConfigError("law.sections", "at least one section")
-        self._next = 0
+
+    @staticmethod
+    def _matches(prof: Profile, distance: float) -> bool:
+        return abs(prof.distance - distance) <= 1e-9 * max(1.0, distance)
 
     def profile(self, distance: float) -> Profile:
         distance = self._distance(distance)
         for prof in self.sections:
-            if abs(prof.distance - distance) <= 1e-9 * max(1.0, distance):
+            if self._matches(prof, distance):
                 return prof
-        raise PathConfigError("law", "a table of this path",
-                              message=f"the tabulated law has no section of length "
-                                      f"{distance:.9g} m (it belongs to another path)")
+        raise self._foreign(distance)
+
+    def profiles(self, distances) -> list[Profile]:
+        """The table of each section, in order: the ``k``-th section of the path runs the
+        ``k``-th table when the lengths match one to one; otherwise each distance takes the
+        first table of its length not yet used (a table of one section of a longer path).
+
+        Parameters
+        ----------
+        distances : sequence of float
+            Lengths of the path's sections between stops, m, in path order.
+
+        Returns
+        -------
+        list of Profile
+        """
+        distances = [self._distance(d) for d in distances]
+        if len(distances) == len(self.sections) and all(
+                self._matches(p, d) for p, d in zip(self.sections, distances)):
+            return list(self.sections)
+        free = list(self.sections)
+        out = []
+        for d in distances:
+            k = next((i for i, p in enumerate(free) if self._matches(p, d)), None)
+            if k is None:  # every table of this length is taken: share the first (as profile)
+                out.append(self.profile(d))
+            else:
+                out.append(free.pop(k))
+        return out
+
+    def _foreign(self, distance: float) -> PathConfigError:
+        return PathConfigError("law", "a table of this path",
+                               message=f"the tabulated law has no section of length "
+                                       f"{distance:.9g} m (it belongs to another path)")
 
     @property
     def duration_total(self) -> float:

@@ -509,8 +509,9 @@ class Path:
             raise TypeError(f"law: expected a TimeLaw (trapezoidal(...), smooth(...)), got "
                             f"{type(law).__name__}")
         offsets = [self.boundaries[lo] for lo, _ in self._sections]
-        profiles = [law.profile(self.boundaries[hi + 1] - self.boundaries[lo])
-                    for lo, hi in self._sections]
+        # in path order: a tabulated law gives each section its own table
+        profiles = law.profiles([self.boundaries[hi + 1] - self.boundaries[lo]
+                                 for lo, hi in self._sections])
         return Schedule(profiles, offsets)
 
     def duration(self, law: TimeLaw) -> float:
