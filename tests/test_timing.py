@@ -153,6 +153,25 @@ def test_a_tabulated_law_belongs_to_its_path():
         Path.stadium().sample(law, 1e-3)
 
 
+def test_fastest_law_holds_on_sections_of_one_length(robot):
+    """Out along +x, stop, up along +y, the same length: the two sections' tables differ, and the
+    sampled law (each section its own table) keeps the sign requirement and the limits."""
+    from antibacklash.trajectory import Line
+
+    path = Path([Line((-0.05, -0.05), (0.05, -0.05)), Line((0.05, -0.05), (0.05, 0.05))],
+                stops=[1])
+    law = fastest_law(path, robot, RL, -40.0, 40.0, reserve=0.05, grid=60)
+    first, second = (p.duration for p in law.sections)
+    assert abs(first - second) > 0.01
+    assert path.duration(law) == pytest.approx(first + second)
+    check = check_law(path, law, robot, RL, -40.0, 40.0, period=4e-3, planned=0.05)
+    assert check.feasible, check
+    # the margin against the boxes it was planned in: the same as checking within those boxes
+    inner = check_law(path, law, robot, RL, -40.0, 40.0, period=4e-3, reserve=0.05)
+    assert check.planned_slack_nm == pytest.approx(inner.min_slack_nm, abs=1e-9)
+    assert check.min_slack_nm > check.planned_slack_nm
+
+
 @pytest.mark.slow
 @pytest.mark.parametrize("legs", [5, 6])
 def test_fastest_law_for_more_redundant_robots(legs):

@@ -26,7 +26,7 @@ from ..errors import ArgumentError, ConfigError
 from ..provenance import provenance
 from ..robot.interface import effort_unit
 from ..robot.units import in_effort_units
-from ..timing import check_law, drive_boxes, fastest_law, fastest_smooth_law, max_speed
+from ..timing import DEFAULT_GRID, check_law, drive_boxes, fastest_law, fastest_smooth_law, max_speed
 from ..timing.along import path_dynamics
 from ..timing.check import LawCheck
 from ..timing.engagement import engaged_unload_rate
@@ -67,7 +67,11 @@ class Plan:
     extra: dict[str, dict] = field(default_factory=dict)
 
     def entries(self) -> list[dict]:
-        """plan.json's entries: name, duration, feasible, peak torque, min slack, max scale.
+        """plan.json's entries: name, duration, feasible, peak torque, min slack, max scale;
+        for a law planned on a grid with a reserve (the time-optimal ones) also
+        ``planned_slack_nm``, the margin of its samples against the boxes it was planned in
+        (negative: how far it leaves them between grid points, what the reserve must cover),
+        and ``grid_points`` of the bang-bang laws.
 
         Returns
         -------
@@ -132,13 +136,17 @@ def plan(scenario, *, reserve: float | str = 0.05, grid: int | None = None, log=
     reserve = fixed
     unit = effort_unit(robot)  # N m for revolute drives, N for prismatic ones
 
-    def check(name, candidate, checked=bounds):
+    def check(name, candidate, checked=bounds, planned=None):
         out.laws[name] = candidate
-        out.checks[name] = check_law(path, candidate, robot, checked, period=period)
+        out.checks[name] = check_law(path, candidate, robot, checked, period=period,
+                                     planned=planned)
         if log is not None:
             c = out.checks[name]
             log(f"{name:17s} {c.duration:7.3f} s  feasible {c.feasible!s:5s}  min slack "
-                f"{c.min_slack_nm:7.3f} {unit}  peak |u| {max(c.peak_torque_nm):6.2f} {unit}")
+                f"{c.min_slack_nm:7.3f} {unit}  peak |u| {max(c.peak_torque_nm):6.2f} {unit}"
+                + ("" if c.planned_slack_nm is None else
+                   f"  (between its grid points {c.planned_slack_nm:+.3g} {unit} against the "
+                   f"boxes it was planned in)"))
 
     check("scenario", law)
     if isinstance(law, (Smooth, Trapezoidal)) and out.checks["scenario"].max_scale > 0:
@@ -150,9 +158,17 @@ def plan(scenario, *, reserve: float | str = 0.05, grid: int | None = None, log=
         else smooth(0.5, 5.0, 5.0 / JERK_RAMP))
     check("jerk-limited", fastest_smooth_law(path, robot, bounds, base=base, reserve=reserve,
                                              period=period))
-    check("time-optimal", fastest_law(path, robot, bounds, reserve=reserve, grid=grid))
+    # the bang-bang laws hold their (reserve-shrunk) boxes at the grid points; checked at the
+    # samples also against those boxes: what the law loses between grid points
+    points = DEFAULT_GRID if grid is None else int(grid)
+    check("time-optimal", fastest_law(path, robot, bounds, reserve=reserve, grid=grid),
+          planned=reserve)
     free = bounds.replace(rl=None)  # the limits alone: checked without the sign requirement
-    check("time-optimal-box", fastest_law(path, robot, free, reserve=reserve, grid=grid), free)
+    check("time-optimal-box", fastest_law(path, robot, free, reserve=reserve, grid=grid), free,
+          planned=reserve)
+    for name in ("time-optimal", "time-optimal-box"):
+        out.extra[name] = {"grid_points": points,
+                           "planned_slack_nm": out.checks[name].planned_slack_nm}
     if smooth_law:
         _plan_smooth(out, scenario, check, "auto" if auto else reserve, log,
                      smooth_limits(scenario, rate=rate, unload_rate=unload_rate, jerk=jerk),
@@ -184,7 +200,7 @@ def _plan_smooth(out: Plan, scenario, check, reserve, log, limits: dict, grid, b
         used, law = float(reserve), make(float(reserve))
         closed, trials = closed_loop_check(scenario, law), None
     searched = time.perf_counter() - t0
-    check(SMOOTH, law)
+    check(SMOOTH, law, planned=used)
     _, peak_rate = torque_rates(path, law, robot, scenario.bounds, period=period)
     last = reports[-1]
     extra = {"reserve": used, "peak_torque_rate_nm_s": [float(v) for v in peak_rate],
@@ -192,7 +208,7 @@ def _plan_smooth(out: Plan, scenario, check, reserve, log, limits: dict, grid, b
              "unload_rate_nm_s": _listed(limits["unload_rate"]), "jerk_max": limits["jerk_max"],
              "planning_s": last.total_s, "solver_s": last.solver_s,
              "solver_share": last.solver_share, "iterations": last.iterations,
-             "closed_loop": closed}
+             "closed_loop": closed, "planned_slack_nm": out.checks[SMOOTH].planned_slack_nm}
     if trials is not None:
         extra["reserve_search"] = {"trials": trials, "seconds": searched}
     if backlash:

@@ -40,6 +40,10 @@ class LawCheck:
     drive: int | None
     missing_nm: float | None
     peak_torque_nm: list[float]
+    #: With ``planned``: the smallest uniform margin of the samples against the boxes the law was
+    #: planned in (shrunk by that reserve), N m; a planner's grid holds it >= 0 at its points, so
+    #: a negative value is how far the law leaves its boxes between them.
+    planned_slack_nm: float | None = None
 
     def to_dict(self) -> dict:
         """Plain values (for plan.json).
@@ -71,9 +75,24 @@ class _Along:
         return np.array([float(np.min((h - F @ b[k]) / w))
                          for k, (F, h, w) in enumerate(self.facets)])
 
+    def slack_within(self, lo: np.ndarray, hi: np.ndarray) -> np.ndarray:
+        """The margin at scale 1 against other boxes ``[lo, hi]`` of the same drives, each of
+        positive width where the checked one has: the facet normals of ``B [lo, hi]`` are
+        those of the checked boxes (a facet is spanned by columns of ``B``, whatever their
+        widths), only the offsets ``h = F B (lo + hi) / 2 + |F B| (hi - lo) / 2`` change."""
+        b = self.forces(1.0)
+        centre, half = 0.5 * (lo + hi), 0.5 * (hi - lo)
+        out = np.empty(len(self.facets))
+        for k, (F, _, w) in enumerate(self.facets):
+            FB = F @ self.dyn.B[k]
+            h = FB @ centre + np.abs(FB) @ half
+            out[k] = float(np.min((h - F @ b[k]) / w))
+        return out
+
 
 def check_law(path, law, robot, rl, lb=None, ub=None, period: float = 1e-3, *,
-              reserve: float = 0.0, scale_max: float = 100.0) -> LawCheck:
+              reserve: float = 0.0, scale_max: float = 100.0,
+              planned: float | None = None) -> LawCheck:
     """Check a time law along a path against the sign requirement and the torque limits.
 
     Parameters
@@ -92,6 +111,12 @@ def check_law(path, law, robot, rl, lb=None, ub=None, period: float = 1e-3, *,
         Fraction of every drive box kept free for feedback (``drive_boxes``).
     scale_max : float
         Largest speed-up looked at by the bisection.
+    planned : float, optional
+        The reserve the law was planned with (a fraction of every box, as ``reserve``): also
+        the margin of the samples against those shrunk boxes (``planned_slack_nm``). A law
+        planned on a grid (:func:`~.fastest.fastest_law`) holds them at its grid points only;
+        between them the margin may dip by an amount that shrinks with the grid spacing
+        (docs/design.md, section 12).
 
     Returns
     -------
@@ -99,7 +124,7 @@ def check_law(path, law, robot, rl, lb=None, ub=None, period: float = 1e-3, *,
         ``feasible``; ``min_slack_nm`` (the smallest uniform margin along the path, negative
         where infeasible); ``max_scale``; at the first infeasible sample its time, the drive that
         misses its box most in the ``"optimal"`` distribution and by how much; the peak ``|u|``
-        per drive of that distribution along the law.
+        per drive of that distribution along the law; with ``planned``, ``planned_slack_nm``.
     """
     lo, hi = drive_boxes(DriveBounds.of(rl, lb, ub, robot.n), reserve=reserve)
     within = DriveBounds(None, lo, hi)  # the (shrunk) boxes as limits
@@ -116,10 +141,15 @@ def check_law(path, law, robot, rl, lb=None, ub=None, period: float = 1e-3, *,
         if first is None and slack[k] < -SLACK_TOL:
             over = np.maximum(lo - alloc.u, alloc.u - hi)
             first, drive, missing = float(ref.t[k]), int(np.argmax(over)) + 1, float(over.max())
+    margin = None
+    if planned is not None:
+        inner = drive_boxes(DriveBounds.of(rl, lb, ub, robot.n), reserve=planned)
+        margin = float(along.slack_within(*inner).min())
     return LawCheck(feasible=feasible, duration=float(ref.t[-1]),
                     min_slack_nm=float(slack.min()),
                     max_scale=_max_scale(along, scale_max), first_infeasible_time=first,
-                    drive=drive, missing_nm=missing, peak_torque_nm=[float(v) for v in peak])
+                    drive=drive, missing_nm=missing, peak_torque_nm=[float(v) for v in peak],
+                    planned_slack_nm=margin)
 
 
 def _max_scale(along: _Along, scale_max: float, iterations: int = 50) -> float:
