@@ -172,6 +172,26 @@ def test_fastest_law_holds_on_sections_of_one_length(robot):
     assert check.min_slack_nm > check.planned_slack_nm
 
 
+def test_fastest_law_holds_its_boxes_across_the_junctions_of_segments(robot):
+    """The stadium's lines and arcs meet with a jump of curvature: on a coarse grid (15 mm) the
+    law sampled finely next to every junction keeps the forces in the zonotope of the boxes it
+    was planned in (a junction is a grid point with the rows of both sides; inside an interval
+    the constant ``s''`` would meet the other side's curvature, missing by 4.7 N here)."""
+    from antibacklash.timing.forces import drive_boxes, zonotope
+
+    path = Path.stadium()
+    law = fastest_law(path, robot, RL, -40.0, 40.0, reserve=0.05, grid=60)
+    ref = path.sample(law, 2e-4)
+    near = np.min(np.abs(ref.s[:, None] - path.boundaries[None, 1:-1]), axis=1) < 0.01
+    dyn = path_dynamics(robot, path, ref.s[near])
+    b = dyn.force(ref.s_ddot[near], ref.s_dot[near])
+    lo, hi = drive_boxes(4, RL, -40.0, 40.0, reserve=0.05)
+    assert near.sum() > 100
+    for k in range(int(near.sum())):
+        F, h = zonotope(dyn.B[k], lo, hi)
+        assert np.max(F @ b[k] - h) < 0.01, dyn.s[k]
+
+
 @pytest.mark.slow
 @pytest.mark.parametrize("legs", [5, 6])
 def test_fastest_law_for_more_redundant_robots(legs):

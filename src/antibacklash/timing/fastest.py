@@ -75,16 +75,26 @@ def _section_law(robot, path, s0, s1, lo_seg, hi_seg, lo, hi, points, v_max, tim
     import toppra
 
     t0 = time.perf_counter()
-    grid = np.linspace(s0, s1, max(points, 3))
+    grid, joints, before = _section_grid(path, s0, s1, lo_seg, hi_seg, max(points, 3))
     dyn = path_dynamics(robot, path, grid, np.full(grid.size, lo_seg), np.full(grid.size, hi_seg))
+    # at a junction of segments the curvature (and an orientation rate) jumps: the point takes
+    # the rows of both sides, the end of the interval before it and the start of the one after
+    left = (path_dynamics(robot, path, grid[joints], np.full(joints.size, lo_seg), before)
+            if joints.size else None)
+    side = {int(k): i for i, k in enumerate(joints)}
     facets = [zonotope(dyn.B[k], lo, hi) for k in range(grid.size)]
-    rows = max(F.shape[0] for F, _ in facets)
+    rows = max(F.shape[0] * (2 if k in side else 1) for k, (F, _) in enumerate(facets))
     a = np.zeros((grid.size, rows))
     b = np.zeros((grid.size, rows))
     c = np.zeros((grid.size, rows))
     for k, (F, h) in enumerate(facets):
         m = F.shape[0]
         a[k, :m], b[k, :m], c[k, :m] = F @ dyn.a[k], F @ dyn.c2[k], F @ dyn.c0[k] - h
+        if k in side and left is not None:
+            i = side[k]
+            a[k, m:2 * m] = F @ left.a[i]
+            b[k, m:2 * m] = F @ left.c2[i]
+            c[k, m:2 * m] = F @ left.c0[i] - h
     constraints = [_toppra_constraint(a, b, c)]
     if v_max is not None:  # a path-speed cap: s'^2 <= v_max^2 at every grid point
         constraints.append(_speed_cap(grid.size, v_max))
@@ -107,6 +117,30 @@ def _section_law(robot, path, s0, s1, lo_seg, hi_seg, lo, hi, points, v_max, tim
     durations = np.where(v > 0, 2.0 * ds / np.where(v > 0, v, 1.0), 0.0)
     accelerations = np.where(ds > 0, (sd[1:] ** 2 - sd[:-1] ** 2) / (2.0 * ds), 0.0)
     return durations, accelerations, s1 - s0
+
+
+def _section_grid(path, s0, s1, lo_seg, hi_seg, points):
+    """The grid of a section: ``points`` evenly spaced from ``s0`` to ``s1`` (m), the point
+    nearest to each junction of segments inside the section moved onto it (a point inserted
+    where two junctions share a nearest point). Returns the grid, the indices of its junction
+    points and the segment before each."""
+    grid = np.linspace(s0, s1, points)
+    inner = [(float(path.boundaries[j]), j - 1) for j in range(lo_seg + 1, hi_seg + 1)]
+    taken: set[int] = set()
+    extra = []
+    for s, _ in inner:
+        k = int(np.argmin(np.abs(grid - s)))
+        if 0 < k < points - 1 and k not in taken:
+            grid[k] = s
+            taken.add(k)
+        else:
+            extra.append(s)
+    if extra:
+        grid = np.union1d(grid, extra)
+    at = {s: seg for s, seg in inner}
+    joints = np.array([k for k, s in enumerate(grid) if float(s) in at], dtype=int)
+    before = np.array([at[float(grid[k])] for k in joints], dtype=int)
+    return grid, joints, before
 
 
 def _speed_cap(points: int, v_max: float):
