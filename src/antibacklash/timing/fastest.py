@@ -126,7 +126,7 @@ def _section_grid(path, s0, s1, lo_seg, hi_seg, points):
     points and the segment before each."""
     grid = np.linspace(s0, s1, points)
     inner = [(float(path.boundaries[j]), j - 1) for j in range(lo_seg + 1, hi_seg + 1)]
-    taken: set[int] = set()
+    taken = set()
     extra = []
     for s, _ in inner:
         k = int(np.argmin(np.abs(grid - s)))
