@@ -5,7 +5,9 @@ r"""The fastest backlash-free time law within the motor limits (docs/design.md, 
 ``b = a s'' + c2 s'^2 + c0`` (:mod:`.along`) must lie in the zonotope of the drive boxes,
 ``F b <= h`` (:mod:`.forces`), which is a linear constraint on ``(s'', s'^2)``:
 ``(F a) s'' + (F c2) s'^2 + (F c0 - h) <= 0``, given to toppra as a canonical linear constraint.
-Each section between stops runs rest to rest. The result is a
+Each section between stops runs rest to rest. Every junction of segments inside a section is a
+grid point with the rows of both sides (the curvature jumps there), so that between grid points
+the law strays from the zonotope only by O(h^2) of the spacing h. The result is a
 :class:`~antibacklash.trajectory.Tabulated` law of constant-acceleration phases between grid
 points, usable wherever a law is.
 
@@ -178,7 +180,8 @@ def fastest_law(path, robot, rl, lb=None, ub=None, *, v_max: float | None = None
         Fraction of every drive box kept free for feedback (``drive_boxes``).
     grid : int, optional
         Grid points of the whole path (default :data:`DEFAULT_GRID`), shared by the sections in
-        proportion to their lengths.
+        proportion to their lengths; the point nearest to each junction of segments moves onto
+        it.
     timings : dict, optional
         Receives the seconds spent building the constraints and in toppra.
 
