@@ -186,6 +186,45 @@ def test_a_tabulated_law_belongs_to_its_path():
         Path.stadium().sample(law, 1e-3)
 
 
+def test_fastest_law_holds_on_sections_of_one_length(robot):
+    """Out along +x, stop, up along +y, the same length: the two sections' tables differ, and the
+    sampled law (each section its own table) keeps the sign requirement and the limits."""
+    from antibacklash.trajectory import Line
+
+    path = Path([Line((-0.05, -0.05), (0.05, -0.05)), Line((0.05, -0.05), (0.05, 0.05))],
+                stops=[1])
+    law = fastest_law(path, robot, RL, -40.0, 40.0, reserve=0.05, grid=60)
+    first, second = (p.duration for p in law.sections)
+    assert abs(first - second) > 0.01
+    assert path.duration(law) == pytest.approx(first + second)
+    check = check_law(path, law, robot, RL, -40.0, 40.0, period=4e-3, planned=0.05)
+    assert check.feasible, check
+    # the margin against the boxes it was planned in: the same as checking within those boxes
+    inner = check_law(path, law, robot, RL, -40.0, 40.0, period=4e-3, reserve=0.05)
+    assert check.planned_slack_nm == pytest.approx(inner.min_slack_nm, abs=1e-9)
+    assert check.min_slack_nm > check.planned_slack_nm
+
+
+def test_fastest_law_holds_its_boxes_across_the_junctions_of_segments(robot):
+    """The stadium's lines and arcs meet with a jump of curvature: on a coarse grid (15 mm) the
+    law sampled finely next to every junction keeps the forces in the zonotope of the boxes it
+    was planned in (a junction is a grid point with the rows of both sides; inside an interval
+    the constant ``s''`` would meet the other side's curvature, missing by 4.7 N here)."""
+    from antibacklash.timing.forces import drive_boxes, zonotope
+
+    path = Path.stadium()
+    law = fastest_law(path, robot, RL, -40.0, 40.0, reserve=0.05, grid=60)
+    ref = path.sample(law, 2e-4)
+    near = np.min(np.abs(ref.s[:, None] - path.boundaries[None, 1:-1]), axis=1) < 0.01
+    dyn = path_dynamics(robot, path, ref.s[near])
+    b = dyn.force(ref.s_ddot[near], ref.s_dot[near])
+    lo, hi = drive_boxes(4, RL, -40.0, 40.0, reserve=0.05)
+    assert near.sum() > 100
+    for k in range(int(near.sum())):
+        F, h = zonotope(dyn.B[k], lo, hi)
+        assert np.max(F @ b[k] - h) < 0.01, dyn.s[k]
+
+
 @pytest.mark.slow
 @pytest.mark.parametrize("legs", [5, 6])
 def test_fastest_law_for_more_redundant_robots(legs):

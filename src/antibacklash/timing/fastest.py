@@ -5,7 +5,9 @@ r"""The fastest backlash-free time law within the motor limits (docs/design.md, 
 ``b = a s'' + c2 s'^2 + c0`` (:mod:`.along`) must lie in the zonotope of the drive boxes,
 ``F b <= h`` (:mod:`.forces`), which is a linear constraint on ``(s'', s'^2)``:
 ``(F a) s'' + (F c2) s'^2 + (F c0 - h) <= 0``, given to toppra as a canonical linear constraint.
-Each section between stops runs rest to rest. The result is a
+Each section between stops runs rest to rest. Every junction of segments inside a section is a
+grid point with the rows of both sides (the curvature jumps there), so that between grid points
+the law strays from the zonotope only by O(h^2) of the spacing h. The result is a
 :class:`~antibacklash.trajectory.Tabulated` law of constant-acceleration phases between grid
 points, usable wherever a law is.
 
@@ -75,16 +77,26 @@ def _section_law(robot, path, s0, s1, lo_seg, hi_seg, lo, hi, points, v_max, tim
     import toppra
 
     t0 = time.perf_counter()
-    grid = np.linspace(s0, s1, max(points, 3))
+    grid, joints, before = _section_grid(path, s0, s1, lo_seg, hi_seg, max(points, 3))
     dyn = path_dynamics(robot, path, grid, np.full(grid.size, lo_seg), np.full(grid.size, hi_seg))
+    # at a junction of segments the curvature (and an orientation rate) jumps: the point takes
+    # the rows of both sides, the end of the interval before it and the start of the one after
+    left = (path_dynamics(robot, path, grid[joints], np.full(joints.size, lo_seg), before)
+            if joints.size else None)
+    side = {int(k): i for i, k in enumerate(joints)}
     facets = [zonotope(dyn.B[k], lo, hi) for k in range(grid.size)]
-    rows = max(F.shape[0] for F, _ in facets)
+    rows = max(F.shape[0] * (2 if k in side else 1) for k, (F, _) in enumerate(facets))
     a = np.zeros((grid.size, rows))
     b = np.zeros((grid.size, rows))
     c = np.zeros((grid.size, rows))
     for k, (F, h) in enumerate(facets):
         m = F.shape[0]
         a[k, :m], b[k, :m], c[k, :m] = F @ dyn.a[k], F @ dyn.c2[k], F @ dyn.c0[k] - h
+        if k in side and left is not None:
+            i = side[k]
+            a[k, m:2 * m] = F @ left.a[i]
+            b[k, m:2 * m] = F @ left.c2[i]
+            c[k, m:2 * m] = F @ left.c0[i] - h
     constraints = [_toppra_constraint(a, b, c)]
     if v_max is not None:  # a path-speed cap: s'^2 <= v_max^2 at every grid point
         constraints.append(_speed_cap(grid.size, v_max))
@@ -107,6 +119,30 @@ def _section_law(robot, path, s0, s1, lo_seg, hi_seg, lo, hi, points, v_max, tim
     durations = np.where(v > 0, 2.0 * ds / np.where(v > 0, v, 1.0), 0.0)
     accelerations = np.where(ds > 0, (sd[1:] ** 2 - sd[:-1] ** 2) / (2.0 * ds), 0.0)
     return durations, accelerations, s1 - s0
+
+
+def _section_grid(path, s0, s1, lo_seg, hi_seg, points):
+    """The grid of a section: ``points`` evenly spaced from ``s0`` to ``s1`` (m), the point
+    nearest to each junction of segments inside the section moved onto it (a point inserted
+    where two junctions share a nearest point). Returns the grid, the indices of its junction
+    points and the segment before each."""
+    grid = np.linspace(s0, s1, points)
+    inner = [(float(path.boundaries[j]), j - 1) for j in range(lo_seg + 1, hi_seg + 1)]
+    taken = set()
+    extra = []
+    for s, _ in inner:
+        k = int(np.argmin(np.abs(grid - s)))
+        if 0 < k < points - 1 and k not in taken:
+            grid[k] = s
+            taken.add(k)
+        else:
+            extra.append(s)
+    if extra:
+        grid = np.union1d(grid, extra)
+    at = {s: seg for s, seg in inner}
+    joints = np.array([k for k, s in enumerate(grid) if float(s) in at], dtype=int)
+    before = np.array([at[float(grid[k])] for k in joints], dtype=int)
+    return grid, joints, before
 
 
 def _speed_cap(points: int, v_max: float):
@@ -144,7 +180,8 @@ def fastest_law(path, robot, rl, lb=None, ub=None, *, v_max: float | None = None
         Fraction of every drive box kept free for feedback (``drive_boxes``).
     grid : int, optional
         Grid points of the whole path (default :data:`DEFAULT_GRID`), shared by the sections in
-        proportion to their lengths.
+        proportion to their lengths; the point nearest to each junction of segments moves onto
+        it.
     timings : dict, optional
         Receives the seconds spent building the constraints and in toppra.
 
