@@ -91,3 +91,38 @@ def test_the_ranking_is_that_of_the_least_violation_distribution(shape):
     assert [p.energy for p in ranked] == [r[2] * 0.01 for r in ref]
     best = rank(Bs, bs, np.arange(k) * 0.01, 0.01, 0.5, lb, ub, best=True)[0]
     assert best.describe() == ranked[0].describe()
+
+
+def test_the_compiled_ranking_of_two_redundant_drives_is_the_least_violation_one():
+    """3 x 5 (a 5-RRR: r = 2, the compiled kernels' case): each pattern's feasible samples are
+    those where a linear programme in ``u`` (HiGHS, ``B u = b`` in the boxes) finds a point, and
+    its energy, least slack and first missing drive are those of ``distribute`` at every sample,
+    whose ``u`` is the least-violation point where the pattern cannot be kept (not ``u1``)."""
+    from scipy.optimize import linprog
+
+    from antibacklash.allocation.rule import slack, worst
+
+    m, n, k = 3, 5, 4
+    rng = np.random.default_rng(305)
+    B0, dB = rng.normal(size=(m, n)), rng.normal(size=(m, n)) * 0.05
+    b0, db = rng.normal(size=m) * 2.0, rng.normal(size=m)
+    Bs = np.array([B0 + j * dB for j in range(k)])
+    bs = np.array([b0 + j * db for j in range(k)])
+    lb, ub = np.full(n, -8.0), np.full(n, 8.0)
+    ranked = rank(Bs, bs, np.arange(k) * 0.01, 0.01, 0.5, lb, ub)
+    assert sum(not p.feasible for p in ranked) >= 3  # patterns missed at some samples
+    for p in ranked:
+        lo, hi = boxes_of(p.rl, lb, ub)
+        lp = [linprog(np.zeros(n), A_eq=B, b_eq=b, bounds=list(zip(lo, hi)), method="highs")
+              for B, b in zip(Bs, bs)]
+        assert p.feasible_samples == sum(res.status == 0 for res in lp), p.pattern
+        got = [distribute(B, b, p.rl, "optimal", lb, ub) for B, b in zip(Bs, bs)]
+        assert p.energy == pytest.approx(0.01 * sum(float(a.u @ a.u) for a in got), rel=1e-12)
+        least = min(float(slack(a.u, lo, hi).min()) for a in got)
+        assert p.min_slack == pytest.approx(0.0 if -1e-9 < least < 0.0 else least, abs=1e-9)
+        missed = [j for j, a in enumerate(got) if not a.feasible]
+        if missed:
+            drive = worst(got[missed[0]].u, lo, hi)[1] + 1
+            assert p.first_infeasible == (missed[0] * 0.01, drive)
+    best = rank(Bs, bs, np.arange(k) * 0.01, 0.01, 0.5, lb, ub, best=True)[0]
+    assert best.describe() == ranked[0].describe()

@@ -29,9 +29,9 @@ from ..errors import ArgumentError
 from . import _fast
 from .bounds import DriveBounds
 from .decomposition import complete_orthogonal_decomposition
-from .distribution import _limits, _optimal_on, distribute
+from .distribution import _limits, _optimal_on, _optimal_qp_into, distribute
 from .qp import ABSENT
-from .rule import boxes_of, min_norm_y2, qp_rows, slack, tolerance, worst
+from .rule import boxes_of, min_last, min_norm_y2, qp_rows, slack, tolerance, worst
 
 __all__ = ["SignPattern", "best_sign_pattern", "feed_forward", "sign_patterns"]
 
@@ -117,24 +117,22 @@ def feed_forward(robot, reference) -> tuple[np.ndarray, np.ndarray]:
 
 
 @njit(cache=True)
-def _along(Bs, bs, rl, lb, ub):
-    """``(feasible samples, first infeasible sample, its drive, min slack, sum ||u||^2,
-    sum ||u1||^2, ok)`` of the ``"optimal"`` distribution at every sample; ``ok`` False where
-    the compiled basis did not apply (a sample near a singularity)."""
+def _along_from(Bs, bs, rl, lb, ub, j0, count, first, drive, least, e, e1):
+    """:func:`_along` from sample ``j0`` on, with the sums so far: ``(feasible samples, first
+    infeasible sample, its drive, min slack, sum ||u||^2, sum ||u1||^2, ok, stop)``; ``stop`` is
+    the first sample (or -1) where the compiled QP in ``y2`` (``r >= 2``) found no point, whose
+    least-violation distribution the caller computes (:func:`_along`) before it goes on from
+    ``stop + 1``."""
     k = Bs.shape[0]
     n = Bs.shape[2]
     _, o_u, o_u1, o_nv, _, _, _ = _fast.layout(n)
     lo, hi = boxes_of(rl, lb, ub)
-    count = 0
-    first = -1
-    drive = -1
-    least = math.inf
-    e = 0.0
-    e1 = 0.0
-    for j in range(k):
+    for j in range(j0, k):
         out, ok, feasible, _v, at, _res = _fast.solve(Bs[j], bs[j], rl, lb, ub, _fast.OPTIMAL)
         if not ok:
-            return count, first, drive, least, e, e1, False
+            return count, first, drive, least, e, e1, False, -1
+        if not feasible and n - 3 >= 2:  # u = u1 there: not the rule's point
+            return count, first, drive, least, e, e1, True, j
         u = out[o_u:o_u1]
         u1 = out[o_u1:o_nv]
         for i in range(n):
@@ -149,7 +147,58 @@ def _along(Bs, bs, rl, lb, ub):
         for i in range(n):
             if rl[i] != 0.0 and s[i] < least:
                 least = s[i]
-    return count, first, drive, least, e, e1, True
+    return count, first, drive, least, e, e1, True, -1
+
+
+def _compiled(B, b, rl, lb, ub):
+    """``(ok, feasible, out)`` of the ``"optimal"`` distribution of a 3 x n ``B`` as
+    :func:`~.distribution.distribute` computes it: the compiled call (:func:`._fast.solve`) and,
+    with ``r >= 2`` where its QP in ``y2`` finds no point, the least violation on its basis
+    (:func:`~.distribution._optimal_qp_into`); ``ok`` False where the compiled basis does not
+    apply."""
+    out, ok, feasible, *_ = _fast.solve(B, b, rl, lb, ub, _fast.OPTIMAL)
+    n = B.shape[1]
+    if ok and not feasible and n - 3 >= 2:
+        feasible = _optimal_qp_into(out, n)[0]
+    return bool(ok), bool(feasible), out
+
+
+def _along(Bs, bs, rl, lb, ub, until_infeasible: bool = False):
+    """``(feasible samples, first infeasible sample, its drive, min slack, sum ||u||^2,
+    sum ||u1||^2, ok)`` of the ``"optimal"`` distribution at every sample of a 3 x n
+    feed-forward, each sample's ``u`` that of :func:`~.distribution.distribute`: the compiled
+    loop (:func:`_along_from`) and, at a sample where the QP in ``y2`` of ``r >= 2`` redundant
+    drives finds no point, the least-violation distribution (:func:`_compiled`). ``ok`` False
+    where the compiled basis did not apply (a sample near a singularity).
+    ``until_infeasible``: stop at the first infeasible sample (the sums then cover the samples
+    up to it)."""
+    n = Bs.shape[2]
+    _, o_u, o_u1, o_nv, _, _, _ = _fast.layout(n)
+    lo, hi = boxes_of(rl, lb, ub)
+    count, first, drive, least, e, e1, j = 0, -1, -1, math.inf, 0.0, 0.0, 0
+    while True:
+        count, first, drive, least, e, e1, ok, stop = _along_from(
+            Bs, bs, rl, lb, ub, j, count, first, drive, least, e, e1)
+        if not ok or stop < 0:
+            return count, first, drive, least, e, e1, ok
+        ok, feasible, out = _compiled(Bs[stop], bs[stop], rl, lb, ub)
+        if not ok:  # pragma: no cover - _along_from took this basis
+            return count, first, drive, least, e, e1, False
+        u, u1 = out[o_u:o_u1], out[o_u1:o_nv]
+        for i in range(n):  # the kernel's order of the sums
+            e += u[i] * u[i]
+            e1 += u1[i] * u1[i]
+        if feasible:
+            count += 1
+        elif first < 0:
+            first, drive = stop, worst(u, lo, hi)[1]
+        s = slack(u, lo, hi)
+        for i in range(n):
+            if rl[i] != 0.0 and s[i] < least:
+                least = s[i]
+        if until_infeasible and not feasible:
+            return count, first, drive, least, e, e1, True
+        j = stop + 1
 
 
 def _admissible(u1: np.ndarray, N: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> bool:
@@ -176,10 +225,9 @@ def _admissible(u1: np.ndarray, N: np.ndarray, lo: np.ndarray, hi: np.ndarray) -
 
 
 def _least_worst(u1: np.ndarray, N: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> np.ndarray:
-    """The ``y2`` of least worst violation of the boxes (one linear programme, HiGHS); zeros where
-    no bounded drive moves with ``y2`` or HiGHS gives no point."""
-    from scipy.optimize import linprog
-
+    """The ``y2`` of least worst violation of the boxes (one linear programme, HiGHS as
+    ``linprog`` calls it: :func:`~.rule.min_last`); zeros where no bounded drive moves with
+    ``y2`` or HiGHS gives no point."""
     r = N.shape[1]
     Nr, up, low, _scale = qp_rows(u1, N, lo, hi)
     flo, fup = low > -ABSENT, up < ABSENT
@@ -189,13 +237,10 @@ def _least_worst(u1: np.ndarray, N: np.ndarray, lo: np.ndarray, hi: np.ndarray) 
     a_ub = np.vstack([np.hstack([Nr[fup], -np.ones((int(fup.sum()), 1))]),
                       np.hstack([-Nr[flo], -np.ones((int(flo.sum()), 1))])])
     b_ub = np.concatenate([up[fup], -low[flo]])
-    cost = np.zeros(r + 1)
-    cost[-1] = 1.0
-    res = linprog(cost, A_ub=a_ub, b_ub=b_ub, bounds=[(None, None)] * r + [(0.0, None)],
-                  method="highs")
-    if res.status != 0 or res.x is None or not np.isfinite(res.x).all():
+    got = min_last(a_ub, b_ub)
+    if got is None or not np.isfinite(got[0]).all():
         return np.zeros(r)
-    return np.asarray(res.x[:r], dtype=float)
+    return np.asarray(got[0][:r], dtype=float)
 
 
 def _basis(B: np.ndarray, b: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -216,9 +261,8 @@ def _reachable(B: np.ndarray, pattern: np.ndarray, N: np.ndarray | None = None) 
             N = _basis(B, np.zeros(m))[1]
         lo, hi = boxes_of(pattern.astype(float), lb, ub)
         return _admissible(np.zeros(n), N, lo, hi)
-    out, ok, feasible, *_ = _fast.solve(B, np.zeros(3), pattern.astype(float), lb, ub,
-                                        _fast.OPTIMAL)
-    return bool(ok and feasible)
+    ok, feasible, _ = _compiled(B, np.zeros(3), pattern.astype(float), lb, ub)
+    return ok and feasible
 
 
 def sign_patterns(robot, reference, margin: float = 1.0, lb=None, ub=None) -> list[SignPattern]:
@@ -321,15 +365,16 @@ def rank(Bs, bs, t, period: float, margin: float, lb, ub, best: bool = False
         rl = margin * pattern
         if redundant and not _reachable(Bs[0], pattern, None if start is None else start[1]):
             if compiled:
-                got = _fast.solve(Bs[0], bs[0], rl, lb, ub, _fast.OPTIMAL)
-                meets = got[1] and got[2]
+                meets = all(_compiled(Bs[0], bs[0], rl, lb, ub)[:2])
             else:
                 assert start is not None  # the general path's basis at the start
                 meets = _admissible(start[0], start[1], *boxes_of(rl, lb, ub))
             if not meets:
                 continue
-        count, first, drive, least, e, e1, ok = (_along(Bs, bs, rl, lb, ub) if compiled
+        count, first, drive, least, e, e1, ok = (_along(Bs, bs, rl, lb, ub, best) if compiled
                                                  else (0, -1, -1, 0.0, 0.0, 0.0, False))
+        if ok and best and count != samples:
+            continue  # dropped at its first infeasible sample
         if not ok:
             if compiled:
                 count, first, drive, least, e, e1 = _along_general(Bs, bs, rl, lb, ub)

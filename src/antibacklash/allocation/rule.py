@@ -510,6 +510,119 @@ def min_norm_y2(u1, N, lo, hi):
     return y, False
 
 
+class _MinLast:
+    """The linear programme ``min x_last`` s.t. ``A x <= b``, ``x_last >= 0``, the other entries
+    free, solved as ``scipy.optimize.linprog(c, A_ub=A, b_ub=b, bounds=..., method="highs")``
+    solves it, without its per-call parsing and option checks: the same HiGHS (SciPy's), the
+    same options (presolve on, dual simplex, no output), the same column-wise matrix (zeros
+    dropped), one solver cleared to its fresh state for every programme (``clear``: no basis
+    carried over) and the same check of the result, so the point and the row duals are those of
+    ``linprog`` bit for bit. Where SciPy's HiGHS module is
+    not as expected, ``linprog`` itself is called."""
+
+    def __init__(self):
+        self.core = None
+        try:
+            import scipy.optimize._highspy._core as core  # SciPy's HiGHS, as linprog calls it
+
+            options = core.HighsOptions()
+            options.presolve = "on"
+            options.highs_debug_level = core.HighsDebugLevel.kHighsDebugLevelNone
+            options.log_to_console = False
+            options.output_flag = False
+            options.simplex_strategy = core.simplex_constants.SimplexStrategy.kSimplexStrategyDual
+            self.options, self.optimal, self.inf = (options, core.HighsModelStatus.kOptimal,
+                                                    core.kHighsInf)
+            self.highs = core._Highs()
+            self.core = core
+        except (ImportError, AttributeError, TypeError):  # pragma: no cover - another SciPy
+            self.core = None
+
+    def __call__(self, A: np.ndarray, b: np.ndarray):
+        """``(x, duals)`` of the programme (``duals`` the rows' multipliers, linprog's
+        ``ineqlin.marginals``), or None where linprog's status would not be 0."""
+        rows, cols = A.shape
+        if self.core is None:
+            return self._linprog(A, b)
+        core = self.core
+        lp = core.HighsLp()
+        lp.num_col_ = cols
+        lp.num_row_ = rows
+        lp.a_matrix_.num_col_ = cols
+        lp.a_matrix_.num_row_ = rows
+        lp.a_matrix_.format_ = core.MatrixFormat.kColwise
+        cost = np.zeros(cols)
+        cost[-1] = 1.0
+        lower = np.full(cols, -self.inf)
+        lower[-1] = 0.0
+        lp.col_cost_ = cost
+        lp.col_lower_ = lower
+        lp.col_upper_ = np.full(cols, self.inf)
+        lp.row_lower_ = np.full(rows, -self.inf)
+        rhs = np.array(b, dtype=float)
+        infs = np.isinf(rhs)
+        rhs[infs] = np.sign(rhs[infs]) * self.inf
+        lp.row_upper_ = rhs
+        At = A.T  # column-wise, the nonzeros of each column by increasing row
+        nz = At != 0.0
+        lp.a_matrix_.start_ = np.concatenate([[0], np.cumsum(nz.sum(axis=1))]).astype(np.int32)
+        lp.a_matrix_.index_ = np.nonzero(nz)[1].astype(np.int32)
+        lp.a_matrix_.value_ = At[nz]
+        highs = self.highs
+        highs.clear()  # a fresh solver: no basis, solution or option of the last programme
+        if highs.passOptions(self.options) == core.HighsStatus.kError or \
+                highs.passModel(lp) == core.HighsStatus.kError or \
+                highs.run() == core.HighsStatus.kError or highs.getModelStatus() != self.optimal:
+            return None
+        solution = highs.getSolution()
+        x = np.array(solution.col_value)
+        slack = rhs - np.asarray(solution.row_value)
+        fun = highs.getInfo().objective_function_value
+        # linprog's check of the result (scipy.optimize._linprog_util._check_result, tol 1e-9)
+        tol = math.sqrt(1e-9) * 10
+        if np.isnan(x).any() or np.isnan(fun) or np.isnan(slack).any() or x[-1] < -tol or \
+                (slack < -tol).any():
+            return None
+        return x, np.array(solution.row_dual)
+
+    @staticmethod
+    def _linprog(A, b):
+        from scipy.optimize import linprog
+
+        cols = A.shape[1]
+        cost = np.zeros(cols)
+        cost[-1] = 1.0
+        res = linprog(cost, A_ub=A, b_ub=b, bounds=[(None, None)] * (cols - 1) + [(0.0, None)],
+                      method="highs")
+        if res.status != 0 or res.x is None:
+            return None
+        return np.asarray(res.x, dtype=float), np.asarray(res.ineqlin.marginals, dtype=float)
+
+
+_MIN_LAST: list = []  # the one _MinLast, made on first use
+
+
+def min_last(A: np.ndarray, b: np.ndarray):
+    """``min x_last`` s.t. ``A x <= b``, ``x_last >= 0`` (:class:`_MinLast`): ``(x, duals)`` as
+    ``linprog(method="highs")`` gives them, or None where its status is not 0.
+
+    Parameters
+    ----------
+    A : numpy.ndarray, shape (k, c)
+        Rows of the inequalities.
+    b : numpy.ndarray, shape (k,)
+        Their right-hand sides.
+
+    Returns
+    -------
+    tuple of numpy.ndarray or None
+        The point (c,) and the rows' multipliers (k,, <= 0).
+    """
+    if not _MIN_LAST:
+        _MIN_LAST.append(_MinLast())
+    return _MIN_LAST[0](np.ascontiguousarray(A, dtype=float), b)
+
+
 def optimal_y2_qp(u1: np.ndarray, N: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> np.ndarray:
     r"""The ``"optimal"`` rule for ``n - rank > 1`` redundant drives: the minimum-norm ``y2`` of
     least violation.
@@ -521,10 +634,11 @@ def optimal_y2_qp(u1: np.ndarray, N: np.ndarray, lo: np.ndarray, hi: np.ndarray)
 
     Infeasible case, lexicographic least violation: write every bound as
     ``g_j(y2) = alpha_j + beta_j^T y2 <= 0`` (``g_j`` its violation). The linear program
-    ``min t`` s.t. ``g_j <= t``, ``t >= 0`` (SciPy, HiGHS) gives the least worst violation ``t*``;
-    the bounds with a nonzero multiplier must be missed by ``t*`` and are fixed at the level
-    ``g_j <= t*``; the linear program is repeated for the others until their level is 0. Then
-    ``min ||y2||^2`` s.t. ``g_j <= level_j`` (DAQP) gives the minimum-norm ``y2`` among those.
+    ``min t`` s.t. ``g_j <= t``, ``t >= 0`` (SciPy's HiGHS, :func:`min_last`) gives the least
+    worst violation ``t*``; the bounds with a nonzero multiplier must be missed by ``t*`` and are
+    fixed at the level ``g_j <= t*``; the linear program is repeated for the others until their
+    level is 0. Then ``min ||y2||^2`` s.t. ``g_j <= level_j`` (DAQP)
+    gives the minimum-norm ``y2`` among those.
     """
     r = N.shape[1]
     N = np.ascontiguousarray(N)
@@ -540,30 +654,26 @@ def optimal_y2_qp(u1: np.ndarray, N: np.ndarray, lo: np.ndarray, hi: np.ndarray)
     flo = low > -ABSENT
     fup = up < ABSENT
 
-    from scipy.optimize import linprog
-
     # g_j(y2) = alpha_j + beta_j y2 <= 0: rows -N y2 <= -low and N y2 <= up.
     beta = np.vstack([-Nr[flo], Nr[fup]])
     alpha = np.concatenate([low[flo], -up[fup]])
     m = beta.shape[0]
     level = np.full(m, np.nan)  # nan: not fixed yet
-    cost = np.zeros(r + 1)
-    cost[-1] = 1.0
-    bounds = [(None, None)] * r + [(0.0, None)]
     y_lp = np.zeros(r)
     for _ in range(m):
         free = np.isnan(level)
         A_ub = np.hstack([beta, -free[:, None].astype(float)])
         b_ub = np.where(free, 0.0, np.nan_to_num(level)) - alpha
-        res = linprog(cost, A_ub=A_ub, b_ub=b_ub, bounds=bounds, method="highs")
-        if res.status != 0 or res.x is None or not np.isfinite(res.x).all():
+        got = min_last(A_ub, b_ub)  # linprog(method="highs"), bit for bit
+        if got is None or not np.isfinite(got[0]).all():
             break
-        y_lp = np.asarray(res.x[:r], dtype=float)
-        t = float(res.x[-1])
+        x, marginals = got
+        y_lp = np.asarray(x[:r], dtype=float)
+        t = float(x[-1])
         if t <= 1e-13 * scale:
             level[free] = 0.0
             break
-        duals = np.abs(res.ineqlin.marginals)
+        duals = np.abs(marginals)
         critical = free & (duals > 1e-9 * max(1.0, float(duals.max())))
         if not critical.any():
             critical = free

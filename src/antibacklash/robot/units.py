@@ -20,6 +20,13 @@ texts are exactly those written for it before. :func:`effort_key` renames one ke
 :func:`in_effort_units`); :func:`canonical_key` and :func:`canonical_document` read any of the
 three forms back (the report, the sweep figure and every reader of a summary accept them all)
 and say which unit the document was written in.
+
+What the user wrote is never rewritten: a robot named ``torque-bench``, a file
+``robots/N m test.toml`` or a command line keeps its text in every output. A document's values
+under :data:`VERBATIM_KEYS` (``name``, ``file``, ``command``, ...) stay as they are, and
+:func:`verbatim_texts` collects them; :func:`in_effort_units` leaves every occurrence of the texts
+it is given in ``keep`` as written, and the output folder passes those of the documents it wrote
+(so the robot's name stays in summary.md and the figures alike).
 """
 
 from __future__ import annotations
@@ -29,11 +36,18 @@ from typing import Any
 
 from .interface import effort_unit, effort_unit_of
 
-__all__ = ["EFFORT_UNITS", "canonical_document", "canonical_key", "effort_document",
-           "effort_key", "effort_unit", "effort_unit_of", "in_effort_units"]
+__all__ = ["EFFORT_UNITS", "VERBATIM_KEYS", "canonical_document", "canonical_key",
+           "effort_document", "effort_key", "effort_unit", "effort_unit_of", "in_effort_units",
+           "verbatim_texts"]
 
 #: The effort units of outputs: revolute drives, prismatic drives, both kinds.
 EFFORT_UNITS = ("N m", "N", "N m or N")
+
+#: Keys of a document whose string values (and those of lists and tables under them) are the
+#: user's own text, never rewritten: names, files and folders, command lines, scenario sources.
+VERBATIM_KEYS = frozenset({"name", "robot", "file", "files", "source", "scenario", "path",
+                           "command", "out", "folder", "inputs", "results", "figures", "urdf",
+                           "mjcf", "label"})
 
 # unit -> (key token for "nm", key token for "Nm", word for "torque")
 _KEY_TOKENS = {"N m": ("nm", "Nm", "torque"), "N": ("n", "N", "force"),
@@ -122,14 +136,15 @@ _TEXT = re.compile(
     r"|(?P<word>\b[Tt]orques?\b)")
 
 
-def in_effort_units(text: str, unit: str) -> str:
+def in_effort_units(text: str, unit: str, keep=()) -> str:
     """A text written for revolute drives, in the effort unit ``unit``.
 
     For ``"N"``: ``N m`` -> ``N`` (``N m/s`` -> ``N/s``), ``N m/rad`` (a stiffness) -> ``N/m``,
     ``(N m)²`` -> ``N²``, ``N²m²s`` -> ``N²s``, the word torque -> force, and a key such as
     ``min_margin_nm`` -> ``min_margin_n`` (:func:`effort_key`); for ``"N m or N"`` each becomes
     both (``N m or N``, the word effort). ``"N m"`` leaves the text as it is, and so does a second
-    application.
+    application. Every occurrence of a text of ``keep`` (a robot's name, a file, a label) stays as
+    written.
 
     Parameters
     ----------
@@ -137,6 +152,8 @@ def in_effort_units(text: str, unit: str) -> str:
         A header, a label, a line, a Markdown summary.
     unit : str
         One of :data:`EFFORT_UNITS`.
+    keep : iterable of str, optional
+        The user's texts within ``text`` (:func:`verbatim_texts`), left as they are.
 
     Returns
     -------
@@ -145,37 +162,96 @@ def in_effort_units(text: str, unit: str) -> str:
     _check(unit)
     if unit == "N m":
         return text
+    kept = _kept(keep, text)
+    if kept is None:
+        return _TEXT.sub(lambda m: _swap(m, unit), text)
+    parts = kept.split(text)  # the user's texts at the odd places
+    return "".join(p if i % 2 else _TEXT.sub(lambda m: _swap(m, unit), p)
+                   for i, p in enumerate(parts))
+
+
+def _kept(keep, text: str):
+    """A pattern matching the texts of ``keep`` that occur in ``text`` and that the rewrite
+    would change (the longest first, one group), or None where none does."""
+    found = sorted({k for k in keep if isinstance(k, str) and k and k in text
+                    and _TEXT.search(k)}, key=len, reverse=True)
+    if not found:
+        return None
+    return re.compile("(" + "|".join(re.escape(k) for k in found) + ")")
+
+
+def _swap(m: re.Match, unit: str) -> str:
+    """The replacement of one match of :data:`_TEXT` in ``unit`` (not ``"N m"``)."""
     both = unit != "N"
-
-    def swap(m: re.Match) -> str:
-        s = m.group(0)
-        if m.group("id"):
-            return effort_key(s, unit)
-        if m.group("stiff"):
-            return "N m/rad or N/m" if both else "N/m"
-        if m.group("rate"):
-            return "N m/s or N/s" if both else "N/s"
-        if m.group("sq"):
-            p = m.group("p")
-            return f"(N m){p} or N{p}" if both else f"N{p}"
-        if m.group("energy"):
-            plain = {"N²m²s": ("N²m²s", "N²s"), "N^2 m^2 s": ("N^2 m^2 s", "N^2 s")}
-            key = "N²m²s" if s.startswith("N²") else "N^2 m^2 s" if s.startswith("N^2") else ""
-            a, b = plain.get(key, ("N$^2$ m$^2$ s", "N$^2$ s"))
-            return f"{a} or {b}" if both else b
-        if m.group("nm"):
-            return "N m or N" if both else "N"
-        word = "effort" if both else "force"
-        word = word.capitalize() if s[0] == "T" else word
-        return word + ("s" if s.endswith("s") else "")
-
-    return _TEXT.sub(swap, text)
+    s = m.group(0)
+    if m.group("id"):
+        return effort_key(s, unit)
+    if m.group("stiff"):
+        return "N m/rad or N/m" if both else "N/m"
+    if m.group("rate"):
+        return "N m/s or N/s" if both else "N/s"
+    if m.group("sq"):
+        p = m.group("p")
+        return f"(N m){p} or N{p}" if both else f"N{p}"
+    if m.group("energy"):
+        plain = {"N²m²s": ("N²m²s", "N²s"), "N^2 m^2 s": ("N^2 m^2 s", "N^2 s")}
+        key = "N²m²s" if s.startswith("N²") else "N^2 m^2 s" if s.startswith("N^2") else ""
+        a, b = plain.get(key, ("N$^2$ m$^2$ s", "N$^2$ s"))
+        return f"{a} or {b}" if both else b
+    if m.group("nm"):
+        return "N m or N" if both else "N"
+    word = "effort" if both else "force"
+    word = word.capitalize() if s[0] == "T" else word
+    return word + ("s" if s.endswith("s") else "")
 
 
-def effort_document(doc, unit: str):
+def verbatim_texts(doc) -> set[str]:
+    """The user's texts of a document: every string under a key of :data:`VERBATIM_KEYS`, at any
+    depth (the robot's name, the scenario's file, the command line), for ``keep`` of
+    :func:`in_effort_units`.
+
+    Parameters
+    ----------
+    doc : dict, list or scalar
+        Plain types, nested.
+
+    Returns
+    -------
+    set of str
+    """
+    found: set[str] = set()
+
+    def strings(d):
+        if isinstance(d, str):
+            found.add(d)
+        elif isinstance(d, dict):
+            for v in d.values():
+                strings(v)
+        elif isinstance(d, (list, tuple)):
+            for v in d:
+                strings(v)
+
+    def walk(d):
+        if isinstance(d, dict):
+            for k, v in d.items():
+                if k in VERBATIM_KEYS:
+                    strings(v)
+                else:
+                    walk(v)
+        elif isinstance(d, (list, tuple)):
+            for v in d:
+                walk(v)
+
+    walk(doc)
+    return found
+
+
+def effort_document(doc, unit: str, keep=()):
     """A document (summary, plan, row of results) as it is written for drives of ``unit``: every
     key through :func:`effort_key`, every sentence (a string holding a space) through
-    :func:`in_effort_units`; numbers, identifiers and file names stay.
+    :func:`in_effort_units`; numbers, identifiers and file names stay, and so do the user's texts:
+    the strings under :data:`VERBATIM_KEYS` (their tables' keys are renamed as any) and, within
+    sentences, every text of them or of ``keep``.
 
     Parameters
     ----------
@@ -183,6 +259,9 @@ def effort_document(doc, unit: str):
         Plain types (JSON-ready), nested.
     unit : str
         One of :data:`EFFORT_UNITS`.
+    keep : iterable of str, optional
+        More of the user's texts to leave as they are (a robot's name the document does not
+        hold).
 
     Returns
     -------
@@ -192,14 +271,19 @@ def effort_document(doc, unit: str):
     _check(unit)
     if unit == "N m":
         return doc
-    if isinstance(doc, dict):
-        return {effort_key(k, unit) if isinstance(k, str) else k: effort_document(v, unit)
-                for k, v in doc.items()}
-    if isinstance(doc, (list, tuple)):
-        return type(doc)(effort_document(v, unit) for v in doc)
-    if isinstance(doc, str) and " " in doc:
-        return in_effort_units(doc, unit)
-    return doc
+    kept = verbatim_texts(doc) | {k for k in keep if isinstance(k, str)}
+
+    def write(d, verbatim: bool):
+        if isinstance(d, dict):
+            return {effort_key(k, unit) if isinstance(k, str) else k:
+                    write(v, verbatim or k in VERBATIM_KEYS) for k, v in d.items()}
+        if isinstance(d, (list, tuple)):
+            return type(d)(write(v, verbatim) for v in d)
+        if isinstance(d, str) and " " in d and not verbatim:
+            return in_effort_units(d, unit, kept)
+        return d
+
+    return write(doc, False)
 
 
 def canonical_document(doc) -> tuple[Any, str]:
