@@ -10,6 +10,11 @@ the default robot's ratio shows that nothing regressed). Both must rank the same
 the same order with the same energies; the script checks that and prints the median time of
 each (seconds) and their ratio.
 
+The column "rank, linprog" is the study as it is with its least-violation linear programmes
+solved through ``scipy.optimize.linprog`` (as they were before
+:func:`antibacklash.allocation.rule.min_last` called SciPy's HiGHS directly): the same process,
+the same results (checked), the time before and after.
+
 Two problems: the default 4-RRR along the default path (3 x 4, every sample), and the eight-leg
 Stewart platform of ``examples/scenario_stewart.toml`` (6 x 8, r = 2) on every ``--stride``-th
 sample of its path (a reduced count, so that the run stays under a minute).
@@ -30,7 +35,7 @@ from pathlib import Path
 
 import numpy as np
 
-from antibacklash.allocation import _fast, distribute
+from antibacklash.allocation import _fast, distribute, rule
 from antibacklash.allocation.distribution import _limits
 from antibacklash.allocation.patterns import _along, _along_general, feed_forward, rank
 
@@ -71,6 +76,19 @@ def reference_rank(Bs, bs, t, period, margin, lb, ub):
     return sorted(found)
 
 
+def _through_linprog(f):
+    """``f()`` with the least-violation linear programmes solved by ``scipy.optimize.linprog``
+    (the fallback of :class:`~antibacklash.allocation.rule._MinLast`)."""
+    saved = list(rule._MIN_LAST)
+    slow = rule._MinLast()
+    slow.core = None
+    rule._MIN_LAST[:] = [slow]
+    try:
+        return f()
+    finally:
+        rule._MIN_LAST[:] = saved
+
+
 def _problem(scenario: str | None, stride: int):
     """The feed-forward of a scenario's path (read as ``antibacklash signs`` reads it: without
     its own requirement), every ``stride``-th sample."""
@@ -106,8 +124,9 @@ def main(argv=None) -> int:
     parser.add_argument("--stride", type=int, default=100, help="Stewart: every k-th sample")
     args = parser.parse_args(argv)
     print(f"python {platform.python_version()}, {platform.machine()}, median of {args.repeat}")
-    print("| problem | samples | patterns kept | reference [s] | rank [s] | ratio |")
-    print("|---|---|---|---|---|---|")
+    print("| problem | samples | patterns kept | reference [s] | rank, linprog [s] | rank [s] | "
+          "ratio to reference | ratio to linprog |")
+    print("|---|---|---|---|---|---|---|---|")
     same = True
     for name, scenario, stride in (("4-RRR (default)", None, 1),
                                    ("Stewart 6 x 8", "examples/scenario_stewart.toml",
@@ -115,13 +134,16 @@ def main(argv=None) -> int:
         prob = _problem(scenario, stride)
         rank(*prob)  # compile and warm up
         t_ref, ref = _median(lambda p=prob: reference_rank(*p), args.repeat)
+        t_lp, old = _median(lambda p=prob: _through_linprog(lambda: rank(*p)), args.repeat)
         t_new, new = _median(lambda p=prob: rank(*p), args.repeat)
-        assert isinstance(ref, list) and isinstance(new, list)
+        assert isinstance(ref, list) and isinstance(new, list) and isinstance(old, list)
         ok = [tuple(p.pattern) for p in new] == [r[3] for r in ref] and all(
             p.energy == r[4] and p.feasible_samples == r[5] for p, r in zip(new, ref))
+        ok &= [p.describe() for p in new] == [p.describe() for p in old]
         same &= ok
-        print(f"| {name} | {len(prob[0])} | {len(new)} | {t_ref:.3f} | {t_new:.3f} | "
-              f"{t_ref / t_new:.1f}x |" + ("" if ok else " RESULTS DIFFER"))
+        print(f"| {name} | {len(prob[0])} | {len(new)} | {t_ref:.3f} | {t_lp:.3f} | "
+              f"{t_new:.3f} | {t_ref / t_new:.1f}x | {t_lp / t_new:.1f}x |"
+              + ("" if ok else " RESULTS DIFFER"))
     return 0 if same else 1
 
 

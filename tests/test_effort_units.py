@@ -76,6 +76,21 @@ def test_a_document_round_trips_and_a_revolute_one_is_untouched():
     assert canonical_document(doc) == (doc, "N m")
 
 
+def test_the_users_texts_are_never_rewritten():
+    name, path = "torque N m rig", "runs/torque_nm test/robot N m.toml"
+    doc = {"robot": {"name": name, "peak_torque_nm": 1.0}, "scenario": {"source": path},
+           "provenance": {"command": f"antibacklash run '{path}'"},
+           "claims": [{"claim": f"{name}: peak torque 3 N m; min_margin_nm 0 ({path})"}]}
+    written = effort_document(doc, "N")
+    assert written["robot"] == {"name": name, "peak_force_n": 1.0}
+    assert written["scenario"] == doc["scenario"] and written["provenance"] == doc["provenance"]
+    assert written["claims"][0]["claim"] == f"{name}: peak force 3 N; min_margin_n 0 ({path})"
+    text = f"# {name}\n\nrobot `{path}`: torques in N m"
+    assert in_effort_units(text, "N", {name, path}) == f"# {name}\n\nrobot `{path}`: forces in N"
+    assert in_effort_units(text, "N", {"N"}) == in_effort_units(text, "N")  # nothing to keep
+    assert in_effort_units(text, "N m", {name}) == text
+
+
 def test_figure_texts_follow_the_unit():
     from matplotlib.figure import Figure
 
@@ -87,14 +102,20 @@ def test_figure_texts_follow_the_unit():
     ax.set_ylabel("$u_{1}$ [N m]")
     ax.legend()
     fig.suptitle("Drive torques")
-    figure_units(fig, "N")
+    ax.set_title("torque N m rig")
+    figure_units(fig, "N", {"torque N m rig"})
     assert ax.get_ylabel() == "$u_{1}$ [N]" and fig.get_suptitle() == "Drive forces"
+    assert ax.get_title() == "torque N m rig"
     assert [t.get_text() for t in ax.get_legend().get_texts()] == ["feed-forward force"]
 
 
 # ------------------------------------------------------------------- every command, 4-PRR
-_SCENARIO = f"""
-robot = "{(EXAMPLES / 'robots' / '4-PRR.toml').as_posix()}"
+# the user's own texts: a robot name and a file that hold "torque" and "N m", kept as written
+_NAME = "4-PRR torque N m rig"
+_ROBOT_FILE = "torque N m robots/4-PRR_nm.toml"
+
+_SCENARIO = """
+robot = "ROBOT"
 period = 0.001
 rl_margin = 5.0                 # N
 ub = 400.0
@@ -132,8 +153,14 @@ def prismatic(tmp_path_factory):
     from antibacklash.studies.sweep import load_sweep, run_sweep
 
     root = tmp_path_factory.mktemp("prr")
+    robot = root / _ROBOT_FILE
+    robot.parent.mkdir()
+    table = (EXAMPLES / "robots" / "4-PRR.toml").read_text()
+    urdf = (EXAMPLES / "robots" / "4-PRR.urdf").as_posix()
+    robot.write_text(table.replace('name = "4-PRR"', f'name = "{_NAME}"')
+                     .replace('file = "4-PRR.urdf"', f'file = "{urdf}"'))
     scenario = root / "scenario.toml"
-    scenario.write_text(_SCENARIO)
+    scenario.write_text(_SCENARIO.replace("ROBOT", robot.as_posix()))
     out = {name: root / name for name in ("run", "signs", "plan", "backlash", "sweep")}
     assert main(["-q", "run", str(scenario), "--out", str(out["run"])]) == 0
     assert main(["-q", "signs", str(scenario), "--out", str(out["signs"])]) == 0
@@ -157,13 +184,20 @@ def test_prismatic_outputs_say_n_and_never_n_m(prismatic):
     files = [p for folder in prismatic.values() for p in folder.rglob("*")
              if p.suffix in (".json", ".md", ".csv", ".html", ".toml")]
     assert len(files) > 20
+    named = []  # the files that name the robot: by its own name, never a rewritten one
     for file in files:
         text = file.read_text()
+        named += [file.name] if _NAME in text else []
+        assert "4-PRR force N rig" not in text and "force N robots" not in text, file
+        text = text.replace(_NAME, "").replace(_ROBOT_FILE, "")
         if file.suffix == ".html":  # its embedded figures are base64: only the words count
             text = re.sub(r"data:image/[a-z]+;base64,[A-Za-z0-9+/=]+", "", text)
         found = sorted(set(_REVOLUTE.findall(text)))
         assert not found, f"{file}: {found}"
+    assert {"summary.json", "summary.md", "signs.json", "result.json"} <= set(named), named
     run = json.loads((prismatic["run"] / "summary.json").read_text())
+    assert run["robot"]["name"] == _NAME
+    assert json.loads((prismatic["signs"] / "signs.json").read_text())["robot"] == _NAME
     assert {"peak_force_n", "min_margin_n"} <= set(run["runs"][0])
     assert run["runs"][0]["min_margin_n"] >= 0 and len(run["runs"][0]["peak_force_n"]) == 4
     md = (prismatic["run"] / "summary.md").read_text()

@@ -25,6 +25,7 @@ from __future__ import annotations
 
 import math
 from ctypes import c_int
+from typing import Any
 
 import numpy as np
 from numba import njit
@@ -520,8 +521,8 @@ class _MinLast:
     ``linprog`` bit for bit. Where SciPy's HiGHS module is
     not as expected, ``linprog`` itself is called."""
 
-    def __init__(self):
-        self.core = None
+    def __init__(self) -> None:
+        self.core: Any = None
         try:
             import scipy.optimize._highspy._core as core  # SciPy's HiGHS, as linprog calls it
 
@@ -534,6 +535,7 @@ class _MinLast:
             self.options, self.optimal, self.inf = (options, core.HighsModelStatus.kOptimal,
                                                     core.kHighsInf)
             self.highs = core._Highs()
+            self.shapes: dict = {}
             self.core = core
         except (ImportError, AttributeError, TypeError):  # pragma: no cover - another SciPy
             self.core = None
@@ -542,8 +544,44 @@ class _MinLast:
         """``(x, duals)`` of the programme (``duals`` the rows' multipliers, linprog's
         ``ineqlin.marginals``), or None where linprog's status would not be 0."""
         rows, cols = A.shape
-        if self.core is None:
-            return self._linprog(A, b)
+        if self.core is None or not (np.isfinite(A).all() and np.isfinite(b).all()):
+            return self._linprog(A, b)  # (which names what is not finite)
+        core = self.core
+        fixed = self.shapes.get((rows, cols))
+        if fixed is None:
+            fixed = self._fixed(rows, cols)
+        lp, cost, lower, upper, row_lower = fixed
+        lp.col_cost_ = cost
+        lp.col_lower_ = lower
+        lp.col_upper_ = upper
+        lp.row_lower_ = row_lower
+        lp.row_upper_ = b
+        # column-wise, the nonzeros of each column by increasing row (scipy.sparse.csc_array)
+        flat = A.T.ravel()
+        at = np.flatnonzero(flat)
+        lp.a_matrix_.start_ = np.searchsorted(at, np.arange(0, rows * (cols + 1), rows)
+                                              ).astype(np.int32)
+        lp.a_matrix_.index_ = (at % rows).astype(np.int32)
+        lp.a_matrix_.value_ = flat[at]
+        highs = self.highs
+        highs.clear()  # a fresh solver: no basis, solution or option of the last programme
+        if highs.passOptions(self.options) == core.HighsStatus.kError or \
+                highs.passModel(lp) == core.HighsStatus.kError or \
+                highs.run() == core.HighsStatus.kError or highs.getModelStatus() != self.optimal:
+            return None
+        solution = highs.getSolution()
+        x = np.array(solution.col_value)
+        slack = b - np.array(solution.row_value)
+        # linprog's check of the result (scipy.optimize._linprog_util._check_result, tol 1e-9;
+        # the objective x_last is finite where x is)
+        tol = math.sqrt(1e-9) * 10
+        if not np.isfinite(x).all() or np.isnan(slack).any() or x[-1] < -tol or \
+                (slack < -tol).any():
+            return None
+        return x, np.array(solution.row_dual)
+
+    def _fixed(self, rows: int, cols: int):
+        """The model's parts that depend on its shape only (made once per shape)."""
         core = self.core
         lp = core.HighsLp()
         lp.num_col_ = cols
@@ -555,35 +593,9 @@ class _MinLast:
         cost[-1] = 1.0
         lower = np.full(cols, -self.inf)
         lower[-1] = 0.0
-        lp.col_cost_ = cost
-        lp.col_lower_ = lower
-        lp.col_upper_ = np.full(cols, self.inf)
-        lp.row_lower_ = np.full(rows, -self.inf)
-        rhs = np.array(b, dtype=float)
-        infs = np.isinf(rhs)
-        rhs[infs] = np.sign(rhs[infs]) * self.inf
-        lp.row_upper_ = rhs
-        At = A.T  # column-wise, the nonzeros of each column by increasing row
-        nz = At != 0.0
-        lp.a_matrix_.start_ = np.concatenate([[0], np.cumsum(nz.sum(axis=1))]).astype(np.int32)
-        lp.a_matrix_.index_ = np.nonzero(nz)[1].astype(np.int32)
-        lp.a_matrix_.value_ = At[nz]
-        highs = self.highs
-        highs.clear()  # a fresh solver: no basis, solution or option of the last programme
-        if highs.passOptions(self.options) == core.HighsStatus.kError or \
-                highs.passModel(lp) == core.HighsStatus.kError or \
-                highs.run() == core.HighsStatus.kError or highs.getModelStatus() != self.optimal:
-            return None
-        solution = highs.getSolution()
-        x = np.array(solution.col_value)
-        slack = rhs - np.asarray(solution.row_value)
-        fun = highs.getInfo().objective_function_value
-        # linprog's check of the result (scipy.optimize._linprog_util._check_result, tol 1e-9)
-        tol = math.sqrt(1e-9) * 10
-        if np.isnan(x).any() or np.isnan(fun) or np.isnan(slack).any() or x[-1] < -tol or \
-                (slack < -tol).any():
-            return None
-        return x, np.array(solution.row_dual)
+        got = self.shapes[(rows, cols)] = (lp, cost, lower, np.full(cols, self.inf),
+                                           np.full(rows, -self.inf))
+        return got
 
     @staticmethod
     def _linprog(A, b):

@@ -378,9 +378,9 @@ def _cmd_plan(args) -> int:
     else:  # the drive limits of the command line replace the scenario's
         scenario = _with_limits(args)
     if scenario.lb is None or scenario.ub is None:
-        return _fail(in_effort_units(
-            f"{args.scenario or 'the default scenario'}: planning needs finite torque limits: "
-            "give lb and ub (N m) in the scenario, or --lb and --ub", effort_unit(scenario.robot)))
+        return _fail(f"{args.scenario or 'the default scenario'}: " + in_effort_units(
+            "planning needs finite torque limits: give lb and ub (N m) in the scenario, or --lb "
+            "and --ub", effort_unit(scenario.robot)))
     output_folder(args.out)
     scenario.check_reachable()
     backlash = args.plant == "backlash" or scenario.plant.name == "backlash"

@@ -39,7 +39,7 @@ __all__ = ["deflection_figure", "energy_figure", "error_vs_play_figure", "figure
            "torques_figure", "tracking_figure"]
 
 
-def in_effort_units(fig, unit: str):
+def in_effort_units(fig, unit: str, keep=()):
     """Every text of a figure (titles, axis labels, legends, notes), drawn for revolute drives,
     in the drives' effort unit ``unit`` (:func:`antibacklash.robot.units.in_effort_units`:
     ``[N m]`` -> ``[N]``, torque -> force for prismatic drives); nothing changes for ``"N m"``.
@@ -49,6 +49,8 @@ def in_effort_units(fig, unit: str):
     fig : matplotlib.figure.Figure
     unit : str
         One of :data:`~antibacklash.robot.units.EFFORT_UNITS`.
+    keep : iterable of str, optional
+        The user's texts (a robot's name, a file), left as written.
 
     Returns
     -------
@@ -61,7 +63,7 @@ def in_effort_units(fig, unit: str):
 
     for text in fig.findobj(Text):
         old = text.get_text()
-        new = _units.in_effort_units(old, unit)
+        new = _units.in_effort_units(old, unit, keep)
         if new != old:
             text.set_text(new)
     return fig

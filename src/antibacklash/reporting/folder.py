@@ -26,7 +26,7 @@ from pathlib import Path
 
 from .. import files as _files
 from ..errors import OutputError
-from ..robot.units import effort_document, in_effort_units
+from ..robot.units import effort_document, in_effort_units, verbatim_texts
 
 MANIFEST = "manifest.json"
 #: Where a folder's files are written before they are moved into place.
@@ -49,7 +49,15 @@ class OutputFolder:
     unit : str
         The effort unit of the robot's drives (``"N m"``, ``"N"``, ``"N m or N"``,
         :mod:`antibacklash.robot.units`): :meth:`write_document`, :meth:`write_text` and the
-        figures (:func:`~antibacklash.reporting.writing.write_figure`) name it.
+        figures (:func:`~antibacklash.reporting.writing.write_figure`) name it, leaving the
+        user's texts of the documents written (:attr:`keep`) as they are.
+
+    Attributes
+    ----------
+    keep : set of str
+        The user's texts (the robot's name, files, the command line:
+        :func:`~antibacklash.robot.units.verbatim_texts`) of the documents written so far,
+        which no text of the folder rewrites.
     """
 
     def __init__(self, out, command: str, inputs: dict | None = None, unit: str = "N m"):
@@ -61,6 +69,7 @@ class OutputFolder:
         self.command = command
         self.inputs = dict(inputs or {})
         self.unit = unit
+        self.keep: set[str] = set()
         self.files: list[str] = []
         self.current = ""  # the file being written (named by an error without a file name)
         self._lock = _files.lock_folder(self.out, command)
@@ -116,12 +125,14 @@ class OutputFolder:
             The staged file.
         """
         file = self.path(name)
-        file.write_text(json.dumps(effort_document(doc, self.unit), indent=2))
+        self.keep |= verbatim_texts(doc)
+        file.write_text(json.dumps(effort_document(doc, self.unit, self.keep), indent=2))
         return file
 
     def write_text(self, name: str, text: str) -> Path:
         """Write a text (a Markdown summary) in the folder's effort unit
-        (:func:`~antibacklash.robot.units.in_effort_units`).
+        (:func:`~antibacklash.robot.units.in_effort_units`), the user's texts of its documents
+        (:attr:`keep`) as written.
 
         Parameters
         ----------
@@ -136,7 +147,7 @@ class OutputFolder:
             The staged file.
         """
         file = self.path(name)
-        file.write_text(in_effort_units(text, self.unit))
+        file.write_text(in_effort_units(text, self.unit, self.keep))
         return file
 
     def save_result(self, name: str, result, robot=None) -> Path:

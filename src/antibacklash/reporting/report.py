@@ -20,7 +20,7 @@ from pathlib import Path
 
 from .. import files as _files
 from ..errors import ReportError
-from ..robot.units import canonical_document, canonical_key, in_effort_units
+from ..robot.units import canonical_document, canonical_key, in_effort_units, verbatim_texts
 
 logger = logging.getLogger(__name__)
 
@@ -327,7 +327,7 @@ def _runs_section(doc: dict, unit: str = "N m") -> str:
             parts.append(f"<h3>{title}</h3><ul>")
             parts += [f"<li><span class='{'ok' if ok else 'bad'}'>"
                       f"{'holds' if ok else 'DOES NOT HOLD'}</span>: "
-                      f"{_e(in_effort_units(text, unit))}</li>"
+                      f"{_e(in_effort_units(text, unit, verbatim_texts(doc)))}</li>"
                       for ok, text in checks]
             parts.append("</ul>")
     return "".join(parts)

@@ -206,8 +206,9 @@ def sweep_figure(columns: list[str], rows: list[dict], keys: list[str], path=Non
     n = sum(1 for r in done_any)
     fig.suptitle(f"Sweep over {', '.join(varied) or 'one point'}: {n} of {len(rows)} results "
                  "finished")
-    # the drives' effort unit, as the columns name it (peak_force_n: N)
-    in_effort_units(fig, canonical_document(dict.fromkeys(columns))[1])
+    # the drives' effort unit, as the columns name it (peak_force_n: N); the parameters' names
+    # as the sweep file gives them
+    in_effort_units(fig, canonical_document(dict.fromkeys(columns))[1], keys)
     if path is not None:
         save(fig, Path(path), dpi=150)
     return fig

@@ -107,7 +107,7 @@ def write_figure(folder: OutputFolder, fig, stem: str, formats: Sequence[str] | 
     formats : sequence of str
         ``png``, ``pdf``, ``svg`` (default ``png``).
     """
-    figures.in_effort_units(fig, folder.unit)
+    figures.in_effort_units(fig, folder.unit, folder.keep)
     for kind in formats or ("png",):
         logger.debug("wrote %s", figures.save(fig, folder.path(f"{stem}.{kind}")))
 
