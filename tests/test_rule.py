@@ -480,3 +480,30 @@ def test_min_norm_y2_drops_rows_that_stop_binding():
         np.testing.assert_allclose(y2, want, rtol=0, atol=1e-7 * (1.0 + np.abs(want).max()))
         checked += 1
     assert checked > 30
+
+
+def test_the_least_violation_programme_is_linprogs_bit_for_bit():
+    """``rule.min_last`` (SciPy's HiGHS called directly) gives the point and the row multipliers
+    of ``linprog(method="highs")`` exactly, and fails where linprog's status is not 0, on the
+    programmes of the lexicographic least violation (some rows fixed at a level, zero rows,
+    infeasible and unbounded ones among them)."""
+    rng = np.random.default_rng(24)
+    failed = 0
+    for case in range(CASES * 2):
+        r, k = int(rng.integers(1, 4)), int(rng.integers(2, 12))
+        beta = rng.normal(size=(k, r))
+        if case % 3 == 0:
+            beta[rng.integers(k)] = 0.0  # a bound no y2 moves
+        free = rng.random(k) < 0.7
+        A = np.hstack([beta, -free[:, None].astype(float)])
+        b = np.where(free, 0.0, rng.random(k)) - rng.normal(size=k) * (1e3 if case % 5 else 1)
+        res = linprog(np.r_[np.zeros(r), 1.0], A_ub=A, b_ub=b,
+                      bounds=[(None, None)] * r + [(0.0, None)], method="highs")
+        got = rule.min_last(A, b)
+        if res.status != 0:
+            failed += 1
+            assert got is None, case
+            continue
+        assert got is not None, case
+        assert np.array_equal(got[0], res.x) and np.array_equal(got[1], res.ineqlin.marginals)
+    assert 0 < failed < CASES
