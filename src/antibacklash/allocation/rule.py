@@ -536,6 +536,9 @@ class _MinLast:
                                                     core.kHighsInf)
             self.highs = core._Highs()
             self.shapes: dict = {}
+            self.error = core.HighsStatus.kError
+            self.colwise = int(core.MatrixFormat.kColwise)
+            self.minimise = int(core.ObjSense.kMinimize)
             self.core = core
         except (ImportError, AttributeError, TypeError):  # pragma: no cover - another SciPy
             self.core = None
@@ -546,28 +549,22 @@ class _MinLast:
         rows, cols = A.shape
         if self.core is None or not (np.isfinite(A).all() and np.isfinite(b).all()):
             return self._linprog(A, b)  # (which names what is not finite)
-        core = self.core
         fixed = self.shapes.get((rows, cols))
         if fixed is None:
             fixed = self._fixed(rows, cols)
-        lp, cost, lower, upper, row_lower = fixed
-        lp.col_cost_ = cost
-        lp.col_lower_ = lower
-        lp.col_upper_ = upper
-        lp.row_lower_ = row_lower
-        lp.row_upper_ = b
+        cost, lower, upper, row_lower, continuous = fixed
         # column-wise, the nonzeros of each column by increasing row (scipy.sparse.csc_array)
         flat = A.T.ravel()
         at = np.flatnonzero(flat)
-        lp.a_matrix_.start_ = np.searchsorted(at, np.arange(0, rows * (cols + 1), rows)
-                                              ).astype(np.int32)
-        lp.a_matrix_.index_ = (at % rows).astype(np.int32)
-        lp.a_matrix_.value_ = flat[at]
+        start = np.searchsorted(at, np.arange(0, rows * (cols + 1), rows)).astype(np.int32)
         highs = self.highs
         highs.clear()  # a fresh solver: no basis, solution or option of the last programme
-        if highs.passOptions(self.options) == core.HighsStatus.kError or \
-                highs.passModel(lp) == core.HighsStatus.kError or \
-                highs.run() == core.HighsStatus.kError or highs.getModelStatus() != self.optimal:
+        # the arrays as HiGHS's passModel(HighsLp) receives them from linprog: minimise, no
+        # offset, every column continuous
+        if highs.passOptions(self.options) == self.error or highs.passModel(
+                cols, rows, len(at), self.colwise, self.minimise, 0.0, cost, lower, upper,
+                row_lower, b, start, (at % rows).astype(np.int32), flat[at], continuous
+        ) == self.error or highs.run() == self.error or highs.getModelStatus() != self.optimal:
             return None
         solution = highs.getSolution()
         x = np.array(solution.col_value)
@@ -582,19 +579,12 @@ class _MinLast:
 
     def _fixed(self, rows: int, cols: int):
         """The model's parts that depend on its shape only (made once per shape)."""
-        core = self.core
-        lp = core.HighsLp()
-        lp.num_col_ = cols
-        lp.num_row_ = rows
-        lp.a_matrix_.num_col_ = cols
-        lp.a_matrix_.num_row_ = rows
-        lp.a_matrix_.format_ = core.MatrixFormat.kColwise
         cost = np.zeros(cols)
         cost[-1] = 1.0
         lower = np.full(cols, -self.inf)
         lower[-1] = 0.0
-        got = self.shapes[(rows, cols)] = (lp, cost, lower, np.full(cols, self.inf),
-                                           np.full(rows, -self.inf))
+        got = self.shapes[(rows, cols)] = (cost, lower, np.full(cols, self.inf),
+                                           np.full(rows, -self.inf), np.zeros(cols, np.int32))
         return got
 
     @staticmethod
@@ -632,7 +622,7 @@ def min_last(A: np.ndarray, b: np.ndarray):
     """
     if not _MIN_LAST:
         _MIN_LAST.append(_MinLast())
-    return _MIN_LAST[0](np.ascontiguousarray(A, dtype=float), b)
+    return _MIN_LAST[0](np.ascontiguousarray(A, dtype=float), np.ascontiguousarray(b, dtype=float))
 
 
 def optimal_y2_qp(u1: np.ndarray, N: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> np.ndarray:
@@ -675,7 +665,7 @@ def optimal_y2_qp(u1: np.ndarray, N: np.ndarray, lo: np.ndarray, hi: np.ndarray)
     for _ in range(m):
         free = np.isnan(level)
         A_ub = np.hstack([beta, -free[:, None].astype(float)])
-        b_ub = np.where(free, 0.0, np.nan_to_num(level)) - alpha
+        b_ub = np.where(free, 0.0, level) - alpha  # (the fixed levels are finite)
         got = min_last(A_ub, b_ub)  # linprog(method="highs"), bit for bit
         if got is None or not np.isfinite(got[0]).all():
             break
@@ -692,7 +682,7 @@ def optimal_y2_qp(u1: np.ndarray, N: np.ndarray, lo: np.ndarray, hi: np.ndarray)
         level[critical] = t
         if not np.isnan(level).any():
             break
-    level = np.nan_to_num(level, nan=0.0)
+    level = np.where(np.isnan(level), 0.0, level)
     # The minimum-norm y2 at these levels, relaxed by little more than rounding first (HiGHS
     # meets its constraints only to a tolerance, so the exact levels may be infeasible).
     for rel in (1e-13, 1e-10):
