@@ -87,7 +87,8 @@ def test_the_users_texts_are_never_rewritten():
     assert written["claims"][0]["claim"] == f"{name}: peak force 3 N; min_margin_n 0 ({path})"
     text = f"# {name}\n\nrobot `{path}`: torques in N m"
     assert in_effort_units(text, "N", {name, path}) == f"# {name}\n\nrobot `{path}`: forces in N"
-    assert in_effort_units(text, "N", {"N"}) == in_effort_units(text, "N")  # nothing to keep
+    # nothing to keep: texts the rewrite leaves, or a bare unit or word (a drive's description)
+    assert in_effort_units(text, "N", {"N", "N m", "torques"}) == in_effort_units(text, "N")
     assert in_effort_units(text, "N m", {name}) == text
 
 

@@ -172,9 +172,11 @@ def in_effort_units(text: str, unit: str, keep=()) -> str:
 
 def _kept(keep, text: str):
     """A pattern matching the texts of ``keep`` that occur in ``text`` and that the rewrite
-    would change (the longest first, one group), or None where none does."""
+    would change (the longest first, one group), or None where none does. A text that is no
+    more than a unit, the word or a key (``"N m"`` of a drive's description, ``"torques"``) is
+    the toolkit's own and not kept."""
     found = sorted({k for k in keep if isinstance(k, str) and k and k in text
-                    and _TEXT.search(k)}, key=len, reverse=True)
+                    and _TEXT.search(k) and not _TEXT.fullmatch(k)}, key=len, reverse=True)
     if not found:
         return None
     return re.compile("(" + "|".join(re.escape(k) for k in found) + ")")
