@@ -15,7 +15,8 @@ from hypothesis import strategies as st
 from property_examples import examples
 
 from antibacklash.allocation import distribute
-from antibacklash.allocation.patterns import _admissible, _basis, _reachable, rank
+from antibacklash.allocation.patterns import _admissible, _basis, _reachable, rank, sign_patterns
+from antibacklash.errors import ArgumentError
 from antibacklash.allocation.rule import boxes_of
 
 SHAPES = [(6, 8), (6, 9), (6, 7), (4, 7), (3, 6), (2, 5), (3, 4), (5, 5)]
@@ -92,6 +93,9 @@ def test_the_ranking_is_that_of_the_least_violation_distribution(shape):
     assert [p.energy for p in ranked] == pytest.approx([r[2] * 0.01 for r in ref], rel=1e-13)
     best = rank(Bs, bs, np.arange(k) * 0.01, 0.01, 0.5, lb, ub, best=True)[0]
     assert best.describe() == ranked[0].describe()
+    for p in ranked[:4]:  # one pattern alone is evaluated as in the whole ranking
+        alone = rank(Bs, bs, np.arange(k) * 0.01, 0.01, 0.5, lb, ub, patterns=[p.pattern])
+        assert [a.describe() for a in alone] == [p.describe()]
 
 
 def test_the_compiled_ranking_of_two_redundant_drives_is_the_least_violation_one():
@@ -127,3 +131,14 @@ def test_the_compiled_ranking_of_two_redundant_drives_is_the_least_violation_one
             assert p.first_infeasible == (missed[0] * 0.01, drive)
     best = rank(Bs, bs, np.arange(k) * 0.01, 0.01, 0.5, lb, ub, best=True)[0]
     assert best.describe() == ranked[0].describe()
+    for p in ranked[:4]:  # one pattern alone is evaluated as in the whole ranking
+        alone = rank(Bs, bs, np.arange(k) * 0.01, 0.01, 0.5, lb, ub, patterns=[p.pattern])
+        assert [a.describe() for a in alone] == [p.describe()]
+
+
+def test_a_pattern_that_is_not_n_signs_is_refused_with_one_line():
+    from antibacklash import Robot
+    from antibacklash.trajectory import default_reference
+
+    with pytest.raises(ArgumentError, match=r"patterns: expected 4 signs \(\+1 or -1\)"):
+        sign_patterns(Robot.default(), default_reference().head(0.01), patterns=[[1, 0, 1, -1]])

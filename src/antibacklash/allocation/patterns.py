@@ -264,7 +264,8 @@ def _reachable(B: np.ndarray, pattern: np.ndarray, N: np.ndarray | None = None) 
     return ok and feasible
 
 
-def sign_patterns(robot, reference, margin: float = 1.0, lb=None, ub=None) -> list[SignPattern]:
+def sign_patterns(robot, reference, margin: float = 1.0, lb=None, ub=None, patterns=None
+                  ) -> list[SignPattern]:
     r"""Every admissible sign pattern along ``reference``, the best first.
 
     For each pattern ``s`` in ``{-1, +1}^n`` the requirement ``rl = margin * s`` is tested at
@@ -284,6 +285,9 @@ def sign_patterns(robot, reference, margin: float = 1.0, lb=None, ub=None) -> li
         Margin ``r > 0`` of every requirement (N m).
     lb, ub : float or array_like, optional
         Hard torque limits (N m).
+    patterns : iterable of array_like, shape (n,), optional
+        The patterns to test (entries +1 or -1), each evaluated as in the whole ranking; default
+        all ``2^n``.
 
     Returns
     -------
@@ -296,9 +300,20 @@ def sign_patterns(robot, reference, margin: float = 1.0, lb=None, ub=None) -> li
     Raises
     ------
     ArgumentError
-        ``margin`` not a finite number > 0, or limits of the wrong shape.
+        ``margin`` not a finite number > 0, limits of the wrong shape, or a pattern that is not
+        n signs.
     """
-    return rank(*_prepared(robot, reference, margin, lb, ub))
+    chosen = None if patterns is None else [_pattern(p, robot.n) for p in patterns]
+    return rank(*_prepared(robot, reference, margin, lb, ub), patterns=chosen)
+
+
+def _pattern(p, n: int) -> tuple[float, ...]:
+    """A pattern of :func:`sign_patterns`, checked: n entries, each +1 or -1."""
+    a = np.asarray(p, dtype=float)
+    if a.shape != (n,) or not np.all(np.abs(a) == 1.0):
+        raise ArgumentError(f"patterns: expected {n} signs (+1 or -1) per pattern, got "
+                            f"{np.asarray(p).tolist()!r}")
+    return tuple(float(v) for v in a)
 
 
 def _prepared(robot, reference, margin, lb, ub):
@@ -346,12 +361,12 @@ def best_sign_pattern(robot, reference, margin: float = 1.0, lb=None, ub=None) -
     return rank(Bs, bs, t, period, margin, lba, uba, best=True)[0]
 
 
-def rank(Bs, bs, t, period: float, margin: float, lb, ub, best: bool = False
-         ) -> list[SignPattern]:
+def rank(Bs, bs, t, period: float, margin: float, lb, ub, best: bool = False,
+         patterns=None) -> list[SignPattern]:
     """:func:`sign_patterns` on the feed-forward ``(Bs, bs)`` of samples at times ``t`` (s), ``lb``
     and ``ub`` arrays of n (infinite: no limit). ``best``: only the feasible patterns (the list
     starts with the same entry), each pattern dropped at its first infeasible sample; the full
-    ranking where none is feasible."""
+    ranking where none is feasible. ``patterns``: the sign tuples to test (default all)."""
     n = Bs.shape[2]
     samples = Bs.shape[0]
     compiled = Bs.shape[1] == 3  # the compiled kernels take a 3 x n B
@@ -359,7 +374,7 @@ def rank(Bs, bs, t, period: float, margin: float, lb, ub, best: bool = False
     found = []
     bases: list | None = None  # (u1, N) of every sample (general path), shared by the patterns
     start = None if compiled or not redundant else _basis(Bs[0], bs[0])
-    for signs in itertools.product((-1.0, 1.0), repeat=n):
+    for signs in (itertools.product((-1.0, 1.0), repeat=n) if patterns is None else patterns):
         pattern = np.array(signs)
         rl = margin * pattern
         if redundant and not _reachable(Bs[0], pattern, None if start is None else start[1]):
@@ -396,7 +411,7 @@ def rank(Bs, bs, t, period: float, margin: float, lb, ub, best: bool = False
                 -p.pattern[-1], tuple(p.pattern))
 
     if best and not any(p.feasible for p in found):
-        return rank(Bs, bs, t, period, margin, lb, ub)
+        return rank(Bs, bs, t, period, margin, lb, ub, patterns=patterns)
     return sorted(found, key=key)
 
 

@@ -325,7 +325,7 @@ def path_energy(robot, rl, reference, lb=None, ub=None) -> tuple[float, float, b
     """The drive energy of the antibacklash distribution along ``reference`` with the
     requirement ``rl``: ``E = sum_k ||u_k||^2 delta`` (N^2 m^2 s) of the ``"optimal"``
     distribution, and its ratio to the minimum-norm torques' (the energy price of
-    antibacklash), from :func:`~antibacklash.allocation.sign_patterns`.
+    antibacklash), from :func:`~antibacklash.allocation.sign_patterns` of that pattern alone.
 
     Parameters
     ----------
@@ -345,8 +345,11 @@ def path_energy(robot, rl, reference, lb=None, ub=None) -> tuple[float, float, b
     if rl is None:  # a robot that keeps no pattern (no redundancy, no pattern at home)
         return math.nan, math.nan, False
     rl = np.asarray(rl, dtype=float)
+    if not np.all(np.abs(np.sign(rl)) == 1.0):  # a drive without a sign to keep: no pattern
+        return math.nan, math.nan, False
     try:
-        ranked = sign_patterns(robot, reference, float(np.max(np.abs(rl))), lb, ub)
+        ranked = sign_patterns(robot, reference, float(np.max(np.abs(rl))), lb, ub,
+                               patterns=[np.sign(rl)])
     except UnreachablePoseError:
         return math.nan, math.nan, False
     for p in ranked:
