@@ -16,8 +16,8 @@ from property_examples import examples
 
 from antibacklash.allocation import distribute
 from antibacklash.allocation.patterns import _admissible, _basis, _reachable, rank, sign_patterns
-from antibacklash.errors import ArgumentError
 from antibacklash.allocation.rule import boxes_of
+from antibacklash.errors import ArgumentError
 
 SHAPES = [(6, 8), (6, 9), (6, 7), (4, 7), (3, 6), (2, 5), (3, 4), (5, 5)]
 
