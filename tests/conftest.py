@@ -22,6 +22,11 @@ settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "ci"))
 from antibacklash.errors import UnreachablePoseError
 from antibacklash.robot import Robot, default_parameters
 
+try:
+    import background_tools
+except ImportError:  # the tests of an older revision (tools/mutation.py --tests-from REV)
+    background_tools = None
+
 
 @pytest.fixture(scope="session")
 def robot():
@@ -75,6 +80,17 @@ def _not_a_git_checkout() -> str:
     if res.returncode != 0 or Path(res.stdout.strip()).resolve() != ROOT:
         return f"{ROOT} is not a git checkout (an unpacked sdist?)"
     return ""
+
+
+def pytest_collection_finish(session):
+    """mypy (half a minute) starts now, beside the first tests, when its test is selected."""
+    if background_tools is not None and not session.config.option.collectonly:
+        background_tools.start(item.nodeid for item in session.items)
+
+
+def pytest_sessionfinish(session):
+    if background_tools is not None:
+        background_tools.stop()
 
 
 @pytest.hookimpl(tryfirst=True)  # before `-m` deselects by the marks

@@ -17,6 +17,7 @@ import sys
 import warnings
 from pathlib import Path
 
+import background_tools
 import numpy as np
 import pytest
 
@@ -79,9 +80,10 @@ def test_ruff_is_clean_on_src():
 
 
 @pytest.mark.tooling
-def test_mypy_is_clean_on_src():
-    res = subprocess.run([_tool("mypy")], cwd=ROOT, capture_output=True, text=True)
-    assert res.returncode == 0, res.stdout + res.stderr
+def test_mypy_is_clean_on_src(request):
+    # started at the end of the collection, beside the first tests (tests/background_tools.py)
+    returncode, output = background_tools.result(request.node.nodeid)
+    assert returncode == 0, output
 
 
 def test_the_package_is_typed():

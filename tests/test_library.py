@@ -36,6 +36,18 @@ def run_pair(robot):
             for ab in ("none", "optimal")}
 
 
+@pytest.fixture(scope="module")
+def short_run(tmp_path_factory):
+    """One ``antibacklash -q run`` of SHORT with its figures in png, pdf and svg: the folder the
+    rerun, the animation, the report and the format tests read (none of them writes into it)."""
+    root = tmp_path_factory.mktemp("short")
+    scen = root / "short.toml"
+    scen.write_text(SHORT)
+    out = root / "first"
+    assert main(["-q", "run", str(scen), "--out", str(out), "--format", "png,pdf,svg"]) == 0
+    return out
+
+
 def _metrics(doc_runs):
     """The run metrics that do not depend on the machine's speed."""
     return [{k: v for k, v in m.items() if k != "step_time_us_median"} for m in doc_runs]
@@ -152,11 +164,8 @@ def test_figure_functions_return_a_figure_and_take_fig_or_ax(run_pair, tmp_path)
 
 # ------------------------------------------------------------------------ output folders
 @pytest.mark.slow
-def test_a_rerun_of_the_saved_scenario_reproduces_its_metrics(tmp_path):
-    scen = tmp_path / "short.toml"
-    scen.write_text(SHORT)
-    first, second = tmp_path / "first", tmp_path / "second"
-    assert main(["-q", "run", str(scen), "--out", str(first)]) == 0
+def test_a_rerun_of_the_saved_scenario_reproduces_its_metrics(short_run, tmp_path):
+    first, second = short_run, tmp_path / "second"
     saved = first / "scenario.toml"
     tomllib.loads(saved.read_text())  # a TOML file
     assert main(["-q", "run", str(saved), "--out", str(second)]) == 0
@@ -195,13 +204,10 @@ def test_a_rerun_reproduces_the_backlash_study_at_each_play(tmp_path):
 
 
 @pytest.mark.slow
-def test_animate_draws_a_saved_run_without_simulating(tmp_path, monkeypatch):
+def test_animate_draws_a_saved_run_without_simulating(short_run, tmp_path, monkeypatch):
     from antibacklash.scenario import Scenario
 
-    scen = tmp_path / "short.toml"
-    scen.write_text(SHORT)
-    out = tmp_path / "run"
-    assert main(["-q", "run", str(scen), "--out", str(out)]) == 0
+    out = short_run
 
     def no_simulation(*args, **kwargs):
         raise AssertionError("simulated again")
@@ -234,13 +240,10 @@ def test_sweep_json_and_report_carry_the_provenance(tmp_path):
 
 
 @pytest.mark.slow
-def test_report_headers_are_readable_with_units_and_hold_no_reprs(tmp_path):
+def test_report_headers_are_readable_with_units_and_hold_no_reprs(short_run):
     from antibacklash.reporting.report import build_report
 
-    scen = tmp_path / "short.toml"
-    scen.write_text(SHORT)
-    assert main(["-q", "run", str(scen), "--out", str(tmp_path / "o")]) == 0
-    text = build_report(tmp_path / "o")
+    text = build_report(short_run)
     assert "max |e_xy| [mm]" in text and "energy u.u [N²m²s]" in text
     assert ">max_error_xy_mm<" not in text  # the raw key only as a tooltip
     assert "Path(" not in text and "trapezoidal(" not in text
@@ -272,11 +275,8 @@ def test_quiet_and_verbose_set_the_level_of_the_library_log(tmp_path, capsys):
 
 
 @pytest.mark.slow
-def test_format_writes_each_figure_in_each_type(tmp_path):
-    scen = tmp_path / "short.toml"
-    scen.write_text(SHORT)
-    out = tmp_path / "o"
-    assert main(["-q", "run", str(scen), "--out", str(out), "--format", "png,pdf,svg"]) == 0
+def test_format_writes_each_figure_in_each_type(short_run, tmp_path):
+    out = short_run  # written with --format png,pdf,svg
     for stem in ("fig3_trajectory", "fig5_torques", "fig6_idc", "energy"):
         for kind in ("png", "pdf", "svg"):
             assert (out / f"{stem}.{kind}").stat().st_size > 0, (stem, kind)
@@ -285,4 +285,6 @@ def test_format_writes_each_figure_in_each_type(tmp_path):
         assert f"`{name}`" in listed, name  # the summary names each figure written, no other
     assert listed.count("`") == 2 * len([p for p in out.iterdir()
                                          if p.suffix in (".png", ".pdf", ".svg")])
-    assert main(["run", str(scen), "--out", str(out), "--format", "bmp"]) == 2
+    scen = tmp_path / "short.toml"
+    scen.write_text(SHORT)
+    assert main(["run", str(scen), "--out", str(tmp_path / "o"), "--format", "bmp"]) == 2

@@ -520,6 +520,8 @@ def distribute(B, b, rl=None, method: str = "optimal", lb=None, ub=None,
         raise ArgumentError(f"on_infeasible: expected one of "
                             f"{', '.join(map(repr, _ON_INFEASIBLE))}, got {on_infeasible!r}")
     Ba = B if type(B) is np.ndarray and B.dtype is _FLOAT else _as_array(B, "B")
+    if Ba.ndim == 2 and not Ba.flags.c_contiguous:  # a view (B[:, :4]): the kernels' one layout
+        Ba = np.ascontiguousarray(Ba)  # (the same numbers; no second compilation, ~10 s)
     ba = b if type(b) is np.ndarray and b.dtype is _FLOAT else _as_array(b, "b")
     shape = Ba.shape
     if len(shape) != 2 or shape[0] < 1 or shape[1] < 1:
