@@ -3,6 +3,8 @@ figures on the caller's axes, provenance, reproducible output folders, the comma
 conventions (--version, -v/-q, --format)."""
 
 import ast
+import contextlib
+import io
 import json
 import subprocess
 import sys
@@ -39,12 +41,16 @@ def run_pair(robot):
 @pytest.fixture(scope="module")
 def short_run(tmp_path_factory):
     """One ``antibacklash -q run`` of SHORT with its figures in png, pdf and svg: the folder the
-    rerun, the animation, the report and the format tests read (none of them writes into it)."""
+    rerun, the animation, the report and the format tests read (none of them writes into it);
+    what it wrote on stderr lies beside it, in ``stderr.txt``, for the quiet test."""
     root = tmp_path_factory.mktemp("short")
     scen = root / "short.toml"
     scen.write_text(SHORT)
     out = root / "first"
-    assert main(["-q", "run", str(scen), "--out", str(out), "--format", "png,pdf,svg"]) == 0
+    err = io.StringIO()
+    with contextlib.redirect_stderr(err):  # the command's log handler writes to sys.stderr
+        assert main(["-q", "run", str(scen), "--out", str(out), "--format", "png,pdf,svg"]) == 0
+    (root / "stderr.txt").write_text(err.getvalue())
     return out
 
 
@@ -261,13 +267,13 @@ def test_version_comes_from_the_installed_metadata(capsys):
 
 
 @pytest.mark.slow
-def test_quiet_and_verbose_set_the_level_of_the_library_log(tmp_path, capsys):
+def test_quiet_and_verbose_set_the_level_of_the_library_log(short_run, tmp_path, capsys):
     scen = tmp_path / "short.toml"
     scen.write_text(SHORT)
     assert main(["run", str(scen), "--out", str(tmp_path / "a")]) == 0
     assert "[1/3] IDC" in capsys.readouterr().err  # the progress lines, through logging
-    assert main(["-q", "run", str(scen), "--out", str(tmp_path / "b")]) == 0
-    assert "[1/3]" not in capsys.readouterr().err
+    quiet = (short_run.parent / "stderr.txt").read_text()  # `-q run` of the same scenario
+    assert "[1/3]" not in quiet
     assert main(["run", str(scen), "-q", "--out", str(tmp_path / "b")]) == 0  # after it too
     assert "[1/3]" not in capsys.readouterr().err
     import logging
