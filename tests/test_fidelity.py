@@ -120,6 +120,24 @@ def test_the_tracking_claim_is_made_on_the_exact_model_only():
         assert not any("tracks within" in t for _, t in claims(doc)["ours"]), scenario
 
 
+def test_a_translation_task_is_judged_on_its_position_and_a_differing_plant_is_named():
+    doc = _doc({3e-12: 0.0203})
+    for r in doc["runs"]:
+        r["max_error_position_mm"] = r["max_error_xy_mm"] * 1.5
+    doc["robot"] = {"task": "translation"}
+    doc["scenario"] = {"plant": {"type": "rigid", "mismatch": {"mass_scale": 1.05}}}
+    doc["torque_agreement"] = [{"group": "none", "a": "idc none", "b": "gpc none",
+                                "rms_relative": 0.134, "peak_difference_nm": 9.7}]
+    groups = claims(doc)
+    null = next(t for _, t in groups["ours"] if "null-space torque" in t)
+    assert null == ("IDC optimal: the null-space torque leaves the tracking unchanged (max e_pos "
+                    "x0.992, tolerance 5%)")  # no angle: the task has none
+    agree = next((ok, t) for ok, t in groups["paper"] if "do not differ" in t)
+    assert not agree[0] and agree[1].endswith(
+        "; on a plant that is not the model (masses 1.05 times the model's), which IDC does not "
+        "correct)")
+
+
 @pytest.mark.slow
 def test_the_experiment_records_claims_in_two_groups_and_the_penalty_study(tmp_path):
     sc = scenario_from_dict({"duration": 0.1, "runs": [

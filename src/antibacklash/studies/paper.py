@@ -377,6 +377,11 @@ def claims(doc: dict) -> dict[str, list[tuple[bool, str]]]:
     ours: list[tuple[bool, str]] = []
     legs = doc.get("robot", {}).get("legs")
     redundancy = len(legs) - 3 if legs else 1
+    # a task with an orientation (the planar psi, the spatial rx, ry, rz), not translation only
+    oriented = doc.get("robot", {}).get("task", "planar") != "translation"
+    differs = _plant_differences(doc.get("scenario") or {})
+    mismatch = (f"; on a plant that is not the model ({', '.join(differs)}), which IDC does not "
+                "correct" if differs else "")
     if redundancy == 0:  # the paper's section 3: no internal torque, only GPC's QP can act
         by = {k: m for k, m in by.items() if k[1] not in ("optimal", "preload")}
 
@@ -408,7 +413,7 @@ def claims(doc: dict) -> dict[str, list[tuple[bool, str]]]:
                           f"(largest rms difference {worst['rms_relative']:.1%} of the rms torque, "
                           f"{worst['a']} vs {worst['b']}, tolerance {TORQUE_TOLERANCE:.0%}; peak "
                           f"difference {max(r['peak_difference_nm'] for r in rows):.1f} N m at the "
-                          "acceleration steps)"))
+                          f"acceleration steps{mismatch})"))
     g0, gq = by.get(("gpc", "none")), by.get(("gpc", "qp"))
     others = {k: by[k]["max_error_xy_mm"] for k in (("idc", "optimal"), ("smc", "optimal"))
               if k in by}
@@ -453,12 +458,17 @@ def claims(doc: dict) -> dict[str, list[tuple[bool, str]]]:
         if base is None or m is None:
             continue
         (e, pos), (e0, _) = _position_error(m), _position_error(base)
-        (a, ang), (a0, _) = _angle_error(m), _angle_error(base)
-        rxy, rpsi = e / e0, (a / a0 if a0 > 0 else 1.0)
-        ours.append((abs(rxy - 1) <= XY_TOLERANCE and abs(rpsi - 1) <= PSI_TOLERANCE,
-                     f"{ctl.upper()} optimal: the null-space torque leaves the tracking unchanged "
-                     f"(max {pos} x{rxy:.3f}, tolerance {XY_TOLERANCE:.0%}; max {ang} x{rpsi:.3f}, "
-                     f"tolerance {PSI_TOLERANCE:.0%}: {a0 * 1e3:.1f} and {a * 1e3:.1f} urad)"))
+        rxy = e / e0
+        text = (f"{ctl.upper()} optimal: the null-space torque leaves the tracking unchanged "
+                f"(max {pos} x{rxy:.3f}, tolerance {XY_TOLERANCE:.0%}")
+        if oriented:
+            (a, ang), (a0, _) = _angle_error(m), _angle_error(base)
+            rpsi = a / a0 if a0 > 0 else 1.0
+            text += (f"; max {ang} x{rpsi:.3f}, tolerance {PSI_TOLERANCE:.0%}: {a0 * 1e3:.1f} "
+                     f"and {a * 1e3:.1f} urad")
+        else:
+            rpsi = 1.0
+        ours.append((abs(rxy - 1) <= XY_TOLERANCE and abs(rpsi - 1) <= PSI_TOLERANCE, text + ")"))
     gp = by.get(("gpc", "preload"))
     if g0 and gp:
         ratio = _position_error(gp)[0] / _position_error(g0)[0]
@@ -502,15 +512,27 @@ def _tracking_claim(ref: dict, scenario: dict) -> tuple[bool, str] | None:
     claim) where the scenario's plant is not the model (another plant type, scaled masses,
     sensor noise), since the threshold is that of the exact model. The error is that of the
     position coordinates (:func:`_position_error`)."""
-    plant = scenario.get("plant") or {}
-    scale = (plant.get("mismatch") or {}).get("mass_scale")
-    if (plant.get("type", "rigid") != "rigid" or (scale is not None and scale != 1.0)
-            or any(scenario.get("noise") or {})):
+    if _plant_differences(scenario):
         return None
     error, label = _position_error(ref)
     what = "" if label == "e_xy" else f" max |{label}|"
     return (error <= EXACT_TRACKING_MM,
             f"IDC with the exact model tracks within {EXACT_TRACKING_MM:g} mm ({error:.4f} mm{what})")
+
+
+def _plant_differences(scenario: dict) -> list[str]:
+    """How the scenario's plant differs from the controllers' model: its type, the masses' scale,
+    sensor noise (empty: the plant is the model)."""
+    plant = scenario.get("plant") or {}
+    differs = []
+    if plant.get("type", "rigid") != "rigid":
+        differs.append(f"the {plant['type']} plant")
+    scale = (plant.get("mismatch") or {}).get("mass_scale")
+    if scale is not None and scale != 1.0:
+        differs.append(f"masses {scale:g} times the model's")
+    if any(scenario.get("noise") or {}):
+        differs.append("sensor noise")
+    return differs
 
 
 def _position_error(m: dict) -> tuple[float, str]:
