@@ -304,7 +304,8 @@ def sign_patterns(robot, reference, margin: float = 1.0, lb=None, ub=None, patte
         n signs.
     """
     chosen = None if patterns is None else [_pattern(p, robot.n) for p in patterns]
-    return rank(*_prepared(robot, reference, margin, lb, ub), patterns=chosen)
+    Bs, bs, t, period, margin, lba, uba = _prepared(robot, reference, margin, lb, ub)
+    return rank(Bs, bs, t, period, margin, lba, uba, patterns=chosen)
 
 
 def _pattern(p, n: int) -> tuple[float, ...]:
