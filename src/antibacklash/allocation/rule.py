@@ -429,7 +429,15 @@ def min_norm_y2(u1, N, lo, hi):
             cc[m, :] = -C[k, :]
             dd[m] = -up[k]
             m += 1
-    tol = 1e-12 * scale
+    return _min_norm_rows(cc, dd, m, 1e-12 * scale, 50 + 10 * n)
+
+
+@njit(cache=True)
+def _min_norm_rows(cc, dd, m, tol, iterations):
+    """``(y, ok)``: ``min ||y||^2`` s.t. ``cc[j] . y >= dd[j]`` for ``j < m``, the dual active-set
+    iterations of :func:`min_norm_y2` (violations below ``tol`` count as met; ``ok`` False where
+    the rows are infeasible or after ``iterations`` iterations)."""
+    r = cc.shape[1]
     y = np.zeros(r)
     act = np.empty(r, dtype=np.int64)
     lam = np.empty(r)
@@ -439,7 +447,7 @@ def min_norm_y2(u1, N, lo, hi):
     rv = np.empty(r)
     z = np.empty(r)
     q = 0
-    for _ in range(50 + 10 * n):
+    for _ in range(iterations):
         p = -1
         most = -tol
         for j in range(m):
@@ -509,6 +517,187 @@ def min_norm_y2(u1, N, lo, hi):
         if not added:
             return y, False
     return y, False
+
+
+#: The most columns (``r + 1``) of a least-violation programme that :func:`min_last_vertex`
+#: solves by its vertices; larger ones go to HiGHS.
+VERTEX_COLUMNS = 4
+
+
+@njit(cache=True)
+def _solve_small(S, rhs, x):
+    """``S x = rhs`` for a small square ``S`` by Gaussian elimination with partial pivoting
+    (``S`` and ``rhs`` overwritten); False where a pivot is below ``1e-10`` (a singular or nearly
+    singular basis: rows of ``N`` have norms at most 1)."""
+    c = S.shape[0]
+    for k in range(c):
+        p = k
+        big = abs(S[k, k])
+        for i in range(k + 1, c):
+            if abs(S[i, k]) > big:
+                big = abs(S[i, k])
+                p = i
+        if big < 1e-10:
+            return False
+        if p != k:
+            for j in range(c):
+                t = S[k, j]
+                S[k, j] = S[p, j]
+                S[p, j] = t
+            t = rhs[k]
+            rhs[k] = rhs[p]
+            rhs[p] = t
+        for i in range(k + 1, c):
+            f = S[i, k] / S[k, k]
+            if f != 0.0:
+                for j in range(k, c):
+                    S[i, j] -= f * S[k, j]
+                rhs[i] -= f * rhs[k]
+    for k in range(c - 1, -1, -1):
+        t = rhs[k]
+        for j in range(k + 1, c):
+            t -= S[k, j] * x[j]
+        x[k] = t / S[k, k]
+    return True
+
+
+@njit(cache=True)
+def min_last_vertex(A, b, scale):
+    r"""``(x, duals, ok)``: ``min x_last`` s.t. ``A x <= b``, ``x_last >= 0`` (the programme of
+    :func:`min_last`) by its vertices, for at most :data:`VERTEX_COLUMNS` columns.
+
+    Every basis, ``c`` rows ``S`` of ``[A; -e_last]`` (``c`` the columns), is tried in turn: its
+    multipliers solve ``A_S^T lambda = -e_last`` (the optimality condition
+    ``e_last + A_S^T lambda = 0``), its vertex ``A_S x = b_S``; the first basis whose multipliers
+    are all ``>= -1e-10`` and whose vertex meets every row within ``1e-11 scale`` is optimal
+    (primal and dual feasible), and an exact optimum: ``x`` that vertex, ``duals`` the rows'
+    multipliers (``>= 0``, zero off the basis). ``ok`` is False where no basis is both (more
+    columns than :data:`VERTEX_COLUMNS`, the rows' normals not spanning the columns, nearly
+    singular bases at the optimum, or an unbounded or infeasible programme).
+    """
+    k, c = A.shape
+    x = np.zeros(c)
+    duals = np.zeros(k)
+    rows = k + 1  # row k is -x_last <= 0
+    if c > VERTEX_COLUMNS or rows < c:
+        return x, duals, False
+    ptol = 1e-11 * scale
+    dtol = 1e-10
+    idx = np.arange(c)
+    S = np.empty((c, c))
+    rhs = np.empty(c)
+    lam = np.empty(c)
+    sol = np.empty(c)
+    while True:
+        # multipliers: sum_a lam_a a_{idx[a]} = -e_last
+        for a in range(c):
+            j = idx[a]
+            for i in range(c):
+                S[i, a] = A[j, i] if j < k else (-1.0 if i == c - 1 else 0.0)
+            rhs[a] = 0.0
+        rhs[c - 1] = -1.0
+        if _solve_small(S, rhs, lam):
+            good = True
+            for a in range(c):
+                if lam[a] < -dtol:
+                    good = False
+                    break
+            if good:
+                for a in range(c):
+                    j = idx[a]
+                    for i in range(c):
+                        S[a, i] = A[j, i] if j < k else (-1.0 if i == c - 1 else 0.0)
+                    rhs[a] = b[j] if j < k else 0.0
+                if _solve_small(S, rhs, sol):
+                    feasible = sol[c - 1] >= -ptol
+                    if feasible:
+                        for j in range(k):
+                            t = -b[j]
+                            for i in range(c):
+                                t += A[j, i] * sol[i]
+                            if t > ptol:
+                                feasible = False
+                                break
+                    if feasible:
+                        for i in range(c):
+                            x[i] = sol[i]
+                        for a in range(c):
+                            if idx[a] < k:
+                                duals[idx[a]] = max(lam[a], 0.0)
+                        return x, duals, True
+        # the next basis (combinations in lexicographic order)
+        a = c - 1
+        while a >= 0 and idx[a] == rows - c + a:
+            a -= 1
+        if a < 0:
+            return x, duals, False
+        idx[a] += 1
+        for i in range(a + 1, c):
+            idx[i] = idx[i - 1] + 1
+
+
+@njit(cache=True)
+def lex_levels(beta, alpha, scale):
+    r"""``(level, y_lp, ok)``: the levels of the lexicographic least violation of the bounds
+    ``g_j(y2) = alpha_j + beta_j^T y2 <= 0`` by :func:`min_last_vertex`, the steps of
+    :func:`optimal_y2_qp`: ``t* = min t`` s.t. ``g_j <= t`` (free rows), ``g_j <= level_j``
+    (fixed rows), ``t >= 0``; the free rows with a multiplier above ``1e-9 max(1, max
+    multiplier)`` (all free rows where none is) are fixed at ``t*``; repeated until ``t*`` is at
+    most ``1e-13 scale`` (the free rows then at level 0) or every row is fixed. ``y_lp`` is the
+    last programme's point; ``ok`` False where a programme was not solved by its vertices."""
+    m, r = beta.shape
+    level = np.zeros(m)
+    fixed = np.zeros(m, dtype=np.bool_)
+    y_lp = np.zeros(r)
+    A = np.empty((m, r + 1))
+    b = np.empty(m)
+    for _ in range(m):
+        for j in range(m):
+            for i in range(r):
+                A[j, i] = beta[j, i]
+            A[j, r] = 0.0 if fixed[j] else -1.0
+            b[j] = (level[j] if fixed[j] else 0.0) - alpha[j]
+        x, duals, ok = min_last_vertex(A, b, scale)
+        if not ok:
+            return level, y_lp, False
+        for i in range(r):
+            y_lp[i] = x[i]
+        t = x[r]
+        if t <= 1e-13 * scale:
+            break  # the free rows stay at level 0
+        big = 1.0
+        for j in range(m):
+            if duals[j] > big:
+                big = duals[j]
+        any_critical = False
+        for j in range(m):
+            if not fixed[j] and duals[j] > 1e-9 * big:
+                any_critical = True
+        done = True
+        for j in range(m):
+            if not fixed[j] and (duals[j] > 1e-9 * big or not any_critical):
+                fixed[j] = True
+                level[j] = t
+            if not fixed[j]:
+                done = False
+        if done:
+            break
+    return level, y_lp, True
+
+
+@njit(cache=True)
+def min_norm_at_levels(beta, alpha, level, scale, rel):
+    """``(y2, ok)``: ``min ||y2||^2`` s.t. ``beta y2 <= level - alpha + rel max(scale, level)``
+    (:func:`_min_norm_rows`, violations below ``1e-12 scale`` met), the last step of the
+    lexicographic least violation."""
+    m, r = beta.shape
+    cc = np.empty((m, r))
+    dd = np.empty(m)
+    for j in range(m):
+        for i in range(r):
+            cc[j, i] = -beta[j, i]
+        dd[j] = -(level[j] - alpha[j] + rel * max(scale, level[j]))
+    return _min_norm_rows(cc, dd, m, 1e-12 * scale, 50 + 10 * m)
 
 
 class _MinLast:
@@ -655,11 +844,31 @@ def optimal_y2_qp(u1: np.ndarray, N: np.ndarray, lo: np.ndarray, hi: np.ndarray)
         return y2
     flo = low > -ABSENT
     fup = up < ABSENT
-
     # g_j(y2) = alpha_j + beta_j y2 <= 0: rows -N y2 <= -low and N y2 <= up.
     beta = np.vstack([-Nr[flo], Nr[fup]])
     alpha = np.concatenate([low[flo], -up[fup]])
-    m = beta.shape[0]
+    if r + 1 <= VERTEX_COLUMNS:
+        level, y_lp, ok = lex_levels(beta, alpha, scale)
+        if ok:
+            # the minimum-norm y2 at these levels (compiled, DAQP where it gives up), relaxed
+            # by little more than rounding first, as in _least_violation_highs
+            for rel in (1e-13, 1e-10):
+                y2, ok = min_norm_at_levels(beta, alpha, level, scale, rel)
+                if ok:
+                    return y2
+                y2 = _daqp_min_norm(beta, level - alpha + rel * np.maximum(scale, level), scale)
+                if y2 is not None:
+                    return y2
+            return y_lp
+    return _least_violation_highs(beta, alpha, scale)
+
+
+def _least_violation_highs(beta: np.ndarray, alpha: np.ndarray, scale: float) -> np.ndarray:
+    """The lexicographic least violation of ``alpha + beta y2 <= 0`` by HiGHS linear programmes
+    (:func:`min_last`) and DAQP (the minimum-norm ``y2`` at the levels): the route of
+    :func:`optimal_y2_qp` for more than ``VERTEX_COLUMNS - 1`` redundant drives and where
+    :func:`lex_levels` fails, and the tests' reference for it."""
+    m, r = beta.shape
     level = np.full(m, np.nan)  # nan: not fixed yet
     y_lp = np.zeros(r)
     for _ in range(m):
