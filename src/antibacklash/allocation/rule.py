@@ -519,9 +519,8 @@ def _min_norm_rows(cc, dd, m, tol, iterations):
     return y, False
 
 
-#: The most columns (``r + 1``) of a least-violation programme that :func:`min_last_vertex`
-#: solves by its vertices; larger ones go to HiGHS.
-VERTEX_COLUMNS = 4
+#: The least violation by :func:`lex_levels` first (False: HiGHS only, as the tests' reference).
+SIMPLEX = True
 
 
 @njit(cache=True)
@@ -562,93 +561,189 @@ def _solve_small(S, rhs, x):
 
 
 @njit(cache=True)
-def min_last_vertex(A, b, scale):
-    r"""``(x, duals, ok)``: ``min x_last`` s.t. ``A x <= b``, ``x_last >= 0`` (the programme of
-    :func:`min_last`) by its vertices, for at most :data:`VERTEX_COLUMNS` columns.
+def _column(A, j, k, out):
+    """Column ``j`` of the dual simplex of :func:`min_last_simplex`: row ``j`` of ``A``, or for
+    ``j = k`` the row ``-e_last`` of ``x_last >= 0``."""
+    c = A.shape[1]
+    for i in range(c):
+        out[i] = A[j, i] if j < k else (-1.0 if i == c - 1 else 0.0)
 
-    Every basis, ``c`` rows ``S`` of ``[A; -e_last]`` (``c`` the columns), is tried in turn: its
-    multipliers solve ``A_S^T lambda = -e_last`` (the optimality condition
-    ``e_last + A_S^T lambda = 0``), its vertex ``A_S x = b_S``; the first basis whose multipliers
-    are all ``>= -1e-10`` and whose vertex meets every row within ``1e-11 scale`` is optimal
-    (primal and dual feasible), and an exact optimum: ``x`` that vertex, ``duals`` the rows'
-    multipliers (``>= 0``, zero off the basis). ``ok`` is False where no basis is both (more
-    columns than :data:`VERTEX_COLUMNS`, the rows' normals not spanning the columns, nearly
-    singular bases at the optimum, or an unbounded or infeasible programme).
+
+@njit(cache=True)
+def min_last_simplex(A, b, scale):
+    r"""``(x, duals, ok)``: ``min x_last`` s.t. ``A x <= b``, ``x_last >= 0`` (the programme of
+    :func:`min_last`), an exact optimum by the dual simplex method.
+
+    The multipliers solve the dual, ``min b^T lambda`` s.t. ``sum_j lambda_j a_j - mu e_last =
+    -e_last``, ``lambda, mu >= 0`` (``a_j`` the rows of ``A``): standard form with ``c = `` the
+    columns of ``A`` equality rows, solved by the revised simplex method with Bland's rule (the
+    first improving column enters, the first of the tied rows leaves: no cycling). It starts
+    from the feasible basis ``mu = 1`` and ``c - 1`` rows whose ``y2`` parts are linearly
+    independent (greedy Gram-Schmidt). At a basis the primal point ``x`` solves
+    ``A_B x = b_B``; a column's reduced cost is the slack ``b_j - a_j^T x`` of its row, so the
+    optimal basis (no slack below ``-1e-11 scale``) gives a feasible vertex and the rows'
+    multipliers (``duals``, ``>= 0``, zero off the basis) together. ``ok`` is False where the rows'
+    ``y2`` parts do not span ``R^(c-1)`` (a direction no bound sees), a pivot is nearly singular,
+    the programme is infeasible, or after ``50 + 10 (rows + c)`` iterations.
     """
     k, c = A.shape
+    r = c - 1
     x = np.zeros(c)
     duals = np.zeros(k)
-    rows = k + 1  # row k is -x_last <= 0
-    if c > VERTEX_COLUMNS or rows < c:
-        return x, duals, False
     ptol = 1e-11 * scale
-    dtol = 1e-10
-    idx = np.arange(c)
+    basis = np.empty(c, dtype=np.int64)
+    # the starting basis: r rows with independent y2 parts, then mu (index k)
+    Q = np.zeros((r, r))
+    chosen = np.zeros(k, dtype=np.bool_)
+    res = np.empty(r)
+    for s in range(r):
+        best = 1e-8
+        p = -1
+        for j in range(k):
+            if chosen[j]:
+                continue
+            for i in range(r):
+                res[i] = A[j, i]
+            for a in range(s):
+                t = 0.0
+                for i in range(r):
+                    t += Q[a, i] * A[j, i]
+                for i in range(r):
+                    res[i] -= t * Q[a, i]
+            t = 0.0
+            for i in range(r):
+                t += res[i] * res[i]
+            t = math.sqrt(t)
+            if t > best:
+                best = t
+                p = j
+        if p < 0:
+            return x, duals, False
+        chosen[p] = True
+        basis[s] = p
+        for i in range(r):
+            res[i] = A[p, i]
+        for a in range(s):
+            t = 0.0
+            for i in range(r):
+                t += Q[a, i] * A[p, i]
+            for i in range(r):
+                res[i] -= t * Q[a, i]
+        for i in range(r):
+            Q[s, i] = res[i] / best
+    basis[r] = k
     S = np.empty((c, c))
     rhs = np.empty(c)
-    lam = np.empty(c)
-    sol = np.empty(c)
-    while True:
-        # multipliers: sum_a lam_a a_{idx[a]} = -e_last
+    v = np.empty(c)
+    w = np.empty(c)
+    col = np.empty(c)
+    for _ in range(50 + 10 * (k + c)):
+        # the primal point: A_B x = b_B (B^T x = c_B)
         for a in range(c):
-            j = idx[a]
+            _column(A, basis[a], k, col)
             for i in range(c):
-                S[i, a] = A[j, i] if j < k else (-1.0 if i == c - 1 else 0.0)
+                S[a, i] = col[i]
+            rhs[a] = b[basis[a]] if basis[a] < k else 0.0
+        if not _solve_small(S, rhs, x):
+            return x, duals, False
+        # the entering column: the first row missed (Bland)
+        enter = -1
+        for j in range(k + 1):
+            inside = False
+            for a in range(c):
+                if basis[a] == j:
+                    inside = True
+            if inside:
+                continue
+            if j < k:
+                d = b[j]
+                for i in range(c):
+                    d -= A[j, i] * x[i]
+            else:
+                d = x[c - 1]
+            if d < -ptol:
+                enter = j
+                break
+        # the basic values: B v = -e_last
+        for a in range(c):
+            _column(A, basis[a], k, col)
+            for i in range(c):
+                S[i, a] = col[i]
             rhs[a] = 0.0
         rhs[c - 1] = -1.0
-        if _solve_small(S, rhs, lam):
-            good = True
-            for a in range(c):
-                if lam[a] < -dtol:
-                    good = False
-                    break
-            if good:
-                for a in range(c):
-                    j = idx[a]
-                    for i in range(c):
-                        S[a, i] = A[j, i] if j < k else (-1.0 if i == c - 1 else 0.0)
-                    rhs[a] = b[j] if j < k else 0.0
-                if _solve_small(S, rhs, sol):
-                    feasible = sol[c - 1] >= -ptol
-                    if feasible:
-                        for j in range(k):
-                            t = -b[j]
-                            for i in range(c):
-                                t += A[j, i] * sol[i]
-                            if t > ptol:
-                                feasible = False
-                                break
-                    if feasible:
-                        for i in range(c):
-                            x[i] = sol[i]
-                        for a in range(c):
-                            if idx[a] < k:
-                                duals[idx[a]] = max(lam[a], 0.0)
-                        return x, duals, True
-        # the next basis (combinations in lexicographic order)
-        a = c - 1
-        while a >= 0 and idx[a] == rows - c + a:
-            a -= 1
-        if a < 0:
+        if not _solve_small(S, rhs, v):
             return x, duals, False
-        idx[a] += 1
-        for i in range(a + 1, c):
-            idx[i] = idx[i - 1] + 1
+        if enter < 0:  # optimal
+            for a in range(c):
+                if basis[a] < k:
+                    duals[basis[a]] = max(v[a], 0.0)
+            return x, duals, True
+        for a in range(c):
+            _column(A, basis[a], k, col)
+            for i in range(c):
+                S[i, a] = col[i]
+        _column(A, enter, k, rhs)
+        if not _solve_small(S, rhs, w):
+            return x, duals, False
+        leave = -1
+        ratio = math.inf
+        for a in range(c):
+            if w[a] > 1e-12:
+                q = max(v[a], 0.0) / w[a]
+                if q < ratio or (q == ratio and basis[a] < basis[leave]):
+                    ratio = q
+                    leave = a
+        if leave < 0:
+            return x, duals, False  # the dual is unbounded: no x meets the rows
+        basis[leave] = enter
+    return x, duals, False
+
+
+@njit(cache=True)
+def violation_rows(C, up, low):
+    """``(beta, alpha)``: the bounds of :func:`qp_rows` as violations ``g_j(y2) = alpha_j +
+    beta_j^T y2 <= 0``, first the finite lower bounds (``-C_k y2 <= -low_k``), then the finite
+    upper ones (``C_k y2 <= up_k``), in the order of the rows."""
+    mrows, r = C.shape
+    m = 0
+    for k in range(mrows):
+        if low[k] > -ABSENT:
+            m += 1
+        if up[k] < ABSENT:
+            m += 1
+    beta = np.empty((m, r))
+    alpha = np.empty(m)
+    j = 0
+    for k in range(mrows):
+        if low[k] > -ABSENT:
+            for i in range(r):
+                beta[j, i] = -C[k, i]
+            alpha[j] = low[k]
+            j += 1
+    for k in range(mrows):
+        if up[k] < ABSENT:
+            for i in range(r):
+                beta[j, i] = C[k, i]
+            alpha[j] = -up[k]
+            j += 1
+    return beta, alpha
 
 
 @njit(cache=True)
 def lex_levels(beta, alpha, scale):
-    r"""``(level, y_lp, ok)``: the levels of the lexicographic least violation of the bounds
-    ``g_j(y2) = alpha_j + beta_j^T y2 <= 0`` by :func:`min_last_vertex`, the steps of
+    r"""``(level, y_lp, first, ok)``: the levels of the lexicographic least violation of the bounds
+    ``g_j(y2) = alpha_j + beta_j^T y2 <= 0`` by :func:`min_last_simplex`, the steps of
     :func:`optimal_y2_qp`: ``t* = min t`` s.t. ``g_j <= t`` (free rows), ``g_j <= level_j``
     (fixed rows), ``t >= 0``; the free rows with a multiplier above ``1e-9 max(1, max
     multiplier)`` (all free rows where none is) are fixed at ``t*``; repeated until ``t*`` is at
     most ``1e-13 scale`` (the free rows then at level 0) or every row is fixed. ``y_lp`` is the
-    last programme's point; ``ok`` False where a programme was not solved by its vertices."""
+    last programme's point, ``first`` the first one's ``t*`` (the least worst violation); ``ok``
+    False where the simplex method gave up on a programme."""
     m, r = beta.shape
     level = np.zeros(m)
     fixed = np.zeros(m, dtype=np.bool_)
     y_lp = np.zeros(r)
+    first = math.inf
     A = np.empty((m, r + 1))
     b = np.empty(m)
     for _ in range(m):
@@ -657,12 +752,14 @@ def lex_levels(beta, alpha, scale):
                 A[j, i] = beta[j, i]
             A[j, r] = 0.0 if fixed[j] else -1.0
             b[j] = (level[j] if fixed[j] else 0.0) - alpha[j]
-        x, duals, ok = min_last_vertex(A, b, scale)
+        x, duals, ok = min_last_simplex(A, b, scale)
         if not ok:
-            return level, y_lp, False
+            return level, y_lp, first, False
         for i in range(r):
             y_lp[i] = x[i]
         t = x[r]
+        if first == math.inf:
+            first = t
         if t <= 1e-13 * scale:
             break  # the free rows stay at level 0
         big = 1.0
@@ -682,7 +779,7 @@ def lex_levels(beta, alpha, scale):
                 done = False
         if done:
             break
-    return level, y_lp, True
+    return level, y_lp, first, True
 
 
 @njit(cache=True)
@@ -839,34 +936,45 @@ def optimal_y2_qp(u1: np.ndarray, N: np.ndarray, lo: np.ndarray, hi: np.ndarray)
     Nr, up, low, scale = qp_rows(u1, N, lo, hi)
     if Nr.shape[0] == 0:
         return np.zeros(r)
-    y2 = _daqp(Nr, up, low, scale)  # a second solver where the active-set method gave up
-    if y2 is not None:
-        return y2
-    flo = low > -ABSENT
-    fup = up < ABSENT
-    # g_j(y2) = alpha_j + beta_j y2 <= 0: rows -N y2 <= -low and N y2 <= up.
-    beta = np.vstack([-Nr[flo], Nr[fup]])
-    alpha = np.concatenate([low[flo], -up[fup]])
-    if r + 1 <= VERTEX_COLUMNS:
-        level, y_lp, ok = lex_levels(beta, alpha, scale)
+    levels = None
+    if SIMPLEX:
+        beta, alpha = violation_rows(Nr, up, low)
+        level, y_lp, first, ok = lex_levels(beta, alpha, scale)
         if ok:
-            # the minimum-norm y2 at these levels (compiled, DAQP where it gives up), relaxed
-            # by little more than rounding first, as in _least_violation_highs
-            for rel in (1e-13, 1e-10):
-                y2, ok = min_norm_at_levels(beta, alpha, level, scale, rel)
-                if ok:
-                    return y2
-                y2 = _daqp_min_norm(beta, level - alpha + rel * np.maximum(scale, level), scale)
-                if y2 is not None:
-                    return y2
-            return y_lp
-    return _least_violation_highs(beta, alpha, scale)
+            levels = level, y_lp
+        # DAQP accepts misses up to 1e-12 scale: where every y2 misses a bound by more than
+        # 1e-11 scale, it cannot give a point
+        infeasible = ok and first > 1e-11 * scale
+    else:
+        infeasible = False
+    if not infeasible:
+        y2 = _daqp(Nr, up, low, scale)  # a second solver where the active-set method gave up
+        if y2 is not None:
+            return y2
+    if levels is None:
+        flo = low > -ABSENT
+        fup = up < ABSENT
+        # g_j(y2) = alpha_j + beta_j y2 <= 0: rows -N y2 <= -low and N y2 <= up.
+        beta = np.vstack([-Nr[flo], Nr[fup]])
+        alpha = np.concatenate([low[flo], -up[fup]])
+        return _least_violation_highs(beta, alpha, scale)
+    level, y_lp = levels
+    # the minimum-norm y2 at these levels (compiled, DAQP where it gives up), relaxed by little
+    # more than rounding first, as in _least_violation_highs
+    for rel in (1e-13, 1e-10):
+        y2, ok = min_norm_at_levels(beta, alpha, level, scale, rel)
+        if ok:
+            return y2
+        y2 = _daqp_min_norm(beta, level - alpha + rel * np.maximum(scale, level), scale)
+        if y2 is not None:
+            return y2
+    return y_lp
 
 
 def _least_violation_highs(beta: np.ndarray, alpha: np.ndarray, scale: float) -> np.ndarray:
     """The lexicographic least violation of ``alpha + beta y2 <= 0`` by HiGHS linear programmes
     (:func:`min_last`) and DAQP (the minimum-norm ``y2`` at the levels): the route of
-    :func:`optimal_y2_qp` for more than ``VERTEX_COLUMNS - 1`` redundant drives and where
+    :func:`optimal_y2_qp` where
     :func:`lex_levels` fails, and the tests' reference for it."""
     m, r = beta.shape
     level = np.full(m, np.nan)  # nan: not fixed yet
