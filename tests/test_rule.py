@@ -507,3 +507,79 @@ def test_the_least_violation_programme_is_linprogs_bit_for_bit():
         assert got is not None, case
         assert np.array_equal(got[0], res.x) and np.array_equal(got[1], res.ineqlin.marginals)
     assert 0 < failed < CASES
+
+
+def infeasible_redundant(rng, n, r):
+    """(u1, N, lo, hi) for ``r`` redundant drives of ``n``: orthonormal N with some zero rows,
+    sign requirements within limits (some absent), u1 large enough that the boxes are often out
+    of reach."""
+    N = np.linalg.qr(rng.normal(size=(n, r)))[0]
+    N[rng.random(n) < 0.1] = 0.0
+    u1 = rng.normal(scale=rng.choice([1.0, 5.0, 50.0]), size=n)
+    rl = rng.choice([-1.0, 0.0, 1.0], size=n) * rng.uniform(0.2, 3.0, size=n)
+    limit = rng.uniform(2.0, 20.0, size=n)
+    lb = np.where(rng.random(n) < 0.3, -np.inf, -limit)
+    ub = np.where(rng.random(n) < 0.3, np.inf, limit)
+    lo, hi = rule.boxes(rl, lb, ub, n)
+    return u1, N, lo, hi
+
+
+def test_min_last_simplex_is_an_optimum_with_its_multipliers():
+    """The compiled dual simplex gives linprog's least ``x_last``, a point meeting every row,
+    and multipliers >= 0 that prove it (``e_last + A^T lambda - mu e_last = 0``, ``mu >= 0``, zero
+    off the rows it meets exactly), on the least-violation programmes (rows fixed at a level)."""
+    rng = np.random.default_rng(2412)
+    solved = 0
+    for case in range(CASES * 2):
+        r, k = int(rng.integers(2, 5)), int(rng.integers(5, 14))
+        beta = rng.normal(size=(k, r))
+        free = rng.random(k) < 0.7
+        free[0] = True
+        A = np.hstack([beta, -free[:, None].astype(float)])
+        b = np.where(free, 0.0, 0.5) - rng.normal(size=k) * (1e3 if case % 5 else 1)
+        res = linprog(np.r_[np.zeros(r), 1.0], A_ub=A, b_ub=b,
+                      bounds=[(None, None)] * r + [(0.0, None)], method="highs")
+        scale = max(1.0, float(np.abs(b).max()))
+        x, duals, ok = rule.min_last_simplex(A, b, scale)
+        assert ok == (res.status == 0), case
+        if not ok:
+            continue
+        solved += 1
+        assert x[-1] == pytest.approx(res.x[-1], rel=1e-9, abs=1e-11 * scale)
+        assert np.all(A @ x <= b + 1e-10 * scale) and x[-1] >= -1e-10 * scale
+        assert np.all(duals >= 0.0)
+        grad = A.T @ duals
+        grad[-1] += 1.0
+        assert np.allclose(grad[:-1], 0.0, atol=1e-9) and -1e-9 <= grad[-1] <= 1.0 + 1e-9
+        assert np.all(duals * (b - A @ x) <= 1e-9 * scale)
+    assert solved >= CASES
+
+
+@pytest.mark.parametrize("n, r", [(5, 2), (6, 3), (8, 2), (8, 3)])
+def test_the_compiled_least_violation_is_the_highs_chains(monkeypatch, n, r):
+    """Infeasible boxes with several redundant drives: the compiled lexicographic least violation
+    (dual simplex, then the active-set QP) gives the y2 of the HiGHS chain
+    (``SIMPLEX = False``): the same least worst violation, the same level of every bound (the
+    lexicographic levels) and the same u."""
+    rng = np.random.default_rng(1000 * n + r)
+    checked = 0
+    while checked < 30:
+        u1, N, lo, hi = infeasible_redundant(rng, n, r)
+        if rule.min_norm_y2(u1, N, lo, hi)[1]:
+            continue  # a feasible box
+        Nr, up, low, scale = rule.qp_rows(u1, N, lo, hi)
+        if Nr.shape[0] == 0:
+            continue
+        beta, alpha = rule.violation_rows(Nr, up, low)
+        got = rule.optimal_y2_qp(u1, N, lo, hi)
+        monkeypatch.setattr(rule, "SIMPLEX", False)
+        want = rule.optimal_y2_qp(u1, N, lo, hi)
+        monkeypatch.setattr(rule, "SIMPLEX", True)
+        g_got, g_want = alpha + beta @ got, alpha + beta @ want
+        assert g_got.max() == pytest.approx(g_want.max(), rel=1e-9, abs=1e-11 * scale)
+        assert np.allclose(np.maximum(g_got, 0.0), np.maximum(g_want, 0.0), rtol=1e-7,
+                           atol=1e-9 * scale)
+        u_want = u1 + N @ want
+        assert np.allclose(u1 + N @ got, u_want, rtol=0.0,
+                           atol=1e-7 * max(1.0, np.abs(u_want).max()))
+        checked += 1
