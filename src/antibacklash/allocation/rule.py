@@ -12,8 +12,9 @@ One module holds the rule, every piece of it written once:
 * :func:`least_violation`: where the interval is empty, the ``y2`` of least worst violation (a
   1-D minimax in closed form);
 * :func:`paper_steps`: the paper's Steps 1-5 (section 2.3), literally;
-* :func:`optimal_y2_qp`: more than one redundant drive: the small QP in ``y2`` (DAQP) and, where it
-  is infeasible, lexicographic least violation (HiGHS linear programs).
+* :func:`optimal_y2_qp`: more than one redundant drive: the small QP in ``y2`` (compiled active set,
+  DAQP) and, where it is infeasible, lexicographic least violation (compiled dual simplex
+  linear programs, :func:`lex_levels`; HiGHS where it gives up).
 
 The scalar pieces are compiled with Numba (``cache=True``), so that the controllers' fast path
 (:mod:`._fast`) and the general path of :func:`~antibacklash.allocation.distribute` run the same
@@ -921,12 +922,30 @@ def optimal_y2_qp(u1: np.ndarray, N: np.ndarray, lo: np.ndarray, hi: np.ndarray)
     should it give up, DAQP; by ``u1 ⟂ N`` this is the minimum-norm ``u``.
 
     Infeasible case, lexicographic least violation: write every bound as
-    ``g_j(y2) = alpha_j + beta_j^T y2 <= 0`` (``g_j`` its violation). The linear program
-    ``min t`` s.t. ``g_j <= t``, ``t >= 0`` (SciPy's HiGHS, :func:`min_last`) gives the least
-    worst violation ``t*``; the bounds with a nonzero multiplier must be missed by ``t*`` and are
-    fixed at the level ``g_j <= t*``; the linear program is repeated for the others until their
-    level is 0. Then ``min ||y2||^2`` s.t. ``g_j <= level_j`` (DAQP)
-    gives the minimum-norm ``y2`` among those.
+    ``g_j(y2) = alpha_j + beta_j^T y2 <= 0`` (``g_j`` its violation, :func:`violation_rows`).
+    The linear program ``min t`` s.t. ``g_j <= t``, ``t >= 0`` gives the least worst violation
+    ``t*``; the bounds with a nonzero multiplier must be missed by ``t*`` and are fixed at the
+    level ``g_j <= t*``; the linear program is repeated for the others until their level is 0
+    (:func:`lex_levels`, the compiled dual simplex :func:`min_last_simplex`). Then
+    ``min ||y2||^2`` s.t. ``g_j <= level_j`` (:func:`min_norm_at_levels`, DAQP where it gives
+    up) gives the minimum-norm ``y2`` among those. DAQP's try on the boxes is skipped where
+    ``t* > 1e-11`` of the scale. Where the simplex method gives up, the same chain runs with
+    SciPy's HiGHS (:func:`min_last`) and DAQP; the levels, hence ``y2``, do not depend on which
+    solver gives the multipliers (docs/design.md, section 4).
+
+    Parameters
+    ----------
+    u1 : numpy.ndarray, shape (n,)
+        Minimum-norm particular torques (N m).
+    N : numpy.ndarray, shape (n, r)
+        Null-space basis (unit columns).
+    lo, hi : numpy.ndarray, shape (n,)
+        The boxes of :func:`boxes` (N m, infinite sides allowed).
+
+    Returns
+    -------
+    numpy.ndarray, shape (r,)
+        ``y2`` (N m).
     """
     r = N.shape[1]
     N = np.ascontiguousarray(N)
