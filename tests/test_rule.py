@@ -583,3 +583,22 @@ def test_the_compiled_least_violation_is_the_highs_chains(monkeypatch, n, r):
         assert np.allclose(u1 + N @ got, u_want, rtol=0.0,
                            atol=1e-7 * max(1.0, np.abs(u_want).max()))
         checked += 1
+
+
+def test_the_least_violation_falls_back_to_highs_where_no_bound_sees_a_direction():
+    """Three redundant drives, two bounded drives: the rows do not span R^3, the dual simplex
+    gives up (no starting basis) and the HiGHS chain gives the least worst violation."""
+    rng = np.random.default_rng(3)
+    N = np.linalg.qr(rng.normal(size=(6, 3)))[0]
+    u1 = np.zeros(6)
+    lo, hi = np.full(6, -np.inf), np.full(6, np.inf)
+    # drives 0 and 1 must be far apart along the same row of N: infeasible
+    N[1] = N[0]
+    lo[0], hi[1] = 5.0, -5.0
+    Nr, up, low, scale = rule.qp_rows(u1, N, lo, hi)
+    beta, alpha = rule.violation_rows(Nr, up, low)
+    A = np.hstack([beta, -np.ones((beta.shape[0], 1))])
+    assert not rule.min_last_simplex(A, -alpha, scale)[2]
+    y2 = rule.optimal_y2_qp(u1, N, lo, hi)
+    assert np.max(alpha + beta @ y2) == pytest.approx(5.0, rel=1e-9)
+    assert np.linalg.norm(y2) == pytest.approx(0.0, abs=1e-9)

@@ -399,8 +399,9 @@ def distribute(B, b, rl=None, method: str = "optimal", lb=None, ub=None,
         When no ``y2`` meets everything: least violation. Drives that ``N`` cannot move
         (``N_i = 0``) keep ``u1_i`` whatever ``y2``; over the others ``y2`` minimises the worst
         violation (one redundant drive: a closed-form 1-D minimax with a unique minimiser; more:
-        HiGHS linear programs, lexicographically, the worst violation first, then the worst of
-        the bounds not forced to that level, and so on), with minimum norm among those.
+        linear programs, a compiled dual simplex with HiGHS where it gives up,
+        lexicographically, the worst violation first, then the worst of the bounds not forced
+        to that level, and so on), with minimum norm among those.
 
         ``"paper"``: the five steps of the paper's section 2.3 for one redundant drive, with
         ``u2 = N[:, 0]``, in the *repaired* reading of Step 5 below:
@@ -509,8 +510,8 @@ def distribute(B, b, rl=None, method: str = "optimal", lb=None, ub=None,
     Cost per call: a ``3 x 4`` ``B`` not close to rank deficiency (the default robot's) takes
     one compiled call of :mod:`._fast` for ``"optimal"``, ``"paper"`` and ``"min-norm"``, a few
     microseconds (``benchmarks/bench_allocation.py``). Everything else goes through the general
-    path: the complete orthogonal decomposition, then the same rule (tens of microseconds; DAQP
-    or HiGHS where ``n - rank > 1``).
+    path: the complete orthogonal decomposition, then the same rule (tens of microseconds, also
+    where ``n - rank > 1`` and no ``y2`` meets every bound).
     """
     try:
         code = _SOLVE[method]
