@@ -576,9 +576,10 @@ def min_last_simplex(A, b, scale):
     :func:`min_last`), an exact optimum by the dual simplex method.
 
     The multipliers solve the dual, ``min b^T lambda`` s.t. ``sum_j lambda_j a_j - mu e_last =
-    -e_last``, ``lambda, mu >= 0`` (``a_j`` the rows of ``A``): standard form with ``c = `` the
-    columns of ``A`` equality rows, solved by the revised simplex method with Bland's rule (the
-    first improving column enters, the first of the tied rows leaves: no cycling). It starts
+    -e_last``, ``lambda, mu >= 0`` (``a_j`` the rows of ``A``): a standard-form programme with
+    as many equality rows as ``A`` has columns, solved by the revised simplex method with
+    Bland's rule (the first improving column enters, the first of the tied rows leaves: no
+    cycling at degenerate vertices). It starts
     from the feasible basis ``mu = 1`` and ``c - 1`` rows whose ``y2`` parts are linearly
     independent (greedy Gram-Schmidt). At a basis the primal point ``x`` solves
     ``A_B x = b_B``; a column's reduced cost is the slack ``b_j - a_j^T x`` of its row, so the
