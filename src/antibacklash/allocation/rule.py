@@ -12,8 +12,9 @@ One module holds the rule, every piece of it written once:
 * :func:`least_violation`: where the interval is empty, the ``y2`` of least worst violation (a
   1-D minimax in closed form);
 * :func:`paper_steps`: the paper's Steps 1-5 (section 2.3), literally;
-* :func:`optimal_y2_qp`: more than one redundant drive: the small QP in ``y2`` (DAQP) and, where it
-  is infeasible, lexicographic least violation (HiGHS linear programs).
+* :func:`optimal_y2_qp`: more than one redundant drive: the small QP in ``y2`` (compiled active set,
+  DAQP) and, where it is infeasible, lexicographic least violation (compiled dual simplex
+  linear programs, :func:`lex_levels`; HiGHS where it gives up).
 
 The scalar pieces are compiled with Numba (``cache=True``), so that the controllers' fast path
 (:mod:`._fast`) and the general path of :func:`~antibacklash.allocation.distribute` run the same
@@ -429,7 +430,15 @@ def min_norm_y2(u1, N, lo, hi):
             cc[m, :] = -C[k, :]
             dd[m] = -up[k]
             m += 1
-    tol = 1e-12 * scale
+    return _min_norm_rows(cc, dd, m, 1e-12 * scale, 50 + 10 * n)
+
+
+@njit(cache=True)
+def _min_norm_rows(cc, dd, m, tol, iterations):
+    """``(y, ok)``: ``min ||y||^2`` s.t. ``cc[j] . y >= dd[j]`` for ``j < m``, the dual active-set
+    iterations of :func:`min_norm_y2` (violations below ``tol`` count as met; ``ok`` False where
+    the rows are infeasible or after ``iterations`` iterations)."""
+    r = cc.shape[1]
     y = np.zeros(r)
     act = np.empty(r, dtype=np.int64)
     lam = np.empty(r)
@@ -439,7 +448,7 @@ def min_norm_y2(u1, N, lo, hi):
     rv = np.empty(r)
     z = np.empty(r)
     q = 0
-    for _ in range(50 + 10 * n):
+    for _ in range(iterations):
         p = -1
         most = -tol
         for j in range(m):
@@ -509,6 +518,285 @@ def min_norm_y2(u1, N, lo, hi):
         if not added:
             return y, False
     return y, False
+
+
+#: The least violation by :func:`lex_levels` first (False: HiGHS only, as the tests' reference).
+SIMPLEX = True
+
+
+@njit(cache=True)
+def _solve_small(S, rhs, x):
+    """``S x = rhs`` for a small square ``S`` by Gaussian elimination with partial pivoting
+    (``S`` and ``rhs`` overwritten); False where a pivot is below ``1e-10`` (a singular or nearly
+    singular basis: rows of ``N`` have norms at most 1)."""
+    c = S.shape[0]
+    for k in range(c):
+        p = k
+        big = abs(S[k, k])
+        for i in range(k + 1, c):
+            if abs(S[i, k]) > big:
+                big = abs(S[i, k])
+                p = i
+        if big < 1e-10:
+            return False
+        if p != k:
+            for j in range(c):
+                t = S[k, j]
+                S[k, j] = S[p, j]
+                S[p, j] = t
+            t = rhs[k]
+            rhs[k] = rhs[p]
+            rhs[p] = t
+        for i in range(k + 1, c):
+            f = S[i, k] / S[k, k]
+            if f != 0.0:
+                for j in range(k, c):
+                    S[i, j] -= f * S[k, j]
+                rhs[i] -= f * rhs[k]
+    for k in range(c - 1, -1, -1):
+        t = rhs[k]
+        for j in range(k + 1, c):
+            t -= S[k, j] * x[j]
+        x[k] = t / S[k, k]
+    return True
+
+
+@njit(cache=True)
+def _column(A, j, k, out):
+    """Column ``j`` of the dual simplex of :func:`min_last_simplex`: row ``j`` of ``A``, or for
+    ``j = k`` the row ``-e_last`` of ``x_last >= 0``."""
+    c = A.shape[1]
+    for i in range(c):
+        out[i] = A[j, i] if j < k else (-1.0 if i == c - 1 else 0.0)
+
+
+@njit(cache=True)
+def min_last_simplex(A, b, scale):
+    r"""``(x, duals, ok)``: ``min x_last`` s.t. ``A x <= b``, ``x_last >= 0`` (the programme of
+    :func:`min_last`), an exact optimum by the dual simplex method.
+
+    The multipliers solve the dual, ``min b^T lambda`` s.t. ``sum_j lambda_j a_j - mu e_last =
+    -e_last``, ``lambda, mu >= 0`` (``a_j`` the rows of ``A``): a standard-form programme with
+    as many equality rows as ``A`` has columns, solved by the revised simplex method with
+    Bland's rule (the first improving column enters, the first of the tied rows leaves: no
+    cycling at degenerate vertices). It starts
+    from the feasible basis ``mu = 1`` and ``c - 1`` rows whose ``y2`` parts are linearly
+    independent (greedy Gram-Schmidt). At a basis the primal point ``x`` solves
+    ``A_B x = b_B``; a column's reduced cost is the slack ``b_j - a_j^T x`` of its row, so the
+    optimal basis (no slack below ``-1e-11 scale``) gives a feasible vertex and the rows'
+    multipliers (``duals``, ``>= 0``, zero off the basis) together. ``ok`` is False where the rows'
+    ``y2`` parts do not span ``R^(c-1)`` (a direction no bound sees), a pivot is nearly singular,
+    the programme is infeasible, or after ``50 + 10 (rows + c)`` iterations.
+    """
+    k, c = A.shape
+    r = c - 1
+    x = np.zeros(c)
+    duals = np.zeros(k)
+    ptol = 1e-11 * scale
+    basis = np.empty(c, dtype=np.int64)
+    # the starting basis: r rows with independent y2 parts, then mu (index k)
+    Q = np.zeros((r, r))
+    chosen = np.zeros(k, dtype=np.bool_)
+    res = np.empty(r)
+    for s in range(r):
+        best = 1e-8
+        p = -1
+        for j in range(k):
+            if chosen[j]:
+                continue
+            for i in range(r):
+                res[i] = A[j, i]
+            for a in range(s):
+                t = 0.0
+                for i in range(r):
+                    t += Q[a, i] * A[j, i]
+                for i in range(r):
+                    res[i] -= t * Q[a, i]
+            t = 0.0
+            for i in range(r):
+                t += res[i] * res[i]
+            t = math.sqrt(t)
+            if t > best:
+                best = t
+                p = j
+        if p < 0:
+            return x, duals, False
+        chosen[p] = True
+        basis[s] = p
+        for i in range(r):
+            res[i] = A[p, i]
+        for a in range(s):
+            t = 0.0
+            for i in range(r):
+                t += Q[a, i] * A[p, i]
+            for i in range(r):
+                res[i] -= t * Q[a, i]
+        for i in range(r):
+            Q[s, i] = res[i] / best
+    basis[r] = k
+    S = np.empty((c, c))
+    rhs = np.empty(c)
+    v = np.empty(c)
+    w = np.empty(c)
+    col = np.empty(c)
+    for _ in range(50 + 10 * (k + c)):
+        # the primal point: A_B x = b_B (B^T x = c_B)
+        for a in range(c):
+            _column(A, basis[a], k, col)
+            for i in range(c):
+                S[a, i] = col[i]
+            rhs[a] = b[basis[a]] if basis[a] < k else 0.0
+        if not _solve_small(S, rhs, x):
+            return x, duals, False
+        # the entering column: the first row missed (Bland)
+        enter = -1
+        for j in range(k + 1):
+            inside = False
+            for a in range(c):
+                if basis[a] == j:
+                    inside = True
+            if inside:
+                continue
+            if j < k:
+                d = b[j]
+                for i in range(c):
+                    d -= A[j, i] * x[i]
+            else:
+                d = x[c - 1]
+            if d < -ptol:
+                enter = j
+                break
+        # the basic values: B v = -e_last
+        for a in range(c):
+            _column(A, basis[a], k, col)
+            for i in range(c):
+                S[i, a] = col[i]
+            rhs[a] = 0.0
+        rhs[c - 1] = -1.0
+        if not _solve_small(S, rhs, v):
+            return x, duals, False
+        if enter < 0:  # optimal
+            for a in range(c):
+                if basis[a] < k:
+                    duals[basis[a]] = max(v[a], 0.0)
+            return x, duals, True
+        for a in range(c):
+            _column(A, basis[a], k, col)
+            for i in range(c):
+                S[i, a] = col[i]
+        _column(A, enter, k, rhs)
+        if not _solve_small(S, rhs, w):
+            return x, duals, False
+        leave = -1
+        ratio = math.inf
+        for a in range(c):
+            if w[a] > 1e-12:
+                q = max(v[a], 0.0) / w[a]
+                if q < ratio or (q == ratio and basis[a] < basis[leave]):
+                    ratio = q
+                    leave = a
+        if leave < 0:
+            return x, duals, False  # the dual is unbounded: no x meets the rows
+        basis[leave] = enter
+    return x, duals, False
+
+
+@njit(cache=True)
+def violation_rows(C, up, low):
+    """``(beta, alpha)``: the bounds of :func:`qp_rows` as violations ``g_j(y2) = alpha_j +
+    beta_j^T y2 <= 0``, first the finite lower bounds (``-C_k y2 <= -low_k``), then the finite
+    upper ones (``C_k y2 <= up_k``), in the order of the rows."""
+    mrows, r = C.shape
+    m = 0
+    for k in range(mrows):
+        if low[k] > -ABSENT:
+            m += 1
+        if up[k] < ABSENT:
+            m += 1
+    beta = np.empty((m, r))
+    alpha = np.empty(m)
+    j = 0
+    for k in range(mrows):
+        if low[k] > -ABSENT:
+            for i in range(r):
+                beta[j, i] = -C[k, i]
+            alpha[j] = low[k]
+            j += 1
+    for k in range(mrows):
+        if up[k] < ABSENT:
+            for i in range(r):
+                beta[j, i] = C[k, i]
+            alpha[j] = -up[k]
+            j += 1
+    return beta, alpha
+
+
+@njit(cache=True)
+def lex_levels(beta, alpha, scale):
+    r"""``(level, y_lp, first, ok)``: the levels of the lexicographic least violation of the bounds
+    ``g_j(y2) = alpha_j + beta_j^T y2 <= 0`` by :func:`min_last_simplex`, the steps of
+    :func:`optimal_y2_qp`: ``t* = min t`` s.t. ``g_j <= t`` (free rows), ``g_j <= level_j``
+    (fixed rows), ``t >= 0``; the free rows with a multiplier above ``1e-9 max(1, max
+    multiplier)`` (all free rows where none is) are fixed at ``t*``; repeated until ``t*`` is at
+    most ``1e-13 scale`` (the free rows then at level 0) or every row is fixed. ``y_lp`` is the
+    last programme's point, ``first`` the first one's ``t*`` (the least worst violation); ``ok``
+    False where the simplex method gave up on a programme."""
+    m, r = beta.shape
+    level = np.zeros(m)
+    fixed = np.zeros(m, dtype=np.bool_)
+    y_lp = np.zeros(r)
+    first = math.inf
+    A = np.empty((m, r + 1))
+    b = np.empty(m)
+    for _ in range(m):
+        for j in range(m):
+            for i in range(r):
+                A[j, i] = beta[j, i]
+            A[j, r] = 0.0 if fixed[j] else -1.0
+            b[j] = (level[j] if fixed[j] else 0.0) - alpha[j]
+        x, duals, ok = min_last_simplex(A, b, scale)
+        if not ok:
+            return level, y_lp, first, False
+        for i in range(r):
+            y_lp[i] = x[i]
+        t = x[r]
+        if first == math.inf:
+            first = t
+        if t <= 1e-13 * scale:
+            break  # the free rows stay at level 0
+        big = 1.0
+        for j in range(m):
+            if duals[j] > big:
+                big = duals[j]
+        any_critical = False
+        for j in range(m):
+            if not fixed[j] and duals[j] > 1e-9 * big:
+                any_critical = True
+        done = True
+        for j in range(m):
+            if not fixed[j] and (duals[j] > 1e-9 * big or not any_critical):
+                fixed[j] = True
+                level[j] = t
+            if not fixed[j]:
+                done = False
+        if done:
+            break
+    return level, y_lp, first, True
+
+
+@njit(cache=True)
+def min_norm_at_levels(beta, alpha, level, scale, rel):
+    """``(y2, ok)``: ``min ||y2||^2`` s.t. ``beta y2 <= level - alpha + rel max(scale, level)``
+    (:func:`_min_norm_rows`, violations below ``1e-12 scale`` met), the last step of the
+    lexicographic least violation."""
+    m, r = beta.shape
+    cc = np.empty((m, r))
+    dd = np.empty(m)
+    for j in range(m):
+        for i in range(r):
+            cc[j, i] = -beta[j, i]
+        dd[j] = -(level[j] - alpha[j] + rel * max(scale, level[j]))
+    return _min_norm_rows(cc, dd, m, 1e-12 * scale, 50 + 10 * m)
 
 
 class _MinLast:
@@ -635,12 +923,30 @@ def optimal_y2_qp(u1: np.ndarray, N: np.ndarray, lo: np.ndarray, hi: np.ndarray)
     should it give up, DAQP; by ``u1 ⟂ N`` this is the minimum-norm ``u``.
 
     Infeasible case, lexicographic least violation: write every bound as
-    ``g_j(y2) = alpha_j + beta_j^T y2 <= 0`` (``g_j`` its violation). The linear program
-    ``min t`` s.t. ``g_j <= t``, ``t >= 0`` (SciPy's HiGHS, :func:`min_last`) gives the least
-    worst violation ``t*``; the bounds with a nonzero multiplier must be missed by ``t*`` and are
-    fixed at the level ``g_j <= t*``; the linear program is repeated for the others until their
-    level is 0. Then ``min ||y2||^2`` s.t. ``g_j <= level_j`` (DAQP)
-    gives the minimum-norm ``y2`` among those.
+    ``g_j(y2) = alpha_j + beta_j^T y2 <= 0`` (``g_j`` its violation, :func:`violation_rows`).
+    The linear program ``min t`` s.t. ``g_j <= t``, ``t >= 0`` gives the least worst violation
+    ``t*``; the bounds with a nonzero multiplier must be missed by ``t*`` and are fixed at the
+    level ``g_j <= t*``; the linear program is repeated for the others until their level is 0
+    (:func:`lex_levels`, the compiled dual simplex :func:`min_last_simplex`). Then
+    ``min ||y2||^2`` s.t. ``g_j <= level_j`` (:func:`min_norm_at_levels`, DAQP where it gives
+    up) gives the minimum-norm ``y2`` among those. DAQP's try on the boxes is skipped where
+    ``t* > 1e-11`` of the scale. Where the simplex method gives up, the same chain runs with
+    SciPy's HiGHS (:func:`min_last`) and DAQP; the levels, hence ``y2``, do not depend on which
+    solver gives the multipliers (docs/design.md, section 4).
+
+    Parameters
+    ----------
+    u1 : numpy.ndarray, shape (n,)
+        Minimum-norm particular torques (N m).
+    N : numpy.ndarray, shape (n, r)
+        Null-space basis (unit columns).
+    lo, hi : numpy.ndarray, shape (n,)
+        The boxes of :func:`boxes` (N m, infinite sides allowed).
+
+    Returns
+    -------
+    numpy.ndarray, shape (r,)
+        ``y2`` (N m).
     """
     r = N.shape[1]
     N = np.ascontiguousarray(N)
@@ -650,16 +956,47 @@ def optimal_y2_qp(u1: np.ndarray, N: np.ndarray, lo: np.ndarray, hi: np.ndarray)
     Nr, up, low, scale = qp_rows(u1, N, lo, hi)
     if Nr.shape[0] == 0:
         return np.zeros(r)
-    y2 = _daqp(Nr, up, low, scale)  # a second solver where the active-set method gave up
-    if y2 is not None:
-        return y2
-    flo = low > -ABSENT
-    fup = up < ABSENT
+    levels = None
+    if SIMPLEX:
+        beta, alpha = violation_rows(Nr, up, low)
+        level, y_lp, first, ok = lex_levels(beta, alpha, scale)
+        if ok:
+            levels = level, y_lp
+        # DAQP accepts misses up to 1e-12 scale: where every y2 misses a bound by more than
+        # 1e-11 scale, it cannot give a point
+        infeasible = ok and first > 1e-11 * scale
+    else:
+        infeasible = False
+    if not infeasible:
+        y2 = _daqp(Nr, up, low, scale)  # a second solver where the active-set method gave up
+        if y2 is not None:
+            return y2
+    if levels is None:
+        flo = low > -ABSENT
+        fup = up < ABSENT
+        # g_j(y2) = alpha_j + beta_j y2 <= 0: rows -N y2 <= -low and N y2 <= up.
+        beta = np.vstack([-Nr[flo], Nr[fup]])
+        alpha = np.concatenate([low[flo], -up[fup]])
+        return _least_violation_highs(beta, alpha, scale)
+    level, y_lp = levels
+    # the minimum-norm y2 at these levels (compiled, DAQP where it gives up), relaxed by little
+    # more than rounding first, as in _least_violation_highs
+    for rel in (1e-13, 1e-10):
+        y2, ok = min_norm_at_levels(beta, alpha, level, scale, rel)
+        if ok:
+            return y2
+        y2 = _daqp_min_norm(beta, level - alpha + rel * np.maximum(scale, level), scale)
+        if y2 is not None:
+            return y2
+    return y_lp
 
-    # g_j(y2) = alpha_j + beta_j y2 <= 0: rows -N y2 <= -low and N y2 <= up.
-    beta = np.vstack([-Nr[flo], Nr[fup]])
-    alpha = np.concatenate([low[flo], -up[fup]])
-    m = beta.shape[0]
+
+def _least_violation_highs(beta: np.ndarray, alpha: np.ndarray, scale: float) -> np.ndarray:
+    """The lexicographic least violation of ``alpha + beta y2 <= 0`` by HiGHS linear programmes
+    (:func:`min_last`) and DAQP (the minimum-norm ``y2`` at the levels): the route of
+    :func:`optimal_y2_qp` where
+    :func:`lex_levels` fails, and the tests' reference for it."""
+    m, r = beta.shape
     level = np.full(m, np.nan)  # nan: not fixed yet
     y_lp = np.zeros(r)
     for _ in range(m):
