@@ -525,6 +525,25 @@ SIMPLEX = True
 
 
 @njit(cache=True)
+def _residual_norm(A, j, Q, s, res):
+    """``||res||`` of ``res = y2 part of row j of A`` minus its projection on the first ``s``
+    orthonormal rows of ``Q`` (one Gram-Schmidt step, written into ``res``)."""
+    r = res.shape[0]
+    for i in range(r):
+        res[i] = A[j, i]
+    for a in range(s):
+        t = 0.0
+        for i in range(r):
+            t += Q[a, i] * A[j, i]
+        for i in range(r):
+            res[i] -= t * Q[a, i]
+    t = 0.0
+    for i in range(r):
+        t += res[i] * res[i]
+    return math.sqrt(t)
+
+
+@njit(cache=True)
 def _solve_small(S, rhs, x):
     """``S x = rhs`` for a small square ``S`` by Gaussian elimination with partial pivoting
     (``S`` and ``rhs`` overwritten); False where a pivot is below ``1e-10`` (a singular or nearly
@@ -604,18 +623,7 @@ def min_last_simplex(A, b, scale):
         for j in range(k):
             if chosen[j]:
                 continue
-            for i in range(r):
-                res[i] = A[j, i]
-            for a in range(s):
-                t = 0.0
-                for i in range(r):
-                    t += Q[a, i] * A[j, i]
-                for i in range(r):
-                    res[i] -= t * Q[a, i]
-            t = 0.0
-            for i in range(r):
-                t += res[i] * res[i]
-            t = math.sqrt(t)
+            t = _residual_norm(A, j, Q, s, res)
             if t > best:
                 best = t
                 p = j
@@ -623,14 +631,7 @@ def min_last_simplex(A, b, scale):
             return x, duals, False
         chosen[p] = True
         basis[s] = p
-        for i in range(r):
-            res[i] = A[p, i]
-        for a in range(s):
-            t = 0.0
-            for i in range(r):
-                t += Q[a, i] * A[p, i]
-            for i in range(r):
-                res[i] -= t * Q[a, i]
+        _residual_norm(A, p, Q, s, res)
         for i in range(r):
             Q[s, i] = res[i] / best
     basis[r] = k
