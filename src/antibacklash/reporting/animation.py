@@ -21,6 +21,7 @@ from __future__ import annotations
 import json
 import logging
 import warnings
+from contextlib import contextmanager
 from pathlib import Path
 
 import numpy as np
@@ -90,10 +91,35 @@ def frame_indices(count: int, period: float, fps: float) -> tuple[np.ndarray, fl
         Sample indices and the frame rate, 1/s.
     """
     step = max(1, int(round(1.0 / (fps * period))))
+    return _every(count, step), 1.0 / (step * period)
+
+
+def _every(count: int, step: int) -> np.ndarray:
+    """Every ``step``-th of ``count`` sample indices, the last sample included."""
     idx = np.arange(0, count, step)
     if count and idx[-1] != count - 1:
         idx = np.append(idx, count - 1)
-    return idx, 1.0 / (step * period)
+    return idx
+
+
+@contextmanager
+def _recording(fig, writer, rc: dict, out: Path, frames: int, dpi: int, progress):
+    """The movie of ``fig`` into ``out``, whole or not at all (a full disk keeps no stub), with
+    a progress bar of ``frames`` frames: yields the call that grabs the next frame."""
+    out.parent.mkdir(parents=True, exist_ok=True)
+    import matplotlib
+
+    from ..studies.progress import bar
+
+    with matplotlib.rc_context(rc), warnings.catch_warnings(), \
+            bar(frames, "frames", progress, unit="frame") as frames_bar, \
+            _files.replacing(out) as tmp:
+        warnings.simplefilter("ignore", UserWarning)
+        with writer.saving(fig, str(tmp), dpi):
+            def grab() -> None:
+                frames_bar.update(1)
+                writer.grab_frame()
+            yield grab
 
 
 def sign_colors(u, zero_band: float = ZERO_BAND) -> list[str]:
@@ -237,37 +263,27 @@ def animate_result(robot, result, out, *, reference=None, fps: float = 25.0, dpi
     first.set_xlim(result.t[0], result.t[-1])
     fig.axes[-1].set_xlabel("time $t$ [s]", fontsize=8)
 
-    out.parent.mkdir(parents=True, exist_ok=True)
-    import matplotlib
-
-    from ..studies.progress import bar
-
-    with matplotlib.rc_context(rc), warnings.catch_warnings(), \
-            bar(len(idx), "frames", progress, unit="frame") as frames_bar, \
-            _files.replacing(out) as tmp:  # whole or not at all: a full disk keeps no stub
-        warnings.simplefilter("ignore", UserWarning)
-        with writer.saving(fig, str(tmp), dpi):
-            for k, (b, e, a) in zip(idx, frames):
-                frames_bar.update(1)
-                colors = sign_colors(u[k], zero_band)
-                for i in range(n):
-                    link1[i].set_data([b[i, 0], e[i, 0]], [b[i, 1], e[i, 1]])
-                    link1[i].set_color(colors[i])
-                    link2[i].set_data([e[i, 0], a[i, 0]], [e[i, 1], a[i, 1]])
-                    labels[i].set_text(f"u{i + 1} {u[k, i]:+6.2f}")
-                    labels[i].set_color(colors[i])
-                    cursors[i].set_xdata([result.t[k], result.t[k]])
-                    dots[i].set_data([result.t[k]], [u[k, i]])
-                    dots[i].set_color(colors[i])
-                joints.set_facecolor(colors)
-                elbows.set_data(e[:, 0], e[:, 1])
-                order = np.argsort(np.arctan2(a[:, 1] - result.pose[k, 1],
-                                              a[:, 0] - result.pose[k, 0]))
-                platform.set_xy(a[order])
-                point_e.set_data([result.pose[k, 0]], [result.pose[k, 1]])
-                travelled.set_data(result.pose[: k + 1, 0], result.pose[: k + 1, 1])
-                clock.set_text(f"t = {result.t[k]:6.3f} s")
-                writer.grab_frame()
+    with _recording(fig, writer, rc, out, len(idx), dpi, progress) as grab:
+        for k, (b, e, a) in zip(idx, frames):
+            colors = sign_colors(u[k], zero_band)
+            for i in range(n):
+                link1[i].set_data([b[i, 0], e[i, 0]], [b[i, 1], e[i, 1]])
+                link1[i].set_color(colors[i])
+                link2[i].set_data([e[i, 0], a[i, 0]], [e[i, 1], a[i, 1]])
+                labels[i].set_text(f"u{i + 1} {u[k, i]:+6.2f}")
+                labels[i].set_color(colors[i])
+                cursors[i].set_xdata([result.t[k], result.t[k]])
+                dots[i].set_data([result.t[k]], [u[k, i]])
+                dots[i].set_color(colors[i])
+            joints.set_facecolor(colors)
+            elbows.set_data(e[:, 0], e[:, 1])
+            order = np.argsort(np.arctan2(a[:, 1] - result.pose[k, 1],
+                                          a[:, 0] - result.pose[k, 0]))
+            platform.set_xy(a[order])
+            point_e.set_data([result.pose[k, 0]], [result.pose[k, 1]])
+            travelled.set_data(result.pose[: k + 1, 0], result.pose[: k + 1, 1])
+            clock.set_text(f"t = {result.t[k]:6.3f} s")
+            grab()
     return out
 
 
@@ -284,9 +300,7 @@ def _animate_spatial(robot, result, out: Path, *, reference, fps: float, dpi: in
     # MAX_FRAMES_3D (a long one at a lower rate)
     frames = int(np.clip(round(duration * rate), min(MIN_FRAMES_3D, count), MAX_FRAMES_3D))
     step = max(1, count // max(frames, 1))
-    idx = np.arange(0, count, step)
-    if idx[-1] != count - 1:
-        idx = np.append(idx, count - 1)
+    idx = _every(count, step)
     rate = min(rate, 1.0 / (step * result.period))
     slowed = 1.0 / (rate * step * result.period)
     writer, rc = _writer(out, rate)
@@ -373,27 +387,17 @@ def _animate_spatial(robot, result, out: Path, *, reference, fps: float, dpi: in
         fig.add_artist(cursors[-1])
         fig.add_artist(dots[-1])
 
-    out.parent.mkdir(parents=True, exist_ok=True)
-    import matplotlib
-
-    from ..studies.progress import bar
-
-    with matplotlib.rc_context(rc), warnings.catch_warnings(), \
-            bar(len(idx), "frames", progress, unit="frame") as frames_bar, \
-            _files.replacing(out) as tmp:  # whole or not at all: a full disk keeps no stub
-        warnings.simplefilter("ignore", UserWarning)
-        with writer.saving(fig, str(tmp), dpi):
-            for k in idx:
-                frames_bar.update(1)
-                colors = sign_colors(u[k], zero_band)
-                scene.update(result.pose[k], colors)
-                for i in range(n):
-                    cursors[i].set_xdata([result.t[k], result.t[k]])
-                    dots[i].set_data([result.t[k]], [u[k, i]])
-                    dots[i].set_color(colors[i])
-                travelled.set_data_3d(*result.pose[: k + 1, :3].T)
-                clock.set_text(f"t = {result.t[k]:6.3f} s")
-                writer.grab_frame()
+    with _recording(fig, writer, rc, out, len(idx), dpi, progress) as grab:
+        for k in idx:
+            colors = sign_colors(u[k], zero_band)
+            scene.update(result.pose[k], colors)
+            for i in range(n):
+                cursors[i].set_xdata([result.t[k], result.t[k]])
+                dots[i].set_data([result.t[k]], [u[k, i]])
+                dots[i].set_color(colors[i])
+            travelled.set_data_3d(*result.pose[: k + 1, :3].T)
+            clock.set_text(f"t = {result.t[k]:6.3f} s")
+            grab()
     return out
 
 
