@@ -193,8 +193,10 @@ def spatial(native) -> None:
     print("spatial robots, (f, B) per call (x: ratio to the native 4-RRR; cd: ratio to one "
           "constraintDynamics call of the same model):")
     print(f"  {labels[0]:40s} {base:8.1f} us  {1.0:6.1f}x")
-    for i in range(len(robots)):
+    cds = {}
+    for i, name in enumerate(robots):
         same, moving, cd = meds[1 + 3 * i:4 + 3 * i]
+        cds[name] = cd
         for label, med in zip(labels[1 + 3 * i:4 + 3 * i], (same, moving, cd)):
             print(f"  {label:40s} {med:8.1f} us  {med / base:6.1f}x  {med / cd:5.2f} cd")
     for name, robot in robots.items():
@@ -203,7 +205,7 @@ def spatial(native) -> None:
                   f"{TARGET_STEWART_STEP_US:g} us" if name == "stewart8" else "")
         print(f"IDC + optimal control step, {name} ({robot.m} x {robot.n} B, a small motion "
               f"around home, model included; wall-clock median / CPU time per step): "
-              f"{wall:.1f} / {cpu:.1f} us{target}")
+              f"{wall:.1f} / {cpu:.1f} us = {wall / cds[name]:.2f} cd{target}")
 
 
 if __name__ == "__main__":
